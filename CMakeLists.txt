@@ -1,0 +1,31 @@
+# spsarl: distributed SPSA training of echo-state-network policies (Ramamurthy et al., ICANN 2018).
+cmake_minimum_required(VERSION 3.22)
+# C is enabled because FindHDF5 probes the C library before the C++ one.
+project(spsarl VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SPSARL_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SPSARL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(SPSARL_NATIVE "Compile the ESN kernels for this CPU (-march=native); see README" OFF)
+option(SPSARL_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(SpsarlCompilerFlags)
+include(SpsarlDependencies)
+
+add_subdirectory(src)
+
+if(SPSARL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SPSARL_BUILD_BENCHMARKS)
+  add_subdirectory(experiments/benchmarks)
+endif()

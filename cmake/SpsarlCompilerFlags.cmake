@@ -1,0 +1,22 @@
+# Compiler flags shared by every spsarl target, as an interface library so the choice is
+# made in exactly one place.
+#
+# Floating point: -ffp-contract=off everywhere. Gymnasium's dynamics are reproduced bit for bit
+# (tests/data, `spsarl gym-check`) and that needs every product and sum rounded separately, as
+# NumPy does. It also keeps θ bit-identical between ranks built for different CPUs. We never use
+# -ffast-math. -march=native is opt-in (SPSARL_NATIVE) and only for the ESN kernels: it changes
+# their vector width, so a cluster with mixed CPUs must leave it off to keep ranks identical.
+add_library(spsarl_flags INTERFACE)
+target_compile_options(spsarl_flags INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  -ffp-contract=off
+  $<$<CONFIG:Release>:-O3>
+  $<$<CONFIG:RelWithDebInfo>:-O3>)
+# Eigen's assertions are worth their cost in debug builds only.
+target_compile_definitions(spsarl_flags INTERFACE $<$<CONFIG:Release>:EIGEN_NO_DEBUG>)
+
+if(SPSARL_SANITIZE)
+  target_compile_options(spsarl_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                                -fno-sanitize-recover=undefined)
+  target_link_options(spsarl_flags INTERFACE -fsanitize=address,undefined)
+endif()

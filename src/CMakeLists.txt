@@ -1,0 +1,54 @@
+# One library per layer. Sources are globbed per folder so that a new file needs no CMake edit;
+# the layering (who may link what) is what this file pins down:
+#   core        env, policy, optim, rng, rollout: Eigen + the standard library only
+#   config      TOML loading and validation (toml++)
+#   train       the trainer loop and the serial evaluator (core + config)
+#   runlog      the HDF5 run logger (the only code that sees HDF5)
+#   checkpoint  Boost.Serialization checkpoints (the only code that sees Boost)
+#   dist        the MPI evaluator and sweeps (the only code that includes <mpi.h>)
+#   app         the `spsarl` command line
+function(spsarl_add_library name)
+  cmake_parse_arguments(ARG "" "" "DIRS;PUBLIC;PRIVATE" ${ARGN})
+  set(sources)
+  foreach(dir IN LISTS ARG_DIRS)
+    file(GLOB dir_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp")
+    list(APPEND sources ${dir_sources})
+  endforeach()
+  if(sources)
+    add_library(spsarl_${name} STATIC ${sources})
+    target_include_directories(spsarl_${name} PUBLIC
+      $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+    target_link_libraries(spsarl_${name} PUBLIC ${ARG_PUBLIC} PRIVATE spsarl_flags ${ARG_PRIVATE})
+    set_target_properties(spsarl_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  else()
+    # A layer without sources yet (header-only so far) still gives its usage requirements.
+    add_library(spsarl_${name} INTERFACE)
+    target_include_directories(spsarl_${name} INTERFACE ${PROJECT_SOURCE_DIR}/include)
+    target_link_libraries(spsarl_${name} INTERFACE ${ARG_PUBLIC})
+  endif()
+  add_library(spsarl::${name} ALIAS spsarl_${name})
+endfunction()
+
+configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in
+               ${PROJECT_BINARY_DIR}/generated/spsarl/version.hpp @ONLY)
+
+spsarl_add_library(core DIRS core rng env policy optim
+  PUBLIC Eigen3::Eigen spsarl_random123)
+target_include_directories(spsarl_core PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
+# GCC 12 at -O2 drops float32 rounding of adjacent (double)(float) stores in its SLP vectorizer
+# (measured with the Gymnasium reference data, see ../tests/data/README.md); the environments
+# must round observations exactly as Gymnasium does.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/env/*.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)
+
+spsarl_add_library(config DIRS config PUBLIC spsarl::core PRIVATE tomlplusplus::tomlplusplus fmt::fmt)
+spsarl_add_library(train DIRS train PUBLIC spsarl::core spsarl::config PRIVATE fmt::fmt)
+spsarl_add_library(runlog DIRS io/log PUBLIC spsarl::core PRIVATE HDF5::HDF5 fmt::fmt)
+spsarl_add_library(checkpoint DIRS io/checkpoint PUBLIC spsarl::core PRIVATE Boost::serialization fmt::fmt)
+spsarl_add_library(dist DIRS dist PUBLIC spsarl::train PRIVATE MPI::MPI_CXX fmt::fmt)
+spsarl_add_library(app DIRS app/commands
+  PUBLIC spsarl::train spsarl::runlog spsarl::checkpoint spsarl::dist spsarl::config
+  PRIVATE CLI11::CLI11 fmt::fmt)
+
+add_executable(spsarl app/main.cpp)
+target_link_libraries(spsarl PRIVATE spsarl::app spsarl_flags CLI11::CLI11 fmt::fmt)
+set_target_properties(spsarl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,39 @@
+# One GoogleTest executable per layer, each linked against that layer only, so a core test
+# cannot depend on MPI or HDF5 by accident. A folder may add CTest entries of its own (command
+# line checks, mpiexec runs) in a `tests.cmake` beside its sources.
+include(GoogleTest)
+
+set(SPSARL_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+# Run MPI tests as root only when we are root (CI): OpenMPI refuses root without these.
+set(SPSARL_MPI_ENV "")
+execute_process(COMMAND id -u OUTPUT_VARIABLE SPSARL_UID OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(SPSARL_UID STREQUAL "0")
+  set(SPSARL_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endif()
+set(SPSARL_MPIEXEC ${MPIEXEC_EXECUTABLE} --oversubscribe)
+
+function(spsarl_add_test_dir dir)
+  file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp")
+  if(sources)
+    add_executable(test_${dir} ${sources})
+    target_link_libraries(test_${dir} PRIVATE ${ARGN} GTest::gtest GTest::gmock GTest::gtest_main spsarl_flags)
+    target_compile_definitions(test_${dir} PRIVATE
+      SPSARL_TEST_DATA_DIR="${SPSARL_TEST_DATA_DIR}"
+      SPSARL_BINARY="$<TARGET_FILE:spsarl>")
+    gtest_discover_tests(test_${dir} PROPERTIES LABELS ${dir} DISCOVERY_TIMEOUT 60)
+  endif()
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/tests.cmake")
+    include("${CMAKE_CURRENT_SOURCE_DIR}/${dir}/tests.cmake")
+  endif()
+endfunction()
+
+spsarl_add_test_dir(rng spsarl::core)
+spsarl_add_test_dir(env spsarl::core)
+spsarl_add_test_dir(policy spsarl::core)
+spsarl_add_test_dir(optim spsarl::core)
+spsarl_add_test_dir(config spsarl::config)
+spsarl_add_test_dir(train spsarl::train)
+spsarl_add_test_dir(io spsarl::runlog spsarl::checkpoint)
+spsarl_add_test_dir(dist spsarl::dist)
+spsarl_add_test_dir(app spsarl::app)
