@@ -1,7 +1,35 @@
-// The `spsarl` command line: dispatches to the subcommands in src/app/commands.
-#include <cstdio>
+// The `spsarl` command line: parses arguments (CLI11) and dispatches to src/app/commands.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
 
-int main() {
-  std::puts("spsarl: no commands yet");
-  return 0;
+#include <iostream>
+
+#include "spsarl/app/gym_check.hpp"
+#include "spsarl/app/train_command.hpp"
+#include "spsarl/version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"spsarl: SPSA training of echo-state-network policies (Ramamurthy et al., 2018)"};
+  app.set_version_flag("--version", spsarl::kVersion);
+  app.require_subcommand(1);
+
+  spsarl::app::TrainOptions train;
+  CLI::App* t = app.add_subcommand("train", "Train a policy and log the run to HDF5");
+  t->add_option("--config", train.config, "TOML config (see experiments/configs)")->required();
+  t->add_option("--set", train.sets, "Override a config value: section.key=value (repeatable)");
+  t->add_option("--variant", train.variant, "SPSA variant: output, all or alternating");
+  t->add_option("--seed", train.seed, "Run seed");
+  t->add_option("--out", train.out, "HDF5 run log to write")->required();
+  t->add_flag("--overwrite", train.overwrite, "Replace an existing output file");
+  t->add_flag("--quiet", train.quiet, "No progress line");
+
+  std::string gym_dir;
+  CLI::App* g = app.add_subcommand("gym-check", "Replay Gymnasium reference trajectories and compare");
+  g->add_option("DIR", gym_dir, "Directory of trajectory CSVs")->required();
+
+  CLI11_PARSE(app, argc, argv);
+
+  if (t->parsed()) return spsarl::app::run_train(train);
+  if (g->parsed()) return spsarl::app::run_gym_check(gym_dir, std::cout, std::cerr);
+  return 1;
 }

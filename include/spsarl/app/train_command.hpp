@@ -1,0 +1,31 @@
+// `spsarl train`: options and entry point.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace spsarl::app {
+
+struct TrainOptions {
+  std::filesystem::path config;
+  std::vector<std::string> sets;        ///< --set section.key=value, in order
+  std::optional<std::string> variant;   ///< --variant (same as --set spsa.variant=...)
+  std::optional<std::uint64_t> seed;    ///< --seed (same as --set run.seed=...)
+  std::filesystem::path out;            ///< --out RUN.h5
+  bool overwrite = false;
+  bool quiet = false;
+};
+
+/// Exit codes, documented in the README.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitError = 1;      ///< bad input, I/O failure
+inline constexpr int kExitUsage = 2;      ///< command-line syntax (CLI11)
+inline constexpr int kExitDiverged = 3;   ///< a NaN/inf return stopped the run; the log says where
+inline constexpr int kExitInterrupted = 130;
+
+int run_train(const TrainOptions& options);
+
+}  // namespace spsarl::app

@@ -1,0 +1,104 @@
+// The run configuration: plain data loaded from TOML, overridable from the command line, and
+// validated before anything runs.
+//
+// A config file has the sections [run], [env], [policy] and [spsa]; experiments/configs/ holds
+// one per experiment of the paper. Every key is documented in README.md ("Config reference").
+// Loading rejects unknown keys, wrong types and out-of-range values with the file, the key and
+// the reason, so a typo can never silently fall back to a default.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace spsarl::config {
+
+/// Any problem with a config: the message names the file, the key and the reason.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct RunSection {
+  std::string name = "run";          ///< base name of the run (the log's group is derived from it)
+  std::int64_t iterations = 1000;    ///< SPSA iterations k = 0 .. iterations-1
+  std::uint64_t seed = 0;            ///< the run seed: every random draw is keyed by it
+  std::string method = "spsa";       ///< "spsa" (baselines: later)
+  std::int64_t flush_every = 1;      ///< log rows are flushed to disk every this many iterations
+  std::int64_t checkpoint_every = 50;
+  std::int64_t hash_check_every = 10;  ///< MPI replica check of θ (iterations)
+};
+
+struct EnvSection {
+  std::string id = "Acrobot-v1";            ///< Gymnasium id
+  std::optional<int> max_episode_steps;     ///< TimeLimit override
+  std::string observation = "positions";    ///< "positions" (velocities hidden) or "full"
+};
+
+struct PolicySection {
+  std::string head = "greedy";  ///< "greedy", "softmax" or "gaussian"
+  int reservoir_size = 40;
+  double input_connectivity = 0.7;
+  double reservoir_connectivity = 0.7;
+  double spectral_radius = 1.0;
+  double leaking_rate = 0.3;
+  double output_scaling = 0.1;
+};
+
+struct SpsaSection {
+  std::string variant = "all";  ///< "output", "all" or "alternating"
+  /// Learning rate l: one value, or per variant (the authors tuned it per variant).
+  double l = 1e-3;
+  std::map<std::string, double> l_per_variant;
+  double c = 0.1;
+  double L = 10;
+  double alpha = 0.602;
+  double gamma = 0.101;
+  int directions = 1;               ///< N perturbations averaged per iteration
+  int episodes_per_evaluation = 1;  ///< M episodes averaged per F(θ±)
+  bool common_random_numbers = true;
+  bool keep_sparsity = false;
+  std::string schedule = "cyclic";  ///< alternating only: "cyclic" or "random"
+  int evaluation_episodes = 1;      ///< episodes of θ_{k+1} logged per iteration
+
+  /// The learning rate in force for the selected variant.
+  [[nodiscard]] double learning_rate() const {
+    const auto it = l_per_variant.find(variant);
+    return it == l_per_variant.end() ? l : it->second;
+  }
+};
+
+struct Config {
+  RunSection run;
+  EnvSection env;
+  PolicySection policy;
+  SpsaSection spsa;
+
+  std::string source_name;  ///< file path or "<string>", for messages
+  std::string source_text;  ///< the file's full text, recorded in logs and checkpoints
+  std::vector<std::string> overrides;  ///< the --set assignments applied, in order
+
+  /// Every resolved value as (section.key, text), sorted by key. Used for logs, the config hash
+  /// and to name the keys that differ between two configs.
+  [[nodiscard]] std::vector<std::pair<std::string, std::string>> resolved() const;
+  /// 64-bit hash (hex) of `resolved()`: equal for equal effective configs.
+  [[nodiscard]] std::string hash() const;
+};
+
+/// Parses TOML text, applies `overrides` ("section.key=value", value in TOML syntax; a bare
+/// word is taken as a string) and validates. Throws ConfigError.
+Config parse_config(const std::string& text, const std::string& source_name,
+                    const std::vector<std::string>& overrides = {});
+/// Reads and parses a file. A missing or unreadable file is a ConfigError naming it.
+Config load_config(const std::filesystem::path& path,
+                   const std::vector<std::string>& overrides = {});
+
+/// Keys whose resolved values differ between two configs ("spsa.c: 0.1 -> 0.2"), for resume.
+std::vector<std::string> diff_configs(const Config& a, const Config& b);
+
+}  // namespace spsarl::config

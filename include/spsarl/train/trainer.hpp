@@ -1,0 +1,81 @@
+// The SPSA training loop of Algorithm 1, independent of how episodes are evaluated.
+//
+// Per iteration k: ask SPSA for c_k and the active block, evaluate the 2·N·M perturbed episodes
+// (and the evaluation episodes of θ_k that close iteration k−1, batched into the same call so an
+// MPI evaluator needs one round trip per iteration), average F± in item order, tell SPSA.
+// Every rank of an MPI run executes this same loop on its own replica of θ.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+
+#include "spsarl/config/config.hpp"
+#include "spsarl/optim/blocks.hpp"
+#include "spsarl/train/evaluator.hpp"
+
+namespace spsarl::train {
+
+/// One row of the learning curve.
+struct IterationStats {
+  std::int64_t iteration = 0;
+  double l_k = 0.0;
+  double c_k = 0.0;
+  double f_plus = 0.0;       ///< mean F(θ⁺) over directions and episodes
+  double f_minus = 0.0;      ///< mean F(θ⁻)
+  double eval_return = 0.0;  ///< mean return of θ_{k+1}'s evaluation episodes
+  std::int64_t eval_steps = 0;
+  std::int64_t episode_steps = 0;  ///< all environment steps spent on iteration k
+  double wall_time = 0.0;          ///< seconds since the run (or the resume) started
+  std::int32_t active_block = -1;
+  double gradient_norm = 0.0;
+};
+
+enum class RunStatus { kCompleted, kDiverged, kStopped };
+const char* to_string(RunStatus s) noexcept;
+
+struct TrainResult {
+  RunStatus status = RunStatus::kCompleted;
+  std::string message;
+  std::int64_t next_iteration = 0;  ///< iterations completed
+};
+
+/// Hooks of the loop (logging, progress, checkpoints). `theta_next` is θ_{k+1} and
+/// `next_iteration` k+1: together the exact state from which the run can resume.
+class TrainerObserver {
+ public:
+  virtual ~TrainerObserver() = default;
+  virtual void on_iteration(const IterationStats& stats, std::int64_t next_iteration,
+                            const Eigen::VectorXd& theta_next) {
+    (void)stats, (void)next_iteration, (void)theta_next;
+  }
+  /// Asked after every iteration; true stops the run cleanly (status kStopped).
+  virtual bool should_stop() { return false; }
+};
+
+class Trainer {
+ public:
+  explicit Trainer(const config::Config& config);
+
+  /// Continue from a saved state instead of θ_0 (resume).
+  void restore(std::int64_t next_iteration, const Eigen::VectorXd& theta);
+
+  TrainResult run(Evaluator& evaluator, TrainerObserver& observer);
+
+  const Eigen::VectorXd& theta() const noexcept { return theta_; }
+  const Eigen::VectorXd& theta_initial() const noexcept { return runner_.theta_initial(); }
+  const optim::BlockLayout& layout() const noexcept { return runner_.layout(); }
+  std::int64_t next_iteration() const noexcept { return next_k_; }
+  const config::Config& config() const noexcept { return config_; }
+
+ private:
+  config::Config config_;
+  EpisodeRunner runner_;  // owns the layout, θ_0 and the optimiser; its episode machinery is unused here
+  Eigen::VectorXd theta_;
+  std::int64_t next_k_ = 0;
+};
+
+/// 64-bit hash of θ's bytes (FNV-1a), for the MPI replica check and tests.
+std::uint64_t theta_hash(const Eigen::VectorXd& theta) noexcept;
+
+}  // namespace spsarl::train

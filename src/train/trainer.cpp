@@ -1,0 +1,127 @@
+// The SPSA loop (Algorithm 1 of the paper, generalised to N directions and M episodes).
+#include "spsarl/train/trainer.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+namespace spsarl::train {
+
+const char* to_string(RunStatus s) noexcept {
+  switch (s) {
+    case RunStatus::kCompleted: return "completed";
+    case RunStatus::kDiverged: return "diverged";
+    case RunStatus::kStopped: return "interrupted";
+  }
+  return "unknown";
+}
+
+std::uint64_t theta_hash(const Eigen::VectorXd& theta) noexcept {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  const auto* bytes = reinterpret_cast<const unsigned char*>(theta.data());
+  for (std::size_t i = 0; i < static_cast<std::size_t>(theta.size()) * sizeof(double); ++i) {
+    h ^= bytes[i];
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+Trainer::Trainer(const config::Config& config)
+    : config_(config), runner_(config), theta_(runner_.theta_initial()) {}
+
+void Trainer::restore(std::int64_t next_iteration, const Eigen::VectorXd& theta) {
+  if (theta.size() != theta_.size())
+    throw std::invalid_argument(fmt::format("restore: θ has {} parameters, the config needs {}",
+                                            theta.size(), theta_.size()));
+  if (next_iteration < 0 || next_iteration > config_.run.iterations)
+    throw std::invalid_argument(fmt::format("restore: iteration {} outside [0, {}]", next_iteration,
+                                            config_.run.iterations));
+  theta_ = theta;
+  next_k_ = next_iteration;
+}
+
+TrainResult Trainer::run(Evaluator& evaluator, TrainerObserver& observer) {
+  const optim::Spsa& spsa = runner_.spsa();
+  const int n_dirs = config_.spsa.directions;
+  const int n_eps = config_.spsa.episodes_per_evaluation;
+  const int n_eval = config_.spsa.evaluation_episodes;
+  const std::int64_t k_end = config_.run.iterations;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+
+  std::vector<double> f_plus(static_cast<std::size_t>(n_dirs)), f_minus(static_cast<std::size_t>(n_dirs));
+  std::vector<EpisodeOutcome> out;
+  bool have_pending = false;  // iteration k−1 is updated but its evaluation episodes are not run yet
+  IterationStats pending;
+
+  // Closes iteration `pending` with the evaluation outcomes at the front of `out`.
+  auto close_pending = [&](std::int64_t next_k) {
+    double sum = 0.0;
+    std::int64_t steps = 0;
+    for (int e = 0; e < n_eval; ++e) {
+      sum += out[static_cast<std::size_t>(e)].total_reward;
+      steps += out[static_cast<std::size_t>(e)].steps;
+    }
+    pending.eval_return = sum / n_eval;
+    pending.eval_steps = steps;
+    pending.episode_steps += steps;
+    pending.wall_time = seconds();
+    observer.on_iteration(pending, next_k, theta_);
+    have_pending = false;
+  };
+
+  for (std::int64_t k = next_k_; k < k_end; ++k) {
+    const optim::Ask ask = spsa.ask(k);
+    const std::vector<WorkItem> items = make_batch(have_pending ? k - 1 : -1, n_eval, k, n_dirs, n_eps);
+    out.assign(items.size(), EpisodeOutcome{});
+    evaluator.evaluate(ask, items, theta_, out);
+
+    const std::size_t first = have_pending ? static_cast<std::size_t>(n_eval) : 0;
+    if (have_pending) {
+      close_pending(k);
+      if (observer.should_stop()) return {RunStatus::kStopped, fmt::format("stopped before iteration {}", k), k};
+    }
+
+    // F± of direction j: the mean of its M episodes, summed in item order (rank-count independent).
+    IterationStats s{.iteration = k, .l_k = ask.l_k, .c_k = ask.c_k, .active_block = ask.active_block};
+    std::size_t i = first;
+    for (int j = 0; j < n_dirs; ++j) {
+      double sp = 0.0, sm = 0.0;
+      for (int e = 0; e < n_eps; ++e, i += 2) {
+        sp += out[i].total_reward;
+        sm += out[i + 1].total_reward;
+        s.episode_steps += out[i].steps + out[i + 1].steps;
+      }
+      f_plus[static_cast<std::size_t>(j)] = sp / n_eps;
+      f_minus[static_cast<std::size_t>(j)] = sm / n_eps;
+      s.f_plus += f_plus[static_cast<std::size_t>(j)] / n_dirs;
+      s.f_minus += f_minus[static_cast<std::size_t>(j)] / n_dirs;
+    }
+
+    const optim::TellResult told = spsa.tell(ask, f_plus, f_minus, theta_);
+    s.gradient_norm = told.gradient_norm;
+    if (told.status == optim::TellStatus::kDiverged) {
+      s.eval_return = std::nan("");
+      s.wall_time = seconds();
+      next_k_ = k;
+      observer.on_iteration(s, k, theta_);
+      return {RunStatus::kDiverged, fmt::format("iteration {}: {}", k, told.reason), k};
+    }
+    next_k_ = k + 1;
+    pending = s;
+    have_pending = true;
+  }
+
+  if (have_pending) {
+    const std::vector<WorkItem> items = make_batch(k_end - 1, n_eval, -1, 0, 0);
+    out.assign(items.size(), EpisodeOutcome{});
+    evaluator.evaluate(spsa.ask(k_end - 1), items, theta_, out);
+    close_pending(k_end);
+  }
+  return {RunStatus::kCompleted, "", k_end};
+}
+
+}  // namespace spsarl::train
