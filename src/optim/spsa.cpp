@@ -1,0 +1,333 @@
+// The SPSA optimiser: variants, keyed perturbations and the deterministic update.
+#include "spsarl/optim/spsa.hpp"
+
+#include "spsarl/rng/keyed.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+namespace spsarl::optim {
+namespace {
+
+std::string lower(std::string_view s) {
+  std::string out(s);
+  for (char& ch : out) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return out;
+}
+
+bool finite(double x) noexcept { return std::isfinite(x); }
+
+std::string describe(double x) {
+  if (std::isnan(x)) return "NaN";
+  return x > 0 ? "+inf" : "-inf";
+}
+
+}  // namespace
+
+Variant parse_variant(std::string_view name) {
+  std::string s = lower(name);
+  constexpr std::string_view kSuffix = "_spsa";
+  if (s.size() > kSuffix.size() && s.ends_with(kSuffix)) s.resize(s.size() - kSuffix.size());
+  if (s == "output") return Variant::kOutput;
+  if (s == "all") return Variant::kAll;
+  if (s == "alternating") return Variant::kAlternating;
+  throw std::invalid_argument("unknown SPSA variant '" + std::string(name) +
+                              "' (valid: output, all, alternating; also output_spsa, all_spsa, "
+                              "alternating_spsa)");
+}
+
+std::string_view to_string(Variant v) noexcept {
+  switch (v) {
+    case Variant::kOutput: return "output";
+    case Variant::kAll: return "all";
+    case Variant::kAlternating: return "alternating";
+  }
+  return "unknown";
+}
+
+BlockSchedule parse_schedule(std::string_view name) {
+  const std::string s = lower(name);
+  if (s == "cyclic") return BlockSchedule::kCyclic;
+  if (s == "random") return BlockSchedule::kRandom;
+  throw std::invalid_argument("unknown SPSA block schedule '" + std::string(name) +
+                              "' (valid: cyclic, random)");
+}
+
+std::string_view to_string(BlockSchedule s) noexcept {
+  switch (s) {
+    case BlockSchedule::kCyclic: return "cyclic";
+    case BlockSchedule::kRandom: return "random";
+  }
+  return "unknown";
+}
+
+Spsa::Spsa(SpsaOptions options, BlockLayout layout, const Eigen::VectorXd& theta0)
+    : options_(std::move(options)), layout_(std::move(layout)) {
+  const SpsaGains& g = options_.gains;
+  auto gain_error = [](const char* name, double v, const char* need) {
+    std::ostringstream os;
+    os << "SPSA gain " << name << " = " << v << " is invalid: it must be finite and " << need;
+    throw std::invalid_argument(os.str());
+  };
+  if (!finite(g.l) || !(g.l > 0)) gain_error("l", g.l, "> 0");
+  if (!finite(g.c) || !(g.c > 0)) gain_error("c", g.c, "> 0");
+  // L, alpha and gamma may be 0: constant gains are legitimate (and what the tests use).
+  if (!finite(g.L) || !(g.L >= 0)) gain_error("L", g.L, ">= 0");
+  if (!finite(g.alpha) || !(g.alpha >= 0)) gain_error("alpha", g.alpha, ">= 0");
+  if (!finite(g.gamma) || !(g.gamma >= 0)) gain_error("gamma", g.gamma, ">= 0");
+  if (options_.directions < 1) {
+    throw std::invalid_argument("SPSA directions = " + std::to_string(options_.directions) +
+                                " is invalid: at least 1 perturbation direction is needed");
+  }
+  if (layout_.empty()) throw std::invalid_argument("SPSA needs a non-empty block layout");
+
+  Eigen::Index offset = 0;
+  for (std::size_t b = 0; b < layout_.size(); ++b) {
+    const Block& blk = layout_[b];
+    if (blk.offset != offset || blk.rows < 0 || blk.cols < 0) {
+      throw std::invalid_argument("SPSA block layout is not contiguous: block '" + blk.name +
+                                  "' starts at " + std::to_string(blk.offset) + ", expected " +
+                                  std::to_string(offset));
+    }
+    for (std::size_t a = 0; a < b; ++a) {
+      if (layout_[a].name == blk.name) {
+        throw std::invalid_argument("SPSA block layout names block '" + blk.name + "' twice");
+      }
+    }
+    if (blk.name == options_.output_block) output_block_ = static_cast<int>(b);
+    offset += blk.size();
+  }
+  dimension_ = offset;
+
+  if (options_.variant == Variant::kOutput && output_block_ < 0) {
+    std::string names;
+    for (const Block& blk : layout_) names += (names.empty() ? "" : ", ") + blk.name;
+    throw std::invalid_argument("SPSA output block '" + options_.output_block +
+                                "' is not in the layout (blocks: " + names + ")");
+  }
+  if (theta0.size() != dimension_) {
+    throw std::invalid_argument("SPSA theta0 has " + std::to_string(theta0.size()) +
+                                " entries but the layout has " + std::to_string(dimension_));
+  }
+  if (!theta0.allFinite()) throw std::invalid_argument("SPSA theta0 has non-finite entries");
+
+  pattern_.assign(static_cast<std::size_t>(dimension_), 0);
+  pattern_in_block_.assign(layout_.size(), 0);
+  for (std::size_t b = 0; b < layout_.size(); ++b) {
+    const Block& blk = layout_[b];
+    for (Eigen::Index i = blk.offset; i < blk.offset + blk.size(); ++i) {
+      if (theta0[i] != 0.0) {
+        pattern_[static_cast<std::size_t>(i)] = 1;
+        ++pattern_in_block_[b];
+      }
+    }
+  }
+}
+
+Ask Spsa::ask(std::int64_t k) const {
+  if (k < 0) throw std::invalid_argument("SPSA iteration k = " + std::to_string(k) + " < 0");
+  int block = -1;
+  switch (options_.variant) {
+    case Variant::kOutput: block = output_block_; break;
+    case Variant::kAll: block = -1; break;
+    case Variant::kAlternating: {
+      const auto n = static_cast<std::uint64_t>(layout_.size());
+      if (options_.schedule == BlockSchedule::kCyclic) {
+        // One counter shared by all blocks (NOTES.md): block b is trained at k = b, b+n, ...
+        block = static_cast<int>(static_cast<std::uint64_t>(k) % n);
+      } else {
+        rng::Stream s(rng::Key{.run_seed = options_.seed,
+                               .purpose = rng::Purpose::kSchedule,
+                               .iteration = static_cast<std::uint64_t>(k)});
+        block = static_cast<int>(s.below(n));
+      }
+      break;
+    }
+  }
+  return Ask{.k = k, .c_k = options_.gains.c_k(k), .l_k = options_.gains.l_k(k), .active_block = block};
+}
+
+bool Spsa::block_active(const Ask& a, int b) const noexcept {
+  return a.active_block < 0 || a.active_block == b;
+}
+
+void Spsa::check_ask(const Ask& a) const {
+  if (a.k < 0 || a.active_block < -1 || a.active_block >= block_count() ||
+      (a.active_block == -1 && options_.variant != Variant::kAll)) {
+    throw std::invalid_argument("SPSA Ask (k = " + std::to_string(a.k) + ", active_block = " +
+                                std::to_string(a.active_block) +
+                                ") does not come from this optimiser's ask()");
+  }
+}
+
+void Spsa::check_direction(int direction) const {
+  if (direction < 0 || direction >= options_.directions) {
+    throw std::invalid_argument("SPSA direction " + std::to_string(direction) +
+                                " is out of range [0, " + std::to_string(options_.directions) + ")");
+  }
+}
+
+std::vector<int> Spsa::active_blocks(const Ask& a) const {
+  check_ask(a);
+  std::vector<int> out;
+  for (int b = 0; b < block_count(); ++b) {
+    if (block_active(a, b)) out.push_back(b);
+  }
+  return out;
+}
+
+Eigen::Index Spsa::active_count(const Ask& a) const {
+  check_ask(a);
+  Eigen::Index n = 0;
+  for (int b = 0; b < block_count(); ++b) {
+    if (!block_active(a, b)) continue;
+    n += options_.keep_sparsity ? pattern_in_block_[static_cast<std::size_t>(b)]
+                                : layout_[static_cast<std::size_t>(b)].size();
+  }
+  return n;
+}
+
+// Calls visit(i, delta_i) for every active entry i, in increasing i. Entry i always consumes
+// bit i of the (seed, kDelta, k, j) stream, active or not, so a variant or the sparsity option
+// only masks delta and never shifts it.
+template <class Visit>
+void Spsa::visit_delta(const Ask& a, int direction, Visit&& visit) const {
+  rng::Stream s(rng::Key{.run_seed = options_.seed,
+                         .purpose = rng::Purpose::kDelta,
+                         .iteration = static_cast<std::uint64_t>(a.k),
+                         .direction = static_cast<std::uint64_t>(direction)});
+  for (int b = 0; b < block_count(); ++b) {
+    const Block& blk = layout_[static_cast<std::size_t>(b)];
+    const bool active = block_active(a, b);
+    for (Eigen::Index i = blk.offset; i < blk.offset + blk.size(); ++i) {
+      const double r = s.rademacher();
+      if (active && in_pattern(i)) visit(i, r);
+    }
+  }
+}
+
+void Spsa::delta(const Ask& a, int direction, Eigen::Ref<Eigen::VectorXd> out) const {
+  check_ask(a);
+  check_direction(direction);
+  if (out.size() != dimension_) {
+    throw std::invalid_argument("SPSA delta: output has " + std::to_string(out.size()) +
+                                " entries, expected " + std::to_string(dimension_));
+  }
+  out.setZero();
+  visit_delta(a, direction, [&](Eigen::Index i, double r) { out[i] = r; });
+}
+
+void Spsa::perturbed(const Ask& a, int direction, int sign, const Eigen::VectorXd& theta,
+                     Eigen::Ref<Eigen::VectorXd> out) const {
+  if (sign != 1 && sign != -1) {
+    throw std::invalid_argument("SPSA perturbed: sign must be +1 or -1, got " + std::to_string(sign));
+  }
+  if (theta.size() != dimension_) {
+    throw std::invalid_argument("SPSA perturbed: theta has " + std::to_string(theta.size()) +
+                                " entries, expected " + std::to_string(dimension_));
+  }
+  check_ask(a);
+  check_direction(direction);
+  if (out.size() != dimension_) {
+    throw std::invalid_argument("SPSA perturbed: output has " + std::to_string(out.size()) +
+                                " entries, expected " + std::to_string(dimension_));
+  }
+  const double step = static_cast<double>(sign) * a.c_k;
+  // Inactive entries: theta_i + step * 0 would turn -0.0 into +0.0; copy them instead.
+  out = theta;
+  visit_delta(a, direction, [&](Eigen::Index i, double r) { out[i] = theta[i] + step * r; });
+}
+
+void Spsa::gradient(const Ask& a, std::span<const double> f_plus, std::span<const double> f_minus,
+                    Eigen::Ref<Eigen::VectorXd> out) const {
+  check_ask(a);
+  const auto n_dir = static_cast<std::size_t>(options_.directions);
+  if (f_plus.size() != n_dir || f_minus.size() != n_dir) {
+    throw std::invalid_argument("SPSA: expected " + std::to_string(n_dir) +
+                                " returns per sign, got " + std::to_string(f_plus.size()) +
+                                " (plus) and " + std::to_string(f_minus.size()) + " (minus)");
+  }
+  if (out.size() != dimension_) {
+    throw std::invalid_argument("SPSA gradient: output has " + std::to_string(out.size()) +
+                                " entries, expected " + std::to_string(dimension_));
+  }
+  out.setZero();
+  const double inv_two_c = 1.0 / (2.0 * a.c_k);
+  for (int j = 0; j < options_.directions; ++j) {
+    // eq. 2: (F⁺ - F⁻) / (2 c_k δ_i) = (F⁺ - F⁻) δ_i / (2 c_k) because δ_i = ±1.
+    const auto jj = static_cast<std::size_t>(j);
+    const double coef = (f_plus[jj] - f_minus[jj]) * inv_two_c;
+    visit_delta(a, j, [&](Eigen::Index i, double r) { out[i] += coef * r; });
+  }
+  out /= static_cast<double>(options_.directions);
+}
+
+TellResult Spsa::tell(const Ask& a, std::span<const double> f_plus, std::span<const double> f_minus,
+                      Eigen::VectorXd& theta) const {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  if (theta.size() != dimension_) {
+    throw std::invalid_argument("SPSA tell: theta has " + std::to_string(theta.size()) +
+                                " entries, expected " + std::to_string(dimension_));
+  }
+  Eigen::VectorXd g(dimension_);
+  // Size checks happen in gradient(); the finiteness check must come first so that a NaN
+  // return is reported rather than silently propagated.
+  const auto n_dir = static_cast<std::size_t>(options_.directions);
+  if (f_plus.size() == n_dir && f_minus.size() == n_dir) {
+    for (std::size_t j = 0; j < n_dir; ++j) {
+      for (int sgn = 0; sgn < 2; ++sgn) {
+        const double f = sgn == 0 ? f_plus[j] : f_minus[j];
+        if (!finite(f)) {
+          return TellResult{TellStatus::kDiverged,
+                            "iteration " + std::to_string(a.k) + ": return of direction " +
+                                std::to_string(j) + (sgn == 0 ? " sign + (theta+)" : " sign - (theta-)") +
+                                " is " + describe(f),
+                            kNaN, kNaN};
+        }
+      }
+    }
+  }
+  gradient(a, f_plus, f_minus, g);
+
+  // Check the whole step before writing anything, so a divergence leaves θ bitwise untouched.
+  double g_sq = 0.0;
+  double step_sq = 0.0;
+  bool bad = false;
+  Eigen::Index bad_index = -1;
+  for (int b = 0; b < block_count() && !bad; ++b) {
+    if (!block_active(a, b)) continue;
+    const Block& blk = layout_[static_cast<std::size_t>(b)];
+    for (Eigen::Index i = blk.offset; i < blk.offset + blk.size(); ++i) {
+      if (!in_pattern(i)) continue;
+      const double step = a.l_k * g[i];
+      g_sq += g[i] * g[i];
+      step_sq += step * step;
+      if (!finite(g[i]) || !finite(theta[i] + step)) {
+        bad = true;
+        bad_index = i;
+        break;
+      }
+    }
+  }
+  if (bad) {
+    return TellResult{TellStatus::kDiverged,
+                      "iteration " + std::to_string(a.k) + ": update makes theta[" +
+                          std::to_string(bad_index) + "] non-finite",
+                      std::sqrt(g_sq), std::sqrt(step_sq)};
+  }
+  for (int b = 0; b < block_count(); ++b) {
+    if (!block_active(a, b)) continue;
+    const Block& blk = layout_[static_cast<std::size_t>(b)];
+    for (Eigen::Index i = blk.offset; i < blk.offset + blk.size(); ++i) {
+      if (in_pattern(i)) theta[i] += a.l_k * g[i];  // eq. 1, ascent
+    }
+  }
+  return TellResult{TellStatus::kUpdated, "", std::sqrt(g_sq), std::sqrt(step_sq)};
+}
+
+}  // namespace spsarl::optim
