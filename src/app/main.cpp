@@ -5,7 +5,9 @@
 #include <iostream>
 
 #include "spsarl/app/gym_check.hpp"
+#include "spsarl/app/sweep_command.hpp"
 #include "spsarl/app/train_command.hpp"
+#include "spsarl/dist/mpi_session.hpp"
 #include "spsarl/version.hpp"
 
 int main(int argc, char** argv) {
@@ -23,13 +25,40 @@ int main(int argc, char** argv) {
   t->add_flag("--overwrite", train.overwrite, "Replace an existing output file");
   t->add_flag("--quiet", train.quiet, "No progress line");
 
+  spsarl::app::SweepOptions sweep;
+  CLI::App* s = app.add_subcommand("sweep", "Train many runs (configs x variants x seeds), in parallel under MPI");
+  s->add_option("--config", sweep.configs, "TOML config (repeatable)")->required();
+  s->add_option("--variants", sweep.variants, "SPSA variants, comma separated (default: the config's)")->delimiter(',');
+  s->add_option("--seeds", sweep.seeds, "Seeds: 0-9 or 0,3,5 (default 0)");
+  s->add_option("--set", sweep.sets, "Override a config value in every run: section.key=value");
+  s->add_option("--out-dir", sweep.out_dir, "Directory for one HDF5 log per run")->required();
+  s->add_option("--group-size", sweep.group_size, "Ranks per run under MPI (default 1)");
+  s->add_flag("--overwrite", sweep.overwrite, "Replace existing logs");
+  s->add_flag("--quiet", sweep.quiet, "No per-run lines");
+
   std::string gym_dir;
   CLI::App* g = app.add_subcommand("gym-check", "Replay Gymnasium reference trajectories and compare");
   g->add_option("DIR", gym_dir, "Directory of trajectory CSVs")->required();
 
   CLI11_PARSE(app, argc, argv);
 
-  if (t->parsed()) return spsarl::app::run_train(train);
+  if (t->parsed()) {
+    // Under mpirun/srun every rank runs the same trainer; without it, no MPI is initialised.
+    if (spsarl::dist::launched_under_mpi()) {
+      spsarl::dist::Session session(argc, argv);
+      spsarl::dist::Communicator world = session.world();
+      return spsarl::app::run_train(train, &world);
+    }
+    return spsarl::app::run_train(train);
+  }
+  if (s->parsed()) {
+    if (spsarl::dist::launched_under_mpi()) {
+      spsarl::dist::Session session(argc, argv);
+      spsarl::dist::Communicator world = session.world();
+      return spsarl::app::run_sweep(sweep, &world);
+    }
+    return spsarl::app::run_sweep(sweep, nullptr);
+  }
   if (g->parsed()) return spsarl::app::run_gym_check(gym_dir, std::cout, std::cerr);
   return 1;
 }

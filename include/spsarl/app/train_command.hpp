@@ -7,6 +7,10 @@
 #include <string>
 #include <vector>
 
+namespace spsarl::dist {
+class Communicator;
+}
+
 namespace spsarl::app {
 
 struct TrainOptions {
@@ -26,6 +30,7 @@ inline constexpr int kExitUsage = 2;      ///< command-line syntax (CLI11)
 inline constexpr int kExitDiverged = 3;   ///< a NaN/inf return stopped the run; the log says where
 inline constexpr int kExitInterrupted = 130;
 
-int run_train(const TrainOptions& options);
+/// Runs `spsarl train`. With `comm` (an MPI launch) every rank calls it; rank 0 writes the log.
+int run_train(const TrainOptions& options, dist::Communicator* comm = nullptr);
 
 }  // namespace spsarl::app

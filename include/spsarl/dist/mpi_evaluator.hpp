@@ -1,0 +1,64 @@
+// The MPI evaluator: seeds out, scalar returns back.
+//
+// Every rank holds a replica of θ and runs the same trainer loop. Per iteration the root
+// broadcasts the iteration key (k, a 64-bit iteration seed and the stop flag: 24 bytes); every
+// rank rebuilds the deltas it needs from the key, runs its share of the work items and the
+// outcomes (return and step count: 16 bytes an item) are all-gathered, so every rank applies the
+// same update in the same item order and the replicas stay bit-identical with no θ on the wire.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "spsarl/config/config.hpp"
+#include "spsarl/dist/mpi_session.hpp"
+#include "spsarl/train/evaluator.hpp"
+
+namespace spsarl::dist {
+
+/// Load balance of the static split, measured in environment steps (every rank knows every
+/// item's step count after the gather, so this costs no communication).
+struct BalanceStats {
+  std::int64_t batches = 0;
+  double static_makespan = 0.0;   ///< Σ over batches of the busiest rank's steps
+  double ideal_makespan = 0.0;    ///< Σ of (all steps / ranks)
+  double greedy_makespan = 0.0;   ///< Σ of the makespan a dynamic (first-free-rank) schedule gets
+  [[nodiscard]] double static_imbalance() const { return ideal_makespan > 0 ? static_makespan / ideal_makespan : 1.0; }
+  [[nodiscard]] double greedy_imbalance() const { return ideal_makespan > 0 ? greedy_makespan / ideal_makespan : 1.0; }
+};
+
+class MpiEvaluator final : public train::Evaluator {
+ public:
+  /// `stop_source` is asked on the root only; its answer reaches every rank with the key.
+  MpiEvaluator(const config::Config& config, Communicator comm, std::function<bool()> stop_source);
+
+  void evaluate(const optim::Ask& ask, std::span<const train::WorkItem> items,
+                const Eigen::VectorXd& theta, std::span<train::EpisodeOutcome> out) override;
+
+  /// The root's stop decision of the last batch (the same on every rank).
+  [[nodiscard]] bool stop_requested() const noexcept { return stop_; }
+  [[nodiscard]] Communicator& comm() noexcept { return comm_; }
+  [[nodiscard]] const BalanceStats& balance() const noexcept { return balance_; }
+  [[nodiscard]] std::int64_t batches() const noexcept { return batches_; }
+
+ private:
+  void replica_check(std::int64_t k, const Eigen::VectorXd& theta);
+  void account_balance(std::span<const train::EpisodeOutcome> out);
+  void maybe_inject_fault(std::int64_t k) const;
+
+  train::EpisodeRunner runner_;
+  Communicator comm_;
+  std::function<bool()> stop_source_;
+  std::uint64_t run_seed_;
+  std::int64_t hash_every_;
+  std::int64_t batches_ = 0;
+  bool stop_ = false;
+  BalanceStats balance_;
+  std::vector<unsigned char> mine_, all_;
+  std::vector<std::size_t> counts_;
+  std::vector<double> free_at_;
+};
+
+}  // namespace spsarl::dist

@@ -1,0 +1,62 @@
+// MPI start-up, communicators and the failure path. No MPI type appears here: the rest of
+// spsarl sees ranks, sizes and opaque communicators; only src/dist includes <mpi.h>.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace spsarl::dist {
+
+/// True when this process was started by mpirun/mpiexec or srun (so MPI_Init is wanted).
+bool launched_under_mpi() noexcept;
+
+/// Bytes and messages this rank sent and received, counted around every MPI call.
+struct WireStats {
+  std::uint64_t bytes_sent = 0;
+  std::uint64_t bytes_received = 0;
+  std::uint64_t messages = 0;
+};
+
+/// An MPI communicator plus this rank's wire counters.
+class Communicator {
+ public:
+  struct Impl;
+  explicit Communicator(std::shared_ptr<Impl> impl) : impl_(std::move(impl)) {}
+  [[nodiscard]] int rank() const noexcept;
+  [[nodiscard]] int size() const noexcept;
+  [[nodiscard]] const WireStats& stats() const noexcept;
+  void reset_stats() noexcept;
+  /// Splits into groups of consecutive ranks of `group_size` (the last may be smaller).
+  [[nodiscard]] Communicator split_groups(int group_size) const;
+  /// Gathers one value per rank on every rank (used for the replica check and statistics).
+  [[nodiscard]] std::vector<std::uint64_t> allgather(std::uint64_t value);
+  [[nodiscard]] std::vector<double> allgather(double value);
+  /// Broadcast from `root` of `n` bytes.
+  void broadcast(void* data, std::size_t n, int root);
+  /// Every rank contributes `mine` (bytes); every rank receives the concatenation in rank order.
+  void allgatherv(const void* mine, std::size_t n, std::vector<unsigned char>& all,
+                  std::vector<std::size_t>& counts);
+  void barrier();
+  Impl& impl() noexcept { return *impl_; }
+
+ private:
+  std::shared_ptr<Impl> impl_;
+};
+
+/// MPI_Init in the constructor, MPI_Finalize in the destructor.
+class Session {
+ public:
+  Session(int& argc, char**& argv);
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+  [[nodiscard]] Communicator world() const;
+};
+
+/// Prints "spsarl: rank R failed: MESSAGE" and aborts the whole job (MPI_Abort), so one failing
+/// rank never leaves the others waiting in a collective.
+[[noreturn]] void abort_job(const std::string& message, int exit_code = 1) noexcept;
+
+}  // namespace spsarl::dist

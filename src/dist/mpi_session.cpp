@@ -1,0 +1,144 @@
+// MPI start-up, counted collectives and the abort path.
+#include "spsarl/dist/mpi_session.hpp"
+
+#include <fmt/format.h>
+#include <mpi.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+
+namespace spsarl::dist {
+
+struct Communicator::Impl {
+  MPI_Comm comm = MPI_COMM_NULL;
+  bool owned = false;
+  int rank = 0;
+  int size = 1;
+  WireStats stats;
+  ~Impl() {
+    int finalized = 0;
+    MPI_Finalized(&finalized);
+    if (owned && !finalized) MPI_Comm_free(&comm);
+  }
+};
+
+namespace {
+
+void check(int rc, const char* what) {
+  if (rc != MPI_SUCCESS) {
+    char msg[MPI_MAX_ERROR_STRING];
+    int len = 0;
+    MPI_Error_string(rc, msg, &len);
+    throw std::runtime_error(fmt::format("{} failed: {}", what, std::string(msg, static_cast<std::size_t>(len))));
+  }
+}
+
+std::shared_ptr<Communicator::Impl> wrap(MPI_Comm comm, bool owned) {
+  auto impl = std::make_shared<Communicator::Impl>();
+  impl->comm = comm;
+  impl->owned = owned;
+  MPI_Comm_rank(comm, &impl->rank);
+  MPI_Comm_size(comm, &impl->size);
+  return impl;
+}
+
+}  // namespace
+
+bool launched_under_mpi() noexcept {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
+    if (std::getenv(v) != nullptr) return true;
+  return false;
+}
+
+int Communicator::rank() const noexcept { return impl_->rank; }
+int Communicator::size() const noexcept { return impl_->size; }
+const WireStats& Communicator::stats() const noexcept { return impl_->stats; }
+void Communicator::reset_stats() noexcept { impl_->stats = {}; }
+
+Communicator Communicator::split_groups(int group_size) const {
+  if (group_size < 1) throw std::invalid_argument("group size must be at least 1");
+  MPI_Comm sub = MPI_COMM_NULL;
+  check(MPI_Comm_split(impl_->comm, impl_->rank / group_size, impl_->rank, &sub), "MPI_Comm_split");
+  return Communicator(wrap(sub, true));
+}
+
+std::vector<std::uint64_t> Communicator::allgather(std::uint64_t value) {
+  std::vector<std::uint64_t> all(static_cast<std::size_t>(impl_->size));
+  check(MPI_Allgather(&value, 1, MPI_UINT64_T, all.data(), 1, MPI_UINT64_T, impl_->comm), "MPI_Allgather");
+  impl_->stats.bytes_sent += sizeof value;
+  impl_->stats.bytes_received += sizeof value * static_cast<std::uint64_t>(impl_->size - 1);
+  ++impl_->stats.messages;
+  return all;
+}
+
+std::vector<double> Communicator::allgather(double value) {
+  std::vector<double> all(static_cast<std::size_t>(impl_->size));
+  check(MPI_Allgather(&value, 1, MPI_DOUBLE, all.data(), 1, MPI_DOUBLE, impl_->comm), "MPI_Allgather");
+  impl_->stats.bytes_sent += sizeof value;
+  impl_->stats.bytes_received += sizeof value * static_cast<std::uint64_t>(impl_->size - 1);
+  ++impl_->stats.messages;
+  return all;
+}
+
+void Communicator::broadcast(void* data, std::size_t n, int root) {
+  check(MPI_Bcast(data, static_cast<int>(n), MPI_BYTE, root, impl_->comm), "MPI_Bcast");
+  // Logical payload: the root sends n bytes to each other rank; the others receive n.
+  if (impl_->rank == root)
+    impl_->stats.bytes_sent += n * static_cast<std::uint64_t>(impl_->size - 1);
+  else
+    impl_->stats.bytes_received += n;
+  ++impl_->stats.messages;
+}
+
+void Communicator::allgatherv(const void* mine, std::size_t n, std::vector<unsigned char>& all,
+                              std::vector<std::size_t>& counts) {
+  const int p = impl_->size;
+  std::vector<int> cnt(static_cast<std::size_t>(p)), displ(static_cast<std::size_t>(p));
+  const int my = static_cast<int>(n);
+  check(MPI_Allgather(&my, 1, MPI_INT, cnt.data(), 1, MPI_INT, impl_->comm), "MPI_Allgather");
+  int total = 0;
+  for (int r = 0; r < p; ++r) {
+    displ[static_cast<std::size_t>(r)] = total;
+    total += cnt[static_cast<std::size_t>(r)];
+  }
+  all.resize(static_cast<std::size_t>(total));
+  check(MPI_Allgatherv(mine, my, MPI_BYTE, all.data(), cnt.data(), displ.data(), MPI_BYTE, impl_->comm),
+        "MPI_Allgatherv");
+  counts.assign(cnt.begin(), cnt.end());
+  impl_->stats.bytes_sent += (n + sizeof my) * static_cast<std::uint64_t>(p - 1);
+  impl_->stats.bytes_received += static_cast<std::uint64_t>(total) - n + sizeof my * static_cast<std::uint64_t>(p - 1);
+  impl_->stats.messages += 2;
+}
+
+void Communicator::barrier() { check(MPI_Barrier(impl_->comm), "MPI_Barrier"); }
+
+Session::Session(int& argc, char**& argv) {
+  int provided = 0;
+  if (MPI_Init_thread(&argc, &argv, MPI_THREAD_SINGLE, &provided) != MPI_SUCCESS) {
+    std::fputs("spsarl: MPI_Init failed\n", stderr);
+    std::exit(1);
+  }
+  // Errors come back as codes that check() turns into exceptions, which abort_job reports.
+  MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
+}
+
+Session::~Session() {
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (!finalized) MPI_Finalize();
+}
+
+Communicator Session::world() const { return Communicator(wrap(MPI_COMM_WORLD, false)); }
+
+void abort_job(const std::string& message, int exit_code) noexcept {
+  int initialized = 0, rank = 0;
+  MPI_Initialized(&initialized);
+  if (initialized) MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  std::fprintf(stderr, "spsarl: rank %d failed: %s\n", rank, message.c_str());
+  std::fflush(stderr);
+  if (initialized) MPI_Abort(MPI_COMM_WORLD, exit_code);
+  std::_Exit(exit_code);
+}
+
+}  // namespace spsarl::dist
