@@ -1,0 +1,111 @@
+// The echo state network of the policy (paper eqs. (3)-(4)): its configuration, the layout of θ
+// over its three weight matrices, the keyed initialisation, and the fast single-step kernel.
+#pragma once
+
+#include "spsarl/optim/blocks.hpp"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <span>
+
+namespace spsarl::policy {
+
+/// Shape and initialisation hyperparameters of an ESN (Table 1 of the paper). Plain data: the
+/// config layer validates it; the functions below only reject nonsense (sizes <= 0 and the like)
+/// with std::invalid_argument.
+struct EsnConfig {
+  int n_inputs = 0;                     ///< dimension of the (filtered) observation s_t
+  int n_outputs = 0;                    ///< dimension of y_t (see head_outputs)
+  int reservoir_size = 40;              ///< n_h
+  double input_connectivity = 0.7;      ///< fraction of non-zeros per row of W_s
+  double reservoir_connectivity = 0.7;  ///< fraction of non-zeros per row of W_h
+  double spectral_radius = 1.0;         ///< largest |eigenvalue| of the initial W_h
+  double leaking_rate = 0.3;            ///< β of eq. (3)
+  double output_scaling = 0.1;          ///< factor on the initial W_a
+};
+
+/// Throws std::invalid_argument if `config` cannot describe an ESN (sizes <= 0, connectivities
+/// outside (0, 1], leaking rate outside (0, 1], a negative or non-finite radius or scaling).
+void check_esn_config(const EsnConfig& config);
+
+/// The blocks of θ: W_s (n_h × n_in), W_h (n_h × n_h), W_a (n_out × n_h), in this order, each
+/// column-major (see optim/blocks.hpp).
+[[nodiscard]] optim::BlockLayout esn_layout(const EsnConfig& config);
+
+/// Number of non-zeros kept per reservoir row for a connectivity over rows of `row_length`:
+/// ceil(connectivity * row_length) clamped to [1, row_length]. A 1e-9 slack keeps products such
+/// as 0.7 * 40 that land a rounding error above an integer from gaining one entry.
+[[nodiscard]] int nonzeros_per_row(double connectivity, int row_length);
+
+/// Largest |eigenvalue| of a square matrix (Eigen::EigenSolver on the dense matrix).
+/// Throws std::runtime_error if the eigenvalue iteration does not converge.
+[[nodiscard]] double spectral_radius(const Eigen::MatrixXd& m);
+
+/// Rescales `m` in place so that its spectral radius equals `target` (>= 0). Throws
+/// std::runtime_error if `m` is zero or numerically nilpotent (no rescaling can reach `target`).
+void scale_to_spectral_radius(Eigen::Ref<Eigen::MatrixXd> m, double target);
+
+/// The initial θ of NOTES.md: per reservoir row nonzeros_per_row(...) randomly chosen entries of
+/// W_s and of W_h, uniform in [-0.5, 0.5); W_h rescaled to the spectral radius; W_a uniform in
+/// [-0.5, 0.5) times output_scaling. A pure function of (config, run_seed): every draw comes from
+/// rng::Stream(Key{run_seed, Purpose::kInit, direction = block index}), and the non-zero columns
+/// are chosen by a partial Fisher-Yates on Stream::below.
+[[nodiscard]] Eigen::VectorXd initial_theta(const EsnConfig& config, std::uint64_t run_seed);
+
+/// One ESN (eqs. (3)-(4)): h_t = (1-β) h_{t-1} + β tanh(W_h h_{t-1} + W_s s_t), y_t = W_a h_t.
+///
+/// Implementation choice (measured in experiments/benchmarks/policy_bench.cpp): the weights and
+/// the state are stored in float, padded to multiples of 8 rows with zero weights, the mat-vec
+/// products are hand-blocked coefficient-wise Eigen expressions and tanh is Eigen's vectorised
+/// float rational approximation (Packet4f on the portable SSE2 build). A step of the 40-unit
+/// network costs about a fifth of the naive double version (most of which is scalar std::tanh).
+/// Accuracy against the double reference (esn_reference.hpp): the tanh approximation is within
+/// ~2e-7 absolute of std::tanh; with the weights rounded to float the state stays within ~1e-6
+/// over thousands of steps (the leaky tanh reservoir is contracting, so errors do not grow).
+/// The float path is deterministic: the same binary and input give the same bits (no threads, a
+/// fixed summation order, -ffp-contract=off). SPSARL_NATIVE changes the vector width and hence
+/// the last bits.
+class Esn {
+ public:
+  /// Allocates all storage; θ is zero until set_theta.
+  explicit Esn(const EsnConfig& config);
+
+  [[nodiscard]] const EsnConfig& config() const noexcept { return config_; }
+  /// Size of θ (= optim::layout_size(esn_layout(config()))).
+  [[nodiscard]] Eigen::Index theta_size() const noexcept { return theta_size_; }
+
+  /// Loads θ (layout of esn_layout), rounding it to float. Throws std::invalid_argument on a
+  /// wrong size. Called once per episode; does not allocate.
+  void set_theta(std::span<const double> theta);
+  /// h = 0, as at the start of every episode.
+  void reset() noexcept;
+  /// Sets h (size n_h, rounded to float). Throws std::invalid_argument on a wrong size.
+  void set_state(std::span<const double> h);
+
+  /// One step of eqs. (3)-(4) with input s_t (size n_inputs, else std::invalid_argument).
+  /// Returns y_t, valid until the next step; allocates nothing.
+  std::span<const double> step(std::span<const double> input);
+
+  /// The state h_t after the last step (size n_h).
+  [[nodiscard]] std::span<const double> state() const noexcept { return {h_out_.data(), n_h_}; }
+  /// y_t of the last step (size n_outputs).
+  [[nodiscard]] std::span<const double> output() const noexcept { return {y_out_.data(), n_out_}; }
+
+ private:
+  EsnConfig config_;
+  std::size_t n_in_, n_h_, n_out_;
+  Eigen::Index n_hp_, n_op_;  // padded to multiples of the packet size
+  Eigen::Index theta_size_;
+  float leak_, keep_;         // β and 1 - β
+  Eigen::MatrixXf w_s_;       // n_hp × n_in, padding rows zero
+  Eigen::MatrixXf w_h_;       // n_hp × n_hp, padding rows and columns zero
+  Eigen::MatrixXf w_a_;       // n_op × n_hp, padding zero
+  Eigen::ArrayXf h_;          // n_hp, padding stays zero because tanh(0) = 0
+  Eigen::ArrayXf pre_;        // n_hp pre-activation
+  Eigen::ArrayXXf acc_;       // n_op × 4 partial sums of W_a h
+  Eigen::VectorXd h_out_;     // h_t in double (what state() returns)
+  Eigen::VectorXd y_out_;     // y_t in double (what step() returns)
+};
+
+}  // namespace spsarl::policy

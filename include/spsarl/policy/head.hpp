@@ -1,0 +1,63 @@
+// The three action heads that turn the ESN output y_t into an action (paper section 3):
+// deterministic greedy (argmax), stochastic softmax, and Gaussian for continuous actions.
+#pragma once
+
+#include "spsarl/env/env.hpp"
+#include "spsarl/rng/keyed.hpp"
+
+#include <span>
+#include <string_view>
+
+namespace spsarl::policy {
+
+enum class HeadKind { kGreedy, kSoftmax, kGaussian };
+
+/// "greedy" | "softmax" | "gaussian"; anything else throws std::invalid_argument.
+[[nodiscard]] HeadKind parse_head_kind(std::string_view name);
+/// The inverse of parse_head_kind.
+[[nodiscard]] std::string_view to_string(HeadKind kind) noexcept;
+
+/// Throws std::invalid_argument unless `kind` fits `env`: greedy and softmax need a discrete
+/// environment, gaussian a continuous one.
+void check_head_env(HeadKind kind, const env::Env& env);
+
+/// Number of ESN outputs the head needs: num_actions for greedy and softmax, 2 * action_dim for
+/// gaussian (means, then the pre-softplus standard deviations). Checks the match first.
+[[nodiscard]] int head_outputs(HeadKind kind, const env::Env& env);
+
+/// Index of the largest output; ties go to the lowest index. y must be non-empty.
+[[nodiscard]] int greedy_action(std::span<const double> y) noexcept;
+
+/// softmax(y) into `probabilities` (same size as y), computed stably (the max is subtracted).
+void softmax_probabilities(std::span<const double> y, std::span<double> probabilities) noexcept;
+
+/// A sample of softmax(y), by inverting the cumulative distribution at one stream.uniform().
+/// Needs no buffer: the exponentials are recomputed in the second pass.
+[[nodiscard]] int softmax_action(std::span<const double> y, rng::Stream& stream) noexcept;
+
+/// log(1 + e^x) without overflow: log1p(exp(-|x|)) + max(x, 0).
+[[nodiscard]] double softplus(double x) noexcept;
+
+/// The Gaussian head's parameters for action dimension i of n_a = y.size() / 2:
+/// mean = y[i], sd = softplus(y[n_a + i]). No softmax is applied first (the authors' code did,
+/// by mistake; NOTES.md).
+struct GaussianParams {
+  double mean = 0.0;
+  double sd = 0.0;
+};
+[[nodiscard]] GaussianParams gaussian_params(std::span<const double> y, int i) noexcept;
+
+/// Density of N(mean, sd^2) at a (of the unclipped sample; clipping moves the tails onto the
+/// bounds, see gaussian_cdf). sd must be > 0.
+[[nodiscard]] double gaussian_pdf(double a, double mean, double sd) noexcept;
+/// P(N(mean, sd^2) <= a): gaussian_cdf(low) and 1 - gaussian_cdf(high) are the probability masses
+/// the clipping puts on the action bounds.
+[[nodiscard]] double gaussian_cdf(double a, double mean, double sd) noexcept;
+
+/// Samples the Gaussian head: action[i] = clip(mean_i + sd_i * stream.normal(), low[i], high[i])
+/// for i < action.size(); y has 2 * action.size() entries.
+void gaussian_action(std::span<const double> y, std::span<const double> low,
+                     std::span<const double> high, rng::Stream& stream,
+                     std::span<double> action) noexcept;
+
+}  // namespace spsarl::policy

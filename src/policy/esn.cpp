@@ -1,0 +1,239 @@
+// The ESN: layout of θ, keyed initialisation (NOTES.md) and the float step kernel of eqs. (3)-(4).
+#include "spsarl/policy/esn.hpp"
+
+#include "spsarl/rng/keyed.hpp"
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace spsarl::policy {
+namespace {
+
+// Rows of the float matrices are padded to this many entries so that every coefficient-wise
+// loop runs in whole packets (SSE: 4 floats; AVX: 8) and tanh never takes Eigen's scalar tail.
+constexpr Eigen::Index kPad = 8;
+// Partial sums of W_a h (breaks the dependency chain of a 40-long accumulation).
+constexpr Eigen::Index kReadoutLanes = 4;
+
+Eigen::Index round_up(Eigen::Index n, Eigen::Index m) { return (n + m - 1) / m * m; }
+
+// Block indices: the `direction` coordinate of each block's kInit stream.
+constexpr std::uint64_t kBlockWs = 0;
+constexpr std::uint64_t kBlockWh = 1;
+constexpr std::uint64_t kBlockWa = 2;
+
+rng::Stream init_stream(std::uint64_t run_seed, std::uint64_t block) {
+  return rng::Stream(rng::Key{.run_seed = run_seed, .purpose = rng::Purpose::kInit, .direction = block});
+}
+
+// Fills a sparse (rows × cols) matrix: per row `nnz` columns chosen by a partial Fisher-Yates
+// shuffle, entries U[-0.5, 0.5). Column choice and value draws alternate row by row, so the
+// result depends only on the stream.
+void fill_sparse(Eigen::MatrixXd& m, int nnz, rng::Stream& stream) {
+  const auto cols = static_cast<std::uint64_t>(m.cols());
+  std::vector<Eigen::Index> idx(static_cast<std::size_t>(cols));
+  m.setZero();
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    std::iota(idx.begin(), idx.end(), Eigen::Index{0});
+    for (std::uint64_t t = 0; t < static_cast<std::uint64_t>(nnz); ++t) {
+      const std::uint64_t pick = t + stream.below(cols - t);
+      std::swap(idx[t], idx[pick]);
+    }
+    for (std::size_t t = 0; t < static_cast<std::size_t>(nnz); ++t) {
+      m(r, idx[t]) = stream.uniform(-0.5, 0.5);
+    }
+  }
+}
+
+}  // namespace
+
+void check_esn_config(const EsnConfig& c) {
+  auto fail = [](const std::string& what) { throw std::invalid_argument("EsnConfig: " + what); };
+  if (c.n_inputs <= 0) fail("n_inputs must be > 0, got " + std::to_string(c.n_inputs));
+  if (c.n_outputs <= 0) fail("n_outputs must be > 0, got " + std::to_string(c.n_outputs));
+  if (c.reservoir_size <= 0) fail("reservoir_size must be > 0, got " + std::to_string(c.reservoir_size));
+  if (!(c.input_connectivity > 0.0 && c.input_connectivity <= 1.0))
+    fail("input_connectivity must be in (0, 1], got " + std::to_string(c.input_connectivity));
+  if (!(c.reservoir_connectivity > 0.0 && c.reservoir_connectivity <= 1.0))
+    fail("reservoir_connectivity must be in (0, 1], got " + std::to_string(c.reservoir_connectivity));
+  if (!(c.leaking_rate > 0.0 && c.leaking_rate <= 1.0))
+    fail("leaking_rate must be in (0, 1], got " + std::to_string(c.leaking_rate));
+  if (!(std::isfinite(c.spectral_radius) && c.spectral_radius >= 0.0))
+    fail("spectral_radius must be finite and >= 0, got " + std::to_string(c.spectral_radius));
+  if (!(std::isfinite(c.output_scaling) && c.output_scaling >= 0.0))
+    fail("output_scaling must be finite and >= 0, got " + std::to_string(c.output_scaling));
+}
+
+optim::BlockLayout esn_layout(const EsnConfig& c) {
+  check_esn_config(c);
+  const Eigen::Index n_in = c.n_inputs, n_h = c.reservoir_size, n_out = c.n_outputs;
+  optim::BlockLayout layout;
+  layout.push_back({.name = "W_s", .offset = 0, .rows = n_h, .cols = n_in});
+  layout.push_back({.name = "W_h", .offset = n_h * n_in, .rows = n_h, .cols = n_h});
+  layout.push_back({.name = "W_a", .offset = n_h * n_in + n_h * n_h, .rows = n_out, .cols = n_h});
+  return layout;
+}
+
+int nonzeros_per_row(double connectivity, int row_length) {
+  if (row_length <= 0) throw std::invalid_argument("nonzeros_per_row: row_length must be > 0");
+  if (!(connectivity > 0.0 && connectivity <= 1.0))
+    throw std::invalid_argument("nonzeros_per_row: connectivity must be in (0, 1]");
+  const double k = std::ceil(connectivity * row_length - 1e-9);
+  return std::clamp(static_cast<int>(k), 1, row_length);
+}
+
+double spectral_radius(const Eigen::MatrixXd& m) {
+  if (m.rows() != m.cols() || m.rows() == 0)
+    throw std::invalid_argument("spectral_radius: matrix must be square and non-empty");
+  Eigen::EigenSolver<Eigen::MatrixXd> solver(m, /*computeEigenvectors=*/false);
+  if (solver.info() != Eigen::Success)
+    throw std::runtime_error("spectral_radius: the eigenvalue iteration did not converge");
+  return solver.eigenvalues().cwiseAbs().maxCoeff();
+}
+
+void scale_to_spectral_radius(Eigen::Ref<Eigen::MatrixXd> m, double target) {
+  if (!(std::isfinite(target) && target >= 0.0))
+    throw std::invalid_argument("scale_to_spectral_radius: target must be finite and >= 0");
+  const double rho = spectral_radius(m);
+  // A zero or nilpotent W_h has no eigenvalue to rescale; the relative threshold keeps a matrix
+  // of round-off-sized eigenvalues from being blown up into noise.
+  const double norm = m.norm();
+  if (!std::isfinite(rho) || !(rho > 1e-10 * std::max(norm, 1e-300))) {
+    throw std::runtime_error("scale_to_spectral_radius: W_h is zero or nilpotent (largest |eigenvalue| " +
+                             std::to_string(rho) + ", Frobenius norm " + std::to_string(norm) +
+                             "); raise reservoir_connectivity or use another seed");
+  }
+  m *= target / rho;
+}
+
+Eigen::VectorXd initial_theta(const EsnConfig& c, std::uint64_t run_seed) {
+  const optim::BlockLayout layout = esn_layout(c);  // validates c
+  const Eigen::Index n_in = c.n_inputs, n_h = c.reservoir_size, n_out = c.n_outputs;
+  Eigen::VectorXd theta(optim::layout_size(layout));
+
+  Eigen::MatrixXd w_s(n_h, n_in);
+  rng::Stream s_stream = init_stream(run_seed, kBlockWs);
+  fill_sparse(w_s, nonzeros_per_row(c.input_connectivity, c.n_inputs), s_stream);
+
+  Eigen::MatrixXd w_h(n_h, n_h);
+  rng::Stream h_stream = init_stream(run_seed, kBlockWh);
+  fill_sparse(w_h, nonzeros_per_row(c.reservoir_connectivity, c.reservoir_size), h_stream);
+  if (c.spectral_radius == 0.0) {
+    w_h.setZero();
+  } else {
+    scale_to_spectral_radius(w_h, c.spectral_radius);
+  }
+
+  Eigen::MatrixXd w_a(n_out, n_h);
+  rng::Stream a_stream = init_stream(run_seed, kBlockWa);
+  for (Eigen::Index j = 0; j < n_h; ++j)
+    for (Eigen::Index i = 0; i < n_out; ++i) w_a(i, j) = a_stream.uniform(-0.5, 0.5) * c.output_scaling;
+
+  // Column-major, as the layout promises (Eigen's default storage order).
+  theta.segment(layout[0].offset, layout[0].size()) = w_s.reshaped();
+  theta.segment(layout[1].offset, layout[1].size()) = w_h.reshaped();
+  theta.segment(layout[2].offset, layout[2].size()) = w_a.reshaped();
+  return theta;
+}
+
+Esn::Esn(const EsnConfig& config)
+    : config_(config),
+      n_in_(0),
+      n_h_(0),
+      n_out_(0),
+      n_hp_(0),
+      n_op_(0),
+      theta_size_(0),
+      leak_(0.0f),
+      keep_(0.0f) {
+  theta_size_ = optim::layout_size(esn_layout(config));  // validates config
+  n_in_ = static_cast<std::size_t>(config.n_inputs);
+  n_h_ = static_cast<std::size_t>(config.reservoir_size);
+  n_out_ = static_cast<std::size_t>(config.n_outputs);
+  n_hp_ = round_up(config.reservoir_size, kPad);
+  n_op_ = round_up(config.n_outputs, 4);
+  leak_ = static_cast<float>(config.leaking_rate);
+  keep_ = static_cast<float>(1.0 - config.leaking_rate);
+  w_s_ = Eigen::MatrixXf::Zero(n_hp_, config.n_inputs);
+  w_h_ = Eigen::MatrixXf::Zero(n_hp_, n_hp_);
+  w_a_ = Eigen::MatrixXf::Zero(n_op_, n_hp_);
+  h_ = Eigen::ArrayXf::Zero(n_hp_);
+  pre_ = Eigen::ArrayXf::Zero(n_hp_);
+  acc_ = Eigen::ArrayXXf::Zero(n_op_, kReadoutLanes);
+  h_out_ = Eigen::VectorXd::Zero(config.reservoir_size);
+  y_out_ = Eigen::VectorXd::Zero(config.n_outputs);
+}
+
+void Esn::set_theta(std::span<const double> theta) {
+  if (static_cast<Eigen::Index>(theta.size()) != theta_size_) {
+    throw std::invalid_argument("Esn::set_theta: theta has " + std::to_string(theta.size()) +
+                                " entries, the layout needs " + std::to_string(theta_size_));
+  }
+  const auto n_in = static_cast<Eigen::Index>(n_in_), n_h = static_cast<Eigen::Index>(n_h_),
+             n_out = static_cast<Eigen::Index>(n_out_);
+  using ConstMap = Eigen::Map<const Eigen::MatrixXd>;
+  const ConstMap w_s(theta.data(), n_h, n_in);
+  const ConstMap w_h(theta.data() + n_h * n_in, n_h, n_h);
+  const ConstMap w_a(theta.data() + n_h * n_in + n_h * n_h, n_out, n_h);
+  // The padding rows and columns stay zero from the constructor.
+  w_s_.topRows(n_h) = w_s.cast<float>();
+  w_h_.topLeftCorner(n_h, n_h) = w_h.cast<float>();
+  w_a_.topLeftCorner(n_out, n_h) = w_a.cast<float>();
+}
+
+void Esn::reset() noexcept {
+  h_.setZero();
+  h_out_.setZero();
+  y_out_.setZero();
+}
+
+void Esn::set_state(std::span<const double> h) {
+  if (h.size() != n_h_) {
+    throw std::invalid_argument("Esn::set_state: state has " + std::to_string(h.size()) +
+                                " entries, the reservoir has " + std::to_string(n_h_));
+  }
+  const auto n_h = static_cast<Eigen::Index>(n_h_);
+  const Eigen::Map<const Eigen::ArrayXd> src(h.data(), n_h);
+  h_.head(n_h) = src.cast<float>();
+  h_out_ = h_.head(n_h).cast<double>().matrix();
+}
+
+std::span<const double> Esn::step(std::span<const double> input) {
+  if (input.size() != n_in_) {
+    throw std::invalid_argument("Esn::step: input has " + std::to_string(input.size()) +
+                                " entries, the ESN expects " + std::to_string(n_in_));
+  }
+  const Eigen::Index n_hp = n_hp_;
+  using Col = Eigen::Map<const Eigen::ArrayXf, Eigen::Aligned16>;
+  // pre = W_s s_t + W_h h_{t-1}, accumulated column by column. Each Eigen expression below is
+  // one fused coefficient-wise loop over whole packets (no temporaries, no allocation), and the
+  // four-column blocking keeps `pre` in registers for four products at a time.
+  const auto n_in = static_cast<Eigen::Index>(n_in_);
+  pre_ = Col(w_s_.col(0).data(), n_hp) * static_cast<float>(input[0]);
+  for (Eigen::Index j = 1; j < n_in; ++j) pre_ += Col(w_s_.col(j).data(), n_hp) * static_cast<float>(input[static_cast<std::size_t>(j)]);
+  const Eigen::Index n_hcols = round_up(static_cast<Eigen::Index>(n_h_), 4);  // padding columns are zero
+  for (Eigen::Index j = 0; j < n_hcols; j += 4) {
+    pre_ = pre_ + Col(w_h_.col(j).data(), n_hp) * h_[j] + Col(w_h_.col(j + 1).data(), n_hp) * h_[j + 1] +
+           Col(w_h_.col(j + 2).data(), n_hp) * h_[j + 2] + Col(w_h_.col(j + 3).data(), n_hp) * h_[j + 3];
+  }
+  // Eq. (3): the leaky update; tanh is Eigen's vectorised float approximation.
+  h_ = keep_ * h_ + leak_ * pre_.tanh();
+  // Eq. (4): y = W_a h with kReadoutLanes independent partial sums, added in a fixed order.
+  const Eigen::Index n_op = n_op_;
+  for (Eigen::Index k = 0; k < kReadoutLanes; ++k) acc_.col(k) = Col(w_a_.col(k).data(), n_op) * h_[k];
+  for (Eigen::Index j = kReadoutLanes; j < n_hcols; j += kReadoutLanes) {
+    for (Eigen::Index k = 0; k < kReadoutLanes; ++k) acc_.col(k) += Col(w_a_.col(j + k).data(), n_op) * h_[j + k];
+  }
+  const auto n_h = static_cast<Eigen::Index>(n_h_), n_out = static_cast<Eigen::Index>(n_out_);
+  h_out_ = h_.head(n_h).cast<double>().matrix();
+  y_out_ = ((acc_.col(0) + acc_.col(1)) + (acc_.col(2) + acc_.col(3))).head(n_out).cast<double>().matrix();
+  return {y_out_.data(), n_out_};
+}
+
+}  // namespace spsarl::policy

@@ -1,0 +1,111 @@
+// The action heads: greedy, softmax and Gaussian (paper section 3, NOTES.md).
+#include "spsarl/policy/head.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace spsarl::policy {
+
+HeadKind parse_head_kind(std::string_view name) {
+  if (name == "greedy") return HeadKind::kGreedy;
+  if (name == "softmax") return HeadKind::kSoftmax;
+  if (name == "gaussian") return HeadKind::kGaussian;
+  throw std::invalid_argument("unknown head '" + std::string(name) +
+                              "' (expected greedy, softmax or gaussian)");
+}
+
+std::string_view to_string(HeadKind kind) noexcept {
+  switch (kind) {
+    case HeadKind::kGreedy: return "greedy";
+    case HeadKind::kSoftmax: return "softmax";
+    case HeadKind::kGaussian: return "gaussian";
+  }
+  return "?";
+}
+
+void check_head_env(HeadKind kind, const env::Env& env) {
+  const bool discrete = env.action_type() == env::ActionType::kDiscrete;
+  if (kind == HeadKind::kGaussian && discrete) {
+    throw std::invalid_argument("the gaussian head needs a continuous action space, but " +
+                                std::string(env.id()) + " is discrete (use greedy or softmax)");
+  }
+  if (kind != HeadKind::kGaussian && !discrete) {
+    throw std::invalid_argument("the " + std::string(to_string(kind)) +
+                                " head needs a discrete action space, but " + std::string(env.id()) +
+                                " is continuous (use gaussian)");
+  }
+}
+
+int head_outputs(HeadKind kind, const env::Env& env) {
+  check_head_env(kind, env);
+  return kind == HeadKind::kGaussian ? 2 * env.action_dim() : env.num_actions();
+}
+
+int greedy_action(std::span<const double> y) noexcept {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < y.size(); ++i) {
+    if (y[i] > y[best]) best = i;  // strict: ties keep the lowest index
+  }
+  return static_cast<int>(best);
+}
+
+void softmax_probabilities(std::span<const double> y, std::span<double> probabilities) noexcept {
+  const double m = *std::max_element(y.begin(), y.end());
+  double sum = 0.0;
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    probabilities[i] = std::exp(y[i] - m);
+    sum += probabilities[i];
+  }
+  for (std::size_t i = 0; i < y.size(); ++i) probabilities[i] /= sum;
+}
+
+int softmax_action(std::span<const double> y, rng::Stream& stream) noexcept {
+  const double m = *std::max_element(y.begin(), y.end());
+  double sum = 0.0;
+  for (const double v : y) sum += std::exp(v - m);
+  // Inverse CDF on the unnormalised weights, which avoids n divisions.
+  const double target = stream.uniform() * sum;
+  double cumulative = 0.0;
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    cumulative += std::exp(y[i] - m);
+    if (target < cumulative) return static_cast<int>(i);
+  }
+  // Only reachable through rounding (target within an ulp of sum): take the last action with a
+  // positive weight.
+  for (std::size_t i = y.size(); i-- > 0;) {
+    if (std::exp(y[i] - m) > 0.0) return static_cast<int>(i);
+  }
+  return static_cast<int>(y.size()) - 1;
+}
+
+double softplus(double x) noexcept { return std::log1p(std::exp(-std::abs(x))) + std::max(x, 0.0); }
+
+GaussianParams gaussian_params(std::span<const double> y, int i) noexcept {
+  const std::size_t n_a = y.size() / 2;
+  const auto k = static_cast<std::size_t>(i);
+  return {.mean = y[k], .sd = softplus(y[n_a + k])};
+}
+
+double gaussian_pdf(double a, double mean, double sd) noexcept {
+  const double z = (a - mean) / sd;
+  return std::exp(-0.5 * z * z) / (sd * std::sqrt(2.0 * std::numbers::pi));
+}
+
+double gaussian_cdf(double a, double mean, double sd) noexcept {
+  return 0.5 * std::erfc(-(a - mean) / (sd * std::numbers::sqrt2));
+}
+
+void gaussian_action(std::span<const double> y, std::span<const double> low,
+                     std::span<const double> high, rng::Stream& stream,
+                     std::span<double> action) noexcept {
+  for (std::size_t i = 0; i < action.size(); ++i) {
+    const GaussianParams p = gaussian_params(y, static_cast<int>(i));
+    const double a = p.mean + p.sd * stream.normal();
+    action[i] = std::clamp(a, low[i], high[i]);
+  }
+}
+
+}  // namespace spsarl::policy

@@ -1,0 +1,250 @@
+// Tests of the ESN: layout, keyed initialisation (sparsity, spectral radius, scaling,
+// determinism), the echo state property, and the float kernel against the double reference.
+#include "spsarl/policy/esn.hpp"
+#include "spsarl/policy/esn_reference.hpp"
+#include "spsarl/rng/keyed.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <tuple>
+#include <stdexcept>
+#include <vector>
+
+namespace spsarl::policy {
+namespace {
+
+EsnConfig acrobot_config() {
+  return EsnConfig{.n_inputs = 4, .n_outputs = 3, .reservoir_size = 40, .input_connectivity = 0.7,
+                   .reservoir_connectivity = 0.7, .spectral_radius = 1.0, .leaking_rate = 0.3,
+                   .output_scaling = 0.1};
+}
+
+std::span<const double> as_span(const Eigen::VectorXd& v) {
+  return {v.data(), static_cast<std::size_t>(v.size())};
+}
+
+struct Blocks {
+  Eigen::MatrixXd w_s, w_h, w_a;
+};
+Blocks unpack(const EsnConfig& c, const Eigen::VectorXd& theta) {
+  const optim::BlockLayout l = esn_layout(c);
+  auto block = [&](int b) {
+    return Eigen::MatrixXd(Eigen::Map<const Eigen::MatrixXd>(theta.data() + l[b].offset, l[b].rows, l[b].cols));
+  };
+  return {block(0), block(1), block(2)};
+}
+
+std::vector<double> random_input(rng::Stream& s, int n, double scale = 1.0) {
+  std::vector<double> v(static_cast<std::size_t>(n));
+  for (double& x : v) x = s.uniform(-scale, scale);
+  return v;
+}
+
+TEST(EsnLayout, BlocksInOrderColumnMajor) {
+  const EsnConfig c = acrobot_config();
+  const optim::BlockLayout l = esn_layout(c);
+  ASSERT_EQ(l.size(), 3u);
+  EXPECT_EQ(l[0].name, "W_s");
+  EXPECT_EQ(l[0].offset, 0);
+  EXPECT_EQ(l[0].rows, 40);
+  EXPECT_EQ(l[0].cols, 4);
+  EXPECT_EQ(l[1].name, "W_h");
+  EXPECT_EQ(l[1].offset, 160);
+  EXPECT_EQ(l[1].rows, 40);
+  EXPECT_EQ(l[1].cols, 40);
+  EXPECT_EQ(l[2].name, "W_a");
+  EXPECT_EQ(l[2].offset, 1760);
+  EXPECT_EQ(l[2].rows, 3);
+  EXPECT_EQ(l[2].cols, 40);
+  EXPECT_EQ(optim::layout_size(l), 1880);
+}
+
+TEST(EsnConfig, RejectsNonsense) {
+  EsnConfig c = acrobot_config();
+  c.n_inputs = 0;
+  EXPECT_THROW((void)esn_layout(c), std::invalid_argument);
+  c = acrobot_config();
+  c.reservoir_size = -1;
+  EXPECT_THROW((void)initial_theta(c, 1), std::invalid_argument);
+  c = acrobot_config();
+  c.n_outputs = 0;
+  EXPECT_THROW(Esn{c}, std::invalid_argument);
+  c = acrobot_config();
+  c.input_connectivity = 0.0;
+  EXPECT_THROW((void)initial_theta(c, 1), std::invalid_argument);
+  c = acrobot_config();
+  c.leaking_rate = 1.5;
+  EXPECT_THROW((void)initial_theta(c, 1), std::invalid_argument);
+}
+
+TEST(EsnInit, NonzerosPerRow) {
+  EXPECT_EQ(nonzeros_per_row(0.7, 40), 28);
+  EXPECT_EQ(nonzeros_per_row(0.3, 40), 12);
+  EXPECT_EQ(nonzeros_per_row(0.7, 4), 3);
+  EXPECT_EQ(nonzeros_per_row(0.3, 1), 1);
+  EXPECT_EQ(nonzeros_per_row(1e-6, 40), 1);
+  EXPECT_EQ(nonzeros_per_row(1.0, 40), 40);
+  for (const auto& [ci, cr, n_in] : {std::tuple{0.7, 0.7, 4}, std::tuple{0.3, 0.3, 1}, std::tuple{0.3, 0.7, 4}}) {
+    EsnConfig c = acrobot_config();
+    c.n_inputs = n_in;
+    c.input_connectivity = ci;
+    c.reservoir_connectivity = cr;
+    const Blocks b = unpack(c, initial_theta(c, 42));
+    const int want_s = nonzeros_per_row(ci, n_in), want_h = nonzeros_per_row(cr, 40);
+    for (Eigen::Index r = 0; r < 40; ++r) {
+      EXPECT_EQ((b.w_s.row(r).array() != 0.0).count(), want_s) << "W_s row " << r;
+      EXPECT_EQ((b.w_h.row(r).array() != 0.0).count(), want_h) << "W_h row " << r;
+    }
+    EXPECT_LE(b.w_s.cwiseAbs().maxCoeff(), 0.5);
+  }
+}
+
+TEST(EsnInit, SpectralRadiusAsConfigured) {
+  for (const double rho : {1.0, 0.9, 1.25}) {
+    for (const double conn : {0.7, 0.3}) {
+      EsnConfig c = acrobot_config();
+      c.spectral_radius = rho;
+      c.reservoir_connectivity = conn;
+      const Blocks b = unpack(c, initial_theta(c, 7));
+      EXPECT_NEAR(spectral_radius(b.w_h), rho, 1e-9) << "rho " << rho << " conn " << conn;
+    }
+  }
+}
+
+TEST(EsnInit, DegenerateReservoirThrows) {
+  Eigen::MatrixXd zero = Eigen::MatrixXd::Zero(5, 5);
+  EXPECT_THROW(scale_to_spectral_radius(zero, 1.0), std::runtime_error);
+  Eigen::MatrixXd nilpotent = Eigen::MatrixXd::Zero(3, 3);
+  nilpotent(0, 1) = 0.3;
+  nilpotent(1, 2) = -0.2;
+  EXPECT_THROW(scale_to_spectral_radius(nilpotent, 1.0), std::runtime_error);
+}
+
+TEST(EsnInit, OutputScaling) {
+  for (const double scaling : {0.1, 1e-5, 1e-2}) {
+    EsnConfig c = acrobot_config();
+    c.output_scaling = scaling;
+    const Blocks b = unpack(c, initial_theta(c, 3));
+    EXPECT_LE(b.w_a.cwiseAbs().maxCoeff(), 0.5 * scaling);
+    EXPECT_GT(b.w_a.cwiseAbs().maxCoeff(), 0.4 * scaling);  // 120 draws: the max is near 0.5
+    EXPECT_EQ((b.w_a.array() != 0.0).count(), b.w_a.size());
+  }
+}
+
+TEST(EsnInit, DeterministicPerSeed) {
+  const EsnConfig c = acrobot_config();
+  const Eigen::VectorXd a = initial_theta(c, 1234), b = initial_theta(c, 1234), d = initial_theta(c, 1235);
+  EXPECT_EQ(a, b);  // bit for bit
+  EXPECT_NE(a, d);
+  // Each block differs between seeds, including the sparsity pattern.
+  const Blocks ba = unpack(c, a), bd = unpack(c, d);
+  EXPECT_NE(ba.w_s, bd.w_s);
+  EXPECT_NE(ba.w_h, bd.w_h);
+  EXPECT_NE(ba.w_a, bd.w_a);
+  EXPECT_NE((ba.w_h.array() != 0.0).matrix(), (bd.w_h.array() != 0.0).matrix());
+}
+
+TEST(Esn, RejectsWrongSizes) {
+  Esn esn(acrobot_config());
+  EXPECT_EQ(esn.theta_size(), 1880);
+  std::vector<double> theta(10);
+  EXPECT_THROW(esn.set_theta(theta), std::invalid_argument);
+  std::vector<double> input(3);
+  EXPECT_THROW((void)esn.step(input), std::invalid_argument);
+  std::vector<double> h(39);
+  EXPECT_THROW(esn.set_state(h), std::invalid_argument);
+}
+
+// The float kernel against the double reference. The documented tolerance (esn.hpp) is 1e-5
+// absolute on h and y over long runs: weights rounded to float (relative 6e-8) and Eigen's float
+// tanh (absolute ~2e-7) do not accumulate because the reservoir is contracting.
+void expect_matches_reference(const EsnConfig& c, std::uint64_t seed, int steps, double input_scale) {
+  const Eigen::VectorXd theta = initial_theta(c, seed);
+  Esn fast(c);
+  ReferenceEsn ref(c);
+  fast.set_theta(as_span(theta));
+  ref.set_theta(as_span(theta));
+  fast.reset();
+  ref.reset();
+  rng::Stream in(rng::Key{.run_seed = seed, .purpose = rng::Purpose::kTest});
+  double max_h = 0.0, max_y = 0.0;
+  for (int t = 0; t < steps; ++t) {
+    const std::vector<double> s = random_input(in, c.n_inputs, input_scale);
+    const std::span<const double> y_fast = fast.step(s);
+    const std::span<const double> y_ref = ref.step(s);
+    ASSERT_EQ(y_fast.size(), static_cast<std::size_t>(c.n_outputs));
+    for (std::size_t i = 0; i < y_fast.size(); ++i) max_y = std::max(max_y, std::abs(y_fast[i] - y_ref[i]));
+    for (std::size_t i = 0; i < ref.state().size(); ++i)
+      max_h = std::max(max_h, std::abs(fast.state()[i] - ref.state()[i]));
+  }
+  EXPECT_LT(max_h, 1e-5) << "n_h " << c.reservoir_size;
+  EXPECT_LT(max_y, 1e-5) << "n_h " << c.reservoir_size;
+  std::printf("[ info ] n_h=%d n_in=%d: max |h - h_ref| = %.3g, max |y - y_ref| = %.3g over %d steps\n",
+              c.reservoir_size, c.n_inputs, max_h, max_y, steps);
+}
+
+TEST(Esn, MatchesDoubleReference) {
+  EsnConfig c = acrobot_config();
+  c.output_scaling = 1.0;  // a readout of order 1 makes the y tolerance meaningful
+  expect_matches_reference(c, 5, 5000, 2.0);
+  // Odd sizes exercise the padding (n_h not a multiple of 8, n_out of 4).
+  c.reservoir_size = 13;
+  c.n_inputs = 1;
+  c.n_outputs = 5;
+  expect_matches_reference(c, 6, 2000, 2.0);
+  c.reservoir_size = 1;
+  expect_matches_reference(c, 7, 500, 2.0);
+}
+
+TEST(Esn, ResetAndDeterminism) {
+  const EsnConfig c = acrobot_config();
+  const Eigen::VectorXd theta = initial_theta(c, 11);
+  Esn a(c), b(c);
+  a.set_theta(as_span(theta));
+  b.set_theta(as_span(theta));
+  rng::Stream in(rng::Key{.run_seed = 3, .purpose = rng::Purpose::kTest});
+  std::vector<std::vector<double>> inputs;
+  for (int t = 0; t < 100; ++t) inputs.push_back(random_input(in, 4));
+  for (const auto& s : inputs) (void)a.step(s);
+  a.reset();
+  for (const double v : a.state()) EXPECT_EQ(v, 0.0);
+  for (const auto& s : inputs) {
+    const std::span<const double> ya = a.step(s);
+    const std::span<const double> yb = b.step(s);
+    for (std::size_t i = 0; i < ya.size(); ++i) EXPECT_EQ(ya[i], yb[i]);  // same bits
+  }
+}
+
+TEST(Esn, EchoStateProperty) {
+  // Two different initial states driven by the same input sequence forget where they started.
+  const EsnConfig c = acrobot_config();
+  const Eigen::VectorXd theta = initial_theta(c, 21);
+  Esn a(c), b(c);
+  a.set_theta(as_span(theta));
+  b.set_theta(as_span(theta));
+  rng::Stream init(rng::Key{.run_seed = 9, .purpose = rng::Purpose::kTest});
+  const std::vector<double> h0 = random_input(init, 40, 1.0);
+  b.set_state(h0);
+  double initial_distance = 0.0;
+  for (std::size_t i = 0; i < h0.size(); ++i) initial_distance += (a.state()[i] - b.state()[i]) * (a.state()[i] - b.state()[i]);
+  initial_distance = std::sqrt(initial_distance);
+  rng::Stream in(rng::Key{.run_seed = 10, .purpose = rng::Purpose::kTest});
+  double distance = 0.0;
+  for (int t = 0; t < 1000; ++t) {
+    const std::vector<double> s = random_input(in, 4);
+    (void)a.step(s);
+    (void)b.step(s);
+    distance = 0.0;
+    for (std::size_t i = 0; i < h0.size(); ++i) distance += (a.state()[i] - b.state()[i]) * (a.state()[i] - b.state()[i]);
+    distance = std::sqrt(distance);
+  }
+  std::printf("[ info ] echo state: distance %.3g -> %.3g after 1000 steps\n", initial_distance, distance);
+  EXPECT_GT(initial_distance, 1.0);
+  EXPECT_LT(distance, 1e-5 * initial_distance);
+}
+
+}  // namespace
+}  // namespace spsarl::policy
