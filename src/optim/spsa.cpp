@@ -165,6 +165,13 @@ void Spsa::check_ask(const Ask& a) const {
   }
 }
 
+std::string Spsa::block_name(Eigen::Index i) const {
+  for (const Block& blk : layout_) {
+    if (i >= blk.offset && i < blk.offset + blk.size()) return blk.name;
+  }
+  return "?";
+}
+
 void Spsa::check_direction(int direction) const {
   if (direction < 0 || direction >= options_.directions) {
     throw std::invalid_argument("SPSA direction " + std::to_string(direction) +
@@ -274,6 +281,7 @@ TellResult Spsa::tell(const Ask& a, std::span<const double> f_plus, std::span<co
     throw std::invalid_argument("SPSA tell: theta has " + std::to_string(theta.size()) +
                                 " entries, expected " + std::to_string(dimension_));
   }
+  check_ask(a);
   Eigen::VectorXd g(dimension_);
   // Size checks happen in gradient(); the finiteness check must come first so that a NaN
   // return is reported rather than silently propagated.
@@ -284,7 +292,7 @@ TellResult Spsa::tell(const Ask& a, std::span<const double> f_plus, std::span<co
         const double f = sgn == 0 ? f_plus[j] : f_minus[j];
         if (!finite(f)) {
           return TellResult{TellStatus::kDiverged,
-                            "iteration " + std::to_string(a.k) + ": return of direction " +
+                            "return of direction " +
                                 std::to_string(j) + (sgn == 0 ? " sign + (theta+)" : " sign - (theta-)") +
                                 " is " + describe(f),
                             kNaN, kNaN};
@@ -297,9 +305,8 @@ TellResult Spsa::tell(const Ask& a, std::span<const double> f_plus, std::span<co
   // Check the whole step before writing anything, so a divergence leaves θ bitwise untouched.
   double g_sq = 0.0;
   double step_sq = 0.0;
-  bool bad = false;
-  Eigen::Index bad_index = -1;
-  for (int b = 0; b < block_count() && !bad; ++b) {
+  Eigen::Index bad_index = -1;  // the first entry that would become non-finite
+  for (int b = 0; b < block_count(); ++b) {
     if (!block_active(a, b)) continue;
     const Block& blk = layout_[static_cast<std::size_t>(b)];
     for (Eigen::Index i = blk.offset; i < blk.offset + blk.size(); ++i) {
@@ -307,17 +314,13 @@ TellResult Spsa::tell(const Ask& a, std::span<const double> f_plus, std::span<co
       const double step = a.l_k * g[i];
       g_sq += g[i] * g[i];
       step_sq += step * step;
-      if (!finite(g[i]) || !finite(theta[i] + step)) {
-        bad = true;
-        bad_index = i;
-        break;
-      }
+      if (bad_index < 0 && (!finite(g[i]) || !finite(theta[i] + step))) bad_index = i;
     }
   }
-  if (bad) {
+  if (bad_index >= 0) {
     return TellResult{TellStatus::kDiverged,
-                      "iteration " + std::to_string(a.k) + ": update makes theta[" +
-                          std::to_string(bad_index) + "] non-finite",
+                      "update makes theta[" + std::to_string(bad_index) + "] (" +
+                          block_name(bad_index) + ") non-finite",
                       std::sqrt(g_sq), std::sqrt(step_sq)};
   }
   for (int b = 0; b < block_count(); ++b) {

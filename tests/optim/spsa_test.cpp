@@ -493,7 +493,7 @@ TEST(SpsaDivergence, NonFiniteUpdateLeavesThetaUntouched) {
   Eigen::VectorXd theta = theta0;
   const TellResult r = spsa.tell(spsa.ask(0), fp, fm, theta);
   EXPECT_EQ(r.status, TellStatus::kDiverged);
-  EXPECT_THAT(r.reason, HasSubstr("non-finite"));
+  EXPECT_THAT(r.reason, HasSubstr("theta[30] (W_a) non-finite"));
   EXPECT_TRUE(same_bits(theta, theta0));
 }
 

@@ -73,9 +73,13 @@ enum class TellStatus { kUpdated, kDiverged };
 
 struct TellResult {
   TellStatus status;
-  std::string reason;    ///< empty when updated; names the direction and sign when diverged
-  double gradient_norm;  ///< ||g||_2 of the averaged estimate; NaN if a return was non-finite
-  double step_norm;      ///< ||l_k g||_2; NaN if a return was non-finite
+  /// Empty when updated. When diverged: "return of direction j sign + (theta+) is NaN" or
+  /// "update makes theta[i] (W_a) non-finite" (the caller adds the iteration).
+  std::string reason;
+  /// ||g||_2 of the averaged estimate over the active entries; NaN if a return was non-finite
+  /// (then no estimate is formed), possibly inf if the update overflowed.
+  double gradient_norm;
+  double step_norm;  ///< ||l_k g||_2, same conventions
 };
 
 class Spsa {
@@ -137,6 +141,7 @@ class Spsa {
   [[nodiscard]] bool block_active(const Ask& a, int b) const noexcept;
   void check_ask(const Ask& a) const;
   void check_direction(int direction) const;
+  [[nodiscard]] std::string block_name(Eigen::Index i) const;
   template <class Visit>
   void visit_delta(const Ask& a, int direction, Visit&& visit) const;
 
