@@ -95,8 +95,9 @@ class Stream {
 
   /// Uniform integer in [0, n), unbiased (Lemire's multiply-and-reject). n must be > 0.
   std::uint64_t below(std::uint64_t n) noexcept {
+    __extension__ using U128 = unsigned __int128;  // GCC/Clang builtin; __extension__ silences -Wpedantic
     for (;;) {
-      const unsigned __int128 m = static_cast<unsigned __int128>(next_u64()) * n;
+      const U128 m = static_cast<U128>(next_u64()) * n;
       const auto low = static_cast<std::uint64_t>(m);
       if (low >= n || low >= (-n) % n) return static_cast<std::uint64_t>(m >> 64);
     }

@@ -1,0 +1,147 @@
+// Config loading: values, overrides, and the validation messages (file, key, reason).
+#include "spsarl/config/config.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace spsarl::config {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+
+const char* kBase = R"(
+[run]
+name = "t"
+iterations = 10
+seed = 3
+[env]
+id = "MountainCar-v0"
+observation = "positions"
+[policy]
+head = "greedy"
+[spsa]
+variant = "all"
+l = 1e-3
+c = 0.1
+L = 100
+)";
+
+std::string error_of(const std::string& text, const std::vector<std::string>& sets = {}) {
+  try {
+    parse_config(text, "cfg.toml", sets);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, ParsesValuesAndDefaults) {
+  const Config c = parse_config(kBase, "cfg.toml");
+  EXPECT_EQ(c.run.iterations, 10);
+  EXPECT_EQ(c.run.seed, 3u);
+  EXPECT_EQ(c.env.id, "MountainCar-v0");
+  EXPECT_DOUBLE_EQ(c.spsa.L, 100.0);  // an integer is accepted for a float key
+  EXPECT_EQ(c.policy.reservoir_size, 40);
+  EXPECT_TRUE(c.spsa.common_random_numbers);
+  EXPECT_FALSE(c.spsa.keep_sparsity);
+  EXPECT_EQ(c.source_text, kBase);
+}
+
+TEST(Config, UnknownKeyAndSectionNamed) {
+  EXPECT_THAT(error_of(std::string(kBase) + "foo = 1\n"),
+              AllOf(HasSubstr("cfg.toml"), HasSubstr("spsa.foo"), HasSubstr("unknown key")));
+  EXPECT_THAT(error_of(std::string(kBase) + "[extra]\nx = 1\n"),
+              AllOf(HasSubstr("extra"), HasSubstr("unknown section")));
+}
+
+TEST(Config, WrongTypes) {
+  EXPECT_THAT(error_of(kBase, {"spsa.c=\"big\""}),
+              AllOf(HasSubstr("spsa.c"), HasSubstr("expected a number, got a string")));
+  EXPECT_THAT(error_of(kBase, {"run.iterations=2.5"}),
+              AllOf(HasSubstr("run.iterations"), HasSubstr("expected an integer")));
+  EXPECT_THAT(error_of(kBase, {"spsa.keep_sparsity=1"}), HasSubstr("expected a boolean"));
+  EXPECT_THAT(error_of(kBase, {"run.seed=-1"}), AllOf(HasSubstr("run.seed"), HasSubstr("negative")));
+}
+
+TEST(Config, OutOfRangeValues) {
+  EXPECT_THAT(error_of(kBase, {"spsa.c=-0.1"}), AllOf(HasSubstr("spsa.c"), HasSubstr("positive")));
+  EXPECT_THAT(error_of(kBase, {"spsa.l=0"}), AllOf(HasSubstr("spsa.l"), HasSubstr("positive")));
+  EXPECT_THAT(error_of(kBase, {"spsa.alpha=nan"}), HasSubstr("spsa.alpha"));
+  EXPECT_THAT(error_of(kBase, {"policy.input_connectivity=1.5"}),
+              AllOf(HasSubstr("policy.input_connectivity"), HasSubstr("(0, 1]")));
+  EXPECT_THAT(error_of(kBase, {"policy.reservoir_connectivity=0"}), HasSubstr("(0, 1]"));
+  EXPECT_THAT(error_of(kBase, {"policy.reservoir_size=0"}),
+              AllOf(HasSubstr("policy.reservoir_size"), HasSubstr("at least 1")));
+  EXPECT_THAT(error_of(kBase, {"spsa.directions=0"}), HasSubstr("spsa.directions"));
+  EXPECT_THAT(error_of(kBase, {"env.max_episode_steps=0"}), HasSubstr("env.max_episode_steps"));
+  EXPECT_THAT(error_of(kBase, {"run.iterations=0"}), HasSubstr("run.iterations"));
+}
+
+TEST(Config, UnknownEnvironmentAndChoices) {
+  EXPECT_THAT(error_of(kBase, {"env.id=\"Nope-v9\""}), AllOf(HasSubstr("env.id"), HasSubstr("Nope-v9")));
+  EXPECT_THAT(error_of(kBase, {"spsa.variant=best"}), AllOf(HasSubstr("spsa.variant"), HasSubstr("best")));
+  EXPECT_THAT(error_of(kBase, {"env.observation=partial"}), HasSubstr("env.observation"));
+  EXPECT_THAT(error_of(kBase, {"policy.head=gaussian"}),
+              AllOf(HasSubstr("policy.head"), HasSubstr("discrete")));
+}
+
+TEST(Config, InvalidTomlNamesLine) {
+  EXPECT_THAT(error_of("[run]\nname = \n"), AllOf(HasSubstr("cfg.toml:2"), HasSubstr("invalid TOML")));
+}
+
+TEST(Config, OverridesApplyInOrder) {
+  const Config c = parse_config(kBase, "cfg.toml", {"spsa.c=0.2", "spsa.variant=output", "spsa.c=0.3"});
+  EXPECT_DOUBLE_EQ(c.spsa.c, 0.3);
+  EXPECT_EQ(c.spsa.variant, "output");
+  EXPECT_THAT(error_of(kBase, {"novalue"}), HasSubstr("section.key=value"));
+}
+
+TEST(Config, PerVariantLearningRate) {
+  const std::string text = std::string(kBase).replace(std::string(kBase).find("l = 1e-3"), 8,
+                                                      "l = { output = 5e-5, all = 1e-5, alternating = 2e-5 }");
+  EXPECT_DOUBLE_EQ(parse_config(text, "x").spsa.learning_rate(), 1e-5);
+  EXPECT_DOUBLE_EQ(parse_config(text, "x", {"spsa.variant=output"}).spsa.learning_rate(), 5e-5);
+  EXPECT_DOUBLE_EQ(parse_config(text, "x", {"spsa.l=0.5"}).spsa.learning_rate(), 0.5);
+  EXPECT_THAT(error_of(text, {"spsa.l={ output = 1.0, fancy = 2.0 }"}), HasSubstr("spsa.l.fancy"));
+}
+
+TEST(Config, MissingFileIsAnError) {
+  try {
+    load_config("/nonexistent/dir/x.toml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), AllOf(HasSubstr("/nonexistent/dir/x.toml"), HasSubstr("not found")));
+  }
+  EXPECT_THROW(load_config(std::filesystem::temp_directory_path()), ConfigError);
+}
+
+TEST(Config, HashAndDiff) {
+  const Config a = parse_config(kBase, "a");
+  const Config b = parse_config(kBase, "b");
+  const Config c = parse_config(kBase, "c", {"spsa.c=0.2"});
+  EXPECT_EQ(a.hash(), b.hash());
+  EXPECT_NE(a.hash(), c.hash());
+  const auto d = diff_configs(a, c);
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_THAT(d[0], AllOf(HasSubstr("spsa.c"), HasSubstr("0.1"), HasSubstr("0.2")));
+}
+
+TEST(Config, ShippedConfigsAreValid) {
+  const std::filesystem::path dir = std::filesystem::path(SPSARL_TEST_DATA_DIR) / ".." / ".." / "experiments" / "configs";
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".toml") continue;
+    SCOPED_TRACE(e.path().string());
+    for (const char* v : {"output", "all", "alternating"})
+      EXPECT_NO_THROW(load_config(e.path(), {std::string("spsa.variant=") + v}));
+    ++n;
+  }
+  EXPECT_GE(n, 5);
+}
+
+}  // namespace
+}  // namespace spsarl::config
