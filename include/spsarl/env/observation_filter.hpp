@@ -1,0 +1,61 @@
+// The observation preprocessing of the paper (NOTES.md): standardise each component by the
+// mean and standard deviation of a uniform distribution over the observation space's bounds,
+// then keep either every component or only the position (non-velocity) ones.
+#pragma once
+
+#include <array>
+#include <span>
+#include <string_view>
+
+#include "spsarl/env/env.hpp"
+
+namespace spsarl::env {
+
+enum class ObservationMode {
+  kFull,       ///< every observation component
+  kPositions,  ///< only Env::position_indices() (the partially observable view)
+};
+
+/// "full" or "positions"; throws std::invalid_argument naming the bad value otherwise.
+[[nodiscard]] ObservationMode parse_observation_mode(std::string_view text);
+
+/// Standardises and selects observation components: out[i] = (obs[kept[i]] - mean_i) / sd_i,
+/// with mean = (lo + hi) / 2 and sd = (hi - lo) / sqrt(12) of the space's bounds. A component
+/// with an infinite bound (CartPole's velocities) has no uniform distribution; it gets mean 0
+/// and sd 1, i.e. passes through unscaled. Holds fixed-size storage; apply never allocates.
+class ObservationFilter {
+ public:
+  ObservationFilter(const Env& env, ObservationMode mode);
+
+  [[nodiscard]] int output_dim() const noexcept { return dim_; }
+  [[nodiscard]] ObservationMode mode() const noexcept { return mode_; }
+  /// Indices into the observation of the components kept, in output order.
+  [[nodiscard]] std::span<const int> kept_indices() const noexcept {
+    return std::span<const int>(kept_.data(), static_cast<std::size_t>(dim_));
+  }
+  /// Per output component.
+  [[nodiscard]] std::span<const double> mean() const noexcept {
+    return std::span<const double>(mean_.data(), static_cast<std::size_t>(dim_));
+  }
+  [[nodiscard]] std::span<const double> sd() const noexcept {
+    return std::span<const double>(sd_.data(), static_cast<std::size_t>(dim_));
+  }
+
+  /// `observation` must have the environment's observation_dim() values and `out` at least
+  /// output_dim() (not checked: this runs every step).
+  void apply(std::span<const double> observation, std::span<double> out) const noexcept {
+    for (int i = 0; i < dim_; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      out[k] = (observation[static_cast<std::size_t>(kept_[k])] - mean_[k]) / sd_[k];
+    }
+  }
+
+ private:
+  ObservationMode mode_;
+  int dim_ = 0;
+  std::array<int, kMaxObservationDim> kept_{};
+  std::array<double, kMaxObservationDim> mean_{};
+  std::array<double, kMaxObservationDim> sd_{};
+};
+
+}  // namespace spsarl::env

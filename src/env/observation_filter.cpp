@@ -1,0 +1,55 @@
+// Observation standardisation and selection (see observation_filter.hpp).
+#include "spsarl/env/observation_filter.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace spsarl::env {
+
+ObservationMode parse_observation_mode(std::string_view text) {
+  if (text == "full") return ObservationMode::kFull;
+  if (text == "positions") return ObservationMode::kPositions;
+  throw std::invalid_argument("unknown observation mode '" + std::string(text) +
+                              "'; expected 'full' or 'positions'");
+}
+
+ObservationFilter::ObservationFilter(const Env& env, ObservationMode mode) : mode_(mode) {
+  const int n = env.observation_dim();
+  if (n <= 0 || n > kMaxObservationDim) {
+    throw std::invalid_argument(std::string(env.id()) + ": observation_dim " + std::to_string(n) +
+                                " outside 1.." + std::to_string(kMaxObservationDim));
+  }
+  if (mode == ObservationMode::kFull) {
+    for (int i = 0; i < n; ++i) kept_[static_cast<std::size_t>(i)] = i;
+    dim_ = n;
+  } else {
+    const std::span<const int> positions = env.position_indices();
+    for (const int index : positions) {
+      if (index < 0 || index >= n) {
+        throw std::invalid_argument(std::string(env.id()) + ": position index " +
+                                    std::to_string(index) + " out of range");
+      }
+      kept_[static_cast<std::size_t>(dim_++)] = index;
+    }
+  }
+  const std::span<const double> low = env.observation_low();
+  const std::span<const double> high = env.observation_high();
+  const double sqrt12 = std::sqrt(12.0);
+  for (int i = 0; i < dim_; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const auto j = static_cast<std::size_t>(kept_[k]);
+    const double lo = low[j];
+    const double hi = high[j];
+    if (std::isfinite(lo) && std::isfinite(hi) && hi > lo) {
+      mean_[k] = (lo + hi) / 2.0;
+      sd_[k] = (hi - lo) / sqrt12;
+    } else {
+      // No uniform distribution over an unbounded (or empty) interval: pass through unscaled.
+      mean_[k] = 0.0;
+      sd_[k] = 1.0;
+    }
+  }
+}
+
+}  // namespace spsarl::env
