@@ -1,0 +1,65 @@
+// The ESN policy (ESN + head) and the episode rollout that scores one θ: the F(θ) of SPSA
+// (NOTES.md: the undiscounted episode return).
+#pragma once
+
+#include "spsarl/env/env.hpp"
+#include "spsarl/env/observation_filter.hpp"
+#include "spsarl/policy/esn.hpp"
+#include "spsarl/policy/head.hpp"
+#include "spsarl/rng/keyed.hpp"
+
+#include <cstdint>
+#include <span>
+
+namespace spsarl::policy {
+
+/// Outcome of one episode.
+struct EpisodeResult {
+  double total_reward = 0;  ///< undiscounted sum of rewards; NaN if the policy diverged
+  int steps = 0;
+  bool terminated = false;
+  bool truncated = false;
+};
+
+/// `base` with n_inputs and n_outputs set for `env` seen through `filter` with `head`
+/// (n_inputs = filter.output_dim(), n_outputs = head_outputs(head, env)). Throws
+/// std::invalid_argument if the head does not fit the environment.
+[[nodiscard]] EsnConfig esn_config_for(const env::Env& env, const env::ObservationFilter& filter,
+                                       HeadKind head, EsnConfig base = {});
+
+/// An ESN with its action head. Owns all per-step storage; one per thread.
+class EsnPolicy {
+ public:
+  EsnPolicy(const EsnConfig& config, HeadKind head);
+
+  [[nodiscard]] const EsnConfig& config() const noexcept { return esn_.config(); }
+  [[nodiscard]] HeadKind head() const noexcept { return head_; }
+  [[nodiscard]] Eigen::Index theta_size() const noexcept { return esn_.theta_size(); }
+  [[nodiscard]] Esn& esn() noexcept { return esn_; }
+  [[nodiscard]] const Esn& esn() const noexcept { return esn_; }
+
+  /// Loads θ into the ESN (see Esn::set_theta).
+  void set_theta(std::span<const double> theta) { esn_.set_theta(theta); }
+  /// Zero reservoir state (every episode start).
+  void reset() noexcept { esn_.reset(); }
+
+  /// Throws std::invalid_argument unless the head fits `env` and the ESN's sizes match the
+  /// filter's output and the head's outputs.
+  void check_compatible(const env::Env& env, const env::ObservationFilter& filter) const;
+
+ private:
+  Esn esn_;
+  HeadKind head_;
+};
+
+/// Runs one episode of `policy` with parameters `theta`: set θ once, zero the reservoir, reset
+/// `env` with `env_seed`, then filter → ESN step (eqs. (3)-(4)) → head → env.step until the
+/// environment terminates or truncates. Actions of stochastic heads are drawn from
+/// `action_stream`. Allocates nothing per step. A non-finite ESN output ends the episode with
+/// total_reward = NaN (a diverged θ is reported by the caller, not thrown); a non-finite reward
+/// is summed as is. Throws std::invalid_argument on a mismatched env, filter, policy or θ size.
+EpisodeResult run_episode(env::Env& env, const env::ObservationFilter& filter, EsnPolicy& policy,
+                          std::span<const double> theta, std::uint64_t env_seed,
+                          rng::Stream& action_stream);
+
+}  // namespace spsarl::policy

@@ -1,0 +1,162 @@
+// Tests of the rollout: reproducibility, no allocation per step, the time limit, divergence as
+// NaN, mismatch errors; on the fake environment and on the registered classic-control ones.
+#include "spsarl/policy/rollout.hpp"
+
+#include "spsarl/env/registry.hpp"
+
+#include "fake_env.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <new>
+#include <stdexcept>
+
+// Global allocation counter: every operator new of the test binary goes through here.
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return ::operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace spsarl::policy {
+namespace {
+
+using testing::FakeEnv;
+
+std::span<const double> as_span(const Eigen::VectorXd& v) {
+  return {v.data(), static_cast<std::size_t>(v.size())};
+}
+
+rng::Stream action_stream(std::uint64_t episode) {
+  return rng::Stream(rng::Key{.run_seed = 1, .purpose = rng::Purpose::kAction, .episode = episode});
+}
+
+struct Rig {
+  std::unique_ptr<env::Env> env;
+  env::ObservationFilter filter;
+  EsnPolicy policy;
+  Eigen::VectorXd theta;
+  Rig(std::unique_ptr<env::Env> e, HeadKind head, std::uint64_t seed, double output_scaling = 1.0)
+      : env(std::move(e)),
+        filter(*env, env::ObservationMode::kPositions),
+        policy(esn_config_for(*env, filter, head, EsnConfig{.output_scaling = output_scaling}), head),
+        theta(initial_theta(policy.config(), seed)) {}
+};
+
+TEST(Rollout, SameSeedsSameResult) {
+  for (const HeadKind head : {HeadKind::kGreedy, HeadKind::kSoftmax, HeadKind::kGaussian}) {
+    const auto type = head == HeadKind::kGaussian ? env::ActionType::kContinuous : env::ActionType::kDiscrete;
+    Rig a(std::make_unique<FakeEnv>(type), head, 3), b(std::make_unique<FakeEnv>(type), head, 3);
+    rng::Stream sa = action_stream(0), sb = action_stream(0);
+    const EpisodeResult ra = run_episode(*a.env, a.filter, a.policy, as_span(a.theta), 17, sa);
+    const EpisodeResult rb = run_episode(*b.env, b.filter, b.policy, as_span(b.theta), 17, sb);
+    EXPECT_EQ(ra.total_reward, rb.total_reward);
+    EXPECT_EQ(ra.steps, rb.steps);
+    EXPECT_EQ(ra.terminated, rb.terminated);
+    EXPECT_EQ(ra.truncated, rb.truncated);
+    EXPECT_GT(ra.steps, 0);
+    // Re-running the same policy object gives the same result again (the state is reset).
+    rng::Stream sc = action_stream(0);
+    const EpisodeResult rc = run_episode(*a.env, a.filter, a.policy, as_span(a.theta), 17, sc);
+    EXPECT_EQ(ra.total_reward, rc.total_reward);
+    EXPECT_EQ(ra.steps, rc.steps);
+  }
+}
+
+TEST(Rollout, StepsWithinLimit) {
+  Rig s(std::make_unique<FakeEnv>(env::ActionType::kDiscrete, 37), HeadKind::kSoftmax, 4, 1e-5);
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    rng::Stream st = action_stream(seed);
+    const EpisodeResult r = run_episode(*s.env, s.filter, s.policy, as_span(s.theta), seed, st);
+    EXPECT_LE(r.steps, 37);
+    EXPECT_TRUE(r.terminated || r.truncated);
+    if (r.truncated) {
+      EXPECT_EQ(r.steps, 37);
+    }
+  }
+}
+
+TEST(Rollout, AllocationCounterCounts) {
+  const long before = g_allocations.load();
+  const Esn esn(EsnConfig{.n_inputs = 2, .n_outputs = 3});  // allocates its matrices
+  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_EQ(esn.theta_size(), 40 * 2 + 40 * 40 + 3 * 40);
+}
+
+TEST(Rollout, NoAllocationPerStep) {
+  for (const HeadKind head : {HeadKind::kGreedy, HeadKind::kSoftmax, HeadKind::kGaussian}) {
+    const auto type = head == HeadKind::kGaussian ? env::ActionType::kContinuous : env::ActionType::kDiscrete;
+    Rig s(std::make_unique<FakeEnv>(type, 500), head, 5, 1e-3);
+    rng::Stream st = action_stream(0);
+    (void)run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 1, st);  // warm up
+    const long before = g_allocations.load();
+    const EpisodeResult r = run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 2, st);
+    const long after = g_allocations.load();
+    EXPECT_GT(r.steps, 10);
+    EXPECT_EQ(after - before, 0) << "head " << to_string(head) << ", " << r.steps << " steps";
+  }
+}
+
+TEST(Rollout, DivergedThetaGivesNaN) {
+  Rig s(std::make_unique<FakeEnv>(env::ActionType::kContinuous), HeadKind::kGaussian, 6);
+  Eigen::VectorXd theta = s.theta;
+  theta[theta.size() - 1] = std::numeric_limits<double>::quiet_NaN();
+  rng::Stream st = action_stream(0);
+  const EpisodeResult r = run_episode(*s.env, s.filter, s.policy, as_span(theta), 1, st);
+  EXPECT_TRUE(std::isnan(r.total_reward));
+}
+
+TEST(Rollout, RejectsMismatch) {
+  auto discrete = std::make_unique<FakeEnv>(env::ActionType::kDiscrete);
+  const env::ObservationFilter full(*discrete, env::ObservationMode::kFull);
+  const env::ObservationFilter positions(*discrete, env::ObservationMode::kPositions);
+  EsnPolicy policy(esn_config_for(*discrete, positions, HeadKind::kGreedy), HeadKind::kGreedy);
+  const Eigen::VectorXd theta = initial_theta(policy.config(), 1);
+  rng::Stream st = action_stream(0);
+  EXPECT_THROW((void)run_episode(*discrete, full, policy, as_span(theta), 1, st), std::invalid_argument);
+  FakeEnv continuous(env::ActionType::kContinuous);
+  EXPECT_THROW((void)run_episode(continuous, positions, policy, as_span(theta), 1, st), std::invalid_argument);
+  EXPECT_THROW((void)esn_config_for(continuous, positions, HeadKind::kSoftmax), std::invalid_argument);
+  const Eigen::VectorXd short_theta = theta.head(10);
+  EXPECT_THROW((void)run_episode(*discrete, positions, policy, as_span(short_theta), 1, st), std::invalid_argument);
+}
+
+// The registered environments (paper setups): reproducible, within the limit, allocation free.
+TEST(Rollout, ClassicControlEnvironments) {
+  struct Case {
+    const char* id;
+    HeadKind head;
+    int n_inputs;
+  };
+  for (const Case c : {Case{"Acrobot-v1", HeadKind::kGreedy, 4}, Case{"Acrobot-v1", HeadKind::kSoftmax, 4},
+                       Case{"MountainCar-v0", HeadKind::kGreedy, 1},
+                       Case{"MountainCarContinuous-v0", HeadKind::kGaussian, 1}}) {
+    Rig a(env::make(c.id), c.head, 8, 0.1), b(env::make(c.id), c.head, 8, 0.1);
+    EXPECT_EQ(a.policy.config().n_inputs, c.n_inputs) << c.id;
+    rng::Stream sa = action_stream(3), sb = action_stream(3);
+    const EpisodeResult ra = run_episode(*a.env, a.filter, a.policy, as_span(a.theta), 99, sa);
+    const long before = g_allocations.load();
+    const EpisodeResult rb = run_episode(*b.env, b.filter, b.policy, as_span(b.theta), 99, sb);
+    EXPECT_EQ(g_allocations.load() - before, 0) << c.id;
+    EXPECT_EQ(ra.total_reward, rb.total_reward) << c.id;
+    EXPECT_EQ(ra.steps, rb.steps) << c.id;
+    EXPECT_GT(ra.steps, 0) << c.id;
+    EXPECT_LE(ra.steps, a.env->max_episode_steps()) << c.id;
+    EXPECT_TRUE(std::isfinite(ra.total_reward)) << c.id;
+  }
+}
+
+}  // namespace
+}  // namespace spsarl::policy
