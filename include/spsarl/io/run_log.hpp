@@ -1,0 +1,189 @@
+// The HDF5 run log: one file per training run, written as the run goes (RunLog) and read back
+// by tests and tools (read_run). HDF5 itself stays behind the pimpl in src/io/log/: nothing in
+// this header needs the HDF5 headers.
+//
+// ## Run log schema, version 1
+//
+// One HDF5 file holds exactly one run. Strings are variable-length UTF-8; integers are
+// little-endian; reals are IEEE float64.
+//
+// | path                                   | kind        | type         | content |
+// | -------------------------------------- | ----------- | ------------ | ------- |
+// | `/` attr `spsarl_schema_version`       | attribute   | int64        | `1` |
+// | `/` attr `spsarl_version`              | attribute   | string       | version of the spsarl that created the file |
+// | `/runs/<name>`                         | group       |              | the run; `<name>` e.g. `acrobot_stochastic-all-seed3` |
+// | `/runs/<name>` attrs `name`, `config_toml`, `config_hash`, `spsarl_version`, `method`, `variant` | attributes | string | RunInfo fields (`variant` may be empty) |
+// | `/runs/<name>` attr `seed`             | attribute   | uint64       | RunInfo::seed |
+// | `/runs/<name>` attr `status`           | attribute   | string       | `running` (at creation), `completed`, `diverged`, `failed`, `interrupted` |
+// | `/runs/<name>` attr `status_message`   | attribute   | string       | free text, empty at creation |
+// | `/runs/<name>` attr `status_iteration` | attribute   | int64        | iteration the status refers to, `-1` at creation |
+// | `/runs/<name>` other attrs             | attributes  | string or float64 | extras from `set_attribute` (e.g. wire byte counts) |
+// | `/runs/<name>/config`                  | group       |              | one string attribute per resolved config key (creation order tracked) |
+// | `/runs/<name>/theta_layout/names`      | dataset [B] | string       | block names, θ order (`W_s`, `W_h`, `W_a`) |
+// | `/runs/<name>/theta_layout/offsets`    | dataset [B] | int64        | first index of each block in θ |
+// | `/runs/<name>/theta_layout/rows`, `cols` | datasets [B] | int64      | block shape; a block is stored column-major |
+// | `/runs/<name>/theta_initial`           | dataset [n] | float64      | θ before the first iteration |
+// | `/runs/<name>/theta_final`             | dataset [n] | float64      | θ at the end (absent until written) |
+// | `/runs/<name>/iterations/<field>`      | dataset [rows], unlimited, chunks of 256 | see below | one row per iteration |
+// | `/runs/<name>/<vector>`                | dataset [m] | float64      | extras from `write_vector` (e.g. per-rank byte counts) |
+//
+// Iteration fields: `iteration` int64, `l_k` float64 (step size a_k), `c_k` float64
+// (perturbation size), `f_plus` / `f_minus` float64 (F(θ±c_kΔ) mean over directions and
+// episodes), `eval_return` float64, `eval_steps` int64, `episode_steps` int64 (all environment
+// steps of the iteration), `wall_time` float64 (seconds since run start), `active_block` int32
+// (`-1` = all blocks), `gradient_norm` float64. All iteration datasets have the same length.
+//
+// Crash safety: the file is written with the default (earliest) HDF5 file format and the
+// metadata cache never evicts, so HDF5 writes metadata to the file only inside flush()
+// (and close). After a kill -9 the file therefore holds exactly the state of the last
+// completed flush(): it opens in h5py (`h5py.File(p, "r")`, no SWMR flag, no h5clear) and
+// unflushed rows are lost. SWMR mode was rejected because a SWMR file whose writer died stays
+// marked "open for write" and plain h5py refuses it until `h5clear -s`. Not covered: power loss
+// (flush() does not fsync) and a kill during flush() itself. While a writer has the file open,
+// HDF5 1.10 holds a file lock; a live reader needs HDF5_USE_FILE_LOCKING=FALSE.
+#pragma once
+
+#include "spsarl/optim/blocks.hpp"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace spsarl::io {
+
+namespace detail {
+struct RunLogImpl;  // HDF5 handles; defined in src/io/log/run_log.cpp
+}  // namespace detail
+
+/// Everything known about a run before its first iteration; written once as attributes and
+/// datasets of /runs/<name>.
+struct RunInfo {
+  std::string name;            ///< run group name, e.g. "acrobot_stochastic-all-seed3"
+  std::string config_toml;     ///< the config's full text
+  std::string config_hash;     ///< hex hash of the resolved config
+  std::string spsarl_version;  ///< empty: the writing library's version is recorded
+  std::uint64_t seed = 0;
+  std::string method;   ///< "spsa", later "q", "sarsa", "actor_critic"
+  std::string variant;  ///< "all", "output", "alternating" or ""
+  /// Resolved config values, key -> value text; one attribute per key under /runs/<name>/config.
+  std::vector<std::pair<std::string, std::string>> resolved;
+  optim::BlockLayout layout;  ///< written as parallel datasets under /runs/<name>/theta_layout
+  Eigen::VectorXd theta_initial;
+};
+
+/// One row of /runs/<name>/iterations/: every field is its own 1-D dataset.
+struct IterationRecord {
+  std::int64_t iteration = 0;
+  double l_k = 0.0;
+  double c_k = 0.0;
+  double f_plus = 0.0;   ///< F(θ+cΔ), mean over directions and episodes
+  double f_minus = 0.0;  ///< F(θ-cΔ), mean over directions and episodes
+  double eval_return = 0.0;
+  std::int64_t eval_steps = 0;
+  std::int64_t episode_steps = 0;  ///< all environment steps of this iteration
+  double wall_time = 0.0;          ///< seconds since run start
+  std::int32_t active_block = -1;  ///< -1 = all blocks
+  double gradient_norm = 0.0;
+  friend bool operator==(const IterationRecord&, const IterationRecord&) = default;
+};
+
+enum class OpenMode {
+  kCreate,     ///< create a new file; fail if the file exists (the existing file is not touched)
+  kOverwrite,  ///< create a new file, replacing an existing one
+  kResume,     ///< open an existing log; it must hold the run named in RunInfo::name
+};
+
+/// Any run log failure; the message names the file and what failed.
+class RunLogError : public std::runtime_error {
+ public:
+  RunLogError(const std::filesystem::path& path, const std::string& what);
+  [[nodiscard]] const std::filesystem::path& path() const noexcept { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+/// OpenMode::kCreate found an existing file.
+class RunLogExistsError : public RunLogError {
+  using RunLogError::RunLogError;
+};
+
+/// The file is not an HDF5 file, is damaged, or is not an spsarl run log of a known schema.
+class RunLogFormatError : public RunLogError {
+  using RunLogError::RunLogError;
+};
+
+/// OpenMode::kResume found a log of another run.
+class RunLogMismatchError : public RunLogError {
+  using RunLogError::RunLogError;
+};
+
+/// The writer of one run's log. Move-only; the destructor closes the file (and swallows errors:
+/// call close() to see them).
+class RunLog {
+ public:
+  /// Opens or creates the log at `path`. kCreate and kOverwrite write `info` and flush, so the
+  /// new file is complete before the first iteration; kResume ignores all of `info` but its name.
+  static RunLog open(const std::filesystem::path& path, const RunInfo& info, OpenMode mode);
+
+  RunLog(RunLog&&) noexcept;
+  RunLog& operator=(RunLog&&) noexcept;
+  ~RunLog();
+
+  /// Extends every iteration dataset by one row. Not durable until flush().
+  void append(const IterationRecord& r);
+  /// Writes everything to the file (H5Fflush); what is flushed survives kill -9 of this process.
+  void flush();
+  /// Number of iteration rows.
+  [[nodiscard]] std::int64_t rows() const;
+  /// Drops rows >= n_rows (for resume from a checkpoint taken at row n_rows), then flushes.
+  void truncate(std::int64_t n_rows);
+  /// Sets attributes status, status_message, status_iteration, then flushes. `status` must be
+  /// one of "running", "completed", "diverged", "failed", "interrupted".
+  void set_status(std::string_view status, std::string_view message, std::int64_t iteration);
+  /// Writes /runs/<name>/theta_final, replacing an earlier one.
+  void write_theta_final(const Eigen::VectorXd& theta);
+  /// Extra run attribute (string); replaces an attribute of the same name. Names used by the
+  /// schema (name, seed, status, ...) are refused.
+  void set_attribute(std::string_view key, std::string_view value);
+  /// Extra run attribute (float64); replaces an attribute of the same name.
+  void set_attribute(std::string_view key, double value);
+  /// A 1-D float64 dataset /runs/<name>/<name> (replaced if present). Names used by the schema
+  /// (iterations, config, theta_*) and names containing '/' are refused.
+  void write_vector(std::string_view name, const std::vector<double>& v);
+  /// Flushes and closes the file, throwing on failure; afterwards only path() may be called.
+  void close();
+  [[nodiscard]] const std::filesystem::path& path() const;
+
+ private:
+  explicit RunLog(std::unique_ptr<detail::RunLogImpl> impl);
+  std::unique_ptr<detail::RunLogImpl> impl_;
+};
+
+/// A run read back by read_run.
+struct RunContents {
+  RunInfo info;
+  std::vector<IterationRecord> rows;
+  std::optional<Eigen::VectorXd> theta_final;
+  std::string status;
+  std::string status_message;
+  std::int64_t status_iteration = -1;
+  std::map<std::string, std::string> text_attributes;        ///< set_attribute(key, string)
+  std::map<std::string, double> number_attributes;           ///< set_attribute(key, double)
+  std::map<std::string, std::vector<double>> vectors;        ///< write_vector
+};
+
+/// Reads the single run of the log at `path` (there is exactly one /runs/<name> per file).
+/// If the iteration datasets differ in length (a damaged file), the common prefix is returned.
+RunContents read_run(const std::filesystem::path& path);
+
+}  // namespace spsarl::io

@@ -1,0 +1,542 @@
+// RunLog (the writer) and read_run (the reader) of the schema documented in run_log.hpp.
+#include "spsarl/io/run_log.hpp"
+
+#include "hdf5_util.hpp"
+#include "spsarl/version.hpp"
+
+#include <algorithm>
+#include <array>
+#include <system_error>
+#include <variant>
+
+namespace spsarl::io {
+
+using detail::check;
+using detail::checked;
+using detail::fail;
+using detail::Handle;
+
+RunLogError::RunLogError(const std::filesystem::path& path, const std::string& what)
+    : std::runtime_error("run log " + path.string() + ": " + what), path_(path) {}
+
+namespace {
+
+constexpr std::int64_t kSchemaVersion = 1;
+constexpr hsize_t kChunkRows = 256;
+
+// One iteration dataset per IterationRecord member; the table keeps writer, reader and the
+// schema's field list in one place.
+using FieldPtr = std::variant<std::int64_t IterationRecord::*, double IterationRecord::*,
+                              std::int32_t IterationRecord::*>;
+struct Field {
+  const char* name;
+  FieldPtr member;
+};
+constexpr std::array<Field, 11> kFields = {{
+    {"iteration", &IterationRecord::iteration},
+    {"l_k", &IterationRecord::l_k},
+    {"c_k", &IterationRecord::c_k},
+    {"f_plus", &IterationRecord::f_plus},
+    {"f_minus", &IterationRecord::f_minus},
+    {"eval_return", &IterationRecord::eval_return},
+    {"eval_steps", &IterationRecord::eval_steps},
+    {"episode_steps", &IterationRecord::episode_steps},
+    {"wall_time", &IterationRecord::wall_time},
+    {"active_block", &IterationRecord::active_block},
+    {"gradient_norm", &IterationRecord::gradient_norm},
+}};
+
+template <class T>
+hid_t native_type() {
+  if constexpr (std::is_same_v<T, double>) return H5T_NATIVE_DOUBLE;
+  if constexpr (std::is_same_v<T, std::int64_t>) return H5T_NATIVE_INT64;
+  if constexpr (std::is_same_v<T, std::int32_t>) return H5T_NATIVE_INT32;
+}
+template <class T>
+hid_t file_type() {
+  if constexpr (std::is_same_v<T, double>) return H5T_IEEE_F64LE;
+  if constexpr (std::is_same_v<T, std::int64_t>) return H5T_STD_I64LE;
+  if constexpr (std::is_same_v<T, std::int32_t>) return H5T_STD_I32LE;
+}
+template <class T>
+struct MemberType;
+template <class T>
+struct MemberType<T IterationRecord::*> {
+  using type = T;
+};
+
+// Attribute names of /runs/<name> that the schema owns; set_attribute may not overwrite them.
+const std::array<const char*, 10> kRunAttributes = {
+    "name",   "config_toml", "config_hash",    "spsarl_version",  "seed",
+    "method", "variant",     "status",         "status_message",  "status_iteration"};
+// Link names of /runs/<name> that the schema owns; write_vector may not replace them.
+const std::array<const char*, 5> kRunLinks = {"iterations", "config", "theta_layout",
+                                              "theta_initial", "theta_final"};
+const std::array<const char*, 5> kStatuses = {"running", "completed", "diverged", "failed",
+                                              "interrupted"};
+
+template <std::size_t N>
+bool contains(const std::array<const char*, N>& names, std::string_view s) {
+  return std::any_of(names.begin(), names.end(), [&](const char* n) { return s == n; });
+}
+
+/// File access properties shared by writer and reader.
+Handle file_access(const std::filesystem::path& path, bool writer) {
+  Handle fapl = checked(H5Pcreate(H5P_FILE_ACCESS), path, "cannot create property list");
+  if (writer) {
+    // Crash safety (see run_log.hpp): with evictions off, dirty metadata stays in memory until
+    // H5Fflush, so a killed writer leaves the file as of its last flush instead of a mix of old
+    // and new metadata pages. The metadata of a run log is small (a few kB per 256 rows), so an
+    // unbounded cache costs nothing. Evictions may only be disabled with automatic resizing off.
+    H5AC_cache_config_t cfg;
+    cfg.version = H5AC__CURR_CACHE_CONFIG_VERSION;
+    check(H5Pget_mdc_config(fapl.get(), &cfg), path, "cannot read metadata cache config");
+    cfg.evictions_enabled = false;
+    cfg.incr_mode = H5C_incr__off;
+    cfg.flash_incr_mode = H5C_flash_incr__off;
+    cfg.decr_mode = H5C_decr__off;
+    check(H5Pset_mdc_config(fapl.get(), &cfg), path, "cannot set metadata cache config");
+  }
+  return fapl;
+}
+
+/// Opens an existing file, mapping "not HDF5 / damaged" to RunLogFormatError.
+Handle open_file(const std::filesystem::path& path, bool writer) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw RunLogError(path, "file does not exist");
+  Handle fapl = file_access(path, writer);
+  htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
+  if (is_hdf5 == 0) {
+    H5Eclear2(H5E_DEFAULT);
+    throw RunLogFormatError(path, "not an HDF5 file (no HDF5 signature), so not an spsarl run log");
+  }
+  hid_t id = H5Fopen(path.c_str(), writer ? H5F_ACC_RDWR : H5F_ACC_RDONLY, fapl.get());
+  if (id < 0) {
+    if (is_hdf5 < 0) fail(path, "cannot open file");
+    fail<RunLogFormatError>(path, "cannot open file: damaged or truncated HDF5 file, or locked by "
+                                  "another process");
+  }
+  return Handle(id);
+}
+
+/// Checks the file attributes of an spsarl log and returns the name of its single run.
+std::string single_run_name(hid_t file, const std::filesystem::path& path) {
+  if (!detail::has_attribute(file, "spsarl_schema_version", path) ||
+      !detail::has_link(file, "runs", path)) {
+    throw RunLogFormatError(path, "not an spsarl run log (no spsarl_schema_version or /runs)");
+  }
+  std::int64_t version = detail::read_int64_attribute(file, "spsarl_schema_version", path);
+  if (version != kSchemaVersion) {
+    throw RunLogFormatError(path, "spsarl run log schema version " + std::to_string(version) +
+                                      " is not supported (this build reads version " +
+                                      std::to_string(kSchemaVersion) + ")");
+  }
+  Handle runs = checked(H5Gopen2(file, "runs", H5P_DEFAULT), path, "cannot open /runs");
+  std::vector<std::string> names = detail::link_names(runs.get(), path);
+  if (names.size() != 1) {
+    throw RunLogFormatError(path, "expected exactly one run under /runs, found " +
+                                      std::to_string(names.size()));
+  }
+  return names.front();
+}
+
+}  // namespace
+
+struct detail::RunLogImpl {
+  std::filesystem::path path;
+  Handle file;
+  Handle run;         // /runs/<name>
+  Handle iterations;  // /runs/<name>/iterations
+  std::array<Handle, kFields.size()> datasets;
+  std::int64_t rows = 0;
+
+  /// Closes everything, children before the file; returns false if closing the file failed
+  /// (that is where a full disk shows up for data written since the last flush).
+  bool close() noexcept {
+    for (Handle& d : datasets) d.reset();
+    iterations.reset();
+    run.reset();
+    return file.reset();
+  }
+  ~RunLogImpl() { close(); }
+
+  void create_layout(const RunInfo& info);
+  void open_datasets();
+  void set_extent(std::int64_t n);
+};
+
+void detail::RunLogImpl::create_layout(const RunInfo& info) {
+  const std::string version = info.spsarl_version.empty() ? kVersion : info.spsarl_version;
+  hid_t f = file.get();
+  detail::write_int64_attribute(f, "spsarl_schema_version", kSchemaVersion, path);
+  detail::write_string_attribute(f, "spsarl_version", kVersion, path);
+
+  Handle runs = checked(H5Gcreate2(f, "runs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), path,
+                        "cannot create group /runs");
+  run = checked(H5Gcreate2(runs.get(), info.name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                path, "cannot create group /runs/" + info.name);
+  hid_t r = run.get();
+  detail::write_string_attribute(r, "name", info.name, path);
+  detail::write_string_attribute(r, "config_toml", info.config_toml, path);
+  detail::write_string_attribute(r, "config_hash", info.config_hash, path);
+  detail::write_string_attribute(r, "spsarl_version", version, path);
+  detail::write_uint64_attribute(r, "seed", info.seed, path);
+  detail::write_string_attribute(r, "method", info.method, path);
+  detail::write_string_attribute(r, "variant", info.variant, path);
+  detail::write_string_attribute(r, "status", "running", path);
+  detail::write_string_attribute(r, "status_message", "", path);
+  detail::write_int64_attribute(r, "status_iteration", -1, path);
+
+  {
+    // Creation order is tracked so read_run returns the resolved values in the config's order.
+    Handle gcpl = checked(H5Pcreate(H5P_GROUP_CREATE), path, "cannot create property list");
+    check(H5Pset_attr_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED),
+          path, "cannot set attribute creation order");
+    Handle config = checked(H5Gcreate2(r, "config", H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), path,
+                            "cannot create group config");
+    for (const auto& [key, value] : info.resolved) {
+      if (detail::has_attribute(config.get(), key, path)) {
+        throw RunLogError(path, "resolved config key '" + key + "' appears twice");
+      }
+      detail::write_string_attribute(config.get(), key, value, path);
+    }
+  }
+  {
+    Handle layout = checked(H5Gcreate2(r, "theta_layout", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                            path, "cannot create group theta_layout");
+    std::vector<std::string> names;
+    std::vector<std::int64_t> offsets, rows_v, cols;
+    for (const optim::Block& b : info.layout) {
+      names.push_back(b.name);
+      offsets.push_back(b.offset);
+      rows_v.push_back(b.rows);
+      cols.push_back(b.cols);
+    }
+    hid_t l = layout.get();
+    detail::write_string_dataset(l, "names", names, path);
+    detail::write_fixed_dataset(l, "offsets", H5T_NATIVE_INT64, H5T_STD_I64LE, offsets.data(),
+                                offsets.size(), path);
+    detail::write_fixed_dataset(l, "rows", H5T_NATIVE_INT64, H5T_STD_I64LE, rows_v.data(),
+                                rows_v.size(), path);
+    detail::write_fixed_dataset(l, "cols", H5T_NATIVE_INT64, H5T_STD_I64LE, cols.data(),
+                                cols.size(), path);
+  }
+  detail::write_fixed_dataset(r, "theta_initial", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE,
+                              info.theta_initial.data(),
+                              static_cast<std::size_t>(info.theta_initial.size()), path);
+
+  iterations = checked(H5Gcreate2(r, "iterations", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), path,
+                       "cannot create group iterations");
+  Handle dcpl = checked(H5Pcreate(H5P_DATASET_CREATE), path, "cannot create property list");
+  hsize_t chunk[1] = {kChunkRows};
+  check(H5Pset_chunk(dcpl.get(), 1, chunk), path, "cannot set chunking");
+  hsize_t dims[1] = {0};
+  hsize_t maxdims[1] = {H5S_UNLIMITED};
+  Handle space = checked(H5Screate_simple(1, dims, maxdims), path, "cannot create dataspace");
+  for (std::size_t i = 0; i < kFields.size(); ++i) {
+    hid_t ft = std::visit(
+        [](auto member) { return file_type<typename MemberType<decltype(member)>::type>(); },
+        kFields[i].member);
+    datasets[i] = checked(H5Dcreate2(iterations.get(), kFields[i].name, ft, space.get(),
+                                     H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+                          path, std::string("cannot create dataset iterations/") + kFields[i].name);
+  }
+  rows = 0;
+}
+
+void detail::RunLogImpl::open_datasets() {
+  iterations = checked(H5Gopen2(run.get(), "iterations", H5P_DEFAULT), path,
+                       "cannot open group iterations");
+  std::int64_t n = -1;
+  bool uneven = false;
+  for (std::size_t i = 0; i < kFields.size(); ++i) {
+    const std::string name = kFields[i].name;
+    if (!detail::has_link(iterations.get(), name, path)) {
+      throw RunLogFormatError(path, "dataset iterations/" + name + " is missing");
+    }
+    datasets[i] = checked(H5Dopen2(iterations.get(), name.c_str(), H5P_DEFAULT), path,
+                          "cannot open dataset iterations/" + name);
+    auto len = static_cast<std::int64_t>(detail::dataset_length(datasets[i].get(), name, path));
+    if (n >= 0 && len != n) uneven = true;
+    n = n < 0 ? len : std::min(n, len);
+  }
+  rows = n;
+  // Only a damaged file has datasets of different lengths; resume from their common prefix.
+  if (uneven) set_extent(rows);
+}
+
+void detail::RunLogImpl::set_extent(std::int64_t n) {
+  hsize_t dims[1] = {static_cast<hsize_t>(n)};
+  for (std::size_t i = 0; i < kFields.size(); ++i) {
+    check(H5Dset_extent(datasets[i].get(), dims), path,
+          std::string("cannot resize dataset iterations/") + kFields[i].name);
+  }
+}
+
+RunLog::RunLog(std::unique_ptr<detail::RunLogImpl> impl) : impl_(std::move(impl)) {}
+RunLog::RunLog(RunLog&&) noexcept = default;
+RunLog& RunLog::operator=(RunLog&&) noexcept = default;
+RunLog::~RunLog() = default;
+
+RunLog RunLog::open(const std::filesystem::path& path, const RunInfo& info, OpenMode mode) {
+  detail::silence_hdf5_errors();
+  if (info.name.empty() || info.name.find('/') != std::string::npos || info.name == "." ||
+      info.name == "..") {
+    throw RunLogError(path, "invalid run name '" + info.name + "' (must be non-empty, no '/')");
+  }
+  auto impl = std::make_unique<detail::RunLogImpl>();
+  impl->path = path;
+  std::error_code ec;
+  if (mode == OpenMode::kResume) {
+    impl->file = open_file(path, /*writer=*/true);
+    std::string name = single_run_name(impl->file.get(), path);
+    if (name != info.name) {
+      throw RunLogMismatchError(path, "holds run '" + name + "', not '" + info.name +
+                                          "'; resume needs the log of the same run");
+    }
+    impl->run = checked(H5Gopen2(impl->file.get(), ("runs/" + name).c_str(), H5P_DEFAULT), path,
+                        "cannot open group /runs/" + name);
+    impl->open_datasets();
+    return RunLog(std::move(impl));
+  }
+
+  if (mode == OpenMode::kCreate && std::filesystem::exists(path, ec)) {
+    throw RunLogExistsError(path, "file exists; pass --overwrite to replace it");
+  }
+  Handle fapl = file_access(path, /*writer=*/true);
+  // H5F_ACC_EXCL makes kCreate safe against a file appearing after the check above.
+  unsigned flags = mode == OpenMode::kCreate ? H5F_ACC_EXCL : H5F_ACC_TRUNC;
+  hid_t id = H5Fcreate(path.c_str(), flags, H5P_DEFAULT, fapl.get());
+  if (id < 0) {
+    if (mode == OpenMode::kCreate && std::filesystem::exists(path, ec)) {
+      H5Eclear2(H5E_DEFAULT);
+      throw RunLogExistsError(path, "file exists; pass --overwrite to replace it");
+    }
+    fail(path, "cannot create file");
+  }
+  impl->file = Handle(id);
+  impl->create_layout(info);
+  check(H5Fflush(impl->file.get(), H5F_SCOPE_LOCAL), path, "cannot flush file");
+  return RunLog(std::move(impl));
+}
+
+namespace {
+detail::RunLogImpl& live(const std::unique_ptr<detail::RunLogImpl>& impl) {
+  if (!impl || !impl->file.valid()) {
+    throw RunLogError(impl ? impl->path : std::filesystem::path{}, "run log is closed");
+  }
+  return *impl;
+}
+}  // namespace
+
+void RunLog::append(const IterationRecord& r) {
+  detail::RunLogImpl& m = live(impl_);
+  hsize_t n = static_cast<hsize_t>(m.rows);
+  m.set_extent(m.rows + 1);
+  hsize_t start[1] = {n};
+  hsize_t count[1] = {1};
+  Handle mem = checked(H5Screate_simple(1, count, nullptr), m.path, "cannot create dataspace");
+  for (std::size_t i = 0; i < kFields.size(); ++i) {
+    hid_t ds = m.datasets[i].get();
+    Handle space = checked(H5Dget_space(ds), m.path, "cannot get dataspace");
+    check(H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr), m.path,
+          "cannot select row");
+    std::visit(
+        [&](auto member) {
+          using T = typename MemberType<decltype(member)>::type;
+          const T value = r.*member;
+          check(H5Dwrite(ds, native_type<T>(), mem.get(), space.get(), H5P_DEFAULT, &value),
+                m.path, std::string("cannot write iterations/") + kFields[i].name);
+        },
+        kFields[i].member);
+  }
+  ++m.rows;
+}
+
+void RunLog::flush() {
+  detail::RunLogImpl& m = live(impl_);
+  check(H5Fflush(m.file.get(), H5F_SCOPE_LOCAL), m.path, "cannot flush file");
+}
+
+std::int64_t RunLog::rows() const { return live(impl_).rows; }
+
+void RunLog::truncate(std::int64_t n_rows) {
+  detail::RunLogImpl& m = live(impl_);
+  if (n_rows < 0 || n_rows > m.rows) {
+    throw RunLogError(m.path, "cannot truncate to " + std::to_string(n_rows) + " rows: log has " +
+                                  std::to_string(m.rows));
+  }
+  m.set_extent(n_rows);
+  m.rows = n_rows;
+  flush();
+}
+
+void RunLog::set_status(std::string_view status, std::string_view message,
+                        std::int64_t iteration) {
+  detail::RunLogImpl& m = live(impl_);
+  if (!contains(kStatuses, status)) {
+    throw RunLogError(m.path, "unknown status '" + std::string(status) +
+                                  "' (running, completed, diverged, failed, interrupted)");
+  }
+  detail::write_string_attribute(m.run.get(), "status", status, m.path);
+  detail::write_string_attribute(m.run.get(), "status_message", message, m.path);
+  detail::write_int64_attribute(m.run.get(), "status_iteration", iteration, m.path);
+  flush();  // the status is what a reader checks to see how a run ended
+}
+
+void RunLog::write_theta_final(const Eigen::VectorXd& theta) {
+  detail::RunLogImpl& m = live(impl_);
+  detail::write_fixed_dataset(m.run.get(), "theta_final", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE,
+                              theta.data(), static_cast<std::size_t>(theta.size()), m.path);
+}
+
+namespace {
+void check_attribute_key(const detail::RunLogImpl& m, std::string_view key) {
+  if (key.empty() || contains(kRunAttributes, key)) {
+    throw RunLogError(m.path, "attribute name '" + std::string(key) +
+                                  "' is empty or reserved by the run log schema");
+  }
+}
+}  // namespace
+
+void RunLog::set_attribute(std::string_view key, std::string_view value) {
+  detail::RunLogImpl& m = live(impl_);
+  check_attribute_key(m, key);
+  detail::write_string_attribute(m.run.get(), std::string(key), value, m.path);
+}
+
+void RunLog::set_attribute(std::string_view key, double value) {
+  detail::RunLogImpl& m = live(impl_);
+  check_attribute_key(m, key);
+  detail::write_double_attribute(m.run.get(), std::string(key), value, m.path);
+}
+
+void RunLog::write_vector(std::string_view name, const std::vector<double>& v) {
+  detail::RunLogImpl& m = live(impl_);
+  if (name.empty() || name.find('/') != std::string_view::npos || name == "." ||
+      contains(kRunLinks, name)) {
+    throw RunLogError(m.path, "dataset name '" + std::string(name) +
+                                  "' is empty, contains '/', or is reserved by the schema");
+  }
+  detail::write_fixed_dataset(m.run.get(), std::string(name), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE,
+                              v.data(), v.size(), m.path);
+}
+
+void RunLog::close() {
+  detail::RunLogImpl& m = live(impl_);
+  check(H5Fflush(m.file.get(), H5F_SCOPE_LOCAL), m.path, "cannot flush file");
+  if (!m.close()) fail(m.path, "cannot close file");
+}
+
+const std::filesystem::path& RunLog::path() const {
+  if (!impl_) throw RunLogError({}, "run log was moved from");
+  return impl_->path;
+}
+
+RunContents read_run(const std::filesystem::path& path) {
+  detail::silence_hdf5_errors();
+  Handle file = open_file(path, /*writer=*/false);
+  const std::string name = single_run_name(file.get(), path);
+  Handle run = checked(H5Gopen2(file.get(), ("runs/" + name).c_str(), H5P_DEFAULT), path,
+                       "cannot open group /runs/" + name);
+  hid_t r = run.get();
+
+  RunContents out;
+  RunInfo& info = out.info;
+  info.name = detail::read_string_attribute(r, "name", path);
+  info.config_toml = detail::read_string_attribute(r, "config_toml", path);
+  info.config_hash = detail::read_string_attribute(r, "config_hash", path);
+  info.spsarl_version = detail::read_string_attribute(r, "spsarl_version", path);
+  info.seed = detail::read_uint64_attribute(r, "seed", path);
+  info.method = detail::read_string_attribute(r, "method", path);
+  info.variant = detail::read_string_attribute(r, "variant", path);
+  out.status = detail::read_string_attribute(r, "status", path);
+  out.status_message = detail::read_string_attribute(r, "status_message", path);
+  out.status_iteration = detail::read_int64_attribute(r, "status_iteration", path);
+  for (const std::string& key : detail::attribute_names(r, path)) {
+    if (contains(kRunAttributes, key)) continue;
+    if (detail::attribute_class(r, key, path) == H5T_STRING) {
+      out.text_attributes[key] = detail::read_string_attribute(r, key, path);
+    } else {
+      out.number_attributes[key] = detail::read_double_attribute(r, key, path);
+    }
+  }
+
+  {
+    Handle config = checked(H5Gopen2(r, "config", H5P_DEFAULT), path, "cannot open group config");
+    for (const std::string& key : detail::attribute_names(config.get(), path)) {
+      info.resolved.emplace_back(key, detail::read_string_attribute(config.get(), key, path));
+    }
+  }
+  {
+    Handle layout = checked(H5Gopen2(r, "theta_layout", H5P_DEFAULT), path,
+                            "cannot open group theta_layout");
+    hid_t l = layout.get();
+    auto names = detail::read_string_dataset(l, "names", path);
+    auto offsets = detail::read_int64_dataset(l, "offsets", path);
+    auto rows = detail::read_int64_dataset(l, "rows", path);
+    auto cols = detail::read_int64_dataset(l, "cols", path);
+    if (offsets.size() != names.size() || rows.size() != names.size() ||
+        cols.size() != names.size()) {
+      throw RunLogFormatError(path, "theta_layout datasets differ in length");
+    }
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      info.layout.push_back(optim::Block{names[i], offsets[i], rows[i], cols[i]});
+    }
+  }
+  auto to_vector = [](const std::vector<double>& v) {
+    return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(),
+                                                             static_cast<Eigen::Index>(v.size())));
+  };
+  info.theta_initial = to_vector(detail::read_double_dataset(r, "theta_initial", path));
+  if (detail::has_link(r, "theta_final", path)) {
+    out.theta_final = to_vector(detail::read_double_dataset(r, "theta_final", path));
+  }
+
+  Handle iterations = checked(H5Gopen2(r, "iterations", H5P_DEFAULT), path,
+                              "cannot open group iterations");
+  std::size_t n = 0;
+  bool first = true;
+  std::vector<std::variant<std::vector<std::int64_t>, std::vector<double>,
+                           std::vector<std::int32_t>>>
+      columns;
+  for (const Field& field : kFields) {
+    std::visit(
+        [&](auto member) {
+          using T = typename MemberType<decltype(member)>::type;
+          const std::string fname = field.name;
+          if (!detail::has_link(iterations.get(), fname, path)) {
+            throw RunLogFormatError(path, "dataset iterations/" + fname + " is missing");
+          }
+          Handle ds = checked(H5Dopen2(iterations.get(), fname.c_str(), H5P_DEFAULT), path,
+                              "cannot open dataset iterations/" + fname);
+          std::vector<T> col(detail::dataset_length(ds.get(), fname, path));
+          if (!col.empty()) {
+            check(H5Dread(ds.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, col.data()),
+                  path, "cannot read dataset iterations/" + fname);
+          }
+          n = first ? col.size() : std::min(n, col.size());
+          first = false;
+          columns.emplace_back(std::move(col));
+        },
+        field.member);
+  }
+  out.rows.resize(n);
+  for (std::size_t i = 0; i < kFields.size(); ++i) {
+    std::visit(
+        [&](auto member) {
+          using T = typename MemberType<decltype(member)>::type;
+          const auto& col = std::get<std::vector<T>>(columns[i]);
+          for (std::size_t k = 0; k < n; ++k) out.rows[k].*member = col[k];
+        },
+        kFields[i].member);
+  }
+
+  for (const std::string& link : detail::link_names(r, path)) {
+    if (contains(kRunLinks, link)) continue;
+    out.vectors[link] = detail::read_double_dataset(r, link, path);
+  }
+  return out;
+}
+
+}  // namespace spsarl::io
