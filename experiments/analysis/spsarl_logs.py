@@ -1,0 +1,309 @@
+#!/usr/bin/python3
+"""Read spsarl HDF5 run logs (schema v1, see include/spsarl/io/run_log.hpp).
+
+One file holds exactly one run under /runs/<name>. Files are opened read-only and never
+modified. Run with Debian's /usr/bin/python3 (python3-h5py, python3-numpy).
+
+    import spsarl_logs
+    run = spsarl_logs.load_run("logs/acrobot_stochastic-all-seed3.h5")
+    runs = spsarl_logs.load_runs(["logs/"])          # recursive *.h5, bad files skipped
+    runs = spsarl_logs.load_runs(["logs/"], strict=True)  # bad file -> LogError
+"""
+from __future__ import annotations
+
+import dataclasses
+import glob
+import os
+import sys
+import warnings
+from typing import Callable, Iterable, Optional
+
+import numpy as np
+
+try:
+    import h5py
+except ImportError as e:  # pragma: no cover - environment problem, not a log problem
+    raise SystemExit(
+        "spsarl_logs needs h5py: run the analysis scripts with /usr/bin/python3 "
+        "(Debian's python3-h5py), not the python3 on PATH") from e
+
+SCHEMA_VERSION = 1
+
+ITERATION_FIELDS = ("iteration", "l_k", "c_k", "f_plus", "f_minus", "eval_return", "eval_steps",
+                    "episode_steps", "wall_time", "active_block", "gradient_norm")
+
+# The four experiments of Table 1, in the paper's column order.
+TASKS = ("acrobot_deterministic", "mountaincar_deterministic", "acrobot_stochastic",
+         "mountaincar_continuous")
+TASK_TITLES = {
+    "acrobot_deterministic": "Acrobot (deterministic greedy policy)",
+    "mountaincar_deterministic": "MountainCar (deterministic greedy policy)",
+    "acrobot_stochastic": "Acrobot (stochastic softmax policy)",
+    "mountaincar_continuous": "MountainCarContinuous (stochastic Gaussian policy)",
+}
+# Fallback when a log's config has no run.name: (env.id, policy.head) -> task.
+TASK_BY_ENV_HEAD = {
+    ("Acrobot-v1", "greedy"): "acrobot_deterministic",
+    ("MountainCar-v0", "greedy"): "mountaincar_deterministic",
+    ("Acrobot-v1", "softmax"): "acrobot_stochastic",
+    ("MountainCarContinuous-v0", "gaussian"): "mountaincar_continuous",
+}
+# Method labels in the paper's row order.
+METHODS = ("all_spsa", "alternating_spsa", "output_spsa", "output_q", "output_sarsa",
+           "actor_critic")
+METHOD_BY_KIND = {"q": "output_q", "sarsa": "output_sarsa", "actor_critic": "actor_critic"}
+
+
+class LogError(Exception):
+    """A file is not a readable spsarl run log. The message starts with the file's path."""
+
+    def __init__(self, path: str, what: str):
+        super().__init__(f"{path}: {what}")
+        self.path = path
+        self.what = what
+
+
+@dataclasses.dataclass
+class Block:
+    name: str
+    offset: int
+    rows: int
+    cols: int
+
+    def extract(self, theta: np.ndarray) -> np.ndarray:
+        """The block as a rows x cols matrix (stored column-major in theta)."""
+        flat = np.asarray(theta, dtype=np.float64)[self.offset:self.offset + self.rows * self.cols]
+        if flat.size != self.rows * self.cols:
+            raise ValueError(f"theta too short for block {self.name}")
+        return flat.reshape((self.rows, self.cols), order="F")
+
+
+@dataclasses.dataclass
+class Run:
+    path: str
+    name: str             # run group name, e.g. "acrobot_stochastic-all-seed3"
+    task: str             # run.name of the config (or the env/head fallback)
+    method: str           # label: all_spsa, alternating_spsa, output_spsa, output_q, ...
+    method_kind: str      # the raw attribute: "spsa", "q", "sarsa", "actor_critic"
+    variant: str          # "all", "output", "alternating" or ""
+    seed: int
+    status: str
+    status_message: str
+    config: dict          # resolved config key -> value text
+    config_toml: str
+    config_hash: str
+    spsarl_version: str
+    iterations: dict      # field -> 1-D numpy array, all of the same length
+    layout: list          # [Block]
+    theta_initial: np.ndarray
+    theta_final: Optional[np.ndarray]
+    truncated: bool = False  # iteration datasets were uneven; the common prefix is kept
+
+    @property
+    def n_iterations(self) -> int:
+        return int(self.iterations["eval_return"].shape[0])
+
+    @property
+    def eval_return(self) -> np.ndarray:
+        return self.iterations["eval_return"]
+
+    def block(self, name: str, final: bool = True) -> np.ndarray:
+        theta = self.theta_final if final else self.theta_initial
+        if theta is None:
+            raise LogError(self.path, "theta_final is absent (the run did not finish)")
+        for b in self.layout:
+            if b.name == name:
+                return b.extract(theta)
+        raise LogError(self.path, f"theta_layout has no block {name!r}")
+
+
+def _text(v) -> str:
+    if isinstance(v, bytes):
+        return v.decode("utf-8")
+    if isinstance(v, np.ndarray) and v.shape == ():
+        return _text(v[()])
+    return str(v)
+
+
+def method_label(method_kind: str, variant: str) -> str:
+    """"<variant>_spsa" for method spsa; output_q / output_sarsa / actor_critic otherwise."""
+    if method_kind == "spsa":
+        return f"{variant or 'all'}_spsa"
+    return METHOD_BY_KIND.get(method_kind, method_kind)
+
+
+def task_of(config: dict) -> str:
+    """The config's run.name; without one, the task Table 1 runs on that env and head."""
+    name = config.get("run.name", "")
+    if name:
+        return name
+    key = (config.get("env.id", ""), config.get("policy.head", ""))
+    if key in TASK_BY_ENV_HEAD:
+        return TASK_BY_ENV_HEAD[key]
+    return f"{key[0] or 'unknown'}-{key[1] or 'unknown'}"
+
+
+def load_run(path: str) -> Run:
+    """Reads the single run of the log at `path`. Raises LogError naming the file."""
+    path = os.fspath(path)
+    if not os.path.exists(path):
+        raise LogError(path, "no such file")
+    try:
+        f = h5py.File(path, "r")
+    except OSError as e:
+        raise LogError(path, f"not an HDF5 file or damaged ({e})") from None
+    try:
+        with f:
+            return _read(path, f)
+    except LogError:
+        raise
+    except (OSError, KeyError, ValueError, TypeError, RuntimeError) as e:
+        raise LogError(path, f"damaged spsarl run log ({type(e).__name__}: {e})") from None
+
+
+def _read(path: str, f) -> Run:
+    if "spsarl_schema_version" not in f.attrs:
+        raise LogError(path, "not an spsarl run log (no spsarl_schema_version attribute on /)")
+    version = int(np.asarray(f.attrs["spsarl_schema_version"]).reshape(-1)[0])
+    if version != SCHEMA_VERSION:
+        raise LogError(path, f"spsarl run log schema version {version}; this reader knows "
+                             f"version {SCHEMA_VERSION}")
+    if "runs" not in f or not isinstance(f["runs"], h5py.Group):
+        raise LogError(path, "not an spsarl run log (no /runs group)")
+    names = list(f["runs"].keys())
+    if len(names) != 1:
+        raise LogError(path, f"expected exactly one run under /runs, found {len(names)}")
+    g = f["runs"][names[0]]
+    a = g.attrs
+    for key in ("name", "method", "variant", "seed", "status"):
+        if key not in a:
+            raise LogError(path, f"/runs/{names[0]} lacks attribute {key!r}")
+    config = {}
+    if "config" in g:
+        config = {k: _text(v) for k, v in g["config"].attrs.items()}
+    if "iterations" not in g:
+        raise LogError(path, f"/runs/{names[0]}/iterations is missing")
+    it = g["iterations"]
+    missing = [k for k in ITERATION_FIELDS if k not in it]
+    if missing:
+        raise LogError(path, "iteration datasets missing: " + ", ".join(missing))
+    arrays = {k: np.asarray(it[k][()]) for k in it.keys() if isinstance(it[k], h5py.Dataset)}
+    lengths = {arrays[k].shape[0] for k in ITERATION_FIELDS}
+    n = min(lengths)
+    truncated = len(lengths) > 1
+    if truncated:
+        warnings.warn(f"{path}: iteration datasets differ in length; using the first {n} rows")
+        arrays = {k: v[:n] for k, v in arrays.items()}
+    arrays["eval_return"] = arrays["eval_return"].astype(np.float64)
+    layout = []
+    if "theta_layout" in g:
+        lg = g["theta_layout"]
+        bn = [_text(x) for x in lg["names"][()]]
+        offs, rows, cols = (np.asarray(lg[k][()], dtype=np.int64) for k in ("offsets", "rows", "cols"))
+        layout = [Block(bn[i], int(offs[i]), int(rows[i]), int(cols[i])) for i in range(len(bn))]
+    theta_initial = np.asarray(g["theta_initial"][()], dtype=np.float64) if "theta_initial" in g else np.zeros(0)
+    theta_final = np.asarray(g["theta_final"][()], dtype=np.float64) if "theta_final" in g else None
+    method_kind = _text(a["method"])
+    variant = _text(a["variant"])
+    return Run(
+        path=path,
+        name=_text(a["name"]),
+        task=task_of(config),
+        method=method_label(method_kind, variant),
+        method_kind=method_kind,
+        variant=variant,
+        seed=int(np.asarray(a["seed"]).reshape(-1)[0]),
+        status=_text(a["status"]),
+        status_message=_text(a.get("status_message", "")),
+        config=config,
+        config_toml=_text(a.get("config_toml", "")),
+        config_hash=_text(a.get("config_hash", "")),
+        spsarl_version=_text(a.get("spsarl_version", "")),
+        iterations=arrays,
+        layout=layout,
+        theta_initial=theta_initial,
+        theta_final=theta_final,
+        truncated=truncated,
+    )
+
+
+def expand_paths(paths: Iterable[str]) -> list:
+    """Files as given; directories searched recursively for *.h5 (sorted)."""
+    out = []
+    for p in paths:
+        p = os.fspath(p)
+        if os.path.isdir(p):
+            out.extend(sorted(glob.glob(os.path.join(p, "**", "*.h5"), recursive=True)))
+        else:
+            out.append(p)
+    return out
+
+
+def _warn(msg: str) -> None:
+    print(f"warning: {msg}", file=sys.stderr)
+
+
+def load_runs(paths: Iterable[str], strict: bool = False,
+              warn: Callable[[str], None] = _warn, dedupe: bool = True) -> list:
+    """Loads every log under `paths`. A bad file is skipped with a warning, or raises LogError
+    when strict. With dedupe, two logs of the same (task, method, seed) keep the one with more
+    iterations (the other is reported), so no seed is counted twice."""
+    runs = []
+    files = expand_paths(paths)
+    if not files:
+        msg = "no run logs (*.h5) found in " + ", ".join(map(str, paths))
+        if strict:
+            raise LogError(", ".join(map(str, paths)), "no run logs (*.h5) found")
+        warn(msg)
+    for p in files:
+        try:
+            runs.append(load_run(p))
+        except LogError as e:
+            if strict:
+                raise
+            warn(f"skipped: {e}")
+    if dedupe:
+        best = {}
+        for r in runs:
+            key = (r.task, r.method, r.seed)
+            if key in best:
+                keep, drop = (r, best[key]) if r.n_iterations > best[key].n_iterations else (best[key], r)
+                warn(f"duplicate run {key}: using {keep.path}, ignoring {drop.path}")
+                best[key] = keep
+            else:
+                best[key] = r
+        runs = [r for r in runs if best[(r.task, r.method, r.seed)] is r]
+    return runs
+
+
+def group_runs(runs: Iterable[Run]) -> dict:
+    """{task: {method: [runs sorted by seed]}}"""
+    out = {}
+    for r in runs:
+        out.setdefault(r.task, {}).setdefault(r.method, []).append(r)
+    for t in out.values():
+        for m in t:
+            t[m].sort(key=lambda r: r.seed)
+    return out
+
+
+def ordered(keys: Iterable[str], preferred: Iterable[str]) -> list:
+    """Keys in the preferred order first, then the rest sorted."""
+    keys = list(keys)
+    pref = [k for k in preferred if k in keys]
+    return pref + sorted(k for k in keys if k not in pref)
+
+
+def add_log_arguments(parser) -> None:
+    parser.add_argument("logs", nargs="+", metavar="LOGS",
+                        help="run log files (.h5) or directories (searched recursively for *.h5)")
+    parser.add_argument("--out", required=True, help="output directory (created if missing)")
+    parser.add_argument("--strict", action="store_true",
+                        help="fail on the first unreadable log instead of skipping it")
+
+
+def load_from_args(args) -> list:
+    try:
+        return load_runs(args.logs, strict=args.strict)
+    except LogError as e:
+        raise SystemExit(f"error: {e}")
