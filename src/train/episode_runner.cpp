@@ -5,6 +5,7 @@
 
 #include "spsarl/env/registry.hpp"
 #include "spsarl/policy/head.hpp"
+#include "spsarl/train/evaluator.hpp"
 
 namespace spsarl::train {
 
@@ -30,7 +31,7 @@ optim::SpsaOptions spsa_options(const config::Config& c) {
   o.variant = optim::parse_variant(c.spsa.variant);
   o.directions = c.spsa.directions;
   o.keep_sparsity = c.spsa.keep_sparsity;
-  o.schedule = c.spsa.schedule == "random" ? optim::BlockSchedule::kRandom : optim::BlockSchedule::kCyclic;
+  o.schedule = optim::parse_schedule(c.spsa.schedule);
   o.seed = c.run.seed;
   return o;
 }
@@ -55,7 +56,7 @@ EpisodeRunner::EpisodeRunner(const config::Config& c)
       layout_(policy::esn_layout(esn_)),
       theta0_(policy::initial_theta(esn_, c.run.seed)),
       spsa_(std::make_unique<optim::Spsa>(spsa_options(c), layout_, theta0_)),
-      policy_(std::make_unique<policy::EsnPolicy>(esn_, policy::parse_head_kind(c.policy.head), *env_)),
+      policy_(std::make_unique<policy::EsnPolicy>(esn_, policy::parse_head_kind(c.policy.head))),
       scratch_(theta0_.size()) {}
 
 EpisodeOutcome EpisodeRunner::run(const optim::Ask& ask, const WorkItem& item,

@@ -1,0 +1,190 @@
+// The trainer loop: determinism, resume equivalence, divergence handling and batch order.
+#include "spsarl/train/trainer.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "spsarl/config/config.hpp"
+
+namespace spsarl::train {
+namespace {
+
+config::Config small_config(std::vector<std::string> sets = {}) {
+  const char* text = R"(
+[run]
+name = "t"
+iterations = 12
+seed = 5
+[env]
+id = "CartPole-v1"   # returns vary with θ (MountainCar would give a flat -limit)
+max_episode_steps = 100
+[policy]
+head = "greedy"
+reservoir_size = 10
+input_connectivity = 1.0
+reservoir_connectivity = 0.5
+[spsa]
+variant = "all"
+l = 1e-2
+c = 0.1
+L = 5
+alpha = 0.602
+gamma = 0.101
+directions = 3
+episodes_per_evaluation = 2
+)";
+  return config::parse_config(text, "test.toml", sets);
+}
+
+struct Recorder final : TrainerObserver {
+  std::vector<IterationStats> rows;
+  std::int64_t stop_after = -1;
+  void on_iteration(const IterationStats& s, std::int64_t, const Eigen::VectorXd&) override { rows.push_back(s); }
+  bool should_stop() override { return stop_after >= 0 && static_cast<std::int64_t>(rows.size()) >= stop_after; }
+};
+
+// Everything but the wall time must match bit for bit.
+void expect_same_rows(const std::vector<IterationStats>& a, const std::vector<IterationStats>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_EQ(a[i].iteration, b[i].iteration);
+    EXPECT_EQ(a[i].l_k, b[i].l_k);
+    EXPECT_EQ(a[i].c_k, b[i].c_k);
+    EXPECT_EQ(a[i].f_plus, b[i].f_plus);
+    EXPECT_EQ(a[i].f_minus, b[i].f_minus);
+    EXPECT_EQ(a[i].eval_return, b[i].eval_return);
+    EXPECT_EQ(a[i].eval_steps, b[i].eval_steps);
+    EXPECT_EQ(a[i].episode_steps, b[i].episode_steps);
+    EXPECT_EQ(a[i].active_block, b[i].active_block);
+    EXPECT_EQ(a[i].gradient_norm, b[i].gradient_norm);
+  }
+}
+
+TEST(WorkItems, BatchOrderIsEvalThenDirectionEpisodeSign) {
+  const auto items = make_batch(4, 2, 5, 2, 2);
+  ASSERT_EQ(items.size(), 2u + 2 * 2 * 2);
+  EXPECT_EQ(items[0].sign, Sign::kEvaluation);
+  EXPECT_EQ(items[0].iteration, 4);
+  EXPECT_EQ(items[1].episode, 1);
+  EXPECT_EQ(items[2].sign, Sign::kPlus);
+  EXPECT_EQ(items[3].sign, Sign::kMinus);
+  EXPECT_EQ(items[3].episode, 0);
+  EXPECT_EQ(items[4].episode, 1);
+  EXPECT_EQ(items[6].direction, 1);
+  EXPECT_TRUE(make_batch(-1, 1, 0, 1, 1).size() == 2u);
+}
+
+TEST(EpisodeKeys, CommonRandomNumbersShareThePlusMinusKeys) {
+  WorkItem plus{.iteration = 3, .direction = 1, .sign = Sign::kPlus, .episode = 0};
+  WorkItem minus = plus;
+  minus.sign = Sign::kMinus;
+  const auto seed = [](const WorkItem& w, bool crn) {
+    return rng::derive_seed(episode_key(9, w, crn, rng::Purpose::kEnvReset));
+  };
+  EXPECT_EQ(seed(plus, true), seed(minus, true));
+  EXPECT_NE(seed(plus, false), seed(minus, false));
+  WorkItem other = plus;
+  other.episode = 1;
+  EXPECT_NE(seed(plus, true), seed(other, true));
+}
+
+TEST(Trainer, SameConfigSameBits) {
+  const auto cfg = small_config();
+  Trainer a(cfg), b(cfg);
+  SerialEvaluator ea(cfg), eb(cfg);
+  Recorder ra, rb;
+  EXPECT_EQ(a.run(ea, ra).status, RunStatus::kCompleted);
+  EXPECT_EQ(b.run(eb, rb).status, RunStatus::kCompleted);
+  EXPECT_EQ(ra.rows.size(), 12u);
+  expect_same_rows(ra.rows, rb.rows);
+  EXPECT_EQ(theta_hash(a.theta()), theta_hash(b.theta()));
+  EXPECT_NE(theta_hash(a.theta()), theta_hash(a.theta_initial()));  // it learned something
+}
+
+TEST(Trainer, DifferentSeedsDiffer) {
+  Trainer a(small_config()), b(small_config({"run.seed=6"}));
+  SerialEvaluator ea(a.config()), eb(b.config());
+  Recorder ra, rb;
+  a.run(ea, ra);
+  b.run(eb, rb);
+  EXPECT_NE(theta_hash(a.theta()), theta_hash(b.theta()));
+}
+
+TEST(Trainer, ResumeFromAnyIterationIsBitIdentical) {
+  const auto cfg = small_config();
+  Trainer full(cfg);
+  SerialEvaluator ef(cfg);
+  Recorder rf;
+  full.run(ef, rf);
+  for (std::int64_t stop : {1, 5, 11}) {
+    SCOPED_TRACE(stop);
+    Trainer first(cfg);
+    SerialEvaluator e1(cfg);
+    Recorder r1;
+    r1.stop_after = stop;
+    const TrainResult part = first.run(e1, r1);
+    ASSERT_EQ(part.status, RunStatus::kStopped);
+    ASSERT_EQ(part.next_iteration, stop);
+
+    Trainer second(cfg);  // a fresh process: only (k, θ) carried over
+    second.restore(part.next_iteration, first.theta());
+    SerialEvaluator e2(cfg);
+    Recorder r2;
+    EXPECT_EQ(second.run(e2, r2).status, RunStatus::kCompleted);
+    std::vector<IterationStats> joined = r1.rows;
+    joined.insert(joined.end(), r2.rows.begin(), r2.rows.end());
+    expect_same_rows(rf.rows, joined);
+    EXPECT_EQ(theta_hash(second.theta()), theta_hash(full.theta()));
+  }
+}
+
+// Wraps an evaluator and poisons one return of one iteration.
+struct Poison final : Evaluator {
+  Evaluator& inner;
+  std::int64_t at;
+  double value;
+  Poison(Evaluator& e, std::int64_t k, double v) : inner(e), at(k), value(v) {}
+  void evaluate(const optim::Ask& ask, std::span<const WorkItem> items, const Eigen::VectorXd& theta,
+                std::span<EpisodeOutcome> out) override {
+    inner.evaluate(ask, items, theta, out);
+    for (std::size_t i = 0; i < items.size(); ++i)
+      if (items[i].iteration == at && items[i].sign == Sign::kMinus) out[i].total_reward = value;
+  }
+};
+
+TEST(Trainer, NonFiniteReturnIsAReportedStatusAndThetaStaysFinite) {
+  for (double bad : {std::nan(""), std::numeric_limits<double>::infinity()}) {
+    const auto cfg = small_config();
+    Trainer t(cfg);
+    SerialEvaluator e(cfg);
+    Poison p(e, 4, bad);
+    Recorder r;
+    const TrainResult res = t.run(p, r);
+    EXPECT_EQ(res.status, RunStatus::kDiverged);
+    EXPECT_EQ(res.next_iteration, 4);
+    EXPECT_THAT(res.message, ::testing::HasSubstr("iteration 4"));
+    EXPECT_TRUE(t.theta().allFinite());
+    ASSERT_EQ(r.rows.size(), 5u);  // iterations 0-3 plus the diverged one
+    EXPECT_TRUE(std::isnan(r.rows.back().eval_return));
+  }
+}
+
+TEST(Trainer, OutputVariantChangesOnlyTheReadout) {
+  const auto cfg = small_config({"spsa.variant=output"});
+  Trainer t(cfg);
+  SerialEvaluator e(cfg);
+  Recorder r;
+  t.run(e, r);
+  const auto& wa = t.layout().back();
+  ASSERT_EQ(wa.name, "W_a");
+  EXPECT_EQ(t.theta().head(wa.offset), t.theta_initial().head(wa.offset));
+  EXPECT_NE(t.theta().tail(wa.size()), t.theta_initial().tail(wa.size()));
+}
+
+}  // namespace
+}  // namespace spsarl::train
