@@ -1,0 +1,84 @@
+// Observation standardisation and the partially observable (positions) view.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "spsarl/env/acrobot.hpp"
+#include "spsarl/env/cartpole.hpp"
+#include "spsarl/env/mountain_car.hpp"
+#include "spsarl/env/observation_filter.hpp"
+
+namespace spsarl::env {
+namespace {
+
+TEST(ObservationFilter, ParsesModes) {
+  EXPECT_EQ(parse_observation_mode("full"), ObservationMode::kFull);
+  EXPECT_EQ(parse_observation_mode("positions"), ObservationMode::kPositions);
+  EXPECT_THAT([] { (void)parse_observation_mode("velocity"); },
+              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("'velocity'")));
+}
+
+TEST(ObservationFilter, AcrobotPositionsKeepCosSinOfBothAngles) {
+  const Acrobot env;
+  const ObservationFilter filter(env, ObservationMode::kPositions);
+  EXPECT_EQ(filter.output_dim(), 4);
+  EXPECT_THAT(filter.kept_indices(), ::testing::ElementsAre(0, 1, 2, 3));
+  // Bounds [-1, 1]: mean 0, sd 2 / sqrt(12).
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(filter.mean()[static_cast<std::size_t>(i)], 0.0);
+    EXPECT_DOUBLE_EQ(filter.sd()[static_cast<std::size_t>(i)], 2.0 / std::sqrt(12.0));
+  }
+  const std::array<double, 6> obs = {1.0, -1.0, 0.5, 0.0, 3.0, 4.0};
+  std::array<double, 4> out{};
+  filter.apply(obs, out);
+  const double sd = 2.0 / std::sqrt(12.0);
+  EXPECT_THAT(out, ::testing::ElementsAre(::testing::DoubleEq(1.0 / sd),
+                                          ::testing::DoubleEq(-1.0 / sd),
+                                          ::testing::DoubleEq(0.5 / sd), 0.0));
+}
+
+TEST(ObservationFilter, FullKeepsEverythingAndScalesVelocities) {
+  const Acrobot env;
+  const ObservationFilter filter(env, ObservationMode::kFull);
+  EXPECT_EQ(filter.output_dim(), 6);
+  EXPECT_THAT(filter.kept_indices(), ::testing::ElementsAre(0, 1, 2, 3, 4, 5));
+  const double hi = static_cast<double>(static_cast<float>(9 * std::numbers::pi));
+  EXPECT_DOUBLE_EQ(filter.sd()[5], 2 * hi / std::sqrt(12.0));
+}
+
+TEST(ObservationFilter, MountainCarPositionIsCentredOnItsRange) {
+  const MountainCar env;
+  const ObservationFilter filter(env, ObservationMode::kPositions);
+  ASSERT_EQ(filter.output_dim(), 1);
+  const double lo = static_cast<double>(static_cast<float>(-1.2));
+  const double hi = static_cast<double>(static_cast<float>(0.6));
+  EXPECT_DOUBLE_EQ(filter.mean()[0], (lo + hi) / 2);
+  EXPECT_DOUBLE_EQ(filter.sd()[0], (hi - lo) / std::sqrt(12.0));
+  const std::array<double, 2> obs = {hi, 0.05};
+  std::array<double, 1> out{};
+  filter.apply(obs, out);
+  EXPECT_DOUBLE_EQ(out[0], std::sqrt(3.0));  // an upper bound sits sqrt(3) sd above the mean
+}
+
+TEST(ObservationFilter, InfiniteBoundsPassThrough) {
+  const CartPole env;
+  const ObservationFilter filter(env, ObservationMode::kFull);
+  EXPECT_EQ(filter.mean()[1], 0.0);
+  EXPECT_EQ(filter.sd()[1], 1.0);
+  EXPECT_EQ(filter.mean()[3], 0.0);
+  EXPECT_EQ(filter.sd()[3], 1.0);
+  const ObservationFilter positions(env, ObservationMode::kPositions);
+  EXPECT_THAT(positions.kept_indices(), ::testing::ElementsAre(0, 2));
+  const std::array<double, 4> obs = {1.0, 7.0, 0.1, -3.0};
+  std::array<double, 4> out{};
+  filter.apply(obs, out);
+  EXPECT_EQ(out[1], 7.0);
+  EXPECT_EQ(out[3], -3.0);
+}
+
+}  // namespace
+}  // namespace spsarl::env
