@@ -3,7 +3,6 @@
 #include "spsarl/io/run_log.hpp"
 
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -45,7 +44,9 @@ RunInfo make_info(const std::string& name = "acrobot_stochastic-all-seed3") {
   info.seed = 0xFFFF'FFFF'FFFF'FFF3ULL;  // above 2^63: must survive as uint64
   info.method = "spsa";
   info.variant = "all";
-  info.resolved = {{"env.name", "acrobot"}, {"spsa.a", "0.1"}, {"esn.reservoir", "100"},
+  info.resolved = {{"env.name", "acrobot"},
+                   {"spsa.a", "0.1"},
+                   {"esn.reservoir", "100"},
                    {"a.first_alphabetically", "x"}};
   info.layout = {{"W_s", 0, 4, 6}, {"W_h", 24, 4, 4}, {"W_a", 40, 3, 4}};
   info.theta_initial = Eigen::VectorXd::LinSpaced(52, -1.0, 1.0);
@@ -275,9 +276,9 @@ TEST_F(RunLogTest, ResumeOfMissingFileIsAnError) {
 TEST_F(RunLogTest, ResumeRefusesHdf5FileThatIsNotAnSpsarlLog) {
   if (!have_h5py()) GTEST_SKIP() << "needs /usr/bin/python3 with h5py to make a foreign HDF5 file";
   const fs::path p = dir_ / "foreign.h5";
-  ASSERT_EQ(run_python(dir_, "import h5py, sys\nh5py.File(sys.argv[1], 'w')['x'] = [1, 2]\n",
-                       p.string()),
-            0);
+  ASSERT_EQ(
+      run_python(dir_, "import h5py, sys\nh5py.File(sys.argv[1], 'w')['x'] = [1, 2]\n", p.string()),
+      0);
   try {
     RunLog::open(p, make_info(), OpenMode::kResume);
     FAIL() << "resumed a foreign HDF5 file";
@@ -318,6 +319,18 @@ TEST_F(RunLogTest, MovedLogKeepsWorkingAndClosedLogRefuses) {
   b.close();
   EXPECT_THROW(b.append(make_record(2)), RunLogError);
   EXPECT_EQ(read_run(p).rows.size(), 2u);
+}
+
+TEST_F(RunLogTest, ReadRunWhileTheWriterIsOpenInTheSameProcess) {
+  const fs::path p = dir_ / "run.h5";
+  RunLog log = RunLog::open(p, make_info(), OpenMode::kCreate);
+  for (std::int64_t i = 0; i < 5; ++i) log.append(make_record(i));
+  log.flush();
+  EXPECT_EQ(read_run(p).rows.size(), 5u);
+  log.append(make_record(5));
+  EXPECT_EQ(log.rows(), 6);
+  log.close();
+  EXPECT_EQ(read_run(p).rows.size(), 6u);
 }
 
 /// Opens `p` for reading and resuming; both must fail with RunLogFormatError naming the file
@@ -574,8 +587,7 @@ TEST_F(RunLogTest, MeasuresCostOfFlushedAppend) {
   auto t2 = std::chrono::steady_clock::now();
   const double append_us = std::chrono::duration<double, std::micro>(t1 - t0).count() / kRows;
   const double flushed_us = std::chrono::duration<double, std::micro>(t2 - t1).count() / kRows;
-  std::cout << "  append: " << append_us << " us/row, append+flush: " << flushed_us
-            << " us/row\n";
+  std::cout << "  append: " << append_us << " us/row, append+flush: " << flushed_us << " us/row\n";
   RecordProperty("append_us", std::to_string(append_us));
   RecordProperty("append_flush_us", std::to_string(flushed_us));
   EXPECT_LT(flushed_us, 20'000.0);  // only catches a pathological regression

@@ -2,51 +2,65 @@
 // by tests and tools (read_run). HDF5 itself stays behind the pimpl in src/io/log/: nothing in
 // this header needs the HDF5 headers.
 //
+// clang-format off
 // ## Run log schema, version 1
 //
-// One HDF5 file holds exactly one run. Strings are variable-length UTF-8; integers are
-// little-endian; reals are IEEE float64.
+// One HDF5 file holds exactly one run. Strings are variable-length UTF-8, integers
+// little-endian, reals IEEE float64. `<name>` is RunInfo::name, e.g. `acrobot_stochastic-all-seed3`.
 //
-// | path                                   | kind        | type         | content |
-// | -------------------------------------- | ----------- | ------------ | ------- |
-// | `/` attr `spsarl_schema_version`       | attribute   | int64        | `1` |
-// | `/` attr `spsarl_version`              | attribute   | string       | version of the spsarl that created the file |
-// | `/runs/<name>`                         | group       |              | the run; `<name>` e.g. `acrobot_stochastic-all-seed3` |
-// | `/runs/<name>` attrs `name`, `config_toml`, `config_hash`, `spsarl_version`, `method`, `variant` | attributes | string | RunInfo fields (`variant` may be empty) |
-// | `/runs/<name>` attr `seed`             | attribute   | uint64       | RunInfo::seed |
-// | `/runs/<name>` attr `status`           | attribute   | string       | `running` (at creation), `completed`, `diverged`, `failed`, `interrupted` |
-// | `/runs/<name>` attr `status_message`   | attribute   | string       | free text, empty at creation |
-// | `/runs/<name>` attr `status_iteration` | attribute   | int64        | iteration the status refers to, `-1` at creation |
-// | `/runs/<name>` other attrs             | attributes  | string or float64 | extras from `set_attribute` (e.g. wire byte counts) |
-// | `/runs/<name>/config`                  | group       |              | one string attribute per resolved config key (creation order tracked) |
-// | `/runs/<name>/theta_layout/names`      | dataset [B] | string       | block names, θ order (`W_s`, `W_h`, `W_a`) |
-// | `/runs/<name>/theta_layout/offsets`    | dataset [B] | int64        | first index of each block in θ |
-// | `/runs/<name>/theta_layout/rows`, `cols` | datasets [B] | int64      | block shape; a block is stored column-major |
-// | `/runs/<name>/theta_initial`           | dataset [n] | float64      | θ before the first iteration |
-// | `/runs/<name>/theta_final`             | dataset [n] | float64      | θ at the end (absent until written) |
-// | `/runs/<name>/iterations/<field>`      | dataset [rows], unlimited, chunks of 256 | see below | one row per iteration |
-// | `/runs/<name>/<vector>`                | dataset [m] | float64      | extras from `write_vector` (e.g. per-rank byte counts) |
+// | path | kind | type | content |
+// | --- | --- | --- | --- |
+// | `/` @`spsarl_schema_version` | attribute | int64 | `1` |
+// | `/` @`spsarl_version` | attribute | string | version of the spsarl that created the file |
+// | `/runs/<name>` | group | | the run (exactly one per file) |
+// | `/runs/<name>` @`name`, @`config_toml`, @`config_hash`, @`spsarl_version`, @`method`, @`variant` | attributes | string | RunInfo fields; `variant` may be empty |
+// | `/runs/<name>` @`seed` | attribute | uint64 | RunInfo::seed |
+// | `/runs/<name>` @`status` | attribute | string | `running` at creation, then `completed`, `diverged`, `failed` or `interrupted` |
+// | `/runs/<name>` @`status_message` | attribute | string | free text, empty at creation |
+// | `/runs/<name>` @`status_iteration` | attribute | int64 | iteration the status refers to, `-1` at creation |
+// | `/runs/<name>` @*other* | attribute | string or float64 | extras from `set_attribute` (e.g. wire byte counts) |
+// | `/runs/<name>/config` @*key* | attributes | string | one per resolved config key, creation order tracked |
+// | `/runs/<name>/theta_layout/names` | dataset [B] | string | block names in θ order (`W_s`, `W_h`, `W_a`) |
+// | `/runs/<name>/theta_layout/offsets` | dataset [B] | int64 | first index of each block in θ |
+// | `/runs/<name>/theta_layout/rows`, `.../cols` | dataset [B] | int64 | block shape; blocks are column-major |
+// | `/runs/<name>/theta_initial` | dataset [n] | float64 | θ before the first iteration |
+// | `/runs/<name>/theta_final` | dataset [n] | float64 | θ at the end; absent until written |
+// | `/runs/<name>/iterations/<field>` | dataset [rows], max unlimited, chunks of 256 | see below | one row per iteration |
+// | `/runs/<name>/<vector>` | dataset [m] | float64 | extras from `write_vector` (e.g. per-rank byte counts) |
 //
-// Iteration fields: `iteration` int64, `l_k` float64 (step size a_k), `c_k` float64
-// (perturbation size), `f_plus` / `f_minus` float64 (F(θ±c_kΔ) mean over directions and
-// episodes), `eval_return` float64, `eval_steps` int64, `episode_steps` int64 (all environment
-// steps of the iteration), `wall_time` float64 (seconds since run start), `active_block` int32
-// (`-1` = all blocks), `gradient_norm` float64. All iteration datasets have the same length.
+// Iteration fields (all the same length):
 //
-// Crash safety: the file is written with the default (earliest) HDF5 file format and the
-// metadata cache never evicts, so HDF5 writes metadata to the file only inside flush()
-// (and close). After a kill -9 the file therefore holds exactly the state of the last
-// completed flush(): it opens in h5py (`h5py.File(p, "r")`, no SWMR flag, no h5clear) and
-// unflushed rows are lost. SWMR mode was rejected because a SWMR file whose writer died stays
-// marked "open for write" and plain h5py refuses it until `h5clear -s`. Not covered: power loss
-// (flush() does not fsync) and a kill during flush() itself. While a writer has the file open,
-// HDF5 1.10 holds a file lock; a live reader needs HDF5_USE_FILE_LOCKING=FALSE.
+// | field | type | meaning |
+// | --- | --- | --- |
+// | `iteration` | int64 | iteration index k |
+// | `l_k` | float64 | step size (gain) of iteration k |
+// | `c_k` | float64 | perturbation size of iteration k |
+// | `f_plus`, `f_minus` | float64 | F(θ ± c_k Δ), mean over directions and episodes |
+// | `eval_return` | float64 | evaluation return |
+// | `eval_steps` | int64 | environment steps of the evaluation |
+// | `episode_steps` | int64 | all environment steps of the iteration |
+// | `wall_time` | float64 | seconds since run start |
+// | `active_block` | int32 | index of the block perturbed, `-1` = all |
+// | `gradient_norm` | float64 | norm of the gradient estimate |
+//
+// ### Crash safety
+//
+// Files use HDF5's default (earliest) file format, and the writer's metadata cache never evicts,
+// so HDF5 writes metadata only inside flush() and close(). After a kill -9 the file holds the
+// state of the last completed flush(): read_run and plain `h5py.File(p, "r")` open it (no SWMR
+// flag, no h5clear), and rows appended after that flush are lost. Measured (/tmp on local disk,
+// shared 2-core machine): append ≈ 20 µs/row; append + flush ≈ 60-100 µs/row for the first few
+// thousand rows, rising to ≈ 120-240 µs/row at 20k-100k rows (the same with HDF5's default
+// cache: the growth is HDF5's, not the disabled eviction's; peak RSS 25 MB at 100k rows).
+// SWMR (libver latest + H5F_ACC_SWMR_WRITE) was rejected: a SWMR file whose writer died stays
+// marked "open for write", and plain h5py refuses to open it until `h5clear -s`; SWMR writers
+// also may not add attributes or datasets (status, theta_final). Not covered: power loss
+// (flush() does not fsync) and a kill in the middle of flush() itself. While a writer has the
+// file open, HDF5 1.10 holds a file lock: a live reader needs HDF5_USE_FILE_LOCKING=FALSE.
+// clang-format on
 #pragma once
 
-#include "spsarl/optim/blocks.hpp"
-
 #include <Eigen/Core>
-
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -57,6 +71,8 @@
 #include <string_view>
 #include <utility>
 #include <vector>
+
+#include "spsarl/optim/blocks.hpp"
 
 namespace spsarl::io {
 
@@ -177,9 +193,9 @@ struct RunContents {
   std::string status;
   std::string status_message;
   std::int64_t status_iteration = -1;
-  std::map<std::string, std::string> text_attributes;        ///< set_attribute(key, string)
-  std::map<std::string, double> number_attributes;           ///< set_attribute(key, double)
-  std::map<std::string, std::vector<double>> vectors;        ///< write_vector
+  std::map<std::string, std::string> text_attributes;  ///< set_attribute(key, string)
+  std::map<std::string, double> number_attributes;     ///< set_attribute(key, double)
+  std::map<std::string, std::vector<double>> vectors;  ///< write_vector
 };
 
 /// Reads the single run of the log at `path` (there is exactly one /runs/<name> per file).

@@ -30,7 +30,8 @@ std::string hdf5_error_text() {
   if (entries.empty()) return {};
   // The outermost entry is the API call, the innermost usually carries errno or the reason
   // ("file signature not found", "truncated file"); the middle is HDF5's internal call chain.
-  std::string text = entries.size() == 1 ? entries.front() : entries.front() + "; " + entries.back();
+  std::string text =
+      entries.size() == 1 ? entries.front() : entries.front() + "; " + entries.back();
   // Some entries (sec2 write failures) embed ctime() output with its newline.
   std::replace(text.begin(), text.end(), '\n', ' ');
   return text;
@@ -40,14 +41,30 @@ bool Handle::reset() noexcept {
   if (id_ < 0) return true;
   herr_t status = 0;
   switch (H5Iget_type(id_)) {
-    case H5I_FILE: status = H5Fclose(id_); break;
-    case H5I_GROUP: status = H5Gclose(id_); break;
-    case H5I_DATASET: status = H5Dclose(id_); break;
-    case H5I_DATASPACE: status = H5Sclose(id_); break;
-    case H5I_DATATYPE: status = H5Tclose(id_); break;
-    case H5I_ATTR: status = H5Aclose(id_); break;
-    case H5I_GENPROP_LST: status = H5Pclose(id_); break;
-    default: status = H5Idec_ref(id_); break;
+    case H5I_FILE:
+      status = H5Fclose(id_);
+      break;
+    case H5I_GROUP:
+      status = H5Gclose(id_);
+      break;
+    case H5I_DATASET:
+      status = H5Dclose(id_);
+      break;
+    case H5I_DATASPACE:
+      status = H5Sclose(id_);
+      break;
+    case H5I_DATATYPE:
+      status = H5Tclose(id_);
+      break;
+    case H5I_ATTR:
+      status = H5Aclose(id_);
+      break;
+    case H5I_GENPROP_LST:
+      status = H5Pclose(id_);
+      break;
+    default:
+      status = H5Idec_ref(id_);
+      break;
   }
   id_ = H5I_INVALID_HID;
   return status >= 0;
@@ -88,9 +105,9 @@ void write_attribute(hid_t obj, const std::string& name, hid_t file_type, hid_t 
     check(H5Adelete(obj, name.c_str()), path, "cannot replace attribute '" + name + "'");
   }
   Handle space = checked(H5Screate(H5S_SCALAR), path, "cannot create dataspace");
-  Handle attr = checked(H5Acreate2(obj, name.c_str(), file_type, space.get(), H5P_DEFAULT,
-                                   H5P_DEFAULT),
-                        path, "cannot create attribute '" + name + "'");
+  Handle attr =
+      checked(H5Acreate2(obj, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT), path,
+              "cannot create attribute '" + name + "'");
   check(H5Awrite(attr.get(), mem_type, value), path, "cannot write attribute '" + name + "'");
 }
 
@@ -135,8 +152,7 @@ void write_double_attribute(hid_t obj, const std::string& name, double value,
   write_attribute(obj, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value, path);
 }
 
-H5T_class_t attribute_class(hid_t obj, const std::string& name,
-                            const std::filesystem::path& path) {
+H5T_class_t attribute_class(hid_t obj, const std::string& name, const std::filesystem::path& path) {
   Handle attr = open_attribute(obj, name, path);
   Handle t = checked(H5Aget_type(attr.get()), path, "cannot read type of attribute '" + name + "'");
   return H5Tget_class(t.get());
@@ -145,7 +161,8 @@ H5T_class_t attribute_class(hid_t obj, const std::string& name,
 std::string read_string_attribute(hid_t obj, const std::string& name,
                                   const std::filesystem::path& path) {
   Handle attr = open_attribute(obj, name, path);
-  Handle ft = checked(H5Aget_type(attr.get()), path, "cannot read type of attribute '" + name + "'");
+  Handle ft =
+      checked(H5Aget_type(attr.get()), path, "cannot read type of attribute '" + name + "'");
   if (H5Tget_class(ft.get()) != H5T_STRING) {
     throw RunLogFormatError(path, "attribute '" + name + "' is not a string");
   }
@@ -200,13 +217,12 @@ std::vector<std::string> attribute_names(hid_t obj, const std::filesystem::path&
   hsize_t idx = 0;
   // Creation order is only available where the creator tracked it (the config group does);
   // elsewhere fall back to name order.
-  if (H5Aiterate2(obj, H5_INDEX_CRT_ORDER, H5_ITER_INC, &idx, collect_attribute_name, &names) <
-      0) {
+  if (H5Aiterate2(obj, H5_INDEX_CRT_ORDER, H5_ITER_INC, &idx, collect_attribute_name, &names) < 0) {
     H5Eclear2(H5E_DEFAULT);
     names.clear();
     idx = 0;
-    check(H5Aiterate2(obj, H5_INDEX_NAME, H5_ITER_INC, &idx, collect_attribute_name, &names),
-          path, "cannot list attributes");
+    check(H5Aiterate2(obj, H5_INDEX_NAME, H5_ITER_INC, &idx, collect_attribute_name, &names), path,
+          "cannot list attributes");
   }
   return names;
 }
@@ -220,8 +236,7 @@ std::vector<std::string> link_names(hid_t group, const std::filesystem::path& pa
 }
 
 namespace {
-void remove_link_if_present(hid_t loc, const std::string& name,
-                            const std::filesystem::path& path) {
+void remove_link_if_present(hid_t loc, const std::string& name, const std::filesystem::path& path) {
   if (has_link(loc, name, path)) {
     check(H5Ldelete(loc, name.c_str(), H5P_DEFAULT), path, "cannot replace '" + name + "'");
   }
@@ -253,9 +268,9 @@ void write_fixed_dataset(hid_t loc, const std::string& name, hid_t mem_type, hid
   remove_link_if_present(loc, name, path);
   hsize_t dims[1] = {n};
   Handle space = checked(H5Screate_simple(1, dims, nullptr), path, "cannot create dataspace");
-  Handle ds = checked(H5Dcreate2(loc, name.c_str(), file_type, space.get(), H5P_DEFAULT,
-                                 H5P_DEFAULT, H5P_DEFAULT),
-                      path, "cannot create dataset '" + name + "'");
+  Handle ds = checked(
+      H5Dcreate2(loc, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+      path, "cannot create dataset '" + name + "'");
   if (n > 0) {
     check(H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), path,
           "cannot write dataset '" + name + "'");

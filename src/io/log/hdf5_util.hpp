@@ -3,8 +3,6 @@
 // HDF5's own innermost error text appended instead of HDF5's stack dump on stderr.
 #pragma once
 
-#include "spsarl/io/run_log.hpp"
-
 #include <hdf5.h>
 
 #include <cstdint>
@@ -14,6 +12,8 @@
 #include <string_view>
 #include <utility>
 #include <vector>
+
+#include "spsarl/io/run_log.hpp"
 
 namespace spsarl::io::detail {
 

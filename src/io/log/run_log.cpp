@@ -1,13 +1,13 @@
 // RunLog (the writer) and read_run (the reader) of the schema documented in run_log.hpp.
 #include "spsarl/io/run_log.hpp"
 
-#include "hdf5_util.hpp"
-#include "spsarl/version.hpp"
-
 #include <algorithm>
 #include <array>
 #include <system_error>
 #include <variant>
+
+#include "hdf5_util.hpp"
+#include "spsarl/version.hpp"
 
 namespace spsarl::io {
 
@@ -67,8 +67,8 @@ struct MemberType<T IterationRecord::*> {
 
 // Attribute names of /runs/<name> that the schema owns; set_attribute may not overwrite them.
 const std::array<const char*, 10> kRunAttributes = {
-    "name",   "config_toml", "config_hash",    "spsarl_version",  "seed",
-    "method", "variant",     "status",         "status_message",  "status_iteration"};
+    "name",   "config_toml", "config_hash", "spsarl_version", "seed",
+    "method", "variant",     "status",      "status_message", "status_iteration"};
 // Link names of /runs/<name> that the schema owns; write_vector may not replace them.
 const std::array<const char*, 5> kRunLinks = {"iterations", "config", "theta_layout",
                                               "theta_initial", "theta_final"};
@@ -113,8 +113,9 @@ Handle open_file(const std::filesystem::path& path, bool writer) {
   hid_t id = H5Fopen(path.c_str(), writer ? H5F_ACC_RDWR : H5F_ACC_RDONLY, fapl.get());
   if (id < 0) {
     if (is_hdf5 < 0) fail(path, "cannot open file");
-    fail<RunLogFormatError>(path, "cannot open file: damaged or truncated HDF5 file, or locked by "
-                                  "another process");
+    fail<RunLogFormatError>(path,
+                            "cannot open file: damaged or truncated HDF5 file, or locked by "
+                            "another process");
   }
   return Handle(id);
 }
@@ -134,8 +135,8 @@ std::string single_run_name(hid_t file, const std::filesystem::path& path) {
   Handle runs = checked(H5Gopen2(file, "runs", H5P_DEFAULT), path, "cannot open /runs");
   std::vector<std::string> names = detail::link_names(runs.get(), path);
   if (names.size() != 1) {
-    throw RunLogFormatError(path, "expected exactly one run under /runs, found " +
-                                      std::to_string(names.size()));
+    throw RunLogFormatError(
+        path, "expected exactly one run under /runs, found " + std::to_string(names.size()));
   }
   return names.front();
 }
@@ -245,8 +246,8 @@ void detail::RunLogImpl::create_layout(const RunInfo& info) {
 }
 
 void detail::RunLogImpl::open_datasets() {
-  iterations = checked(H5Gopen2(run.get(), "iterations", H5P_DEFAULT), path,
-                       "cannot open group iterations");
+  iterations =
+      checked(H5Gopen2(run.get(), "iterations", H5P_DEFAULT), path, "cannot open group iterations");
   std::int64_t n = -1;
   bool uneven = false;
   for (std::size_t i = 0; i < kFields.size(); ++i) {
@@ -345,8 +346,8 @@ void RunLog::append(const IterationRecord& r) {
         [&](auto member) {
           using T = typename MemberType<decltype(member)>::type;
           const T value = r.*member;
-          check(H5Dwrite(ds, native_type<T>(), mem.get(), space.get(), H5P_DEFAULT, &value),
-                m.path, std::string("cannot write iterations/") + kFields[i].name);
+          check(H5Dwrite(ds, native_type<T>(), mem.get(), space.get(), H5P_DEFAULT, &value), m.path,
+                std::string("cannot write iterations/") + kFields[i].name);
         },
         kFields[i].member);
   }
@@ -371,8 +372,7 @@ void RunLog::truncate(std::int64_t n_rows) {
   flush();
 }
 
-void RunLog::set_status(std::string_view status, std::string_view message,
-                        std::int64_t iteration) {
+void RunLog::set_status(std::string_view status, std::string_view message, std::int64_t iteration) {
   detail::RunLogImpl& m = live(impl_);
   if (!contains(kStatuses, status)) {
     throw RunLogError(m.path, "unknown status '" + std::string(status) +
@@ -469,8 +469,8 @@ RunContents read_run(const std::filesystem::path& path) {
     }
   }
   {
-    Handle layout = checked(H5Gopen2(r, "theta_layout", H5P_DEFAULT), path,
-                            "cannot open group theta_layout");
+    Handle layout =
+        checked(H5Gopen2(r, "theta_layout", H5P_DEFAULT), path, "cannot open group theta_layout");
     hid_t l = layout.get();
     auto names = detail::read_string_dataset(l, "names", path);
     auto offsets = detail::read_int64_dataset(l, "offsets", path);
@@ -485,20 +485,20 @@ RunContents read_run(const std::filesystem::path& path) {
     }
   }
   auto to_vector = [](const std::vector<double>& v) {
-    return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(),
-                                                             static_cast<Eigen::Index>(v.size())));
+    return Eigen::VectorXd(
+        Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
   };
   info.theta_initial = to_vector(detail::read_double_dataset(r, "theta_initial", path));
   if (detail::has_link(r, "theta_final", path)) {
     out.theta_final = to_vector(detail::read_double_dataset(r, "theta_final", path));
   }
 
-  Handle iterations = checked(H5Gopen2(r, "iterations", H5P_DEFAULT), path,
-                              "cannot open group iterations");
+  Handle iterations =
+      checked(H5Gopen2(r, "iterations", H5P_DEFAULT), path, "cannot open group iterations");
   std::size_t n = 0;
   bool first = true;
-  std::vector<std::variant<std::vector<std::int64_t>, std::vector<double>,
-                           std::vector<std::int32_t>>>
+  std::vector<
+      std::variant<std::vector<std::int64_t>, std::vector<double>, std::vector<std::int32_t>>>
       columns;
   for (const Field& field : kFields) {
     std::visit(
