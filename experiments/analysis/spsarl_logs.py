@@ -20,6 +20,10 @@ from typing import Callable, Iterable, Optional
 
 import numpy as np
 
+# Read-only access: do not take HDF5's file lock, so logs of runs still being written (the
+# trainer holds a lock while it has the file open) can be read; an explicit setting wins.
+os.environ.setdefault("HDF5_USE_FILE_LOCKING", "FALSE")
+
 try:
     import h5py
 except ImportError as e:  # pragma: no cover - environment problem, not a log problem
@@ -151,7 +155,8 @@ def load_run(path: str) -> Run:
     try:
         f = h5py.File(path, "r")
     except OSError as e:
-        raise LogError(path, f"not an HDF5 file or damaged ({e})") from None
+        hint = " (a writer holds the file lock: set HDF5_USE_FILE_LOCKING=FALSE)" if "lock" in str(e) else ""
+        raise LogError(path, f"not an HDF5 file or damaged ({e}){hint}") from None
     try:
         with f:
             return _read(path, f)
