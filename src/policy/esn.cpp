@@ -18,8 +18,6 @@ namespace {
 // Rows of the float matrices are padded to this many entries so that every coefficient-wise
 // loop runs in whole packets (SSE: 4 floats; AVX: 8) and tanh never takes Eigen's scalar tail.
 constexpr Eigen::Index kPad = 8;
-// Partial sums of W_a h (breaks the dependency chain of a 40-long accumulation).
-constexpr Eigen::Index kReadoutLanes = 4;
 
 Eigen::Index round_up(Eigen::Index n, Eigen::Index m) { return (n + m - 1) / m * m; }
 
@@ -48,6 +46,48 @@ void fill_sparse(Eigen::MatrixXd& m, int nnz, rng::Stream& stream) {
     for (std::size_t t = 0; t < static_cast<std::size_t>(nnz); ++t) {
       m(r, idx[t]) = stream.uniform(-0.5, 0.5);
     }
+  }
+}
+
+// The step kernels. Plain loops over padded float rows with a fixed summation order: GCC
+// vectorises the inner loops (4 floats per SSE register), and __restrict spares it the alias
+// checks. Dynamic-size Eigen expressions on these short vectors cost more in loop set-up than
+// in arithmetic (measured: policy_bench, alternative C).
+void input_pre(const float* __restrict w_s, std::span<const double> input, std::size_t n_hp,
+               float* __restrict pre) {
+  const auto s0 = static_cast<float>(input[0]);
+  for (std::size_t i = 0; i < n_hp; ++i) pre[i] = w_s[i] * s0;
+  for (std::size_t j = 1; j < input.size(); ++j) {
+    const float sj = static_cast<float>(input[j]);
+    const float* __restrict col = w_s + j * n_hp;
+    for (std::size_t i = 0; i < n_hp; ++i) pre[i] = pre[i] + col[i] * sj;
+  }
+}
+
+// Four columns per pass keep `pre` in registers for four products.
+void recurrent_pre(const float* __restrict w_h, const float* __restrict h, std::size_t n_hp,
+                   std::size_t n_cols, float* __restrict pre) {
+  for (std::size_t j = 0; j < n_cols; j += 4) {
+    const float* __restrict c0 = w_h + j * n_hp;
+    const float* __restrict c1 = c0 + n_hp;
+    const float* __restrict c2 = c1 + n_hp;
+    const float* __restrict c3 = c2 + n_hp;
+    const float h0 = h[j], h1 = h[j + 1], h2 = h[j + 2], h3 = h[j + 3];
+    for (std::size_t i = 0; i < n_hp; ++i) pre[i] = pre[i] + c0[i] * h0 + c1[i] * h1 + c2[i] * h2 + c3[i] * h3;
+  }
+}
+
+// W_a is stored row-major (one padded row per output), so each output is a dot product; eight
+// partial sums (two SSE registers) are added in a fixed order at the end.
+void readout(const float* __restrict w_a, const float* __restrict h, std::size_t n_out,
+             std::size_t n_hp, float* __restrict y) {
+  for (std::size_t o = 0; o < n_out; ++o) {
+    const float* __restrict row = w_a + o * n_hp;
+    float acc[kPad] = {};
+    for (std::size_t j = 0; j < n_hp; j += kPad) {
+      for (std::size_t k = 0; k < kPad; ++k) acc[k] = acc[k] + row[j + k] * h[j + k];
+    }
+    y[o] = ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
   }
 }
 
@@ -157,15 +197,15 @@ Esn::Esn(const EsnConfig& config)
   n_h_ = static_cast<std::size_t>(config.reservoir_size);
   n_out_ = static_cast<std::size_t>(config.n_outputs);
   n_hp_ = round_up(config.reservoir_size, kPad);
-  n_op_ = round_up(config.n_outputs, 4);
+  n_op_ = config.n_outputs;
   leak_ = static_cast<float>(config.leaking_rate);
   keep_ = static_cast<float>(1.0 - config.leaking_rate);
   w_s_ = Eigen::MatrixXf::Zero(n_hp_, config.n_inputs);
   w_h_ = Eigen::MatrixXf::Zero(n_hp_, n_hp_);
-  w_a_ = Eigen::MatrixXf::Zero(n_op_, n_hp_);
+  w_a_ = RowMatrixXf::Zero(n_op_, n_hp_);
   h_ = Eigen::ArrayXf::Zero(n_hp_);
   pre_ = Eigen::ArrayXf::Zero(n_hp_);
-  acc_ = Eigen::ArrayXXf::Zero(n_op_, kReadoutLanes);
+  y_ = Eigen::ArrayXf::Zero(n_op_);
   h_out_ = Eigen::VectorXd::Zero(config.reservoir_size);
   y_out_ = Eigen::VectorXd::Zero(config.n_outputs);
 }
@@ -209,30 +249,18 @@ std::span<const double> Esn::step(std::span<const double> input) {
     throw std::invalid_argument("Esn::step: input has " + std::to_string(input.size()) +
                                 " entries, the ESN expects " + std::to_string(n_in_));
   }
-  const Eigen::Index n_hp = n_hp_;
-  using Col = Eigen::Map<const Eigen::ArrayXf, Eigen::Aligned16>;
-  // pre = W_s s_t + W_h h_{t-1}, accumulated column by column. Each Eigen expression below is
-  // one fused coefficient-wise loop over whole packets (no temporaries, no allocation), and the
-  // four-column blocking keeps `pre` in registers for four products at a time.
-  const auto n_in = static_cast<Eigen::Index>(n_in_);
-  pre_ = Col(w_s_.col(0).data(), n_hp) * static_cast<float>(input[0]);
-  for (Eigen::Index j = 1; j < n_in; ++j) pre_ += Col(w_s_.col(j).data(), n_hp) * static_cast<float>(input[static_cast<std::size_t>(j)]);
-  const Eigen::Index n_hcols = round_up(static_cast<Eigen::Index>(n_h_), 4);  // padding columns are zero
-  for (Eigen::Index j = 0; j < n_hcols; j += 4) {
-    pre_ = pre_ + Col(w_h_.col(j).data(), n_hp) * h_[j] + Col(w_h_.col(j + 1).data(), n_hp) * h_[j + 1] +
-           Col(w_h_.col(j + 2).data(), n_hp) * h_[j + 2] + Col(w_h_.col(j + 3).data(), n_hp) * h_[j + 3];
-  }
-  // Eq. (3): the leaky update; tanh is Eigen's vectorised float approximation.
+  const auto n_hp = static_cast<std::size_t>(n_hp_);
+  const std::size_t n_hcols = static_cast<std::size_t>(round_up(static_cast<Eigen::Index>(n_h_), 4));
+  // pre = W_s s_t + W_h h_{t-1} (eq. (3)).
+  input_pre(w_s_.data(), input, n_hp, pre_.data());
+  recurrent_pre(w_h_.data(), h_.data(), n_hp, n_hcols, pre_.data());
+  // Eq. (3): the leaky update; tanh is Eigen's vectorised float approximation (one fused loop).
   h_ = keep_ * h_ + leak_ * pre_.tanh();
-  // Eq. (4): y = W_a h with kReadoutLanes independent partial sums, added in a fixed order.
-  const Eigen::Index n_op = n_op_;
-  for (Eigen::Index k = 0; k < kReadoutLanes; ++k) acc_.col(k) = Col(w_a_.col(k).data(), n_op) * h_[k];
-  for (Eigen::Index j = kReadoutLanes; j < n_hcols; j += kReadoutLanes) {
-    for (Eigen::Index k = 0; k < kReadoutLanes; ++k) acc_.col(k) += Col(w_a_.col(j + k).data(), n_op) * h_[j + k];
-  }
+  // Eq. (4): y = W_a h.
+  readout(w_a_.data(), h_.data(), n_out_, n_hp, y_.data());
   const auto n_h = static_cast<Eigen::Index>(n_h_), n_out = static_cast<Eigen::Index>(n_out_);
   h_out_ = h_.head(n_h).cast<double>().matrix();
-  y_out_ = ((acc_.col(0) + acc_.col(1)) + (acc_.col(2) + acc_.col(3))).head(n_out).cast<double>().matrix();
+  y_out_ = y_.head(n_out).cast<double>().matrix();
   return {y_out_.data(), n_out_};
 }
 

@@ -55,17 +55,21 @@ void scale_to_spectral_radius(Eigen::Ref<Eigen::MatrixXd> m, double target);
 
 /// One ESN (eqs. (3)-(4)): h_t = (1-β) h_{t-1} + β tanh(W_h h_{t-1} + W_s s_t), y_t = W_a h_t.
 ///
-/// Implementation choice (measured in experiments/benchmarks/policy_bench.cpp): the weights and
-/// the state are stored in float, padded to multiples of 8 rows with zero weights, the mat-vec
-/// products are hand-blocked coefficient-wise Eigen expressions and tanh is Eigen's vectorised
-/// float rational approximation (Packet4f on the portable SSE2 build). A step of the 40-unit
-/// network costs about a fifth of the naive double version (most of which is scalar std::tanh).
-/// Accuracy against the double reference (esn_reference.hpp): the tanh approximation is within
-/// ~2e-7 absolute of std::tanh; with the weights rounded to float the state stays within ~1e-6
-/// over thousands of steps (the leaky tanh reservoir is contracting, so errors do not grow).
-/// The float path is deterministic: the same binary and input give the same bits (no threads, a
-/// fixed summation order, -ffp-contract=off). SPSARL_NATIVE changes the vector width and hence
-/// the last bits.
+/// Implementation choice (measured in experiments/benchmarks/policy_bench.cpp, 40 units, portable
+/// SSE2 build): the weights and the state are stored in float, rows padded to a multiple of 8
+/// with zero weights; W_s s + W_h h are plain loops that GCC vectorises (4 columns per pass),
+/// tanh is Eigen's vectorised float rational approximation (`.array().tanh()`, Packet4f), and
+/// y = W_a h uses a row-major W_a with 8 partial sums per output. This is about 4.8x faster than
+/// the naive double step (scalar std::tanh dominates that one), 2.1x faster than double storage
+/// with a vectorised double rational tanh, and 1.15x faster than float with Eigen's general
+/// mat-vec products (whose set-up costs show at this size).
+/// Accuracy against the double reference (esn_reference.hpp, tests/policy/esn_test.cpp): the
+/// state stays within 2e-7 and the output within 4e-7 (readout weights of order 1) over 5000
+/// steps, since the float rounding of θ (relative 6e-8) and of tanh (absolute ~1e-7) do not
+/// accumulate in a contracting leaky reservoir; the tests allow 1e-5. A greedy head can flip
+/// only on outputs tied to that precision.
+/// Deterministic: the same binary and input give the same bits (no threads, a fixed summation
+/// order, -ffp-contract=off). SPSARL_NATIVE changes the vector width and hence the last bits.
 class Esn {
  public:
   /// Allocates all storage; θ is zero until set_theta.
@@ -95,15 +99,16 @@ class Esn {
  private:
   EsnConfig config_;
   std::size_t n_in_, n_h_, n_out_;
-  Eigen::Index n_hp_, n_op_;  // padded to multiples of the packet size
+  Eigen::Index n_hp_, n_op_;  // n_h padded to a multiple of 8; n_out
   Eigen::Index theta_size_;
   float leak_, keep_;         // β and 1 - β
   Eigen::MatrixXf w_s_;       // n_hp × n_in, padding rows zero
   Eigen::MatrixXf w_h_;       // n_hp × n_hp, padding rows and columns zero
-  Eigen::MatrixXf w_a_;       // n_op × n_hp, padding zero
+  using RowMatrixXf = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  RowMatrixXf w_a_;           // n_out × n_hp row-major (a dot product per output), padding zero
   Eigen::ArrayXf h_;          // n_hp, padding stays zero because tanh(0) = 0
   Eigen::ArrayXf pre_;        // n_hp pre-activation
-  Eigen::ArrayXXf acc_;       // n_op × 4 partial sums of W_a h
+  Eigen::ArrayXf y_;          // n_out
   Eigen::VectorXd h_out_;     // h_t in double (what state() returns)
   Eigen::VectorXd y_out_;     // y_t in double (what step() returns)
 };
