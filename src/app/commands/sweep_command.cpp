@@ -74,9 +74,14 @@ int run_sweep(const SweepOptions& o, dist::Communicator* world) {
   int worst = kExitOk;
   for (std::size_t i = static_cast<std::size_t>(group); i < runs.size(); i += static_cast<std::size_t>(n_groups)) {
     const SweepRun& r = runs[i];
-    TrainOptions t{.config = r.config, .sets = o.sets, .out = r.out, .overwrite = o.overwrite, .quiet = true};
+    TrainOptions t;
+    t.config = r.config;
+    t.sets = o.sets;
     if (!r.variant.empty()) t.variant = r.variant;
     t.seed = r.seed;
+    t.out = r.out;
+    t.overwrite = o.overwrite;
+    t.quiet = true;
     const int rc = run_train(t, group_comm ? &*group_comm : nullptr);
     const bool group_root = !group_comm || group_comm->rank() == 0;
     if (group_root && !o.quiet)
