@@ -2,6 +2,7 @@
 #include "spsarl/policy/head.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -64,13 +65,22 @@ void softmax_probabilities(std::span<const double> y, std::span<double> probabil
 
 int softmax_action(std::span<const double> y, rng::Stream& stream) noexcept {
   const double m = *std::max_element(y.begin(), y.end());
+  // The weights are kept on the stack for the usual few actions (one exp each); longer outputs
+  // recompute them in the second pass. Both paths give the same bits.
+  constexpr std::size_t kStack = 16;
+  std::array<double, kStack> w{};
+  const bool cached = y.size() <= kStack;
   double sum = 0.0;
-  for (const double v : y) sum += std::exp(v - m);
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    const double e = std::exp(y[i] - m);
+    if (cached) w[i] = e;
+    sum += e;
+  }
   // Inverse CDF on the unnormalised weights, which avoids n divisions.
   const double target = stream.uniform() * sum;
   double cumulative = 0.0;
   for (std::size_t i = 0; i < y.size(); ++i) {
-    cumulative += std::exp(y[i] - m);
+    cumulative += cached ? w[i] : std::exp(y[i] - m);
     if (target < cumulative) return static_cast<int>(i);
   }
   // Only reachable through rounding (target within an ulp of sum): take the last action with a

@@ -77,6 +77,24 @@ TEST(Head, SoftmaxMatchesDistributionChiSquare) {
   EXPECT_LT(chi2, 13.82);
 }
 
+TEST(Head, SoftmaxLongOutputs) {
+  // More actions than the stack cache: the recomputing path samples the same distribution.
+  std::array<double, 20> y{};
+  for (std::size_t i = 0; i < y.size(); ++i) y[i] = 0.1 * static_cast<double>(i);
+  std::array<double, 20> p{};
+  softmax_probabilities(y, p);
+  constexpr int kSamples = 200000;
+  std::array<int, 20> counts{};
+  rng::Stream s = test_stream(31);
+  for (int i = 0; i < kSamples; ++i) ++counts[static_cast<std::size_t>(softmax_action(y, s))];
+  double chi2 = 0.0;
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    const double expected = kSamples * p[i];
+    chi2 += (counts[i] - expected) * (counts[i] - expected) / expected;
+  }
+  EXPECT_LT(chi2, 43.82);  // 19 degrees of freedom, p = 0.001
+}
+
 TEST(Head, SoftplusStable) {
   EXPECT_NEAR(softplus(0.0), std::log(2.0), 1e-15);
   EXPECT_DOUBLE_EQ(softplus(1000.0), 1000.0);

@@ -32,7 +32,7 @@ void check_head_env(HeadKind kind, const env::Env& env);
 void softmax_probabilities(std::span<const double> y, std::span<double> probabilities) noexcept;
 
 /// A sample of softmax(y), by inverting the cumulative distribution at one stream.uniform().
-/// Needs no buffer: the exponentials are recomputed in the second pass.
+/// Allocates nothing.
 [[nodiscard]] int softmax_action(std::span<const double> y, rng::Stream& stream) noexcept;
 
 /// log(1 + e^x) without overflow: log1p(exp(-|x|)) + max(x, 0).
