@@ -338,3 +338,54 @@ TEST(Envs, SpacesAndPositionIndices) {
 
 }  // namespace
 }  // namespace spsarl::env
+
+namespace spsarl::env {
+namespace {
+
+// The inline step compiled here (with the default vectorizer settings) and the out-of-line
+// copy reached through the vtable must agree bit for bit: guards the float32 rounding against
+// the GCC SLP hazard described in tests/data/README.md.
+template <class E>
+void expect_inline_matches_virtual() {
+  E direct;
+  std::unique_ptr<Env> virt = make(E::kId);
+  std::uint64_t seed = 0;
+  direct.reset(seed);
+  virt->reset(seed);
+  for (int i = 0; i < 20000; ++i) {
+    StepResult a;
+    StepResult b;
+    if constexpr (requires { direct.step_value(0.0f); }) {
+      const float u = static_cast<float>((i % 7) * 0.37 - 1.1);
+      a = direct.step_value(u);
+      const std::array<double, 1> action = {static_cast<double>(u)};
+      b = virt->step(action);
+    } else {
+      a = direct.step((i * 5 + 1) % E::kNumActions);
+      b = virt->step((i * 5 + 1) % E::kNumActions);
+    }
+    ASSERT_EQ(a.reward, b.reward);
+    ASSERT_EQ(a.done(), b.done());
+    ASSERT_TRUE(std::equal(direct.observation().begin(), direct.observation().end(),
+                           virt->observation().begin()));
+    ASSERT_TRUE(std::equal(direct.state().begin(), direct.state().end(), virt->state().begin()));
+    for (double o : direct.observation()) {
+      ASSERT_EQ(o, static_cast<double>(static_cast<float>(o)));
+    }
+    if (a.done()) {
+      direct.reset(++seed);
+      virt->reset(seed);
+    }
+  }
+}
+
+TEST(Envs, InlineStepMatchesVirtualStep) {
+  expect_inline_matches_virtual<Acrobot>();
+  expect_inline_matches_virtual<MountainCar>();
+  expect_inline_matches_virtual<MountainCarContinuous>();
+  expect_inline_matches_virtual<CartPole>();
+  expect_inline_matches_virtual<Pendulum>();
+}
+
+}  // namespace
+}  // namespace spsarl::env

@@ -113,9 +113,11 @@ class ClassicControlEnv : public Env {
 /// A classic-control environment with `kNumActions` discrete actions. `Derived` implements
 /// `StepResult step(int action) override` inline; the class is final, so a call through the
 /// concrete type is a direct, inlinable call.
-template <class Derived, int kStateDim, int kObsDim, int kNumActions>
+template <class Derived, int kStateDim, int kObsDim, int NumActions>
 class DiscreteControlEnv : public ClassicControlEnv<Derived, kStateDim, kObsDim> {
  public:
+  static constexpr int kNumActions = NumActions;
+
   [[nodiscard]] ActionType action_type() const noexcept final { return ActionType::kDiscrete; }
   [[nodiscard]] int num_actions() const noexcept final { return kNumActions; }
   [[nodiscard]] int action_dim() const noexcept final { return 0; }
