@@ -14,6 +14,7 @@
 #include "spsarl/dist/mpi_evaluator.hpp"
 #include "spsarl/app/progress.hpp"
 #include "spsarl/io/run_log.hpp"
+#include "spsarl/train/algorithm.hpp"
 #include "spsarl/train/trainer.hpp"
 #include "spsarl/version.hpp"
 
@@ -122,7 +123,10 @@ void report_wire(dist::MpiEvaluator& mpi, io::RunLog* log, std::int64_t iteratio
 int run_train(const TrainOptions& o, dist::Communicator* comm) {
   const bool root = comm == nullptr || comm->rank() == 0;
   config::Config cfg;
-  std::optional<train::Trainer> trainer;
+  std::unique_ptr<train::Evaluator> base;  // SPSA's episodes: here, or spread over the ranks
+  dist::MpiEvaluator* mpi = nullptr;
+  std::unique_ptr<train::Evaluator> injector;
+  std::unique_ptr<train::Algorithm> algorithm;
   std::optional<io::RunLog> log;
   // Set-up errors (bad config, existing output) are reported once, by the root, and every rank
   // returns the same exit code: nothing has started, so no rank can be left waiting.
@@ -133,7 +137,19 @@ int run_train(const TrainOptions& o, dist::Communicator* comm) {
     if (o.seed) overrides.push_back("run.seed=" + std::to_string(*o.seed));
     cfg = config::load_config(o.config, overrides);
     if (o.out.empty()) throw std::runtime_error("--out RUN.h5 is required");
-    trainer.emplace(cfg);
+    if (comm != nullptr) {
+      auto m = std::make_unique<dist::MpiEvaluator>(cfg, *comm, [] { return g_stop.load(); });
+      mpi = m.get();
+      base = std::move(m);
+    } else {
+      base = std::make_unique<train::SerialEvaluator>(cfg);
+    }
+    train::Evaluator* evaluator = base.get();
+    if (const char* at = std::getenv("SPSARL_TEST_NAN_AT")) {
+      injector = std::make_unique<NanInjector>(*base, std::atoll(at));
+      evaluator = injector.get();
+    }
+    algorithm = std::make_unique<train::SpsaAlgorithm>(cfg, *evaluator);
     if (root) {
       io::RunInfo info{.name = run_name(cfg),
                        .config_toml = cfg.source_text,
@@ -143,8 +159,8 @@ int run_train(const TrainOptions& o, dist::Communicator* comm) {
                        .method = cfg.run.method,
                        .variant = cfg.spsa.variant,
                        .resolved = cfg.resolved(),
-                       .layout = trainer->layout(),
-                       .theta_initial = trainer->theta_initial()};
+                       .layout = algorithm->layout(),
+                       .theta_initial = algorithm->theta_initial()};
       log.emplace(io::RunLog::open(o.out, info, o.overwrite ? io::OpenMode::kOverwrite : io::OpenMode::kCreate));
       log->set_status("running", "", 0);
       log->flush();
@@ -166,22 +182,6 @@ int run_train(const TrainOptions& o, dist::Communicator* comm) {
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
 
-    std::unique_ptr<train::Evaluator> base;
-    dist::MpiEvaluator* mpi = nullptr;
-    if (comm != nullptr) {
-      auto m = std::make_unique<dist::MpiEvaluator>(cfg, *comm, [] { return g_stop.load(); });
-      mpi = m.get();
-      base = std::move(m);
-    } else {
-      base = std::make_unique<train::SerialEvaluator>(cfg);
-    }
-    train::Evaluator* evaluator = base.get();
-    std::unique_ptr<NanInjector> injector;
-    if (const char* at = std::getenv("SPSARL_TEST_NAN_AT")) {
-      injector = std::make_unique<NanInjector>(*base, std::atoll(at));
-      evaluator = injector.get();
-    }
-
     Progress progress(cfg.run.iterations, o.quiet || !root);
     NullObserver null_observer(mpi);
     std::unique_ptr<LogObserver> log_observer;
@@ -190,11 +190,11 @@ int run_train(const TrainOptions& o, dist::Communicator* comm) {
       log_observer = std::make_unique<LogObserver>(*log, progress, cfg.run.flush_every, mpi);
       observer = log_observer.get();
     }
-    const train::TrainResult r = trainer->run(*evaluator, *observer);
+    const train::TrainResult r = algorithm->run(*observer);
     progress.finish();
 
     if (root) {
-      log->write_theta_final(trainer->theta());
+      log->write_theta_final(algorithm->theta());
       log->set_status(train::to_string(r.status), r.message, r.next_iteration);
     }
     if (mpi != nullptr) report_wire(*mpi, root ? &*log : nullptr, r.next_iteration, o.quiet);
@@ -217,7 +217,7 @@ int run_train(const TrainOptions& o, dist::Communicator* comm) {
   } catch (const std::exception& e) {
     if (log) {
       try {
-        log->set_status("failed", e.what(), trainer ? trainer->next_iteration() : 0);
+        log->set_status("failed", e.what(), algorithm ? algorithm->next_iteration() : 0);
         log->flush();
       } catch (...) {
       }

@@ -1,0 +1,58 @@
+// What the `spsarl train` command drives: SPSA (train::Trainer with an evaluator) or a baseline
+// (ESN Q-learning, SARSA, actor-critic). Each exposes its full resumable state as named
+// vectors, so one checkpoint format and one HDF5 schema serve every method.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+#include <string>
+
+#include "spsarl/optim/blocks.hpp"
+#include "spsarl/train/trainer.hpp"
+
+namespace spsarl::train {
+
+/// Named state vectors (θ, optimiser moments, ...): with the next iteration, all a run needs to
+/// resume bit-identically (every random draw is keyed, so no RNG state is needed).
+using StateVectors = std::map<std::string, Eigen::VectorXd>;
+
+class Algorithm {
+ public:
+  virtual ~Algorithm() = default;
+  /// Runs from next_iteration() to the configured end, reporting every iteration. During
+  /// `on_iteration`, `state()` and `next_iteration()` describe the state after that iteration.
+  virtual TrainResult run(TrainerObserver& observer) = 0;
+  [[nodiscard]] virtual std::int64_t next_iteration() const = 0;
+  [[nodiscard]] virtual const optim::BlockLayout& layout() const = 0;
+  [[nodiscard]] virtual const Eigen::VectorXd& theta_initial() const = 0;
+  /// The policy parameters (logged as theta_final).
+  [[nodiscard]] virtual const Eigen::VectorXd& theta() const = 0;
+  [[nodiscard]] virtual StateVectors state() const = 0;
+  virtual void restore(std::int64_t next_iteration, const StateVectors& state) = 0;
+};
+
+/// SPSA as an Algorithm: the trainer plus the evaluator it runs its episodes on.
+class SpsaAlgorithm final : public Algorithm {
+ public:
+  SpsaAlgorithm(const config::Config& config, Evaluator& evaluator) : trainer_(config), evaluator_(evaluator) {}
+  TrainResult run(TrainerObserver& observer) override { return trainer_.run(evaluator_, observer); }
+  std::int64_t next_iteration() const override { return trainer_.next_iteration(); }
+  const optim::BlockLayout& layout() const override { return trainer_.layout(); }
+  const Eigen::VectorXd& theta_initial() const override { return trainer_.theta_initial(); }
+  const Eigen::VectorXd& theta() const override { return trainer_.theta(); }
+  StateVectors state() const override { return {{"theta", trainer_.theta()}}; }
+  void restore(std::int64_t next_iteration, const StateVectors& state) override {
+    const auto it = state.find("theta");
+    if (it == state.end()) throw std::invalid_argument("SPSA state has no 'theta'");
+    trainer_.restore(next_iteration, it->second);
+  }
+  Trainer& trainer() noexcept { return trainer_; }
+
+ private:
+  Trainer trainer_;
+  Evaluator& evaluator_;
+};
+
+}  // namespace spsarl::train
