@@ -33,9 +33,7 @@ struct FormatError {
   std::string message;
 };
 
-std::string where(const std::string& file, long line) {
-  return file + ":" + std::to_string(line);
-}
+std::string where(const std::string& file, long line) { return file + ":" + std::to_string(line); }
 
 std::string fmt_double(double x) {
   char buf[40];
@@ -231,9 +229,8 @@ Trajectory read_trajectory(const std::filesystem::path& path) {
     }
     const std::vector<std::string_view> f = split(lines[li]);
     if (f.size() != traj.header.size()) {
-      throw FormatError{where(name, line_no) + ": expected " +
-                        std::to_string(traj.header.size()) + " columns, found " +
-                        std::to_string(f.size())};
+      throw FormatError{where(name, line_no) + ": expected " + std::to_string(traj.header.size()) +
+                        " columns, found " + std::to_string(f.size())};
     }
     auto bad = [&](std::size_t c, const std::string& what) {
       return FormatError{where(name, line_no) + ", column " + std::to_string(c + 1) + " (" +
@@ -270,8 +267,8 @@ Trajectory read_trajectory(const std::filesystem::path& path) {
         throw bad(1, "row after the end of its episode (a flag was 1 on the previous row):");
       }
       if (row.t != traj.rows.back().t + 1) {
-        throw bad(1, "rows out of order: expected t = " +
-                         std::to_string(traj.rows.back().t + 1) + ", found");
+        throw bad(1, "rows out of order: expected t = " + std::to_string(traj.rows.back().t + 1) +
+                         ", found");
       }
     }
     if (row.t == 0) {
@@ -397,7 +394,7 @@ class Replayer {
   /// decides whether tolerance violations count (whole-episode replays of sensitive episodes
   /// are only measured).
   double compare(const Env& env, const Row& row, const StepResult* result, const char* kind,
-                 double abs_tol, bool check, bool& exact) {
+                 double abs_tol, bool check, bool obs_in_ulps, bool& exact) {
     double worst = 0.0;
     const std::span<const double> s = env.state();
     const std::span<const double> o = env.observation();
@@ -416,9 +413,8 @@ class Replayer {
       const double d = abs_diff(o[k], row.obs[k]);
       if (d != 0.0) exact = false;
       worst = std::max(worst, d);
-      const bool bad = result == nullptr || abs_tol <= tol_.one_step_abs
-                           ? f32_ulps(o[k], row.obs[k]) > tol_.one_step_obs_ulps
-                           : !(d <= abs_tol);
+      const bool bad =
+          obs_in_ulps ? f32_ulps(o[k], row.obs[k]) > tol_.one_step_obs_ulps : !(d <= abs_tol);
       if (check && bad) {
         mismatch(row.line, std::string(kind) + " obs_" + std::to_string(i) + ": expected " +
                                fmt_double(row.obs[k]) + ", got " + fmt_double(o[k]));
@@ -435,8 +431,8 @@ class Replayer {
       if (result->terminated != row.terminated || result->truncated != row.truncated) {
         exact = false;
         if (check) {
-          mismatch(row.line, std::string(kind) + " flags: expected terminated=" +
-                                 std::to_string(row.terminated) +
+          mismatch(row.line, std::string(kind) +
+                                 " flags: expected terminated=" + std::to_string(row.terminated) +
                                  " truncated=" + std::to_string(row.truncated) +
                                  ", got terminated=" + std::to_string(result->terminated) +
                                  " truncated=" + std::to_string(result->truncated));
@@ -451,20 +447,21 @@ class Replayer {
                                      static_cast<std::size_t>(traj_.state_dim));
     env.set_state(s0, 0);
     bool exact = true;
-    double worst = compare(env, traj_.rows[begin], nullptr, "reset", tol_.one_step_abs, true, exact);
+    double worst =
+        compare(env, traj_.rows[begin], nullptr, "reset", tol_.one_step_abs, true, true, exact);
     for (std::size_t r = begin + 1; r < end; ++r) {
       const Row& prev = traj_.rows[r - 1];
       const Row& row = traj_.rows[r];
-      env.set_state(std::span<const double>(prev.state.data(),
-                                            static_cast<std::size_t>(traj_.state_dim)),
-                    static_cast<int>(prev.t));
+      env.set_state(
+          std::span<const double>(prev.state.data(), static_cast<std::size_t>(traj_.state_dim)),
+          static_cast<int>(prev.t));
       StepResult result;
       if (!step(env, row, result)) {
         exact = false;
         continue;
       }
-      worst = std::max(worst, compare(env, row, &result, "one-step", tol_.one_step_abs, true,
-                                      exact));
+      worst = std::max(
+          worst, compare(env, row, &result, "one-step", tol_.one_step_abs, true, true, exact));
     }
     report_.max_one_step_diff = std::max(report_.max_one_step_diff, worst);
     if (!exact) report_.bit_exact = false;
@@ -482,8 +479,8 @@ class Replayer {
       if (done) {
         exact = false;
         if (check) {
-          mismatch(row.line, "whole-episode: the replay ended at t = " +
-                                 std::to_string(row.t - 1) + ", the recording continues");
+          mismatch(row.line, "whole-episode: the replay ended at t = " + std::to_string(row.t - 1) +
+                                 ", the recording continues");
         }
         worst = std::numeric_limits<double>::infinity();
         break;
@@ -496,7 +493,7 @@ class Replayer {
       }
       done = result.done();
       worst = std::max(worst, compare(env, row, &result, "whole-episode", tol_.whole_episode_abs,
-                                      check, exact));
+                                      check, false, exact));
     }
     report_.max_whole_episode_diff_all = std::max(report_.max_whole_episode_diff_all, worst);
     if (check) {
@@ -584,8 +581,7 @@ DirectoryReport check_directory(const std::filesystem::path& dir, const Toleranc
       out.errors.push_back(where(name, 1) + ": " + report.env_id + " has " +
                            std::to_string(env->state().size()) + " state and " +
                            std::to_string(env->observation_dim()) + " obs values, the file " +
-                           std::to_string(traj.state_dim) + " and " +
-                           std::to_string(traj.obs_dim));
+                           std::to_string(traj.state_dim) + " and " + std::to_string(traj.obs_dim));
       continue;
     }
 

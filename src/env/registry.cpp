@@ -14,9 +14,8 @@
 namespace spsarl::env {
 namespace {
 
-constexpr std::array<std::string_view, 5> kIds = {Acrobot::kId, MountainCar::kId,
-                                                  MountainCarContinuous::kId, CartPole::kId,
-                                                  Pendulum::kId};
+constexpr std::array<std::string_view, 5> kIds = {
+    Acrobot::kId, MountainCar::kId, MountainCarContinuous::kId, CartPole::kId, Pendulum::kId};
 
 }  // namespace
 

@@ -41,10 +41,10 @@ StepResult step_any(Env& env, int i) {
 
 TEST(Envs, DefaultTimeLimitsAndTruncation) {
   const std::vector<std::pair<std::string_view, int>> limits = {{"Acrobot-v1", 500},
-                                                               {"MountainCar-v0", 200},
-                                                               {"MountainCarContinuous-v0", 999},
-                                                               {"CartPole-v1", 500},
-                                                               {"Pendulum-v1", 200}};
+                                                                {"MountainCar-v0", 200},
+                                                                {"MountainCarContinuous-v0", 999},
+                                                                {"CartPole-v1", 500},
+                                                                {"Pendulum-v1", 200}};
   for (const auto& [id, limit] : limits) {
     SCOPED_TRACE(std::string(id));
     auto env = make(id);
@@ -321,7 +321,8 @@ TEST(Envs, SpacesAndPositionIndices) {
   EXPECT_EQ(acrobot->num_actions(), 3);
   EXPECT_EQ(acrobot->action_dim(), 0);
   EXPECT_THAT(acrobot->position_indices(), ::testing::ElementsAre(0, 1, 2, 3));
-  EXPECT_EQ(acrobot->observation_high()[4], static_cast<double>(static_cast<float>(4 * std::numbers::pi)));
+  EXPECT_EQ(acrobot->observation_high()[4],
+            static_cast<double>(static_cast<float>(4 * std::numbers::pi)));
   auto cartpole = make("CartPole-v1");
   EXPECT_THAT(cartpole->position_indices(), ::testing::ElementsAre(0, 2));
   EXPECT_TRUE(std::isinf(cartpole->observation_high()[1]));

@@ -1,4 +1,6 @@
 // Observation standardisation and the partially observable (positions) view.
+#include "spsarl/env/observation_filter.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -10,7 +12,6 @@
 #include "spsarl/env/acrobot.hpp"
 #include "spsarl/env/cartpole.hpp"
 #include "spsarl/env/mountain_car.hpp"
-#include "spsarl/env/observation_filter.hpp"
 
 namespace spsarl::env {
 namespace {
@@ -36,9 +37,9 @@ TEST(ObservationFilter, AcrobotPositionsKeepCosSinOfBothAngles) {
   std::array<double, 4> out{};
   filter.apply(obs, out);
   const double sd = 2.0 / std::sqrt(12.0);
-  EXPECT_THAT(out, ::testing::ElementsAre(::testing::DoubleEq(1.0 / sd),
-                                          ::testing::DoubleEq(-1.0 / sd),
-                                          ::testing::DoubleEq(0.5 / sd), 0.0));
+  EXPECT_THAT(out,
+              ::testing::ElementsAre(::testing::DoubleEq(1.0 / sd), ::testing::DoubleEq(-1.0 / sd),
+                                     ::testing::DoubleEq(0.5 / sd), 0.0));
 }
 
 TEST(ObservationFilter, FullKeepsEverythingAndScalesVelocities) {

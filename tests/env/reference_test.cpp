@@ -79,18 +79,16 @@ TEST(GymReference, NonNumericFieldNamesFileLineAndColumn) {
 }
 
 TEST(GymReference, WrongColumnCountAndMissingHeader) {
-  const auto cols = broken_copy("columns", "pendulum.csv", [](std::vector<std::string>& l) {
-    l[3] += ",1.0";
-  });
+  const auto cols =
+      broken_copy("columns", "pendulum.csv", [](std::vector<std::string>& l) { l[3] += ",1.0"; });
   DirectoryReport report = check_directory(cols);
   ASSERT_EQ(report.errors.size(), 1u) << joined(report.errors);
   EXPECT_NE(report.errors[0].find("pendulum.csv:4: expected 11 columns, found 12"),
             std::string::npos)
       << report.errors[0];
 
-  const auto header = broken_copy("header", "pendulum.csv", [](std::vector<std::string>& l) {
-    l.erase(l.begin());
-  });
+  const auto header = broken_copy("header", "pendulum.csv",
+                                  [](std::vector<std::string>& l) { l.erase(l.begin()); });
   report = check_directory(header);
   ASSERT_EQ(report.errors.size(), 1u) << joined(report.errors);
   EXPECT_NE(report.errors[0].find("pendulum.csv:1: missing header"), std::string::npos)
@@ -98,9 +96,8 @@ TEST(GymReference, WrongColumnCountAndMissingHeader) {
 }
 
 TEST(GymReference, RowsOutOfOrder) {
-  const auto dir = broken_copy("order", "mountain_car.csv", [](std::vector<std::string>& l) {
-    std::swap(l[10], l[11]);
-  });
+  const auto dir = broken_copy("order", "mountain_car.csv",
+                               [](std::vector<std::string>& l) { std::swap(l[10], l[11]); });
   const DirectoryReport report = check_directory(dir);
   ASSERT_EQ(report.errors.size(), 1u) << joined(report.errors);
   EXPECT_NE(report.errors[0].find("mountain_car.csv:11, column 2 (t): rows out of order"),
@@ -109,11 +106,10 @@ TEST(GymReference, RowsOutOfOrder) {
 }
 
 TEST(GymReference, ChangedValueIsAMismatch) {
-  // A reward off by far more than 1e-12 on line 3 (a t = 2 row) of the acrobot file.
-  const auto dir = broken_copy("value", "mountain_car_continuous.csv",
-                               [](std::vector<std::string>& l) {
-                                 l[2] = replace_field(l[2], 3, "-0.5");
-                               });
+  // A reward off by far more than 1e-12 on line 3 (the t = 2 row of episode 0).
+  const auto dir =
+      broken_copy("value", "mountain_car_continuous.csv",
+                  [](std::vector<std::string>& l) { l[2] = replace_field(l[2], 3, "-0.5"); });
   const DirectoryReport report = check_directory(dir);
   EXPECT_TRUE(report.errors.empty()) << joined(report.errors);
   ASSERT_EQ(report.files.size(), 1u);
@@ -128,8 +124,8 @@ TEST(GymReference, ChangedValueIsAMismatch) {
 TEST(GymReference, EnvironmentFromColumnsWithoutIndex) {
   // An unrecognised file name and no episodes.csv: the columns decide, and every episode gets
   // the whole-episode check (MountainCar is insensitive, so that still passes).
-  const auto dir = broken_copy("columns-only", "mountain_car_continuous.csv",
-                               [](std::vector<std::string>&) {}, false);
+  const auto dir = broken_copy(
+      "columns-only", "mountain_car_continuous.csv", [](std::vector<std::string>&) {}, false);
   std::filesystem::rename(dir / "mountain_car_continuous.csv", dir / "recording.csv");
   const DirectoryReport report = check_directory(dir);
   ASSERT_TRUE(report.errors.empty()) << joined(report.errors);

@@ -1,11 +1,11 @@
 // The environment registry.
+#include "spsarl/env/registry.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <stdexcept>
 #include <string>
-
-#include "spsarl/env/registry.hpp"
 
 namespace spsarl::env {
 namespace {

@@ -42,7 +42,11 @@ class Acrobot final : public detail::DiscreteControlEnv<Acrobot, 4, 6, 3> {
 
   /// Gymnasium's Box bounds, as the float32 values the Box holds.
   static constexpr std::array<double, 6> kObservationHigh = {
-      1.0, 1.0, 1.0, 1.0, static_cast<double>(static_cast<float>(kMaxVel1)),
+      1.0,
+      1.0,
+      1.0,
+      1.0,
+      static_cast<double>(static_cast<float>(kMaxVel1)),
       static_cast<double>(static_cast<float>(kMaxVel2))};
   static constexpr std::array<double, 6> kObservationLow = {
       -1.0, -1.0, -1.0, -1.0, -kObservationHigh[4], -kObservationHigh[5]};
@@ -101,7 +105,7 @@ class Acrobot final : public detail::DiscreteControlEnv<Acrobot, 4, 6, 3> {
   }
 
   static std::array<double, 5> axpy(const std::array<double, 5>& y, double a,
-                                     const std::array<double, 5>& k) noexcept {
+                                    const std::array<double, 5>& k) noexcept {
     return {y[0] + a * k[0], y[1] + a * k[1], y[2] + a * k[2], y[3] + a * k[3], y[4] + a * k[4]};
   }
 
@@ -143,9 +147,9 @@ class Acrobot final : public detail::DiscreteControlEnv<Acrobot, 4, 6, 3> {
     const double phi1 = -m2 * l1 * lc2 * numerics::py_square(dtheta2) * sin_theta2 -
                         2 * m2 * l1 * lc2 * dtheta2 * dtheta1 * sin_theta2 +
                         (m1 * lc1 + m2 * l1) * g * std::cos(theta1 - pi / 2) + phi2;
-    const double ddtheta2 = (a + d2 / d1 * phi1 -
-                             m2 * l1 * lc2 * numerics::py_square(dtheta1) * sin_theta2 - phi2) /
-                            (m2 * lc2_sq + i2 - numerics::py_square(d2) / d1);
+    const double ddtheta2 =
+        (a + d2 / d1 * phi1 - m2 * l1 * lc2 * numerics::py_square(dtheta1) * sin_theta2 - phi2) /
+        (m2 * lc2_sq + i2 - numerics::py_square(d2) / d1);
     const double ddtheta1 = -(d2 * ddtheta2 + phi1) / d1;
     return {dtheta1, dtheta2, ddtheta1, ddtheta2, 0.0};
   }

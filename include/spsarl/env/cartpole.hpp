@@ -41,8 +41,8 @@ class CartPole final : public detail::DiscreteControlEnv<CartPole, 4, 4, 2> {
   static constexpr std::array<double, 4> kObservationHigh = {
       static_cast<double>(static_cast<float>(kXThreshold * 2)), kInf,
       static_cast<double>(static_cast<float>(kThetaThresholdRadians * 2)), kInf};
-  static constexpr std::array<double, 4> kObservationLow = {
-      -kObservationHigh[0], -kInf, -kObservationHigh[2], -kInf};
+  static constexpr std::array<double, 4> kObservationLow = {-kObservationHigh[0], -kInf,
+                                                            -kObservationHigh[2], -kInf};
   static constexpr std::array<int, 2> kPositionIndices = {0, 2};
 
   explicit CartPole(const Options& options = {})
@@ -67,8 +67,7 @@ class CartPole final : public detail::DiscreteControlEnv<CartPole, 4, 4, 2> {
     const double force = action == 1 ? kForceMag : -kForceMag;
     const double costheta = std::cos(theta);
     const double sintheta = std::sin(theta);
-    const double temp =
-        (force + kPoleMassLength * (theta_dot * theta_dot) * sintheta) / kTotalMass;
+    const double temp = (force + kPoleMassLength * (theta_dot * theta_dot) * sintheta) / kTotalMass;
     const double thetaacc =
         (kGravity * sintheta - costheta * temp) /
         (kLength * (4.0 / 3.0 - kMassPole * (costheta * costheta) / kTotalMass));

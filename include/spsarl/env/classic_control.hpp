@@ -158,15 +158,18 @@ class ContinuousControlEnv : public ClassicControlEnv<Derived, kStateDim, kObsDi
   /// reference data), then clipped by the environment as Gymnasium does. NaN is rejected;
   /// ±infinity is clipped like any other out-of-range value.
   StepResult step(std::span<const double> action) final {
-    if (action.size() != 1) [[unlikely]] throw_wrong_action_size(Derived::kId, action.size(), 1);
-    if (std::isnan(action[0])) [[unlikely]] throw_nan_action(Derived::kId);
+    if (action.size() != 1) [[unlikely]]
+      throw_wrong_action_size(Derived::kId, action.size(), 1);
+    if (std::isnan(action[0])) [[unlikely]]
+      throw_nan_action(Derived::kId);
     return static_cast<Derived*>(this)->step_value(static_cast<float>(action[0]));
   }
 
  protected:
   using ClassicControlEnv<Derived, kStateDim, kObsDim>::ClassicControlEnv;
   static void check_action(float action) {
-    if (std::isnan(action)) [[unlikely]] throw_nan_action(Derived::kId);
+    if (std::isnan(action)) [[unlikely]]
+      throw_nan_action(Derived::kId);
   }
 };
 

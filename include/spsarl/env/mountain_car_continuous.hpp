@@ -77,8 +77,7 @@ class MountainCarContinuous final
     if (position == kMinPosition && velocity < 0) velocity = 0.0;  // the left wall stops the car
     const bool terminated = position >= kGoalPosition && velocity >= kGoalVelocity;
     // Gymnasium charges the unclipped action.
-    const double reward =
-        (terminated ? kGoalReward : 0.0) - numerics::py_pow(a, 2.0) * 0.1;
+    const double reward = (terminated ? kGoalReward : 0.0) - numerics::py_pow(a, 2.0) * 0.1;
     state_ = {numerics::round_f32(position), numerics::round_f32(velocity)};
     update_observation();
     return finish_step(reward, terminated);

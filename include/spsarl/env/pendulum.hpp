@@ -67,8 +67,7 @@ class Pendulum final : public detail::ContinuousControlEnv<Pendulum, 2, 3> {
     const double u = numerics::py_clip(static_cast<double>(action), -kMaxTorque, kMaxTorque);
     const double costs = numerics::py_square(angle_normalize(th)) +
                          0.1 * numerics::py_square(thdot) + 0.001 * numerics::py_square(u);
-    double newthdot =
-        thdot + (3 * g / (2 * l) * std::sin(th) + 3.0 / (m * (l * l)) * u) * dt;
+    double newthdot = thdot + (3 * g / (2 * l) * std::sin(th) + 3.0 / (m * (l * l)) * u) * dt;
     newthdot = numerics::py_clip(newthdot, -kMaxSpeed, kMaxSpeed);
     const double newth = th + newthdot * dt;
     state_ = {newth, newthdot};

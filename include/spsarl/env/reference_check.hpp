@@ -12,9 +12,9 @@ namespace spsarl::env::reference {
 
 /// The tolerances of the reference data's README.
 struct Tolerances {
-  double one_step_abs = 1e-12;     ///< state and reward, one step from the recorded state
-  long one_step_obs_ulps = 1;      ///< observations compared as float32
-  double whole_episode_abs = 1e-6; ///< state, observation and reward over a whole episode
+  double one_step_abs = 1e-12;      ///< state and reward, one step from the recorded state
+  long one_step_obs_ulps = 1;       ///< observations compared as float32
+  double whole_episode_abs = 1e-6;  ///< state, observation and reward over a whole episode
   /// Whole-episode checks apply only to episodes whose episodes.csv entry has
   /// alt_same_length = 1 and alt_max_state_dev <= this.
   double max_alt_state_dev = 1e-8;
@@ -22,14 +22,14 @@ struct Tolerances {
 
 /// The result for one trajectory file.
 struct FileReport {
-  std::string file;    ///< file name within the directory
-  std::string env_id;  ///< the environment it was replayed with
+  std::string file;        ///< file name within the directory
+  std::string env_id;      ///< the environment it was replayed with
   std::string env_source;  ///< how env_id was chosen: "episodes.csv", "file name", "columns"
   int episodes = 0;
-  int steps = 0;                 ///< rows with t >= 1
+  int steps = 0;  ///< rows with t >= 1
   int whole_episodes_checked = 0;
-  double max_one_step_diff = 0.0;    ///< largest |difference| over state, obs and reward
-  double max_whole_episode_diff = 0.0;  ///< over the episodes with the whole-episode check
+  double max_one_step_diff = 0.0;           ///< largest |difference| over state, obs and reward
+  double max_whole_episode_diff = 0.0;      ///< over the episodes with the whole-episode check
   double max_whole_episode_diff_all = 0.0;  ///< over every episode (informational)
   /// Every one-step and whole-episode replay (of every episode) reproduced every value and
   /// flag exactly.

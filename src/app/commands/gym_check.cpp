@@ -22,8 +22,8 @@ int run_gym_check(const std::filesystem::path& dir, std::ostream& out, std::ostr
         "{} ({}, env by {}): {} episodes, {} steps, one-step max diff {:.3g}, whole-episode max "
         "diff {:.3g} ({} of {} episodes checked), bit-exact {}{}\n",
         f.env_id, f.file, f.env_source, f.episodes, f.steps, f.max_one_step_diff,
-        f.max_whole_episode_diff, f.whole_episodes_checked, f.episodes,
-        f.bit_exact ? "yes" : "no", f.passed() ? "" : " MISMATCH");
+        f.max_whole_episode_diff, f.whole_episodes_checked, f.episodes, f.bit_exact ? "yes" : "no",
+        f.passed() ? "" : " MISMATCH");
   }
   const bool ok = report.ok();
   out << (ok ? "gym-check: all environments match\n" : "gym-check: FAILED\n");
