@@ -1,0 +1,91 @@
+// Training checkpoints: the complete resumable state of a run (next iteration + named state
+// vectors + the config it was started with), written atomically and verified on load.
+// Boost.Serialization stays behind src/io/checkpoint/: nothing in this header needs Boost.
+//
+// clang-format off
+// ## Checkpoint file format, version 1
+//
+// A checkpoint is a text file: a header of `key value` lines, one empty line, then the payload.
+//
+//     spsarl-checkpoint                 <- magic line, exactly this
+//     format_version 1
+//     payload_bytes 12345               <- byte length of the payload after the empty line
+//     payload_fnv1a64 0123456789abcdef  <- FNV-1a 64 of those payload bytes (hex)
+//                                       <- empty line
+//     22 serialization::archive 19 ...  <- payload: a boost::archive::text_oarchive
+//
+// The payload is a Boost text archive (portable across platforms; it records the Boost archive
+// version) of the Checkpoint fields in declaration order. Doubles are stored as the 64-bit
+// integer of their IEEE-754 bit pattern, so every value (-0.0, denormals, inf, NaN payloads)
+// round-trips bit for bit, independent of the stream's float formatting. The header's length
+// and checksum detect truncation and corruption that would still parse; the format version is
+// checked before the payload is touched, so a file of a newer spsarl is refused by name.
+//
+// ## Atomic replace
+//
+// save_checkpoint writes `PATH.tmp`, fsyncs it, renames an existing `PATH` to `PATH.prev`
+// (one previous checkpoint is kept), renames `PATH.tmp` to `PATH` and fsyncs the directory.
+// At every instant `PATH` or `PATH.prev` is a complete checkpoint, even across kill -9 or power
+// loss. Paths that exist but are not regular files (e.g. /dev/full) are refused, never replaced.
+// clang-format on
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace spsarl::io {
+
+/// The format version this spsarl writes; load_checkpoint refuses newer ones.
+inline constexpr std::uint32_t kCheckpointFormatVersion = 1;
+
+/// Everything needed to resume a run bit-identically, plus what identifies the run.
+struct Checkpoint {
+  std::uint32_t format_version = kCheckpointFormatVersion;
+  std::string spsarl_version;  ///< version of the spsarl that wrote it
+  std::string run_name;        ///< the run log's group name, e.g. "mcc-all-seed3"
+  std::string config_toml;     ///< the config file's full text
+  std::vector<std::string> config_overrides;  ///< the --set assignments applied to it, in order
+  std::string config_hash;                    ///< Config::hash() of the resolved config
+  std::vector<std::pair<std::string, std::string>> resolved_config;  ///< Config::resolved()
+  std::uint64_t seed = 0;
+  std::string method;
+  std::string variant;
+  std::int64_t next_iteration = 0;  ///< the first iteration still to run
+  std::map<std::string, Eigen::VectorXd> state;  ///< Algorithm::state() after next_iteration-1
+  std::int64_t log_rows = 0;  ///< rows of the run log when saved (= next_iteration; kept to check)
+  std::uint64_t theta_hash = 0;  ///< train::theta_hash of state["theta"], if present (diagnostic)
+  std::int64_t saved_unix_time = 0;  ///< seconds since the epoch at save (diagnostic)
+};
+
+/// Any checkpoint failure. The message names the file and what is wrong with it.
+class CheckpointError : public std::runtime_error {
+ public:
+  CheckpointError(const std::filesystem::path& path, const std::string& what);
+  [[nodiscard]] const std::filesystem::path& path() const noexcept { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+/// Writes `c` to `path` atomically (see "Atomic replace" above). Throws CheckpointError; on
+/// failure the previous checkpoint at `path` is untouched.
+void save_checkpoint(const std::filesystem::path& path, const Checkpoint& c);
+
+/// Reads and verifies a checkpoint. Throws CheckpointError when the file is missing or
+/// unreadable, is not a checkpoint (wrong magic, random bytes), is truncated or corrupted
+/// (length or checksum mismatch, unparsable payload), or was written by a newer spsarl.
+Checkpoint load_checkpoint(const std::filesystem::path& path);
+
+/// `path` + suffix, e.g. sibling(p, ".prev"): the names save_checkpoint uses beside `path`.
+std::filesystem::path checkpoint_sibling(const std::filesystem::path& path, const char* suffix);
+
+/// 64-bit FNV-1a of `bytes` (the payload checksum).
+std::uint64_t fnv1a64(const std::string& bytes) noexcept;
+
+}  // namespace spsarl::io

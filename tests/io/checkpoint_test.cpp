@@ -1,0 +1,271 @@
+// Checkpoint files: bit-exact round trip, atomic replace with one .prev, and a clear
+// CheckpointError for every way a file can be bad.
+#include "spsarl/io/checkpoint.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <bit>
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <random>
+
+namespace spsarl::io {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+class CheckpointTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("spsarl-ckpt-test-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  static Checkpoint sample(std::int64_t k = 17) {
+    Checkpoint c;
+    c.spsarl_version = "0.1.0";
+    c.run_name = "mcc-all-seed3";
+    c.config_toml = "[run]\nname = \"mcc\"\n# odd text: \"quotes\" \\ and\nnew lines\n\n";
+    c.config_overrides = {"spsa.c=0.2", "run.seed=3"};
+    c.config_hash = "0123456789abcdef";
+    c.resolved_config = {{"run.name", "\"mcc\""}, {"spsa.c", "0.2"}, {"empty", ""}};
+    c.seed = 0xfedcba9876543210ULL;
+    c.method = "spsa";
+    c.variant = "all";
+    c.next_iteration = k;
+    Eigen::VectorXd theta(9);
+    theta << 0.1, -0.0, std::numeric_limits<double>::denorm_min(), -std::numeric_limits<double>::denorm_min(),
+        std::numeric_limits<double>::max(), std::numeric_limits<double>::lowest(), 1.0 / 3.0,
+        std::numeric_limits<double>::infinity(), std::bit_cast<double>(0x000fffffffffffffULL);
+    c.state["theta"] = theta;
+    c.state["empty"] = Eigen::VectorXd(0);
+    c.log_rows = k;
+    c.theta_hash = 42;
+    return c;
+  }
+
+  static std::string read(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  }
+  static void write(const fs::path& p, const std::string& s) {
+    std::ofstream out(p, std::ios::binary | std::ios::trunc);
+    out << s;
+  }
+  // load_checkpoint must throw CheckpointError whose message contains `needle`.
+  static void expect_error(const fs::path& p, const std::string& needle) {
+    try {
+      (void)load_checkpoint(p);
+      ADD_FAILURE() << "no error for " << p;
+    } catch (const CheckpointError& e) {
+      EXPECT_THAT(e.what(), HasSubstr(needle));
+      EXPECT_THAT(e.what(), HasSubstr(p.string()));
+    }
+  }
+
+  fs::path dir_;
+};
+
+void expect_bit_equal(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (Eigen::Index i = 0; i < a.size(); ++i)
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(a[i]), std::bit_cast<std::uint64_t>(b[i])) << "element " << i;
+}
+
+TEST_F(CheckpointTest, RoundTripIsBitExact) {
+  const Checkpoint c = sample();
+  save_checkpoint(dir_ / "c.ckpt", c);
+  const Checkpoint r = load_checkpoint(dir_ / "c.ckpt");
+  EXPECT_EQ(r.format_version, kCheckpointFormatVersion);
+  EXPECT_EQ(r.spsarl_version, c.spsarl_version);
+  EXPECT_EQ(r.run_name, c.run_name);
+  EXPECT_EQ(r.config_toml, c.config_toml);
+  EXPECT_EQ(r.config_overrides, c.config_overrides);
+  EXPECT_EQ(r.config_hash, c.config_hash);
+  EXPECT_EQ(r.resolved_config, c.resolved_config);
+  EXPECT_EQ(r.seed, c.seed);
+  EXPECT_EQ(r.method, c.method);
+  EXPECT_EQ(r.variant, c.variant);
+  EXPECT_EQ(r.next_iteration, c.next_iteration);
+  EXPECT_EQ(r.log_rows, c.log_rows);
+  EXPECT_EQ(r.theta_hash, c.theta_hash);
+  EXPECT_GT(r.saved_unix_time, 0);
+  ASSERT_EQ(r.state.size(), c.state.size());
+  for (const auto& [name, v] : c.state) expect_bit_equal(r.state.at(name), v);
+  EXPECT_FALSE(fs::exists(dir_ / "c.ckpt.tmp"));
+}
+
+TEST_F(CheckpointTest, RandomVectorsRoundTripBitExact) {
+  std::mt19937_64 gen(7);
+  Checkpoint c = sample();
+  Eigen::VectorXd v(4000);
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    double x = 0.0;
+    do x = std::bit_cast<double>(gen());  // every finite bit pattern, all exponents
+    while (std::isnan(x));
+    v[i] = x;
+  }
+  c.state["theta"] = v;
+  save_checkpoint(dir_ / "c.ckpt", c);
+  expect_bit_equal(load_checkpoint(dir_ / "c.ckpt").state.at("theta"), v);
+}
+
+TEST_F(CheckpointTest, ReplaceKeepsOnePrevious) {
+  const fs::path p = dir_ / "c.ckpt";
+  save_checkpoint(p, sample(1));
+  EXPECT_FALSE(fs::exists(dir_ / "c.ckpt.prev"));
+  save_checkpoint(p, sample(2));
+  save_checkpoint(p, sample(3));
+  EXPECT_EQ(load_checkpoint(p).next_iteration, 3);
+  EXPECT_EQ(load_checkpoint(dir_ / "c.ckpt.prev").next_iteration, 2);
+  EXPECT_FALSE(fs::exists(dir_ / "c.ckpt.tmp"));
+}
+
+TEST_F(CheckpointTest, FailedSaveLeavesPreviousCheckpointIntact) {
+  const fs::path p = dir_ / "c.ckpt";
+  save_checkpoint(p, sample(5));
+  const std::string before = read(p);
+  fs::create_directory(dir_ / "c.ckpt.tmp");  // the temporary cannot be created
+  EXPECT_THROW(save_checkpoint(p, sample(6)), CheckpointError);
+  EXPECT_EQ(read(p), before);
+  EXPECT_FALSE(fs::exists(dir_ / "c.ckpt.prev"));
+}
+
+TEST_F(CheckpointTest, RefusesToReplaceNonRegularFile) {
+  fs::create_directory(dir_ / "d");
+  try {
+    save_checkpoint(dir_ / "d", sample());
+    ADD_FAILURE() << "saved over a directory";
+  } catch (const CheckpointError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("not a regular file"));
+  }
+  if (fs::exists("/dev/full")) {
+    EXPECT_THROW(save_checkpoint("/dev/full", sample()), CheckpointError);
+    EXPECT_TRUE(fs::is_character_file("/dev/full"));
+  }
+}
+
+TEST_F(CheckpointTest, MissingDirectoryIsAnError) {
+  try {
+    save_checkpoint(dir_ / "no" / "such" / "c.ckpt", sample());
+    ADD_FAILURE();
+  } catch (const CheckpointError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("No such file or directory"));
+  }
+}
+
+TEST_F(CheckpointTest, FullDiskIsAnError) {
+  // /dev/full accepts open() and fails every write with ENOSPC: exercise the write path through
+  // a symlinked temporary, so the message of a full disk is checked without filling a disk.
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  fs::create_symlink("/dev/full", dir_ / "c.ckpt.tmp");
+  try {
+    save_checkpoint(dir_ / "c.ckpt", sample());
+    ADD_FAILURE();
+  } catch (const CheckpointError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("No space left on device"));
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "c.ckpt"));
+}
+
+TEST_F(CheckpointTest, MissingFile) { expect_error(dir_ / "absent.ckpt", "no such file"); }
+
+TEST_F(CheckpointTest, DirectoryIsNotACheckpoint) {
+  fs::create_directory(dir_ / "d.ckpt");
+  expect_error(dir_ / "d.ckpt", "is a directory");
+}
+
+TEST_F(CheckpointTest, UnreadableFile) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root reads any file";
+  save_checkpoint(dir_ / "c.ckpt", sample());
+  fs::permissions(dir_ / "c.ckpt", fs::perms::none);
+  expect_error(dir_ / "c.ckpt", "cannot open");
+}
+
+TEST_F(CheckpointTest, EmptyFile) {
+  write(dir_ / "c.ckpt", "");
+  expect_error(dir_ / "c.ckpt", "empty file");
+}
+
+TEST_F(CheckpointTest, TruncatedAtEveryLength) {
+  save_checkpoint(dir_ / "c.ckpt", sample());
+  const std::string full = read(dir_ / "c.ckpt");
+  for (std::size_t n = 1; n < full.size(); n += (n < 200 ? 1 : 37)) {
+    write(dir_ / "t.ckpt", full.substr(0, n));
+    EXPECT_THROW((void)load_checkpoint(dir_ / "t.ckpt"), CheckpointError) << "length " << n;
+  }
+  write(dir_ / "t.ckpt", full.substr(0, full.size() - 10));
+  expect_error(dir_ / "t.ckpt", "truncated checkpoint: payload has");
+}
+
+TEST_F(CheckpointTest, FlippedBytesAreDetected) {
+  save_checkpoint(dir_ / "c.ckpt", sample());
+  const std::string full = read(dir_ / "c.ckpt");
+  const std::size_t payload = full.find("\n\n") + 2;
+  for (std::size_t i = 0; i < full.size(); i += 7) {
+    std::string bad = full;
+    bad[i] = static_cast<char>(bad[i] ^ 0x01);  // e.g. '1' -> '0': still parses as a number
+    write(dir_ / "b.ckpt", bad);
+    EXPECT_THROW((void)load_checkpoint(dir_ / "b.ckpt"), CheckpointError) << "byte " << i;
+  }
+  std::string bad = full;
+  bad[payload + 40] = static_cast<char>(bad[payload + 40] ^ 0x01);
+  write(dir_ / "b.ckpt", bad);
+  expect_error(dir_ / "b.ckpt", "corrupted checkpoint: payload checksum");
+}
+
+TEST_F(CheckpointTest, RandomBytes) {
+  std::mt19937 gen(3);
+  std::string junk(4096, '\0');
+  for (char& ch : junk) ch = static_cast<char>(gen());
+  write(dir_ / "r.ckpt", junk);
+  expect_error(dir_ / "r.ckpt", "not an spsarl checkpoint");
+}
+
+TEST_F(CheckpointTest, WrongMagic) {
+  save_checkpoint(dir_ / "c.ckpt", sample());
+  std::string full = read(dir_ / "c.ckpt");
+  full.replace(0, 6, "SPSARL");
+  write(dir_ / "c.ckpt", full);
+  expect_error(dir_ / "c.ckpt", "wrong magic");
+}
+
+TEST_F(CheckpointTest, NewerFormatVersionIsRefused) {
+  save_checkpoint(dir_ / "c.ckpt", sample());
+  std::string full = read(dir_ / "c.ckpt");
+  const std::string from = "format_version " + std::to_string(kCheckpointFormatVersion) + "\n";
+  full.replace(full.find(from), from.size(), "format_version 99\n");
+  write(dir_ / "c.ckpt", full);
+  expect_error(dir_ / "c.ckpt",
+               "written by a newer spsarl: format 99 > " + std::to_string(kCheckpointFormatVersion));
+}
+
+TEST_F(CheckpointTest, WriteTimeAndSizeOf40UnitEsn) {
+  // The 40-unit ESN on Acrobot (positions: 4 inputs, 3 actions): W_s 40x4, W_h 40x40, W_a 3x40.
+  Checkpoint c = sample();
+  Eigen::VectorXd theta = Eigen::VectorXd::Random(40 * 4 + 40 * 40 + 3 * 40);
+  c.state["theta"] = theta;
+  const fs::path p = dir_ / "c.ckpt";
+  const int n = 20;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < n; ++i) save_checkpoint(p, c);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / n;
+  const auto t1 = std::chrono::steady_clock::now();
+  for (int i = 0; i < n; ++i) (void)load_checkpoint(p);
+  const double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count() / n;
+  std::printf("checkpoint of %lld parameters: %ju bytes, save %.3f ms (with fsync), load %.3f ms\n",
+              static_cast<long long>(theta.size()), static_cast<std::uintmax_t>(fs::file_size(p)), ms, load_ms);
+  RecordProperty("bytes", static_cast<int>(fs::file_size(p)));
+  expect_bit_equal(load_checkpoint(p).state.at("theta"), theta);
+}
+
+}  // namespace
+}  // namespace spsarl::io
