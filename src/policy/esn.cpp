@@ -53,6 +53,20 @@ void fill_sparse(Eigen::MatrixXd& m, int nnz, rng::Stream& stream) {
 // vectorises the inner loops (4 floats per SSE register), and __restrict spares it the alias
 // checks. Dynamic-size Eigen expressions on these short vectors cost more in loop set-up than
 // in arithmetic (measured: policy_bench, alternative C).
+//
+// SPSARL_KERNEL_CLONES: GCC compiles the two product kernels twice, for AVX2 and for the
+// baseline ISA, and picks one at load time. This is the one place where a wider ISA is safe for
+// reproducibility: every output row is its own chain of multiplies and adds in column order, so
+// the vector width changes how many rows run at once, never the order of a row's operations;
+// FMA is not enabled and -ffp-contract=off forbids contraction. AVX2 and SSE2 ranks therefore
+// produce the same bits (checked by tests/policy: kernel clones agree).
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__) && !defined(SPSARL_NO_KERNEL_CLONES)
+#define SPSARL_KERNEL_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define SPSARL_KERNEL_CLONES
+#endif
+
+SPSARL_KERNEL_CLONES
 void input_pre(const float* __restrict w_s, std::span<const double> input, std::size_t n_hp,
                float* __restrict pre) {
   const auto s0 = static_cast<float>(input[0]);
@@ -65,6 +79,7 @@ void input_pre(const float* __restrict w_s, std::span<const double> input, std::
 }
 
 // Four columns per pass keep `pre` in registers for four products.
+SPSARL_KERNEL_CLONES
 void recurrent_pre(const float* __restrict w_h, const float* __restrict h, std::size_t n_hp,
                    std::size_t n_cols, float* __restrict pre) {
   for (std::size_t j = 0; j < n_cols; j += 4) {

@@ -1,0 +1,38 @@
+// Prints a 64-bit digest of 20000 ESN steps (state and output bits) for a fixed θ and input
+// sequence. Built twice by tests/policy/tests.cmake, with and without the AVX2 kernel clones,
+// so CTest can check that the ISA the loader picks never changes a bit.
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+#include "spsarl/policy/esn.hpp"
+#include "spsarl/rng/keyed.hpp"
+
+int main() {
+  using namespace spsarl;
+  std::uint64_t digest = 0xcbf29ce484222325ull;
+  auto mix = [&](double v) {
+    std::uint64_t b;
+    std::memcpy(&b, &v, sizeof b);
+    digest = (digest ^ b) * 0x100000001b3ull;
+  };
+  for (int n_h : {40, 13}) {
+    const policy::EsnConfig cfg{.n_inputs = 4, .n_outputs = 3, .reservoir_size = n_h,
+                                .input_connectivity = 0.7, .reservoir_connectivity = 0.7,
+                                .spectral_radius = 1.0, .leaking_rate = 0.3, .output_scaling = 1.0};
+    const Eigen::VectorXd theta = policy::initial_theta(cfg, 42);
+    policy::Esn esn(cfg);
+    esn.set_theta({theta.data(), static_cast<std::size_t>(theta.size())});
+    esn.reset();
+    rng::Stream in(rng::Key{.run_seed = 7});
+    std::vector<double> s(4);
+    for (int t = 0; t < 10000; ++t) {
+      for (double& x : s) x = in.uniform(-2.0, 2.0);
+      for (double y : esn.step(s)) mix(y);
+      for (double h : esn.state()) mix(h);
+    }
+  }
+  std::printf("%016llx\n", static_cast<unsigned long long>(digest));
+  return 0;
+}
