@@ -17,13 +17,19 @@ int main(int argc, char** argv) {
 
   spsarl::app::TrainOptions train;
   CLI::App* t = app.add_subcommand("train", "Train a policy and log the run to HDF5");
-  t->add_option("--config", train.config, "TOML config (see experiments/configs)")->required();
+  t->add_option("--config", train.config, "TOML config (see experiments/configs); with --resume, default: the checkpoint's");
   t->add_option("--set", train.sets, "Override a config value: section.key=value (repeatable)");
   t->add_option("--variant", train.variant, "SPSA variant: output, all or alternating");
   t->add_option("--seed", train.seed, "Run seed");
   t->add_option("--out", train.out, "HDF5 run log to write")->required();
   t->add_flag("--overwrite", train.overwrite, "Replace an existing output file");
   t->add_flag("--quiet", train.quiet, "No progress line");
+  t->add_option("--checkpoint", train.checkpoint, "Checkpoint file to write (default: OUT.ckpt beside --out)");
+  CLI::Option* resume =
+      t->add_option("--resume", train.resume_from,
+                    "Continue the run of --out from a checkpoint (default: the --checkpoint one)")
+          ->expected(0, 1);
+  t->add_flag("--force", train.force, "With --resume: accept a config that differs from the checkpoint's");
 
   spsarl::app::SweepOptions sweep;
   CLI::App* s = app.add_subcommand("sweep", "Train many runs (configs x variants x seeds), in parallel under MPI");
@@ -43,6 +49,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   if (t->parsed()) {
+    train.resume = resume->count() > 0;
     // Under mpirun/srun every rank runs the same trainer; without it, no MPI is initialised.
     if (spsarl::dist::launched_under_mpi()) {
       spsarl::dist::Session session(argc, argv);

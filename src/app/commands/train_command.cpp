@@ -1,18 +1,24 @@
-// `spsarl train`: config → trainer → HDF5 log, with progress, signals and exit codes.
+// `spsarl train`: config → trainer → HDF5 log, with progress, signals, exit codes, periodic
+// checkpoints and `--resume` (checks, log truncation, restore).
 #include "spsarl/app/train_command.hpp"
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
+#include <set>
 
 #include "spsarl/config/config.hpp"
 #include "spsarl/dist/mpi_evaluator.hpp"
 #include "spsarl/app/progress.hpp"
+#include "spsarl/io/checkpoint.hpp"
 #include "spsarl/io/run_log.hpp"
 #include "spsarl/train/algorithm.hpp"
 #include "spsarl/train/trainer.hpp"
@@ -24,26 +30,51 @@ namespace {
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
 
-// Writes every iteration to the run log and the progress line.
+// Writes every iteration to the run log and the progress line, and the periodic checkpoints.
 class LogObserver final : public train::TrainerObserver {
  public:
-  LogObserver(io::RunLog& log, Progress& progress, std::int64_t flush_every, dist::MpiEvaluator* mpi)
-      : log_(log), progress_(progress), flush_every_(flush_every), mpi_(mpi) {}
+  struct Checkpointing {
+    std::filesystem::path path;
+    io::Checkpoint identity;  ///< run name, config, seed, ...: everything but the state
+    const train::Algorithm* algorithm = nullptr;
+    std::int64_t every = 0;
+  };
+  LogObserver(io::RunLog& log, Progress& progress, std::int64_t flush_every, dist::MpiEvaluator* mpi,
+              Checkpointing checkpointing, double wall_time_offset)
+      : log_(log), progress_(progress), flush_every_(flush_every), mpi_(mpi), ckpt_(std::move(checkpointing)),
+        wall_offset_(wall_time_offset) {}
 
-  void on_iteration(const train::IterationStats& s, std::int64_t, const Eigen::VectorXd&) override {
+  void on_iteration(const train::IterationStats& s, std::int64_t next_iteration, const Eigen::VectorXd&) override {
     log_.append(io::IterationRecord{.iteration = s.iteration, .l_k = s.l_k, .c_k = s.c_k,
                                     .f_plus = s.f_plus, .f_minus = s.f_minus,
                                     .eval_return = s.eval_return, .eval_steps = s.eval_steps,
-                                    .episode_steps = s.episode_steps, .wall_time = s.wall_time,
+                                    .episode_steps = s.episode_steps, .wall_time = s.wall_time + wall_offset_,
                                     .active_block = s.active_block, .gradient_norm = s.gradient_norm});
-    if (++since_flush_ >= flush_every_) {
-      log_.flush();
-      since_flush_ = 0;
-    }
+    ++since_flush_;
+    // A diverged iteration reports next_iteration == its own index: not a state to resume from.
+    const bool resumable = next_iteration == s.iteration + 1;
+    const bool checkpoint_due = resumable && ckpt_.every > 0 && next_iteration % ckpt_.every == 0;
+    if (since_flush_ >= flush_every_ || checkpoint_due) flush();
+    // The log is flushed first, so the log on disk always has at least the checkpoint's rows.
+    if (checkpoint_due) save_checkpoint(next_iteration);
     progress_.update(s);
   }
   // Under MPI the root's decision arrives with the iteration key, so every rank stops together.
   bool should_stop() override { return mpi_ != nullptr ? mpi_->stop_requested() : g_stop.load(); }
+
+  void flush() {
+    log_.flush();
+    since_flush_ = 0;
+  }
+  /// Writes the checkpoint of the algorithm's current state (which must be `next_iteration`'s).
+  void save_checkpoint(std::int64_t next_iteration) {
+    io::Checkpoint c = ckpt_.identity;
+    c.next_iteration = next_iteration;
+    c.state = ckpt_.algorithm->state();
+    c.log_rows = log_.rows();
+    if (const auto it = c.state.find("theta"); it != c.state.end()) c.theta_hash = train::theta_hash(it->second);
+    io::save_checkpoint(ckpt_.path, c);
+  }
 
  private:
   io::RunLog& log_;
@@ -51,6 +82,8 @@ class LogObserver final : public train::TrainerObserver {
   std::int64_t flush_every_;
   std::int64_t since_flush_ = 0;
   dist::MpiEvaluator* mpi_;
+  Checkpointing ckpt_;
+  double wall_offset_;
 };
 
 // The non-root ranks of an MPI run: no log, the same stop decision as the root.
@@ -85,6 +118,43 @@ class NanInjector final : public train::Evaluator {
 
 std::string run_name(const config::Config& c) {
   return fmt::format("{}-{}-seed{}", c.run.name, c.spsa.variant, c.run.seed);
+}
+
+// Keys whose values differ between the checkpoint's resolved config and this one, as
+// "key: old -> new"; keys present on one side only are named too. kResumeFreeKeys are ignored.
+std::vector<std::string> resume_config_diff(const std::vector<std::pair<std::string, std::string>>& saved,
+                                            const std::vector<std::pair<std::string, std::string>>& now) {
+  std::map<std::string, std::string> a(saved.begin(), saved.end()), b(now.begin(), now.end());
+  std::set<std::string> keys;
+  for (const auto& [k, v] : a) keys.insert(k);
+  for (const auto& [k, v] : b) keys.insert(k);
+  for (const char* k : kResumeFreeKeys) keys.erase(k);
+  std::vector<std::string> out;
+  for (const auto& k : keys) {
+    const auto ia = a.find(k), ib = b.find(k);
+    if (ia == a.end()) out.push_back(fmt::format("{}: (not in the checkpoint) -> {}", k, ib->second));
+    else if (ib == b.end()) out.push_back(fmt::format("{}: {} -> (unknown key now)", k, ia->second));
+    else if (ia->second != ib->second) out.push_back(fmt::format("{}: {} -> {}", k, ia->second, ib->second));
+  }
+  return out;
+}
+
+std::string join(const std::vector<std::string>& v, const char* sep) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
+  return s;
+}
+
+// An existing path we are about to write must be a regular file: never a device or directory.
+void require_regular_or_absent(const std::filesystem::path& p, const char* what) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(p, ec);
+  if (st.type() != std::filesystem::file_type::not_found && st.type() != std::filesystem::file_type::regular &&
+      !ec)
+    throw std::runtime_error(fmt::format("{} {} exists and is not a regular file", what, p.string()));
+  const auto dir = p.parent_path().empty() ? std::filesystem::path(".") : p.parent_path();
+  if (!std::filesystem::is_directory(dir, ec))
+    throw std::runtime_error(fmt::format("{} {}: directory {} does not exist", what, p.string(), dir.string()));
 }
 
 }  // namespace
@@ -128,15 +198,42 @@ int run_train(const TrainOptions& o, dist::Communicator* comm) {
   std::unique_ptr<train::Evaluator> injector;
   std::unique_ptr<train::Algorithm> algorithm;
   std::optional<io::RunLog> log;
-  // Set-up errors (bad config, existing output) are reported once, by the root, and every rank
-  // returns the same exit code: nothing has started, so no rank can be left waiting.
+  std::filesystem::path ckpt_path;
+  io::Checkpoint identity;        // what every checkpoint of this run records besides the state
+  double wall_time_offset = 0.0;  // a resumed run's wall_time continues from the checkpoint's row
+  // Set-up errors (bad config, existing output, a checkpoint that does not fit) are reported by
+  // the rank that found them, and every rank returns the same exit code: nothing has started,
+  // so no rank can be left waiting. Every check runs before anything on disk is modified.
   bool ok = true;
+  std::string error;
   try {
     std::vector<std::string> overrides = o.sets;
     if (o.variant) overrides.push_back("spsa.variant=\"" + *o.variant + "\"");
     if (o.seed) overrides.push_back("run.seed=" + std::to_string(*o.seed));
-    cfg = config::load_config(o.config, overrides);
     if (o.out.empty()) throw std::runtime_error("--out RUN.h5 is required");
+    ckpt_path = o.checkpoint.empty() ? io::checkpoint_sibling(o.out, ".ckpt") : o.checkpoint;
+
+    // Resume: every rank reads the checkpoint itself (shared filesystem), so all restore the
+    // identical state without a broadcast.
+    std::optional<io::Checkpoint> resume;
+    std::filesystem::path resume_path;
+    if (o.resume) {
+      resume_path = o.resume_from.empty() ? ckpt_path : o.resume_from;
+      resume = io::load_checkpoint(resume_path);
+    }
+    if (!o.config.empty()) {
+      cfg = config::load_config(o.config, overrides);
+    } else if (resume) {
+      // No --config: the checkpoint's own config (its text plus its recorded --set overrides).
+      std::vector<std::string> all = resume->config_overrides;
+      all.insert(all.end(), overrides.begin(), overrides.end());
+      cfg = config::parse_config(resume->config_toml, "config of checkpoint " + resume_path.string(), all);
+    } else {
+      throw std::runtime_error("--config is required (it may be omitted only with --resume)");
+    }
+    require_regular_or_absent(o.out, "output");
+    require_regular_or_absent(ckpt_path, "checkpoint");
+
     if (comm != nullptr) {
       auto m = std::make_unique<dist::MpiEvaluator>(cfg, *comm, [] { return g_stop.load(); });
       mpi = m.get();
@@ -150,8 +247,44 @@ int run_train(const TrainOptions& o, dist::Communicator* comm) {
       evaluator = injector.get();
     }
     algorithm = std::make_unique<train::SpsaAlgorithm>(cfg, *evaluator);
+    identity.spsarl_version = kVersion;
+    identity.run_name = run_name(cfg);
+    identity.config_toml = cfg.source_text;
+    identity.config_overrides = cfg.overrides;
+    identity.config_hash = cfg.hash();
+    identity.resolved_config = cfg.resolved();
+    identity.seed = cfg.run.seed;
+    identity.method = cfg.run.method;
+    identity.variant = cfg.spsa.variant;
+
+    std::vector<std::string> forced_changes;
+    if (resume) {
+      const io::Checkpoint& c = *resume;
+      // The run's identity is never forceable: a checkpoint of another run is refused outright.
+      if (c.run_name != identity.run_name || c.seed != identity.seed || c.method != identity.method ||
+          c.variant != identity.variant)
+        throw std::runtime_error(fmt::format(
+            "checkpoint {} belongs to another run: '{}' (seed {}, method {}, variant {}), not '{}' (seed {}, method "
+            "{}, variant {})",
+            resume_path.string(), c.run_name, c.seed, c.method, c.variant, identity.run_name, identity.seed,
+            identity.method, identity.variant));
+      forced_changes = resume_config_diff(c.resolved_config, identity.resolved_config);
+      if (!forced_changes.empty() && !o.force)
+        throw std::runtime_error(fmt::format("the config differs from the one checkpoint {} was written with: {}; "
+                                             "pass --force to resume with the new values",
+                                             resume_path.string(), join(forced_changes, "; ")));
+      if (c.log_rows != c.next_iteration)
+        throw std::runtime_error(fmt::format("checkpoint {} is inconsistent: next iteration {} but {} log rows",
+                                             resume_path.string(), c.next_iteration, c.log_rows));
+      try {
+        algorithm->restore(c.next_iteration, c.state);
+      } catch (const std::exception& e) {
+        throw std::runtime_error(fmt::format("checkpoint {} does not fit this config: {}", resume_path.string(), e.what()));
+      }
+    }
+
     if (root) {
-      io::RunInfo info{.name = run_name(cfg),
+      io::RunInfo info{.name = identity.run_name,
                        .config_toml = cfg.source_text,
                        .config_hash = cfg.hash(),
                        .spsarl_version = kVersion,
@@ -161,19 +294,65 @@ int run_train(const TrainOptions& o, dist::Communicator* comm) {
                        .resolved = cfg.resolved(),
                        .layout = algorithm->layout(),
                        .theta_initial = algorithm->theta_initial()};
-      log.emplace(io::RunLog::open(o.out, info, o.overwrite ? io::OpenMode::kOverwrite : io::OpenMode::kCreate));
-      log->set_status("running", "", 0);
+      if (resume) {
+        const io::Checkpoint& c = *resume;
+        if (!std::filesystem::exists(o.out))
+          throw std::runtime_error(fmt::format("cannot resume: the run log {} does not exist", o.out.string()));
+        const io::RunContents existing = io::read_run(o.out);
+        if (existing.info.name != c.run_name)
+          throw std::runtime_error(fmt::format("cannot resume: {} is the log of run '{}', the checkpoint is of '{}'",
+                                               o.out.string(), existing.info.name, c.run_name));
+        if (existing.info.config_hash != c.config_hash)
+          throw std::runtime_error(fmt::format(
+              "cannot resume: {} was written with config {} but checkpoint {} with config {} (a log of another run "
+              "with the same name?)",
+              o.out.string(), existing.info.config_hash, resume_path.string(), c.config_hash));
+        const auto have = static_cast<std::int64_t>(existing.rows.size());
+        if (have < c.next_iteration)
+          throw std::runtime_error(fmt::format("cannot resume: {} has {} iteration rows, checkpoint {} needs {}",
+                                               o.out.string(), have, resume_path.string(), c.next_iteration));
+        if (c.next_iteration > 0)
+          wall_time_offset = existing.rows[static_cast<std::size_t>(c.next_iteration - 1)].wall_time;
+        // All checks passed: from here on the log is modified.
+        log.emplace(io::RunLog::open(o.out, info, io::OpenMode::kResume));
+        log->truncate(c.next_iteration);
+        if (!forced_changes.empty()) log->set_attribute("resume_forced_config_changes", join(forced_changes, "; "));
+        log->set_status("running", fmt::format("resumed at iteration {} from {}", c.next_iteration, resume_path.string()),
+                        c.next_iteration);
+        if (!o.quiet)
+          fmt::print("spsarl train: resuming {} at iteration {} (log had {} rows, kept {})\n", identity.run_name,
+                     c.next_iteration, have, c.next_iteration);
+        for (const auto& d : forced_changes) fmt::print(stderr, "spsarl train: warning: --force: {}\n", d);
+      } else {
+        // A checkpoint already at our path belongs to an earlier run; keep it unless told.
+        if (std::filesystem::exists(ckpt_path) && !o.overwrite)
+          throw std::runtime_error(fmt::format("checkpoint {} exists; pass --resume to continue that run or "
+                                               "--overwrite to start over",
+                                               ckpt_path.string()));
+        log.emplace(io::RunLog::open(o.out, info, o.overwrite ? io::OpenMode::kOverwrite : io::OpenMode::kCreate));
+        if (o.overwrite) {
+          std::error_code ec;
+          std::filesystem::remove(ckpt_path, ec);
+          std::filesystem::remove(io::checkpoint_sibling(ckpt_path, ".prev"), ec);
+        }
+        log->set_status("running", "", 0);
+      }
       log->flush();
     }
   } catch (const std::exception& e) {
-    if (root) fmt::print(stderr, "spsarl train: error: {}\n", e.what());
+    error = e.what();
     ok = false;
   }
   if (comm != nullptr) {
-    std::uint64_t flag = ok ? 1 : 0;
-    comm->broadcast(&flag, sizeof flag, 0);
-    ok = flag == 1;
+    // A failure on any rank stops all of them; the root reports its own, others theirs.
+    const std::vector<std::uint64_t> flags = comm->allgather(std::uint64_t{ok ? 1u : 0u});
+    const bool all_ok = std::all_of(flags.begin(), flags.end(), [](std::uint64_t f) { return f == 1; });
+    if (!ok && (root || flags[0] == 1)) fmt::print(stderr, "spsarl train: error: {}{}\n",
+                                                   root ? "" : fmt::format("rank {}: ", comm->rank()), error);
+    ok = all_ok;
     comm->reset_stats();  // the wire figures count the training protocol only
+  } else if (!ok) {
+    fmt::print(stderr, "spsarl train: error: {}\n", error);
   }
   if (!ok) return kExitError;
 
@@ -187,13 +366,21 @@ int run_train(const TrainOptions& o, dist::Communicator* comm) {
     std::unique_ptr<LogObserver> log_observer;
     train::TrainerObserver* observer = &null_observer;
     if (root) {
-      log_observer = std::make_unique<LogObserver>(*log, progress, cfg.run.flush_every, mpi);
+      log_observer = std::make_unique<LogObserver>(
+          *log, progress, cfg.run.flush_every, mpi,
+          LogObserver::Checkpointing{.path = ckpt_path, .identity = identity, .algorithm = algorithm.get(),
+                                     .every = cfg.run.checkpoint_every},
+          wall_time_offset);
       observer = log_observer.get();
     }
     const train::TrainResult r = algorithm->run(*observer);
     progress.finish();
 
     if (root) {
+      // Rows first, then the checkpoint that refers to them, then the final status: if the
+      // checkpoint cannot be written the log says "failed", not "completed".
+      log_observer->flush();
+      if (r.status != train::RunStatus::kDiverged) log_observer->save_checkpoint(r.next_iteration);
       log->write_theta_final(algorithm->theta());
       log->set_status(train::to_string(r.status), r.message, r.next_iteration);
     }
@@ -204,13 +391,16 @@ int run_train(const TrainOptions& o, dist::Communicator* comm) {
 
     switch (r.status) {
       case train::RunStatus::kCompleted:
-        if (!o.quiet) fmt::print("spsarl train: {} iterations done; log written to {}\n", r.next_iteration, o.out.string());
+        if (!o.quiet)
+          fmt::print("spsarl train: {} iterations done; log written to {}, checkpoint {}\n", r.next_iteration,
+                     o.out.string(), ckpt_path.string());
         return kExitOk;
       case train::RunStatus::kDiverged:
         fmt::print(stderr, "spsarl train: run diverged at {}; θ kept from before it, log in {}\n", r.message, o.out.string());
         return kExitDiverged;
       case train::RunStatus::kStopped:
-        fmt::print(stderr, "spsarl train: interrupted ({}); log in {}\n", r.message, o.out.string());
+        fmt::print(stderr, "spsarl train: interrupted ({}); log in {}; continue with --resume (checkpoint {})\n",
+                   r.message, o.out.string(), ckpt_path.string());
         return kExitInterrupted;
     }
     return kExitError;
