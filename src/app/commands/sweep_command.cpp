@@ -9,8 +9,24 @@
 
 #include "spsarl/app/train_command.hpp"
 #include "spsarl/dist/mpi_session.hpp"
+#include "spsarl/io/run_log.hpp"
 
 namespace spsarl::app {
+namespace {
+
+// A run whose log says "completed" is not run again (so an interrupted sweep can be re-launched);
+// --overwrite runs everything afresh.
+bool already_completed(const std::filesystem::path& out) {
+  std::error_code ec;
+  if (!std::filesystem::exists(out, ec)) return false;
+  try {
+    return io::read_run(out).status == "completed";
+  } catch (const std::exception&) {
+    return false;  // unreadable: let `train` report it
+  }
+}
+
+}  // namespace
 
 std::vector<std::uint64_t> parse_seeds(const std::string& text) {
   std::vector<std::uint64_t> out;
@@ -82,8 +98,16 @@ int run_sweep(const SweepOptions& o, dist::Communicator* world) {
     t.out = r.out;
     t.overwrite = o.overwrite;
     t.quiet = true;
-    const int rc = run_train(t, group_comm ? &*group_comm : nullptr);
     const bool group_root = !group_comm || group_comm->rank() == 0;
+    // The group root decides and tells its group, so no rank reads a file another is writing.
+    std::uint64_t skip = (!o.overwrite && group_root && already_completed(r.out)) ? 1 : 0;
+    if (group_comm) group_comm->broadcast(&skip, sizeof skip, 0);
+    if (skip == 1) {
+      if (group_root && !o.quiet)
+        fmt::print("sweep: run {}/{} {} -> already completed\n", i + 1, runs.size(), r.out.filename().string());
+      continue;
+    }
+    const int rc = run_train(t, group_comm ? &*group_comm : nullptr);
     if (group_root && !o.quiet)
       fmt::print("sweep: run {}/{} {} -> {} (exit {})\n", i + 1, runs.size(), r.out.filename().string(),
                  rc == kExitOk ? "done" : "FAILED", rc);
