@@ -2,7 +2,7 @@
 # the layering (who may link what) is what this file pins down:
 #   core        env, policy, optim, rng, rollout: Eigen + the standard library only
 #   config      TOML loading and validation (toml++)
-#   train       the trainer loop and the serial evaluator (core + config)
+#   train       the trainer loop, the serial evaluator and the baselines (core + config)
 #   runlog      the HDF5 run logger (the only code that sees HDF5)
 #   checkpoint  Boost.Serialization checkpoints (the only code that sees Boost)
 #   dist        the MPI evaluator and sweeps (the only code that includes <mpi.h>)
@@ -41,7 +41,7 @@ target_include_directories(spsarl_core PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/env/*.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)
 
 spsarl_add_library(config DIRS config PUBLIC spsarl::core PRIVATE tomlplusplus::tomlplusplus fmt::fmt)
-spsarl_add_library(train DIRS train PUBLIC spsarl::core spsarl::config PRIVATE fmt::fmt)
+spsarl_add_library(train DIRS train baselines PUBLIC spsarl::core spsarl::config PRIVATE fmt::fmt)
 spsarl_add_library(runlog DIRS io/log PUBLIC spsarl::core PRIVATE HDF5::HDF5 fmt::fmt)
 spsarl_add_library(checkpoint DIRS io/checkpoint PUBLIC spsarl::core PRIVATE Boost::serialization fmt::fmt)
 spsarl_add_library(dist DIRS dist PUBLIC spsarl::train PRIVATE MPI::MPI_CXX fmt::fmt)

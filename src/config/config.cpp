@@ -31,6 +31,10 @@ const std::map<std::string, std::set<std::string>>& schema() {
       {"spsa", {"variant", "l", "c", "L", "alpha", "gamma", "directions",
                 "episodes_per_evaluation", "common_random_numbers", "keep_sparsity", "schedule",
                 "evaluation_episodes"}},
+      {"baseline", {"discount", "learning_rate", "epsilon_start", "epsilon_end",
+                    "epsilon_decay_iterations", "q_init", "actor_learning_rate",
+                    "critic_learning_rate", "entropy_bonus", "rmsprop_decay", "rmsprop_epsilon",
+                    "adam_beta1", "adam_beta2", "adam_epsilon", "bootstrap_terminal"}},
   };
   return s;
 }
@@ -199,7 +203,7 @@ void validate(const Config& c) {
     if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.'))
       fail(src, "run.name", "may contain only letters, digits, '_', '-' and '.'");
   at_least("run.iterations", c.run.iterations, 1);
-  one_of("run.method", c.run.method, {"spsa"});
+  one_of("run.method", c.run.method, {"spsa", "q", "sarsa", "actor_critic"});
   at_least("run.flush_every", c.run.flush_every, 1);
   at_least("run.checkpoint_every", c.run.checkpoint_every, 1);
   at_least("run.hash_check_every", c.run.hash_check_every, 1);
@@ -241,6 +245,32 @@ void validate(const Config& c) {
   at_least("spsa.episodes_per_evaluation", c.spsa.episodes_per_evaluation, 1);
   at_least("spsa.evaluation_episodes", c.spsa.evaluation_episodes, 1);
   one_of("spsa.schedule", c.spsa.schedule, {"cyclic", "random"});
+
+  // The baselines' heads: Q/SARSA act greedily on Q (discrete actions), actor-critic samples.
+  if ((c.run.method == "q" || c.run.method == "sarsa") && c.policy.head != "greedy")
+    fail(src, "policy.head", fmt::format("run.method '{}' acts greedily on Q: use 'greedy', got '{}'",
+                                         c.run.method, c.policy.head));
+  if (c.run.method == "actor_critic" && c.policy.head == "greedy")
+    fail(src, "policy.head", "run.method 'actor_critic' needs a stochastic head: 'softmax' or 'gaussian'");
+  const BaselineSection& b = c.baseline;
+  unit_interval("baseline.discount", b.discount, true);
+  positive("baseline.learning_rate", b.learning_rate);
+  unit_interval("baseline.epsilon_start", b.epsilon_start, true);
+  unit_interval("baseline.epsilon_end", b.epsilon_end, true);
+  at_least("baseline.epsilon_decay_iterations", b.epsilon_decay_iterations, 0);
+  one_of("baseline.q_init", b.q_init, {"output", "zero"});
+  positive("baseline.actor_learning_rate", b.actor_learning_rate);
+  positive("baseline.critic_learning_rate", b.critic_learning_rate);
+  if (!(b.entropy_bonus >= 0.0) || !std::isfinite(b.entropy_bonus))
+    fail(src, "baseline.entropy_bonus", fmt::format("must be non-negative and finite, got {}", b.entropy_bonus));
+  auto decay = [&](const char* key, double v) {  // a moment decay: [0, 1)
+    if (!(v >= 0.0 && v < 1.0)) fail(src, key, fmt::format("must be in [0, 1), got {}", v));
+  };
+  decay("baseline.rmsprop_decay", b.rmsprop_decay);
+  decay("baseline.adam_beta1", b.adam_beta1);
+  decay("baseline.adam_beta2", b.adam_beta2);
+  positive("baseline.rmsprop_epsilon", b.rmsprop_epsilon);
+  positive("baseline.adam_epsilon", b.adam_epsilon);
 }
 
 std::string fmt_double(double v) { return fmt::format("{}", v); }  // shortest round-trip form
@@ -303,6 +333,23 @@ Config parse_config(const std::string& text, const std::string& source_name,
   r.read("spsa", "schedule", c.spsa.schedule);
   r.read("spsa", "evaluation_episodes", c.spsa.evaluation_episodes);
 
+  BaselineSection& b = c.baseline;
+  r.read("baseline", "discount", b.discount);
+  r.read("baseline", "learning_rate", b.learning_rate);
+  r.read("baseline", "epsilon_start", b.epsilon_start);
+  r.read("baseline", "epsilon_end", b.epsilon_end);
+  r.read("baseline", "epsilon_decay_iterations", b.epsilon_decay_iterations);
+  r.read("baseline", "q_init", b.q_init);
+  r.read("baseline", "actor_learning_rate", b.actor_learning_rate);
+  r.read("baseline", "critic_learning_rate", b.critic_learning_rate);
+  r.read("baseline", "entropy_bonus", b.entropy_bonus);
+  r.read("baseline", "rmsprop_decay", b.rmsprop_decay);
+  r.read("baseline", "rmsprop_epsilon", b.rmsprop_epsilon);
+  r.read("baseline", "adam_beta1", b.adam_beta1);
+  r.read("baseline", "adam_beta2", b.adam_beta2);
+  r.read("baseline", "adam_epsilon", b.adam_epsilon);
+  r.read("baseline", "bootstrap_terminal", b.bootstrap_terminal);
+
   validate(c);
   return c;
 }
@@ -352,6 +399,21 @@ std::vector<std::pair<std::string, std::string>> Config::resolved() const {
       {"spsa.keep_sparsity", spsa.keep_sparsity ? "true" : "false"},
       {"spsa.schedule", spsa.schedule},
       {"spsa.evaluation_episodes", std::to_string(spsa.evaluation_episodes)},
+      {"baseline.discount", fmt_double(baseline.discount)},
+      {"baseline.learning_rate", fmt_double(baseline.learning_rate)},
+      {"baseline.epsilon_start", fmt_double(baseline.epsilon_start)},
+      {"baseline.epsilon_end", fmt_double(baseline.epsilon_end)},
+      {"baseline.epsilon_decay_iterations", std::to_string(baseline.epsilon_decay_iterations)},
+      {"baseline.q_init", baseline.q_init},
+      {"baseline.actor_learning_rate", fmt_double(baseline.actor_learning_rate)},
+      {"baseline.critic_learning_rate", fmt_double(baseline.critic_learning_rate)},
+      {"baseline.entropy_bonus", fmt_double(baseline.entropy_bonus)},
+      {"baseline.rmsprop_decay", fmt_double(baseline.rmsprop_decay)},
+      {"baseline.rmsprop_epsilon", fmt_double(baseline.rmsprop_epsilon)},
+      {"baseline.adam_beta1", fmt_double(baseline.adam_beta1)},
+      {"baseline.adam_beta2", fmt_double(baseline.adam_beta2)},
+      {"baseline.adam_epsilon", fmt_double(baseline.adam_epsilon)},
+      {"baseline.bootstrap_terminal", baseline.bootstrap_terminal ? "true" : "false"},
   };
   std::sort(out.begin(), out.end());
   return out;

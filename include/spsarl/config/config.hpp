@@ -1,7 +1,8 @@
 // The run configuration: plain data loaded from TOML, overridable from the command line, and
 // validated before anything runs.
 //
-// A config file has the sections [run], [env], [policy] and [spsa]; experiments/configs/ holds
+// A config file has the sections [run], [env], [policy], [spsa] and, for the TD and actor-critic
+// baselines (run.method = "q", "sarsa" or "actor_critic"), [baseline]; experiments/configs/ holds
 // one per experiment of the paper. Every key is documented in README.md ("Config reference").
 // Loading rejects unknown keys, wrong types and out-of-range values with the file, the key and
 // the reason, so a typo can never silently fall back to a default.
@@ -28,7 +29,7 @@ struct RunSection {
   std::string name = "run";          ///< base name of the run (the log's group is derived from it)
   std::int64_t iterations = 1000;    ///< SPSA iterations k = 0 .. iterations-1
   std::uint64_t seed = 0;            ///< the run seed: every random draw is keyed by it
-  std::string method = "spsa";       ///< "spsa" (baselines: later)
+  std::string method = "spsa";       ///< "spsa", or a baseline: "q", "sarsa", "actor_critic"
   std::int64_t flush_every = 1;      ///< log rows are flushed to disk every this many iterations
   std::int64_t checkpoint_every = 50;
   std::int64_t hash_check_every = 10;  ///< MPI replica check of θ (iterations)
@@ -73,11 +74,39 @@ struct SpsaSection {
   }
 };
 
+/// Hyperparameters of the baselines (NOTES.md, Table 1 "RL discount" / "RL learning rate").
+/// Ignored by SPSA runs. Q-learning and SARSA use discount, learning_rate, the epsilon schedule
+/// and q_init; actor-critic uses discount, the actor/critic rates, entropy_bonus, the optimiser
+/// constants and bootstrap_terminal.
+struct BaselineSection {
+  double discount = 0.99;             ///< γ of the TD targets, in [0, 1]
+  double learning_rate = 1e-2;        ///< SGD step of the Q/SARSA readout
+  /// ε-greedy schedule of Q/SARSA training episodes: linear from epsilon_start at iteration 0 to
+  /// epsilon_end at iteration epsilon_decay_iterations, constant afterwards (0 iterations: always
+  /// epsilon_end). Evaluation episodes are greedy.
+  double epsilon_start = 1.0;
+  double epsilon_end = 0.05;
+  std::int64_t epsilon_decay_iterations = 500;
+  std::string q_init = "output";      ///< Q readout at start: "output" (W_a of θ_0) or "zero"
+  double actor_learning_rate = 1e-3;  ///< RMSProp step of the actor readout
+  double critic_learning_rate = 1e-3; ///< Adam step of the critic readout
+  double entropy_bonus = 0.0;         ///< weight of the policy entropy in the actor objective
+  double rmsprop_decay = 0.99;        ///< RMSProp α (PyTorch's default)
+  double rmsprop_epsilon = 1e-8;
+  double adam_beta1 = 0.9;
+  double adam_beta2 = 0.999;
+  double adam_epsilon = 1e-8;
+  /// true reproduces the authors' code, whose TD error bootstraps through terminal states
+  /// (δ = r + γ V(h') − V(h) even when the episode terminated); false treats V(terminal) = 0.
+  bool bootstrap_terminal = false;
+};
+
 struct Config {
   RunSection run;
   EnvSection env;
   PolicySection policy;
   SpsaSection spsa;
+  BaselineSection baseline;
 
   std::string source_name;  ///< file path or "<string>", for messages
   std::string source_text;  ///< the file's full text, recorded in logs and checkpoints

@@ -1,0 +1,71 @@
+// One-step actor-critic with two ESNs sharing W_s and W_h (NOTES.md, "actor_critic" of Fig. 3a,
+// as in the authors' code) as a train::Algorithm. Sharing the reservoir makes the two ESNs one
+// reservoir (θ_0's W_s, W_h, fixed) with two linear readouts: the actor W_π and the critic w_v,
+// updated every step by actor_critic.hpp (RMSProp for the actor, Adam for the critic).
+//
+// Per iteration k: one training episode (keys training_key(seed, k, ·): kEnvReset, and one
+// kAction stream for the actor's samples), then the evaluation episodes of the stochastic
+// policy, keyed as SPSA keys its kEvaluation items, run by the config's head on
+// [W_s, W_h, W_π]. (The Gaussian head there uses σ = softplus(y), without the 1e-5 floor of
+// training: a difference of 1e-5 in σ.)
+//
+// Initialisation: a softmax actor starts from θ_0's W_a (so the actor ESN is the SPSA runs' θ_0;
+// with Table 1's output scaling 1e-5 that is practically zero); a Gaussian actor starts at zero
+// (mean and sd readouts zero-initialised as in the authors' code: σ = softplus(0) + 1e-5 ≈ 0.69);
+// the critic starts at zero.
+//
+// Terminal states: V(terminal) = 0 by default. The authors' code bootstrapped through them
+// (δ = r + γ V(h') − V(h) on the terminal step too); baseline.bootstrap_terminal = true does that.
+//
+// θ (layout): softmax: W_s, W_h, W_logits (n_actions × n_h), W_v (1 × n_h); Gaussian: W_s, W_h,
+// W_mu (n_a × n_h), W_sd (n_a × n_h, pre-softplus), W_v (1 × n_h). state(): "theta", plus
+// "actor_rmsprop_v" (RMSProp squares over W_π column-major, W_π = [W_mu; W_sd] stacked for
+// Gaussian), "critic_adam_m", "critic_adam_v" and "critic_adam_t" (the step count, one entry).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "spsarl/baselines/actor_critic.hpp"
+#include "spsarl/baselines/esn_task.hpp"
+#include "spsarl/config/config.hpp"
+#include "spsarl/train/algorithm.hpp"
+
+namespace spsarl::baselines {
+
+class ActorCriticAlgorithm final : public train::Algorithm {
+ public:
+  /// run.method must be "actor_critic" with a softmax or gaussian head.
+  explicit ActorCriticAlgorithm(const config::Config& config);
+
+  train::TrainResult run(train::TrainerObserver& observer) override;
+  [[nodiscard]] std::int64_t next_iteration() const override { return next_k_; }
+  [[nodiscard]] const optim::BlockLayout& layout() const override { return layout_; }
+  [[nodiscard]] const Eigen::VectorXd& theta_initial() const override { return theta0_; }
+  [[nodiscard]] const Eigen::VectorXd& theta() const override { return theta_; }
+  [[nodiscard]] train::StateVectors state() const override;
+  void restore(std::int64_t next_iteration, const train::StateVectors& state) override;
+
+  [[nodiscard]] const LinearActorCritic& learner() const noexcept { return ac_; }
+
+ private:
+  struct Episode {
+    double total_reward = 0.0;
+    std::int64_t steps = 0;
+    double td_error_norm = 0.0;
+  };
+  Episode train_episode(std::int64_t k);
+  void sync_theta();  // θ and the evaluation θ ← the learner's readouts
+  void load_theta();  // the learner's readouts ← θ
+
+  config::Config config_;
+  EsnTask task_;
+  bool gaussian_;
+  optim::BlockLayout layout_;
+  Eigen::VectorXd theta0_, theta_;
+  Eigen::VectorXd eval_theta_;  // [W_s, W_h, W_π] for the head
+  LinearActorCritic ac_;
+  Eigen::VectorXd h_next_;      // copy of h' (the reservoir overwrites its state)
+  std::int64_t next_k_ = 0;
+};
+
+}  // namespace spsarl::baselines

@@ -1,0 +1,80 @@
+// What the baselines share with the SPSA runs of the same config: the environment and its
+// observation filter, the ESN initialised exactly as SPSA initialises it (train::esn_config +
+// policy::initial_theta with the run seed), the keyed episode seeds, and the evaluation protocol
+// (the episodes SPSA logs as its work items of sign kEvaluation, run through policy::run_episode).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+
+#include "spsarl/config/config.hpp"
+#include "spsarl/env/env.hpp"
+#include "spsarl/env/observation_filter.hpp"
+#include "spsarl/optim/blocks.hpp"
+#include "spsarl/policy/esn.hpp"
+#include "spsarl/policy/rollout.hpp"
+#include "spsarl/rng/keyed.hpp"
+
+namespace spsarl::baselines {
+
+/// The `sign` coordinate of a baseline's training episode keys. SPSA uses 0 (θ⁺), 1 (θ⁻) and
+/// 2 (evaluation); training episodes of a baseline get their own value, so their seeds and
+/// streams are disjoint from the evaluation episodes'.
+inline constexpr std::uint64_t kTrainingSign = 3;
+
+/// Key of the training episode of iteration k for `purpose` (kEnvReset, kExplore, kAction).
+[[nodiscard]] constexpr rng::Key training_key(std::uint64_t run_seed, std::int64_t k, rng::Purpose purpose) noexcept {
+  return rng::Key{.run_seed = run_seed, .purpose = purpose, .iteration = static_cast<std::uint64_t>(k),
+                  .direction = 0, .sign = kTrainingSign, .episode = 0};
+}
+
+class EsnTask {
+ public:
+  explicit EsnTask(const config::Config& config);
+
+  [[nodiscard]] env::Env& environment() noexcept { return *env_; }
+  [[nodiscard]] const env::ObservationFilter& filter() const noexcept { return *filter_; }
+  [[nodiscard]] const policy::EsnConfig& esn_config() const noexcept { return esn_config_; }
+  /// θ_0 of the SPSA run of this config: [W_s, W_h, W_a] (policy::esn_layout).
+  [[nodiscard]] const Eigen::VectorXd& esn_theta_initial() const noexcept { return theta0_; }
+  [[nodiscard]] int n_features() const noexcept { return esn_config_.reservoir_size; }
+  /// W_s and W_h of θ_0 (the fixed reservoir), as the first blocks of a flat vector.
+  [[nodiscard]] Eigen::Index reservoir_size_in_theta() const noexcept { return reservoir_params_; }
+
+  /// Zeroes the reservoir, resets the environment with `env_seed` and feeds the first
+  /// observation; returns h_0 (valid until the next call).
+  Eigen::Map<const Eigen::VectorXd> begin_episode(std::uint64_t env_seed);
+  /// Feeds the environment's current observation to the reservoir; returns h_t.
+  Eigen::Map<const Eigen::VectorXd> advance();
+
+  /// Mean return and total steps of iteration k's evaluation episodes of `esn_theta`
+  /// ([W_s, W_h, W_a] with the config's head), keyed as SPSA keys its kEvaluation items.
+  struct Evaluation {
+    double mean_return = 0.0;
+    std::int64_t steps = 0;
+  };
+  Evaluation evaluate(std::int64_t k, const Eigen::VectorXd& esn_theta);
+
+ private:
+  std::uint64_t seed_;
+  bool crn_;
+  int evaluation_episodes_;
+  std::unique_ptr<env::Env> env_;
+  std::unique_ptr<env::ObservationFilter> filter_;
+  policy::EsnConfig esn_config_;
+  Eigen::VectorXd theta0_;
+  Eigen::Index reservoir_params_;
+  policy::Esn esn_;                                // training: reservoir features only
+  std::unique_ptr<policy::EsnPolicy> eval_policy_;  // evaluation: ESN + the config's head
+  std::array<double, env::kMaxObservationDim> s_{};
+};
+
+/// Writes matrix `m` into block `block` of θ (column-major, as optim/blocks.hpp lays it out).
+/// Throws std::logic_error on a shape mismatch.
+void copy_block(const optim::BlockLayout& layout, std::size_t block, const Eigen::Ref<const Eigen::MatrixXd>& m,
+                Eigen::VectorXd& theta);
+
+}  // namespace spsarl::baselines

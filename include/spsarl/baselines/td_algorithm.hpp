@@ -1,0 +1,59 @@
+// ESN Q-learning and ESN SARSA (NOTES.md, "output_q" / "output_sarsa" of Fig. 3a) as a
+// train::Algorithm: the reservoir of the SPSA run's θ_0 stays fixed, a linear readout W_q is
+// trained by semi-gradient TD(0) with SGD (td.hpp) on ε-greedy training episodes.
+//
+// Per iteration k: one training episode (ε = epsilon_at(k), keys training_key(seed, k, ·):
+// kEnvReset for the start state, one kExplore stream for every ε-greedy draw of the episode),
+// then the evaluation episodes of the greedy policy argmax_a Q(h, a), i.e. the greedy head on
+// θ = [W_s, W_h, W_q], exactly as SPSA evaluates θ_{k+1}.
+//
+// θ (layout): W_s (n_h × n_in), W_h (n_h × n_h), W_q (n_actions × n_h): esn_layout with the
+// readout block renamed, so θ is also a valid greedy ESN θ for `spsarl` tools. state():
+// {"theta"}: W_q is the only learnt state (SGD has no moments; ε is a function of k).
+// Precision: training computes Q = W_q h in double from the float reservoir state; evaluation
+// uses the ESN kernel's float readout, so a greedy tie closer than ~1e-6 may break differently.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "spsarl/baselines/esn_task.hpp"
+#include "spsarl/baselines/td.hpp"
+#include "spsarl/config/config.hpp"
+#include "spsarl/train/algorithm.hpp"
+
+namespace spsarl::baselines {
+
+class TdAlgorithm final : public train::Algorithm {
+ public:
+  /// run.method must be "q" or "sarsa". Throws std::invalid_argument otherwise.
+  explicit TdAlgorithm(const config::Config& config);
+
+  train::TrainResult run(train::TrainerObserver& observer) override;
+  [[nodiscard]] std::int64_t next_iteration() const override { return next_k_; }
+  [[nodiscard]] const optim::BlockLayout& layout() const override { return layout_; }
+  [[nodiscard]] const Eigen::VectorXd& theta_initial() const override { return theta0_; }
+  [[nodiscard]] const Eigen::VectorXd& theta() const override { return theta_; }
+  [[nodiscard]] train::StateVectors state() const override { return {{"theta", theta_}}; }
+  void restore(std::int64_t next_iteration, const train::StateVectors& state) override;
+
+  /// The learner (tests).
+  [[nodiscard]] const LinearTd& learner() const noexcept { return td_; }
+
+ private:
+  struct Episode {
+    double total_reward = 0.0;
+    std::int64_t steps = 0;
+    double td_error_norm = 0.0;  // √Σ δ²
+  };
+  Episode train_episode(std::int64_t k);
+  void sync_theta();  // θ's W_q block ← the learner's weights
+
+  config::Config config_;
+  EsnTask task_;
+  optim::BlockLayout layout_;
+  Eigen::VectorXd theta0_, theta_;
+  LinearTd td_;
+  std::int64_t next_k_ = 0;
+};
+
+}  // namespace spsarl::baselines

@@ -1,0 +1,119 @@
+// ESN Q-learning / SARSA: the episode loop around LinearTd (td.hpp).
+#include "spsarl/baselines/td_algorithm.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace spsarl::baselines {
+namespace {
+
+TdRule rule_of(const std::string& method) {
+  if (method == "q") return TdRule::kQLearning;
+  if (method == "sarsa") return TdRule::kSarsa;
+  throw std::invalid_argument("TdAlgorithm: run.method must be 'q' or 'sarsa', got '" + method + "'");
+}
+
+}  // namespace
+
+TdAlgorithm::TdAlgorithm(const config::Config& c)
+    : config_(c),
+      task_(c),
+      layout_(policy::esn_layout(task_.esn_config())),
+      theta0_(task_.esn_theta_initial()),
+      td_(rule_of(c.run.method), task_.esn_config().n_outputs, task_.n_features(), c.baseline.discount,
+          c.baseline.learning_rate) {
+  layout_[2].name = "W_q";
+  const optim::Block& q = layout_[2];
+  // "output": Q starts from θ_0's W_a, so θ_0 is the SPSA runs' θ_0 (same init); "zero": Q = 0.
+  if (c.baseline.q_init == "zero") theta0_.segment(q.offset, q.size()).setZero();
+  td_.weights() = Eigen::Map<const Eigen::MatrixXd>(theta0_.data() + q.offset, q.rows, q.cols);
+  theta_ = theta0_;
+}
+
+void TdAlgorithm::sync_theta() { copy_block(layout_, 2, td_.weights(), theta_); }
+
+void TdAlgorithm::restore(std::int64_t next_iteration, const train::StateVectors& state) {
+  const auto it = state.find("theta");
+  if (it == state.end()) throw std::invalid_argument("TD state has no 'theta'");
+  if (it->second.size() != theta_.size())
+    throw std::invalid_argument(fmt::format("restore: θ has {} parameters, the config needs {}", it->second.size(),
+                                            theta_.size()));
+  if (next_iteration < 0 || next_iteration > config_.run.iterations)
+    throw std::invalid_argument(fmt::format("restore: iteration {} outside [0, {}]", next_iteration,
+                                            config_.run.iterations));
+  // W_s and W_h are fixed: a state whose reservoir differs from θ_0's belongs to another run.
+  const Eigen::Index n_res = task_.reservoir_size_in_theta();
+  if (it->second.head(n_res) != theta0_.head(n_res))
+    throw std::invalid_argument("restore: the reservoir (W_s, W_h) differs from this config's θ_0");
+  theta_ = it->second;
+  const optim::Block& q = layout_[2];
+  td_.weights() = Eigen::Map<const Eigen::MatrixXd>(theta_.data() + q.offset, q.rows, q.cols);
+  next_k_ = next_iteration;
+}
+
+TdAlgorithm::Episode TdAlgorithm::train_episode(std::int64_t k) {
+  const config::BaselineSection& b = config_.baseline;
+  const double eps = epsilon_at(k, b.epsilon_start, b.epsilon_end, b.epsilon_decay_iterations);
+  const std::uint64_t seed = config_.run.seed;
+  rng::Stream explore(training_key(seed, k, rng::Purpose::kExplore));
+  env::Env& env = task_.environment();
+
+  Episode ep;
+  double sq = 0.0;
+  int a = td_.start(task_.begin_episode(rng::derive_seed(training_key(seed, k, rng::Purpose::kEnvReset))), eps,
+                    explore);
+  for (;;) {
+    const env::StepResult r = env.step(a);
+    ep.total_reward += r.reward;
+    ++ep.steps;
+    if (r.terminated) {
+      td_.observe(r.reward, StepEnd::kTerminated, Eigen::VectorXd::Zero(0), eps, explore);
+    } else {
+      // Truncation bootstraps on h' like a normal step: the time limit is not a state of the task.
+      a = td_.observe(r.reward, r.truncated ? StepEnd::kTruncated : StepEnd::kNormal, task_.advance(), eps, explore);
+    }
+    sq += td_.last_td_error() * td_.last_td_error();
+    if (r.done()) break;
+  }
+  ep.td_error_norm = std::sqrt(sq);
+  return ep;
+}
+
+train::TrainResult TdAlgorithm::run(train::TrainerObserver& observer) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  for (std::int64_t k = next_k_; k < config_.run.iterations; ++k) {
+    const Episode ep = train_episode(k);
+    train::IterationStats s{.iteration = k,
+                            .l_k = config_.baseline.learning_rate,
+                            .c_k = 0.0,
+                            .f_plus = ep.total_reward,  // the training episode's return
+                            .f_minus = std::numeric_limits<double>::quiet_NaN(),  // no second episode
+                            .active_block = -1,
+                            .gradient_norm = ep.td_error_norm};
+    s.episode_steps = ep.steps;
+    if (!td_.weights().allFinite() || !std::isfinite(ep.td_error_norm)) {
+      s.eval_return = std::numeric_limits<double>::quiet_NaN();
+      s.wall_time = seconds();
+      observer.on_iteration(s, k, theta_);  // θ of the last finite state: iteration k did not happen
+      return {train::RunStatus::kDiverged, fmt::format("iteration {}: the Q readout is not finite", k), k};
+    }
+    sync_theta();
+    const EsnTask::Evaluation ev = task_.evaluate(k, theta_);
+    s.eval_return = ev.mean_return;
+    s.eval_steps = ev.steps;
+    s.episode_steps += ev.steps;
+    s.wall_time = seconds();
+    next_k_ = k + 1;
+    observer.on_iteration(s, next_k_, theta_);
+    if (observer.should_stop() && next_k_ < config_.run.iterations)
+      return {train::RunStatus::kStopped, fmt::format("stopped before iteration {}", next_k_), next_k_};
+  }
+  return {train::RunStatus::kCompleted, "", next_k_};
+}
+
+}  // namespace spsarl::baselines
