@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
@@ -86,7 +87,15 @@ void MpiEvaluator::evaluate(const optim::Ask& ask, std::span<const train::WorkIt
 }
 
 void MpiEvaluator::replica_check(std::int64_t k, const Eigen::VectorXd& theta) {
-  const std::vector<std::uint64_t> hashes = comm_.allgather(train::theta_hash(theta));
+  std::uint64_t mine = train::theta_hash(theta);
+  // Test-only switch (SPSARL_TEST_DIVERGE_RANK=r SPSARL_TEST_DIVERGE_AT=k): rank r reports the
+  // hash of a θ with one flipped bit from iteration k on, as a replica that drifted would.
+  if (env_int("SPSARL_TEST_DIVERGE_RANK", -1) == comm_.rank() && k >= env_int("SPSARL_TEST_DIVERGE_AT", 0)) {
+    Eigen::VectorXd drifted = theta;
+    drifted[0] = std::nextafter(drifted[0], INFINITY);
+    mine = train::theta_hash(drifted);
+  }
+  const std::vector<std::uint64_t> hashes = comm_.allgather(mine);
   std::string bad;
   for (std::size_t r = 1; r < hashes.size(); ++r)
     if (hashes[r] != hashes[0]) bad += (bad.empty() ? "" : ", ") + std::to_string(r);

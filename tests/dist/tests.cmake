@@ -15,3 +15,7 @@ endforeach()
 set_tests_properties(mpi.rank_count_independence mpi.sweep_equivalence mpi.no_hang_when_a_rank_throws
                      mpi.no_hang_when_a_rank_kills
                      PROPERTIES LABELS "mpi" ENVIRONMENT "${SPSARL_MPI_ENV}" TIMEOUT 600)
+add_test(NAME mpi.replica_check_names_the_rank
+         COMMAND ${dist_dir}/replica_check.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE}
+                 ${dist_work}/replica ${dist_dir}/configs/cartpole_softmax.toml)
+set_tests_properties(mpi.replica_check_names_the_rank PROPERTIES LABELS "mpi" ENVIRONMENT "${SPSARL_MPI_ENV}" TIMEOUT 120)

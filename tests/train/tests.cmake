@@ -1,0 +1,9 @@
+# End to end: a short `spsarl train` writes a readable HDF5 log with the documented schema, and
+# refuses to overwrite it without --overwrite.
+set(train_work ${CMAKE_CURRENT_BINARY_DIR}/train-work)
+add_test(NAME train.end_to_end_log_schema
+         COMMAND sh -c "rm -rf ${train_work} && mkdir -p ${train_work} && \
+$<TARGET_FILE:spsarl> train --config ${CMAKE_CURRENT_SOURCE_DIR}/dist/configs/cartpole_softmax.toml \
+  --set spsa.directions=2 --set spsa.episodes_per_evaluation=1 --out ${train_work}/run.h5 --quiet && \
+/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/train/check_log_schema.py ${train_work}/run.h5 12")
+set_tests_properties(train.end_to_end_log_schema PROPERTIES LABELS train TIMEOUT 120)
