@@ -130,6 +130,41 @@ TEST(Config, HashAndDiff) {
   EXPECT_THAT(d[0], AllOf(HasSubstr("spsa.c"), HasSubstr("0.1"), HasSubstr("0.2")));
 }
 
+TEST(Config, BaselineMethodsAndKeys) {
+  const Config d = parse_config(kBase, "cfg.toml");
+  EXPECT_EQ(d.run.method, "spsa");
+  EXPECT_DOUBLE_EQ(d.baseline.discount, 0.99);
+  EXPECT_FALSE(d.baseline.bootstrap_terminal);
+  const Config q = parse_config(kBase, "cfg.toml",
+                                {"run.method=q", "baseline.discount=1.0", "baseline.learning_rate=0.02",
+                                 "baseline.epsilon_decay_iterations=0", "baseline.q_init=zero"});
+  EXPECT_EQ(q.run.method, "q");
+  EXPECT_DOUBLE_EQ(q.baseline.discount, 1.0);
+  EXPECT_DOUBLE_EQ(q.baseline.learning_rate, 0.02);
+  EXPECT_EQ(q.baseline.epsilon_decay_iterations, 0);
+  EXPECT_EQ(q.baseline.q_init, "zero");
+  EXPECT_NO_THROW(parse_config(kBase, "cfg.toml", {"run.method=sarsa"}));
+  EXPECT_NO_THROW(parse_config(kBase, "cfg.toml", {"run.method=actor_critic", "policy.head=softmax",
+                                                   "baseline.bootstrap_terminal=true"}));
+  bool found = false;
+  for (const auto& [k, v] : q.resolved()) found |= k == "baseline.q_init" && v == "zero";
+  EXPECT_TRUE(found);
+  EXPECT_NE(q.hash(), parse_config(kBase, "cfg.toml", {"run.method=q"}).hash());
+
+  EXPECT_THAT(error_of(kBase, {"run.method=dqn"}), AllOf(HasSubstr("run.method"), HasSubstr("dqn")));
+  EXPECT_THAT(error_of(kBase, {"run.method=q", "policy.head=softmax"}),
+              AllOf(HasSubstr("policy.head"), HasSubstr("greedy")));
+  EXPECT_THAT(error_of(kBase, {"run.method=actor_critic"}), HasSubstr("stochastic head"));
+  EXPECT_THAT(error_of(kBase, {"baseline.discount=1.5"}), HasSubstr("baseline.discount"));
+  EXPECT_THAT(error_of(kBase, {"baseline.learning_rate=0"}), HasSubstr("baseline.learning_rate"));
+  EXPECT_THAT(error_of(kBase, {"baseline.epsilon_start=-0.1"}), HasSubstr("baseline.epsilon_start"));
+  EXPECT_THAT(error_of(kBase, {"baseline.epsilon_decay_iterations=-1"}), HasSubstr("epsilon_decay_iterations"));
+  EXPECT_THAT(error_of(kBase, {"baseline.adam_beta2=1.0"}), AllOf(HasSubstr("baseline.adam_beta2"), HasSubstr("[0, 1)")));
+  EXPECT_THAT(error_of(kBase, {"baseline.entropy_bonus=-1"}), HasSubstr("baseline.entropy_bonus"));
+  EXPECT_THAT(error_of(kBase, {"baseline.q_init=random"}), HasSubstr("baseline.q_init"));
+  EXPECT_THAT(error_of(kBase, {"baseline.gamma=0.9"}), AllOf(HasSubstr("baseline.gamma"), HasSubstr("unknown key")));
+}
+
 TEST(Config, ShippedConfigsAreValid) {
   const std::filesystem::path dir = std::filesystem::path(SPSARL_TEST_DATA_DIR) / ".." / ".." / "experiments" / "configs";
   int n = 0;
@@ -140,7 +175,7 @@ TEST(Config, ShippedConfigsAreValid) {
       EXPECT_NO_THROW(load_config(e.path(), {std::string("spsa.variant=") + v}));
     ++n;
   }
-  EXPECT_GE(n, 5);
+  EXPECT_GE(n, 11);  // 5 SPSA configs (with quickstart) + 6 baseline configs
 }
 
 }  // namespace
