@@ -46,7 +46,13 @@ int main(int argc, char** argv) {
   CLI::App* g = app.add_subcommand("gym-check", "Replay Gymnasium reference trajectories and compare");
   g->add_option("DIR", gym_dir, "Directory of trajectory CSVs")->required();
 
-  CLI11_PARSE(app, argc, argv);
+  // CLI11_PARSE would exit with CLI11's own codes (104, 106, 109, ...); the documented code for
+  // any command-line syntax error is kExitUsage. --help and --version still exit 0.
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : spsarl::app::kExitUsage;
+  }
 
   if (t->parsed()) {
     train.resume = resume->count() > 0;

@@ -23,10 +23,11 @@
 //
 // ## Atomic replace
 //
-// save_checkpoint writes `PATH.tmp`, fsyncs it, renames an existing `PATH` to `PATH.prev`
-// (one previous checkpoint is kept), renames `PATH.tmp` to `PATH` and fsyncs the directory.
-// At every instant `PATH` or `PATH.prev` is a complete checkpoint, even across kill -9 or power
-// loss. Paths that exist but are not regular files (e.g. /dev/full) are refused, never replaced.
+// save_checkpoint writes `PATH.tmp` and fsyncs it, makes `PATH.prev` a hard link to the current
+// `PATH` (one previous checkpoint is kept), renames `PATH.tmp` over `PATH` (atomic) and fsyncs
+// the directory. Once a first checkpoint exists, `PATH` is at every instant a complete
+// checkpoint, across kill -9 and (thanks to the fsyncs) power loss. On a filesystem without hard
+// links `PATH` is renamed to `PATH.prev` instead, and briefly absent. Paths that exist but are not regular files (e.g. /dev/full) are refused, never replaced.
 // clang-format on
 #pragma once
 

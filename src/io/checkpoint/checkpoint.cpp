@@ -233,10 +233,17 @@ void save_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
     std::filesystem::remove(tmp, ec);  // a partial .tmp is garbage; PATH is untouched
     throw;
   }
+  // PATH.prev becomes a second name of the current PATH (a hard link), then rename(2) replaces
+  // PATH atomically: PATH never goes missing, even if we are killed between the two steps.
   std::error_code ec;
   if (std::filesystem::exists(path, ec)) {
-    if (::rename(path.c_str(), prev.c_str()) != 0)
-      throw CheckpointError(path, "cannot rename to " + prev.string() + ": " + errno_text(errno));
+    if (::unlink(prev.c_str()) != 0 && errno != ENOENT)
+      throw CheckpointError(prev, "cannot remove the old previous checkpoint: " + errno_text(errno));
+    if (::link(path.c_str(), prev.c_str()) != 0) {
+      // No hard links on this filesystem: fall back to a rename (PATH is briefly absent).
+      if (::rename(path.c_str(), prev.c_str()) != 0)
+        throw CheckpointError(path, "cannot keep the previous checkpoint as " + prev.string() + ": " + errno_text(errno));
+    }
   }
   if (::rename(tmp.c_str(), path.c_str()) != 0)
     throw CheckpointError(path, "cannot rename " + tmp.string() + " into place: " + errno_text(errno));

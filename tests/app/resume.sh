@@ -1,0 +1,91 @@
+#!/usr/bin/env bash
+# Exact resume: a run killed (kill -9 or SIGTERM) at various iterations and resumed from its
+# checkpoint ends with a log and θ bit-identical to an uninterrupted run (compare_logs.py:
+# every iteration field but wall_time, θ_initial, θ_final, status). After each kill -9,
+# kill_at.py checks that h5py opens the dead writer's log as it is.
+# usage: resume.sh SPSARL MPIEXEC WORKDIR CONFIG MODE
+#   MODE serial:  kill -9 three times in one run (chain), plus a run with other flush/checkpoint
+#                 periods resumed without --config
+#   MODE mpi:     the same under `mpirun -np 2`, killing mpirun and all its ranks at once
+#   MODE sigterm: SIGTERM → clean stop (exit 130, status interrupted), then resume
+set -euo pipefail
+spsarl=$1 mpiexec=$2 work=$3 cfg=$4 mode=$5
+here=$(cd "$(dirname "$0")" && pwd)
+compare() { /usr/bin/python3 "$here/../dist/compare_logs.py" "$@"; }
+status_of() {
+  /usr/bin/python3 -c 'import h5py,sys; f=h5py.File(sys.argv[1],"r"); g=f["runs"][list(f["runs"])[0]]; print(g.attrs["status"])' "$1"
+}
+rm -rf "$work" && mkdir -p "$work"
+"$spsarl" train --config "$cfg" --out "$work/ref.h5" --quiet
+
+pid=
+# Starts `spsarl train ARGS...` in the background.
+launch() {
+  if [ "$mode" = mpi ]; then
+    "$mpiexec" --oversubscribe -np 2 "$spsarl" train "$@" --quiet >>"$work/out.txt" 2>&1 &
+  else
+    "$spsarl" train "$@" --quiet >>"$work/out.txt" 2>&1 &
+  fi
+  pid=$!
+}
+# kill_at OUT ROWS SIGNAL: signal the launched run at >= ROWS log rows; sets rc to its exit code.
+rc=0
+kill_at() {
+  local group=
+  [ "$mode" = mpi ] && group=--group
+  /usr/bin/python3 "$here/kill_at.py" "$1" "$pid" "$2" "$3" $group
+  rc=0
+  wait "$pid" 2>/dev/null || rc=$?
+}
+expect_rc() {  # expect_rc GOT WANT WHAT
+  [ "$1" = "$2" ] || { echo "FAIL: $3: exit code $1, expected $2"; cat "$work/out.txt"; exit 1; }
+}
+
+case "$mode" in
+  serial | mpi)
+    out=$work/chain.h5
+    launch --config "$cfg" --out "$out"
+    targets="60 700 1400"
+    [ "$mode" = mpi ] && targets="40 600"
+    for t in $targets; do
+      kill_at "$out" "$t" KILL
+      expect_rc "$rc" 137 "kill -9 at $t rows"
+      [ -f "$out.ckpt" ] || { echo "FAIL: no checkpoint after kill -9 at $t rows"; exit 1; }
+      launch --config "$cfg" --out "$out" --resume
+    done
+    rc=0
+    wait "$pid" || rc=$?
+    expect_rc "$rc" 0 "final resume"
+    compare "$work/ref.h5" "$out"
+
+    if [ "$mode" = serial ]; then
+      # Other periods (flush every 5 rows, checkpoint every 13): after the kill the log may hold
+      # rows past the checkpoint, which the resume drops and recomputes. The resume omits
+      # --config: the checkpoint's own config is used.
+      out=$work/periods.h5
+      launch --config "$cfg" --set run.flush_every=5 --set run.checkpoint_every=13 --out "$out"
+      kill_at "$out" 333 KILL
+      expect_rc "$rc" 137 "kill -9 at 333 rows"
+      rc=0
+      "$spsarl" train --resume --out "$out" --quiet || rc=$?
+      expect_rc "$rc" 0 "resume without --config"
+      compare "$work/ref.h5" "$out"
+    fi
+    ;;
+  sigterm)
+    out=$work/term.h5
+    launch --config "$cfg" --out "$out"
+    kill_at "$out" 500 TERM
+    expect_rc "$rc" 130 "SIGTERM"
+    [ "$(status_of "$out")" = interrupted ] || { echo "FAIL: status $(status_of "$out") after SIGTERM"; exit 1; }
+    rc=0
+    "$spsarl" train --config "$cfg" --out "$out" --resume "$out.ckpt" --quiet || rc=$?
+    expect_rc "$rc" 0 "resume after SIGTERM"
+    compare "$work/ref.h5" "$out"
+    ;;
+  *)
+    echo "unknown mode $mode"
+    exit 2
+    ;;
+esac
+echo "ok: resume ($mode) is bit-identical to the uninterrupted run"
