@@ -113,6 +113,38 @@ void Communicator::allgatherv(const void* mine, std::size_t n, std::vector<unsig
 
 void Communicator::barrier() { check(MPI_Barrier(impl_->comm), "MPI_Barrier"); }
 
+struct RunDispenser::Window {
+  MPI_Win win = MPI_WIN_NULL;
+  std::int64_t* base = nullptr;
+};
+
+RunDispenser::RunDispenser(Communicator& world) : window_(std::make_unique<Window>()), world_(world) {
+  const MPI_Aint bytes = world.rank() == 0 ? static_cast<MPI_Aint>(sizeof(std::int64_t)) : 0;
+  check(MPI_Win_allocate(bytes, sizeof(std::int64_t), MPI_INFO_NULL, world.impl().comm, &window_->base,
+                         &window_->win),
+        "MPI_Win_allocate");
+  if (world.rank() == 0) *window_->base = 0;
+  world.barrier();  // the counter is initialised before anyone reads it
+}
+
+RunDispenser::~RunDispenser() {
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (!finalized && window_->win != MPI_WIN_NULL) MPI_Win_free(&window_->win);
+}
+
+std::int64_t RunDispenser::next() {
+  const std::int64_t one = 1;
+  std::int64_t index = 0;
+  check(MPI_Win_lock(MPI_LOCK_EXCLUSIVE, 0, 0, window_->win), "MPI_Win_lock");
+  check(MPI_Fetch_and_op(&one, &index, MPI_INT64_T, 0, 0, MPI_SUM, window_->win), "MPI_Fetch_and_op");
+  check(MPI_Win_unlock(0, window_->win), "MPI_Win_unlock");
+  world_.impl().stats.bytes_sent += sizeof one;
+  world_.impl().stats.bytes_received += sizeof index;
+  ++world_.impl().stats.messages;
+  return index;
+}
+
 Session::Session(int& argc, char**& argv) {
   int provided = 0;
   if (MPI_Init_thread(&argc, &argv, MPI_THREAD_SINGLE, &provided) != MPI_SUCCESS) {

@@ -19,5 +19,6 @@ for cfg in "$a" "$b"; do
     done
   done
 done
-[ "$(ls "$work/sweep" | wc -l)" -eq "$n" ] || { echo "sweep wrote $(ls "$work/sweep" | wc -l) logs, expected $n"; exit 1; }
+logs=$(ls "$work/sweep"/*.h5 | wc -l)
+[ "$logs" -eq "$n" ] || { echo "sweep wrote $logs logs, expected $n"; exit 1; }
 echo "sweep equivalence: $n runs identical"

@@ -1,6 +1,7 @@
 // `spsarl sweep`: many runs (configs × variants × seeds) in one launch. Under MPI the ranks split
-// into groups of --group-size consecutive ranks; group g trains runs g, g+G, g+2G, ... one after
-// another, each exactly as `spsarl train` would alone (so each result is bit-identical to it).
+// into groups of --group-size consecutive ranks; a group that is free takes the next run (a shared
+// counter, dist::RunDispenser) and trains it exactly as `spsarl train` would alone, so each
+// result is bit-identical to it.
 #pragma once
 
 #include <cstdint>

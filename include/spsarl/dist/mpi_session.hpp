@@ -45,6 +45,24 @@ class Communicator {
   std::shared_ptr<Impl> impl_;
 };
 
+/// A shared run counter for sweeps (an MPI window on rank 0 of `world`, read with an atomic
+/// fetch-and-add), so each rank group takes the next run the moment it is free. Collective:
+/// every rank of `world` constructs and destroys it.
+class RunDispenser {
+ public:
+  explicit RunDispenser(Communicator& world);
+  ~RunDispenser();
+  RunDispenser(const RunDispenser&) = delete;
+  RunDispenser& operator=(const RunDispenser&) = delete;
+  /// The next run index (0, 1, 2, ...); call from one rank per group and broadcast the answer.
+  std::int64_t next();
+
+ private:
+  struct Window;
+  std::unique_ptr<Window> window_;
+  Communicator& world_;
+};
+
 /// MPI_Init in the constructor, MPI_Finalize in the destructor.
 class Session {
  public:

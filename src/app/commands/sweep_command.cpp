@@ -1,4 +1,4 @@
-// `spsarl sweep`: static assignment of runs to rank groups; each run is a `spsarl train`.
+// `spsarl sweep`: runs handed to rank groups as they come free; each run is a `spsarl train`.
 #include "spsarl/app/sweep_command.hpp"
 
 #include <fmt/format.h>
@@ -78,18 +78,22 @@ int run_sweep(const SweepOptions& o, dist::Communicator* world) {
     return kExitError;
   }
 
-  int group = 0, n_groups = 1;
   std::optional<dist::Communicator> group_comm;
+  std::optional<dist::RunDispenser> dispenser;
   if (world != nullptr) {
     world->barrier();  // the output directory exists before any group writes to it
-    const int g = std::min(o.group_size, world->size());
-    group_comm.emplace(world->split_groups(g));
-    group = world->rank() / g;
-    n_groups = (world->size() + g - 1) / g;
+    group_comm.emplace(world->split_groups(std::min(o.group_size, world->size())));
+    dispenser.emplace(*world);
   }
+  const bool group_root = !group_comm || group_comm->rank() == 0;
   int worst = kExitOk;
-  for (std::size_t i = static_cast<std::size_t>(group); i < runs.size(); i += static_cast<std::size_t>(n_groups)) {
-    const SweepRun& r = runs[i];
+  for (std::int64_t next = 0;;) {
+    // Dynamic assignment: a group that finishes takes the next run. Each run's result does not
+    // depend on which group trains it, only the order in which logs appear does.
+    std::int64_t i = dispenser ? (group_root ? dispenser->next() : 0) : next++;
+    if (group_comm) group_comm->broadcast(&i, sizeof i, 0);
+    if (i >= static_cast<std::int64_t>(runs.size())) break;
+    const SweepRun& r = runs[static_cast<std::size_t>(i)];
     TrainOptions t;
     t.config = r.config;
     t.sets = o.sets;
@@ -98,7 +102,6 @@ int run_sweep(const SweepOptions& o, dist::Communicator* world) {
     t.out = r.out;
     t.overwrite = o.overwrite;
     t.quiet = true;
-    const bool group_root = !group_comm || group_comm->rank() == 0;
     // The group root decides and tells its group, so no rank reads a file another is writing.
     std::uint64_t skip = (!o.overwrite && group_root && already_completed(r.out)) ? 1 : 0;
     if (group_comm) group_comm->broadcast(&skip, sizeof skip, 0);
