@@ -2,6 +2,8 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 #include "spsarl/app/gym_check.hpp"
@@ -62,7 +64,15 @@ int main(int argc, char** argv) {
       spsarl::dist::Communicator world = session.world();
       return spsarl::app::run_train(train, &world);
     }
-    return spsarl::app::run_train(train);
+    const int rc = spsarl::app::run_train(train);
+    // HDF5 1.10 crashes in its atexit handler (H5F__close_cb) when a file's close failed earlier,
+    // e.g. on a full disk, turning exit code 1 into a SIGSEGV. Every RunLog is closed by now, so
+    // an error exit may skip the library's exit handlers. (Workaround until RunLog handles it.)
+    if (rc != spsarl::app::kExitOk) {
+      std::fflush(nullptr);
+      std::_Exit(rc);
+    }
+    return rc;
   }
   if (s->parsed()) {
     if (spsarl::dist::launched_under_mpi()) {

@@ -1,0 +1,23 @@
+# Command-line checks of `spsarl train` (tests/app): exact resume after kill -9 / SIGTERM
+# (label "resume") and one CTest entry per bad-input case (label "bad_input"). The case list
+# is read from bad_input.sh itself (its `case` labels), so adding a case there adds a test.
+set(app_dir ${CMAKE_CURRENT_SOURCE_DIR}/app)
+set(app_work ${CMAKE_CURRENT_BINARY_DIR}/app-work)
+
+foreach(mode serial mpi sigterm)
+  add_test(NAME resume.${mode}
+           COMMAND ${app_dir}/resume.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE} ${app_work}/resume-${mode}
+                   ${app_dir}/configs/long.toml ${mode})
+  set_tests_properties(resume.${mode} PROPERTIES LABELS "resume" TIMEOUT 300 ENVIRONMENT "${SPSARL_MPI_ENV}")
+endforeach()
+set_tests_properties(resume.mpi PROPERTIES LABELS "resume;mpi")
+
+file(STRINGS ${app_dir}/bad_input.sh bad_input_lines REGEX "^  [a-z0-9_]+\\)")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${app_dir}/bad_input.sh)
+foreach(line IN LISTS bad_input_lines)
+  string(REGEX REPLACE "^  ([a-z0-9_]+)\\).*" "\\1" case "${line}")
+  add_test(NAME bad_input.${case}
+           COMMAND ${app_dir}/bad_input.sh $<TARGET_FILE:spsarl> ${app_work}/bad-input/${case} ${case})
+  # 77: the case needs something this machine does not allow (mounting a tmpfs as non-root).
+  set_tests_properties(bad_input.${case} PROPERTIES LABELS "bad_input" TIMEOUT 60 SKIP_RETURN_CODE 77)
+endforeach()
