@@ -68,12 +68,14 @@ class LogObserver final : public train::TrainerObserver {
   }
   /// Writes the checkpoint of the algorithm's current state (which must be `next_iteration`'s).
   void save_checkpoint(std::int64_t next_iteration) {
+    if (next_iteration == last_saved_) return;  // e.g. the final one right after a periodic one
     io::Checkpoint c = ckpt_.identity;
     c.next_iteration = next_iteration;
     c.state = ckpt_.algorithm->state();
     c.log_rows = log_.rows();
     if (const auto it = c.state.find("theta"); it != c.state.end()) c.theta_hash = train::theta_hash(it->second);
     io::save_checkpoint(ckpt_.path, c);
+    last_saved_ = next_iteration;
   }
 
  private:
@@ -84,6 +86,7 @@ class LogObserver final : public train::TrainerObserver {
   dist::MpiEvaluator* mpi_;
   Checkpointing ckpt_;
   double wall_offset_;
+  std::int64_t last_saved_ = -1;
 };
 
 // The non-root ranks of an MPI run: no log, the same stop decision as the root.
@@ -219,7 +222,16 @@ int run_train(const TrainOptions& o, dist::Communicator* comm) {
     std::filesystem::path resume_path;
     if (o.resume) {
       resume_path = o.resume_from.empty() ? ckpt_path : o.resume_from;
-      resume = io::load_checkpoint(resume_path);
+      try {
+        resume = io::load_checkpoint(resume_path);
+      } catch (const io::CheckpointError& e) {
+        // The previous checkpoint is kept for exactly this case.
+        const auto prev = io::checkpoint_sibling(resume_path, ".prev");
+        if (std::filesystem::is_regular_file(prev))
+          throw std::runtime_error(fmt::format("{} (the previous checkpoint may still be good: --resume {})", e.what(),
+                                               prev.string()));
+        throw;
+      }
     }
     if (!o.config.empty()) {
       cfg = config::load_config(o.config, overrides);
