@@ -5,7 +5,8 @@
 usage: kill_at.py LOG PID ROWS SIGNAL(KILL|TERM) [--group]
 With --group SIGKILL goes to PID and all its descendants at once (an mpirun and its ranks:
 OpenMPI puts each rank in a process group of its own, and ranks outlive a killed mpirun, so
-neither a process-group kill nor killing mpirun alone would stop them).
+neither a process-group kill nor killing mpirun alone would stop them); SIGTERM goes to the
+descendants only (every rank, as a batch scheduler's SIGTERM).
 Prints the row count seen after the signal; exit 1 if the run ended before ROWS rows."""
 import os
 import signal
@@ -72,7 +73,12 @@ def main(log, pid, target, sig, group):
         if status not in ("", "running") or (n >= 0 and state(pid) is None):
             sys.exit(f"the run ended ({status!r}, {n} rows) before reaching {target} rows")
         time.sleep(0.002)
-    victims = tree(pid) if group and signum == signal.SIGKILL else [pid]
+    # SIGTERM under --group goes to the ranks only (mpirun's descendants), as a batch scheduler
+    # signals every task of a job; mpirun's own SIGTERM handling is not what is tested.
+    if group:
+        victims = tree(pid) if signum == signal.SIGKILL else tree(pid)[1:]
+    else:
+        victims = [pid]
     send(victims, signum)
     if signum == signal.SIGKILL:
         # h5py must open the log of the killed writer as is (no h5clear, no SWMR).

@@ -8,6 +8,7 @@
 #                 periods resumed without --config
 #   MODE mpi:     the same under `mpirun -np 2`, killing mpirun and all its ranks at once
 #   MODE sigterm: SIGTERM → clean stop (exit 130, status interrupted), then resume
+#   MODE mpi_sigterm: the same under `mpirun -np 2`, SIGTERM to every rank (as a scheduler does)
 set -euo pipefail
 spsarl=$1 mpiexec=$2 work=$3 cfg=$4 mode=$5
 here=$(cd "$(dirname "$0")" && pwd)
@@ -21,7 +22,7 @@ rm -rf "$work" && mkdir -p "$work"
 pid=
 # Starts `spsarl train ARGS...` in the background.
 launch() {
-  if [ "$mode" = mpi ]; then
+  if [ "$mode" = mpi ] || [ "$mode" = mpi_sigterm ]; then
     "$mpiexec" --oversubscribe -np 2 "$spsarl" train "$@" --quiet >>"$work/out.txt" 2>&1 &
   else
     "$spsarl" train "$@" --quiet >>"$work/out.txt" 2>&1 &
@@ -32,7 +33,7 @@ launch() {
 rc=0
 kill_at() {
   local group=
-  [ "$mode" = mpi ] && group=--group
+  [ "$mode" = mpi ] || [ "$mode" = mpi_sigterm ] && group=--group
   /usr/bin/python3 "$here/kill_at.py" "$1" "$pid" "$2" "$3" $group
   rc=0
   wait "$pid" 2>/dev/null || rc=$?
@@ -72,14 +73,15 @@ case "$mode" in
       compare "$work/ref.h5" "$out"
     fi
     ;;
-  sigterm)
+  sigterm | mpi_sigterm)
     out=$work/term.h5
     launch --config "$cfg" --out "$out"
     kill_at "$out" 500 TERM
     expect_rc "$rc" 130 "SIGTERM"
     [ "$(status_of "$out")" = interrupted ] || { echo "FAIL: status $(status_of "$out") after SIGTERM"; exit 1; }
     rc=0
-    "$spsarl" train --config "$cfg" --out "$out" --resume "$out.ckpt" --quiet || rc=$?
+    launch --config "$cfg" --out "$out" --resume "$out.ckpt"
+    wait "$pid" || rc=$?
     expect_rc "$rc" 0 "resume after SIGTERM"
     compare "$work/ref.h5" "$out"
     ;;
