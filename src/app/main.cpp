@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   s->add_option("--out-dir", sweep.out_dir, "Directory for one HDF5 log per run")->required();
   s->add_option("--group-size", sweep.group_size, "Ranks per run under MPI (default 1)");
   s->add_flag("--overwrite", sweep.overwrite, "Replace existing logs");
+  s->add_flag("--resume", sweep.resume, "Continue interrupted runs from their checkpoints");
   s->add_flag("--quiet", sweep.quiet, "No per-run lines");
 
   std::string gym_dir;

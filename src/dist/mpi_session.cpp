@@ -4,7 +4,9 @@
 #include <fmt/format.h>
 #include <mpi.h>
 
+#include <chrono>
 #include <cstdio>
+#include <thread>
 #include <cstdlib>
 #include <stdexcept>
 
@@ -109,6 +111,20 @@ void Communicator::allgatherv(const void* mine, std::size_t n, std::vector<unsig
   impl_->stats.bytes_sent += (n + sizeof my) * static_cast<std::uint64_t>(p - 1);
   impl_->stats.bytes_received += static_cast<std::uint64_t>(total) - n + sizeof my * static_cast<std::uint64_t>(p - 1);
   impl_->stats.messages += 2;
+}
+
+void Communicator::broadcast_idle(void* data, std::size_t n, int root) {
+  MPI_Request req = MPI_REQUEST_NULL;
+  check(MPI_Ibcast(data, static_cast<int>(n), MPI_BYTE, root, impl_->comm, &req), "MPI_Ibcast");
+  for (int done = 0; !done;) {
+    check(MPI_Test(&req, &done, MPI_STATUS_IGNORE), "MPI_Test");
+    if (!done) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  if (impl_->rank == root)
+    impl_->stats.bytes_sent += n * static_cast<std::uint64_t>(impl_->size - 1);
+  else
+    impl_->stats.bytes_received += n;
+  ++impl_->stats.messages;
 }
 
 void Communicator::barrier() { check(MPI_Barrier(impl_->comm), "MPI_Barrier"); }

@@ -23,6 +23,7 @@ struct SweepOptions {
   std::filesystem::path out_dir;
   int group_size = 1;
   bool overwrite = false;
+  bool resume = false;  ///< continue runs that have a checkpoint (completed runs are always skipped)
   bool quiet = false;
 };
 

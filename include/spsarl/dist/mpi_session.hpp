@@ -39,6 +39,9 @@ class Communicator {
   void allgatherv(const void* mine, std::size_t n, std::vector<unsigned char>& all,
                   std::vector<std::size_t>& counts);
   void barrier();
+  /// Like broadcast, but a waiting rank sleeps between polls instead of spinning, for ranks
+  /// that have nothing to do until the root finishes (baselines are sequential).
+  void broadcast_idle(void* data, std::size_t n, int root);
   Impl& impl() noexcept { return *impl_; }
 
  private:

@@ -110,11 +110,15 @@ int run_sweep(const SweepOptions& o, dist::Communicator* world) {
         fmt::print("sweep: run {}/{} {} -> already completed\n", i + 1, runs.size(), r.out.filename().string());
       continue;
     }
+    // With --resume, a run interrupted earlier (its checkpoint exists) continues from it.
+    std::error_code ec;
+    t.resume = o.resume && std::filesystem::exists(std::filesystem::path(r.out.string() + ".ckpt"), ec);
     const int rc = run_train(t, group_comm ? &*group_comm : nullptr);
     if (group_root && !o.quiet)
       fmt::print("sweep: run {}/{} {} -> {} (exit {})\n", i + 1, runs.size(), r.out.filename().string(),
                  rc == kExitOk ? "done" : "FAILED", rc);
     worst = std::max(worst, rc);
+    if (rc == kExitInterrupted) break;  // SIGINT/SIGTERM stops the sweep, not just one run
   }
   if (world != nullptr) {
     // One exit code for the whole job: the worst of any run on any rank.

@@ -21,6 +21,7 @@
 #include "spsarl/io/checkpoint.hpp"
 #include "spsarl/io/run_log.hpp"
 #include "spsarl/train/algorithm.hpp"
+#include "spsarl/train/make_algorithm.hpp"
 #include "spsarl/train/trainer.hpp"
 #include "spsarl/version.hpp"
 
@@ -191,6 +192,11 @@ void report_wire(dist::MpiEvaluator& mpi, io::RunLog* log, std::int64_t iteratio
              b.static_imbalance(), b.greedy_imbalance());
 }
 
+// Runs a loaded algorithm to its end: progress, log, checkpoints, final status and exit code.
+int run_loaded(const TrainOptions& o, const config::Config& cfg, train::Algorithm& algo, dist::MpiEvaluator* mpi,
+               dist::Communicator* comm, bool root, std::optional<io::RunLog>& log,
+               const std::filesystem::path& ckpt_path, const io::Checkpoint& identity, double wall_time_offset);
+
 }  // namespace
 
 int run_train(const TrainOptions& o, dist::Communicator* comm) {
@@ -246,19 +252,25 @@ int run_train(const TrainOptions& o, dist::Communicator* comm) {
     require_regular_or_absent(o.out, "output");
     require_regular_or_absent(ckpt_path, "checkpoint");
 
-    if (comm != nullptr) {
+    if (train::is_baseline(cfg.run.method)) {
+      // Baselines learn from one episode at a time: nothing to spread over ranks (sweeps give
+      // them parallelism across runs), so under MPI the root runs them and the others wait.
+      algorithm = train::make_baseline(cfg);
+    } else if (comm != nullptr) {
       auto m = std::make_unique<dist::MpiEvaluator>(cfg, *comm, [] { return g_stop.load(); });
       mpi = m.get();
       base = std::move(m);
     } else {
       base = std::make_unique<train::SerialEvaluator>(cfg);
     }
-    train::Evaluator* evaluator = base.get();
-    if (const char* at = std::getenv("SPSARL_TEST_NAN_AT")) {
-      injector = std::make_unique<NanInjector>(*base, std::atoll(at));
-      evaluator = injector.get();
+    if (!algorithm) {
+      train::Evaluator* evaluator = base.get();
+      if (const char* at = std::getenv("SPSARL_TEST_NAN_AT")) {
+        injector = std::make_unique<NanInjector>(*base, std::atoll(at));
+        evaluator = injector.get();
+      }
+      algorithm = std::make_unique<train::SpsaAlgorithm>(cfg, *evaluator);
     }
-    algorithm = std::make_unique<train::SpsaAlgorithm>(cfg, *evaluator);
     identity.spsarl_version = kVersion;
     identity.run_name = run_name(cfg);
     identity.config_toml = cfg.source_text;
@@ -368,6 +380,26 @@ int run_train(const TrainOptions& o, dist::Communicator* comm) {
   }
   if (!ok) return kExitError;
 
+  const bool idle_rank = mpi == nullptr && comm != nullptr && comm->size() > 1;  // a baseline under MPI
+  if (idle_rank && !root) {
+    std::int64_t rc = kExitError;
+    comm->broadcast_idle(&rc, sizeof rc, 0);
+    return static_cast<int>(rc);
+  }
+  const int rc = run_loaded(o, cfg, *algorithm, mpi, comm, root, log, ckpt_path, identity, wall_time_offset);
+  if (idle_rank) {
+    std::int64_t r = rc;
+    comm->broadcast_idle(&r, sizeof r, 0);
+  }
+  return rc;
+}
+
+namespace {
+
+int run_loaded(const TrainOptions& o, const config::Config& cfg, train::Algorithm& algo, dist::MpiEvaluator* mpi,
+               dist::Communicator* comm, bool root, std::optional<io::RunLog>& log,
+               const std::filesystem::path& ckpt_path, const io::Checkpoint& identity, double wall_time_offset) {
+  train::Algorithm* const algorithm = &algo;
   try {
     g_stop.store(false);
     std::signal(SIGINT, on_signal);
@@ -380,7 +412,7 @@ int run_train(const TrainOptions& o, dist::Communicator* comm) {
     if (root) {
       log_observer = std::make_unique<LogObserver>(
           *log, progress, cfg.run.flush_every, mpi,
-          LogObserver::Checkpointing{.path = ckpt_path, .identity = identity, .algorithm = algorithm.get(),
+          LogObserver::Checkpointing{.path = ckpt_path, .identity = identity, .algorithm = algorithm,
                                      .every = cfg.run.checkpoint_every},
           wall_time_offset);
       observer = log_observer.get();
@@ -429,5 +461,7 @@ int run_train(const TrainOptions& o, dist::Communicator* comm) {
     return kExitError;
   }
 }
+
+}  // namespace
 
 }  // namespace spsarl::app

@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Reproduces the paper's four experiments end to end (Ramamurthy et al. 2018, NOTES.md):
+#   the three SPSA variants on each task, ESN Q-learning and SARSA on the two deterministic tasks,
+#   actor-critic on the two stochastic tasks; S seeds each, in two `mpirun ... spsarl sweep` calls;
+#   then Fig. 2 (DIR/fig2_<task>.png), Fig. 3a (DIR/fig3a.md, DIR/fig3a.csv) and Fig. 3b (DIR/fig3b.png).
+# Re-running it skips the runs that are already completed and resumes checkpointed ones.
+# usage: experiments/reproduce_paper.sh [--ranks N] [--seeds S] [--out DIR] [--build DIR]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ranks=$(nproc)
+seeds=10
+out=runs/paper
+build=build/release
+while [ $# -gt 0 ]; do
+  case $1 in
+    --ranks) ranks=$2; shift 2 ;;
+    --seeds) seeds=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    --build) build=$2; shift 2 ;;
+    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
+    *) echo "reproduce_paper: unknown option $1 (see --help)" >&2; exit 2 ;;
+  esac
+done
+bin=$build/spsarl
+[ -x "$bin" ] || { echo "reproduce_paper: $bin not found; build first: cmake --preset release && cmake --build --preset release" >&2; exit 1; }
+[ "$seeds" -ge 1 ] || { echo "reproduce_paper: --seeds must be at least 1" >&2; exit 2; }
+if [ "$(id -u)" -eq 0 ]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
+C=experiments/configs
+mkdir -p "$out/logs"
+start=$(date +%s%N)
+
+echo "== SPSA: 4 tasks x 3 variants x $seeds seeds on $ranks ranks"
+mpirun --oversubscribe -np "$ranks" "$bin" sweep --resume --quiet \
+  --config $C/acrobot_deterministic.toml --config $C/mountaincar_deterministic.toml \
+  --config $C/acrobot_stochastic.toml --config $C/mountaincar_continuous.toml \
+  --variants all,alternating,output --seeds "0-$((seeds - 1))" --out-dir "$out/logs"
+
+echo "== baselines: Q and SARSA (deterministic tasks), actor-critic (stochastic tasks)"
+mpirun --oversubscribe -np "$ranks" "$bin" sweep --resume --quiet \
+  --config $C/acrobot_deterministic_q.toml --config $C/acrobot_deterministic_sarsa.toml \
+  --config $C/mountaincar_deterministic_q.toml --config $C/mountaincar_deterministic_sarsa.toml \
+  --config $C/acrobot_stochastic_ac.toml --config $C/mountaincar_continuous_ac.toml \
+  --seeds "0-$((seeds - 1))" --out-dir "$out/logs"
+
+echo "== analysis"
+py=/usr/bin/python3
+$py experiments/analysis/learning_curves.py "$out/logs" --out "$out" --strict
+$py experiments/analysis/summary_table.py "$out/logs" --out "$out" --strict
+$py experiments/analysis/gaussian_policy.py "$out/logs" --out "$out" --strict
+
+wall=$(awk -v a="$start" -v b="$(date +%s%N)" 'BEGIN { printf "%.1f", (b - a) / 1e9 }')
+echo "$wall" > "$out/wall_time.txt"
+echo "reproduce_paper: done in ${wall} s on $ranks ranks; figures and tables in $out/"
