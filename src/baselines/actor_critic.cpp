@@ -12,6 +12,31 @@ namespace {
 
 double sigmoid(double x) noexcept { return 1.0 / (1.0 + std::exp(-x)); }  // d softplus / dx
 
+constexpr double kHalfLog2PiE = 1.4189385332046727;  // ½ log 2πe
+double normal_pdf(double z) noexcept { return 0.3989422804014327 * std::exp(-0.5 * z * z); }
+double normal_cdf(double z) noexcept { return 0.5 * std::erfc(-z * 0.7071067811865476); }
+double p_log_p(double p) noexcept { return p > 0.0 ? p * std::log(p) : 0.0; }
+
+}  // namespace
+
+ClippedEntropy clipped_gaussian_entropy(double mu, double sd, double low, double high) noexcept {
+  const double a = (low - mu) / sd, b = (high - mu) / sd;
+  const double pa = normal_pdf(a), pb = normal_pdf(b);
+  const double p_lo = normal_cdf(a), p_hi = normal_cdf(-b), inside = normal_cdf(b) - p_lo;
+  const double g = std::log(sd) + kHalfLog2PiE;  // −log of the density at z = 0, plus ½
+  ClippedEntropy e;
+  e.value = -p_log_p(p_lo) - p_log_p(p_hi) + inside * g - 0.5 * (b * pb - a * pa);
+  // ∂H/∂α and ∂H/∂b at fixed σ (φ(z) log Φ(z) → 0 where Φ underflows), then α, b → μ, σ.
+  const double log_lo = p_lo > 0.0 ? std::log(p_lo) : 0.0, log_hi = p_hi > 0.0 ? std::log(p_hi) : 0.0;
+  const double dh_da = -pa * (log_lo + 1.0 + g) + 0.5 * pa * (1.0 - a * a);
+  const double dh_db = pb * (log_hi + 1.0 + g) - 0.5 * pb * (1.0 - b * b);
+  e.d_mu = -(dh_da + dh_db) / sd;
+  e.d_sd = (inside - a * dh_da - b * dh_db) / sd;
+  return e;
+}
+
+namespace {
+
 std::span<const double> as_span(const Eigen::VectorXd& v) noexcept {
   return {v.data(), static_cast<std::size_t>(v.size())};
 }
@@ -28,6 +53,8 @@ LinearActorCritic::LinearActorCritic(const ActorCriticOptions& o)
       y_(Eigen::VectorXd::Zero(w_pi_.rows())),
       p_(Eigen::VectorXd::Zero(w_pi_.rows())),
       x_(Eigen::VectorXd::Zero(o.n_actions)),
+      low_(Eigen::VectorXd::Zero(o.n_actions)),
+      high_(Eigen::VectorXd::Zero(o.n_actions)),
       grad_y_(Eigen::VectorXd::Zero(w_pi_.rows())),
       grad_w_(Eigen::MatrixXd::Zero(w_pi_.rows(), o.n_features)),
       grad_v_(Eigen::VectorXd::Zero(o.n_features)) {
@@ -51,6 +78,8 @@ void LinearActorCritic::act(const Eigen::Ref<const Eigen::VectorXd>& h, std::spa
     const double sd = policy::softplus(y_[n + i]) + kMinSd;
     x_[i] = y_[i] + sd * stream.normal();
     const auto k = static_cast<std::size_t>(i);
+    low_[i] = low[k];
+    high_[i] = high[k];
     action[k] = std::clamp(x_[i], low[k], high[k]);
   }
 }
@@ -74,8 +103,14 @@ void LinearActorCritic::gaussian_gradient(double delta) noexcept {
     const double mu = y_[i], pre = y_[n + i];
     const double sd = policy::softplus(pre) + kMinSd;
     const double z = (x_[i] - mu) / sd;
-    const double d_sd = delta * (z * z - 1.0) / sd + o_.entropy_bonus / sd;
-    grad_y_[i] = delta * z / sd;
+    double dh_mu = 0.0, dh_sd = 1.0 / sd;  // unclipped: H = log σ + const
+    if (o_.gaussian_entropy == GaussianEntropy::kClipped && o_.entropy_bonus != 0.0) {
+      const ClippedEntropy e = clipped_gaussian_entropy(mu, sd, low_[i], high_[i]);
+      dh_mu = e.d_mu;
+      dh_sd = e.d_sd;
+    }
+    const double d_sd = delta * (z * z - 1.0) / sd + o_.entropy_bonus * dh_sd;
+    grad_y_[i] = delta * z / sd + o_.entropy_bonus * dh_mu;
     grad_y_[n + i] = d_sd * sigmoid(pre);
   }
 }

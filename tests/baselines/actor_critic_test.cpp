@@ -128,5 +128,67 @@ TEST(ActorCritic, GaussianMeanMovesToTheBestAction) {
   EXPECT_NEAR(ac.actor()(0, 0), 0.5, 0.1);
 }
 
+// The entropy of the clipped Gaussian against numerical integration of its interior plus its two
+// atoms, its derivatives against central differences, and its limits.
+TEST(ActorCritic, ClippedGaussianEntropyValueAndDerivatives) {
+  auto reference = [](double mu, double sd, double lo, double hi) {
+    auto cdf = [](double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); };
+    const double p_lo = cdf((lo - mu) / sd), p_hi = 1.0 - cdf((hi - mu) / sd);
+    double h = 0.0;
+    if (p_lo > 0) h -= p_lo * std::log(p_lo);
+    if (p_hi > 0) h -= p_hi * std::log(p_hi);
+    const int n = 200000;  // midpoint rule on [lo, hi]
+    const double dx = (hi - lo) / n;
+    for (int i = 0; i < n; ++i) {
+      const double x = lo + (i + 0.5) * dx, z = (x - mu) / sd;
+      const double f = std::exp(-0.5 * z * z) / (sd * std::sqrt(2 * std::numbers::pi));
+      h -= f * std::log(f) * dx;
+    }
+    return h;
+  };
+  for (const auto& [mu, sd] : {std::pair{0.0, 0.3}, {0.0, 1.0}, {0.4, 2.0}, {-1.5, 0.7}, {2.5, 5.0}, {0.0, 40.0}}) {
+    const ClippedEntropy e = clipped_gaussian_entropy(mu, sd, -1.0, 1.0);
+    EXPECT_NEAR(e.value, reference(mu, sd, -1.0, 1.0), 1e-6) << mu << " " << sd;
+    const double h = 1e-6;
+    const double fd_mu = (clipped_gaussian_entropy(mu + h, sd, -1, 1).value - clipped_gaussian_entropy(mu - h, sd, -1, 1).value) / (2 * h);
+    const double fd_sd = (clipped_gaussian_entropy(mu, sd + h, -1, 1).value - clipped_gaussian_entropy(mu, sd - h, -1, 1).value) / (2 * h);
+    EXPECT_NEAR(e.d_mu, fd_mu, 1e-7) << mu << " " << sd;
+    EXPECT_NEAR(e.d_sd, fd_sd, 1e-7) << mu << " " << sd;
+  }
+  // Far bounds: the Gaussian's entropy and 1/σ; huge σ: two atoms of ½ (log 2), σ pushed down.
+  const ClippedEntropy wide = clipped_gaussian_entropy(0.1, 0.5, -100.0, 100.0);
+  EXPECT_NEAR(wide.value, std::log(0.5) + 0.5 * std::log(2 * std::numbers::pi * std::numbers::e), 1e-12);
+  EXPECT_NEAR(wide.d_sd, 1.0 / 0.5, 1e-12);
+  EXPECT_NEAR(wide.d_mu, 0.0, 1e-12);
+  const ClippedEntropy huge = clipped_gaussian_entropy(0.0, 1e3, -1.0, 1.0);
+  EXPECT_NEAR(huge.value, std::log(2.0), 1e-2);
+  EXPECT_LT(huge.d_sd, 0.0);
+  // Far outside the bounds (Φ underflows): finite.
+  const ClippedEntropy out = clipped_gaussian_entropy(80.0, 1.0, -1.0, 1.0);
+  EXPECT_TRUE(std::isfinite(out.value) && std::isfinite(out.d_mu) && std::isfinite(out.d_sd));
+}
+
+// With the entropy bonus alone (δ = 0), the unclipped entropy grows σ without limit, the clipped
+// one holds it near the bound width: the MountainCarContinuous failure in miniature.
+TEST(ActorCritic, EntropyBonusKeepsSigmaBoundedOnlyWhenClipped) {
+  for (const GaussianEntropy kind : {GaussianEntropy::kUnclipped, GaussianEntropy::kClipped}) {
+    ActorCriticOptions o{.kind = ActorKind::kGaussian, .n_actions = 1, .n_features = 1, .discount = 0.99,
+                         .entropy_bonus = 0.1, .gaussian_entropy = kind, .actor = {.learning_rate = 1e-2},
+                         .critic = {.learning_rate = 1e-2}};
+    LinearActorCritic ac(o);
+    const Eigen::VectorXd h = Eigen::VectorXd::Ones(1);
+    const double lo[1] = {-1}, hi[1] = {1};
+    double act[1];
+    for (int i = 0; i < 20000; ++i) {
+      rng::Stream s(rng::Key{.purpose = rng::Purpose::kTest, .iteration = static_cast<std::uint64_t>(i)});
+      ac.act(h, lo, hi, s, act);
+      (void)ac.update(0.0, true, h);  // r = 0 and V ≡ 0: δ = 0
+    }
+    const double sd = policy::softplus(ac.actor()(1, 0)) + kMinSd;
+    if (kind == GaussianEntropy::kUnclipped) EXPECT_GT(sd, 100.0);
+    else EXPECT_LT(sd, 4.0);
+  }
+}
+
 }  // namespace
 }  // namespace spsarl::baselines

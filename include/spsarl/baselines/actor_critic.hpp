@@ -10,6 +10,24 @@
 //   actor:  RMSProp on −∇ [δ log π(a|h) + β H(π(·|h))]
 // Both gradients use the values before either update. A truncated step bootstraps (it is not
 // terminal). With `bootstrap_terminal` the terminal factor is dropped, as the authors' code did.
+//
+// The Gaussian entropy H (GaussianEntropy): the environment sees a = clip(x, low, high), so the
+// policy is a censored Gaussian: atoms P_lo = Φ(α), P_hi = Φ(−b) at the bounds
+// (α = (low − μ)/σ, b = (high − μ)/σ) and the density N(μ, σ) between them. kClipped uses its
+// entropy (atoms counted discretely, the interior differentially):
+//   H = −P_lo log P_lo − P_hi log P_hi + (Φ(b) − Φ(α)) (log σ + ½ log 2π + ½) − ½ (b φ(b) − α φ(α)),
+// which is bounded in σ (→ log 2 as σ → ∞, maximal near σ ≈ the bound width) and equals the
+// Gaussian's log σ + ½ log 2πe when the bounds are many σ away. kUnclipped uses the Gaussian's
+// entropy, unbounded in σ: with clipped actions the reward no longer opposes a growing σ once the
+// samples saturate the bounds, and RMSProp's scale invariance turns β/σ into a constant-size
+// step, so σ grows without limit (MountainCarContinuous: σ ≈ 10 after 10 episodes, ≈ 270 after
+// 200; the policy then flails at ±1 and never reaches the goal). The authors' code never met
+// this: their softmax before the Gaussian head kept σ ≤ softplus(1).
+// kUnclipped is the default (the specified method). kClipped bounds σ but its ∂H/∂μ pulls the
+// mean to the centre of the bounds; measured on MountainCarContinuous (seeds 100-109, β = 0.1)
+// it keeps |μ| < 0.3 and no run solves the task (raw −36.6 against −59.6 for kUnclipped with
+// 1/10 solved; β = 0: 9/10 solved), so it is an option for the lead to expose, not the default.
+// The log-likelihood term always uses the unclipped sample x (an unbiased score of the latent).
 #pragma once
 
 #include <Eigen/Core>
@@ -23,6 +41,9 @@ namespace spsarl::baselines {
 
 enum class ActorKind { kSoftmax, kGaussian };
 
+/// Which entropy the Gaussian actor's bonus β H uses (see above).
+enum class GaussianEntropy { kUnclipped, kClipped };
+
 /// Added to softplus so σ never reaches 0 (the authors' code).
 inline constexpr double kMinSd = 1e-5;
 
@@ -33,9 +54,16 @@ struct ActorCriticOptions {
   double discount = 0.99;
   double entropy_bonus = 0.0;  ///< β
   bool bootstrap_terminal = false;
+  GaussianEntropy gaussian_entropy = GaussianEntropy::kUnclipped;  ///< the authors' formula
   optim::RmsPropOptions actor;
   optim::AdamOptions critic;
 };
+
+/// The entropy of clip(x, low, high), x ~ N(μ, σ) (formula above), and its partial derivatives.
+struct ClippedEntropy {
+  double value = 0.0, d_mu = 0.0, d_sd = 0.0;
+};
+[[nodiscard]] ClippedEntropy clipped_gaussian_entropy(double mu, double sd, double low, double high) noexcept;
 
 class LinearActorCritic {
  public:
@@ -80,6 +108,7 @@ class LinearActorCritic {
   optim::Adam critic_opt_;
   Eigen::VectorXd h_, y_, p_;      // features, actor outputs, softmax probabilities
   Eigen::VectorXd x_;              // Gaussian: the unclipped sample
+  Eigen::VectorXd low_, high_;     // Gaussian: the action bounds of the last act
   Eigen::VectorXd grad_y_;         // ∂ objective / ∂ y
   Eigen::MatrixXd grad_w_;         // loss gradient of w_pi_
   Eigen::VectorXd grad_v_;         // loss gradient of w_v_
