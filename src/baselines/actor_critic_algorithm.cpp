@@ -1,6 +1,8 @@
 // One-step actor-critic on a shared ESN reservoir: the episode loop around LinearActorCritic.
 #include "spsarl/baselines/actor_critic_algorithm.hpp"
 
+#include "spsarl/baselines/episodic_loop.hpp"
+
 #include <fmt/format.h>
 
 #include <array>
@@ -146,14 +148,14 @@ void ActorCriticAlgorithm::restore(std::int64_t next_iteration, const train::Sta
   next_k_ = next_iteration;
 }
 
-ActorCriticAlgorithm::Episode ActorCriticAlgorithm::train_episode(std::int64_t k) {
+TrainingEpisode ActorCriticAlgorithm::train_episode(std::int64_t k) {
   const std::uint64_t seed = config_.run.seed;
   rng::Stream actions(training_key(seed, k, rng::Purpose::kAction));
   env::Env& env = task_.environment();
   std::array<double, env::kMaxActionDim> a_buf{};
   const std::span<double> action(a_buf.data(), static_cast<std::size_t>(env.action_dim()));
 
-  Episode ep;
+  TrainingEpisode ep;
   double sq = 0.0;
   Eigen::Map<const Eigen::VectorXd> h = task_.begin_episode(rng::derive_seed(training_key(seed, k, rng::Purpose::kEnvReset)));
   for (;;) {
@@ -178,36 +180,16 @@ ActorCriticAlgorithm::Episode ActorCriticAlgorithm::train_episode(std::int64_t k
 }
 
 train::TrainResult ActorCriticAlgorithm::run(train::TrainerObserver& observer) {
-  const auto t0 = std::chrono::steady_clock::now();
-  auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-  for (std::int64_t k = next_k_; k < config_.run.iterations; ++k) {
-    const Episode ep = train_episode(k);
-    train::IterationStats s{.iteration = k,
-                            .l_k = config_.baseline.actor_learning_rate,
-                            .c_k = 0.0,
-                            .f_plus = ep.total_reward,  // the training episode's return
-                            .f_minus = std::numeric_limits<double>::quiet_NaN(),  // no second episode
-                            .active_block = -1,
-                            .gradient_norm = ep.td_error_norm};
-    s.episode_steps = ep.steps;
-    if (!ac_.actor().allFinite() || !ac_.critic().allFinite() || !std::isfinite(ep.td_error_norm)) {
-      s.eval_return = std::numeric_limits<double>::quiet_NaN();
-      s.wall_time = seconds();
-      observer.on_iteration(s, k, theta_);
-      return {train::RunStatus::kDiverged, fmt::format("iteration {}: the actor or critic is not finite", k), k};
-    }
-    sync_theta();
-    const EsnTask::Evaluation ev = task_.evaluate(k, eval_theta_);
-    s.eval_return = ev.mean_return;
-    s.eval_steps = ev.steps;
-    s.episode_steps += ev.steps;
-    s.wall_time = seconds();
-    next_k_ = k + 1;
-    observer.on_iteration(s, next_k_, theta_);
-    if (observer.should_stop() && next_k_ < config_.run.iterations)
-      return {train::RunStatus::kStopped, fmt::format("stopped before iteration {}", next_k_), next_k_};
-  }
-  return {train::RunStatus::kCompleted, "", next_k_};
+  return run_episodic(next_k_, config_.run.iterations, theta_, observer,
+                      EpisodicSteps{.learning_rate = config_.baseline.actor_learning_rate,
+                                    .train = [this](std::int64_t k) { return train_episode(k); },
+                                    .finite = [this] { return ac_.actor().allFinite() && ac_.critic().allFinite(); },
+                                    .evaluate =
+                                        [this](std::int64_t k) {
+                                          sync_theta();
+                                          return task_.evaluate(k, eval_theta_);
+                                        },
+                                    .diverged = "the actor or critic"});
 }
 
 }  // namespace spsarl::baselines

@@ -1,6 +1,8 @@
 // ESN Q-learning / SARSA: the episode loop around LinearTd (td.hpp).
 #include "spsarl/baselines/td_algorithm.hpp"
 
+#include "spsarl/baselines/episodic_loop.hpp"
+
 #include <fmt/format.h>
 
 #include <chrono>
@@ -55,14 +57,14 @@ void TdAlgorithm::restore(std::int64_t next_iteration, const train::StateVectors
   next_k_ = next_iteration;
 }
 
-TdAlgorithm::Episode TdAlgorithm::train_episode(std::int64_t k) {
+TrainingEpisode TdAlgorithm::train_episode(std::int64_t k) {
   const config::BaselineSection& b = config_.baseline;
   const double eps = epsilon_at(k, b.epsilon_start, b.epsilon_end, b.epsilon_decay_iterations);
   const std::uint64_t seed = config_.run.seed;
   rng::Stream explore(training_key(seed, k, rng::Purpose::kExplore));
   env::Env& env = task_.environment();
 
-  Episode ep;
+  TrainingEpisode ep;
   double sq = 0.0;
   int a = td_.start(task_.begin_episode(rng::derive_seed(training_key(seed, k, rng::Purpose::kEnvReset))), eps,
                     explore);
@@ -84,36 +86,16 @@ TdAlgorithm::Episode TdAlgorithm::train_episode(std::int64_t k) {
 }
 
 train::TrainResult TdAlgorithm::run(train::TrainerObserver& observer) {
-  const auto t0 = std::chrono::steady_clock::now();
-  auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-  for (std::int64_t k = next_k_; k < config_.run.iterations; ++k) {
-    const Episode ep = train_episode(k);
-    train::IterationStats s{.iteration = k,
-                            .l_k = config_.baseline.learning_rate,
-                            .c_k = 0.0,
-                            .f_plus = ep.total_reward,  // the training episode's return
-                            .f_minus = std::numeric_limits<double>::quiet_NaN(),  // no second episode
-                            .active_block = -1,
-                            .gradient_norm = ep.td_error_norm};
-    s.episode_steps = ep.steps;
-    if (!td_.weights().allFinite() || !std::isfinite(ep.td_error_norm)) {
-      s.eval_return = std::numeric_limits<double>::quiet_NaN();
-      s.wall_time = seconds();
-      observer.on_iteration(s, k, theta_);  // θ of the last finite state: iteration k did not happen
-      return {train::RunStatus::kDiverged, fmt::format("iteration {}: the Q readout is not finite", k), k};
-    }
-    sync_theta();
-    const EsnTask::Evaluation ev = task_.evaluate(k, theta_);
-    s.eval_return = ev.mean_return;
-    s.eval_steps = ev.steps;
-    s.episode_steps += ev.steps;
-    s.wall_time = seconds();
-    next_k_ = k + 1;
-    observer.on_iteration(s, next_k_, theta_);
-    if (observer.should_stop() && next_k_ < config_.run.iterations)
-      return {train::RunStatus::kStopped, fmt::format("stopped before iteration {}", next_k_), next_k_};
-  }
-  return {train::RunStatus::kCompleted, "", next_k_};
+  return run_episodic(next_k_, config_.run.iterations, theta_, observer,
+                      EpisodicSteps{.learning_rate = config_.baseline.learning_rate,
+                                    .train = [this](std::int64_t k) { return train_episode(k); },
+                                    .finite = [this] { return td_.weights().allFinite(); },
+                                    .evaluate =
+                                        [this](std::int64_t k) {
+                                          sync_theta();
+                                          return task_.evaluate(k, theta_);
+                                        },
+                                    .diverged = "the Q readout"});
 }
 
 }  // namespace spsarl::baselines

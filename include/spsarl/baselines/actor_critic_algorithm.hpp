@@ -26,6 +26,7 @@
 #include <Eigen/Core>
 
 #include "spsarl/baselines/actor_critic.hpp"
+#include "spsarl/baselines/episodic_loop.hpp"
 #include "spsarl/baselines/esn_task.hpp"
 #include "spsarl/config/config.hpp"
 #include "spsarl/train/algorithm.hpp"
@@ -48,12 +49,7 @@ class ActorCriticAlgorithm final : public train::Algorithm {
   [[nodiscard]] const LinearActorCritic& learner() const noexcept { return ac_; }
 
  private:
-  struct Episode {
-    double total_reward = 0.0;
-    std::int64_t steps = 0;
-    double td_error_norm = 0.0;
-  };
-  Episode train_episode(std::int64_t k);
+  TrainingEpisode train_episode(std::int64_t k);
   void sync_theta();  // θ and the evaluation θ ← the learner's readouts
   void load_theta();  // the learner's readouts ← θ
 

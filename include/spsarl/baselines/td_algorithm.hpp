@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 
+#include "spsarl/baselines/episodic_loop.hpp"
 #include "spsarl/baselines/esn_task.hpp"
 #include "spsarl/baselines/td.hpp"
 #include "spsarl/config/config.hpp"
@@ -40,12 +41,7 @@ class TdAlgorithm final : public train::Algorithm {
   [[nodiscard]] const LinearTd& learner() const noexcept { return td_; }
 
  private:
-  struct Episode {
-    double total_reward = 0.0;
-    std::int64_t steps = 0;
-    double td_error_norm = 0.0;  // √Σ δ²
-  };
-  Episode train_episode(std::int64_t k);
+  TrainingEpisode train_episode(std::int64_t k);
   void sync_theta();  // θ's W_q block ← the learner's weights
 
   config::Config config_;
