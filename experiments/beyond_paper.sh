@@ -37,7 +37,7 @@ mpirun --oversubscribe -np "$ranks" "$bin" sweep --resume --quiet --seeds "$s" -
 L=$paper/logs
 $py experiments/analysis/compare_curves.py --title "Acrobot (deterministic): 1 vs 16 directions, 1000 iterations" \
   --group "all_spsa, N=1 (paper setting)" $L/acrobot_deterministic-all-seed*.h5 \
-  --group "all_spsa, N=16, l=1.6e-5" $out/parallel/acrobot_deterministic_n16-seed*.h5 --out "$out/parallel_acrobot_deterministic.png"
+  --group "all_spsa, N=16, l=1.28e-4" $out/parallel/acrobot_deterministic_n16-seed*.h5 --out "$out/parallel_acrobot_deterministic.png"
 $py experiments/analysis/compare_curves.py --title "MountainCar (deterministic): 1 vs 16 directions, 1000 iterations" \
   --group "all_spsa, N=1 (paper setting)" $L/mountaincar_deterministic-all-seed*.h5 \
   --group "all_spsa, N=16, l=1.6e-2" $out/parallel/mountaincar_deterministic_n16-seed*.h5 --out "$out/parallel_mountaincar_deterministic.png"
