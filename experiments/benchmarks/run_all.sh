@@ -35,7 +35,7 @@ sets=(--set spsa.directions=16 --set run.iterations=200)
 times1=() times2=()
 for rep in 1 2 3; do
   for np in 1 2; do
-    rm -f "$work/np$np.h5"
+    rm -f "$work/np$np.h5" "$work/np$np.h5.ckpt" "$work/np$np.h5.ckpt.prev"
     t0=$(date +%s%N)
     mpirun --oversubscribe -np $np "$build/spsarl" train --config $cfg "${sets[@]}" --out "$work/np$np.h5" --quiet
     t=$(( ($(date +%s%N) - t0) / 1000000 ))
@@ -46,7 +46,7 @@ done
 repro="n/a (run with --reproduce)"
 if [ $reproduce = 1 ]; then
   t0=$(date +%s)
-  bash experiments/reproduce_paper.sh --out "$work/repro" >/dev/null
+  bash experiments/reproduce_paper.sh --build "$build" --out "$work/repro" >/dev/null
   repro="$(( $(date +%s) - t0 )) s"
 fi
 
