@@ -3,10 +3,12 @@ set(dist_dir ${CMAKE_CURRENT_SOURCE_DIR}/dist)
 set(dist_work ${CMAKE_CURRENT_BINARY_DIR}/dist-work)
 add_test(NAME mpi.rank_count_independence
          COMMAND ${dist_dir}/rank_independence.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE}
-                 ${dist_work}/ranks ${dist_dir}/configs/cartpole_softmax.toml ${dist_dir}/configs/mcc_gaussian.toml)
+                 ${dist_work}/ranks ${dist_dir}/configs/cartpole_softmax.toml ${dist_dir}/configs/mcc_gaussian.toml
+                 ${dist_dir}/configs/cartpole_q.toml)
 add_test(NAME mpi.sweep_equivalence
          COMMAND ${dist_dir}/sweep_equivalence.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE}
-                 ${dist_work}/sweep ${dist_dir}/configs/cartpole_softmax.toml ${dist_dir}/configs/mcc_gaussian.toml)
+                 ${dist_work}/sweep ${dist_dir}/configs/cartpole_softmax.toml ${dist_dir}/configs/mcc_gaussian.toml
+                 ${dist_dir}/configs/cartpole_q.toml)
 foreach(mode throw kill)
   add_test(NAME mpi.no_hang_when_a_rank_${mode}s
            COMMAND ${dist_dir}/no_hang.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE}
