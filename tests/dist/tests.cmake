@@ -21,3 +21,7 @@ add_test(NAME mpi.replica_check_names_the_rank
          COMMAND ${dist_dir}/replica_check.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE}
                  ${dist_work}/replica ${dist_dir}/configs/cartpole_softmax.toml)
 set_tests_properties(mpi.replica_check_names_the_rank PROPERTIES LABELS "mpi" ENVIRONMENT "${SPSARL_MPI_ENV}" TIMEOUT 120)
+add_test(NAME mpi.sweep_interrupt_and_resume
+         COMMAND ${dist_dir}/sweep_resume.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE}
+                 ${dist_work}/sweep-resume ${dist_dir}/configs/acrobot_long.toml)
+set_tests_properties(mpi.sweep_interrupt_and_resume PROPERTIES LABELS "mpi" ENVIRONMENT "${SPSARL_MPI_ENV}" TIMEOUT 300)
