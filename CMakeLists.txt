@@ -13,7 +13,6 @@ endif()
 
 option(SPSARL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SPSARL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
-option(SPSARL_NATIVE "Compile the ESN kernels for this CPU (-march=native); see README" OFF)
 option(SPSARL_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")

@@ -4,8 +4,8 @@
 # Floating point: -ffp-contract=off everywhere. Gymnasium's dynamics are reproduced bit for bit
 # (tests/data, `spsarl gym-check`) and that needs every product and sum rounded separately, as
 # NumPy does. It also keeps θ bit-identical between ranks built for different CPUs. We never use
-# -ffast-math. -march=native is opt-in (SPSARL_NATIVE) and only for the ESN kernels: it changes
-# their vector width, so a cluster with mixed CPUs must leave it off to keep ranks identical.
+# -ffast-math or -march=native: the only wider ISA is the ESN's AVX2 kernel clones
+# (src/policy/esn.cpp), which give the same bits as the baseline ISA by construction.
 add_library(spsarl_flags INTERFACE)
 target_compile_options(spsarl_flags INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
