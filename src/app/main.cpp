@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   t->add_option("--set", train.sets, "Override a config value: section.key=value (repeatable)");
   t->add_option("--variant", train.variant, "SPSA variant: output, all or alternating");
   t->add_option("--seed", train.seed, "Run seed");
+  t->add_option("--method", train.method, "spsa (default), q, sarsa or actor_critic");
   t->add_option("--out", train.out, "HDF5 run log to write")->required();
   t->add_flag("--overwrite", train.overwrite, "Replace an existing output file");
   t->add_flag("--quiet", train.quiet, "No progress line");

@@ -18,6 +18,7 @@ struct TrainOptions {
   std::vector<std::string> sets;        ///< --set section.key=value, in order
   std::optional<std::string> variant;   ///< --variant (same as --set spsa.variant=...)
   std::optional<std::uint64_t> seed;    ///< --seed (same as --set run.seed=...)
+  std::optional<std::string> method;    ///< --method (same as --set run.method=...)
   std::filesystem::path out;            ///< --out RUN.h5
   bool overwrite = false;
   bool quiet = false;

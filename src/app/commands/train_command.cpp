@@ -120,8 +120,10 @@ class NanInjector final : public train::Evaluator {
   std::int64_t at_;
 };
 
+// "<task>-<variant>-seed<k>" for SPSA, "<task>-<method>-seed<k>" for a baseline (no variant).
 std::string run_name(const config::Config& c) {
-  return fmt::format("{}-{}-seed{}", c.run.name, c.spsa.variant, c.run.seed);
+  const bool spsa = c.run.method == "spsa";
+  return fmt::format("{}-{}-seed{}", c.run.name, spsa ? c.spsa.variant : c.run.method, c.run.seed);
 }
 
 // Keys whose values differ between the checkpoint's resolved config and this one, as
@@ -219,6 +221,7 @@ int run_train(const TrainOptions& o, dist::Communicator* comm) {
     std::vector<std::string> overrides = o.sets;
     if (o.variant) overrides.push_back("spsa.variant=\"" + *o.variant + "\"");
     if (o.seed) overrides.push_back("run.seed=" + std::to_string(*o.seed));
+    if (o.method) overrides.push_back("run.method=\"" + *o.method + "\"");
     if (o.out.empty()) throw std::runtime_error("--out RUN.h5 is required");
     ckpt_path = o.checkpoint.empty() ? io::checkpoint_sibling(o.out, ".ckpt") : o.checkpoint;
 
@@ -279,7 +282,7 @@ int run_train(const TrainOptions& o, dist::Communicator* comm) {
     identity.resolved_config = cfg.resolved();
     identity.seed = cfg.run.seed;
     identity.method = cfg.run.method;
-    identity.variant = cfg.spsa.variant;
+    identity.variant = cfg.run.method == "spsa" ? cfg.spsa.variant : "";
 
     std::vector<std::string> forced_changes;
     if (resume) {
@@ -314,7 +317,7 @@ int run_train(const TrainOptions& o, dist::Communicator* comm) {
                        .spsarl_version = kVersion,
                        .seed = cfg.run.seed,
                        .method = cfg.run.method,
-                       .variant = cfg.spsa.variant,
+                       .variant = identity.variant,
                        .resolved = cfg.resolved(),
                        .layout = algorithm->layout(),
                        .theta_initial = algorithm->theta_initial()};
