@@ -25,3 +25,7 @@ add_test(NAME mpi.sweep_interrupt_and_resume
          COMMAND ${dist_dir}/sweep_resume.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE}
                  ${dist_work}/sweep-resume ${dist_dir}/configs/acrobot_long.toml)
 set_tests_properties(mpi.sweep_interrupt_and_resume PROPERTIES LABELS "mpi" ENVIRONMENT "${SPSARL_MPI_ENV}" TIMEOUT 300)
+add_test(NAME mpi.sweep_and_checkpoint_safety
+         COMMAND ${dist_dir}/sweep_safety.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE}
+                 ${dist_work}/sweep-safety ${dist_dir}/configs/cartpole_softmax.toml)
+set_tests_properties(mpi.sweep_and_checkpoint_safety PROPERTIES LABELS "mpi" ENVIRONMENT "${SPSARL_MPI_ENV}" TIMEOUT 120)

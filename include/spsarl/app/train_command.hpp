@@ -43,6 +43,9 @@ inline constexpr int kExitInterrupted = 130;
 /// them without --force.
 inline constexpr const char* kResumeFreeKeys[] = {"run.flush_every", "run.checkpoint_every", "run.hash_check_every"};
 
+/// True once SIGINT or SIGTERM arrived during a run (a sweep stops launching runs then).
+bool stop_requested() noexcept;
+
 /// Runs `spsarl train`. With `comm` (an MPI launch) every rank calls it; rank 0 writes the log.
 int run_train(const TrainOptions& options, dist::Communicator* comm = nullptr);
 

@@ -8,22 +8,56 @@
 #include <stdexcept>
 
 #include "spsarl/app/train_command.hpp"
+#include "spsarl/config/config.hpp"
 #include "spsarl/dist/mpi_session.hpp"
 #include "spsarl/io/run_log.hpp"
 
 namespace spsarl::app {
 namespace {
 
-// A run whose log says "completed" is not run again (so an interrupted sweep can be re-launched);
-// --overwrite runs everything afresh.
-bool already_completed(const std::filesystem::path& out) {
+// What the group root decides about one run before the group trains it.
+enum class Plan : std::uint64_t {
+  kRun = 0,
+  kSkip = 1,      ///< its log is a completed run of exactly this config: not run again
+  kResume = 2,    ///< --resume and its checkpoint exists: continue from it
+  kRestart = 3,   ///< --resume, a log of this run but no checkpoint yet: start it afresh
+  kConflict = 4,  ///< a log of something else is in the way (without --overwrite)
+  kStop = 5,      ///< SIGINT/SIGTERM arrived: launch nothing more
+  kDiverged = 6,  ///< its log is a diverged run of exactly this config: reported, not run again
+};
+
+// The log at `out` is compared with the planned run's config hash, so a changed --set, another
+// config file of the same name or an edited config is never mistaken for a finished run.
+Plan plan_run(const SweepOptions& o, const TrainOptions& t, std::string& why) {
+  if (stop_requested()) return Plan::kStop;
+  if (o.overwrite) return Plan::kRun;
   std::error_code ec;
-  if (!std::filesystem::exists(out, ec)) return false;
+  const bool has_log = std::filesystem::exists(t.out, ec);
+  const bool has_ckpt = std::filesystem::exists(std::filesystem::path(t.out.string() + ".ckpt"), ec);
+  if (!has_log) return o.resume && has_ckpt ? Plan::kResume : Plan::kRun;
+  std::vector<std::string> overrides = t.sets;
+  if (t.variant) overrides.push_back("spsa.variant=\"" + *t.variant + "\"");
+  if (t.seed) overrides.push_back("run.seed=" + std::to_string(*t.seed));
+  io::RunContents log;
+  std::string planned_hash;
   try {
-    return io::read_run(out).status == "completed";
-  } catch (const std::exception&) {
-    return false;  // unreadable: let `train` report it
+    planned_hash = config::load_config(t.config, overrides).hash();
+    log = io::read_run(t.out);
+  } catch (const std::exception& e) {
+    why = e.what();
+    return Plan::kConflict;
   }
+  if (log.info.config_hash != planned_hash) {
+    why = fmt::format("{} holds a run of another config (hash {}, this run's is {}); pass --overwrite or use another --out-dir",
+                      t.out.string(), log.info.config_hash, planned_hash);
+    return Plan::kConflict;
+  }
+  if (log.status == "completed") return Plan::kSkip;
+  // A diverged run is final too: every draw is keyed, so running it again diverges again.
+  if (log.status == "diverged") return Plan::kDiverged;
+  if (o.resume) return has_ckpt ? Plan::kResume : Plan::kRestart;
+  why = fmt::format("{} is an unfinished run ({}); pass --resume to continue it", t.out.string(), log.status);
+  return Plan::kConflict;
 }
 
 }  // namespace
@@ -63,20 +97,30 @@ std::vector<SweepRun> plan_sweep(const SweepOptions& o) {
       for (const auto s : seeds)
         runs.push_back({c, v, s,
                         o.out_dir / fmt::format("{}{}-seed{}.h5", c.stem().string(), v.empty() ? "" : "-" + v, s)});
+  // Logs are named after the config's file name: two configs of the same name would share logs.
+  for (std::size_t a = 0; a < runs.size(); ++a)
+    for (std::size_t b = a + 1; b < runs.size(); ++b)
+      if (runs[a].out == runs[b].out)
+        throw std::invalid_argument(fmt::format("sweep: {} and {} would both write {}; rename one of the configs",
+                                                runs[a].config.string(), runs[b].config.string(), runs[a].out.string()));
   return runs;
 }
 
 int run_sweep(const SweepOptions& o, dist::Communicator* world) {
   const bool root = world == nullptr || world->rank() == 0;
   std::vector<SweepRun> runs;
+  std::uint64_t ok = 1;
   try {
     runs = plan_sweep(o);
     if (o.group_size < 1) throw std::invalid_argument("--group-size must be at least 1");
     if (root) std::filesystem::create_directories(o.out_dir);
   } catch (const std::exception& e) {
     if (root) fmt::print(stderr, "spsarl sweep: error: {}\n", e.what());
-    return kExitError;
+    ok = 0;
   }
+  // Every rank learns whether the root could set up, so none waits for a root that gave up.
+  if (world != nullptr) world->broadcast(&ok, sizeof ok, 0);
+  if (ok == 0) return kExitError;
 
   std::optional<dist::Communicator> group_comm;
   std::optional<dist::RunDispenser> dispenser;
@@ -103,16 +147,37 @@ int run_sweep(const SweepOptions& o, dist::Communicator* world) {
     t.overwrite = o.overwrite;
     t.quiet = true;
     // The group root decides and tells its group, so no rank reads a file another is writing.
-    std::uint64_t skip = (!o.overwrite && group_root && already_completed(r.out)) ? 1 : 0;
-    if (group_comm) group_comm->broadcast(&skip, sizeof skip, 0);
-    if (skip == 1) {
-      if (group_root && !o.quiet)
-        fmt::print("sweep: run {}/{} {} -> already completed\n", i + 1, runs.size(), r.out.filename().string());
-      continue;
+    std::string why;
+    auto plan = static_cast<std::uint64_t>(group_root ? plan_run(o, t, why) : Plan::kRun);
+    if (group_comm) group_comm->broadcast(&plan, sizeof plan, 0);
+    const auto name = r.out.filename().string();
+    switch (static_cast<Plan>(plan)) {
+      case Plan::kStop:
+        break;
+      case Plan::kSkip:
+        if (group_root && !o.quiet) fmt::print("sweep: run {}/{} {} -> already completed\n", i + 1, runs.size(), name);
+        continue;
+      case Plan::kDiverged:
+        if (group_root && !o.quiet) fmt::print("sweep: run {}/{} {} -> diverged earlier (see its log)\n", i + 1, runs.size(), name);
+        worst = std::max(worst, kExitDiverged);
+        continue;
+      case Plan::kConflict:
+        if (group_root) fmt::print(stderr, "sweep: run {}/{} {} -> not run: {}\n", i + 1, runs.size(), name, why);
+        worst = std::max(worst, kExitError);
+        continue;
+      case Plan::kResume:
+        t.resume = true;
+        break;
+      case Plan::kRestart:
+        // Killed before its first checkpoint: nothing to resume from, so the run starts over.
+        if (group_root && !o.quiet)
+          fmt::print("sweep: run {}/{} {} -> no checkpoint yet, starting it again\n", i + 1, runs.size(), name);
+        t.overwrite = true;
+        break;
+      case Plan::kRun:
+        break;
     }
-    // With --resume, a run interrupted earlier (its checkpoint exists) continues from it.
-    std::error_code ec;
-    t.resume = o.resume && std::filesystem::exists(std::filesystem::path(r.out.string() + ".ckpt"), ec);
+    if (static_cast<Plan>(plan) == Plan::kStop) break;
     const int rc = run_train(t, group_comm ? &*group_comm : nullptr);
     if (group_root && !o.quiet)
       fmt::print("sweep: run {}/{} {} -> {} (exit {})\n", i + 1, runs.size(), r.out.filename().string(),

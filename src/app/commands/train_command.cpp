@@ -201,6 +201,8 @@ int run_loaded(const TrainOptions& o, const config::Config& cfg, train::Algorith
 
 }  // namespace
 
+bool stop_requested() noexcept { return g_stop.load(); }
+
 int run_train(const TrainOptions& o, dist::Communicator* comm) {
   const bool root = comm == nullptr || comm->rank() == 0;
   config::Config cfg;
@@ -254,6 +256,16 @@ int run_train(const TrainOptions& o, dist::Communicator* comm) {
     }
     require_regular_or_absent(o.out, "output");
     require_regular_or_absent(ckpt_path, "checkpoint");
+    {
+      // A checkpoint written over the log (or over the log's .tmp/.prev siblings) would destroy it.
+      std::error_code ec;
+      const auto canon = [&](const std::filesystem::path& p) { return std::filesystem::weakly_canonical(p, ec); };
+      const auto out = canon(o.out);
+      for (const auto& c : {ckpt_path, io::checkpoint_sibling(ckpt_path, ".tmp"), io::checkpoint_sibling(ckpt_path, ".prev")})
+        if (canon(c) == out)
+          throw std::runtime_error(fmt::format("--checkpoint {} would overwrite the log {}: choose another path",
+                                               ckpt_path.string(), o.out.string()));
+    }
 
     if (train::is_baseline(cfg.run.method)) {
       // Baselines learn from one episode at a time: nothing to spread over ranks (sweeps give
@@ -295,6 +307,9 @@ int run_train(const TrainOptions& o, dist::Communicator* comm) {
             "{}, variant {})",
             resume_path.string(), c.run_name, c.seed, c.method, c.variant, identity.run_name, identity.seed,
             identity.method, identity.variant));
+      // The log's config_hash is written once, at creation. Later checkpoints carry that hash, so a
+      // resume that changed resume-free keys (or one forced with --force) can itself be resumed.
+      identity.config_hash = c.config_hash;
       forced_changes = resume_config_diff(c.resolved_config, identity.resolved_config);
       if (!forced_changes.empty() && !o.force)
         throw std::runtime_error(fmt::format("the config differs from the one checkpoint {} was written with: {}; "
@@ -403,8 +418,8 @@ int run_loaded(const TrainOptions& o, const config::Config& cfg, train::Algorith
                dist::Communicator* comm, bool root, std::optional<io::RunLog>& log,
                const std::filesystem::path& ckpt_path, const io::Checkpoint& identity, double wall_time_offset) {
   train::Algorithm* const algorithm = &algo;
+  const std::int64_t first_iteration = algo.next_iteration();  // > 0 after a resume
   try {
-    g_stop.store(false);
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
 
@@ -431,7 +446,7 @@ int run_loaded(const TrainOptions& o, const config::Config& cfg, train::Algorith
       log->write_theta_final(algorithm->theta());
       log->set_status(train::to_string(r.status), r.message, r.next_iteration);
     }
-    if (mpi != nullptr) report_wire(*mpi, root ? &*log : nullptr, r.next_iteration, o.quiet);
+    if (mpi != nullptr) report_wire(*mpi, root ? &*log : nullptr, r.next_iteration - first_iteration, o.quiet);
     if (root) log->flush();
     if (!root) return r.status == train::RunStatus::kCompleted ? kExitOk
                       : r.status == train::RunStatus::kDiverged ? kExitDiverged : kExitInterrupted;
