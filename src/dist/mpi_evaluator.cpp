@@ -71,7 +71,12 @@ void MpiEvaluator::evaluate(const optim::Ask& ask, std::span<const train::WorkIt
   }
 
   // 3. Scalars back, to everyone, then put in item order.
-  comm_.allgatherv(mine_.data(), mine_.size(), all_, counts_);
+  // Every rank knows the split (item i on rank i mod P), hence every rank's byte count.
+  counts_.assign(static_cast<std::size_t>(p), 0);
+  for (std::size_t r = 0; r < static_cast<std::size_t>(p); ++r)
+    counts_[r] = (items.size() > r ? (items.size() - r + static_cast<std::size_t>(p) - 1) / static_cast<std::size_t>(p) : 0) *
+                 sizeof(WireOutcome);
+  comm_.allgatherv_known(mine_.data(), counts_, all_);
   std::size_t offset = 0;
   for (int r = 0; r < p; ++r) {
     const std::size_t n = counts_[static_cast<std::size_t>(r)] / sizeof(WireOutcome);

@@ -127,6 +127,26 @@ void Communicator::broadcast_idle(void* data, std::size_t n, int root) {
   ++impl_->stats.messages;
 }
 
+void Communicator::allgatherv_known(const void* mine, std::span<const std::size_t> counts,
+                                    std::vector<unsigned char>& all) {
+  const int p = impl_->size;
+  std::vector<int> cnt(static_cast<std::size_t>(p)), displ(static_cast<std::size_t>(p));
+  int total = 0;
+  for (int r = 0; r < p; ++r) {
+    cnt[static_cast<std::size_t>(r)] = static_cast<int>(counts[static_cast<std::size_t>(r)]);
+    displ[static_cast<std::size_t>(r)] = total;
+    total += cnt[static_cast<std::size_t>(r)];
+  }
+  all.resize(static_cast<std::size_t>(total));
+  const int my = cnt[static_cast<std::size_t>(impl_->rank)];
+  check(MPI_Allgatherv(mine, my, MPI_BYTE, all.data(), cnt.data(), displ.data(), MPI_BYTE, impl_->comm),
+        "MPI_Allgatherv");
+  const auto n = static_cast<std::uint64_t>(my);
+  impl_->stats.bytes_sent += n * static_cast<std::uint64_t>(p - 1);
+  impl_->stats.bytes_received += static_cast<std::uint64_t>(total) - n;
+  ++impl_->stats.messages;
+}
+
 void Communicator::barrier() { check(MPI_Barrier(impl_->comm), "MPI_Barrier"); }
 
 struct RunDispenser::Window {

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,9 @@ class Communicator {
   /// Every rank contributes `mine` (bytes); every rank receives the concatenation in rank order.
   void allgatherv(const void* mine, std::size_t n, std::vector<unsigned char>& all,
                   std::vector<std::size_t>& counts);
+  /// The same when every rank already knows every rank's byte count (`counts`, in rank order):
+  /// one collective instead of two.
+  void allgatherv_known(const void* mine, std::span<const std::size_t> counts, std::vector<unsigned char>& all);
   void barrier();
   /// Like broadcast, but a waiting rank sleeps between polls instead of spinning, for ranks
   /// that have nothing to do until the root finishes (baselines are sequential).
