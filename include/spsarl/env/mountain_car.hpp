@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "spsarl/env/classic_control.hpp"
+#include "spsarl/env/mountain_valley.hpp"
 #include "spsarl/env/numerics.hpp"
 #include "spsarl/rng/keyed.hpp"
 
@@ -15,39 +16,24 @@ namespace spsarl::env {
 
 /// A car in a valley; push left (0), nothing (1) or right (2) to reach the flag at 0.5.
 /// State and observation: position, velocity.
-class MountainCar final : public detail::DiscreteControlEnv<MountainCar, 2, 2, 3> {
+class MountainCar final : public detail::DiscreteControlEnv<MountainCar, 2, 2, 3>,
+                          public detail::MountainValley {
   using Base = detail::DiscreteControlEnv<MountainCar, 2, 2, 3>;
 
  public:
   static constexpr std::string_view kId = "MountainCar-v0";
   static constexpr int kDefaultMaxEpisodeSteps = 200;
 
-  static constexpr double kMinPosition = -1.2;
-  static constexpr double kMaxPosition = 0.6;
-  static constexpr double kMaxSpeed = 0.07;
   static constexpr double kGoalPosition = 0.5;
   static constexpr double kGoalVelocity = 0.0;
   static constexpr double kForce = 0.001;
-  static constexpr double kGravity = 0.0025;
-  static constexpr double kResetLow = -0.6;
-  static constexpr double kResetHigh = -0.4;
-
-  /// Gymnasium's Box bounds, as the float32 values the Box holds.
-  static constexpr std::array<double, 2> kObservationLow = {
-      static_cast<double>(static_cast<float>(kMinPosition)),
-      static_cast<double>(static_cast<float>(-kMaxSpeed))};
-  static constexpr std::array<double, 2> kObservationHigh = {
-      static_cast<double>(static_cast<float>(kMaxPosition)),
-      static_cast<double>(static_cast<float>(kMaxSpeed))};
-  static constexpr std::array<int, 1> kPositionIndices = {0};
 
   explicit MountainCar(const Options& options = {})
       : Base(detail::checked_max_episode_steps(kId, options, kDefaultMaxEpisodeSteps)) {}
 
   /// Position U(-0.6, -0.4) (float64, not rounded), velocity 0.
   std::span<const double> reset(std::uint64_t seed) override {
-    rng::Stream stream(seed, rng::Purpose::kEnvInternal);
-    state_ = {stream.uniform(kResetLow, kResetHigh), 0.0};
+    state_ = reset_state(seed);
     start_episode();
     return obs_;
   }

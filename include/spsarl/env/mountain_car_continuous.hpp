@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "spsarl/env/classic_control.hpp"
+#include "spsarl/env/mountain_valley.hpp"
 #include "spsarl/env/numerics.hpp"
 #include "spsarl/rng/keyed.hpp"
 
@@ -18,7 +19,8 @@ namespace spsarl::env {
 /// A car in a valley with a continuous force in [-1, 1]; +100 on reaching 0.45, minus
 /// 0.1·action² every step. State and observation: position, velocity.
 class MountainCarContinuous final
-    : public detail::ContinuousControlEnv<MountainCarContinuous, 2, 2> {
+    : public detail::ContinuousControlEnv<MountainCarContinuous, 2, 2>,
+      public detail::MountainValley {
   using Base = detail::ContinuousControlEnv<MountainCarContinuous, 2, 2>;
 
  public:
@@ -27,34 +29,20 @@ class MountainCarContinuous final
 
   static constexpr double kMinAction = -1.0;
   static constexpr double kMaxAction = 1.0;
-  static constexpr double kMinPosition = -1.2;
-  static constexpr double kMaxPosition = 0.6;
-  static constexpr double kMaxSpeed = 0.07;
   static constexpr double kGoalPosition = 0.45;
   static constexpr double kGoalVelocity = 0.0;
   static constexpr double kPower = 0.0015;
-  static constexpr double kGravity = 0.0025;
   static constexpr double kGoalReward = 100.0;
-  static constexpr double kResetLow = -0.6;
-  static constexpr double kResetHigh = -0.4;
 
   static constexpr std::array<double, 1> kActionLowArray = {kMinAction};
   static constexpr std::array<double, 1> kActionHighArray = {kMaxAction};
-  static constexpr std::array<double, 2> kObservationLow = {
-      static_cast<double>(static_cast<float>(kMinPosition)),
-      static_cast<double>(static_cast<float>(-kMaxSpeed))};
-  static constexpr std::array<double, 2> kObservationHigh = {
-      static_cast<double>(static_cast<float>(kMaxPosition)),
-      static_cast<double>(static_cast<float>(kMaxSpeed))};
-  static constexpr std::array<int, 1> kPositionIndices = {0};
 
   explicit MountainCarContinuous(const Options& options = {})
       : Base(detail::checked_max_episode_steps(kId, options, kDefaultMaxEpisodeSteps)) {}
 
   /// Position U(-0.6, -0.4) (float64 until the first step), velocity 0.
   std::span<const double> reset(std::uint64_t seed) override {
-    rng::Stream stream(seed, rng::Purpose::kEnvInternal);
-    state_ = {stream.uniform(kResetLow, kResetHigh), 0.0};
+    state_ = reset_state(seed);
     start_episode();
     return obs_;
   }
