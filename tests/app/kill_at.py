@@ -66,8 +66,10 @@ def main(log, pid, target, sig, group):
             sys.exit(f"timeout waiting for {target} rows in {log}")
         try:
             n, status = rows_and_status(log)
-        except (OSError, KeyError, IndexError):
-            n, status = -1, ""  # not created yet, or caught in the middle of a flush: retry
+        except (OSError, KeyError, IndexError, RuntimeError, ValueError):
+            # Not created yet, or read in the middle of a flush (a live file without SWMR can
+            # show half-written metadata, e.g. h5py's "addr overflow"): retry.
+            n, status = -1, ""
         if n >= target:
             break
         if status not in ("", "running") or (n >= 0 and state(pid) is None):
