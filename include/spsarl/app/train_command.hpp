@@ -43,6 +43,10 @@ inline constexpr int kExitInterrupted = 130;
 /// them without --force.
 inline constexpr const char* kResumeFreeKeys[] = {"run.flush_every", "run.checkpoint_every", "run.hash_check_every"};
 
+/// The config overrides the options stand for: the --set list, then --variant, --seed and
+/// --method as `spsa.variant`, `run.seed` and `run.method` assignments.
+std::vector<std::string> config_overrides(const TrainOptions& options);
+
 /// True once SIGINT or SIGTERM arrived during a run (a sweep stops launching runs then).
 bool stop_requested() noexcept;
 

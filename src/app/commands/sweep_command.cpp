@@ -35,13 +35,10 @@ Plan plan_run(const SweepOptions& o, const TrainOptions& t, std::string& why) {
   const bool has_log = std::filesystem::exists(t.out, ec);
   const bool has_ckpt = std::filesystem::exists(std::filesystem::path(t.out.string() + ".ckpt"), ec);
   if (!has_log) return o.resume && has_ckpt ? Plan::kResume : Plan::kRun;
-  std::vector<std::string> overrides = t.sets;
-  if (t.variant) overrides.push_back("spsa.variant=\"" + *t.variant + "\"");
-  if (t.seed) overrides.push_back("run.seed=" + std::to_string(*t.seed));
   io::RunContents log;
   std::string planned_hash;
   try {
-    planned_hash = config::load_config(t.config, overrides).hash();
+    planned_hash = config::load_config(t.config, config_overrides(t)).hash();
     log = io::read_run(t.out);
   } catch (const std::exception& e) {
     why = e.what();

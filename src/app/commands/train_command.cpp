@@ -203,6 +203,14 @@ int run_loaded(const TrainOptions& o, const config::Config& cfg, train::Algorith
 
 bool stop_requested() noexcept { return g_stop.load(); }
 
+std::vector<std::string> config_overrides(const TrainOptions& o) {
+  std::vector<std::string> overrides = o.sets;
+  if (o.variant) overrides.push_back("spsa.variant=\"" + *o.variant + "\"");
+  if (o.seed) overrides.push_back("run.seed=" + std::to_string(*o.seed));
+  if (o.method) overrides.push_back("run.method=\"" + *o.method + "\"");
+  return overrides;
+}
+
 int run_train(const TrainOptions& o, dist::Communicator* comm) {
   const bool root = comm == nullptr || comm->rank() == 0;
   config::Config cfg;
@@ -220,10 +228,7 @@ int run_train(const TrainOptions& o, dist::Communicator* comm) {
   bool ok = true;
   std::string error;
   try {
-    std::vector<std::string> overrides = o.sets;
-    if (o.variant) overrides.push_back("spsa.variant=\"" + *o.variant + "\"");
-    if (o.seed) overrides.push_back("run.seed=" + std::to_string(*o.seed));
-    if (o.method) overrides.push_back("run.method=\"" + *o.method + "\"");
+    const std::vector<std::string> overrides = config_overrides(o);
     if (o.out.empty()) throw std::runtime_error("--out RUN.h5 is required");
     ckpt_path = o.checkpoint.empty() ? io::checkpoint_sibling(o.out, ".ckpt") : o.checkpoint;
 
