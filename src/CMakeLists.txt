@@ -1,12 +1,16 @@
 # One library per layer. Sources are globbed per folder so that a new file needs no CMake edit;
 # the layering (who may link what) is what this file pins down:
 #   core        env, policy, optim, rng, rollout: Eigen + the standard library only
+#   check       Gymnasium reference trajectories: CSV reading and parity checks (core)
 #   config      TOML loading and validation (toml++)
-#   train       the trainer loop, the serial evaluator and the baselines (core + config)
+#   train       the SPSA trainer loop, work items, the serial evaluator (core + config)
+#   baselines   ESN Q-learning, SARSA and actor-critic (train)
 #   runlog      the HDF5 run logger (the only code that sees HDF5)
 #   checkpoint  Boost.Serialization checkpoints (the only code that sees Boost)
 #   dist        the MPI evaluator and sweeps (the only code that includes <mpi.h>)
-#   app         the `spsarl` command line
+#   run         the run layer: sessions (start, resume, log, checkpoints, stop), observers,
+#               sweeps and the algorithm factory (above train, baselines, dist and io)
+#   app         the `spsarl` command line: parsing and printing only
 function(spsarl_add_library name)
   cmake_parse_arguments(ARG "" "" "DIRS;PUBLIC;PRIVATE" ${ARGN})
   set(sources)
@@ -40,14 +44,20 @@ target_include_directories(spsarl_core PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY
 # must round observations exactly as Gymnasium does.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/env/*.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)
 
+# Gymnasium parity checking (`spsarl gym-check`): CSV tooling, kept out of the numeric core.
+spsarl_add_library(check DIRS check PUBLIC spsarl::core PRIVATE fmt::fmt)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/check/reference_check.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)
+
 spsarl_add_library(config DIRS config PUBLIC spsarl::core PRIVATE tomlplusplus::tomlplusplus fmt::fmt)
-spsarl_add_library(train DIRS train baselines PUBLIC spsarl::core spsarl::config PRIVATE fmt::fmt)
+spsarl_add_library(train DIRS train PUBLIC spsarl::core spsarl::config PRIVATE fmt::fmt)
+spsarl_add_library(baselines DIRS baselines PUBLIC spsarl::train PRIVATE fmt::fmt)
 spsarl_add_library(runlog DIRS io/log PUBLIC spsarl::core PRIVATE HDF5::HDF5 fmt::fmt)
 spsarl_add_library(checkpoint DIRS io/checkpoint PUBLIC spsarl::core PRIVATE Boost::serialization fmt::fmt)
 spsarl_add_library(dist DIRS dist PUBLIC spsarl::train PRIVATE MPI::MPI_CXX fmt::fmt)
-spsarl_add_library(app DIRS app/commands
-  PUBLIC spsarl::train spsarl::runlog spsarl::checkpoint spsarl::dist spsarl::config
-  PRIVATE CLI11::CLI11 fmt::fmt)
+spsarl_add_library(run DIRS run
+  PUBLIC spsarl::train spsarl::baselines spsarl::runlog spsarl::checkpoint spsarl::dist spsarl::config
+  PRIVATE fmt::fmt)
+spsarl_add_library(app DIRS app/commands PUBLIC spsarl::run spsarl::check PRIVATE CLI11::CLI11 fmt::fmt)
 
 add_executable(spsarl app/main.cpp)
 target_link_libraries(spsarl PRIVATE spsarl::app spsarl_flags CLI11::CLI11 fmt::fmt)

@@ -30,11 +30,12 @@ endfunction()
 
 spsarl_add_test_dir(rng spsarl::core)
 spsarl_add_test_dir(env spsarl::core)
+spsarl_add_test_dir(check spsarl::check)
 spsarl_add_test_dir(policy spsarl::core)
 spsarl_add_test_dir(optim spsarl::core)
 spsarl_add_test_dir(config spsarl::config)
 spsarl_add_test_dir(train spsarl::train)
-spsarl_add_test_dir(baselines spsarl::train)
+spsarl_add_test_dir(baselines spsarl::run)
 spsarl_add_test_dir(io spsarl::runlog spsarl::checkpoint)
 spsarl_add_test_dir(dist spsarl::dist)
 add_test(NAME analysis_scripts

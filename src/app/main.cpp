@@ -7,9 +7,9 @@
 #include <iostream>
 
 #include "spsarl/app/gym_check.hpp"
-#include "spsarl/app/sweep_command.hpp"
 #include "spsarl/app/train_command.hpp"
 #include "spsarl/dist/mpi_session.hpp"
+#include "spsarl/run/signals.hpp"
 #include "spsarl/version.hpp"
 
 int main(int argc, char** argv) {
@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", spsarl::kVersion);
   app.require_subcommand(1);
 
-  spsarl::app::TrainOptions train;
+  spsarl::run::TrainOptions train;
   CLI::App* t = app.add_subcommand("train", "Train a policy and log the run to HDF5");
   t->add_option("--config", train.config, "TOML config (see experiments/configs); with --resume, default: the checkpoint's");
   t->add_option("--set", train.sets, "Override a config value: section.key=value (repeatable)");
@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
           ->expected(0, 1);
   t->add_flag("--force", train.force, "With --resume: accept a config that differs from the checkpoint's");
 
-  spsarl::app::SweepOptions sweep;
+  spsarl::run::SweepOptions sweep;
   CLI::App* s = app.add_subcommand("sweep", "Train many runs (configs x variants x seeds), in parallel under MPI");
   s->add_option("--config", sweep.configs, "TOML config (repeatable)")->required();
   s->add_option("--variants", sweep.variants, "SPSA variants, comma separated (default: the config's)")->delimiter(',');
@@ -55,9 +55,11 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : spsarl::app::kExitUsage;
+    return app.exit(e) == 0 ? 0 : spsarl::run::kExitUsage;
   }
 
+  // SIGINT/SIGTERM from here on stop a run cleanly between iterations (status `interrupted`).
+  spsarl::run::install_stop_handlers();
   if (t->parsed()) {
     train.resume = resume->count() > 0;
     // Under mpirun/srun every rank runs the same trainer; without it, no MPI is initialised.
@@ -70,7 +72,7 @@ int main(int argc, char** argv) {
     // HDF5 1.10 crashes in its atexit handler (H5F__close_cb) when a file's close failed earlier,
     // e.g. on a full disk, turning exit code 1 into a SIGSEGV. Every RunLog is closed by now, so
     // an error exit may skip the library's exit handlers. (Workaround until RunLog handles it.)
-    if (rc != spsarl::app::kExitOk) {
+    if (rc != spsarl::run::kExitOk) {
       std::fflush(nullptr);
       std::_Exit(rc);
     }

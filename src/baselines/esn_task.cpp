@@ -14,29 +14,25 @@ EsnTask::EsnTask(const config::Config& c)
     : seed_(c.run.seed),
       crn_(c.spsa.common_random_numbers),
       evaluation_episodes_(c.spsa.evaluation_episodes),
-      env_(env::make(c.env.id, env::Options{.max_episode_steps = c.env.max_episode_steps})),
-      filter_(std::make_unique<env::ObservationFilter>(*env_, env::parse_observation_mode(c.env.observation))),
-      esn_config_(train::esn_config(c, *env_)),
-      theta0_(policy::initial_theta(esn_config_, c.run.seed)),
-      reservoir_params_(0),
-      esn_(esn_config_),
-      eval_policy_(std::make_unique<policy::EsnPolicy>(esn_config_, policy::parse_head_kind(c.policy.head))) {
-  const optim::BlockLayout layout = policy::esn_layout(esn_config_);
-  reservoir_params_ = layout[0].size() + layout[1].size();
-  eval_policy_->check_compatible(*env_, *filter_);
+      task_(train::make_esn_setup(c)),
+      reservoir_params_(task_.layout[0].size() + task_.layout[1].size()),
+      esn_(task_.esn),
+      eval_policy_(std::make_unique<policy::EsnPolicy>(task_.esn, task_.head)) {
+  eval_policy_->check_compatible(*task_.env, *task_.filter);
   // The training ESN only provides h_t: its readout (θ_0's W_a) is computed but never used.
-  esn_.set_theta({theta0_.data(), static_cast<std::size_t>(theta0_.size())});
+  const Eigen::VectorXd& theta0 = task_.theta_initial;
+  esn_.set_theta({theta0.data(), static_cast<std::size_t>(theta0.size())});
 }
 
 Eigen::Map<const Eigen::VectorXd> EsnTask::begin_episode(std::uint64_t env_seed) {
   esn_.reset();
-  env_->reset(env_seed);
+  task_.env->reset(env_seed);
   return advance();
 }
 
 Eigen::Map<const Eigen::VectorXd> EsnTask::advance() {
-  filter_->apply(env_->observation(), s_);
-  esn_.step({s_.data(), static_cast<std::size_t>(filter_->output_dim())});
+  task_.filter->apply(task_.env->observation(), s_);
+  esn_.step({s_.data(), static_cast<std::size_t>(task_.filter->output_dim())});
   const std::span<const double> h = esn_.state();
   return {h.data(), static_cast<Eigen::Index>(h.size())};
 }
@@ -48,7 +44,7 @@ EsnTask::Evaluation EsnTask::evaluate(std::int64_t k, const Eigen::VectorXd& esn
     const std::uint64_t env_seed = rng::derive_seed(train::episode_key(seed_, item, crn_, rng::Purpose::kEnvReset));
     rng::Stream actions(train::episode_key(seed_, item, crn_, rng::Purpose::kAction));
     const policy::EpisodeResult r = policy::run_episode(
-        *env_, *filter_, *eval_policy_, {esn_theta.data(), static_cast<std::size_t>(esn_theta.size())}, env_seed,
+        *task_.env, *task_.filter, *eval_policy_, {esn_theta.data(), static_cast<std::size_t>(esn_theta.size())}, env_seed,
         actions);
     out.mean_return += r.total_reward;
     out.steps += r.steps;

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "spsarl/core/hash.hpp"
 #include "spsarl/env/env.hpp"
 #include "spsarl/env/registry.hpp"
 
@@ -420,23 +421,25 @@ std::vector<std::pair<std::string, std::string>> Config::resolved() const {
 }
 
 std::string Config::hash() const {
-  // FNV-1a over "key=value\n" lines: stable across platforms and builds, unlike std::hash.
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (const auto& [k, v] : resolved()) {
-    for (char ch : k + "=" + v + "\n") {
-      h ^= static_cast<unsigned char>(ch);
-      h *= 0x100000001b3ull;
-    }
-  }
-  return fmt::format("{:016x}", h);
+  Fnv1a64 h;  // over "key=value\n" lines
+  for (const auto& [k, v] : resolved()) h.add(k).add("=").add(v).add("\n");
+  return fmt::format("{:016x}", h.value());
 }
 
-std::vector<std::string> diff_configs(const Config& a, const Config& b) {
-  const auto ra = a.resolved(), rb = b.resolved();
+std::vector<std::string> diff_resolved(const Resolved& before, const Resolved& after,
+                                       std::span<const std::string_view> ignore) {
+  std::map<std::string, std::string> a(before.begin(), before.end()), b(after.begin(), after.end());
+  std::set<std::string> keys;
+  for (const auto& [k, v] : a) keys.insert(k);
+  for (const auto& [k, v] : b) keys.insert(k);
+  for (const std::string_view k : ignore) keys.erase(std::string(k));
   std::vector<std::string> out;
-  for (std::size_t i = 0; i < ra.size() && i < rb.size(); ++i)
-    if (ra[i].second != rb[i].second)
-      out.push_back(fmt::format("{}: {} -> {}", ra[i].first, ra[i].second, rb[i].second));
+  for (const auto& k : keys) {
+    const auto ia = a.find(k), ib = b.find(k);
+    if (ia == a.end()) out.push_back(fmt::format("{}: (not in the checkpoint) -> {}", k, ib->second));
+    else if (ib == b.end()) out.push_back(fmt::format("{}: {} -> (unknown key now)", k, ia->second));
+    else if (ia->second != ib->second) out.push_back(fmt::format("{}: {} -> {}", k, ia->second, ib->second));
+  }
   return out;
 }
 

@@ -30,21 +30,18 @@ struct WireOutcome {
 };
 static_assert(sizeof(WireOutcome) == 16);
 
-std::int64_t env_int(const char* name, std::int64_t fallback) {
-  const char* v = std::getenv(name);
-  return v ? std::atoll(v) : fallback;
-}
-
 }  // namespace
 
-MpiEvaluator::MpiEvaluator(const config::Config& config, Communicator comm, std::function<bool()> stop_source)
+MpiEvaluator::MpiEvaluator(const config::Config& config, Communicator comm, std::function<bool()> stop_source,
+                           const train::FaultPlan& faults)
     : runner_(config),
+      faults_(faults),
       comm_(std::move(comm)),
       stop_source_(std::move(stop_source)),
       run_seed_(config.run.seed),
       hash_every_(config.run.hash_check_every) {}
 
-void MpiEvaluator::evaluate(const optim::Ask& ask, std::span<const train::WorkItem> items,
+void MpiEvaluator::evaluate(const optim::Spsa& spsa, const optim::Ask& ask, std::span<const train::WorkItem> items,
                             const Eigen::VectorXd& theta, std::span<train::EpisodeOutcome> out) {
   const int p = comm_.size(), me = comm_.rank();
 
@@ -64,7 +61,7 @@ void MpiEvaluator::evaluate(const optim::Ask& ask, std::span<const train::WorkIt
   // 2. This rank's share: item i goes to rank i mod P.
   mine_.clear();
   for (std::size_t i = static_cast<std::size_t>(me); i < items.size(); i += static_cast<std::size_t>(p)) {
-    const train::EpisodeOutcome o = runner_.run(ask, items[i], theta);
+    const train::EpisodeOutcome o = runner_.run(spsa, ask, items[i], theta);
     const WireOutcome w{o.total_reward, o.steps};
     const auto* bytes = reinterpret_cast<const unsigned char*>(&w);
     mine_.insert(mine_.end(), bytes, bytes + sizeof w);
@@ -93,9 +90,8 @@ void MpiEvaluator::evaluate(const optim::Ask& ask, std::span<const train::WorkIt
 
 void MpiEvaluator::replica_check(std::int64_t k, const Eigen::VectorXd& theta) {
   std::uint64_t mine = train::theta_hash(theta);
-  // Test-only switch (SPSARL_TEST_DIVERGE_RANK=r SPSARL_TEST_DIVERGE_AT=k): rank r reports the
-  // hash of a θ with one flipped bit from iteration k on, as a replica that drifted would.
-  if (env_int("SPSARL_TEST_DIVERGE_RANK", -1) == comm_.rank() && k >= env_int("SPSARL_TEST_DIVERGE_AT", 0)) {
+  // Test-only: a replica that drifted (train::FaultPlan).
+  if (faults_.diverge_rank == comm_.rank() && k >= faults_.diverge_at) {
     Eigen::VectorXd drifted = theta;
     drifted[0] = std::nextafter(drifted[0], INFINITY);
     mine = train::theta_hash(drifted);
@@ -127,11 +123,10 @@ void MpiEvaluator::account_balance(std::span<const train::EpisodeOutcome> out) {
   ++balance_.batches;
 }
 
-// Test-only switch: SPSARL_TEST_FAIL_RANK=r SPSARL_TEST_FAIL_AT=k SPSARL_TEST_FAIL_MODE=throw|kill.
+// Test-only: a rank that throws or dies at iteration k (train::FaultPlan).
 void MpiEvaluator::maybe_inject_fault(std::int64_t k) const {
-  if (env_int("SPSARL_TEST_FAIL_RANK", -1) != comm_.rank() || env_int("SPSARL_TEST_FAIL_AT", -1) != k) return;
-  const char* mode = std::getenv("SPSARL_TEST_FAIL_MODE");
-  if (mode != nullptr && std::string(mode) == "kill") std::raise(SIGKILL);
+  if (faults_.fail_rank != comm_.rank() || faults_.fail_at != k) return;
+  if (faults_.fail_by_kill) std::raise(SIGKILL);
   throw std::runtime_error(fmt::format("injected test failure at iteration {}", k));
 }
 

@@ -93,26 +93,6 @@ void Communicator::broadcast(void* data, std::size_t n, int root) {
   ++impl_->stats.messages;
 }
 
-void Communicator::allgatherv(const void* mine, std::size_t n, std::vector<unsigned char>& all,
-                              std::vector<std::size_t>& counts) {
-  const int p = impl_->size;
-  std::vector<int> cnt(static_cast<std::size_t>(p)), displ(static_cast<std::size_t>(p));
-  const int my = static_cast<int>(n);
-  check(MPI_Allgather(&my, 1, MPI_INT, cnt.data(), 1, MPI_INT, impl_->comm), "MPI_Allgather");
-  int total = 0;
-  for (int r = 0; r < p; ++r) {
-    displ[static_cast<std::size_t>(r)] = total;
-    total += cnt[static_cast<std::size_t>(r)];
-  }
-  all.resize(static_cast<std::size_t>(total));
-  check(MPI_Allgatherv(mine, my, MPI_BYTE, all.data(), cnt.data(), displ.data(), MPI_BYTE, impl_->comm),
-        "MPI_Allgatherv");
-  counts.assign(cnt.begin(), cnt.end());
-  impl_->stats.bytes_sent += (n + sizeof my) * static_cast<std::uint64_t>(p - 1);
-  impl_->stats.bytes_received += static_cast<std::uint64_t>(total) - n + sizeof my * static_cast<std::uint64_t>(p - 1);
-  impl_->stats.messages += 2;
-}
-
 void Communicator::broadcast_idle(void* data, std::size_t n, int root) {
   MPI_Request req = MPI_REQUEST_NULL;
   check(MPI_Ibcast(data, static_cast<int>(n), MPI_BYTE, root, impl_->comm, &req), "MPI_Ibcast");

@@ -6,7 +6,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <span>
 #include <vector>
+
+#include "spsarl/core/hash.hpp"
 
 namespace spsarl::train {
 
@@ -20,17 +23,17 @@ const char* to_string(RunStatus s) noexcept {
 }
 
 std::uint64_t theta_hash(const Eigen::VectorXd& theta) noexcept {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  const auto* bytes = reinterpret_cast<const unsigned char*>(theta.data());
-  for (std::size_t i = 0; i < static_cast<std::size_t>(theta.size()) * sizeof(double); ++i) {
-    h ^= bytes[i];
-    h *= 0x100000001b3ull;
-  }
-  return h;
+  return Fnv1a64{}.add(std::as_bytes(std::span<const double>(theta.data(), static_cast<std::size_t>(theta.size())))).value();
 }
 
-Trainer::Trainer(const config::Config& config)
-    : config_(config), runner_(config), theta_(runner_.theta_initial()) {}
+Trainer::Trainer(const config::Config& config) : Trainer(config, make_esn_setup(config)) {}
+
+Trainer::Trainer(const config::Config& config, EsnSetup task)
+    : config_(config),
+      layout_(std::move(task.layout)),
+      theta0_(std::move(task.theta_initial)),
+      spsa_(spsa_options(config), layout_, theta0_),
+      theta_(theta0_) {}
 
 void Trainer::restore(std::int64_t next_iteration, const Eigen::VectorXd& theta) {
   if (theta.size() != theta_.size())
@@ -44,7 +47,7 @@ void Trainer::restore(std::int64_t next_iteration, const Eigen::VectorXd& theta)
 }
 
 TrainResult Trainer::run(Evaluator& evaluator, TrainerObserver& observer) {
-  const optim::Spsa& spsa = runner_.spsa();
+  const optim::Spsa& spsa = spsa_;
   const int n_dirs = config_.spsa.directions;
   const int n_eps = config_.spsa.episodes_per_evaluation;
   const int n_eval = config_.spsa.evaluation_episodes;
@@ -77,7 +80,7 @@ TrainResult Trainer::run(Evaluator& evaluator, TrainerObserver& observer) {
     const optim::Ask ask = spsa.ask(k);
     const std::vector<WorkItem> items = make_batch(have_pending ? k - 1 : -1, n_eval, k, n_dirs, n_eps);
     out.assign(items.size(), EpisodeOutcome{});
-    evaluator.evaluate(ask, items, theta_, out);
+    evaluator.evaluate(spsa, ask, items, theta_, out);
 
     const std::size_t first = have_pending ? static_cast<std::size_t>(n_eval) : 0;
     if (have_pending) {
@@ -118,7 +121,7 @@ TrainResult Trainer::run(Evaluator& evaluator, TrainerObserver& observer) {
   if (have_pending) {
     const std::vector<WorkItem> items = make_batch(k_end - 1, n_eval, -1, 0, 0);
     out.assign(items.size(), EpisodeOutcome{});
-    evaluator.evaluate(spsa.ask(k_end - 1), items, theta_, out);
+    evaluator.evaluate(spsa, spsa.ask(k_end - 1), items, theta_, out);
     close_pending(k_end);
   }
   return {RunStatus::kCompleted, "", k_end};

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "spsarl/train/episode_runner.hpp"
-#include "spsarl/train/make_algorithm.hpp"
+#include "spsarl/run/make_algorithm.hpp"
 
 namespace spsarl::baselines {
 namespace {
@@ -55,7 +55,7 @@ class BaselineAlgorithm : public ::testing::TestWithParam<Case> {};
 TEST_P(BaselineAlgorithm, DeterministicAndResumable) {
   const Case p = GetParam();
   const config::Config c = make_config(p.method, p.env, p.head, 150);
-  auto a = train::make_baseline(c);
+  auto a = run::make_baseline(c);
   Recorder ra;
   ra.algorithm = a.get();
   ASSERT_EQ(a->run(ra).status, train::RunStatus::kCompleted);
@@ -72,7 +72,7 @@ TEST_P(BaselineAlgorithm, DeterministicAndResumable) {
   }
 
   // Same config and seed: bit-identical.
-  auto b = train::make_baseline(c);
+  auto b = run::make_baseline(c);
   Recorder rb;
   rb.algorithm = b.get();
   (void)b->run(rb);
@@ -80,12 +80,12 @@ TEST_P(BaselineAlgorithm, DeterministicAndResumable) {
   EXPECT_EQ(a->theta(), b->theta());
 
   // Stop after 3 iterations, resume a fresh instance from the saved state.
-  auto first = train::make_baseline(c);
+  auto first = run::make_baseline(c);
   Recorder r1;
   r1.algorithm = first.get();
   r1.stop_after = 3;
   EXPECT_EQ(first->run(r1).status, train::RunStatus::kStopped);
-  auto second = train::make_baseline(c);
+  auto second = run::make_baseline(c);
   second->restore(first->next_iteration(), first->state());
   Recorder r2;
   r2.algorithm = second.get();
@@ -107,24 +107,24 @@ INSTANTIATE_TEST_SUITE_P(Methods, BaselineAlgorithm,
 
 TEST(BaselineFactory, SharesTheSpsaInitialisationAndNamesBlocks) {
   const config::Config c = make_config("q", "Acrobot-v1", "greedy", 100);
-  auto q = train::make_baseline(c);
-  train::EpisodeRunner spsa(c);  // the SPSA run of the same config
+  auto q = run::make_baseline(c);
+  train::Trainer spsa(c);  // the SPSA run of the same config
   EXPECT_EQ(q->theta_initial(), spsa.theta_initial());
   ASSERT_EQ(q->layout().size(), 3u);
   EXPECT_EQ(q->layout()[0].name, "W_s");
   EXPECT_EQ(q->layout()[2].name, "W_q");
   EXPECT_EQ(q->layout()[2].rows, 3);  // Acrobot: 3 actions
 
-  auto ac = train::make_baseline(make_config("actor_critic", "MountainCarContinuous-v0", "gaussian", 100));
+  auto ac = run::make_baseline(make_config("actor_critic", "MountainCarContinuous-v0", "gaussian", 100));
   std::vector<std::string> names;
   for (const auto& b : ac->layout()) names.push_back(b.name);
   EXPECT_EQ(names, (std::vector<std::string>{"W_s", "W_h", "W_mu", "W_sd", "W_v"}));
   EXPECT_EQ(ac->state().size(), 5u);
   EXPECT_EQ(ac->theta_initial().tail(3 * 40).norm(), 0.0);  // mean, sd and value readouts start at zero
 
-  EXPECT_THROW((void)train::make_baseline(make_config("spsa", "Acrobot-v1", "greedy", 100)), std::invalid_argument);
-  EXPECT_TRUE(train::is_baseline("sarsa"));
-  EXPECT_FALSE(train::is_baseline("spsa"));
+  EXPECT_THROW((void)run::make_baseline(make_config("spsa", "Acrobot-v1", "greedy", 100)), std::invalid_argument);
+  EXPECT_TRUE(run::is_baseline("sarsa"));
+  EXPECT_FALSE(run::is_baseline("spsa"));
 
   train::StateVectors bad = q->state();
   bad.at("theta")[0] += 1.0;  // another reservoir

@@ -125,7 +125,7 @@ TEST(Config, HashAndDiff) {
   const Config c = parse_config(kBase, "c", {"spsa.c=0.2"});
   EXPECT_EQ(a.hash(), b.hash());
   EXPECT_NE(a.hash(), c.hash());
-  const auto d = diff_configs(a, c);
+  const auto d = diff_resolved(a.resolved(), c.resolved());
   ASSERT_EQ(d.size(), 1u);
   EXPECT_THAT(d[0], AllOf(HasSubstr("spsa.c"), HasSubstr("0.1"), HasSubstr("0.2")));
 }

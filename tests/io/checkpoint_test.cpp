@@ -32,11 +32,11 @@ class CheckpointTest : public ::testing::Test {
   static Checkpoint sample(std::int64_t k = 17) {
     Checkpoint c;
     c.spsarl_version = "0.1.0";
-    c.run_name = "mcc-all-seed3";
+    c.name = "mcc-all-seed3";
     c.config_toml = "[run]\nname = \"mcc\"\n# odd text: \"quotes\" \\ and\nnew lines\n\n";
     c.config_overrides = {"spsa.c=0.2", "run.seed=3"};
     c.config_hash = "0123456789abcdef";
-    c.resolved_config = {{"run.name", "\"mcc\""}, {"spsa.c", "0.2"}, {"empty", ""}};
+    c.resolved = {{"run.name", "\"mcc\""}, {"spsa.c", "0.2"}, {"empty", ""}};
     c.seed = 0xfedcba9876543210ULL;
     c.method = "spsa";
     c.variant = "all";
@@ -86,11 +86,11 @@ TEST_F(CheckpointTest, RoundTripIsBitExact) {
   const Checkpoint r = load_checkpoint(dir_ / "c.ckpt");
   EXPECT_EQ(r.format_version, kCheckpointFormatVersion);
   EXPECT_EQ(r.spsarl_version, c.spsarl_version);
-  EXPECT_EQ(r.run_name, c.run_name);
+  EXPECT_EQ(r.name, c.name);
   EXPECT_EQ(r.config_toml, c.config_toml);
   EXPECT_EQ(r.config_overrides, c.config_overrides);
   EXPECT_EQ(r.config_hash, c.config_hash);
-  EXPECT_EQ(r.resolved_config, c.resolved_config);
+  EXPECT_EQ(r.resolved, c.resolved);
   EXPECT_EQ(r.seed, c.seed);
   EXPECT_EQ(r.method, c.method);
   EXPECT_EQ(r.variant, c.variant);

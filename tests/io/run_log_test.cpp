@@ -53,8 +53,8 @@ RunInfo make_info(const std::string& name = "acrobot_stochastic-all-seed3") {
   return info;
 }
 
-IterationRecord make_record(std::int64_t i, double salt = 0.0) {
-  IterationRecord r;
+IterationStats make_record(std::int64_t i, double salt = 0.0) {
+  IterationStats r;
   r.iteration = i;
   r.l_k = 0.1 / static_cast<double>(i + 1) + salt;
   r.c_k = 0.01 + salt;

@@ -149,9 +149,9 @@ struct Poison final : Evaluator {
   std::int64_t at;
   double value;
   Poison(Evaluator& e, std::int64_t k, double v) : inner(e), at(k), value(v) {}
-  void evaluate(const optim::Ask& ask, std::span<const WorkItem> items, const Eigen::VectorXd& theta,
-                std::span<EpisodeOutcome> out) override {
-    inner.evaluate(ask, items, theta, out);
+  void evaluate(const optim::Spsa& spsa, const optim::Ask& ask, std::span<const WorkItem> items,
+                const Eigen::VectorXd& theta, std::span<EpisodeOutcome> out) override {
+    inner.evaluate(spsa, ask, items, theta, out);
     for (std::size_t i = 0; i < items.size(); ++i)
       if (items[i].iteration == at && items[i].sign == Sign::kMinus) out[i].total_reward = value;
   }

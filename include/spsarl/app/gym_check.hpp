@@ -1,6 +1,6 @@
 // `spsarl gym-check DIR`: replays Gymnasium reference trajectories through the C++
 // environments and reports whether they match (the checker itself is
-// spsarl/env/reference_check.hpp).
+// spsarl/check/reference_check.hpp).
 #pragma once
 
 #include <filesystem>

@@ -11,10 +11,12 @@
 
 namespace spsarl::app {
 
-class Progress {
+/// A trainer observer: it only prints, never stops the run.
+class Progress final : public train::TrainerObserver {
  public:
   Progress(std::int64_t total_iterations, bool quiet, std::FILE* out = stderr);
-  void update(const train::IterationStats& s);
+  void on_iteration(const train::IterationStats& s, std::int64_t next_iteration,
+                    const Eigen::VectorXd& theta_next) override;
   void finish();
 
  private:

@@ -17,6 +17,7 @@
 #include "spsarl/policy/esn.hpp"
 #include "spsarl/policy/rollout.hpp"
 #include "spsarl/rng/keyed.hpp"
+#include "spsarl/train/esn_setup.hpp"
 
 namespace spsarl::baselines {
 
@@ -35,12 +36,12 @@ class EsnTask {
  public:
   explicit EsnTask(const config::Config& config);
 
-  [[nodiscard]] env::Env& environment() noexcept { return *env_; }
-  [[nodiscard]] const env::ObservationFilter& filter() const noexcept { return *filter_; }
-  [[nodiscard]] const policy::EsnConfig& esn_config() const noexcept { return esn_config_; }
+  [[nodiscard]] env::Env& environment() noexcept { return *task_.env; }
+  [[nodiscard]] const env::ObservationFilter& filter() const noexcept { return *task_.filter; }
+  [[nodiscard]] const policy::EsnConfig& esn_config() const noexcept { return task_.esn; }
   /// θ_0 of the SPSA run of this config: [W_s, W_h, W_a] (policy::esn_layout).
-  [[nodiscard]] const Eigen::VectorXd& esn_theta_initial() const noexcept { return theta0_; }
-  [[nodiscard]] int n_features() const noexcept { return esn_config_.reservoir_size; }
+  [[nodiscard]] const Eigen::VectorXd& esn_theta_initial() const noexcept { return task_.theta_initial; }
+  [[nodiscard]] int n_features() const noexcept { return task_.esn.reservoir_size; }
   /// W_s and W_h of θ_0 (the fixed reservoir), as the first blocks of a flat vector.
   [[nodiscard]] Eigen::Index reservoir_size_in_theta() const noexcept { return reservoir_params_; }
 
@@ -62,10 +63,7 @@ class EsnTask {
   std::uint64_t seed_;
   bool crn_;
   int evaluation_episodes_;
-  std::unique_ptr<env::Env> env_;
-  std::unique_ptr<env::ObservationFilter> filter_;
-  policy::EsnConfig esn_config_;
-  Eigen::VectorXd theta0_;
+  train::EsnSetup task_;  // built exactly as SPSA's episode runners build theirs
   Eigen::Index reservoir_params_;
   policy::Esn esn_;                                // training: reservoir features only
   std::unique_ptr<policy::EsnPolicy> eval_policy_;  // evaluation: ESN + the config's head

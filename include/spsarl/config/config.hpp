@@ -14,6 +14,8 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <span>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -127,7 +129,18 @@ Config parse_config(const std::string& text, const std::string& source_name,
 Config load_config(const std::filesystem::path& path,
                    const std::vector<std::string>& overrides = {});
 
-/// Keys whose resolved values differ between two configs ("spsa.c: 0.1 -> 0.2"), for resume.
-std::vector<std::string> diff_configs(const Config& a, const Config& b);
+/// Every resolved value as (section.key, text), sorted by key (Config::resolved()).
+using Resolved = std::vector<std::pair<std::string, std::string>>;
+
+/// Keys whose values differ between two resolved configs, as "key: old -> new"; a key on one
+/// side only is named too ("(not in the checkpoint)", "(unknown key now)"). Keys in `ignore`
+/// are skipped. The one config diff: resume checks and tests use it.
+std::vector<std::string> diff_resolved(const Resolved& before, const Resolved& after,
+                                       std::span<const std::string_view> ignore = {});
+
+/// Config keys that change how a run is written, never what it computes: a resume may change
+/// them without --force.
+inline constexpr std::string_view kResumeFreeKeys[] = {"run.flush_every", "run.checkpoint_every",
+                                                       "run.hash_check_every"};
 
 }  // namespace spsarl::config

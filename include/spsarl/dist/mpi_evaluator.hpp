@@ -15,6 +15,7 @@
 #include "spsarl/config/config.hpp"
 #include "spsarl/dist/mpi_session.hpp"
 #include "spsarl/train/evaluator.hpp"
+#include "spsarl/train/fault_plan.hpp"
 
 namespace spsarl::dist {
 
@@ -32,16 +33,16 @@ struct BalanceStats {
 class MpiEvaluator final : public train::Evaluator {
  public:
   /// `stop_source` is asked on the root only; its answer reaches every rank with the key.
-  MpiEvaluator(const config::Config& config, Communicator comm, std::function<bool()> stop_source);
+  MpiEvaluator(const config::Config& config, Communicator comm, std::function<bool()> stop_source,
+               const train::FaultPlan& faults = train::FaultPlan::from_environment());
 
-  void evaluate(const optim::Ask& ask, std::span<const train::WorkItem> items,
+  void evaluate(const optim::Spsa& spsa, const optim::Ask& ask, std::span<const train::WorkItem> items,
                 const Eigen::VectorXd& theta, std::span<train::EpisodeOutcome> out) override;
 
   /// The root's stop decision of the last batch (the same on every rank).
   [[nodiscard]] bool stop_requested() const noexcept { return stop_; }
   [[nodiscard]] Communicator& comm() noexcept { return comm_; }
   [[nodiscard]] const BalanceStats& balance() const noexcept { return balance_; }
-  [[nodiscard]] std::int64_t batches() const noexcept { return batches_; }
 
  private:
   void replica_check(std::int64_t k, const Eigen::VectorXd& theta);
@@ -49,6 +50,7 @@ class MpiEvaluator final : public train::Evaluator {
   void maybe_inject_fault(std::int64_t k) const;
 
   train::EpisodeRunner runner_;
+  train::FaultPlan faults_;
   Communicator comm_;
   std::function<bool()> stop_source_;
   std::uint64_t run_seed_;

@@ -37,10 +37,8 @@ class Communicator {
   /// Broadcast from `root` of `n` bytes.
   void broadcast(void* data, std::size_t n, int root);
   /// Every rank contributes `mine` (bytes); every rank receives the concatenation in rank order.
-  void allgatherv(const void* mine, std::size_t n, std::vector<unsigned char>& all,
-                  std::vector<std::size_t>& counts);
-  /// The same when every rank already knows every rank's byte count (`counts`, in rank order):
-  /// one collective instead of two.
+  /// Every rank already knows every rank's byte count (`counts`, in rank order), so this is one
+  /// collective, with no count exchange.
   void allgatherv_known(const void* mine, std::span<const std::size_t> counts, std::vector<unsigned char>& all);
   void barrier();
   /// Like broadcast, but a waiting rank sleeps between polls instead of spinning, for ranks

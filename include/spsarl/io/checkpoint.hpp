@@ -40,23 +40,17 @@
 #include <utility>
 #include <vector>
 
+#include "spsarl/io/run_identity.hpp"
+
 namespace spsarl::io {
 
 /// The format version this spsarl writes; load_checkpoint refuses newer ones.
 inline constexpr std::uint32_t kCheckpointFormatVersion = 1;
 
-/// Everything needed to resume a run bit-identically, plus what identifies the run.
-struct Checkpoint {
+/// Everything needed to resume a run bit-identically, plus what identifies the run (the
+/// RunIdentity its log holds too; here spsarl_version is the version that wrote the file).
+struct Checkpoint : RunIdentity {
   std::uint32_t format_version = kCheckpointFormatVersion;
-  std::string spsarl_version;  ///< version of the spsarl that wrote it
-  std::string run_name;        ///< the run log's group name, e.g. "mcc-all-seed3"
-  std::string config_toml;     ///< the config file's full text
-  std::vector<std::string> config_overrides;  ///< the --set assignments applied to it, in order
-  std::string config_hash;                    ///< Config::hash() of the resolved config
-  std::vector<std::pair<std::string, std::string>> resolved_config;  ///< Config::resolved()
-  std::uint64_t seed = 0;
-  std::string method;
-  std::string variant;
   std::int64_t next_iteration = 0;  ///< the first iteration still to run
   std::map<std::string, Eigen::VectorXd> state;  ///< Algorithm::state() after next_iteration-1
   std::int64_t log_rows = 0;  ///< rows of the run log when saved (= next_iteration; kept to check)
@@ -86,7 +80,5 @@ Checkpoint load_checkpoint(const std::filesystem::path& path);
 /// `path` + suffix, e.g. sibling(p, ".prev"): the names save_checkpoint uses beside `path`.
 std::filesystem::path checkpoint_sibling(const std::filesystem::path& path, const char* suffix);
 
-/// 64-bit FNV-1a of `bytes` (the payload checksum).
-std::uint64_t fnv1a64(const std::string& bytes) noexcept;
 
 }  // namespace spsarl::io

@@ -72,6 +72,8 @@
 #include <utility>
 #include <vector>
 
+#include "spsarl/core/iteration_stats.hpp"
+#include "spsarl/io/run_identity.hpp"
 #include "spsarl/optim/blocks.hpp"
 
 namespace spsarl::io {
@@ -81,35 +83,10 @@ struct RunLogImpl;  // HDF5 handles; defined in src/io/log/run_log.cpp
 }  // namespace detail
 
 /// Everything known about a run before its first iteration; written once as attributes and
-/// datasets of /runs/<name>.
-struct RunInfo {
-  std::string name;            ///< run group name, e.g. "acrobot_stochastic-all-seed3"
-  std::string config_toml;     ///< the config's full text
-  std::string config_hash;     ///< hex hash of the resolved config
-  std::string spsarl_version;  ///< empty: the writing library's version is recorded
-  std::uint64_t seed = 0;
-  std::string method;   ///< "spsa", later "q", "sarsa", "actor_critic"
-  std::string variant;  ///< "all", "output", "alternating" or ""
-  /// Resolved config values, key -> value text; one attribute per key under /runs/<name>/config.
-  std::vector<std::pair<std::string, std::string>> resolved;
+/// datasets of /runs/<name>. The identity's config_overrides are not stored in the log.
+struct RunInfo : RunIdentity {
   optim::BlockLayout layout;  ///< written as parallel datasets under /runs/<name>/theta_layout
   Eigen::VectorXd theta_initial;
-};
-
-/// One row of /runs/<name>/iterations/: every field is its own 1-D dataset.
-struct IterationRecord {
-  std::int64_t iteration = 0;
-  double l_k = 0.0;
-  double c_k = 0.0;
-  double f_plus = 0.0;   ///< F(θ+cΔ), mean over directions and episodes
-  double f_minus = 0.0;  ///< F(θ-cΔ), mean over directions and episodes
-  double eval_return = 0.0;
-  std::int64_t eval_steps = 0;
-  std::int64_t episode_steps = 0;  ///< all environment steps of this iteration
-  double wall_time = 0.0;          ///< seconds since run start
-  std::int32_t active_block = -1;  ///< -1 = all blocks
-  double gradient_norm = 0.0;
-  friend bool operator==(const IterationRecord&, const IterationRecord&) = default;
 };
 
 enum class OpenMode {
@@ -156,7 +133,7 @@ class RunLog {
   ~RunLog();
 
   /// Extends every iteration dataset by one row. Not durable until flush().
-  void append(const IterationRecord& r);
+  void append(const IterationStats& r);
   /// Writes everything to the file (H5Fflush); what is flushed survives kill -9 of this process.
   void flush();
   /// Number of iteration rows.
@@ -188,7 +165,7 @@ class RunLog {
 /// A run read back by read_run.
 struct RunContents {
   RunInfo info;
-  std::vector<IterationRecord> rows;
+  std::vector<IterationStats> rows;
   std::optional<Eigen::VectorXd> theta_final;
   std::string status;
   std::string status_message;

@@ -48,7 +48,6 @@ class SpsaAlgorithm final : public Algorithm {
     if (it == state.end()) throw std::invalid_argument("SPSA state has no 'theta'");
     trainer_.restore(next_iteration, it->second);
   }
-  Trainer& trainer() noexcept { return trainer_; }
 
  private:
   Trainer trainer_;

@@ -1,6 +1,7 @@
 // Runs one work item: builds θ± from the keyed δ, derives the episode's keyed seeds, and rolls
 // the policy out. Each evaluator (and each MPI rank) owns one; it holds the environment, the
-// policy and the scratch θ, so running an item allocates nothing.
+// policy and the scratch θ, so running an item allocates nothing. It only runs episodes: the
+// optimiser that proposes θ± belongs to the trainer and is lent to it per call.
 #pragma once
 
 #include <Eigen/Core>
@@ -8,21 +9,13 @@
 #include <memory>
 
 #include "spsarl/config/config.hpp"
-#include "spsarl/env/env.hpp"
-#include "spsarl/env/observation_filter.hpp"
-#include "spsarl/optim/blocks.hpp"
 #include "spsarl/optim/spsa.hpp"
-#include "spsarl/policy/esn.hpp"
 #include "spsarl/policy/rollout.hpp"
 #include "spsarl/rng/keyed.hpp"
+#include "spsarl/train/esn_setup.hpp"
 #include "spsarl/train/work_item.hpp"
 
 namespace spsarl::train {
-
-/// The ESN configuration a run config describes, sized for its environment.
-policy::EsnConfig esn_config(const config::Config& config, const env::Env& env);
-/// The SPSA options a run config describes.
-optim::SpsaOptions spsa_options(const config::Config& config);
 
 /// The keys of an item's episode. With common random numbers θ⁺ and θ⁻ of one direction share
 /// the environment seed and the action stream, so F⁺ − F⁻ measures θ, not luck.
@@ -33,26 +26,15 @@ class EpisodeRunner {
  public:
   explicit EpisodeRunner(const config::Config& config);
 
-  /// Runs `item` against θ (perturbed for kPlus/kMinus).
-  EpisodeOutcome run(const optim::Ask& ask, const WorkItem& item, const Eigen::VectorXd& theta);
-
-  const optim::Spsa& spsa() const noexcept { return *spsa_; }
-  const optim::BlockLayout& layout() const noexcept { return layout_; }
-  const Eigen::VectorXd& theta_initial() const noexcept { return theta0_; }
-  env::Env& environment() noexcept { return *env_; }
-  const env::ObservationFilter& filter() const noexcept { return *filter_; }
-  policy::EsnPolicy& policy() noexcept { return *policy_; }
+  /// Runs `item` against θ (perturbed by `spsa` for kPlus/kMinus).
+  EpisodeOutcome run(const optim::Spsa& spsa, const optim::Ask& ask, const WorkItem& item,
+                     const Eigen::VectorXd& theta);
 
  private:
   std::uint64_t seed_;
   bool crn_;
-  std::unique_ptr<env::Env> env_;
-  std::unique_ptr<env::ObservationFilter> filter_;
-  policy::EsnConfig esn_;
-  optim::BlockLayout layout_;
-  Eigen::VectorXd theta0_;
-  std::unique_ptr<optim::Spsa> spsa_;
-  std::unique_ptr<policy::EsnPolicy> policy_;
+  EsnSetup task_;
+  policy::EsnPolicy policy_;
   Eigen::VectorXd scratch_;
 };
 

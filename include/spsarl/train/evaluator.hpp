@@ -1,7 +1,7 @@
 // The seam between the optimiser and whoever runs episodes (libcmaes' ask/evaluate/tell split).
 //
-// The trainer hands a batch of work items and the current θ; an evaluator fills one outcome per
-// item, in item order. SerialEvaluator runs them here; dist::MpiEvaluator spreads them over
+// The trainer hands a batch of work items, the current θ and its optimiser (const: an evaluator
+// only asks it for θ±); an evaluator fills one outcome per item, in item order. SerialEvaluator runs them here; dist::MpiEvaluator spreads them over
 // ranks. Both must give bit-identical outcomes.
 #pragma once
 
@@ -20,7 +20,7 @@ class Evaluator {
  public:
   virtual ~Evaluator() = default;
   /// Runs every item against θ (perturbed as the item says, using `ask` for c_k and δ).
-  virtual void evaluate(const optim::Ask& ask, std::span<const WorkItem> items,
+  virtual void evaluate(const optim::Spsa& spsa, const optim::Ask& ask, std::span<const WorkItem> items,
                         const Eigen::VectorXd& theta, std::span<EpisodeOutcome> out) = 0;
 };
 
@@ -28,9 +28,8 @@ class Evaluator {
 class SerialEvaluator final : public Evaluator {
  public:
   explicit SerialEvaluator(const config::Config& config) : runner_(config) {}
-  void evaluate(const optim::Ask& ask, std::span<const WorkItem> items,
+  void evaluate(const optim::Spsa& spsa, const optim::Ask& ask, std::span<const WorkItem> items,
                 const Eigen::VectorXd& theta, std::span<EpisodeOutcome> out) override;
-  EpisodeRunner& runner() noexcept { return runner_; }
 
  private:
   EpisodeRunner runner_;

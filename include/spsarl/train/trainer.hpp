@@ -8,28 +8,20 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "spsarl/config/config.hpp"
+#include "spsarl/core/iteration_stats.hpp"
 #include "spsarl/optim/blocks.hpp"
+#include "spsarl/optim/spsa.hpp"
+#include "spsarl/train/esn_setup.hpp"
 #include "spsarl/train/evaluator.hpp"
 
 namespace spsarl::train {
 
-/// One row of the learning curve.
-struct IterationStats {
-  std::int64_t iteration = 0;
-  double l_k = 0.0;
-  double c_k = 0.0;
-  double f_plus = 0.0;       ///< mean F(θ⁺) over directions and episodes
-  double f_minus = 0.0;      ///< mean F(θ⁻)
-  double eval_return = 0.0;  ///< mean return of θ_{k+1}'s evaluation episodes
-  std::int64_t eval_steps = 0;
-  std::int64_t episode_steps = 0;  ///< all environment steps spent on iteration k
-  double wall_time = 0.0;          ///< seconds since the run (or the resume) started
-  std::int32_t active_block = -1;
-  double gradient_norm = 0.0;
-};
+/// One row of the learning curve (the run log stores it as is).
+using IterationStats = spsarl::IterationStats;
 
 enum class RunStatus { kCompleted, kDiverged, kStopped };
 const char* to_string(RunStatus s) noexcept;
@@ -53,6 +45,7 @@ class TrainerObserver {
   virtual bool should_stop() { return false; }
 };
 
+/// Owns θ and the optimiser; evaluators are lent the optimiser (const) per batch.
 class Trainer {
  public:
   explicit Trainer(const config::Config& config);
@@ -63,14 +56,18 @@ class Trainer {
   TrainResult run(Evaluator& evaluator, TrainerObserver& observer);
 
   const Eigen::VectorXd& theta() const noexcept { return theta_; }
-  const Eigen::VectorXd& theta_initial() const noexcept { return runner_.theta_initial(); }
-  const optim::BlockLayout& layout() const noexcept { return runner_.layout(); }
+  const Eigen::VectorXd& theta_initial() const noexcept { return theta0_; }
+  const optim::BlockLayout& layout() const noexcept { return layout_; }
+  const optim::Spsa& spsa() const noexcept { return spsa_; }
   std::int64_t next_iteration() const noexcept { return next_k_; }
   const config::Config& config() const noexcept { return config_; }
 
  private:
+  Trainer(const config::Config& config, EsnSetup task);
   config::Config config_;
-  EpisodeRunner runner_;  // owns the layout, θ_0 and the optimiser; its episode machinery is unused here
+  optim::BlockLayout layout_;
+  Eigen::VectorXd theta0_;
+  optim::Spsa spsa_;  // built from θ_0 (its non-zeros are keep_sparsity's pattern)
   Eigen::VectorXd theta_;
   std::int64_t next_k_ = 0;
 };

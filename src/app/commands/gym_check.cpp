@@ -5,14 +5,14 @@
 
 #include <ostream>
 
-#include "spsarl/env/reference_check.hpp"
+#include "spsarl/check/reference_check.hpp"
 
 namespace spsarl::app {
 
 int run_gym_check(const std::filesystem::path& dir, std::ostream& out, std::ostream& err) {
-  const env::reference::DirectoryReport report = env::reference::check_directory(dir);
+  const check::DirectoryReport report = check::check_directory(dir);
   for (const std::string& e : report.errors) err << "gym-check: error: " << e << '\n';
-  for (const env::reference::FileReport& f : report.files) {
+  for (const check::FileReport& f : report.files) {
     for (const std::string& m : f.messages) err << "gym-check: mismatch: " << m << '\n';
     if (f.mismatch_count > static_cast<long>(f.messages.size())) {
       err << fmt::format("gym-check: {}: {} more mismatches\n", f.file,

@@ -15,7 +15,7 @@ constexpr std::size_t kWindow = 100;  // the paper scores the last 100 iteration
 Progress::Progress(std::int64_t total_iterations, bool quiet, std::FILE* out)
     : total_(total_iterations), quiet_(quiet), tty_(isatty(fileno(out)) != 0), out_(out) {}
 
-void Progress::update(const train::IterationStats& s) {
+void Progress::on_iteration(const train::IterationStats& s, std::int64_t, const Eigen::VectorXd&) {
   if (std::isfinite(s.eval_return)) {
     recent_.push_back(s.eval_return);
     recent_sum_ += s.eval_return;

@@ -20,6 +20,8 @@
 #include <sstream>
 #include <string_view>
 
+#include "spsarl/core/hash.hpp"
+
 namespace spsarl::io {
 
 CheckpointError::CheckpointError(const std::filesystem::path& path, const std::string& what)
@@ -75,15 +77,15 @@ std::string encode_payload(const Checkpoint& c) {
     };
     ar << c.format_version;
     put_string(c.spsarl_version);
-    put_string(c.run_name);
+    put_string(c.name);
     put_string(c.config_toml);
     const auto n_over = static_cast<std::uint64_t>(c.config_overrides.size());
     ar << n_over;
     for (const auto& s : c.config_overrides) put_string(s);
     put_string(c.config_hash);
-    const auto n_res = static_cast<std::uint64_t>(c.resolved_config.size());
+    const auto n_res = static_cast<std::uint64_t>(c.resolved.size());
     ar << n_res;
-    for (const auto& [k, v] : c.resolved_config) {
+    for (const auto& [k, v] : c.resolved) {
       put_string(k);
       put_string(v);
     }
@@ -109,13 +111,13 @@ Checkpoint decode_payload(const std::string& payload) {
   Checkpoint c;
   ar >> c.format_version;
   c.spsarl_version = r.string();
-  c.run_name = r.string();
+  c.name = r.string();
   c.config_toml = r.string();
   for (std::uint64_t i = 0, n = r.count(); i < n; ++i) c.config_overrides.push_back(r.string());
   c.config_hash = r.string();
   for (std::uint64_t i = 0, n = r.count(); i < n; ++i) {
     std::string k = r.string();
-    c.resolved_config.emplace_back(std::move(k), r.string());
+    c.resolved.emplace_back(std::move(k), r.string());
   }
   ar >> c.seed;
   c.method = r.string();
@@ -193,15 +195,6 @@ bool header_value(std::string_view line, std::string_view key, T& value, int bas
 
 }  // namespace
 
-std::uint64_t fnv1a64(const std::string& bytes) noexcept {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (const char ch : bytes) {
-    h ^= static_cast<unsigned char>(ch);
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
-
 std::filesystem::path checkpoint_sibling(const std::filesystem::path& path, const char* suffix) {
   std::filesystem::path p = path;
   p += suffix;
@@ -225,7 +218,7 @@ void save_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
     throw CheckpointError(path, std::string("cannot serialize: ") + e.what());
   }
   const std::string file = fmt::format("{}\nformat_version {}\npayload_bytes {}\npayload_fnv1a64 {:016x}\n\n{}", kMagic,
-                                       kCheckpointFormatVersion, payload.size(), fnv1a64(payload), payload);
+                                       kCheckpointFormatVersion, payload.size(), spsarl::fnv1a64(payload), payload);
   try {
     write_file_synced(tmp, file);
   } catch (...) {
@@ -291,7 +284,7 @@ Checkpoint load_checkpoint(const std::filesystem::path& path) {
   if (have > bytes)
     throw CheckpointError(path, fmt::format("corrupted checkpoint: {} bytes after the payload", have - bytes));
   const std::string payload = text.substr(pos);
-  if (const std::uint64_t h = fnv1a64(payload); h != checksum)
+  if (const std::uint64_t h = spsarl::fnv1a64(payload); h != checksum)
     throw CheckpointError(path, fmt::format("corrupted checkpoint: payload checksum {:016x} != {:016x} in the header", h,
                                             checksum));
   Checkpoint c;

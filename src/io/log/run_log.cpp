@@ -24,26 +24,26 @@ namespace {
 constexpr std::int64_t kSchemaVersion = 1;
 constexpr hsize_t kChunkRows = 256;
 
-// One iteration dataset per IterationRecord member; the table keeps writer, reader and the
+// One iteration dataset per IterationStats member; the table keeps writer, reader and the
 // schema's field list in one place.
-using FieldPtr = std::variant<std::int64_t IterationRecord::*, double IterationRecord::*,
-                              std::int32_t IterationRecord::*>;
+using FieldPtr = std::variant<std::int64_t IterationStats::*, double IterationStats::*,
+                              std::int32_t IterationStats::*>;
 struct Field {
   const char* name;
   FieldPtr member;
 };
 constexpr std::array<Field, 11> kFields = {{
-    {"iteration", &IterationRecord::iteration},
-    {"l_k", &IterationRecord::l_k},
-    {"c_k", &IterationRecord::c_k},
-    {"f_plus", &IterationRecord::f_plus},
-    {"f_minus", &IterationRecord::f_minus},
-    {"eval_return", &IterationRecord::eval_return},
-    {"eval_steps", &IterationRecord::eval_steps},
-    {"episode_steps", &IterationRecord::episode_steps},
-    {"wall_time", &IterationRecord::wall_time},
-    {"active_block", &IterationRecord::active_block},
-    {"gradient_norm", &IterationRecord::gradient_norm},
+    {"iteration", &IterationStats::iteration},
+    {"l_k", &IterationStats::l_k},
+    {"c_k", &IterationStats::c_k},
+    {"f_plus", &IterationStats::f_plus},
+    {"f_minus", &IterationStats::f_minus},
+    {"eval_return", &IterationStats::eval_return},
+    {"eval_steps", &IterationStats::eval_steps},
+    {"episode_steps", &IterationStats::episode_steps},
+    {"wall_time", &IterationStats::wall_time},
+    {"active_block", &IterationStats::active_block},
+    {"gradient_norm", &IterationStats::gradient_norm},
 }};
 
 template <class T>
@@ -61,7 +61,7 @@ hid_t file_type() {
 template <class T>
 struct MemberType;
 template <class T>
-struct MemberType<T IterationRecord::*> {
+struct MemberType<T IterationStats::*> {
   using type = T;
 };
 
@@ -330,7 +330,7 @@ detail::RunLogImpl& live(const std::unique_ptr<detail::RunLogImpl>& impl) {
 }
 }  // namespace
 
-void RunLog::append(const IterationRecord& r) {
+void RunLog::append(const IterationStats& r) {
   detail::RunLogImpl& m = live(impl_);
   hsize_t n = static_cast<hsize_t>(m.rows);
   m.set_extent(m.rows + 1);

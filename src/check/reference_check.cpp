@@ -1,5 +1,5 @@
 // The Gymnasium parity checker (see reference_check.hpp).
-#include "spsarl/env/reference_check.hpp"
+#include "spsarl/check/reference_check.hpp"
 
 #include <algorithm>
 #include <array>
@@ -21,7 +21,13 @@
 #include "spsarl/env/env.hpp"
 #include "spsarl/env/registry.hpp"
 
-namespace spsarl::env::reference {
+namespace spsarl::check {
+using env::ActionType;
+using env::Env;
+using env::kMaxObservationDim;
+using env::make;
+using env::registered_ids;
+using env::StepResult;
 namespace {
 
 constexpr int kMaxStateDim = 8;
@@ -618,4 +624,4 @@ DirectoryReport check_directory(const std::filesystem::path& dir, const Toleranc
   return out;
 }
 
-}  // namespace spsarl::env::reference
+}  // namespace spsarl::check

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace spsarl::env::reference {
+namespace spsarl::check {
 
 /// The tolerances of the reference data's README.
 struct Tolerances {
@@ -60,4 +60,4 @@ struct DirectoryReport {
 [[nodiscard]] DirectoryReport check_directory(const std::filesystem::path& dir,
                                               const Tolerances& tolerances = {});
 
-}  // namespace spsarl::env::reference
+}  // namespace spsarl::check

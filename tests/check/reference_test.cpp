@@ -8,9 +8,9 @@
 #include <sstream>
 #include <string>
 
-#include "spsarl/env/reference_check.hpp"
+#include "spsarl/check/reference_check.hpp"
 
-namespace spsarl::env::reference {
+namespace spsarl::check {
 namespace {
 
 const std::filesystem::path kData = std::filesystem::path(SPSARL_TEST_DATA_DIR) / "gym-reference";
@@ -143,4 +143,4 @@ TEST(GymReference, MissingDirectoryFails) {
 }
 
 }  // namespace
-}  // namespace spsarl::env::reference
+}  // namespace spsarl::check

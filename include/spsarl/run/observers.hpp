@@ -1,0 +1,82 @@
+// Composable hooks of a training run, in the style of ensmallen's callbacks: a log writer, a
+// checkpointer and a stop condition, fanned out by ObserverList (the CLI adds its progress line
+// the same way). Each does one job; any of them can stop the run.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <vector>
+
+#include "spsarl/io/checkpoint.hpp"
+#include "spsarl/io/run_log.hpp"
+#include "spsarl/train/algorithm.hpp"
+#include "spsarl/train/trainer.hpp"
+
+namespace spsarl::run {
+
+/// Calls every observer in the order added; the run stops when any of them asks to.
+class ObserverList final : public train::TrainerObserver {
+ public:
+  void add(train::TrainerObserver& o) { observers_.push_back(&o); }
+  void on_iteration(const train::IterationStats& s, std::int64_t next_iteration,
+                    const Eigen::VectorXd& theta_next) override;
+  bool should_stop() override;
+
+ private:
+  std::vector<train::TrainerObserver*> observers_;
+};
+
+/// Appends every iteration to the run log and flushes every `flush_every` rows. A resumed run's
+/// wall_time continues from the checkpoint's row (`wall_time_offset`).
+class LogWriter final : public train::TrainerObserver {
+ public:
+  LogWriter(io::RunLog& log, std::int64_t flush_every, double wall_time_offset)
+      : log_(log), flush_every_(flush_every), wall_offset_(wall_time_offset) {}
+  void on_iteration(const train::IterationStats& s, std::int64_t next_iteration,
+                    const Eigen::VectorXd& theta_next) override;
+  /// Writes the rows appended since the last flush to disk (nothing if there are none).
+  void flush();
+  [[nodiscard]] io::RunLog& log() noexcept { return log_; }
+
+ private:
+  io::RunLog& log_;
+  std::int64_t flush_every_;
+  double wall_offset_;
+  std::int64_t since_flush_ = 0;
+};
+
+/// Saves a checkpoint every `every` iterations. The log is flushed first, so the log on disk
+/// always has at least the rows the checkpoint refers to.
+class Checkpointer final : public train::TrainerObserver {
+ public:
+  Checkpointer(std::filesystem::path path, io::RunIdentity identity, const train::Algorithm& algorithm,
+               std::int64_t every, LogWriter& log)
+      : path_(std::move(path)), identity_(std::move(identity)), algorithm_(algorithm), every_(every), log_(log) {}
+  void on_iteration(const train::IterationStats& s, std::int64_t next_iteration,
+                    const Eigen::VectorXd& theta_next) override;
+  /// Writes the checkpoint of the algorithm's current state (which must be `next_iteration`'s);
+  /// a second call for the same iteration does nothing.
+  void save(std::int64_t next_iteration);
+  [[nodiscard]] const std::filesystem::path& path() const noexcept { return path_; }
+
+ private:
+  std::filesystem::path path_;
+  io::RunIdentity identity_;
+  const train::Algorithm& algorithm_;
+  std::int64_t every_;
+  LogWriter& log_;
+  std::int64_t last_saved_ = -1;
+};
+
+/// Stops the run when `condition` says so (a signal, the root's decision under MPI, a budget).
+class StopCondition final : public train::TrainerObserver {
+ public:
+  explicit StopCondition(std::function<bool()> condition) : condition_(std::move(condition)) {}
+  bool should_stop() override { return condition_(); }
+
+ private:
+  std::function<bool()> condition_;
+};
+
+}  // namespace spsarl::run

@@ -1,0 +1,56 @@
+// What a command asks of the run layer: the options of `spsarl train` and `spsarl sweep` as
+// plain data (the CLI fills them from its arguments; a user's own main can fill them too), and
+// the exit codes every command returns.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace spsarl::run {
+
+struct TrainOptions {
+  std::filesystem::path config;
+  std::vector<std::string> sets;        ///< --set section.key=value, in order
+  std::optional<std::string> variant;   ///< --variant (same as --set spsa.variant=...)
+  std::optional<std::uint64_t> seed;    ///< --seed (same as --set run.seed=...)
+  std::optional<std::string> method;    ///< --method (same as --set run.method=...)
+  std::filesystem::path out;            ///< --out RUN.h5
+  bool overwrite = false;
+  bool quiet = false;
+  /// --checkpoint PATH; empty: `<out>.ckpt` beside the log.
+  std::filesystem::path checkpoint;
+  /// --resume [CKPT]: continue the run from a checkpoint (`resume_from` empty: the default one).
+  bool resume = false;
+  std::filesystem::path resume_from;
+  /// --force: resume even though the config differs from the checkpoint's (the run's identity,
+  /// i.e. name, seed, method and variant, must still match).
+  bool force = false;
+};
+
+struct SweepOptions {
+  std::vector<std::filesystem::path> configs;
+  std::vector<std::string> variants;   ///< empty: each config's own variant
+  std::string seeds = "0";             ///< "0-9" or "0,3,5"
+  std::vector<std::string> sets;
+  std::filesystem::path out_dir;
+  int group_size = 1;
+  bool overwrite = false;
+  bool resume = false;  ///< continue runs that have a checkpoint (completed runs are always skipped)
+  bool quiet = false;
+};
+
+/// Exit codes, documented in the README.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitError = 1;      ///< bad input, I/O failure
+inline constexpr int kExitUsage = 2;      ///< command-line syntax (CLI11)
+inline constexpr int kExitDiverged = 3;   ///< a NaN/inf return stopped the run; the log says where
+inline constexpr int kExitInterrupted = 130;
+
+/// The config overrides the options stand for: the --set list, then --variant, --seed and
+/// --method as `spsa.variant`, `run.seed` and `run.method` assignments.
+std::vector<std::string> config_overrides(const TrainOptions& options);
+
+}  // namespace spsarl::run

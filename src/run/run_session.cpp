@@ -1,0 +1,233 @@
+// A training run from options to outcome: agreed set-up across ranks, the observers, the final
+// records (checkpoint, θ, status, wire figures) and the failure path.
+#include "spsarl/run/run_session.hpp"
+
+#include <algorithm>
+
+#include "run_setup.hpp"
+#include "spsarl/dist/mpi_evaluator.hpp"
+#include "spsarl/dist/mpi_session.hpp"
+#include "spsarl/run/make_algorithm.hpp"
+#include "spsarl/run/observers.hpp"
+#include "spsarl/run/signals.hpp"
+
+namespace spsarl::run {
+
+std::vector<std::string> config_overrides(const TrainOptions& o) {
+  std::vector<std::string> overrides = o.sets;
+  if (o.variant) overrides.push_back("spsa.variant=\"" + *o.variant + "\"");
+  if (o.seed) overrides.push_back("run.seed=" + std::to_string(*o.seed));
+  if (o.method) overrides.push_back("run.method=\"" + *o.method + "\"");
+  return overrides;
+}
+
+int exit_code(train::RunStatus status) noexcept {
+  switch (status) {
+    case train::RunStatus::kCompleted: return kExitOk;
+    case train::RunStatus::kDiverged: return kExitDiverged;
+    case train::RunStatus::kStopped: return kExitInterrupted;
+  }
+  return kExitError;
+}
+
+struct RunSession::State {
+  TrainOptions options;
+  dist::Communicator* comm = nullptr;
+  bool root = true;
+  config::Config config;
+  AlgorithmBundle algo;
+  std::optional<io::RunLog> log;
+  std::filesystem::path checkpoint_path;
+  io::RunIdentity identity;
+  double wall_time_offset = 0.0;  // a resumed run's wall_time continues from the checkpoint's row
+  StartInfo start;
+};
+
+namespace {
+
+// Every check, then (root) the log. Nothing on disk changes before the last step.
+void prepare(RunSession::State& s) {
+  const TrainOptions& o = s.options;
+  const std::vector<std::string> overrides = config_overrides(o);
+  if (o.out.empty()) throw std::runtime_error("--out RUN.h5 is required");
+  s.checkpoint_path = o.checkpoint.empty() ? io::checkpoint_sibling(o.out, ".ckpt") : o.checkpoint;
+  // Every rank reads the checkpoint itself (shared filesystem): all restore the identical state
+  // without a broadcast.
+  std::optional<detail::ResumeSource> resume;
+  if (o.resume) resume = detail::load_resume_source(o.resume_from.empty() ? s.checkpoint_path : o.resume_from);
+  s.config = detail::resolve_config(o, overrides, resume);
+  detail::check_output_paths(o.out, s.checkpoint_path);
+  s.algo = make_algorithm(s.config, s.comm, [] { return stop_requested(); });
+  s.identity = detail::make_identity(s.config);
+  s.start.run_name = s.identity.name;
+  if (resume) s.start.forced_changes = detail::apply_resume(*resume, o.force, s.identity, *s.algo.algorithm);
+  if (!s.root) return;
+  io::RunInfo info;
+  static_cast<io::RunIdentity&>(info) = s.identity;
+  info.config_hash = s.config.hash();  // a resume keeps the log's own (kResume ignores it)
+  info.layout = s.algo.algorithm->layout();
+  info.theta_initial = s.algo.algorithm->theta_initial();
+  if (resume) {
+    detail::OpenedLog opened = detail::reopen_run_log(o.out, info, *resume, s.start.forced_changes);
+    s.log.emplace(std::move(opened.log));
+    s.wall_time_offset = opened.wall_time_offset;
+    s.start.resumed = true;
+    s.start.resumed_at = resume->checkpoint.next_iteration;
+    s.start.log_rows_found = opened.rows_found;
+  } else {
+    s.log.emplace(detail::create_run_log(o, s.checkpoint_path, info));
+  }
+  s.log->flush();
+}
+
+// Set-up errors are reported by the rank that found them, and every rank fails together:
+// nothing has started, so no rank can be left waiting.
+void agree(RunSession::State& s, const std::optional<std::string>& error) {
+  if (s.comm == nullptr) {
+    if (error) throw SetupError(*error, true);
+    return;
+  }
+  const std::vector<std::uint64_t> flags = s.comm->allgather(std::uint64_t{error ? 0u : 1u});
+  s.comm->reset_stats();  // the wire figures count the training protocol only
+  if (std::all_of(flags.begin(), flags.end(), [](std::uint64_t f) { return f == 1; })) return;
+  if (!error) throw SetupError("", false);
+  const bool report = s.root || flags[0] == 1;
+  throw SetupError(s.root ? *error : "rank " + std::to_string(s.comm->rank()) + ": " + *error, report);
+}
+
+// Gathers the wire figures of an MPI run (collective over the run's ranks).
+std::optional<WireReport> gather_wire(dist::MpiEvaluator& mpi, io::RunLog* log, std::int64_t iterations) {
+  dist::Communicator& comm = mpi.comm();
+  const dist::WireStats mine = comm.stats();  // copied before the gathers below add to it
+  WireReport w;
+  w.sent = comm.allgather(mine.bytes_sent);
+  w.received = comm.allgather(mine.bytes_received);
+  if (comm.rank() != 0) return std::nullopt;
+  w.ranks = comm.size();
+  w.root_bytes_per_iteration =
+      iterations > 0 ? static_cast<double>(w.sent[0] + w.received[0]) / static_cast<double>(iterations) : 0.0;
+  w.static_imbalance = mpi.balance().static_imbalance();
+  w.dynamic_imbalance_estimate = mpi.balance().greedy_imbalance();
+  if (log != nullptr) {
+    log->write_vector("wire_bytes_sent_per_rank", std::vector<double>(w.sent.begin(), w.sent.end()));
+    log->write_vector("wire_bytes_received_per_rank", std::vector<double>(w.received.begin(), w.received.end()));
+    log->set_attribute("wire_root_bytes_per_iteration", w.root_bytes_per_iteration);
+    log->set_attribute("mpi_ranks", static_cast<double>(w.ranks));
+    log->set_attribute("load_imbalance_static", w.static_imbalance);
+    log->set_attribute("load_imbalance_dynamic_estimate", w.dynamic_imbalance_estimate);
+  }
+  return w;
+}
+
+}  // namespace
+
+RunSession::RunSession(std::unique_ptr<State> state) : s_(std::move(state)) {}
+RunSession::~RunSession() = default;
+
+std::unique_ptr<RunSession> RunSession::open(const TrainOptions& options, dist::Communicator* comm) {
+  auto s = std::make_unique<State>();
+  s->options = options;
+  s->comm = comm;
+  s->root = comm == nullptr || comm->rank() == 0;
+  std::optional<std::string> error;
+  try {
+    prepare(*s);
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  agree(*s, error);
+  return std::unique_ptr<RunSession>(new RunSession(std::move(s)));
+}
+
+const StartInfo& RunSession::start() const noexcept { return s_->start; }
+bool RunSession::root() const noexcept { return s_->root; }
+std::int64_t RunSession::total_iterations() const noexcept { return s_->config.run.iterations; }
+const std::filesystem::path& RunSession::checkpoint_path() const noexcept { return s_->checkpoint_path; }
+
+namespace {
+
+RunOutcome train_loaded(RunSession::State& s, train::TrainerObserver* extra) {
+  train::Algorithm& algorithm = *s.algo.algorithm;
+  dist::MpiEvaluator* mpi = s.algo.mpi;
+  const std::int64_t first_iteration = algorithm.next_iteration();  // > 0 after a resume
+  // Under MPI the root's decision arrives with the iteration key, so every rank stops together.
+  StopCondition stop([mpi] { return mpi != nullptr ? mpi->stop_requested() : stop_requested(); });
+  ObserverList observers;
+  std::optional<LogWriter> writer;
+  std::optional<Checkpointer> checkpointer;
+  if (s.root) {
+    writer.emplace(*s.log, s.config.run.flush_every, s.wall_time_offset);
+    checkpointer.emplace(s.checkpoint_path, s.identity, algorithm, s.config.run.checkpoint_every, *writer);
+    observers.add(*writer);
+    observers.add(*checkpointer);
+  }
+  observers.add(stop);
+  if (extra != nullptr) observers.add(*extra);
+  const train::TrainResult r = algorithm.run(observers);
+  RunOutcome out{.status = r.status, .message = r.message, .next_iteration = r.next_iteration,
+                 .exit_code = exit_code(r.status), .wire = std::nullopt};
+  if (s.root) {
+    // Rows first, then the checkpoint that refers to them, then the final status: if the
+    // checkpoint cannot be written the log says "failed", not "completed".
+    writer->flush();
+    if (r.status != train::RunStatus::kDiverged) checkpointer->save(r.next_iteration);
+    s.log->write_theta_final(algorithm.theta());
+    s.log->set_status(train::to_string(r.status), r.message, r.next_iteration);
+  }
+  if (mpi != nullptr) out.wire = gather_wire(*mpi, s.root ? &*s.log : nullptr, r.next_iteration - first_iteration);
+  if (s.root) s.log->flush();
+  return out;
+}
+
+}  // namespace
+
+RunOutcome RunSession::run(train::TrainerObserver* extra) {
+  State& s = *s_;
+  // A baseline under MPI runs on the root; the other ranks wait for its exit code.
+  const bool idle_ranks = s.algo.mpi == nullptr && s.comm != nullptr && s.comm->size() > 1;
+  if (idle_ranks && !s.root) {
+    std::int64_t rc = kExitError;
+    s.comm->broadcast_idle(&rc, sizeof rc, 0);
+    return RunOutcome{.exit_code = static_cast<int>(rc)};
+  }
+  RunOutcome out;
+  try {
+    out = train_loaded(s, extra);
+  } catch (const std::exception& e) {
+    if (s.log) {
+      try {
+        s.log->set_status("failed", e.what(), s.algo.algorithm->next_iteration());
+        s.log->flush();
+      } catch (...) {
+      }
+    }
+    if (s.comm != nullptr && s.comm->size() > 1) dist::abort_job(e.what());
+    throw;
+  }
+  if (idle_ranks) {
+    std::int64_t rc = out.exit_code;
+    s.comm->broadcast_idle(&rc, sizeof rc, 0);
+  }
+  return out;
+}
+
+int train(const TrainOptions& options, dist::Communicator* comm, TrainReporter& reporter) {
+  std::unique_ptr<RunSession> session;
+  try {
+    session = RunSession::open(options, comm);
+  } catch (const SetupError& e) {
+    if (e.report()) reporter.error(e.what());
+    return kExitError;
+  }
+  reporter.started(*session, options);
+  try {
+    const RunOutcome outcome = session->run(reporter.progress(*session, options));
+    reporter.finished(*session, options, outcome);
+    return outcome.exit_code;
+  } catch (const std::exception& e) {
+    reporter.error(e.what());
+    return kExitError;
+  }
+}
+
+}  // namespace spsarl::run

@@ -1,0 +1,61 @@
+// The checks and set-up steps of a run session (private to src/run): each one reads and
+// verifies, none of them modifies anything on disk except open_run_log, the last step.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "spsarl/config/config.hpp"
+#include "spsarl/io/checkpoint.hpp"
+#include "spsarl/io/run_log.hpp"
+#include "spsarl/run/options.hpp"
+#include "spsarl/run/run_session.hpp"
+#include "spsarl/train/algorithm.hpp"
+
+namespace spsarl::run::detail {
+
+/// A resume's checkpoint, with its path.
+struct ResumeSource {
+  std::filesystem::path path;
+  io::Checkpoint checkpoint;
+};
+
+/// Reads the checkpoint to resume from; a damaged one names the kept `.prev` if there is one.
+ResumeSource load_resume_source(const std::filesystem::path& path);
+
+/// The run's config: --config with the overrides, or else the checkpoint's own config (its text
+/// and recorded overrides, then these).
+config::Config resolve_config(const TrainOptions& o, const std::vector<std::string>& overrides,
+                              const std::optional<ResumeSource>& resume);
+
+/// Refuses outputs that are devices or directories, missing directories, and a checkpoint path
+/// that would land on the log.
+void check_output_paths(const std::filesystem::path& out, const std::filesystem::path& checkpoint);
+
+/// "<task>-<variant>-seed<k>" for SPSA, "<task>-<method>-seed<k>" for a baseline.
+std::string run_name(const config::Config& c);
+
+/// The identity every checkpoint and the log of this run record.
+io::RunIdentity make_identity(const config::Config& c);
+
+/// Checks that `resume` is a checkpoint of this run and fits the config; adopts its config hash
+/// into `identity`; restores `algorithm`. Returns the config changes --force accepted.
+std::vector<std::string> apply_resume(const ResumeSource& resume, bool force, io::RunIdentity& identity,
+                                      train::Algorithm& algorithm);
+
+/// The log of a resumed run, checked against the checkpoint and cut back to it.
+struct OpenedLog {
+  io::RunLog log;
+  double wall_time_offset = 0.0;
+  std::int64_t rows_found = 0;
+};
+OpenedLog reopen_run_log(const std::filesystem::path& out, const io::RunInfo& info, const ResumeSource& resume,
+                         const std::vector<std::string>& forced_changes);
+/// The log of a new run (and, with --overwrite, the old run's checkpoints removed).
+io::RunLog create_run_log(const TrainOptions& o, const std::filesystem::path& checkpoint, const io::RunInfo& info);
+
+std::string join(const std::vector<std::string>& v, const char* sep);
+
+}  // namespace spsarl::run::detail
