@@ -28,12 +28,14 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import paper_results as P  # noqa: E402
 import spsarl_logs as L  # noqa: E402
 import spsarl_stats as S  # noqa: E402
 
-# The authors' scoring rules (NOTES.md): clip level and rolling window per task.
-PAPER_CLIP = {"acrobot_deterministic": -500.0, "acrobot_stochastic": -500.0}
-PAPER_WINDOW = {"acrobot_deterministic": 200, "acrobot_stochastic": 200, "mountaincar_continuous": 50}
+# The authors' scoring rules (paper_results.py, experiments/METHOD.md#scoring): clip level and
+# rolling window per task.
+PAPER_CLIP = {t: r["clip"] for t, r in P.SCORING_RULES.items() if r["clip"] is not None}
+PAPER_WINDOW = {t: r["window"] for t, r in P.SCORING_RULES.items() if r["window"] > 1}
 
 COLORS = {"all_spsa": "tab:blue", "alternating_spsa": "tab:orange", "output_spsa": "tab:green",
           "output_q": "tab:red", "output_sarsa": "tab:purple", "actor_critic": "tab:brown"}

@@ -7,16 +7,18 @@ Per task and method, three scores, each labelled in the output:
     (all iterations if the run has fewer). Over seeds: mean, sample standard deviation (ddof=1),
     IQM (interquartile mean: drop floor(n/4) seeds at each end, scipy trim_mean(0.25)), and a
     percentile-bootstrap 95% CI of the mean (10000 resamples, numpy default_rng(0)).
-(b) the authors' failed-run filter (NOTES.md): the same per-seed scores and statistics over
-    the seeds that survive the filter. A seed fails if the last value of its smoothed curve is
-    a failure: Acrobot returns clipped at -500 and smoothed by a trailing rolling mean of 200,
-    failure <= -500; MountainCarContinuous smoothed by a rolling mean of 50, failure <= 0.
-    NOTES.md gives no filter for the deterministic MountainCar task: all its seeds are counted.
-(c) paper-style score: the clipped and smoothed curves (as in (b); MountainCar unsmoothed,
-    NOTES gives no window), their last 100 values pooled over the seeds that pass the filter
-    and averaged: how the authors computed Fig. 3a. Also given over all seeds.
+(b) the authors' failed-run filter (experiments/METHOD.md#failed-run-filter): the same
+    per-seed scores and statistics over the seeds that survive the filter. A seed fails if the
+    last value of its smoothed curve is a failure: Acrobot returns clipped at -500 and smoothed
+    by a trailing rolling mean of 200, failure <= -500; MountainCarContinuous smoothed by a
+    rolling mean of 50, failure <= 0. No filter is known for the deterministic MountainCar task:
+    all its seeds are counted.
+(c) paper-style score: the clipped and smoothed curves (as in (b); MountainCar unsmoothed, no
+    window is known), their last 100 values pooled over the seeds that pass the filter and
+    averaged: how the authors computed Fig. 3a. Also given over all seeds.
 
-The paper's values (Fig. 3a, transcribed in /work/shared/paper/NOTES.md) stand beside ours.
+The paper's values (Fig. 3a) and the scoring rules are read from paper_results.py, beside this
+script; experiments/METHOD.md#scoring explains them.
 
     /usr/bin/python3 experiments/analysis/summary_table.py LOGS... --out DIR
 """
@@ -31,34 +33,17 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import paper_results as P  # noqa: E402
 import spsarl_logs as L  # noqa: E402
 import spsarl_stats as S  # noqa: E402
 
-LAST = 100
+LAST = P.LAST_ITERATIONS
 
-# Fig. 3a of the paper: mean episodic total reward over the last 100 iterations, 10 seeds,
-# as transcribed in /work/shared/paper/NOTES.md ("The results to reproduce"). None: not run.
-PAPER_FIG3A = {
-    "all_spsa":         {"acrobot_deterministic": -105.56, "mountaincar_deterministic": -121.61,
-                         "acrobot_stochastic": -121.83, "mountaincar_continuous": 85.34},
-    "alternating_spsa": {"acrobot_deterministic": -110.07, "mountaincar_deterministic": -124.70,
-                         "acrobot_stochastic": -131.01, "mountaincar_continuous": 80.41},
-    "output_spsa":      {"acrobot_deterministic": -109.16, "mountaincar_deterministic": -144.88,
-                         "acrobot_stochastic": -141.25, "mountaincar_continuous": 80.24},
-    "output_q":         {"acrobot_deterministic": -123.72, "mountaincar_deterministic": -150.69},
-    "output_sarsa":     {"acrobot_deterministic": -132.28, "mountaincar_deterministic": -163.94},
-    "actor_critic":     {"acrobot_stochastic": -193.95, "mountaincar_continuous": 72.64},
-}
-
-# The authors' scoring rules per task (NOTES.md): clip level, rolling window, failure threshold.
-# None: the rule does not apply / is not given.
-FILTER_RULES = {
-    "acrobot_deterministic": dict(clip=-500.0, window=200, fail_at_or_below=-500.0),
-    "acrobot_stochastic": dict(clip=-500.0, window=200, fail_at_or_below=-500.0),
-    "mountaincar_continuous": dict(clip=None, window=50, fail_at_or_below=0.0),
-    "mountaincar_deterministic": dict(clip=None, window=1, fail_at_or_below=None),
-}
-NO_RULE = dict(clip=None, window=1, fail_at_or_below=None)
+# Fig. 3a of the paper and the authors' scoring rules per task (clip level, rolling window,
+# failure threshold): paper_results.py, explained in experiments/METHOD.md#scoring.
+PAPER_FIG3A = P.PAPER_FIG3A
+FILTER_RULES = P.SCORING_RULES
+NO_RULE = P.NO_RULE
 
 
 def rule_text(task: str) -> str:
@@ -66,7 +51,7 @@ def rule_text(task: str) -> str:
     if r is None:
         return "no rule known for this task: all seeds counted"
     if r["fail_at_or_below"] is None:
-        return "NOTES.md gives no filter for this task: all seeds counted"
+        return "no filter is known for this task: all seeds counted"
     parts = []
     if r["clip"] is not None:
         parts.append(f"clip at {r['clip']:g}")
@@ -180,7 +165,7 @@ def _ci(lo, hi) -> str:
 def write_markdown(rows: list, path: str) -> None:
     out = ["# Fig. 3a: mean evaluation return over the last 100 iterations", "",
            "Generated by `experiments/analysis/summary_table.py` from spsarl run logs. Columns:", "",
-           "- **paper**: Fig. 3a of Ramamurthy et al. (2018), 10 seeds, as transcribed in NOTES.md "
+           "- **paper**: Fig. 3a of Ramamurthy et al. (2018), 10 seeds, as listed in `experiments/analysis/paper_results.py` "
            "(the authors clipped, smoothed and filtered failed runs; compare with (c)).",
            "- **(a) all seeds**: per seed, the mean raw evaluation return of the last 100 iterations; "
            "then over seeds: mean ± sample sd, IQM (interquartile mean), percentile-bootstrap 95% CI "
