@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Reproduces the paper's four experiments end to end (Ramamurthy et al. 2018, NOTES.md):
+# Reproduces the paper's four experiments end to end (Ramamurthy et al. 2018; experiments/METHOD.md):
 #   the three SPSA variants on each task, ESN Q-learning and SARSA on the two deterministic tasks,
 #   actor-critic on the two stochastic tasks; S seeds each, in two `mpirun ... spsarl sweep` calls;
 #   then Fig. 2 (DIR/fig2_<task>.png), Fig. 3a (DIR/fig3a.md, DIR/fig3a.csv) and Fig. 3b (DIR/fig3b.png).

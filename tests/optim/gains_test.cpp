@@ -1,4 +1,5 @@
-// SPSA gain sequences: l_k = l/(L+k+1)^alpha, c_k = c/(k+1)^gamma with k from 0 (NOTES.md).
+// SPSA gain sequences: l_k = l/(L+k+1)^alpha, c_k = c/(k+1)^gamma with k from 0
+// (experiments/METHOD.md#gain-sequences).
 #include "spsarl/optim/gains.hpp"
 
 #include <gtest/gtest.h>
