@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Read spsarl HDF5 run logs (schema v1, see include/spsarl/io/run_log.hpp).
+"""Read spsarl HDF5 run logs (schema v1, see LOG_SCHEMA.md beside this file).
 
 One file holds exactly one run under /runs/<name>. Files are opened read-only and never
 modified. Run with Debian's /usr/bin/python3 (python3-h5py, python3-numpy).
