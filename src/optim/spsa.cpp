@@ -138,7 +138,7 @@ Ask Spsa::ask(std::int64_t k) const {
     case Variant::kAlternating: {
       const auto n = static_cast<std::uint64_t>(layout_.size());
       if (options_.schedule == BlockSchedule::kCyclic) {
-        // One counter shared by all blocks (NOTES.md): block b is trained at k = b, b+n, ...
+        // Shared counter (experiments/METHOD.md#alternating-block-schedule): b at k = b, b+n, ...
         block = static_cast<int>(static_cast<std::uint64_t>(k) % n);
       } else {
         rng::Stream s(rng::Key{.run_seed = options_.seed,

@@ -1,4 +1,4 @@
-// The ESN: layout of θ, keyed initialisation (NOTES.md) and the float step kernel of eqs. (3)-(4).
+// The ESN: θ layout, initialisation (experiments/METHOD.md#esn-initialisation), kernel of (3)-(4).
 #include "spsarl/policy/esn.hpp"
 
 #include "spsarl/rng/keyed.hpp"

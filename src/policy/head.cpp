@@ -1,4 +1,4 @@
-// The action heads: greedy, softmax and Gaussian (paper section 3, NOTES.md).
+// Action heads: greedy, softmax and Gaussian (paper Sect. 3.4, experiments/METHOD.md#action-heads).
 #include "spsarl/policy/head.hpp"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// The update math of the one-step actor-critic baseline (NOTES.md, the authors' code), over plain
+// One-step actor-critic update math (experiments/METHOD.md#actor-critic), over plain
 // feature vectors: the ESN loop (actor_critic_algorithm.hpp) feeds it the shared reservoir state;
 // tests feed it synthetic features (a bandit).
 //

@@ -1,4 +1,4 @@
-// One-step actor-critic with two ESNs sharing W_s and W_h (NOTES.md, "actor_critic" of Fig. 3a,
+// One-step actor-critic, two ESNs sharing W_s and W_h (experiments/METHOD.md#actor-critic; Fig. 3a,
 // as in the authors' code) as a train::Algorithm. Sharing the reservoir makes the two ESNs one
 // reservoir (θ_0's W_s, W_h, fixed) with two linear readouts: the actor W_π and the critic w_v,
 // updated every step by actor_critic.hpp (RMSProp for the actor, Adam for the critic).

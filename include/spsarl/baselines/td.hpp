@@ -1,4 +1,4 @@
-// The update math of the TD baselines (ESN Q-learning and ESN SARSA, NOTES.md), over plain
+// The update math of the TD baselines (experiments/METHOD.md#q-learning-and-sarsa), over plain
 // feature vectors so it can be tested on small MDPs with one-hot features and reused unchanged
 // by the ESN loop (td_algorithm.hpp), where the features are the reservoir state h_t.
 //

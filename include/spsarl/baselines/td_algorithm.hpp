@@ -1,4 +1,4 @@
-// ESN Q-learning and ESN SARSA (NOTES.md, "output_q" / "output_sarsa" of Fig. 3a) as a
+// ESN Q-learning, SARSA (experiments/METHOD.md#q-learning-and-sarsa; Fig. 3a output_q/_sarsa) as a
 // train::Algorithm: the reservoir of the SPSA run's θ_0 stays fixed, a linear readout W_q is
 // trained by semi-gradient TD(0) with SGD (td.hpp) on ε-greedy training episodes.
 //

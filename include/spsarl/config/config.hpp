@@ -76,7 +76,7 @@ struct SpsaSection {
   }
 };
 
-/// Hyperparameters of the baselines (NOTES.md, Table 1 "RL discount" / "RL learning rate").
+/// Baseline hyperparameters (experiments/METHOD.md#baselines, Table 1 RL discount / learning rate).
 /// Ignored by SPSA runs. Q-learning and SARSA use discount, learning_rate, the epsilon schedule
 /// and q_init; actor-critic uses discount, the actor/critic rates, entropy_bonus, the optimiser
 /// constants and bootstrap_terminal.

@@ -45,7 +45,7 @@ class Env {
   [[nodiscard]] virtual std::span<const double> observation_low() const noexcept = 0;
   [[nodiscard]] virtual std::span<const double> observation_high() const noexcept = 0;
   /// Indices of the observation components that carry no velocity (the partially observable
-  /// view of NOTES.md: Acrobot cos/sin of both angles, the mountain cars' position).
+  /// view, experiments/METHOD.md#partially-observable-views: Acrobot cos/sin, cars' position).
   [[nodiscard]] virtual std::span<const int> position_indices() const noexcept = 0;
 
   [[nodiscard]] virtual ActionType action_type() const noexcept = 0;

@@ -25,7 +25,7 @@ struct MountainValley {
   static constexpr std::array<double, 2> kObservationHigh = {
       static_cast<double>(static_cast<float>(kMaxPosition)),
       static_cast<double>(static_cast<float>(kMaxSpeed))};
-  /// The partially observable view keeps the position only (NOTES.md).
+  /// Partially observable view: position only (experiments/METHOD.md#partially-observable-views).
   static constexpr std::array<int, 1> kPositionIndices = {0};
 
   /// The reset state: position U(-0.6, -0.4) in float64, velocity 0.

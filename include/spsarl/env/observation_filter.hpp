@@ -1,4 +1,4 @@
-// The observation preprocessing of the paper (NOTES.md): standardise each component by the
+// Observation preprocessing (experiments/METHOD.md#observation-standardisation): standardise by the
 // mean and standard deviation of a uniform distribution over the observation space's bounds,
 // then keep either every component or only the position (non-velocity) ones.
 #pragma once

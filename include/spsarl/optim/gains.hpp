@@ -1,7 +1,7 @@
 // SPSA gain sequences l_k (step size) and c_k (perturbation size).
 //
 // The paper (Sect. 2, Algorithm 1) writes l_k = l / (L + k)^alpha and c_k = c / k^gamma with k
-// counted from 0, which divides by zero at k = 0. NOTES.md settles on Spall's (1998) form with
+// counted from 0 (c_0 = c / 0). experiments/METHOD.md#gain-sequences: Spall's (1998) form with
 // the iteration shifted by one: l_k = l / (L + k + 1)^alpha, c_k = c / (k + 1)^gamma, k >= 0.
 #pragma once
 
@@ -32,7 +32,7 @@ struct SpsaGains {
   double alpha = kSpallAlpha;  ///< step-size decay rate
   double gamma = kSpallGamma;  ///< perturbation decay rate
 
-  /// l_k = l / (L + k + 1)^alpha, k >= 0 (eq. 1 of the paper, shifted as in NOTES.md).
+  /// l_k = l / (L + k + 1)^alpha, k >= 0 (shifted as in experiments/METHOD.md#gain-sequences).
   [[nodiscard]] double l_k(std::int64_t k) const {
     return l / std::pow(L + static_cast<double>(k) + 1.0, alpha);
   }

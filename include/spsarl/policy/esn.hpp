@@ -46,7 +46,7 @@ void check_esn_config(const EsnConfig& config);
 /// std::runtime_error if `m` is zero or numerically nilpotent (no rescaling can reach `target`).
 void scale_to_spectral_radius(Eigen::Ref<Eigen::MatrixXd> m, double target);
 
-/// The initial θ of NOTES.md: per reservoir row nonzeros_per_row(...) randomly chosen entries of
+/// θ_0 (experiments/METHOD.md#esn-initialisation): per row nonzeros_per_row(...) random entries of
 /// W_s and of W_h, uniform in [-0.5, 0.5); W_h rescaled to the spectral radius; W_a uniform in
 /// [-0.5, 0.5) times output_scaling. A pure function of (config, run_seed): every draw comes from
 /// rng::Stream(Key{run_seed, Purpose::kInit, direction = block index}), and the non-zero columns

@@ -40,7 +40,7 @@ void softmax_probabilities(std::span<const double> y, std::span<double> probabil
 
 /// The Gaussian head's parameters for action dimension i of n_a = y.size() / 2:
 /// mean = y[i], sd = softplus(y[n_a + i]). No softmax is applied first (the authors' code did,
-/// by mistake; NOTES.md).
+/// by mistake; experiments/METHOD.md#gaussian-head).
 struct GaussianParams {
   double mean = 0.0;
   double sd = 0.0;

@@ -1,5 +1,5 @@
 // The ESN policy (ESN + head) and the episode rollout that scores one θ: the F(θ) of SPSA
-// (NOTES.md: the undiscounted episode return).
+// (the undiscounted episode return: experiments/METHOD.md#objective-and-evaluation).
 #pragma once
 
 #include "spsarl/env/env.hpp"
