@@ -1,4 +1,5 @@
-// The `spsarl` command line: parses arguments (CLI11) and dispatches to src/app/commands.
+// The `spsarl` command line: parses arguments (CLI11), dispatches to src/app/commands, and
+// returns the documented exit codes. Everything else lives in the run layer.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -8,16 +9,14 @@
 
 #include "spsarl/app/gym_check.hpp"
 #include "spsarl/app/train_command.hpp"
+#include "spsarl/config/config.hpp"
 #include "spsarl/dist/mpi_session.hpp"
 #include "spsarl/run/signals.hpp"
 #include "spsarl/version.hpp"
 
-int main(int argc, char** argv) {
-  CLI::App app{"spsarl: SPSA training of echo-state-network policies (Ramamurthy et al., 2018)"};
-  app.set_version_flag("--version", spsarl::kVersion);
-  app.require_subcommand(1);
+namespace {
 
-  spsarl::run::TrainOptions train;
+CLI::App* add_train(CLI::App& app, spsarl::run::TrainOptions& train, CLI::Option*& resume) {
   CLI::App* t = app.add_subcommand("train", "Train a policy and log the run to HDF5");
   t->add_option("--config", train.config, "TOML config (see experiments/configs); with --resume, default: the checkpoint's");
   t->add_option("--set", train.sets, "Override a config value: section.key=value (repeatable)");
@@ -28,13 +27,14 @@ int main(int argc, char** argv) {
   t->add_flag("--overwrite", train.overwrite, "Replace an existing output file");
   t->add_flag("--quiet", train.quiet, "No progress line");
   t->add_option("--checkpoint", train.checkpoint, "Checkpoint file to write (default: OUT.ckpt beside --out)");
-  CLI::Option* resume =
-      t->add_option("--resume", train.resume_from,
-                    "Continue the run of --out from a checkpoint (default: the --checkpoint one)")
-          ->expected(0, 1);
+  resume = t->add_option("--resume", train.resume_from,
+                         "Continue the run of --out from a checkpoint (default: the --checkpoint one)")
+               ->expected(0, 1);
   t->add_flag("--force", train.force, "With --resume: accept a config that differs from the checkpoint's");
+  return t;
+}
 
-  spsarl::run::SweepOptions sweep;
+CLI::App* add_sweep(CLI::App& app, spsarl::run::SweepOptions& sweep) {
   CLI::App* s = app.add_subcommand("sweep", "Train many runs (configs x variants x seeds), in parallel under MPI");
   s->add_option("--config", sweep.configs, "TOML config (repeatable)")->required();
   s->add_option("--variants", sweep.variants, "SPSA variants, comma separated (default: the config's)")->delimiter(',');
@@ -45,10 +45,33 @@ int main(int argc, char** argv) {
   s->add_flag("--overwrite", sweep.overwrite, "Replace existing logs");
   s->add_flag("--resume", sweep.resume, "Continue interrupted runs from their checkpoints");
   s->add_flag("--quiet", sweep.quiet, "No per-run lines");
+  return s;
+}
 
+// Under mpirun/srun every rank runs the command; without a launcher, MPI is never initialised.
+template <class Command>
+int with_mpi(int& argc, char**& argv, Command command) {
+  if (!spsarl::dist::launched_under_mpi()) return command(nullptr);
+  spsarl::dist::Session session(argc, argv);
+  spsarl::dist::Communicator world = session.world();
+  return command(&world);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"spsarl: SPSA training of echo-state-network policies (Ramamurthy et al., 2018)"};
+  app.set_version_flag("--version", spsarl::kVersion);
+  app.require_subcommand(1);
+  spsarl::run::TrainOptions train;
+  CLI::Option* resume = nullptr;
+  CLI::App* t = add_train(app, train, resume);
+  spsarl::run::SweepOptions sweep;
+  CLI::App* s = add_sweep(app, sweep);
   std::string gym_dir;
   CLI::App* g = app.add_subcommand("gym-check", "Replay Gymnasium reference trajectories and compare");
   g->add_option("DIR", gym_dir, "Directory of trajectory CSVs")->required();
+  CLI::App* k = app.add_subcommand("config-keys", "Print every config key with its default and meaning (Markdown)");
 
   // CLI11_PARSE would exit with CLI11's own codes (104, 106, 109, ...); the documented code for
   // any command-line syntax error is kExitUsage. --help and --version still exit 0.
@@ -62,30 +85,21 @@ int main(int argc, char** argv) {
   spsarl::run::install_stop_handlers();
   if (t->parsed()) {
     train.resume = resume->count() > 0;
-    // Under mpirun/srun every rank runs the same trainer; without it, no MPI is initialised.
-    if (spsarl::dist::launched_under_mpi()) {
-      spsarl::dist::Session session(argc, argv);
-      spsarl::dist::Communicator world = session.world();
-      return spsarl::app::run_train(train, &world);
-    }
-    const int rc = spsarl::app::run_train(train);
+    const int rc = with_mpi(argc, argv, [&](spsarl::dist::Communicator* c) { return spsarl::app::run_train(train, c); });
     // HDF5 1.10 crashes in its atexit handler (H5F__close_cb) when a file's close failed earlier,
     // e.g. on a full disk, turning exit code 1 into a SIGSEGV. Every RunLog is closed by now, so
     // an error exit may skip the library's exit handlers. (Workaround until RunLog handles it.)
-    if (rc != spsarl::run::kExitOk) {
+    if (rc != spsarl::run::kExitOk && !spsarl::dist::launched_under_mpi()) {
       std::fflush(nullptr);
       std::_Exit(rc);
     }
     return rc;
   }
-  if (s->parsed()) {
-    if (spsarl::dist::launched_under_mpi()) {
-      spsarl::dist::Session session(argc, argv);
-      spsarl::dist::Communicator world = session.world();
-      return spsarl::app::run_sweep(sweep, &world);
-    }
-    return spsarl::app::run_sweep(sweep, nullptr);
-  }
+  if (s->parsed()) return with_mpi(argc, argv, [&](spsarl::dist::Communicator* c) { return spsarl::app::run_sweep(sweep, c); });
   if (g->parsed()) return spsarl::app::run_gym_check(gym_dir, std::cout, std::cerr);
+  if (k->parsed()) {
+    std::cout << spsarl::config::key_reference_markdown();
+    return 0;
+  }
   return 1;
 }

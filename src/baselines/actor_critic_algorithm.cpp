@@ -17,9 +17,10 @@ namespace spsarl::baselines {
 namespace {
 
 ActorCriticOptions options_of(const config::Config& c, const EsnTask& task) {
-  if (c.run.method != "actor_critic")
-    throw std::invalid_argument("ActorCriticAlgorithm: run.method must be 'actor_critic', got '" + c.run.method + "'");
-  const policy::HeadKind head = policy::parse_head_kind(c.policy.head);
+  if (c.run.method != config::Method::kActorCritic)
+    throw std::invalid_argument("ActorCriticAlgorithm: run.method must be 'actor_critic', got '" +
+                                std::string(config::to_string(c.run.method)) + "'");
+  const policy::HeadKind head = c.policy.head;
   if (head == policy::HeadKind::kGreedy)
     throw std::invalid_argument("ActorCriticAlgorithm: needs a softmax or gaussian head");
   const bool gaussian = head == policy::HeadKind::kGaussian;
@@ -70,7 +71,7 @@ const Eigen::VectorXd& find(const train::StateVectors& s, const char* name, Eige
 ActorCriticAlgorithm::ActorCriticAlgorithm(const config::Config& c)
     : config_(c),
       task_(c),
-      gaussian_(c.policy.head == "gaussian"),
+      gaussian_(c.policy.head == policy::HeadKind::kGaussian),
       layout_(ac_layout(task_.esn_config(), gaussian_)),
       ac_(options_of(c, task_)),
       h_next_(Eigen::VectorXd::Zero(task_.n_features())) {

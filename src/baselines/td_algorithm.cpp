@@ -13,10 +13,11 @@
 namespace spsarl::baselines {
 namespace {
 
-TdRule rule_of(const std::string& method) {
-  if (method == "q") return TdRule::kQLearning;
-  if (method == "sarsa") return TdRule::kSarsa;
-  throw std::invalid_argument("TdAlgorithm: run.method must be 'q' or 'sarsa', got '" + method + "'");
+TdRule rule_of(config::Method method) {
+  if (method == config::Method::kQ) return TdRule::kQLearning;
+  if (method == config::Method::kSarsa) return TdRule::kSarsa;
+  throw std::invalid_argument("TdAlgorithm: run.method must be 'q' or 'sarsa', got '" +
+                              std::string(config::to_string(method)) + "'");
 }
 
 }  // namespace
@@ -31,7 +32,7 @@ TdAlgorithm::TdAlgorithm(const config::Config& c)
   layout_[2].name = "W_q";
   const optim::Block& q = layout_[2];
   // "output": Q starts from θ_0's W_a, so θ_0 is the SPSA runs' θ_0 (same init); "zero": Q = 0.
-  if (c.baseline.q_init == "zero") theta0_.segment(q.offset, q.size()).setZero();
+  if (c.baseline.q_init == config::QInit::kZero) theta0_.segment(q.offset, q.size()).setZero();
   td_.weights() = Eigen::Map<const Eigen::MatrixXd>(theta0_.data() + q.offset, q.rows, q.cols);
   theta_ = theta0_;
 }

@@ -45,16 +45,19 @@ bool is_baseline(std::string_view method) noexcept {
 }
 
 std::unique_ptr<train::Algorithm> make_baseline(const config::Config& config) {
-  const std::string& m = config.run.method;
-  if (m == "q" || m == "sarsa") return std::make_unique<baselines::TdAlgorithm>(config);
-  if (m == "actor_critic") return std::make_unique<baselines::ActorCriticAlgorithm>(config);
-  throw std::invalid_argument("make_baseline: run.method '" + m + "' is not a baseline (q, sarsa, actor_critic)");
+  switch (config.run.method) {
+    case config::Method::kQ:
+    case config::Method::kSarsa: return std::make_unique<baselines::TdAlgorithm>(config);
+    case config::Method::kActorCritic: return std::make_unique<baselines::ActorCriticAlgorithm>(config);
+    case config::Method::kSpsa: break;
+  }
+  throw std::invalid_argument("make_baseline: run.method 'spsa' is not a baseline (q, sarsa, actor_critic)");
 }
 
 AlgorithmBundle make_algorithm(const config::Config& config, dist::Communicator* comm,
                                std::function<bool()> stop_source, const train::FaultPlan& faults) {
   AlgorithmBundle b;
-  if (is_baseline(config.run.method)) {
+  if (config::is_baseline(config.run.method)) {
     b.algorithm = make_baseline(config);
     return b;
   }

@@ -67,8 +67,9 @@ void check_output_paths(const std::filesystem::path& out, const std::filesystem:
 }
 
 std::string run_name(const config::Config& c) {
-  const bool spsa = c.run.method == "spsa";
-  return fmt::format("{}-{}-seed{}", c.run.name, spsa ? c.spsa.variant : c.run.method, c.run.seed);
+  const std::string_view kind = c.run.method == config::Method::kSpsa ? optim::to_string(c.spsa.variant)
+                                                                     : config::to_string(c.run.method);
+  return fmt::format("{}-{}-seed{}", c.run.name, kind, c.run.seed);
 }
 
 io::RunIdentity make_identity(const config::Config& c) {
@@ -80,8 +81,8 @@ io::RunIdentity make_identity(const config::Config& c) {
   id.config_hash = c.hash();
   id.resolved = c.resolved();
   id.seed = c.run.seed;
-  id.method = c.run.method;
-  id.variant = c.run.method == "spsa" ? c.spsa.variant : "";
+  id.method = config::to_string(c.run.method);
+  id.variant = c.run.method == config::Method::kSpsa ? optim::to_string(c.spsa.variant) : "";
   return id;
 }
 

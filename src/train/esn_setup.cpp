@@ -6,8 +6,8 @@
 namespace spsarl::train {
 
 policy::EsnConfig esn_config(const config::Config& c, const env::Env& env) {
-  const env::ObservationFilter filter(env, env::parse_observation_mode(c.env.observation));
-  const policy::HeadKind head = policy::parse_head_kind(c.policy.head);
+  const env::ObservationFilter filter(env, c.env.observation);
+  const policy::HeadKind head = c.policy.head;
   return policy::EsnConfig{
       .n_inputs = filter.output_dim(),
       .n_outputs = policy::head_outputs(head, env),
@@ -24,10 +24,10 @@ optim::SpsaOptions spsa_options(const config::Config& c) {
   optim::SpsaOptions o;
   o.gains = optim::SpsaGains{.l = c.spsa.learning_rate(), .c = c.spsa.c, .L = c.spsa.L,
                              .alpha = c.spsa.alpha, .gamma = c.spsa.gamma};
-  o.variant = optim::parse_variant(c.spsa.variant);
+  o.variant = c.spsa.variant;
   o.directions = c.spsa.directions;
   o.keep_sparsity = c.spsa.keep_sparsity;
-  o.schedule = optim::parse_schedule(c.spsa.schedule);
+  o.schedule = c.spsa.schedule;
   o.seed = c.run.seed;
   return o;
 }
@@ -35,9 +35,9 @@ optim::SpsaOptions spsa_options(const config::Config& c) {
 EsnSetup make_esn_setup(const config::Config& c) {
   EsnSetup s;
   s.env = env::make(c.env.id, env::Options{.max_episode_steps = c.env.max_episode_steps});
-  s.filter = std::make_unique<env::ObservationFilter>(*s.env, env::parse_observation_mode(c.env.observation));
+  s.filter = std::make_unique<env::ObservationFilter>(*s.env, c.env.observation);
   s.esn = esn_config(c, *s.env);
-  s.head = policy::parse_head_kind(c.policy.head);
+  s.head = c.policy.head;
   s.layout = policy::esn_layout(s.esn);
   s.theta_initial = policy::initial_theta(s.esn, c.run.seed);
   return s;

@@ -21,3 +21,7 @@ foreach(line IN LISTS bad_input_lines)
   # 77: the case needs something this machine does not allow (mounting a tmpfs as non-root).
   set_tests_properties(bad_input.${case} PROPERTIES LABELS "bad_input" TIMEOUT 60 SKIP_RETURN_CODE 77)
 endforeach()
+
+add_test(NAME app.config_reference_in_readme
+         COMMAND ${app_dir}/config_reference.sh $<TARGET_FILE:spsarl> ${PROJECT_SOURCE_DIR}/README.md)
+set_tests_properties(app.config_reference_in_readme PROPERTIES LABELS "app")

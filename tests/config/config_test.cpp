@@ -96,7 +96,7 @@ TEST(Config, InvalidTomlNamesLine) {
 TEST(Config, OverridesApplyInOrder) {
   const Config c = parse_config(kBase, "cfg.toml", {"spsa.c=0.2", "spsa.variant=output", "spsa.c=0.3"});
   EXPECT_DOUBLE_EQ(c.spsa.c, 0.3);
-  EXPECT_EQ(c.spsa.variant, "output");
+  EXPECT_EQ(c.spsa.variant, optim::Variant::kOutput);
   EXPECT_THAT(error_of(kBase, {"novalue"}), HasSubstr("section.key=value"));
 }
 
@@ -132,17 +132,17 @@ TEST(Config, HashAndDiff) {
 
 TEST(Config, BaselineMethodsAndKeys) {
   const Config d = parse_config(kBase, "cfg.toml");
-  EXPECT_EQ(d.run.method, "spsa");
+  EXPECT_EQ(d.run.method, Method::kSpsa);
   EXPECT_DOUBLE_EQ(d.baseline.discount, 0.99);
   EXPECT_FALSE(d.baseline.bootstrap_terminal);
   const Config q = parse_config(kBase, "cfg.toml",
                                 {"run.method=q", "baseline.discount=1.0", "baseline.learning_rate=0.02",
                                  "baseline.epsilon_decay_iterations=0", "baseline.q_init=zero"});
-  EXPECT_EQ(q.run.method, "q");
+  EXPECT_EQ(q.run.method, Method::kQ);
   EXPECT_DOUBLE_EQ(q.baseline.discount, 1.0);
   EXPECT_DOUBLE_EQ(q.baseline.learning_rate, 0.02);
   EXPECT_EQ(q.baseline.epsilon_decay_iterations, 0);
-  EXPECT_EQ(q.baseline.q_init, "zero");
+  EXPECT_EQ(q.baseline.q_init, QInit::kZero);
   EXPECT_NO_THROW(parse_config(kBase, "cfg.toml", {"run.method=sarsa"}));
   EXPECT_NO_THROW(parse_config(kBase, "cfg.toml", {"run.method=actor_critic", "policy.head=softmax",
                                                    "baseline.bootstrap_terminal=true"}));

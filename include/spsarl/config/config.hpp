@@ -3,9 +3,13 @@
 //
 // A config file has the sections [run], [env], [policy], [spsa] and, for the TD and actor-critic
 // baselines (run.method = "q", "sarsa" or "actor_critic"), [baseline]; experiments/configs/ holds
-// one per experiment of the paper. Every key is documented in README.md ("Config reference").
+// one per experiment of the paper. Every key is declared once, in the key table of
+// src/config/keys.cpp (name, member, validator, formatter, meaning); the defaults are the member
+// initialisers below. The table drives parsing, the schema, resolved() and the generated
+// reference (`spsarl config-keys`, pasted into README.md "Config reference" and checked by CTest).
 // Loading rejects unknown keys, wrong types and out-of-range values with the file, the key and
-// the reason, so a typo can never silently fall back to a default.
+// the reason, so a typo can never silently fall back to a default. Names with a fixed set of
+// values (variant, head, method, ...) are parsed into enums at load.
 #pragma once
 
 #include <cstdint>
@@ -19,7 +23,20 @@
 #include <utility>
 #include <vector>
 
+#include "spsarl/env/observation_filter.hpp"
+#include "spsarl/optim/spsa.hpp"
+#include "spsarl/policy/head.hpp"
+
 namespace spsarl::config {
+
+/// run.method: SPSA or one of the paper's baselines.
+enum class Method { kSpsa, kQ, kSarsa, kActorCritic };
+[[nodiscard]] std::string_view to_string(Method m) noexcept;
+[[nodiscard]] constexpr bool is_baseline(Method m) noexcept { return m != Method::kSpsa; }
+
+/// baseline.q_init: where the Q readout starts.
+enum class QInit { kOutput, kZero };
+[[nodiscard]] std::string_view to_string(QInit q) noexcept;
 
 /// Any problem with a config: the message names the file, the key and the reason.
 class ConfigError : public std::runtime_error {
@@ -31,7 +48,7 @@ struct RunSection {
   std::string name = "run";          ///< base name of the run (the log's group is derived from it)
   std::int64_t iterations = 1000;    ///< SPSA iterations k = 0 .. iterations-1
   std::uint64_t seed = 0;            ///< the run seed: every random draw is keyed by it
-  std::string method = "spsa";       ///< "spsa", or a baseline: "q", "sarsa", "actor_critic"
+  Method method = Method::kSpsa;     ///< spsa, or a baseline: q, sarsa, actor_critic
   std::int64_t flush_every = 1;      ///< log rows are flushed to disk every this many iterations
   std::int64_t checkpoint_every = 50;
   std::int64_t hash_check_every = 10;  ///< MPI replica check of θ (iterations)
@@ -40,11 +57,11 @@ struct RunSection {
 struct EnvSection {
   std::string id = "Acrobot-v1";            ///< Gymnasium id
   std::optional<int> max_episode_steps;     ///< TimeLimit override
-  std::string observation = "positions";    ///< "positions" (velocities hidden) or "full"
+  env::ObservationMode observation = env::ObservationMode::kPositions;  ///< velocities hidden, or full
 };
 
 struct PolicySection {
-  std::string head = "greedy";  ///< "greedy", "softmax" or "gaussian"
+  policy::HeadKind head = policy::HeadKind::kGreedy;
   int reservoir_size = 40;
   double input_connectivity = 0.7;
   double reservoir_connectivity = 0.7;
@@ -54,10 +71,10 @@ struct PolicySection {
 };
 
 struct SpsaSection {
-  std::string variant = "all";  ///< "output", "all" or "alternating"
+  optim::Variant variant = optim::Variant::kAll;
   /// Learning rate l: one value, or per variant (the authors tuned it per variant).
   double l = 1e-3;
-  std::map<std::string, double> l_per_variant;
+  std::map<optim::Variant, double> l_per_variant;
   double c = 0.1;
   double L = 10;
   double alpha = 0.602;
@@ -66,7 +83,7 @@ struct SpsaSection {
   int episodes_per_evaluation = 1;  ///< M episodes averaged per F(θ±)
   bool common_random_numbers = true;
   bool keep_sparsity = false;
-  std::string schedule = "cyclic";  ///< alternating only: "cyclic" or "random"
+  optim::BlockSchedule schedule = optim::BlockSchedule::kCyclic;  ///< alternating only
   int evaluation_episodes = 1;      ///< episodes of θ_{k+1} logged per iteration
 
   /// The learning rate in force for the selected variant.
@@ -89,7 +106,7 @@ struct BaselineSection {
   double epsilon_start = 1.0;
   double epsilon_end = 0.05;
   std::int64_t epsilon_decay_iterations = 500;
-  std::string q_init = "output";      ///< Q readout at start: "output" (W_a of θ_0) or "zero"
+  QInit q_init = QInit::kOutput;      ///< Q readout at start: W_a of θ_0, or zero
   double actor_learning_rate = 1e-3;  ///< RMSProp step of the actor readout
   double critic_learning_rate = 1e-3; ///< Adam step of the critic readout
   double entropy_bonus = 0.0;         ///< weight of the policy entropy in the actor objective
@@ -102,6 +119,9 @@ struct BaselineSection {
   /// (δ = r + γ V(h') − V(h) even when the episode terminated); false treats V(terminal) = 0.
   bool bootstrap_terminal = false;
 };
+
+/// Every resolved value as (section.key, text), sorted by key (Config::resolved()).
+using Resolved = std::vector<std::pair<std::string, std::string>>;
 
 struct Config {
   RunSection run;
@@ -116,7 +136,7 @@ struct Config {
 
   /// Every resolved value as (section.key, text), sorted by key. Used for logs, the config hash
   /// and to name the keys that differ between two configs.
-  [[nodiscard]] std::vector<std::pair<std::string, std::string>> resolved() const;
+  [[nodiscard]] Resolved resolved() const;
   /// 64-bit hash (hex) of `resolved()`: equal for equal effective configs.
   [[nodiscard]] std::string hash() const;
 };
@@ -125,12 +145,21 @@ struct Config {
 /// word is taken as a string) and validates. Throws ConfigError.
 Config parse_config(const std::string& text, const std::string& source_name,
                     const std::vector<std::string>& overrides = {});
+/// One key of the config reference: its name, default (as resolved() writes it) and meaning.
+struct KeyDoc {
+  std::string key;
+  std::string default_value;
+  std::string meaning;
+};
+/// Every key, in table order (sections in file order: run, env, policy, spsa, baseline).
+std::vector<KeyDoc> key_reference();
+/// key_reference() as the Markdown table of README.md's "Config reference".
+std::string key_reference_markdown();
+
 /// Reads and parses a file. A missing or unreadable file is a ConfigError naming it.
 Config load_config(const std::filesystem::path& path,
                    const std::vector<std::string>& overrides = {});
 
-/// Every resolved value as (section.key, text), sorted by key (Config::resolved()).
-using Resolved = std::vector<std::pair<std::string, std::string>>;
 
 /// Keys whose values differ between two resolved configs, as "key: old -> new"; a key on one
 /// side only is named too ("(not in the checkpoint)", "(unknown key now)"). Keys in `ignore`

@@ -1,0 +1,245 @@
+// The key table: each config key with its member, validator and meaning. Defaults are the
+// member initialisers of config.hpp; everything else about a key is here, once.
+#include "keys.hpp"
+
+#include <cctype>
+#include <cmath>
+#include <optional>
+
+#include "spsarl/env/registry.hpp"
+#include "toml_value.hpp"
+
+namespace spsarl::config::detail {
+namespace {
+
+// A validator: an error message for a bad value, nothing for a good one.
+template <class T>
+using Check = std::function<std::optional<std::string>(const T&)>;
+
+Check<double> positive() {
+  return [](double v) -> std::optional<std::string> {
+    if (v > 0.0 && std::isfinite(v)) return std::nullopt;
+    return fmt::format("must be positive and finite, got {}", v);
+  };
+}
+Check<double> non_negative() {
+  return [](double v) -> std::optional<std::string> {
+    if (v >= 0.0 && std::isfinite(v)) return std::nullopt;
+    return fmt::format("must be non-negative and finite, got {}", v);
+  };
+}
+Check<double> unit_interval(bool zero_ok) {
+  return [zero_ok](double v) -> std::optional<std::string> {
+    if ((zero_ok ? v >= 0.0 : v > 0.0) && v <= 1.0) return std::nullopt;
+    return fmt::format("must be in {}0, 1], got {}", zero_ok ? "[" : "(", v);
+  };
+}
+Check<double> moment_decay() {  // [0, 1)
+  return [](double v) -> std::optional<std::string> {
+    if (v >= 0.0 && v < 1.0) return std::nullopt;
+    return fmt::format("must be in [0, 1), got {}", v);
+  };
+}
+template <class Int>
+Check<Int> at_least(std::int64_t lo) {
+  return [lo](const Int& v) -> std::optional<std::string> {
+    if (static_cast<std::int64_t>(v) >= lo) return std::nullopt;
+    return fmt::format("must be at least {}, got {}", lo, v);
+  };
+}
+Check<std::string> run_name_chars() {
+  return [](const std::string& v) -> std::optional<std::string> {
+    if (v.empty()) return "must not be empty";
+    for (char ch : v)
+      if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.'))
+        return "may contain only letters, digits, '_', '-' and '.'";
+    return std::nullopt;
+  };
+}
+
+// A key stored in member `mem` of section `sec`.
+template <class S, class T>
+Key field(const char* section, const char* name, S Config::*sec, T S::*mem, Check<T> check, const char* meaning) {
+  Key k{section, name, meaning, {}, {}, {}};
+  const std::string full = k.full_name();
+  k.read = [sec, mem, full](const toml::node& n, Config& c, const std::string& source) {
+    c.*sec.*mem = Value<T>::read(n, Where{source, full});
+  };
+  k.format = [sec, mem](const Config& c) { return Value<T>::format(c.*sec.*mem); };
+  if (check)
+    k.check = [sec, mem, full, check](const Config& c, const std::string& source) {
+      if (const auto why = check(c.*sec.*mem)) Where{source, full}.fail(*why);
+    };
+  return k;
+}
+
+// spsa.l: one number, or a table of per-variant numbers; resolved as the rate in force.
+Key learning_rate_key() {
+  Key k{"spsa", "l", "learning rate l; a number, or per variant: `{ output = 5e-5, all = 1e-5, alternating = 2e-5 }`",
+        {}, {}, {}};
+  k.read = [](const toml::node& n, Config& c, const std::string& source) {
+    const toml::table* t = n.as_table();
+    if (t == nullptr) {
+      c.spsa.l = Value<double>::read(n, Where{source, "spsa.l"});
+      c.spsa.l_per_variant.clear();
+      return;
+    }
+    for (const auto& [kk, v] : *t) {
+      const std::string key = "spsa.l." + std::string(kk.str());
+      const Where w{source, key};
+      optim::Variant variant{};
+      bool known = false;
+      for (const auto& [name, value] : kVariantNames)
+        if (kk.str() == name) variant = value, known = true;
+      if (!known) w.fail("unknown variant (known: " + enum_list<optim::Variant>() + ")");
+      c.spsa.l_per_variant[variant] = Value<double>::read(v, w);
+    }
+  };
+  k.format = [](const Config& c) { return Value<double>::format(c.spsa.learning_rate()); };
+  k.check = [](const Config& c, const std::string& source) {
+    if (const auto why = positive()(c.spsa.l)) Where{source, "spsa.l"}.fail(*why);
+    for (const auto& [v, l] : c.spsa.l_per_variant)
+      if (const auto why = positive()(l)) Where{source, "spsa.l." + std::string(enum_name(v))}.fail(*why);
+    if (!c.spsa.l_per_variant.empty() && !c.spsa.l_per_variant.contains(c.spsa.variant))
+      Where{source, "spsa.l"}.fail("has no learning rate for the selected variant '" +
+                                   std::string(enum_name(c.spsa.variant)) + "'");
+  };
+  return k;
+}
+
+// env.max_episode_steps: absent means Gymnasium's own limit.
+Key max_steps_key() {
+  Key k{"env", "max_episode_steps", "time limit of an episode (default: Gymnasium's; the paper's Acrobot runs use 2000)",
+        {}, {}, {}};
+  k.read = [](const toml::node& n, Config& c, const std::string& source) {
+    const Where w{source, "env.max_episode_steps"};
+    const int steps = Value<int>::read(n, w);
+    if (steps <= 0) w.fail(fmt::format("must be positive, got {}", steps));
+    c.env.max_episode_steps = steps;
+  };
+  k.format = [](const Config& c) {
+    return c.env.max_episode_steps ? std::to_string(*c.env.max_episode_steps) : std::string("default");
+  };
+  return k;
+}
+
+std::vector<Key> make_keys() {
+  using C = Config;
+  return {
+      field("run", "name", &C::run, &RunSection::name, run_name_chars(),
+            "the task's name; the log's run is `<name>-<variant>-seed<seed>`"),
+      field("run", "iterations", &C::run, &RunSection::iterations, at_least<std::int64_t>(1), "SPSA iterations"),
+      field<RunSection, std::uint64_t>("run", "seed", &C::run, &RunSection::seed, {},
+                                       "the run seed: every random draw is keyed by it"),
+      field<RunSection, Method>("run", "method", &C::run, &RunSection::method, {},
+                                "`spsa`, or a baseline: `q`, `sarsa`, `actor_critic`"),
+      field("run", "flush_every", &C::run, &RunSection::flush_every, at_least<std::int64_t>(1),
+            "log rows are flushed to disk every this many iterations"),
+      field("run", "checkpoint_every", &C::run, &RunSection::checkpoint_every, at_least<std::int64_t>(1),
+            "iterations between checkpoints"),
+      field("run", "hash_check_every", &C::run, &RunSection::hash_check_every, at_least<std::int64_t>(1),
+            "iterations between MPI replica checks of θ"),
+      field<EnvSection, std::string>("env", "id", &C::env, &EnvSection::id, {},
+                                     "Gymnasium id: `Acrobot-v1`, `MountainCar-v0`, `MountainCarContinuous-v0`, "
+                                     "`CartPole-v1`, `Pendulum-v1`"),
+      max_steps_key(),
+      field<EnvSection, env::ObservationMode>(
+          "env", "observation", &C::env, &EnvSection::observation, {},
+          "`positions` (velocities hidden, [METHOD.md#partially-observable-views]"
+          "(experiments/METHOD.md#partially-observable-views)) or `full`; each kept value is standardised by "
+          "the uniform distribution over its bounds"),
+      field<PolicySection, policy::HeadKind>("policy", "head", &C::policy, &PolicySection::head, {},
+                                             "`greedy` or `softmax` (discrete), `gaussian` (continuous)"),
+      field("policy", "reservoir_size", &C::policy, &PolicySection::reservoir_size, at_least<int>(1),
+            "reservoir units"),
+      field("policy", "input_connectivity", &C::policy, &PolicySection::input_connectivity, unit_interval(false),
+            "fraction of non-zeros per row of W_s, in (0, 1]"),
+      field("policy", "reservoir_connectivity", &C::policy, &PolicySection::reservoir_connectivity,
+            unit_interval(false), "fraction of non-zeros per row of W_h, in (0, 1]"),
+      field("policy", "spectral_radius", &C::policy, &PolicySection::spectral_radius, positive(),
+            "W_h is rescaled to this largest \\|eigenvalue\\|"),
+      field("policy", "leaking_rate", &C::policy, &PolicySection::leaking_rate, unit_interval(false),
+            "β of eq. (3), in (0, 1]"),
+      field("policy", "output_scaling", &C::policy, &PolicySection::output_scaling, positive(),
+            "W_a's U[-0.5, 0.5] entries are multiplied by this"),
+      field<SpsaSection, optim::Variant>("spsa", "variant", &C::spsa, &SpsaSection::variant, {},
+                                         "`output`, `all` or `alternating`"),
+      learning_rate_key(),
+      field("spsa", "c", &C::spsa, &SpsaSection::c, positive(), "perturbation size c of `c_k = c/(k+1)^gamma`"),
+      field("spsa", "L", &C::spsa, &SpsaSection::L, non_negative(), "stability constant L of `l_k = l/(L+k+1)^alpha`"),
+      field("spsa", "alpha", &C::spsa, &SpsaSection::alpha, positive(), "decay exponent α of l_k"),
+      field("spsa", "gamma", &C::spsa, &SpsaSection::gamma, positive(), "decay exponent γ of c_k"),
+      field("spsa", "directions", &C::spsa, &SpsaSection::directions, at_least<int>(1),
+            "N perturbations per iteration, averaged"),
+      field("spsa", "episodes_per_evaluation", &C::spsa, &SpsaSection::episodes_per_evaluation, at_least<int>(1),
+            "M episodes per F(θ±)"),
+      field<SpsaSection, bool>("spsa", "common_random_numbers", &C::spsa, &SpsaSection::common_random_numbers, {},
+                               "θ⁺ and θ⁻ of a direction share seeds"),
+      field<SpsaSection, bool>("spsa", "keep_sparsity", &C::spsa, &SpsaSection::keep_sparsity, {},
+                               "perturb and update only W_s/W_h's non-zeros"),
+      field<SpsaSection, optim::BlockSchedule>("spsa", "schedule", &C::spsa, &SpsaSection::schedule, {},
+                                               "alternating only: `cyclic` or `random`"),
+      field("spsa", "evaluation_episodes", &C::spsa, &SpsaSection::evaluation_episodes, at_least<int>(1),
+            "evaluation episodes of θ_{k+1} per iteration"),
+      field("baseline", "discount", &C::baseline, &BaselineSection::discount, unit_interval(true),
+            "γ of the TD targets (Q, SARSA, actor-critic), in [0, 1]"),
+      field("baseline", "learning_rate", &C::baseline, &BaselineSection::learning_rate, positive(),
+            "SGD step of the Q/SARSA readout"),
+      field("baseline", "epsilon_start", &C::baseline, &BaselineSection::epsilon_start, unit_interval(true),
+            "ε-greedy: ε of the first Q/SARSA training episode"),
+      field("baseline", "epsilon_end", &C::baseline, &BaselineSection::epsilon_end, unit_interval(true),
+            "ε-greedy: ε after the decay"),
+      field("baseline", "epsilon_decay_iterations", &C::baseline, &BaselineSection::epsilon_decay_iterations,
+            at_least<std::int64_t>(0), "ε-greedy: iterations of the linear decay from start to end"),
+      field<BaselineSection, QInit>("baseline", "q_init", &C::baseline, &BaselineSection::q_init, {},
+                                    "Q readout at start: `output` (W_a of θ_0) or `zero`"),
+      field("baseline", "actor_learning_rate", &C::baseline, &BaselineSection::actor_learning_rate, positive(),
+            "RMSProp step of the actor readout"),
+      field("baseline", "critic_learning_rate", &C::baseline, &BaselineSection::critic_learning_rate, positive(),
+            "Adam step of the critic readout"),
+      field("baseline", "entropy_bonus", &C::baseline, &BaselineSection::entropy_bonus, non_negative(),
+            "entropy weight of the actor objective (0.1 for the Gaussian, as the authors)"),
+      field("baseline", "rmsprop_decay", &C::baseline, &BaselineSection::rmsprop_decay, moment_decay(),
+            "RMSProp α, in [0, 1)"),
+      field("baseline", "rmsprop_epsilon", &C::baseline, &BaselineSection::rmsprop_epsilon, positive(),
+            "RMSProp ε"),
+      field("baseline", "adam_beta1", &C::baseline, &BaselineSection::adam_beta1, moment_decay(), "Adam β1, in [0, 1)"),
+      field("baseline", "adam_beta2", &C::baseline, &BaselineSection::adam_beta2, moment_decay(), "Adam β2, in [0, 1)"),
+      field("baseline", "adam_epsilon", &C::baseline, &BaselineSection::adam_epsilon, positive(), "Adam ε"),
+      field<BaselineSection, bool>("baseline", "bootstrap_terminal", &C::baseline,
+                                   &BaselineSection::bootstrap_terminal, {},
+                                   "true reproduces the authors' code, which bootstrapped through terminal states"),
+  };
+}
+
+}  // namespace
+
+const std::vector<Key>& keys() {
+  static const std::vector<Key> table = make_keys();
+  return table;
+}
+
+void check_rules(const Config& c) {
+  const std::string& src = c.source_name;
+  std::unique_ptr<env::Env> e;
+  try {
+    e = env::make(c.env.id, env::Options{.max_episode_steps = c.env.max_episode_steps});
+  } catch (const std::invalid_argument& ex) {
+    Where{src, "env.id"}.fail(ex.what());
+  }
+  const bool continuous = e->action_type() == env::ActionType::kContinuous;
+  const std::string head(enum_name(c.policy.head));
+  if (continuous != (c.policy.head == policy::HeadKind::kGaussian))
+    Where{src, "policy.head"}.fail(fmt::format("'{}' does not fit {} ({} actions): use {}", head, c.env.id,
+                                               continuous ? "continuous" : "discrete",
+                                               continuous ? "gaussian" : "greedy or softmax"));
+  // The baselines' heads: Q/SARSA act greedily on Q (discrete actions), actor-critic samples.
+  const bool td = c.run.method == Method::kQ || c.run.method == Method::kSarsa;
+  if (td && c.policy.head != policy::HeadKind::kGreedy)
+    Where{src, "policy.head"}.fail(fmt::format("run.method '{}' acts greedily on Q: use 'greedy', got '{}'",
+                                               enum_name(c.run.method), head));
+  if (c.run.method == Method::kActorCritic && c.policy.head == policy::HeadKind::kGreedy)
+    Where{src, "policy.head"}.fail("run.method 'actor_critic' needs a stochastic head: 'softmax' or 'gaussian'");
+}
+
+}  // namespace spsarl::config::detail

@@ -1,0 +1,33 @@
+// The config key table (private to src/config): every key declared once.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <string_view>
+#include <toml++/toml.h>
+#include <vector>
+
+#include "spsarl/config/config.hpp"
+
+namespace spsarl::config::detail {
+
+struct Key {
+  std::string section;
+  std::string name;     ///< within its section
+  std::string meaning;  ///< one line for the reference
+  /// Reads the key's TOML value into the config (type and name checks only).
+  std::function<void(const toml::node&, Config&, const std::string& source)> read;
+  /// The value as resolved() records it.
+  std::function<std::string(const Config&)> format;
+  /// Range checks of the key alone, once every key is read; throws ConfigError.
+  std::function<void(const Config&, const std::string& source)> check;
+  [[nodiscard]] std::string full_name() const { return section + "." + name; }
+};
+
+/// Every key, sections in the order run, env, policy, spsa, baseline.
+const std::vector<Key>& keys();
+
+/// Checks that involve several keys (a head that fits the environment, ...); throws ConfigError.
+void check_rules(const Config& c);
+
+}  // namespace spsarl::config::detail
