@@ -123,9 +123,10 @@ Key max_steps_key() {
   return k;
 }
 
-std::vector<Key> make_keys() {
-  using C = Config;
-  return {
+using C = Config;
+
+void add_run_and_env_keys(std::vector<Key>& k) {
+  k.insert(k.end(), {
       field("run", "name", &C::run, &RunSection::name, run_name_chars(),
             "the task's name; the log's run is `<name>-<variant>-seed<seed>`"),
       field("run", "iterations", &C::run, &RunSection::iterations, at_least<std::int64_t>(1), "SPSA iterations"),
@@ -148,6 +149,11 @@ std::vector<Key> make_keys() {
           "`positions` (velocities hidden, [METHOD.md#partially-observable-views]"
           "(experiments/METHOD.md#partially-observable-views)) or `full`; each kept value is standardised by "
           "the uniform distribution over its bounds"),
+  });
+}
+
+void add_policy_and_spsa_keys(std::vector<Key>& k) {
+  k.insert(k.end(), {
       field<PolicySection, policy::HeadKind>("policy", "head", &C::policy, &PolicySection::head, {},
                                              "`greedy` or `softmax` (discrete), `gaussian` (continuous)"),
       field("policy", "reservoir_size", &C::policy, &PolicySection::reservoir_size, at_least<int>(1),
@@ -181,6 +187,11 @@ std::vector<Key> make_keys() {
                                                "alternating only: `cyclic` or `random`"),
       field("spsa", "evaluation_episodes", &C::spsa, &SpsaSection::evaluation_episodes, at_least<int>(1),
             "evaluation episodes of θ_{k+1} per iteration"),
+  });
+}
+
+void add_baseline_keys(std::vector<Key>& k) {
+  k.insert(k.end(), {
       field("baseline", "discount", &C::baseline, &BaselineSection::discount, unit_interval(true),
             "γ of the TD targets (Q, SARSA, actor-critic), in [0, 1]"),
       field("baseline", "learning_rate", &C::baseline, &BaselineSection::learning_rate, positive(),
@@ -209,7 +220,15 @@ std::vector<Key> make_keys() {
       field<BaselineSection, bool>("baseline", "bootstrap_terminal", &C::baseline,
                                    &BaselineSection::bootstrap_terminal, {},
                                    "true reproduces the authors' code, which bootstrapped through terminal states"),
-  };
+  });
+}
+
+std::vector<Key> make_keys() {
+  std::vector<Key> k;
+  add_run_and_env_keys(k);
+  add_policy_and_spsa_keys(k);
+  add_baseline_keys(k);
+  return k;
 }
 
 }  // namespace
