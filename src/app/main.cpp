@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "spsarl/app/console.hpp"
 #include "spsarl/app/gym_check.hpp"
 #include "spsarl/app/train_command.hpp"
 #include "spsarl/config/config.hpp"
@@ -53,6 +54,7 @@ template <class Command>
 int with_mpi(int& argc, char**& argv, Command command) {
   if (!spsarl::dist::launched_under_mpi()) return command(nullptr);
   spsarl::dist::Session session(argc, argv);
+  spsarl::run::install_stop_handlers();  // again: MPI_Init may have installed handlers of its own
   spsarl::dist::Communicator world = session.world();
   return command(&world);
 }
@@ -60,6 +62,8 @@ int with_mpi(int& argc, char**& argv, Command command) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // First of all: a closed stdin/stdout/stderr must not let a log file become fd 0-2.
+  spsarl::app::console::make_standard_fds_safe();
   CLI::App app{"spsarl: SPSA training of echo-state-network policies (Ramamurthy et al., 2018)"};
   app.set_version_flag("--version", spsarl::kVersion);
   app.require_subcommand(1);

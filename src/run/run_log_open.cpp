@@ -8,8 +8,8 @@
 
 namespace spsarl::run::detail {
 
-OpenedLog reopen_run_log(const std::filesystem::path& out, const io::RunInfo& info, const ResumeSource& resume,
-                         const std::vector<std::string>& forced_changes) {
+ResumeLogState check_resume_log(const std::filesystem::path& out, const ResumeSource& resume,
+                                std::int64_t total_iterations) {
   const io::Checkpoint& c = resume.checkpoint;
   if (!std::filesystem::exists(out))
     throw std::runtime_error(fmt::format("cannot resume: the run log {} does not exist", out.string()));
@@ -22,19 +22,28 @@ OpenedLog reopen_run_log(const std::filesystem::path& out, const io::RunInfo& in
         "cannot resume: {} was written with config {} but checkpoint {} with config {} (a log of another run "
         "with the same name?)",
         out.string(), existing.info.config_hash, resume.path.string(), c.config_hash));
-  const auto have = static_cast<std::int64_t>(existing.rows.size());
-  if (have < c.next_iteration)
+  ResumeLogState st;
+  st.rows_found = static_cast<std::int64_t>(existing.rows.size());
+  if (st.rows_found < c.next_iteration)
     throw std::runtime_error(fmt::format("cannot resume: {} has {} iteration rows, checkpoint {} needs {}",
-                                         out.string(), have, resume.path.string(), c.next_iteration));
-  OpenedLog opened{io::RunLog::open(out, info, io::OpenMode::kResume), 0.0, have};
-  if (c.next_iteration > 0)
-    opened.wall_time_offset = existing.rows[static_cast<std::size_t>(c.next_iteration - 1)].wall_time;
+                                         out.string(), st.rows_found, resume.path.string(), c.next_iteration));
+  if (c.next_iteration > 0) st.wall_time_offset = existing.rows[static_cast<std::size_t>(c.next_iteration - 1)].wall_time;
+  st.completed = existing.status == "completed" && c.next_iteration >= total_iterations &&
+                 st.rows_found == c.next_iteration && existing.theta_final.has_value();
+  st.prior_wire = WireTotals::from_log(existing);
+  return st;
+}
+
+io::RunLog reopen_run_log(const std::filesystem::path& out, const io::RunInfo& info, const ResumeSource& resume,
+                          const std::vector<std::string>& forced_changes) {
+  const io::Checkpoint& c = resume.checkpoint;
+  io::RunLog log = io::RunLog::open(out, info, io::OpenMode::kResume);
   // All checks passed: from here on the log is modified.
-  opened.log.truncate(c.next_iteration);
-  if (!forced_changes.empty()) opened.log.set_attribute("resume_forced_config_changes", join(forced_changes, "; "));
-  opened.log.set_status("running", fmt::format("resumed at iteration {} from {}", c.next_iteration, resume.path.string()),
-                        c.next_iteration);
-  return opened;
+  log.truncate(c.next_iteration);
+  if (!forced_changes.empty()) log.set_attribute("resume_forced_config_changes", join(forced_changes, "; "));
+  log.set_status("running", fmt::format("resumed at iteration {} from {}", c.next_iteration, resume.path.string()),
+                 c.next_iteration);
+  return log;
 }
 
 io::RunLog create_run_log(const TrainOptions& o, const std::filesystem::path& checkpoint, const io::RunInfo& info) {

@@ -2,7 +2,10 @@
 // records (checkpoint, θ, status, wire figures) and the failure path.
 #include "spsarl/run/run_session.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <cstring>
 
 #include "run_setup.hpp"
 #include "spsarl/dist/mpi_evaluator.hpp"
@@ -41,9 +44,47 @@ struct RunSession::State {
   io::RunIdentity identity;
   double wall_time_offset = 0.0;  // a resumed run's wall_time continues from the checkpoint's row
   StartInfo start;
+  bool nothing_to_do = false;         // a resume of a completed run: nothing is touched
+  std::int64_t checkpoint_saved = -1;  // the iteration whose checkpoint is already at checkpoint_path
+  detail::WireTotals wire;            // MPI figures of the earlier sessions, then of the whole run
 };
 
 namespace {
+
+bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
+  std::error_code ec;
+  return std::filesystem::weakly_canonical(a, ec) == std::filesystem::weakly_canonical(b, ec);
+}
+
+// The root's last set-up step: the log is created, or checked and reopened. A resume of a run
+// that is complete touches nothing.
+void open_log(RunSession::State& s, const std::optional<detail::ResumeSource>& resume) {
+  const TrainOptions& o = s.options;
+  io::RunInfo info;
+  static_cast<io::RunIdentity&>(info) = s.identity;
+  info.config_hash = s.config.hash();  // a resume keeps the log's own (kResume ignores it)
+  info.layout = s.algo.algorithm->layout();
+  info.theta_initial = s.algo.algorithm->theta_initial();
+  if (!resume) {
+    defer_stop_signals();  // files are about to change: a signal now means a clean stop
+    s.log.emplace(detail::create_run_log(o, s.checkpoint_path, info));
+    s.log->flush();
+    return;
+  }
+  const detail::ResumeLogState st = detail::check_resume_log(o.out, *resume, s.config.run.iterations);
+  s.start.resumed = true;
+  s.start.resumed_at = resume->checkpoint.next_iteration;
+  s.start.log_rows_found = st.rows_found;
+  if (st.completed && s.start.forced_changes.empty()) {
+    s.nothing_to_do = s.start.already_complete = true;
+    return;
+  }
+  s.wall_time_offset = st.wall_time_offset;
+  s.wire = st.prior_wire;
+  defer_stop_signals();
+  s.log.emplace(detail::reopen_run_log(o.out, info, *resume, s.start.forced_changes));
+  s.log->flush();
+}
 
 // Every check, then (root) the log. Nothing on disk changes before the last step.
 void prepare(RunSession::State& s) {
@@ -61,23 +102,8 @@ void prepare(RunSession::State& s) {
   s.identity = detail::make_identity(s.config);
   s.start.run_name = s.identity.name;
   if (resume) s.start.forced_changes = detail::apply_resume(*resume, o.force, s.identity, *s.algo.algorithm);
-  if (!s.root) return;
-  io::RunInfo info;
-  static_cast<io::RunIdentity&>(info) = s.identity;
-  info.config_hash = s.config.hash();  // a resume keeps the log's own (kResume ignores it)
-  info.layout = s.algo.algorithm->layout();
-  info.theta_initial = s.algo.algorithm->theta_initial();
-  if (resume) {
-    detail::OpenedLog opened = detail::reopen_run_log(o.out, info, *resume, s.start.forced_changes);
-    s.log.emplace(std::move(opened.log));
-    s.wall_time_offset = opened.wall_time_offset;
-    s.start.resumed = true;
-    s.start.resumed_at = resume->checkpoint.next_iteration;
-    s.start.log_rows_found = opened.rows_found;
-  } else {
-    s.log.emplace(detail::create_run_log(o, s.checkpoint_path, info));
-  }
-  s.log->flush();
+  if (resume && same_file(resume->path, s.checkpoint_path)) s.checkpoint_saved = resume->checkpoint.next_iteration;
+  if (s.root) open_log(s, resume);
 }
 
 // Set-up errors are reported by the rank that found them, and every rank fails together:
@@ -87,35 +113,38 @@ void agree(RunSession::State& s, const std::optional<std::string>& error) {
     if (error) throw SetupError(*error, true);
     return;
   }
-  const std::vector<std::uint64_t> flags = s.comm->allgather(std::uint64_t{error ? 0u : 1u});
+  // Bit 0: set-up succeeded; bit 1 (the root's): the run is already complete.
+  const std::uint64_t mine = (error ? 0u : 1u) | (s.nothing_to_do ? 2u : 0u);
+  const std::vector<std::uint64_t> flags = s.comm->allgather(mine);
   s.comm->reset_stats();  // the wire figures count the training protocol only
-  if (std::all_of(flags.begin(), flags.end(), [](std::uint64_t f) { return f == 1; })) return;
+  s.nothing_to_do = (flags[0] & 2u) != 0;
+  if (std::all_of(flags.begin(), flags.end(), [](std::uint64_t f) { return (f & 1u) == 1u; })) {
+    defer_stop_signals();
+    return;
+  }
   if (!error) throw SetupError("", false);
-  const bool report = s.root || flags[0] == 1;
+  const bool report = s.root || (flags[0] & 1u) == 1u;
   throw SetupError(s.root ? *error : "rank " + std::to_string(s.comm->rank()) + ": " + *error, report);
 }
 
-// Gathers the wire figures of an MPI run (collective over the run's ranks).
-std::optional<WireReport> gather_wire(dist::MpiEvaluator& mpi, io::RunLog* log, std::int64_t iterations) {
+// Gathers this session's wire figures, adds them to the run's totals and records those
+// (collective over the run's ranks; the report is the root's).
+std::optional<WireReport> gather_wire(dist::MpiEvaluator& mpi, detail::WireTotals& totals, io::RunLog* log,
+                                      std::int64_t iterations) {
   dist::Communicator& comm = mpi.comm();
   const dist::WireStats mine = comm.stats();  // copied before the gathers below add to it
-  WireReport w;
-  w.sent = comm.allgather(mine.bytes_sent);
-  w.received = comm.allgather(mine.bytes_received);
+  const std::vector<std::uint64_t> sent = comm.allgather(mine.bytes_sent);
+  const std::vector<std::uint64_t> received = comm.allgather(mine.bytes_received);
   if (comm.rank() != 0) return std::nullopt;
+  totals.add(sent, received, iterations, mpi.balance());
+  if (log != nullptr) totals.write(*log, comm.size());
+  WireReport w;
   w.ranks = comm.size();
-  w.root_bytes_per_iteration =
-      iterations > 0 ? static_cast<double>(w.sent[0] + w.received[0]) / static_cast<double>(iterations) : 0.0;
-  w.static_imbalance = mpi.balance().static_imbalance();
-  w.dynamic_imbalance_estimate = mpi.balance().greedy_imbalance();
-  if (log != nullptr) {
-    log->write_vector("wire_bytes_sent_per_rank", std::vector<double>(w.sent.begin(), w.sent.end()));
-    log->write_vector("wire_bytes_received_per_rank", std::vector<double>(w.received.begin(), w.received.end()));
-    log->set_attribute("wire_root_bytes_per_iteration", w.root_bytes_per_iteration);
-    log->set_attribute("mpi_ranks", static_cast<double>(w.ranks));
-    log->set_attribute("load_imbalance_static", w.static_imbalance);
-    log->set_attribute("load_imbalance_dynamic_estimate", w.dynamic_imbalance_estimate);
-  }
+  for (const double b : totals.sent) w.sent.push_back(static_cast<std::uint64_t>(b));
+  for (const double b : totals.received) w.received.push_back(static_cast<std::uint64_t>(b));
+  w.root_bytes_per_iteration = totals.root_bytes_per_iteration();
+  w.static_imbalance = totals.static_imbalance();
+  w.dynamic_imbalance_estimate = totals.dynamic_imbalance();
   return w;
 }
 
@@ -157,7 +186,8 @@ RunOutcome train_loaded(RunSession::State& s, train::TrainerObserver* extra) {
   std::optional<Checkpointer> checkpointer;
   if (s.root) {
     writer.emplace(*s.log, s.config.run.flush_every, s.wall_time_offset);
-    checkpointer.emplace(s.checkpoint_path, s.identity, algorithm, s.config.run.checkpoint_every, *writer);
+    checkpointer.emplace(s.checkpoint_path, s.identity, algorithm, s.config.run.checkpoint_every, *writer,
+                         s.checkpoint_saved);
     observers.add(*writer);
     observers.add(*checkpointer);
   }
@@ -166,15 +196,18 @@ RunOutcome train_loaded(RunSession::State& s, train::TrainerObserver* extra) {
   const train::TrainResult r = algorithm.run(observers);
   RunOutcome out{.status = r.status, .message = r.message, .next_iteration = r.next_iteration,
                  .exit_code = exit_code(r.status), .wire = std::nullopt};
+  if (r.status == train::RunStatus::kStopped && stop_signal() != 0)
+    if (const char* name = sigabbrev_np(stop_signal())) out.message += fmt::format(" by SIG{}", name);
   if (s.root) {
     // Rows first, then the checkpoint that refers to them, then the final status: if the
     // checkpoint cannot be written the log says "failed", not "completed".
     writer->flush();
     if (r.status != train::RunStatus::kDiverged) checkpointer->save(r.next_iteration);
     s.log->write_theta_final(algorithm.theta());
-    s.log->set_status(train::to_string(r.status), r.message, r.next_iteration);
+    s.log->set_status(train::to_string(r.status), out.message, r.next_iteration);
   }
-  if (mpi != nullptr) out.wire = gather_wire(*mpi, s.root ? &*s.log : nullptr, r.next_iteration - first_iteration);
+  if (mpi != nullptr)
+    out.wire = gather_wire(*mpi, s.wire, s.root ? &*s.log : nullptr, r.next_iteration - first_iteration);
   if (s.root) s.log->flush();
   return out;
 }
@@ -183,12 +216,20 @@ RunOutcome train_loaded(RunSession::State& s, train::TrainerObserver* extra) {
 
 RunOutcome RunSession::run(train::TrainerObserver* extra) {
   State& s = *s_;
+  if (s.nothing_to_do) {
+    RunOutcome done;
+    done.next_iteration = s.start.resumed_at;
+    done.already_complete = true;
+    return done;
+  }
   // A baseline under MPI runs on the root; the other ranks wait for its exit code.
   const bool idle_ranks = s.algo.mpi == nullptr && s.comm != nullptr && s.comm->size() > 1;
   if (idle_ranks && !s.root) {
     std::int64_t rc = kExitError;
     s.comm->broadcast_idle(&rc, sizeof rc, 0);
-    return RunOutcome{.exit_code = static_cast<int>(rc)};
+    RunOutcome idle;
+    idle.exit_code = static_cast<int>(rc);
+    return idle;
   }
   RunOutcome out;
   try {

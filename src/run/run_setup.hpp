@@ -13,6 +13,7 @@
 #include "spsarl/run/options.hpp"
 #include "spsarl/run/run_session.hpp"
 #include "spsarl/train/algorithm.hpp"
+#include "wire_totals.hpp"
 
 namespace spsarl::run::detail {
 
@@ -45,14 +46,18 @@ io::RunIdentity make_identity(const config::Config& c);
 std::vector<std::string> apply_resume(const ResumeSource& resume, bool force, io::RunIdentity& identity,
                                       train::Algorithm& algorithm);
 
-/// The log of a resumed run, checked against the checkpoint and cut back to it.
-struct OpenedLog {
-  io::RunLog log;
-  double wall_time_offset = 0.0;
+/// What the log of a resumed run holds, checked against the checkpoint (read only).
+struct ResumeLogState {
+  double wall_time_offset = 0.0;  ///< wall_time of the checkpoint's last row
   std::int64_t rows_found = 0;
+  bool completed = false;  ///< a completed run whose log and checkpoint both end at its last iteration
+  WireTotals prior_wire;   ///< the MPI figures of the earlier sessions
 };
-OpenedLog reopen_run_log(const std::filesystem::path& out, const io::RunInfo& info, const ResumeSource& resume,
-                         const std::vector<std::string>& forced_changes);
+ResumeLogState check_resume_log(const std::filesystem::path& out, const ResumeSource& resume,
+                                std::int64_t total_iterations);
+/// Opens the checked log of a resumed run and cuts it back to the checkpoint.
+io::RunLog reopen_run_log(const std::filesystem::path& out, const io::RunInfo& info, const ResumeSource& resume,
+                          const std::vector<std::string>& forced_changes);
 /// The log of a new run (and, with --overwrite, the old run's checkpoints removed).
 io::RunLog create_run_log(const TrainOptions& o, const std::filesystem::path& checkpoint, const io::RunInfo& info);
 

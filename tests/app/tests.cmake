@@ -25,3 +25,15 @@ endforeach()
 add_test(NAME app.config_reference_in_readme
          COMMAND ${app_dir}/config_reference.sh $<TARGET_FILE:spsarl> ${PROJECT_SOURCE_DIR}/README.md)
 set_tests_properties(app.config_reference_in_readme PROPERTIES LABELS "app")
+
+# Mishaps (closed or full streams, logs open elsewhere, signals, resumes of finished runs): one
+# CTest entry per `case` label of mishaps.sh.
+file(STRINGS ${app_dir}/mishaps.sh mishap_lines REGEX "^  [a-z0-9_]+\\)")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${app_dir}/mishaps.sh)
+foreach(line IN LISTS mishap_lines)
+  string(REGEX REPLACE "^  ([a-z0-9_]+)\\).*" "\\1" case "${line}")
+  add_test(NAME mishap.${case}
+           COMMAND ${app_dir}/mishaps.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE} ${app_work}/mishap/${case} ${case})
+  set_tests_properties(mishap.${case} PROPERTIES LABELS "mishap" TIMEOUT 180)
+endforeach()
+set_tests_properties(mishap.mpi_statistics_across_resume PROPERTIES LABELS "mishap;mpi")

@@ -91,7 +91,7 @@ struct RunInfo : RunIdentity {
 
 enum class OpenMode {
   kCreate,     ///< create a new file; fail if the file exists (the existing file is not touched)
-  kOverwrite,  ///< create a new file, replacing an existing one
+  kOverwrite,  ///< create a new file beside an existing one, then rename it over the old one
   kResume,     ///< open an existing log; it must hold the run named in RunInfo::name
 };
 
@@ -115,6 +115,11 @@ class RunLogFormatError : public RunLogError {
   using RunLogError::RunLogError;
 };
 
+/// Another process has the file open (HDF5's file lock): nothing was changed.
+class RunLogBusyError : public RunLogError {
+  using RunLogError::RunLogError;
+};
+
 /// OpenMode::kResume found a log of another run.
 class RunLogMismatchError : public RunLogError {
   using RunLogError::RunLogError;
@@ -126,6 +131,10 @@ class RunLog {
  public:
   /// Opens or creates the log at `path`. kCreate and kOverwrite write `info` and flush, so the
   /// new file is complete before the first iteration; kResume ignores all of `info` but its name.
+  /// kOverwrite and kResume refuse (RunLogBusyError) a file that another process has open.
+  /// kOverwrite builds the new log as `<path>.new.<pid>` while it holds the old file's lock and
+  /// renames it over `path` only once it is complete: until then the old log is untouched, and
+  /// a process still reading the old file keeps its own copy.
   static RunLog open(const std::filesystem::path& path, const RunInfo& info, OpenMode mode);
 
   RunLog(RunLog&&) noexcept;
@@ -159,6 +168,9 @@ class RunLog {
 
  private:
   explicit RunLog(std::unique_ptr<detail::RunLogImpl> impl);
+  static RunLog create_new(const std::filesystem::path& path, const std::filesystem::path& create_at,
+                           const RunInfo& info);
+  static RunLog create_replacing(const std::filesystem::path& path, const RunInfo& info);
   std::unique_ptr<detail::RunLogImpl> impl_;
 };
 

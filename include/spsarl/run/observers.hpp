@@ -50,9 +50,12 @@ class LogWriter final : public train::TrainerObserver {
 /// always has at least the rows the checkpoint refers to.
 class Checkpointer final : public train::TrainerObserver {
  public:
+  /// `already_saved`: the iteration whose checkpoint is already at `path` (a resume from it), so
+  /// stopping right away does not rewrite it and rotate the only good one into `.prev`.
   Checkpointer(std::filesystem::path path, io::RunIdentity identity, const train::Algorithm& algorithm,
-               std::int64_t every, LogWriter& log)
-      : path_(std::move(path)), identity_(std::move(identity)), algorithm_(algorithm), every_(every), log_(log) {}
+               std::int64_t every, LogWriter& log, std::int64_t already_saved = -1)
+      : path_(std::move(path)), identity_(std::move(identity)), algorithm_(algorithm), every_(every), log_(log),
+        last_saved_(already_saved) {}
   void on_iteration(const train::IterationStats& s, std::int64_t next_iteration,
                     const Eigen::VectorXd& theta_next) override;
   /// Writes the checkpoint of the algorithm's current state (which must be `next_iteration`'s);
@@ -66,7 +69,7 @@ class Checkpointer final : public train::TrainerObserver {
   const train::Algorithm& algorithm_;
   std::int64_t every_;
   LogWriter& log_;
-  std::int64_t last_saved_ = -1;
+  std::int64_t last_saved_;
 };
 
 /// Stops the run when `condition` says so (a signal, the root's decision under MPI, a budget).

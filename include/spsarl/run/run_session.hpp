@@ -27,6 +27,7 @@ struct StartInfo {
   std::int64_t resumed_at = 0;     ///< the first iteration of this session
   std::int64_t log_rows_found = 0;  ///< rows the log had before it was cut back to resumed_at
   std::vector<std::string> forced_changes;  ///< config keys --force accepted ("key: old -> new")
+  bool already_complete = false;  ///< (root) a resume of a completed run: nothing will be touched
 };
 
 /// Wire figures of an MPI SPSA run (root only).
@@ -43,7 +44,8 @@ struct RunOutcome {
   std::string message;
   std::int64_t next_iteration = 0;
   int exit_code = kExitOk;
-  std::optional<WireReport> wire;  ///< set on the root of an MPI SPSA run
+  std::optional<WireReport> wire;  ///< set on the root of an MPI SPSA run (totals over all sessions)
+  bool already_complete = false;   ///< a resume of a completed run: nothing was run or written
 };
 
 /// A failure before any iteration ran. Under MPI every rank throws it together; `report` says

@@ -1,15 +1,24 @@
-// The one place spsarl handles termination signals. SIGINT and SIGTERM set a flag that the run
-// layer reads between iterations (a clean stop: status `interrupted`, a checkpoint, exit 130);
-// nothing else happens inside the handler.
+// The one place spsarl handles termination signals: SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGQUIT,
+// SIGUSR1, SIGUSR2, SIGXCPU and SIGALRM (what terminals, supervisors, cron, `| head`, `timeout`
+// and batch schedulers send). Before a run has touched any file, a signal ends the process at
+// once (exit 130): nothing is half-written, and a slow set-up stays interruptible. Once files
+// are being written, a signal only sets a flag that the run layer reads between iterations: a
+// clean stop with status `interrupted`, a checkpoint, and exit 130.
 #pragma once
 
 namespace spsarl::run {
 
-/// Installs the SIGINT/SIGTERM handlers (idempotent). Commands call it once at start-up.
+/// Installs the handlers (idempotent), in the exit-at-once mode. Commands call it at start-up.
 void install_stop_handlers() noexcept;
 
-/// True once SIGINT or SIGTERM arrived (or request_stop() was called).
+/// From now on a signal only requests a clean stop (call before modifying any file).
+void defer_stop_signals() noexcept;
+
+/// True once a termination signal arrived in the deferred mode (or request_stop() was called).
 [[nodiscard]] bool stop_requested() noexcept;
+
+/// The number of the last stop signal, or 0 (request_stop()).
+[[nodiscard]] int stop_signal() noexcept;
 
 /// Sets the flag as a signal would (tests, and a user's own main).
 void request_stop() noexcept;

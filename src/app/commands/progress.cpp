@@ -1,6 +1,8 @@
 // Progress reporting for `spsarl train`.
 #include "spsarl/app/progress.hpp"
 
+#include "spsarl/app/console.hpp"
+
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -40,16 +42,15 @@ void Progress::on_iteration(const train::IterationStats& s, std::int64_t, const 
       s.iteration + 1, total_, s.eval_return, recent_.size(), mean,
       elapsed > 0 ? static_cast<double>(steps_) / elapsed / 1e6 : 0.0, eta);
   if (tty_) {
-    fmt::print(out_, "\r{}\x1b[K", line);
+    console::write(out_, "\r" + line + "\x1b[K");
     drew_ = true;
   } else {
-    fmt::print(out_, "{}\n", line);
+    console::write(out_, line + "\n");
   }
-  std::fflush(out_);
 }
 
 void Progress::finish() {
-  if (drew_) fmt::print(out_, "\n");
+  if (drew_) console::write(out_, "\n");
 }
 
 }  // namespace spsarl::app

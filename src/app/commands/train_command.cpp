@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 
+#include "spsarl/app/console.hpp"
 #include "spsarl/app/progress.hpp"
 #include "spsarl/run/run_session.hpp"
 #include "spsarl/run/sweep.hpp"
@@ -15,11 +16,11 @@ namespace spsarl::app {
 namespace {
 
 void print_wire(const run::WireReport& w) {
-  fmt::print("wire: {} ranks; root sent {} B and received {} B ({:.0f} B per iteration)\n", w.ranks, w.sent[0],
+  console::out("wire: {} ranks; root sent {} B and received {} B ({:.0f} B per iteration)\n", w.ranks, w.sent[0],
              w.received[0], w.root_bytes_per_iteration);
   for (std::size_t q = 1; q < w.sent.size(); ++q)
-    fmt::print("wire: rank {} sent {} B, received {} B\n", q, w.sent[q], w.received[q]);
-  fmt::print("load balance (env steps): static split {:.3f}x ideal; a dynamic schedule would reach {:.3f}x\n",
+    console::out("wire: rank {} sent {} B, received {} B\n", q, w.sent[q], w.received[q]);
+  console::out("load balance (env steps): static split {:.3f}x ideal; a dynamic schedule would reach {:.3f}x\n",
              w.static_imbalance, w.dynamic_imbalance_estimate);
 }
 
@@ -28,15 +29,15 @@ class ConsoleReporter : public run::SweepReporter {
  public:
   explicit ConsoleReporter(bool sweep_quiet = false) : sweep_quiet_(sweep_quiet) {}
 
-  void error(const std::string& message) override { fmt::print(stderr, "spsarl train: error: {}\n", message); }
+  void error(const std::string& message) override { console::err("spsarl train: error: {}\n", message); }
 
   void started(const run::RunSession& session, const run::TrainOptions& o) override {
     const run::StartInfo& st = session.start();
-    if (!session.root() || !st.resumed) return;
+    if (!session.root() || !st.resumed || st.already_complete) return;
     if (!o.quiet)
-      fmt::print("spsarl train: resuming {} at iteration {} (log had {} rows, kept {})\n", st.run_name, st.resumed_at,
+      console::out("spsarl train: resuming {} at iteration {} (log had {} rows, kept {})\n", st.run_name, st.resumed_at,
                  st.log_rows_found, st.resumed_at);
-    for (const auto& d : st.forced_changes) fmt::print(stderr, "spsarl train: warning: --force: {}\n", d);
+    for (const auto& d : st.forced_changes) console::err("spsarl train: warning: --force: {}\n", d);
   }
 
   train::TrainerObserver* progress(const run::RunSession& session, const run::TrainOptions& o) override {
@@ -49,41 +50,47 @@ class ConsoleReporter : public run::SweepReporter {
     progress_.reset();
     if (r.wire && !o.quiet) print_wire(*r.wire);
     if (!session.root()) return;
+    if (r.already_complete) {
+      if (!o.quiet)
+        console::out("spsarl train: {} is already complete ({} iterations); nothing to do, nothing changed\n",
+                     session.start().run_name, r.next_iteration);
+      return;
+    }
     const std::string ckpt = session.checkpoint_path().string();
     switch (r.status) {
       case train::RunStatus::kCompleted:
         if (!o.quiet)
-          fmt::print("spsarl train: {} iterations done; log written to {}, checkpoint {}\n", r.next_iteration,
+          console::out("spsarl train: {} iterations done; log written to {}, checkpoint {}\n", r.next_iteration,
                      o.out.string(), ckpt);
         break;
       case train::RunStatus::kDiverged:
-        fmt::print(stderr, "spsarl train: run diverged at {}; θ kept from before it, log in {}\n", r.message,
+        console::err("spsarl train: run diverged at {}; θ kept from before it, log in {}\n", r.message,
                    o.out.string());
         break;
       case train::RunStatus::kStopped:
-        fmt::print(stderr, "spsarl train: interrupted ({}); log in {}; continue with --resume (checkpoint {})\n",
+        console::err("spsarl train: interrupted ({}); log in {}; continue with --resume (checkpoint {})\n",
                    r.message, o.out.string(), ckpt);
         break;
     }
   }
 
-  void sweep_error(const std::string& message) override { fmt::print(stderr, "spsarl sweep: error: {}\n", message); }
+  void sweep_error(const std::string& message) override { console::err("spsarl sweep: error: {}\n", message); }
 
   void planned(std::int64_t i, std::size_t n, const run::SweepRun& r, run::RunPlan plan,
                const std::string& why) override {
     const std::string name = r.out.filename().string();
     switch (plan) {
       case run::RunPlan::kSkip:
-        if (!sweep_quiet_) fmt::print("sweep: run {}/{} {} -> already completed\n", i + 1, n, name);
+        if (!sweep_quiet_) console::out("sweep: run {}/{} {} -> already completed\n", i + 1, n, name);
         break;
       case run::RunPlan::kDiverged:
-        if (!sweep_quiet_) fmt::print("sweep: run {}/{} {} -> diverged earlier (see its log)\n", i + 1, n, name);
+        if (!sweep_quiet_) console::out("sweep: run {}/{} {} -> diverged earlier (see its log)\n", i + 1, n, name);
         break;
       case run::RunPlan::kConflict:
-        fmt::print(stderr, "sweep: run {}/{} {} -> not run: {}\n", i + 1, n, name, why);
+        console::err("sweep: run {}/{} {} -> not run: {}\n", i + 1, n, name, why);
         break;
       case run::RunPlan::kRestart:
-        if (!sweep_quiet_) fmt::print("sweep: run {}/{} {} -> no checkpoint yet, starting it again\n", i + 1, n, name);
+        if (!sweep_quiet_) console::out("sweep: run {}/{} {} -> no checkpoint yet, starting it again\n", i + 1, n, name);
         break;
       default:
         break;
@@ -92,7 +99,7 @@ class ConsoleReporter : public run::SweepReporter {
 
   void trained(std::int64_t i, std::size_t n, const run::SweepRun& r, int rc) override {
     if (!sweep_quiet_)
-      fmt::print("sweep: run {}/{} {} -> {} (exit {})\n", i + 1, n, r.out.filename().string(),
+      console::out("sweep: run {}/{} {} -> {} (exit {})\n", i + 1, n, r.out.filename().string(),
                  rc == run::kExitOk ? "done" : "FAILED", rc);
   }
 

@@ -6,6 +6,13 @@
 #include <system_error>
 #include <variant>
 
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
+#include "file_lock.hpp"
 #include "hdf5_util.hpp"
 #include "spsarl/version.hpp"
 
@@ -112,6 +119,8 @@ Handle open_file(const std::filesystem::path& path, bool writer) {
   }
   hid_t id = H5Fopen(path.c_str(), writer ? H5F_ACC_RDWR : H5F_ACC_RDONLY, fapl.get());
   if (id < 0) {
+    H5Eclear2(H5E_DEFAULT);
+    detail::require_not_open_elsewhere(path);  // a lock held elsewhere, not damage: say so
     if (is_hdf5 < 0) fail(path, "cannot open file");
     fail<RunLogFormatError>(path,
                             "cannot open file: damaged or truncated HDF5 file, or locked by "
@@ -289,6 +298,7 @@ RunLog RunLog::open(const std::filesystem::path& path, const RunInfo& info, Open
   impl->path = path;
   std::error_code ec;
   if (mode == OpenMode::kResume) {
+    detail::require_not_open_elsewhere(path);
     impl->file = open_file(path, /*writer=*/true);
     std::string name = single_run_name(impl->file.get(), path);
     if (name != info.name) {
@@ -301,24 +311,55 @@ RunLog RunLog::open(const std::filesystem::path& path, const RunInfo& info, Open
     return RunLog(std::move(impl));
   }
 
-  if (mode == OpenMode::kCreate && std::filesystem::exists(path, ec)) {
-    throw RunLogExistsError(path, "file exists; pass --overwrite to replace it");
-  }
+  if (mode == OpenMode::kOverwrite) return create_replacing(path, info);
+  if (std::filesystem::exists(path, ec)) throw RunLogExistsError(path, "file exists; pass --overwrite to replace it");
+  return create_new(path, path, info);
+}
+
+// A new log at `create_at`, complete (layout written and flushed) when this returns; its
+// messages name `path`. On failure nothing is left at `create_at`.
+RunLog RunLog::create_new(const std::filesystem::path& path, const std::filesystem::path& create_at,
+                          const RunInfo& info) {
+  auto impl = std::make_unique<detail::RunLogImpl>();
+  impl->path = path;
+  std::error_code ec;
   Handle fapl = file_access(path, /*writer=*/true);
-  // H5F_ACC_EXCL makes kCreate safe against a file appearing after the check above.
-  unsigned flags = mode == OpenMode::kCreate ? H5F_ACC_EXCL : H5F_ACC_TRUNC;
-  hid_t id = H5Fcreate(path.c_str(), flags, H5P_DEFAULT, fapl.get());
+  // H5F_ACC_EXCL: never truncate an existing file, even one that appeared after a check.
+  hid_t id = H5Fcreate(create_at.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl.get());
   if (id < 0) {
-    if (mode == OpenMode::kCreate && std::filesystem::exists(path, ec)) {
+    if (std::filesystem::exists(create_at, ec)) {
       H5Eclear2(H5E_DEFAULT);
       throw RunLogExistsError(path, "file exists; pass --overwrite to replace it");
     }
     fail(path, "cannot create file");
   }
   impl->file = Handle(id);
-  impl->create_layout(info);
-  check(H5Fflush(impl->file.get(), H5F_SCOPE_LOCAL), path, "cannot flush file");
+  try {
+    impl->create_layout(info);
+    check(H5Fflush(impl->file.get(), H5F_SCOPE_LOCAL), path, "cannot flush file");
+  } catch (...) {
+    impl.reset();  // closes the file before it is removed
+    std::filesystem::remove(create_at, ec);
+    throw;
+  }
   return RunLog(std::move(impl));
+}
+
+RunLog RunLog::create_replacing(const std::filesystem::path& path, const RunInfo& info) {
+  const detail::ExclusiveFileLock old(path);  // held until the old file is replaced
+  std::filesystem::path tmp = path;
+  tmp += ".new." + std::to_string(::getpid());
+  std::error_code ec;
+  std::filesystem::remove(tmp, ec);  // a leftover of a killed earlier attempt of this pid
+  RunLog log = create_new(path, tmp, info);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int e = errno;
+    log.impl_.reset();
+    std::filesystem::remove(tmp, ec);
+    throw RunLogError(path, std::string("cannot replace the old log: ") + std::strerror(e));
+  }
+  detail::sync_parent_directory(path);
+  return log;
 }
 
 namespace {

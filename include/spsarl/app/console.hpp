@@ -1,0 +1,36 @@
+// The command's terminal output, best effort: a closed, full or broken stdout/stderr never
+// stops a run or changes its result. A run's outcome is in its log and exit code; what is
+// printed only describes it.
+#pragma once
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <string_view>
+
+namespace spsarl::app::console {
+
+/// Reopens any of the descriptors 0, 1, 2 that is closed onto /dev/null, so that no file the
+/// command opens later (a run log!) can become descriptor 2 and receive its messages.
+void make_standard_fds_safe() noexcept;
+
+/// Writes `text` to `stream` and flushes; errors (EPIPE, ENOSPC, EBADF) are ignored.
+void write(std::FILE* stream, std::string_view text) noexcept;
+
+template <class... Args>
+void out(fmt::format_string<Args...> format, Args&&... args) noexcept {
+  try {
+    write(stdout, fmt::format(format, std::forward<Args>(args)...));
+  } catch (...) {  // formatting can only fail for lack of memory: drop the line
+  }
+}
+
+template <class... Args>
+void err(fmt::format_string<Args...> format, Args&&... args) noexcept {
+  try {
+    write(stderr, fmt::format(format, std::forward<Args>(args)...));
+  } catch (...) {
+  }
+}
+
+}  // namespace spsarl::app::console

@@ -1,0 +1,30 @@
+// Best-effort terminal output and safe standard descriptors.
+#include "spsarl/app/console.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+
+namespace spsarl::app::console {
+
+void make_standard_fds_safe() noexcept {
+  for (int fd = 0; fd <= 2; ++fd) {
+    if (::fcntl(fd, F_GETFD) != -1 || errno != EBADF) continue;
+    // open() returns the lowest free descriptor, which is `fd` here because 0..fd-1 are open.
+    const int got = ::open("/dev/null", fd == 0 ? O_RDONLY : O_WRONLY);
+    if (got >= 0 && got != fd) {
+      (void)::dup2(got, fd);
+      ::close(got);
+    }
+  }
+}
+
+void write(std::FILE* stream, std::string_view text) noexcept {
+  if (stream == nullptr) return;
+  (void)std::fwrite(text.data(), 1, text.size(), stream);
+  (void)std::fflush(stream);
+  std::clearerr(stream);  // a later line may succeed (e.g. the disk has room again)
+}
+
+}  // namespace spsarl::app::console

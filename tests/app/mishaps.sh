@@ -1,0 +1,137 @@
+#!/usr/bin/env bash
+# One mishap case of `spsarl train` (CTest label "mishap"; the list is read from this file's
+# `case` labels by tests.cmake): closed or full standard streams, a log open in another process,
+# termination signals, a resume of a finished run, MPI statistics across resumes. Every case
+# checks the exit code and a message, and that every log it leaves opens in h5py and is
+# consistent (status, rows, checkpoint); a refusal must leave every file byte-identical.
+# usage: mishaps.sh SPSARL MPIEXEC WORKDIR CASE
+set -uo pipefail
+spsarl=$1 mpiexec=$2 work=$3 case=$4
+here=$(cd "$(dirname "$0")" && pwd)
+small=$here/configs/small.toml long=$here/configs/long.toml
+compare=$here/../dist/compare_logs.py
+rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
+# long.toml cut to 300 iterations: a few seconds, long enough to be interrupted mid-run.
+long_full=$long
+sed 's/^iterations = .*/iterations = 300/' "$long" >"$work.long.toml" && long=$work.long.toml
+if [ "$(id -u)" = 0 ]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
+py() { /usr/bin/python3 -c "$@"; }
+fail() { echo "FAIL [$case]: $*"; exit 1; }
+snapshot() { find . -type f -print0 | LC_ALL=C sort -z | xargs -0 -r sha256sum; }
+# status LOG -> "status rows theta_final(0/1)"; fails if h5py cannot open the log.
+status() {
+  py 'import sys, h5py
+f = h5py.File(sys.argv[1], "r"); r = f["runs"][list(f["runs"])[0]]
+print(r.attrs["status"], len(r["iterations/iteration"]), int("theta_final" in r))' "$1" || fail "h5py cannot read $1"
+}
+expect_status() {  # expect_status LOG "STATUS ROWS FINAL"
+  local got; got=$(status "$1"); echo "[$case] $1: $got"
+  [ "$got" = "$2" ] || fail "$1 is '$got', expected '$2'"
+}
+# A stopped run must resume to exactly the uninterrupted run (the checkpoint and the log agree).
+resumes_exactly() {  # resumes_exactly LOG CONFIG
+  "$spsarl" train --config "$2" --resume --out "$1" --quiet || fail "resume of $1 failed"
+  "$spsarl" train --config "$2" --out ref.h5 --quiet || fail "reference run failed"
+  /usr/bin/python3 "$compare" "$1" ref.h5 || fail "resumed $1 differs from an uninterrupted run"
+}
+# stop_with SIGNAL: a long run stopped by SIGNAL ends interrupted (exit 130) and resumes exactly.
+stop_with() {
+  "$spsarl" train --config "$long" --out s.h5 --quiet & local pid=$!
+  for _ in $(seq 100); do [ -f s.h5.ckpt ] && break; sleep 0.1; done
+  kill -"$1" "$pid"; wait "$pid"; local rc=$?
+  [ "$rc" = 130 ] || fail "exit code $rc after SIG$1, expected 130"
+  py 'import sys, h5py; r = h5py.File("s.h5", "r")["runs"]; r = r[list(r)[0]]
+m = r.attrs["status_message"]; print(m); sys.exit(0 if r.attrs["status"] == "interrupted" and sys.argv[1] in m else 1)' \
+    "SIG$1" || fail "status is not 'interrupted ... by SIG$1'"
+  resumes_exactly s.h5 "$long"
+}
+
+case "$case" in
+  closed_stderr)  # the log must never become fd 2 and receive the progress lines
+    "$spsarl" train --config "$small" --set run.iterations=300 --out k.h5 2>&- || fail "exit code $?"
+    expect_status k.h5 "completed 300 1" ;;
+  closed_stdout)
+    "$spsarl" train --config "$small" --set run.iterations=300 --out k.h5 >&- || fail "exit code $?"
+    expect_status k.h5 "completed 300 1" ;;
+  closed_stdin_stdout_stderr)
+    "$spsarl" train --config "$small" --set run.iterations=300 --out k.h5 <&- >&- 2>&- || fail "exit code $?"
+    expect_status k.h5 "completed 300 1" ;;
+  stderr_full)  # progress output is best effort: a full stderr neither aborts nor mislabels the run
+    "$spsarl" train --config "$small" --set run.iterations=300 --out f.h5 2>/dev/full || fail "exit code $?"
+    expect_status f.h5 "completed 300 1" ;;
+  stdout_and_stderr_full)
+    "$spsarl" train --config "$small" --out f.h5 >/dev/full 2>/dev/full || fail "exit code $?"
+    expect_status f.h5 "completed 12 1" ;;
+  overwrite_while_read_elsewhere)  # h5py holds the log: refused, and nothing changes
+    "$spsarl" train --config "$small" --out e.h5 --quiet || fail "fixture"
+    before=$(snapshot)
+    py 'import h5py, subprocess, sys
+f = h5py.File("e.h5", "r")
+r = subprocess.run([sys.argv[1], "train", "--config", sys.argv[2], "--out", "e.h5", "--overwrite", "--quiet"],
+                   capture_output=True, text=True)
+print(r.stderr, end=""); sys.exit(0 if r.returncode == 1 and "open in another process" in r.stderr else 1)' \
+      "$spsarl" "$small" || fail "not refused with 'open in another process'"
+    [ "$before" = "$(snapshot)" ] || fail "files changed" ;;
+  overwrite_while_written_elsewhere)  # a run is writing the log: refused, and that run finishes intact
+    "$spsarl" train --config "$long" --out e.h5 --quiet & pid=$!
+    for _ in $(seq 100); do [ -f e.h5.ckpt ] && break; sleep 0.1; done
+    out=$("$spsarl" train --config "$small" --out e.h5 --overwrite --quiet 2>&1); rc=$?
+    echo "$out"
+    [ "$rc" = 1 ] || fail "exit code $rc, expected 1"
+    grep -qF "open in another process" <<<"$out" || fail "message lacks 'open in another process'"
+    kill -TERM "$pid"; wait "$pid"
+    py 'import h5py; r = h5py.File("e.h5", "r")["runs"]; assert list(r) == ["app_long-alternating-seed11"], list(r)' \
+      || fail "the running run's log was replaced"
+    resumes_exactly e.h5 "$long" ;;
+  overwrite_replaces_only_when_complete)  # the new log replaces the old one whole, or not at all
+    "$spsarl" train --config "$small" --out e.h5 --quiet || fail "fixture"
+    "$spsarl" train --config "$small" --set run.seed=6 --out e.h5 --overwrite --quiet || fail "overwrite failed"
+    expect_status e.h5 "completed 12 1"
+    ls -a | grep -q '\.new\.' && fail "a temporary log was left behind"
+    py 'import h5py; assert list(h5py.File("e.h5", "r")["runs"]) == ["app_small-all-seed6"]' || fail "not replaced" ;;
+  resume_of_completed_run_is_noop)
+    "$spsarl" train --config "$small" --out r.h5 --quiet || fail "fixture"
+    before=$(snapshot)
+    out=$("$spsarl" train --config "$small" --resume --out r.h5 2>&1) || fail "exit code $?"
+    echo "$out"; grep -qF "already complete" <<<"$out" || fail "message lacks 'already complete'"
+    [ "$before" = "$(snapshot)" ] || fail "files changed" ;;
+  signal_hup) stop_with HUP ;;
+  signal_term) stop_with TERM ;;
+  signal_quit) stop_with QUIT ;;
+  signal_usr1) stop_with USR1 ;;
+  signal_xcpu) stop_with XCPU ;;
+  signal_alrm) stop_with ALRM ;;
+  signal_pipe)  # `| head`: the reader went away; the run stops cleanly at its next line (5 s)
+    long=$long_full
+    { "$spsarl" train --config "$long" --out p.h5 2>&1; echo "rc=$?" >rc.txt; } | head -c 20 >/dev/null
+    for _ in $(seq 100); do [ -f rc.txt ] && break; sleep 0.1; done
+    cat rc.txt; grep -q "rc=130" rc.txt || fail "not exit 130"
+    expect_status p.h5 "$(status p.h5 | cut -d' ' -f1-3)"  # readable
+    [ "$(status p.h5 | cut -d' ' -f1)" = interrupted ] || fail "status is not interrupted"
+    resumes_exactly p.h5 "$long" ;;
+  signal_during_setup)  # before anything is written a signal ends the process at once
+    "$spsarl" train --config "$small" --set policy.reservoir_size=3000 --out z.h5 --quiet 2>err.txt & pid=$!
+    sleep 0.2; kill -INT "$pid"; wait "$pid"; rc=$?
+    cat err.txt; [ "$rc" = 130 ] || fail "exit code $rc, expected 130"
+    if [ -f z.h5 ]; then  # set-up had already finished: then it is a clean stop
+      [ "$(status z.h5 | cut -d' ' -f1)" = interrupted ] || fail "status is not interrupted"
+    else
+      grep -qF "before anything was written" err.txt || fail "message lacks 'before anything was written'"
+    fi ;;
+  mpi_statistics_across_resume)  # wire and load figures describe the whole run, not the last segment
+    run=("$mpiexec" --oversubscribe -np 2 "$spsarl" train --config "$long" --set run.iterations=60 --quiet)
+    "${run[@]}" --out m.h5 --set run.iterations=60 & pid=$!
+    for _ in $(seq 100); do [ -f m.h5.ckpt ] && break; sleep 0.1; done
+    kill -USR1 "$pid"; wait "$pid"; echo "first segment: exit $?"
+    "${run[@]}" --out m.h5 --resume || fail "resume failed"
+    "${run[@]}" --out ref.h5 || fail "reference run failed"
+    py 'import h5py, sys
+a = h5py.File("m.h5", "r")["runs"]; a = a[list(a)[0]]; b = h5py.File("ref.h5", "r")["runs"]; b = b[list(b)[0]]
+print({k: (a.attrs[k], b.attrs[k]) for k in ("wire_iterations", "wire_root_bytes_per_iteration")})
+assert a.attrs["wire_iterations"] == b.attrs["wire_iterations"] == 60
+# Totals, not the last segment: within one batch (the segment boundary) of the uninterrupted run.
+assert abs(a.attrs["wire_root_bytes_per_iteration"] - b.attrs["wire_root_bytes_per_iteration"]) < 20
+assert abs(a["wire_bytes_sent_per_rank"][0] - b["wire_bytes_sent_per_rank"][0]) < 1200' || fail "figures not accumulated" ;;
+  *) echo "unknown case $case"; exit 2 ;;
+esac
+echo "[$case] ok"
