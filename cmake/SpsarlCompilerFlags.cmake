@@ -20,3 +20,10 @@ if(SPSARL_SANITIZE)
                                                 -fno-sanitize-recover=undefined)
   target_link_options(spsarl_flags INTERFACE -fsanitize=address,undefined)
 endif()
+# The fuzz build (tests/fuzz) instruments every library for libFuzzer's coverage and checks it
+# with ASan + UBSan; only the fuzz targets themselves link libFuzzer's main (-fsanitize=fuzzer).
+if(SPSARL_FUZZ)
+  target_compile_options(spsarl_flags INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                                                -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(spsarl_flags INTERFACE -fsanitize=address,undefined)
+endif()

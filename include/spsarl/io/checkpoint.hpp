@@ -37,6 +37,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -82,6 +83,10 @@ void save_checkpoint(const std::filesystem::path& path, const Checkpoint& c);
 /// unreadable, is not a checkpoint (wrong magic, random bytes), is truncated or corrupted
 /// (length or checksum mismatch, unparsable payload), or was written by a newer spsarl.
 Checkpoint load_checkpoint(const std::filesystem::path& path);
+
+/// The checks and decoding of load_checkpoint on a checkpoint's bytes already in memory (the
+/// fuzz target's entry point); `path` only names the source in messages.
+Checkpoint parse_checkpoint(std::string_view bytes, const std::filesystem::path& path);
 
 /// `path` + suffix, e.g. sibling(p, ".prev"): the names save_checkpoint uses beside `path`.
 std::filesystem::path checkpoint_sibling(const std::filesystem::path& path, const char* suffix);

@@ -260,6 +260,11 @@ Checkpoint load_checkpoint(const std::filesystem::path& path) {
   if (!in) throw CheckpointError(path, "cannot open for reading: " + errno_text(errno));
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw CheckpointError(path, "read error: " + errno_text(errno));
+  return parse_checkpoint(text, path);
+}
+
+Checkpoint parse_checkpoint(std::string_view file_bytes, const std::filesystem::path& path) {
+  const std::string text(file_bytes);
   if (text.empty()) throw CheckpointError(path, "empty file (truncated checkpoint?)");
 
   std::size_t pos = 0;

@@ -1,0 +1,44 @@
+// libFuzzer target: the TOML config loader with --set overrides (config::parse_config).
+//
+// Input: a config file's text; if a line is exactly `# --set`, every line after it is one
+// --set assignment (the marker is a TOML comment, so a plain config is a valid input). The
+// loader must either return a Config or throw ConfigError; anything else escaping (another
+// exception, a crash, a sanitizer report) is a bug.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "spsarl/config/config.hpp"
+
+namespace {
+constexpr std::string_view kMarker = "\n# --set\n";
+
+void split_input(std::string_view in, std::string& toml, std::vector<std::string>& overrides) {
+  const std::size_t m = in.find(kMarker);
+  toml.assign(in.substr(0, m == std::string_view::npos ? in.size() : m + 1));
+  if (m == std::string_view::npos) return;
+  std::string_view rest = in.substr(m + kMarker.size());
+  while (!rest.empty()) {
+    const std::size_t nl = rest.find('\n');
+    overrides.emplace_back(rest.substr(0, nl));
+    if (nl == std::string_view::npos) break;
+    rest.remove_prefix(nl + 1);
+  }
+}
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  std::string toml;
+  std::vector<std::string> overrides;
+  split_input(std::string_view(reinterpret_cast<const char*>(data), size), toml, overrides);
+  try {
+    const spsarl::config::Config c = spsarl::config::parse_config(toml, "fuzz.toml", overrides);
+    // What train does with a loaded config: resolve, hash, and compare with itself.
+    (void)c.hash();
+    if (!spsarl::config::diff_configs(c, c).empty()) __builtin_trap();
+  } catch (const spsarl::config::ConfigError&) {
+  }
+  return 0;
+}
