@@ -16,6 +16,7 @@
 
 #include "spsarl/env/env.hpp"
 #include "spsarl/env/registry.hpp"
+#include "toml_guard.hpp"
 
 namespace spsarl::config {
 namespace {
@@ -127,11 +128,13 @@ void apply_override(toml::table& root, const std::string& assignment, const std:
   const std::string value = assignment.substr(eq + 1);
   if (section.empty() || key.empty())
     throw ConfigError(fmt::format("--set {}: expected section.key=value", assignment));
-  toml::table parsed;
-  try {
-    parsed = toml::parse("v = " + value);
-  } catch (const toml::parse_error&) {
-    parsed = toml::table{{"v", value}};
+  toml::table parsed{{"v", value}};  // a value that is not TOML is a bare word
+  // Text toml++ cannot take safely (toml_guard.hpp) is not TOML either.
+  if (!detail::non_ascii_outside_strings(value)) {
+    try {
+      parsed = toml::parse("v = " + value);
+    } catch (const toml::parse_error&) {
+    }
   }
   if (!root.contains(section)) root.insert(section, toml::table{});
   toml::node* s = root.get(section);
@@ -279,6 +282,9 @@ std::string fmt_double(double v) { return fmt::format("{}", v); }  // shortest r
 
 Config parse_config(const std::string& text, const std::string& source_name,
                     const std::vector<std::string>& overrides) {
+  if (const auto at = detail::non_ascii_outside_strings(text))
+    throw ConfigError(fmt::format("{}:{}:{}: invalid TOML: a non-ASCII character outside a string or comment",
+                                  source_name, at->line, at->column));
   toml::table root;
   try {
     root = toml::parse(text, source_name);
