@@ -283,7 +283,7 @@ std::string fmt_double(double v) { return fmt::format("{}", v); }  // shortest r
 Config parse_config(const std::string& text, const std::string& source_name,
                     const std::vector<std::string>& overrides) {
   if (const auto at = detail::non_ascii_outside_strings(text))
-    throw ConfigError(fmt::format("{}:{}:{}: invalid TOML: a non-ASCII character outside a string or comment",
+    throw ConfigError(fmt::format("{}:{}:{}: invalid TOML: a non-ASCII character outside a string or comment (or after a backslash)",
                                   source_name, at->line, at->column));
   toml::table root;
   try {

@@ -17,9 +17,11 @@ struct TextPosition {
   std::size_t column = 1;
 };
 
-/// The first non-ASCII byte outside a TOML string or comment, if any. Strings are recognised
-/// as TOML 1.0 spells them (basic, literal, multi-line, escapes); a string left open at the end
-/// of a line (invalid TOML either way) ends there, so the scan resynchronises.
+/// The first non-ASCII byte that toml++ would test for whitespace, if any: one outside a string
+/// or comment, or right after a backslash (or a line-ending backslash's trimmed whitespace) in
+/// a basic string. Strings are recognised as TOML 1.0 spells them (basic, literal, multi-line,
+/// escapes) where a key or value starts; a string left open at the end of a line (invalid TOML
+/// either way) ends there, so the scan resynchronises.
 std::optional<TextPosition> non_ascii_outside_strings(std::string_view text);
 
 }  // namespace spsarl::config::detail

@@ -26,6 +26,11 @@ TEST(TomlGuard, NonAsciiOutsideStringsIsAnErrorWithItsPosition) {
               HasSubstr("cfg.toml:2:19: invalid TOML: a non-ASCII character outside a string or comment"));
   EXPECT_THAT(error_of("[run]\nname = \"a\" \xc3\xa9\n"), HasSubstr("cfg.toml:2:12: invalid TOML: a non-ASCII"));
   EXPECT_THAT(error_of("[r\xc3\xbcn]\n"), HasSubstr("cfg.toml:1:3:"));
+  // A quote inside a bare value does not open a string (the fuzzer's second input).
+  EXPECT_THAT(error_of("#n\ns=5_'p\xef\xbb\xaf"), HasSubstr("cfg.toml:2:7: invalid TOML: a non-ASCII"));
+  // toml++ tests the character after a backslash, and after a line-ending backslash's blanks.
+  EXPECT_THAT(error_of("[run]\nname = \"\\\xc3\xa9\"\n"), HasSubstr("cfg.toml:2:10: invalid TOML: a non-ASCII"));
+  EXPECT_THAT(error_of("[run]\nname = \"\"\"a\\\n  \xc3\xa9\"\"\"\n"), HasSubstr("cfg.toml:3:3: invalid TOML: a non-ASCII"));
 }
 
 // Validation, not the guard, refuses these names (run.name allows only [A-Za-z0-9_.-]).
@@ -39,6 +44,9 @@ TEST(TomlGuard, NonAsciiInStringsAndCommentsIsAccepted) {
   EXPECT_TRUE(guard_passed(error_of("[run]\nname = \"\"\"\nx\xc3\xa9\"\"\"\"\"\nseed = 1 # \xc3\xa9\n")));
   EXPECT_TRUE(guard_passed(error_of("[run]\nname = \'\'\'\xc3\xa9\'\'\'\n")));
   EXPECT_THAT(error_of("[\"r\xc3\xbcn\"]\n"), ::testing::Not(HasSubstr("non-ASCII")));  // a quoted key
+  EXPECT_TRUE(guard_passed(error_of("[run]\nname = [ \"a\", 'b\xc3\xa9' ]\n")) ||
+              error_of("[run]\nname = [ \"a\", 'b\xc3\xa9' ]\n").find("non-ASCII") == std::string::npos);
+  EXPECT_TRUE(guard_passed(error_of("[run]\nname = \"a\\\"\xc3\xa9\"\n")));  // an escaped quote
 }
 
 TEST(TomlGuard, NonAsciiSetValueIsABareWord) {
