@@ -6,13 +6,21 @@
 // checksum, as a hand-edited or maliciously crafted file would. The reader must return a
 // Checkpoint or throw CheckpointError; anything else is a bug.
 #include <cstddef>
+#include <cstdio>
 #include <cstdint>
+#include <cstdlib>
 #include <string>
 #include <string_view>
 
 #include <fmt/format.h>
 
 #include "spsarl/io/checkpoint.hpp"
+
+// SPSARL_FUZZ_VERBOSE=1 prints each refused input's message (to read a regression run).
+static bool verbose() {
+  static const bool v = std::getenv("SPSARL_FUZZ_VERBOSE") != nullptr;
+  return v;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view in(reinterpret_cast<const char*>(data), size);
@@ -27,7 +35,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const spsarl::io::Checkpoint c = spsarl::io::parse_checkpoint(file, "fuzz.ckpt");
     (void)c;
-  } catch (const spsarl::io::CheckpointError&) {
+  } catch (const spsarl::io::CheckpointError& e) {
+    if (verbose()) std::fprintf(stderr, "%s\n", e.what());
   }
   return 0;
 }

@@ -5,7 +5,9 @@
 // loader must either return a Config or throw ConfigError; anything else escaping (another
 // exception, a crash, a sanitizer report) is a bug.
 #include <cstddef>
+#include <cstdio>
 #include <cstdint>
+#include <cstdlib>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -29,6 +31,12 @@ void split_input(std::string_view in, std::string& toml, std::vector<std::string
 }
 }  // namespace
 
+// SPSARL_FUZZ_VERBOSE=1 prints each refused input's message (to read a regression run).
+static bool verbose() {
+  static const bool v = std::getenv("SPSARL_FUZZ_VERBOSE") != nullptr;
+  return v;
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::string toml;
   std::vector<std::string> overrides;
@@ -38,7 +46,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     // What train does with a loaded config: resolve, hash, and compare with itself.
     (void)c.hash();
     if (!spsarl::config::diff_configs(c, c).empty()) __builtin_trap();
-  } catch (const spsarl::config::ConfigError&) {
+  } catch (const spsarl::config::ConfigError& e) {
+    if (verbose()) std::fprintf(stderr, "%s\n", e.what());
   }
   return 0;
 }

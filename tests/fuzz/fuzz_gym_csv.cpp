@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cstddef>
+#include <cstdio>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -62,6 +63,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (m != std::string_view::npos) write(dir / "episodes.csv", in.substr(m + kIndexMarker.size()));
 
   const spsarl::env::reference::DirectoryReport report = spsarl::env::reference::check_directory(dir);
-  (void)report.ok();
+  if (std::getenv("SPSARL_FUZZ_VERBOSE") != nullptr) {
+    for (const std::string& e : report.errors) std::fprintf(stderr, "%s\n", e.c_str());
+    for (const auto& f : report.files)
+      std::fprintf(stderr, "%s: %s, %d episodes, %ld mismatches\n", f.file.c_str(), f.env_id.c_str(), f.episodes,
+                   f.mismatch_count);
+  }
   return 0;
 }

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cstddef>
+#include <cstdio>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -28,6 +29,12 @@ const fs::path& log_path() {
   return path;
 }
 }  // namespace
+
+// SPSARL_FUZZ_VERBOSE=1 prints each refused input's message (to read a regression run).
+static bool verbose() {
+  static const bool v = std::getenv("SPSARL_FUZZ_VERBOSE") != nullptr;
+  return v;
+}
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   // A previous crashed run may leave no lock behind, but an flock on tmpfs is pointless anyway.
@@ -50,7 +57,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     log.truncate(log.rows() / 2);
     log.set_status("running", "resumed by the fuzzer", log.rows());
     log.close();
-  } catch (const spsarl::io::RunLogError&) {
+  } catch (const spsarl::io::RunLogError& e) {
+    if (verbose()) std::fprintf(stderr, "%s\n", e.what());
   }
   return 0;
 }

@@ -29,21 +29,35 @@ namespace {
 
 constexpr std::string_view kMagic = "spsarl-checkpoint";
 
-// Upper bound on any element count read from a payload: the payload's length. A count that a
-// checksum-valid but hand-edited file could hold must never drive a huge allocation.
+// Upper bound on any element count or string length read from a payload: the bytes left in
+// it. A length that a checksum-valid but hand-edited file could hold must never drive a huge
+// allocation.
 struct Reader {
   boost::archive::text_iarchive& ar;
-  std::size_t limit;
+  std::istream& is;  // the archive's stream
+  std::size_t size;  // of the payload
 
+  std::uint64_t left() {
+    const auto at = static_cast<std::streamoff>(is.tellg());
+    return at < 0 || static_cast<std::uint64_t>(at) > size ? 0 : size - static_cast<std::uint64_t>(at);
+  }
   std::uint64_t count() {
     std::uint64_t n = 0;
     ar >> n;
-    if (n > limit) throw std::runtime_error(fmt::format("element count {} exceeds the payload size", n));
+    if (n > left()) throw std::runtime_error(fmt::format("element count {} exceeds the payload size", n));
     return n;
   }
+  // Boost's string loader resizes the string to the length it reads before reading a byte, so
+  // a corrupted length would allocate up to 2^64 bytes: strings are read here instead, in
+  // Boost's layout (length, one space, the bytes), with the length checked first.
   std::string string() {
-    std::string s;
-    ar >> s;
+    std::uint64_t n = 0;
+    ar >> n;
+    if (n > left()) throw std::runtime_error(fmt::format("string length {} exceeds the payload size", n));
+    is.get();  // the separating space
+    std::string s(n, '\0');
+    is.read(s.data(), static_cast<std::streamsize>(n));
+    if (static_cast<std::uint64_t>(is.gcount()) != n) throw std::runtime_error("string runs past the payload");
     return s;
   }
   Eigen::VectorXd vector() {
@@ -102,10 +116,16 @@ std::string encode_payload(const Checkpoint& c) {
   return os.str();
 }
 
+// What a Boost text archive starts with: its signature, as a length-prefixed string.
+constexpr std::string_view kArchiveSignature = "22 serialization::archive ";
+
 Checkpoint decode_payload(const std::string& payload) {
+  // Boost's archive constructor reads that string with its unchecked loader (see Reader), so
+  // anything else must be refused before an archive is made.
+  if (!payload.starts_with(kArchiveSignature)) throw std::runtime_error("not a Boost text archive (no signature)");
   std::istringstream is(payload);
   boost::archive::text_iarchive ar(is);
-  Reader r{ar, payload.size()};
+  Reader r{ar, is, payload.size()};
   Checkpoint c;
   ar >> c.format_version;
   c.spsarl_version = r.string();
