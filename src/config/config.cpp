@@ -130,9 +130,9 @@ void apply_override(toml::table& root, const std::string& assignment, const std:
     throw ConfigError(fmt::format("--set {}: expected section.key=value", assignment));
   toml::table parsed{{"v", value}};  // a value that is not TOML is a bare word
   // Text toml++ cannot take safely (toml_guard.hpp) is not TOML either.
-  if (!detail::non_ascii_outside_strings(value)) {
+  if (const std::string text = "v = " + value; !detail::non_ascii_outside_strings(text)) {
     try {
-      parsed = toml::parse("v = " + value);
+      parsed = toml::parse(text);
     } catch (const toml::parse_error&) {
     }
   }

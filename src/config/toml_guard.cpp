@@ -1,6 +1,8 @@
 // The pre-parse check of config text (see toml_guard.hpp).
 #include "toml_guard.hpp"
 
+#include <vector>
+
 namespace spsarl::config::detail {
 namespace {
 
@@ -26,7 +28,10 @@ class Scan {
       if (c == '\n') {
         // Comments end here; so do single-line strings (unterminated: toml++ reports it).
         if (span_ == Span::kComment || span_ == Span::kBasic || span_ == Span::kLiteral) span_ = Span::kBare;
-        token_start_ = true;
+        in_token_ = false;
+        // A new line starts a key, unless an array or inline table is still open.
+        if (nesting_.empty()) value_next_ = false;
+        else if (nesting_.back() == '[') value_next_ = true;
         continue;
       }
       if (span_ == Span::kBare) {
@@ -56,18 +61,51 @@ class Scan {
     return p;
   }
 
-  // Outside strings. A quote opens a string only where a key or value starts: toml++ scans a
-  // bare value up to its end with is_whitespace(), so `5_'é` is all one (bad) bare token.
+  // Outside strings and comments. toml++ looks ahead over a bare value (a number, a bool, a
+  // date) up to a value terminator with is_whitespace(), across '=' and quotes: in `5_='é'`
+  // the quote opens no string. So quotes open strings only between tokens, and a bare token
+  // ends where toml++ ends it: a value at whitespace , ] } #, a key at any non-key character.
   void bare(char c) {
-    if (c == '#') {
-      span_ = Span::kComment;
-    } else if ((c == '"' || c == '\'') && token_start_) {
-      const bool multi = quote_run(t_, i_, c) >= 3;
-      span_ = c == '"' ? (multi ? Span::kMultiBasic : Span::kBasic) : (multi ? Span::kMultiLiteral : Span::kLiteral);
-      if (multi) advance(2);
-    } else if (c != ' ' && c != '\t' && c != '\r') {
-      token_start_ = c == '=' || c == '[' || c == '{' || c == ',' || c == '.';
+    if (in_token_) {
+      const bool ends = token_is_value_ ? (c == ' ' || c == '\t' || c == '\r' || c == ',' || c == ']' || c == '}' ||
+                                           c == '#')
+                                        : !key_char(c);
+      if (!ends) return;
+      in_token_ = false;
     }
+    const char top = nesting_.empty() ? '\0' : nesting_.back();
+    switch (c) {
+      case ' ': case '\t': case '\r': break;
+      case '#': span_ = Span::kComment; break;
+      case '"': case '\'': {
+        const bool multi = quote_run(t_, i_, c) >= 3;
+        span_ = c == '"' ? (multi ? Span::kMultiBasic : Span::kBasic) : (multi ? Span::kMultiLiteral : Span::kLiteral);
+        if (multi) advance(2);
+        break;
+      }
+      case '=': value_next_ = true; break;
+      case '[':  // an array where a value is due; else a table header of keys
+        if (value_next_) nesting_.push_back('[');
+        break;
+      case '{':
+        if (value_next_) nesting_.push_back('{');
+        value_next_ = false;
+        break;
+      case ',': value_next_ = top == '['; break;
+      case ']': case '}':
+        if (!nesting_.empty() && top == (c == ']' ? '[' : '{')) nesting_.pop_back();
+        value_next_ = false;
+        break;
+      case '.': break;
+      default:  // a bare key or value starts
+        in_token_ = true;
+        token_is_value_ = value_next_;
+        value_next_ = false;
+    }
+  }
+
+  static bool key_char(char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
   }
 
   // Inside a string; true if toml++ would test a non-ASCII character here for whitespace.
@@ -117,13 +155,16 @@ class Scan {
 
   void close() {
     span_ = Span::kBare;
-    token_start_ = false;
+    value_next_ = false;
   }
 
   std::string_view t_;
   std::size_t i_ = 0;
   Span span_ = Span::kBare;
-  bool token_start_ = true;  // at the start of a line, or after = [ { , .
+  std::vector<char> nesting_;  // the open arrays '[' and inline tables '{' of values
+  bool value_next_ = false;    // the next token is a value (after '=', or in an array)
+  bool in_token_ = false;      // inside a bare key or value
+  bool token_is_value_ = false;
 };
 
 }  // namespace

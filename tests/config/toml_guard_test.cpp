@@ -28,6 +28,10 @@ TEST(TomlGuard, NonAsciiOutsideStringsIsAnErrorWithItsPosition) {
   EXPECT_THAT(error_of("[r\xc3\xbcn]\n"), HasSubstr("cfg.toml:1:3:"));
   // A quote inside a bare value does not open a string (the fuzzer's second input).
   EXPECT_THAT(error_of("#n\ns=5_'p\xef\xbb\xaf"), HasSubstr("cfg.toml:2:7: invalid TOML: a non-ASCII"));
+  // NUL and '=' inside a value (the fuzzer's third input).
+  EXPECT_THAT(error_of(std::string("s=5_\0\0Ms='5_\xef\xbb\xaf'\n", 15)), HasSubstr("cfg.toml:1:13: invalid TOML: a non-ASCII"));
+  EXPECT_THAT(error_of("s=5_='\xc3\xa9'\n"), HasSubstr("cfg.toml:1:7: invalid TOML: a non-ASCII"));
+  EXPECT_THAT(error_of("s='a'\xc3\xa9\n"), HasSubstr("cfg.toml:1:6: invalid TOML: a non-ASCII"));
   // toml++ tests the character after a backslash, and after a line-ending backslash's blanks.
   EXPECT_THAT(error_of("[run]\nname = \"\\\xc3\xa9\"\n"), HasSubstr("cfg.toml:2:10: invalid TOML: a non-ASCII"));
   EXPECT_THAT(error_of("[run]\nname = \"\"\"a\\\n  \xc3\xa9\"\"\"\n"), HasSubstr("cfg.toml:3:3: invalid TOML: a non-ASCII"));
@@ -47,12 +51,16 @@ TEST(TomlGuard, NonAsciiInStringsAndCommentsIsAccepted) {
   EXPECT_TRUE(guard_passed(error_of("[run]\nname = [ \"a\", 'b\xc3\xa9' ]\n")) ||
               error_of("[run]\nname = [ \"a\", 'b\xc3\xa9' ]\n").find("non-ASCII") == std::string::npos);
   EXPECT_TRUE(guard_passed(error_of("[run]\nname = \"a\\\"\xc3\xa9\"\n")));  // an escaped quote
+  EXPECT_TRUE(guard_passed(error_of("[run]\nname='\xc3\xa9'\n")));                 // no blanks around =
+  EXPECT_THAT(error_of("[spsa]\nl = { output = 1e-3,\n all='\xc3\xa9' }\n"), ::testing::Not(HasSubstr("non-ASCII")));
+  EXPECT_THAT(error_of("[run]\nname = [\n 1,\n '\xc3\xa9' ]\n"), ::testing::Not(HasSubstr("non-ASCII")));
 }
 
 TEST(TomlGuard, NonAsciiSetValueIsABareWord) {
   EXPECT_THAT(error_of("", {"run.name=caf\xc3\xa9"}), HasSubstr("run.name"));
   EXPECT_THAT(error_of("", {"run.name=caf\xc3\xa9"}), ::testing::Not(HasSubstr("non-ASCII")));
   EXPECT_THAT(error_of("", {"run.name=\"\xc3\xa9\""}), ::testing::Not(HasSubstr("non-ASCII")));
+  EXPECT_THAT(error_of("", {"run.name=5_='\xc3\xa9'"}), HasSubstr("run.name"));  // a bare word, no UB
 }
 
 }  // namespace
