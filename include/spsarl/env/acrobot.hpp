@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 #include <string_view>
 
@@ -110,10 +111,19 @@ class Acrobot final : public detail::DiscreteControlEnv<Acrobot, 4, 6, 3> {
   }
 
   /// wrap(x, -π, π) of acrobot.py: a loop, not fmod, so multiple wraps round as in Python.
+  /// Python's loop never ends for ±inf or for |x| so large that x - 2π == x, and takes |x|/2π
+  /// rounds before that. A step moves an angle by at most dt·9π, so only set_state with a
+  /// hand-made state (a corrupt `spsarl gym-check` CSV: found by tests/fuzz/fuzz_gym_csv) gets
+  /// more than kMaxWrapTurns turns out; such an angle is reduced with fmod (exact) first, and an
+  /// infinite one becomes NaN, so the loop never runs long.
   static double wrap(double x) noexcept {
     constexpr double m = -std::numbers::pi;
     constexpr double big_m = std::numbers::pi;
     constexpr double diff = big_m - m;
+    constexpr double kMaxWrapTurns = 1e3;
+    if (std::fabs(x) > kMaxWrapTurns * diff) {
+      x = std::isinf(x) ? std::numeric_limits<double>::quiet_NaN() : std::fmod(x, diff);
+    }
     while (x > big_m) x = x - diff;
     while (x < m) x = x + diff;
     return x;
