@@ -1,18 +1,51 @@
 #!/usr/bin/env bash
 # Runs one libFuzzer target for CTest (tests/fuzz/CMakeLists.txt). Exits non-zero if the target
 # crashes, leaks, times out on an input, runs out of memory or reports a sanitizer error.
-#   run_fuzzer.sh regressions TARGET CORPUS WORK 0  every corpus file once (seeds + fixed crashes)
-#   run_fuzzer.sh fuzz TARGET CORPUS WORK SECONDS   fuzz a copy of CORPUS in WORK for SECONDS
+#   run_fuzzer.sh regressions TARGET CORPUS WORK 0 [LIB]  every corpus file once (seeds + fixed crashes)
+#   run_fuzzer.sh fuzz TARGET CORPUS WORK SECONDS [LIB]   fuzz a copy of CORPUS in WORK for SECONDS
+#   run_fuzzer.sh known TARGET DIR WORK 0 LIB             every file of DIR must crash inside LIB (or pass)
+# LIB (e.g. libhdf5): a library whose own crashes on corrupt input we cannot fix. In fuzz mode the
+# target then runs with -fork=1 and ignores crashes, and every crash, timeout or OOM it saved is
+# replayed: the test fails unless its innermost frame outside the sanitizer runtime is in LIB.
 set -euo pipefail
-mode=$1 target=$2 corpus=$3 work=$4 seconds=$5
+mode=$1 target=$2 corpus=$3 work=$4 seconds=$5 lib=${6:-}
 [ -d "$corpus" ] || { echo "run_fuzzer.sh: no corpus $corpus" >&2; exit 1; }
 mkdir -p "$work"
-# Limits shared by both modes: one input may take 10 s and allocate 512 MB, the process 2 GB.
+# Limits shared by all modes: one input may take 10 s and allocate 512 MB, the process 2 GB.
 limits=(-timeout=10 -malloc_limit_mb=512 -rss_limit_mb=2048)
 # A dictionary beside the target's source (tests/fuzz/<target>.dict) feeds it the format's tokens.
 dict="$(cd "$(dirname "$0")" && pwd)/$(basename "$target").dict"
 [ -f "$dict" ] && limits+=(-dict="$dict")
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+
+# The innermost stack frame of a failing input that is not the sanitizer runtime, libFuzzer,
+# libc or the allocator: where the bug is.
+culprit() {
+  { "$target" "${limits[@]}" "$1" 2>&1 || true; } | grep -E '^ +#[0-9]+ ' |
+    grep -vE '__interceptor_|__sanitizer|__asan|__ubsan|__lsan|fuzzer::|libc\.so|libstdc\+\+|operator new|in (malloc|calloc|realloc|free) ' |
+    head -1
+}
+
+# Replays saved failing inputs; fails on any whose culprit is not in $lib.
+triage() {
+  local bad=0 n=0 f where
+  for f in "$@"; do
+    [ -f "$f" ] || continue
+    n=$((n + 1))
+    where=$(culprit "$f")
+    if [ -n "$lib" ] && [[ $where == *"$lib"* ]]; then
+      echo "known $lib defect: $(basename "$f"): $where"
+    elif [ -z "$where" ]; then
+      echo "no failure on replay (passes now): $(basename "$f")"
+    else
+      echo "FAIL: $(basename "$f") fails in our code: $where" >&2
+      bad=1
+    fi
+  done
+  echo "triaged $n inputs"
+  return $bad
+}
+
 case $mode in
   regressions)
     mapfile -t files < <(find "$corpus" -type f | sort)
@@ -25,8 +58,19 @@ case $mode in
     rm -rf "$work/corpus" "$work/artifacts"
     mkdir -p "$work/corpus" "$work/artifacts"
     find "$corpus" -type f -exec cp {} "$work/corpus/" \;
-    exec "$target" "${limits[@]}" -max_total_time="$seconds" -print_final_stats=1 \
-      -artifact_prefix="$work/artifacts/" "$work/corpus"
+    cd "$work"
+    if [ -z "$lib" ]; then
+      exec "$target" "${limits[@]}" -max_total_time="$seconds" -print_final_stats=1 \
+        -artifact_prefix="$work/artifacts/" "$work/corpus"
+    fi
+    "$target" "${limits[@]}" -max_total_time="$seconds" -print_final_stats=1 -fork=1 -ignore_crashes=1 \
+      -ignore_timeouts=1 -ignore_ooms=1 -artifact_prefix="$work/artifacts/" "$work/corpus"
+    triage "$work"/artifacts/*
+    ;;
+  known)
+    [ -n "$lib" ] || { echo "run_fuzzer.sh: known needs LIB" >&2; exit 2; }
+    cd "$work"
+    triage "$corpus"/*
     ;;
   *) echo "run_fuzzer.sh: unknown mode $mode" >&2; exit 2 ;;
 esac
