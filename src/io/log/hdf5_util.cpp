@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <mutex>
+#include <string>
 
 namespace spsarl::io::detail {
 
@@ -295,6 +296,20 @@ std::size_t dataset_length(hid_t dataset, const std::string& name,
   hsize_t dims[1] = {0};
   check(H5Sget_simple_extent_dims(space.get(), dims, nullptr), path,
         "cannot read shape of '" + name + "'");
+  // Every reader allocates the length it is told, and a damaged or hand-made file can claim
+  // 2^64 elements (a chunked dataset extended without writing is even valid HDF5). The run
+  // log's datasets are unfiltered and written as they grow, so a real one stores at least
+  // length x element size bytes: refuse a longer claim before anything is allocated.
+  if (dims[0] > 0) {
+    Handle type = checked(H5Dget_type(dataset), path, "cannot read type of '" + name + "'");
+    const std::size_t element = H5Tget_size(type.get());
+    const hsize_t stored = H5Dget_storage_size(dataset);
+    if (element == 0 || dims[0] > stored / element) {
+      throw RunLogFormatError(path, "dataset '" + name + "' claims " + std::to_string(dims[0]) +
+                                        " elements but stores " + std::to_string(stored) +
+                                        " bytes (damaged file?)");
+    }
+  }
   return static_cast<std::size_t>(dims[0]);
 }
 
