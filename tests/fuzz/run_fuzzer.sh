@@ -18,10 +18,19 @@ dict="$(cd "$(dirname "$0")" && pwd)/$(basename "$target").dict"
 [ -f "$dict" ] && limits+=(-dict="$dict")
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 
-# The innermost stack frame of a failing input that is not the sanitizer runtime, libFuzzer,
-# libc or the allocator: where the bug is.
+# Where the bug of a failing input is: for a bad access to a heap block, the code that allocated
+# the block; to a stack buffer, the function that owns it (so our buffer overflowed by a libhdf5
+# call counts as ours); otherwise the innermost frame. Frames of the sanitizer runtime,
+# libFuzzer, libc, libstdc++ and the allocator are skipped.
 culprit() {
-  { "$target" "${limits[@]}" "$1" 2>&1 || true; } | grep -E '^ +#[0-9]+ ' |
+  local out
+  out=$({ "$target" "${limits[@]}" "$1" 2>&1 || true; })
+  if grep -q 'is located in stack of thread' <<<"$out"; then
+    out=$(sed -n '/is located in stack of thread/,$p' <<<"$out")
+  elif grep -q 'allocated by thread' <<<"$out"; then
+    out=$(sed -n '/allocated by thread/,$p' <<<"$out")
+  fi
+  grep -E '^ +#[0-9]+ ' <<<"$out" |
     grep -vE '__interceptor_|__sanitizer|__asan|__ubsan|__lsan|fuzzer::|libc\.so|libstdc\+\+|operator new|in (malloc|calloc|realloc|free) ' |
     head -1
 }

@@ -116,8 +116,17 @@ Handle open_attribute(hid_t obj, const std::string& name, const std::filesystem:
   if (!has_attribute(obj, name, path)) {
     throw RunLogFormatError(path, "attribute '" + name + "' is missing");
   }
-  return checked(H5Aopen(obj, name.c_str(), H5P_DEFAULT), path,
-                 "cannot open attribute '" + name + "'");
+  Handle attr = checked(H5Aopen(obj, name.c_str(), H5P_DEFAULT), path,
+                        "cannot open attribute '" + name + "'");
+  // H5Aread writes every element of the attribute: reading an array attribute of a hand-made
+  // or damaged file into one value would overflow it (found by tests/fuzz/fuzz_run_log).
+  Handle space = checked(H5Aget_space(attr.get()), path, "cannot read shape of attribute '" + name + "'");
+  const hssize_t n = H5Sget_simple_extent_npoints(space.get());
+  if (n != 1) {
+    throw RunLogFormatError(path, "attribute '" + name + "' holds " + std::to_string(n) +
+                                      " values, not one");
+  }
+  return attr;
 }
 
 template <class T>
@@ -175,8 +184,14 @@ std::string read_string_attribute(hid_t obj, const std::string& name,
     H5free_memory(ptr);
     return out;
   }
-  // Fixed-length strings (files written by other tools, e.g. h5py with numpy bytes).
+  // Fixed-length strings (files written by other tools, e.g. h5py with numpy bytes). The type's
+  // size must be stored in the file before it is allocated (a damaged type can claim 4 GB).
   std::size_t size = H5Tget_size(ft.get());
+  if (size == 0 || size > H5Aget_storage_size(attr.get())) {
+    throw RunLogFormatError(path, "attribute '" + name + "' is a " + std::to_string(size) +
+                                      "-byte string with " +
+                                      std::to_string(H5Aget_storage_size(attr.get())) + " bytes stored");
+  }
   std::string out(size, '\0');
   Handle mt = checked(H5Tcopy(H5T_C_S1), path, "cannot create string type");
   check(H5Tset_size(mt.get(), size), path, "cannot create string type");
