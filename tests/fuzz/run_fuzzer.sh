@@ -30,8 +30,8 @@ culprit() {
   elif grep -q 'allocated by thread' <<<"$out"; then
     out=$(sed -n '/allocated by thread/,$p' <<<"$out")
   fi
-  grep -E '^ +#[0-9]+ ' <<<"$out" |
-    grep -vE '__interceptor_|__sanitizer|__asan|__ubsan|__lsan|fuzzer::|libc\.so|libstdc\+\+|operator new|in (malloc|calloc|realloc|free) ' |
+  { grep -E '^ +#[0-9]+ ' <<<"$out" || true; } |
+    { grep -vE '__interceptor_|__sanitizer|__asan|__ubsan|__lsan|fuzzer::|libc\.so|libstdc\+\+|operator new|in (malloc|calloc|realloc|free) ' || true; } |
     head -1
 }
 
