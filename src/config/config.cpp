@@ -12,6 +12,7 @@
 
 #include "keys.hpp"
 #include "spsarl/core/hash.hpp"
+#include "toml_guard.hpp"
 #include "toml_value.hpp"
 
 namespace spsarl::config {
@@ -66,11 +67,13 @@ void apply_override(toml::table& root, const std::string& assignment, const std:
   const std::string value = assignment.substr(eq + 1);
   if (section.empty() || key.empty())
     throw ConfigError(fmt::format("--set {}: expected section.key=value", assignment));
-  toml::table parsed;
-  try {
-    parsed = toml::parse("v = " + value);
-  } catch (const toml::parse_error&) {
-    parsed = toml::table{{"v", value}};
+  toml::table parsed{{"v", value}};  // a value that is not TOML is a bare word
+  // Text toml++ cannot take safely (toml_guard.hpp) is not TOML either.
+  if (const std::string text = "v = " + value; !detail::non_ascii_outside_strings(text)) {
+    try {
+      parsed = toml::parse(text);
+    } catch (const toml::parse_error&) {
+    }
   }
   if (!root.contains(section)) root.insert(section, toml::table{});
   toml::node* s = root.get(section);
@@ -110,6 +113,9 @@ const toml::node* find(const toml::table& root, const Key& k) {
 
 Config parse_config(const std::string& text, const std::string& source_name,
                     const std::vector<std::string>& overrides) {
+  if (const auto at = detail::non_ascii_outside_strings(text))
+    throw ConfigError(fmt::format("{}:{}:{}: invalid TOML: a non-ASCII character outside a string or comment (or after a backslash)",
+                                  source_name, at->line, at->column));
   toml::table root;
   try {
     root = toml::parse(text, source_name);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <mutex>
+#include <string>
 
 namespace spsarl::io::detail {
 
@@ -115,8 +116,17 @@ Handle open_attribute(hid_t obj, const std::string& name, const std::filesystem:
   if (!has_attribute(obj, name, path)) {
     throw RunLogFormatError(path, "attribute '" + name + "' is missing");
   }
-  return checked(H5Aopen(obj, name.c_str(), H5P_DEFAULT), path,
-                 "cannot open attribute '" + name + "'");
+  Handle attr = checked(H5Aopen(obj, name.c_str(), H5P_DEFAULT), path,
+                        "cannot open attribute '" + name + "'");
+  // H5Aread writes every element of the attribute: reading an array attribute of a hand-made
+  // or damaged file into one value would overflow it (found by tests/fuzz/fuzz_run_log).
+  Handle space = checked(H5Aget_space(attr.get()), path, "cannot read shape of attribute '" + name + "'");
+  const hssize_t n = H5Sget_simple_extent_npoints(space.get());
+  if (n != 1) {
+    throw RunLogFormatError(path, "attribute '" + name + "' holds " + std::to_string(n) +
+                                      " values, not one");
+  }
+  return attr;
 }
 
 template <class T>
@@ -174,8 +184,14 @@ std::string read_string_attribute(hid_t obj, const std::string& name,
     H5free_memory(ptr);
     return out;
   }
-  // Fixed-length strings (files written by other tools, e.g. h5py with numpy bytes).
+  // Fixed-length strings (files written by other tools, e.g. h5py with numpy bytes). The type's
+  // size must be stored in the file before it is allocated (a damaged type can claim 4 GB).
   std::size_t size = H5Tget_size(ft.get());
+  if (size == 0 || size > H5Aget_storage_size(attr.get())) {
+    throw RunLogFormatError(path, "attribute '" + name + "' is a " + std::to_string(size) +
+                                      "-byte string with " +
+                                      std::to_string(H5Aget_storage_size(attr.get())) + " bytes stored");
+  }
   std::string out(size, '\0');
   Handle mt = checked(H5Tcopy(H5T_C_S1), path, "cannot create string type");
   check(H5Tset_size(mt.get(), size), path, "cannot create string type");
@@ -295,6 +311,20 @@ std::size_t dataset_length(hid_t dataset, const std::string& name,
   hsize_t dims[1] = {0};
   check(H5Sget_simple_extent_dims(space.get(), dims, nullptr), path,
         "cannot read shape of '" + name + "'");
+  // Every reader allocates the length it is told, and a damaged or hand-made file can claim
+  // 2^64 elements (a chunked dataset extended without writing is even valid HDF5). The run
+  // log's datasets are unfiltered and written as they grow, so a real one stores at least
+  // length x element size bytes: refuse a longer claim before anything is allocated.
+  if (dims[0] > 0) {
+    Handle type = checked(H5Dget_type(dataset), path, "cannot read type of '" + name + "'");
+    const std::size_t element = H5Tget_size(type.get());
+    const hsize_t stored = H5Dget_storage_size(dataset);
+    if (element == 0 || dims[0] > stored / element) {
+      throw RunLogFormatError(path, "dataset '" + name + "' claims " + std::to_string(dims[0]) +
+                                        " elements but stores " + std::to_string(stored) +
+                                        " bytes (damaged file?)");
+    }
+  }
   return static_cast<std::size_t>(dims[0]);
 }
 
