@@ -54,5 +54,5 @@ endfunction()
 
 spsarl_add_fuzzer(fuzz_config LIBS spsarl_fuzz_config)
 spsarl_add_fuzzer(fuzz_checkpoint LIBS spsarl::checkpoint fmt::fmt)
-spsarl_add_fuzzer(fuzz_gym_csv LIBS spsarl::core)
+spsarl_add_fuzzer(fuzz_gym_csv LIBS spsarl::check)
 spsarl_add_fuzzer(fuzz_run_log UNFIXABLE_IN libhdf5 LIBS spsarl::runlog)

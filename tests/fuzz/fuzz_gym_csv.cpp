@@ -1,4 +1,4 @@
-// libFuzzer target: the gym-reference CSV reader and replayer (env::reference::check_directory,
+// libFuzzer target: the gym-reference CSV reader and replayer (check::check_directory,
 // i.e. `spsarl gym-check DIR`).
 //
 // Input: the first line is the trajectory file's name (it selects the environment: acrobot.csv,
@@ -17,7 +17,7 @@
 #include <string>
 #include <string_view>
 
-#include "spsarl/env/reference_check.hpp"
+#include "spsarl/check/reference_check.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -62,7 +62,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   write(dir / name, in.substr(0, m == std::string_view::npos ? in.size() : m + 1));
   if (m != std::string_view::npos) write(dir / "episodes.csv", in.substr(m + kIndexMarker.size()));
 
-  const spsarl::env::reference::DirectoryReport report = spsarl::env::reference::check_directory(dir);
+  const spsarl::check::DirectoryReport report = spsarl::check::check_directory(dir);
   if (std::getenv("SPSARL_FUZZ_VERBOSE") != nullptr) {
     for (const std::string& e : report.errors) std::fprintf(stderr, "%s\n", e.c_str());
     for (const auto& f : report.files)
