@@ -30,6 +30,17 @@ endif()
 add_library(spsarl_random123 INTERFACE)
 target_include_directories(spsarl_random123 SYSTEM INTERFACE ${SPSARL_RANDOM123_INCLUDE_DIR})
 
+# Spectra (the iterative eigensolver of large reservoirs) is header-only on top of Eigen and
+# ships no CMake package on Debian 12.
+find_path(SPSARL_SPECTRA_INCLUDE_DIR Spectra/GenEigsSolver.h)
+if(NOT SPSARL_SPECTRA_INCLUDE_DIR)
+  message(FATAL_ERROR
+    "spsarl: Spectra (Spectra/GenEigsSolver.h) not found. On Debian 12 install it with:\n"
+    "  apt-get install -y libspectra-dev")
+endif()
+add_library(spsarl_spectra INTERFACE)
+target_include_directories(spsarl_spectra SYSTEM INTERFACE ${SPSARL_SPECTRA_INCLUDE_DIR})
+
 if(SPSARL_BUILD_TESTS)
   spsarl_require(GTest "libgtest-dev libgmock-dev")
 endif()

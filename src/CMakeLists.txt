@@ -33,7 +33,7 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in
                ${PROJECT_BINARY_DIR}/generated/spsarl/version.hpp @ONLY)
 
 spsarl_add_library(core DIRS core rng env policy optim
-  PUBLIC Eigen3::Eigen spsarl_random123)
+  PUBLIC Eigen3::Eigen spsarl_random123 PRIVATE spsarl_spectra)
 target_include_directories(spsarl_core PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
 # GCC 12 at -O2 drops float32 rounding of adjacent (double)(float) stores in its SLP vectorizer
 # (measured with the Gymnasium reference data, see ../tests/data/README.md); the environments

@@ -4,8 +4,13 @@
 #include "spsarl/rng/keyed.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/SparseCore>
+#include <Spectra/GenEigsSolver.h>
+#include <Spectra/MatOp/DenseGenMatProd.h>
+#include <Spectra/MatOp/SparseGenMatProd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -106,7 +111,85 @@ void readout(const float* __restrict w_a, const float* __restrict h, std::size_t
   }
 }
 
+// pre += W_h h over W_h's non-zeros by column: row i receives its terms in increasing column
+// order, as in recurrent_pre, so both kernels give the same sums. A scatter: no vector width
+// can reorder it, hence no clones.
+void recurrent_pre_sparse(const std::int32_t* __restrict col_start, const std::int32_t* __restrict row,
+                          const float* __restrict val, const float* __restrict h, std::size_t n_cols,
+                          float* __restrict pre) {
+  for (std::size_t j = 0; j < n_cols; ++j) {
+    const float hj = h[j];
+    for (std::int32_t q = col_start[j]; q < col_start[j + 1]; ++q) pre[row[q]] = pre[row[q]] + val[q] * hj;
+  }
+}
+
+// Arnoldi on `op` for the few eigenvalues of largest magnitude. Several are requested because
+// a random reservoir's spectrum fills a disc: the outermost eigenvalues are close in modulus,
+// and asking for one alone converges slowly to whichever of them Arnoldi meets first.
+template <class Op>
+double largest_magnitude(Op& op, Eigen::Index n) {
+  constexpr int kNev = 8;        // eigenvalues requested
+  constexpr int kNcv = 40;       // Krylov subspace dimension
+  constexpr int kMaxRestarts = 2000;
+  const int nev = static_cast<int>(std::min<Eigen::Index>(kNev, n - 2));
+  const int ncv = static_cast<int>(std::min<Eigen::Index>(std::max(kNcv, 2 * nev + 1), n));
+  Spectra::GenEigsSolver<Op> eigs(op, nev, ncv);
+  eigs.init();  // Spectra's fixed-seed starting vector: every rank starts from the same bits
+  eigs.compute(Spectra::SortRule::LargestMagn, kMaxRestarts, kIterativeEigenTolerance);
+  if (eigs.info() != Spectra::CompInfo::Successful)
+    throw std::runtime_error("spectral_radius: the Arnoldi iteration did not converge (n = " +
+                             std::to_string(n) + ")");
+  return eigs.eigenvalues().cwiseAbs().maxCoeff();
+}
+
 }  // namespace
+
+EsnKernel parse_esn_kernel(std::string_view name) {
+  std::string s(name);
+  for (char& ch : s) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  if (s == "auto") return EsnKernel::kAuto;
+  if (s == "dense") return EsnKernel::kDense;
+  if (s == "sparse") return EsnKernel::kSparse;
+  throw std::invalid_argument("unknown ESN kernel '" + std::string(name) + "' (valid: auto, dense, sparse)");
+}
+
+std::string_view to_string(EsnKernel k) noexcept {
+  switch (k) {
+    case EsnKernel::kAuto: return "auto";
+    case EsnKernel::kDense: return "dense";
+    case EsnKernel::kSparse: return "sparse";
+  }
+  return "unknown";
+}
+
+bool sparse_kernel_pays(int reservoir_size, double reservoir_connectivity) noexcept {
+  if (reservoir_size < kSparseKernelMinSize || reservoir_size <= 0) return false;
+  const double density = static_cast<double>(nonzeros_per_row(reservoir_connectivity, reservoir_size)) /
+                         static_cast<double>(reservoir_size);
+  return density <= kSparseKernelMaxDensity;
+}
+
+namespace {
+bool sparse_enabled_for(const EsnConfig& c) {
+  if (c.kernel == EsnKernel::kSparse) return true;
+  return c.kernel == EsnKernel::kAuto && sparse_kernel_pays(c.reservoir_size, c.reservoir_connectivity);
+}
+}  // namespace
+
+std::size_t esn_memory_bytes(const EsnConfig& c) {
+  check_esn_config(c);
+  const auto n_hp = static_cast<std::size_t>(round_up(c.reservoir_size, kPad));
+  const auto n_h = static_cast<std::size_t>(c.reservoir_size);
+  std::size_t bytes = sizeof(float) * n_hp * (static_cast<std::size_t>(c.n_inputs + c.n_outputs) + 3);
+  bytes += sizeof(double) * (n_h + static_cast<std::size_t>(c.n_outputs));
+  if (sparse_enabled_for(c)) {
+    const std::size_t nnz = n_h * static_cast<std::size_t>(nonzeros_per_row(c.reservoir_connectivity, c.reservoir_size));
+    bytes += (sizeof(float) + sizeof(std::int32_t)) * nnz + sizeof(std::int32_t) * (n_h + 1);
+  } else {
+    bytes += sizeof(float) * n_hp * n_hp;
+  }
+  return bytes;
+}
 
 void check_esn_config(const EsnConfig& c) {
   auto fail = [](const std::string& what) { throw std::invalid_argument("EsnConfig: " + what); };
@@ -144,6 +227,26 @@ int nonzeros_per_row(double connectivity, int row_length) {
 }
 
 double spectral_radius(const Eigen::MatrixXd& m) {
+  if (m.rows() != m.cols() || m.rows() == 0)
+    throw std::invalid_argument("spectral_radius: matrix must be square and non-empty");
+  return m.rows() <= kDenseEigenMaxSize ? spectral_radius_dense(m) : spectral_radius_iterative(m);
+}
+
+double spectral_radius_iterative(const Eigen::MatrixXd& m) {
+  if (m.rows() != m.cols() || m.rows() < 3)
+    throw std::invalid_argument("spectral_radius_iterative: matrix must be square with n >= 3");
+  const Eigen::Index nnz = (m.array() != 0.0).count();
+  // CSR costs 12 bytes a non-zero against 8 per dense entry: sparse pays below 2/3 density.
+  if (3 * nnz < 2 * m.size()) {
+    const Eigen::SparseMatrix<double> sparse = m.sparseView();
+    Spectra::SparseGenMatProd<double> op(sparse);
+    return largest_magnitude(op, m.rows());
+  }
+  Spectra::DenseGenMatProd<double> op(m);
+  return largest_magnitude(op, m.rows());
+}
+
+double spectral_radius_dense(const Eigen::MatrixXd& m) {
   if (m.rows() != m.cols() || m.rows() == 0)
     throw std::invalid_argument("spectral_radius: matrix must be square and non-empty");
   Eigen::EigenSolver<Eigen::MatrixXd> solver(m, /*computeEigenvectors=*/false);
@@ -216,7 +319,19 @@ Esn::Esn(const EsnConfig& config)
   leak_ = static_cast<float>(config.leaking_rate);
   keep_ = static_cast<float>(1.0 - config.leaking_rate);
   w_s_ = Eigen::MatrixXf::Zero(n_hp_, config.n_inputs);
-  w_h_ = Eigen::MatrixXf::Zero(n_hp_, n_hp_);
+  sparse_enabled_ = sparse_enabled_for(config);
+  if (sparse_enabled_) {
+    // Room for the initial pattern's non-zeros: with keep_sparsity (or a W_h that is never
+    // perturbed) every θ of the run fits.
+    const std::size_t nnz =
+        n_h_ * static_cast<std::size_t>(nonzeros_per_row(config.reservoir_connectivity, config.reservoir_size));
+    col_start_.assign(n_h_ + 1, 0);
+    row_.assign(nnz, 0);
+    val_.assign(nnz, 0.0f);
+  } else {
+    w_h_ = Eigen::MatrixXf::Zero(n_hp_, n_hp_);
+    dense_ready_ = true;
+  }
   w_a_ = RowMatrixXf::Zero(n_op_, n_hp_);
   h_ = Eigen::ArrayXf::Zero(n_hp_);
   pre_ = Eigen::ArrayXf::Zero(n_hp_);
@@ -234,12 +349,43 @@ void Esn::set_theta(std::span<const double> theta) {
              n_out = static_cast<Eigen::Index>(n_out_);
   using ConstMap = Eigen::Map<const Eigen::MatrixXd>;
   const ConstMap w_s(theta.data(), n_h, n_in);
-  const ConstMap w_h(theta.data() + n_h * n_in, n_h, n_h);
   const ConstMap w_a(theta.data() + n_h * n_in + n_h * n_h, n_out, n_h);
   // The padding rows and columns stay zero from the constructor.
   w_s_.topRows(n_h) = w_s.cast<float>();
-  w_h_.topLeftCorner(n_h, n_h) = w_h.cast<float>();
+  const std::span<const double> w_h = theta.subspan(static_cast<std::size_t>(n_h * n_in), n_h_ * n_h_);
+  use_sparse_ = sparse_enabled_ && load_sparse_w_h(w_h);
+  if (!use_sparse_) load_dense_w_h(w_h);
   w_a_.topLeftCorner(n_out, n_h) = w_a.cast<float>();
+}
+
+// Fills the CSC arrays from the column-major W_h block; false (arrays unusable) when W_h has
+// more non-zeros than the initial pattern, e.g. a θ perturbed without keep_sparsity.
+bool Esn::load_sparse_w_h(std::span<const double> w_h) {
+  const std::size_t cap = val_.size();
+  std::size_t q = 0;
+  for (std::size_t j = 0; j < n_h_; ++j) {
+    col_start_[j] = static_cast<std::int32_t>(q);
+    const double* col = w_h.data() + j * n_h_;
+    for (std::size_t i = 0; i < n_h_; ++i) {
+      const auto v = static_cast<float>(col[i]);
+      if (v == 0.0f) continue;  // the float the dense kernel would multiply by
+      if (q == cap) return false;
+      row_[q] = static_cast<std::int32_t>(i);
+      val_[q++] = v;
+    }
+  }
+  col_start_[n_h_] = static_cast<std::int32_t>(q);
+  return true;
+}
+
+void Esn::load_dense_w_h(std::span<const double> w_h) {
+  const auto n_h = static_cast<Eigen::Index>(n_h_);
+  // Allocated here only for a sparse-kernel ESN whose θ outgrew the pattern: once per run.
+  if (!dense_ready_) {
+    w_h_ = Eigen::MatrixXf::Zero(n_hp_, n_hp_);
+    dense_ready_ = true;
+  }
+  w_h_.topLeftCorner(n_h, n_h) = Eigen::Map<const Eigen::MatrixXd>(w_h.data(), n_h, n_h).cast<float>();
 }
 
 void Esn::reset() noexcept {
@@ -268,7 +414,11 @@ std::span<const double> Esn::step(std::span<const double> input) {
   const std::size_t n_hcols = static_cast<std::size_t>(round_up(static_cast<Eigen::Index>(n_h_), 4));
   // pre = W_s s_t + W_h h_{t-1} (eq. (3)).
   input_pre(w_s_.data(), input, n_hp, pre_.data());
-  recurrent_pre(w_h_.data(), h_.data(), n_hp, n_hcols, pre_.data());
+  if (use_sparse_) {
+    recurrent_pre_sparse(col_start_.data(), row_.data(), val_.data(), h_.data(), n_h_, pre_.data());
+  } else {
+    recurrent_pre(w_h_.data(), h_.data(), n_hp, n_hcols, pre_.data());
+  }
   // Eq. (3): the leaky update; tanh is Eigen's vectorised float approximation (one fused loop).
   h_ = keep_ * h_ + leak_ * pre_.tanh();
   // Eq. (4): y = W_a h.

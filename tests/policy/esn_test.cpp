@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <tuple>
 #include <stdexcept>
 #include <vector>
@@ -244,6 +245,100 @@ TEST(Esn, EchoStateProperty) {
   std::printf("[ info ] echo state: distance %.3g -> %.3g after 1000 steps\n", initial_distance, distance);
   EXPECT_GT(initial_distance, 1.0);
   EXPECT_LT(distance, 1e-5 * initial_distance);
+}
+
+}  // namespace
+}  // namespace spsarl::policy
+
+namespace spsarl::policy {
+namespace {
+
+Eigen::MatrixXd random_reservoir(Eigen::Index n, double density, std::uint64_t seed) {
+  rng::Stream s(rng::Key{.run_seed = seed, .purpose = rng::Purpose::kTest});
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n, n);
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (s.uniform() < density) m(i, j) = s.uniform(-0.5, 0.5);
+  return m;
+}
+
+TEST(SpectralRadius, IterativeMatchesTheFullDecomposition) {
+  for (const Eigen::Index n : {30, 120, 260}) {
+    for (const double density : {0.7, 0.1}) {
+      const Eigen::MatrixXd m = random_reservoir(n, density, static_cast<std::uint64_t>(n));
+      const double full = spectral_radius_dense(m);
+      EXPECT_NEAR(spectral_radius_iterative(m), full, 1e-8 * full) << "n " << n << " density " << density;
+    }
+  }
+}
+
+TEST(SpectralRadius, IterativeIsBitReproducible) {
+  const Eigen::MatrixXd m = random_reservoir(300, 0.05, 4);
+  const double a = spectral_radius_iterative(m), b = spectral_radius_iterative(m);
+  EXPECT_EQ(std::memcmp(&a, &b, sizeof a), 0);
+}
+
+TEST(SpectralRadius, DenseUpToTheThresholdIterativeAbove) {
+  const Eigen::MatrixXd small = random_reservoir(kDenseEigenMaxSize, 0.3, 1);
+  const double s = spectral_radius(small), sd = spectral_radius_dense(small);
+  EXPECT_EQ(std::memcmp(&s, &sd, sizeof s), 0);  // the paper's configs keep their bits
+  const EsnConfig big{.n_inputs = 2, .n_outputs = 3, .reservoir_size = 400, .input_connectivity = 0.5,
+                      .reservoir_connectivity = 0.02, .spectral_radius = 0.9};
+  const optim::BlockLayout l = esn_layout(big);
+  const Eigen::VectorXd theta = initial_theta(big, 3);
+  const Eigen::Map<const Eigen::MatrixXd> w_h(theta.data() + l[1].offset, 400, 400);
+  EXPECT_NEAR(spectral_radius_dense(w_h), 0.9, 1e-8);
+}
+
+// Runs `steps` ESN steps of θ from the same inputs; returns outputs and states, concatenated.
+std::vector<double> trajectory(const EsnConfig& c, const Eigen::VectorXd& theta, int steps, bool* sparse) {
+  Esn esn(c);
+  esn.set_theta({theta.data(), static_cast<std::size_t>(theta.size())});
+  *sparse = esn.using_sparse();
+  esn.reset();
+  rng::Stream in(rng::Key{.run_seed = 9, .purpose = rng::Purpose::kTest});
+  std::vector<double> s(static_cast<std::size_t>(c.n_inputs)), out;
+  for (int t = 0; t < steps; ++t) {
+    for (double& x : s) x = in.uniform(-2.0, 2.0);
+    for (double y : esn.step(s)) out.push_back(y);
+    for (double h : esn.state()) out.push_back(h);
+  }
+  return out;
+}
+
+TEST(EsnKernels, SparseKernelMatchesDense) {
+  EsnConfig c{.n_inputs = 3, .n_outputs = 2, .reservoir_size = 150, .input_connectivity = 0.7,
+              .reservoir_connectivity = 0.05, .spectral_radius = 1.1, .leaking_rate = 0.3,
+              .output_scaling = 1.0};
+  Eigen::VectorXd theta = initial_theta(c, 21);
+  bool sparse = false;
+  c.kernel = EsnKernel::kDense;
+  const std::vector<double> dense = trajectory(c, theta, 3000, &sparse);
+  EXPECT_FALSE(sparse);
+  c.kernel = EsnKernel::kSparse;
+  EXPECT_EQ(trajectory(c, theta, 3000, &sparse), dense);  // == : equal values
+  EXPECT_TRUE(sparse);
+  c.kernel = EsnKernel::kAuto;  // 8 of 150 per row: the measured rule picks sparse
+  EXPECT_EQ(trajectory(c, theta, 300, &sparse), std::vector<double>(dense.begin(), dense.begin() + 300 * 152));
+  EXPECT_TRUE(sparse);
+
+  // A θ whose W_h outgrew the initial pattern runs dense, with the same values.
+  theta[3 * 150 + 1] = 0.01;  // W_h(1, 0) was not in the pattern (or is now changed)
+  for (Eigen::Index i = 3 * 150; i < 3 * 150 + 150 * 150; i += 7) theta[i] += 1e-3;
+  c.kernel = EsnKernel::kDense;
+  const std::vector<double> dense2 = trajectory(c, theta, 500, &sparse);
+  c.kernel = EsnKernel::kSparse;
+  EXPECT_EQ(trajectory(c, theta, 500, &sparse), dense2);
+  EXPECT_FALSE(sparse);
+}
+
+TEST(EsnKernels, ParseAndRule) {
+  EXPECT_EQ(parse_esn_kernel("Sparse"), EsnKernel::kSparse);
+  EXPECT_EQ(to_string(parse_esn_kernel("auto")), "auto");
+  EXPECT_THROW((void)parse_esn_kernel("csr"), std::invalid_argument);
+  EXPECT_FALSE(sparse_kernel_pays(40, 0.05));
+  EXPECT_FALSE(sparse_kernel_pays(1000, 0.7));
+  EXPECT_TRUE(sparse_kernel_pays(1000, 0.01));
 }
 
 }  // namespace

@@ -5,11 +5,26 @@
 #include "spsarl/optim/blocks.hpp"
 
 #include <Eigen/Core>
+#include <Eigen/SparseCore>
 
 #include <cstdint>
 #include <span>
+#include <string_view>
+#include <vector>
 
 namespace spsarl::policy {
+
+/// Which W_h h product the ESN step uses. Both give the same values (see Esn); they differ only
+/// in speed, so the choice never changes a result.
+enum class EsnKernel {
+  kAuto,    ///< sparse when sparse_kernel_pays(n_h, connectivity), else dense
+  kDense,   ///< padded dense columns (the only kernel before sparse reservoirs)
+  kSparse,  ///< compressed columns of W_h's non-zeros, dense fallback for a θ that outgrows them
+};
+
+/// "auto" | "dense" | "sparse" (any case); std::invalid_argument otherwise.
+[[nodiscard]] EsnKernel parse_esn_kernel(std::string_view name);
+[[nodiscard]] std::string_view to_string(EsnKernel k) noexcept;
 
 /// Shape and initialisation hyperparameters of an ESN (Table 1 of the paper). Plain data: the
 /// config layer validates it; the functions below only reject nonsense (sizes <= 0 and the like)
@@ -23,7 +38,19 @@ struct EsnConfig {
   double spectral_radius = 1.0;         ///< largest |eigenvalue| of the initial W_h
   double leaking_rate = 0.3;            ///< β of eq. (3)
   double output_scaling = 0.1;          ///< factor on the initial W_a
+  EsnKernel kernel = EsnKernel::kAuto;  ///< W_h h product (speed only)
 };
+
+/// The measured rule behind EsnKernel::kAuto (experiments/benchmarks/policy_bench.cpp,
+/// BM_EsnStepKernel): the sparse kernel pays when W_h keeps at most kSparseKernelMaxDensity of
+/// its entries and the reservoir has at least kSparseKernelMinSize units.
+inline constexpr double kSparseKernelMaxDensity = 0.2;
+inline constexpr int kSparseKernelMinSize = 100;
+[[nodiscard]] bool sparse_kernel_pays(int reservoir_size, double reservoir_connectivity) noexcept;
+
+/// Bytes an Esn of `config` holds (its float matrices, the sparse arrays when the kernel is
+/// sparse, state buffers), for the up-front memory estimate.
+[[nodiscard]] std::size_t esn_memory_bytes(const EsnConfig& config);
 
 /// Throws std::invalid_argument if `config` cannot describe an ESN (sizes <= 0, connectivities
 /// outside (0, 1], leaking rate outside (0, 1], a negative or non-finite radius or scaling).
@@ -38,9 +65,23 @@ void check_esn_config(const EsnConfig& config);
 /// as 0.7 * 40 that land a rounding error above an integer from gaining one entry.
 [[nodiscard]] int nonzeros_per_row(double connectivity, int row_length);
 
-/// Largest |eigenvalue| of a square matrix (Eigen::EigenSolver on the dense matrix).
-/// Throws std::runtime_error if the eigenvalue iteration does not converge.
+/// Square matrices up to this size get the full dense eigendecomposition (O(n^3), exact to
+/// rounding); larger ones the iterative solver. 200 keeps every config with up to 200 units
+/// (all of the paper's, 40 units) bit-identical to the results made before the iterative
+/// solver existed, and costs at most ~30 ms.
+inline constexpr Eigen::Index kDenseEigenMaxSize = 200;
+
+/// Largest |eigenvalue| of a square matrix: spectral_radius_dense up to kDenseEigenMaxSize,
+/// spectral_radius_iterative above. Deterministic: the same binary and matrix give the same
+/// bits on every rank. Throws std::runtime_error if the eigenvalue iteration does not converge.
 [[nodiscard]] double spectral_radius(const Eigen::MatrixXd& m);
+/// Eigen::EigenSolver on the dense matrix (all n eigenvalues).
+[[nodiscard]] double spectral_radius_dense(const Eigen::MatrixXd& m);
+/// Implicitly restarted Arnoldi (Spectra::GenEigsSolver, a fixed starting vector) for the few
+/// largest-magnitude eigenvalues, on the sparse or the dense matrix, whichever stores fewer
+/// bytes. Relative accuracy about kIterativeEigenTolerance; O(nnz) per product.
+[[nodiscard]] double spectral_radius_iterative(const Eigen::MatrixXd& m);
+inline constexpr double kIterativeEigenTolerance = 1e-10;
 
 /// Rescales `m` in place so that its spectral radius equals `target` (>= 0). Throws
 /// std::runtime_error if `m` is zero or numerically nilpotent (no rescaling can reach `target`).
@@ -69,11 +110,20 @@ void scale_to_spectral_radius(Eigen::Ref<Eigen::MatrixXd> m, double target);
 /// accumulate in a contracting leaky reservoir; the tests allow 1e-5. A greedy head can flip
 /// only on outputs tied to that precision.
 /// Deterministic: the same binary and input give the same bits (no threads, a fixed summation
-/// order, -ffp-contract=off). SPSARL_NATIVE changes the vector width and hence the last bits.
+/// order, -ffp-contract=off).
+/// Sparse kernel: each row's pre-activation adds its non-zero terms in increasing column order,
+/// exactly as the dense kernel adds all terms, and adding a zero term x·0 to a non-zero sum
+/// leaves it unchanged; the two kernels therefore give equal values (only the sign of an exact
+/// zero could differ). Checked by tests/policy (SparseKernelMatchesDense).
 class Esn {
  public:
   /// Allocates all storage; θ is zero until set_theta.
   explicit Esn(const EsnConfig& config);
+
+  /// Whether the sparse W_h kernel is enabled (EsnKernel and sparse_kernel_pays).
+  [[nodiscard]] bool sparse_enabled() const noexcept { return sparse_enabled_; }
+  /// Whether the θ last loaded runs on the sparse kernel (it fits W_h's non-zero budget).
+  [[nodiscard]] bool using_sparse() const noexcept { return use_sparse_; }
 
   [[nodiscard]] const EsnConfig& config() const noexcept { return config_; }
   /// Size of θ (= optim::layout_size(esn_layout(config()))).
@@ -111,6 +161,16 @@ class Esn {
   Eigen::ArrayXf y_;          // n_out
   Eigen::VectorXd h_out_;     // h_t in double (what state() returns)
   Eigen::VectorXd y_out_;     // y_t in double (what step() returns)
+  // The sparse kernel: W_h's non-zeros by column (CSC), so a step adds each row's terms in the
+  // same column order as the dense kernel. Capacity: the non-zeros of the initial pattern.
+  bool sparse_enabled_ = false;
+  bool use_sparse_ = false;
+  bool dense_ready_ = false;          // w_h_ allocated (always, unless the sparse kernel is on)
+  std::vector<std::int32_t> col_start_;  // n_h + 1
+  std::vector<std::int32_t> row_;        // capacity
+  std::vector<float> val_;               // capacity
+  void load_dense_w_h(std::span<const double> theta_w_h);
+  bool load_sparse_w_h(std::span<const double> theta_w_h);
 };
 
 }  // namespace spsarl::policy
