@@ -199,24 +199,39 @@ Eigen::Index Spsa::active_count(const Ask& a) const {
   return n;
 }
 
-// Calls visit(i, delta_i) for every active entry i, in increasing i. Entry i always consumes
-// bit i of the (seed, kDelta, k, j) stream, active or not, so a variant or the sparsity option
-// only masks delta and never shifts it.
-template <class Visit>
-void Spsa::visit_delta(const Ask& a, int direction, Visit&& visit) const {
-  rng::Stream s(rng::Key{.run_seed = options_.seed,
-                         .purpose = rng::Purpose::kDelta,
-                         .iteration = static_cast<std::uint64_t>(a.k),
-                         .direction = static_cast<std::uint64_t>(direction)});
-  for (int b = 0; b < block_count(); ++b) {
-    const Block& blk = layout_[static_cast<std::size_t>(b)];
-    const bool active = block_active(a, b);
-    for (Eigen::Index i = blk.offset; i < blk.offset + blk.size(); ++i) {
-      const double r = s.rademacher();
-      if (active && in_pattern(i)) visit(i, r);
-    }
+// δ_{k,j} as packed bits: entry i is bit i of the (seed, kDelta, k, j) stream (1 → +1), the
+// layout Stream::rademacher has always read, so packed and scalar generation agree and an
+// entry's sign never depends on which other entries are active. One Philox call gives the
+// signs of 256 consecutive entries; nothing is allocated.
+rng::BlockStream Spsa::delta_stream(const Ask& a, int direction) const {
+  return rng::BlockStream(rng::Key{.run_seed = options_.seed,
+                                   .purpose = rng::Purpose::kDelta,
+                                   .iteration = static_cast<std::uint64_t>(a.k),
+                                   .direction = static_cast<std::uint64_t>(direction)});
+}
+
+namespace {
+
+constexpr Eigen::Index kChunk = 256;  // entries per Philox block of δ bits
+
+// Calls f(i0, n, words) for each run [i0, i0 + n) of [lo, hi) inside one 256-entry chunk:
+// entry i0 + t has sign bit (t + i0 % 256) of the chunk's four words.
+template <class F>
+void for_chunks(Eigen::Index lo, Eigen::Index hi, F&& f) {
+  for (Eigen::Index i = lo; i < hi;) {
+    const Eigen::Index chunk_end = (i / kChunk + 1) * kChunk;
+    const Eigen::Index n = std::min(chunk_end, hi) - i;
+    f(i, n);
+    i += n;
   }
 }
+
+inline bool bit_of(const rng::BlockStream::Block& w, Eigen::Index i) noexcept {
+  const auto t = static_cast<std::uint64_t>(i % kChunk);
+  return ((w[t / 64] >> (t % 64)) & 1u) != 0;
+}
+
+}  // namespace
 
 void Spsa::delta(const Ask& a, int direction, Eigen::Ref<Eigen::VectorXd> out) const {
   check_ask(a);
@@ -226,7 +241,16 @@ void Spsa::delta(const Ask& a, int direction, Eigen::Ref<Eigen::VectorXd> out) c
                                 " entries, expected " + std::to_string(dimension_));
   }
   out.setZero();
-  visit_delta(a, direction, [&](Eigen::Index i, double r) { out[i] = r; });
+  const rng::BlockStream bits = delta_stream(a, direction);
+  for (int b = 0; b < block_count(); ++b) {
+    if (!block_active(a, b)) continue;
+    const Block& blk = layout_[static_cast<std::size_t>(b)];
+    for_chunks(blk.offset, blk.offset + blk.size(), [&](Eigen::Index i0, Eigen::Index n) {
+      const rng::BlockStream::Block w = bits.block(static_cast<std::uint64_t>(i0 / kChunk));
+      for (Eigen::Index i = i0; i < i0 + n; ++i)
+        if (in_pattern(i)) out[i] = bit_of(w, i) ? 1.0 : -1.0;
+    });
+  }
 }
 
 void Spsa::perturbed(const Ask& a, int direction, int sign, const Eigen::VectorXd& theta,
@@ -244,34 +268,88 @@ void Spsa::perturbed(const Ask& a, int direction, int sign, const Eigen::VectorX
     throw std::invalid_argument("SPSA perturbed: output has " + std::to_string(out.size()) +
                                 " entries, expected " + std::to_string(dimension_));
   }
+  // θ ± c_k δ with δ = ±1: theta_i + step * (±1) is theta_i ± step exactly, so a sign bit
+  // picks one of the two steps. Inactive entries are copied (theta_i + 0 would turn -0 into +0).
   const double step = static_cast<double>(sign) * a.c_k;
-  // Inactive entries: theta_i + step * 0 would turn -0.0 into +0.0; copy them instead.
-  out = theta;
-  visit_delta(a, direction, [&](Eigen::Index i, double r) { out[i] = theta[i] + step * r; });
+  const double steps[2] = {-step, step};
+  const rng::BlockStream bits = delta_stream(a, direction);
+  for (int b = 0; b < block_count(); ++b) {
+    const Block& blk = layout_[static_cast<std::size_t>(b)];
+    if (!block_active(a, b)) {
+      out.segment(blk.offset, blk.size()) = theta.segment(blk.offset, blk.size());
+      continue;
+    }
+    for_chunks(blk.offset, blk.offset + blk.size(), [&](Eigen::Index i0, Eigen::Index n) {
+      const rng::BlockStream::Block w = bits.block(static_cast<std::uint64_t>(i0 / kChunk));
+      for (Eigen::Index i = i0; i < i0 + n; ++i)
+        out[i] = in_pattern(i) ? theta[i] + steps[bit_of(w, i) ? 1 : 0] : theta[i];
+    });
+  }
 }
 
-void Spsa::gradient(const Ask& a, std::span<const double> f_plus, std::span<const double> f_minus,
-                    Eigen::Ref<Eigen::VectorXd> out) const {
-  check_ask(a);
+// g on the entries [i0, i0 + n) of one chunk into g[0, n): eq. 2 summed over the directions in
+// index order, then divided by N. Every direction's 256 signs come from one Philox call.
+void Spsa::gradient_chunk(const Ask& a, std::span<const double> f_plus, std::span<const double> f_minus,
+                          Eigen::Index i0, Eigen::Index n, double* g) const {
+  const double inv_two_c = 1.0 / (2.0 * a.c_k);
+  for (Eigen::Index t = 0; t < n; ++t) g[t] = 0.0;
+  for (int j = 0; j < options_.directions; ++j) {
+    // eq. 2: (F⁺ - F⁻) / (2 c_k δ_i) = (F⁺ - F⁻) δ_i / (2 c_k) because δ_i = ±1.
+    const auto jj = static_cast<std::size_t>(j);
+    const double coef = (f_plus[jj] - f_minus[jj]) * inv_two_c;
+    const double terms[2] = {-coef, coef};
+    const rng::BlockStream::Block w = delta_stream(a, j).block(static_cast<std::uint64_t>(i0 / kChunk));
+    for (Eigen::Index t = 0; t < n; ++t) g[t] += terms[bit_of(w, i0 + t) ? 1 : 0];
+  }
+  const auto n_dir = static_cast<double>(options_.directions);
+  for (Eigen::Index t = 0; t < n; ++t) g[t] /= n_dir;
+}
+
+void Spsa::check_returns(std::span<const double> f_plus, std::span<const double> f_minus) const {
   const auto n_dir = static_cast<std::size_t>(options_.directions);
   if (f_plus.size() != n_dir || f_minus.size() != n_dir) {
     throw std::invalid_argument("SPSA: expected " + std::to_string(n_dir) +
                                 " returns per sign, got " + std::to_string(f_plus.size()) +
                                 " (plus) and " + std::to_string(f_minus.size()) + " (minus)");
   }
+}
+
+void Spsa::gradient(const Ask& a, std::span<const double> f_plus, std::span<const double> f_minus,
+                    Eigen::Ref<Eigen::VectorXd> out) const {
+  check_ask(a);
+  check_returns(f_plus, f_minus);
   if (out.size() != dimension_) {
     throw std::invalid_argument("SPSA gradient: output has " + std::to_string(out.size()) +
                                 " entries, expected " + std::to_string(dimension_));
   }
   out.setZero();
-  const double inv_two_c = 1.0 / (2.0 * a.c_k);
-  for (int j = 0; j < options_.directions; ++j) {
-    // eq. 2: (F⁺ - F⁻) / (2 c_k δ_i) = (F⁺ - F⁻) δ_i / (2 c_k) because δ_i = ±1.
-    const auto jj = static_cast<std::size_t>(j);
-    const double coef = (f_plus[jj] - f_minus[jj]) * inv_two_c;
-    visit_delta(a, j, [&](Eigen::Index i, double r) { out[i] += coef * r; });
+  double g[kChunk];
+  for (int b = 0; b < block_count(); ++b) {
+    if (!block_active(a, b)) continue;
+    const Block& blk = layout_[static_cast<std::size_t>(b)];
+    for_chunks(blk.offset, blk.offset + blk.size(), [&](Eigen::Index i0, Eigen::Index n) {
+      gradient_chunk(a, f_plus, f_minus, i0, n, g);
+      for (Eigen::Index t = 0; t < n; ++t)
+        if (in_pattern(i0 + t)) out[i0 + t] = g[t];
+    });
   }
-  out /= static_cast<double>(options_.directions);
+}
+
+// Calls f(i, g_i) for every active entry in increasing i, g computed a chunk at a time on the
+// stack: tell needs no θ-sized buffer, which at d = 25M would be 200 MB per iteration.
+template <class F>
+void Spsa::visit_gradient(const Ask& a, std::span<const double> f_plus, std::span<const double> f_minus,
+                          F&& f) const {
+  double g[kChunk];
+  for (int b = 0; b < block_count(); ++b) {
+    if (!block_active(a, b)) continue;
+    const Block& blk = layout_[static_cast<std::size_t>(b)];
+    for_chunks(blk.offset, blk.offset + blk.size(), [&](Eigen::Index i0, Eigen::Index n) {
+      gradient_chunk(a, f_plus, f_minus, i0, n, g);
+      for (Eigen::Index t = 0; t < n; ++t)
+        if (in_pattern(i0 + t)) f(i0 + t, g[t]);
+    });
+  }
 }
 
 TellResult Spsa::tell(const Ask& a, std::span<const double> f_plus, std::span<const double> f_minus,
@@ -282,54 +360,37 @@ TellResult Spsa::tell(const Ask& a, std::span<const double> f_plus, std::span<co
                                 " entries, expected " + std::to_string(dimension_));
   }
   check_ask(a);
-  Eigen::VectorXd g(dimension_);
-  // Size checks happen in gradient(); the finiteness check must come first so that a NaN
-  // return is reported rather than silently propagated.
-  const auto n_dir = static_cast<std::size_t>(options_.directions);
-  if (f_plus.size() == n_dir && f_minus.size() == n_dir) {
-    for (std::size_t j = 0; j < n_dir; ++j) {
-      for (int sgn = 0; sgn < 2; ++sgn) {
-        const double f = sgn == 0 ? f_plus[j] : f_minus[j];
-        if (!finite(f)) {
-          return TellResult{TellStatus::kDiverged,
-                            "return of direction " +
-                                std::to_string(j) + (sgn == 0 ? " sign + (theta+)" : " sign - (theta-)") +
-                                " is " + describe(f),
-                            kNaN, kNaN};
-        }
+  check_returns(f_plus, f_minus);
+  // The finiteness check comes first so that a NaN return is reported, not propagated.
+  for (std::size_t j = 0; j < f_plus.size(); ++j) {
+    for (int sgn = 0; sgn < 2; ++sgn) {
+      const double f = sgn == 0 ? f_plus[j] : f_minus[j];
+      if (!finite(f)) {
+        return TellResult{TellStatus::kDiverged,
+                          "return of direction " + std::to_string(j) +
+                              (sgn == 0 ? " sign + (theta+)" : " sign - (theta-)") + " is " + describe(f),
+                          kNaN, kNaN};
       }
     }
   }
-  gradient(a, f_plus, f_minus, g);
-
-  // Check the whole step before writing anything, so a divergence leaves θ bitwise untouched.
+  // Pass 1 checks the whole step before pass 2 writes anything, so a divergence leaves θ
+  // bitwise untouched; both passes regenerate the same g bit for bit.
   double g_sq = 0.0;
   double step_sq = 0.0;
   Eigen::Index bad_index = -1;  // the first entry that would become non-finite
-  for (int b = 0; b < block_count(); ++b) {
-    if (!block_active(a, b)) continue;
-    const Block& blk = layout_[static_cast<std::size_t>(b)];
-    for (Eigen::Index i = blk.offset; i < blk.offset + blk.size(); ++i) {
-      if (!in_pattern(i)) continue;
-      const double step = a.l_k * g[i];
-      g_sq += g[i] * g[i];
-      step_sq += step * step;
-      if (bad_index < 0 && (!finite(g[i]) || !finite(theta[i] + step))) bad_index = i;
-    }
-  }
+  visit_gradient(a, f_plus, f_minus, [&](Eigen::Index i, double g) {
+    const double step = a.l_k * g;
+    g_sq += g * g;
+    step_sq += step * step;
+    if (bad_index < 0 && (!finite(g) || !finite(theta[i] + step))) bad_index = i;
+  });
   if (bad_index >= 0) {
     return TellResult{TellStatus::kDiverged,
                       "update makes theta[" + std::to_string(bad_index) + "] (" +
                           block_name(bad_index) + ") non-finite",
                       std::sqrt(g_sq), std::sqrt(step_sq)};
   }
-  for (int b = 0; b < block_count(); ++b) {
-    if (!block_active(a, b)) continue;
-    const Block& blk = layout_[static_cast<std::size_t>(b)];
-    for (Eigen::Index i = blk.offset; i < blk.offset + blk.size(); ++i) {
-      if (in_pattern(i)) theta[i] += a.l_k * g[i];  // eq. 1, ascent
-    }
-  }
+  visit_gradient(a, f_plus, f_minus, [&](Eigen::Index i, double g) { theta[i] += a.l_k * g; });  // eq. 1
   return TellResult{TellStatus::kUpdated, "", std::sqrt(g_sq), std::sqrt(step_sq)};
 }
 

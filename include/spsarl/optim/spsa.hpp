@@ -14,6 +14,7 @@
 
 #include "spsarl/optim/blocks.hpp"
 #include "spsarl/optim/gains.hpp"
+#include "spsarl/rng/keyed.hpp"
 
 #include <Eigen/Core>
 
@@ -95,8 +96,9 @@ class Spsa {
   [[nodiscard]] Ask ask(std::int64_t k) const;
 
   /// delta_{k,j}: Rademacher ±1 on the active entries, 0 elsewhere. Keyed by
-  /// (seed, Purpose::kDelta, k, j); entry i always takes bit i of that stream, so an entry's
-  /// sign does not depend on which other entries are active. Allocation-free; `out` must have
+  /// (seed, Purpose::kDelta, k, j); entry i always takes bit i of that stream (drawn as packed
+  /// bits, 256 per Philox call, rng::BlockStream), so an entry's sign does not depend on which
+  /// other entries are active. Allocation-free; `out` must have
   /// dimension() entries (std::invalid_argument otherwise, as for a direction out of range).
   void delta(const Ask& a, int direction, Eigen::Ref<Eigen::VectorXd> out) const;
 
@@ -115,7 +117,8 @@ class Spsa {
   /// Gradient ascent θ += l_k g (eq. 1) on the active entries only (inactive entries keep their
   /// exact bits). f_plus[j], f_minus[j] are the (mean) returns of direction j; both spans must
   /// have `directions` entries. If a return is NaN/inf, or the step would make θ non-finite, θ
-  /// is left bitwise untouched and kDiverged is returned with a reason.
+  /// is left bitwise untouched and kDiverged is returned with a reason. Allocation-free (g is
+  /// formed 256 entries at a time, twice: once to check, once to apply).
   TellResult tell(const Ask& a, std::span<const double> f_plus, std::span<const double> f_minus,
                   Eigen::VectorXd& theta) const;
 
@@ -142,8 +145,13 @@ class Spsa {
   void check_ask(const Ask& a) const;
   void check_direction(int direction) const;
   [[nodiscard]] std::string block_name(Eigen::Index i) const;
-  template <class Visit>
-  void visit_delta(const Ask& a, int direction, Visit&& visit) const;
+  void check_returns(std::span<const double> f_plus, std::span<const double> f_minus) const;
+  [[nodiscard]] rng::BlockStream delta_stream(const Ask& a, int direction) const;
+  void gradient_chunk(const Ask& a, std::span<const double> f_plus, std::span<const double> f_minus,
+                      Eigen::Index i0, Eigen::Index n, double* g) const;
+  template <class F>
+  void visit_gradient(const Ask& a, std::span<const double> f_plus, std::span<const double> f_minus,
+                      F&& f) const;
 
   SpsaOptions options_;
   BlockLayout layout_;

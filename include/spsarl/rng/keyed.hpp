@@ -8,6 +8,7 @@
 
 #include <Random123/philox.h>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -44,10 +45,14 @@ class Stream {
   using result_type = std::uint64_t;
   using Philox = r123::Philox4x64;
 
-  explicit Stream(const Key& k) noexcept {
-    key_ = {{k.run_seed, (static_cast<std::uint64_t>(k.purpose) << 32) ^ k.sign}};
-    ctr_ = {{k.iteration, k.direction, k.episode, 0}};
+  explicit Stream(const Key& k) noexcept : key_(philox_key(k)), ctr_(philox_ctr(k)) {}
+
+  /// The Philox key and first counter of a Key's stream (block b of the stream is counter
+  /// word 3 = b); shared with BlockStream so both read the same numbers.
+  static Philox::key_type philox_key(const Key& k) noexcept {
+    return {{k.run_seed, (static_cast<std::uint64_t>(k.purpose) << 32) ^ k.sign}};
   }
+  static Philox::ctr_type philox_ctr(const Key& k) noexcept { return {{k.iteration, k.direction, k.episode, 0}}; }
   /// A stream keyed by a single seed (for example an environment reset seed).
   Stream(std::uint64_t seed, Purpose purpose) noexcept : Stream(Key{.run_seed = seed, .purpose = purpose}) {}
 
@@ -119,6 +124,26 @@ class Stream {
   int bits_left_ = 0;
   double spare_ = 0.0;
   bool has_spare_ = false;
+};
+
+/// Random access to a Key's stream, one Philox block (four 64-bit words) at a time: block(b)
+/// holds words 4b .. 4b+3 of Stream(k). Stream::rademacher reads each word from its least
+/// significant bit, so Rademacher draw i of Stream(k) is bit i % 64 of word i / 64: packed δ
+/// generation draws 256 signs per Philox call, from any offset, and agrees with the scalar path.
+class BlockStream {
+ public:
+  using Block = std::array<std::uint64_t, 4>;
+  explicit BlockStream(const Key& k) noexcept : key_(Stream::philox_key(k)), ctr_(Stream::philox_ctr(k)) {}
+  [[nodiscard]] Block block(std::uint64_t b) const noexcept {
+    Stream::Philox::ctr_type c = ctr_;
+    c.v[3] = b;
+    const Stream::Philox::ctr_type out = Stream::Philox{}(c, key_);
+    return {out.v[0], out.v[1], out.v[2], out.v[3]};
+  }
+
+ private:
+  Stream::Philox::key_type key_;
+  Stream::Philox::ctr_type ctr_;
 };
 
 /// A 64-bit seed derived from a key: the first number of its stream. Used to hand an
