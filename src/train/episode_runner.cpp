@@ -5,6 +5,7 @@
 
 #include "spsarl/env/registry.hpp"
 #include "spsarl/policy/head.hpp"
+#include "spsarl/train/memory_estimate.hpp"
 #include "spsarl/train/evaluator.hpp"
 
 namespace spsarl::train {
@@ -21,6 +22,10 @@ policy::EsnConfig esn_config(const config::Config& c, const env::Env& env) {
       .spectral_radius = c.policy.spectral_radius,
       .leaking_rate = c.policy.leaking_rate,
       .output_scaling = c.policy.output_scaling,
+      // θ± keep W_h's sparsity pattern only with keep_sparsity or when W_h is never perturbed;
+      // otherwise the sparse kernel could not serve a single perturbed episode.
+      .kernel = c.spsa.keep_sparsity || c.spsa.variant == "output" ? policy::EsnKernel::kAuto
+                                                                   : policy::EsnKernel::kDense,
   };
 }
 
@@ -48,7 +53,7 @@ rng::Key episode_key(std::uint64_t run_seed, const WorkItem& item, bool crn,
 }
 
 EpisodeRunner::EpisodeRunner(const config::Config& c)
-    : seed_(c.run.seed),
+    : seed_((check_memory_fits(c, available_memory_bytes()), c.run.seed)),  // refuse before θ_0 is built
       crn_(c.spsa.common_random_numbers),
       env_(env::make(c.env.id, env::Options{.max_episode_steps = c.env.max_episode_steps})),
       filter_(std::make_unique<env::ObservationFilter>(*env_, env::parse_observation_mode(c.env.observation))),

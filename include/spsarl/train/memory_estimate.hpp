@@ -1,0 +1,39 @@
+// How much memory one process of an SPSA run needs, estimated from the config before anything
+// large is allocated, and the refusal when it cannot fit.
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include "spsarl/config/config.hpp"
+
+namespace spsarl::train {
+
+/// Bytes by purpose; every figure is for one process (one MPI rank).
+struct MemoryEstimate {
+  std::size_t theta_vectors = 0;   ///< the trainer's θ, and per runner θ_0 and the θ± scratch
+  std::size_t esn = 0;             ///< the float ESN of each runner (policy::esn_memory_bytes)
+  std::size_t spsa = 0;            ///< SPSA's sparsity pattern (one byte per entry, per runner)
+  std::size_t init_transient = 0;  ///< the double W_h and eigensolver workspace while θ_0 is built
+  std::size_t checkpoint = 0;      ///< the text archive of θ while a checkpoint is written
+  [[nodiscard]] std::size_t total() const noexcept {
+    return theta_vectors + esn + spsa + init_transient + checkpoint;
+  }
+  /// "2.1 GiB (θ vectors 1.0 GiB, ESN 0.2 GiB, ...)".
+  [[nodiscard]] std::string describe() const;
+};
+
+/// The estimate for an SPSA run of `config` (two episode runners: the trainer's and the
+/// evaluator's, as `spsarl train` builds them). Calibrated against peak RSS by
+/// experiments/benchmarks/scale.sh (README, "Scale").
+[[nodiscard]] MemoryEstimate estimate_memory(const config::Config& config);
+
+/// MemAvailable of /proc/meminfo, lowered to the cgroup's memory.max when that is set; 0 when
+/// neither can be read (then nothing is refused).
+[[nodiscard]] std::size_t available_memory_bytes();
+
+/// Throws std::runtime_error naming the sizes and the keys to change when the estimate exceeds
+/// `available` (0 = unknown: no check).
+void check_memory_fits(const config::Config& config, std::size_t available);
+
+}  // namespace spsarl::train

@@ -1,0 +1,82 @@
+// The per-process memory estimate of an SPSA run and the up-front refusal.
+#include "spsarl/train/memory_estimate.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include "spsarl/env/registry.hpp"
+#include "spsarl/policy/esn.hpp"
+#include "spsarl/train/episode_runner.hpp"
+
+namespace spsarl::train {
+namespace {
+
+// A Boost text archive writes a uint64 bit pattern as up to 20 digits and a space; the payload
+// string is copied once into the file's header+payload buffer.
+constexpr std::size_t kCheckpointBytesPerEntry = 2 * 21 + 8;
+constexpr std::size_t kRunners = 2;  // the trainer's and the evaluator's
+constexpr std::size_t kKrylovVectors = 40;  // Spectra's subspace (policy/esn.cpp)
+
+double gib(std::size_t b) { return static_cast<double>(b) / (1024.0 * 1024.0 * 1024.0); }
+
+}  // namespace
+
+std::string MemoryEstimate::describe() const {
+  return fmt::format("{:.2f} GiB (θ vectors {:.2f}, ESN {:.2f}, SPSA pattern {:.2f}, initialisation {:.2f}, "
+                     "checkpoint {:.2f})",
+                     gib(total()), gib(theta_vectors), gib(esn), gib(spsa), gib(init_transient), gib(checkpoint));
+}
+
+MemoryEstimate estimate_memory(const config::Config& c) {
+  const auto environment = env::make(c.env.id, env::Options{.max_episode_steps = c.env.max_episode_steps});
+  const policy::EsnConfig esn = esn_config(c, *environment);
+  const auto d = static_cast<std::size_t>(optim::layout_size(policy::esn_layout(esn)));
+  const auto n = static_cast<std::size_t>(esn.reservoir_size);
+  MemoryEstimate m;
+  m.theta_vectors = sizeof(double) * d * (1 + 2 * kRunners);
+  m.esn = kRunners * policy::esn_memory_bytes(esn);
+  m.spsa = kRunners * d;
+  // initial_theta holds the double W_h and θ; the iterative eigensolver adds its Krylov basis
+  // and, for a sparse W_h, a compressed copy (12 bytes a non-zero).
+  const std::size_t nnz = n * static_cast<std::size_t>(policy::nonzeros_per_row(esn.reservoir_connectivity, esn.reservoir_size));
+  m.init_transient = sizeof(double) * (n * n + d + kKrylovVectors * n) + (3 * nnz < 2 * n * n ? 12 * nnz : 0);
+  m.checkpoint = kCheckpointBytesPerEntry * d;
+  return m;
+}
+
+std::size_t available_memory_bytes() {
+  std::size_t avail = 0;
+  std::ifstream meminfo("/proc/meminfo");
+  for (std::string key; meminfo >> key;) {
+    std::size_t kib = 0;
+    std::string unit;
+    meminfo >> kib >> unit;
+    if (key == "MemAvailable:") avail = kib * 1024;
+  }
+  std::ifstream cgroup("/sys/fs/cgroup/memory.max");
+  std::string limit;
+  if (cgroup >> limit && limit != "max") {
+    try {
+      const std::size_t lim = std::stoull(limit);
+      avail = avail == 0 ? lim : std::min(avail, lim);
+    } catch (const std::exception&) {
+    }
+  }
+  return avail;
+}
+
+void check_memory_fits(const config::Config& c, std::size_t available) {
+  if (available == 0 || c.run.method != "spsa") return;
+  const MemoryEstimate m = estimate_memory(c);
+  if (m.total() <= available) return;
+  throw std::runtime_error(fmt::format(
+      "the run needs about {} per process but only {:.2f} GiB is available; lower "
+      "policy.reservoir_size ({}) or run fewer ranks per host",
+      m.describe(), gib(available), c.policy.reservoir_size));
+}
+
+}  // namespace spsarl::train
