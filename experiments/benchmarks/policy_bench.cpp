@@ -172,4 +172,43 @@ BENCHMARK_CAPTURE(BM_Rollout, MountainCarContinuous_gaussian, "MountainCarContin
                   policy::HeadKind::kGaussian,
                   EsnConfig{.input_connectivity = 0.7, .reservoir_connectivity = 0.7, .output_scaling = 1e-2});
 
+
+// Dense against sparse (CSC) W_h kernel over reservoir size n and density (non-zeros per row
+// / n): the measurement behind policy::sparse_kernel_pays. θ is filled directly (uniform
+// entries, W_h scaled to keep the state in tanh's range) so no eigensolver runs in set-up.
+// Args: n, density in per mille, kernel (0 dense, 1 sparse).
+void BM_EsnStepKernel(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const double density = static_cast<double>(state.range(1)) / 1000.0;
+  EsnConfig c{.n_inputs = 2, .n_outputs = 3, .reservoir_size = n, .input_connectivity = 1.0,
+              .reservoir_connectivity = density,
+              .kernel = state.range(2) == 0 ? policy::EsnKernel::kDense : policy::EsnKernel::kSparse};
+  const optim::BlockLayout l = policy::esn_layout(c);
+  const int per_row = policy::nonzeros_per_row(density, n);
+  Eigen::VectorXd theta = Eigen::VectorXd::Zero(optim::layout_size(l));
+  rng::Stream s(rng::Key{.run_seed = 3});
+  for (Eigen::Index i = 0; i < l[0].size(); ++i) theta[i] = s.uniform(-0.5, 0.5);
+  const double scale = 2.0 / std::sqrt(static_cast<double>(per_row));
+  for (int j = 0; j < n; ++j)  // per_row entries per column: the same count per row on average
+    for (int q = 0; q < per_row; ++q)
+      theta[l[1].offset + static_cast<Eigen::Index>(j) * n + static_cast<Eigen::Index>(s.below(static_cast<std::uint64_t>(n)))] =
+          s.uniform(-0.5, 0.5) * scale;
+  for (Eigen::Index i = 0; i < l[2].size(); ++i) theta[l[2].offset + i] = s.uniform(-0.5, 0.5);
+  policy::Esn esn(c);
+  esn.set_theta(as_span(theta));
+  if ((state.range(2) == 1) != esn.using_sparse()) state.SkipWithError("kernel not as requested");
+  const std::vector<double> inputs = bench_inputs(c.n_inputs);
+  std::size_t t = 0;
+  for (auto _ : state) {
+    const std::span<const double> y = esn.step(std::span<const double>(inputs.data() + 2 * t, 2));
+    benchmark::DoNotOptimize(y.data());
+    benchmark::ClobberMemory();
+    t = (t + 1) & 1023;
+  }
+  state.counters["nnz_per_row"] = per_row;
+}
+BENCHMARK(BM_EsnStepKernel)
+    ->ArgsProduct({{100, 200, 1000, 5000}, {10, 50, 100, 200, 300, 500}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond);
+
 }  // namespace

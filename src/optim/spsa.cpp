@@ -227,7 +227,7 @@ void for_chunks(Eigen::Index lo, Eigen::Index hi, F&& f) {
 }
 
 inline bool bit_of(const rng::BlockStream::Block& w, Eigen::Index i) noexcept {
-  const auto t = static_cast<std::uint64_t>(i % kChunk);
+  const auto t = static_cast<std::uint64_t>(i) % static_cast<std::uint64_t>(kChunk);
   return ((w[t / 64] >> (t % 64)) & 1u) != 0;
 }
 
@@ -299,7 +299,12 @@ void Spsa::gradient_chunk(const Ask& a, std::span<const double> f_plus, std::spa
     const double coef = (f_plus[jj] - f_minus[jj]) * inv_two_c;
     const double terms[2] = {-coef, coef};
     const rng::BlockStream::Block w = delta_stream(a, j).block(static_cast<std::uint64_t>(i0 / kChunk));
-    for (Eigen::Index t = 0; t < n; ++t) g[t] += terms[bit_of(w, i0 + t) ? 1 : 0];
+    // Sign bits from position p0 = i0 mod 256 of the chunk, 64 per word.
+    const auto p0 = static_cast<std::uint64_t>(i0 % kChunk);
+    for (Eigen::Index t = 0; t < n; ++t) {
+      const std::uint64_t p = p0 + static_cast<std::uint64_t>(t);
+      g[t] += terms[(w[p >> 6] >> (p & 63)) & 1u];
+    }
   }
   const auto n_dir = static_cast<double>(options_.directions);
   for (Eigen::Index t = 0; t < n; ++t) g[t] /= n_dir;

@@ -29,3 +29,15 @@ add_test(NAME mpi.sweep_and_checkpoint_safety
          COMMAND ${dist_dir}/sweep_safety.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE}
                  ${dist_work}/sweep-safety ${dist_dir}/configs/cartpole_softmax.toml)
 set_tests_properties(mpi.sweep_and_checkpoint_safety PROPERTIES LABELS "mpi" ENVIRONMENT "${SPSARL_MPI_ENV}" TIMEOUT 120)
+add_test(NAME mpi.sixteen_ranks_and_large_reservoirs
+         COMMAND ${dist_dir}/many_ranks.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE}
+                 ${dist_work}/many-ranks ${dist_dir}/configs/cartpole_softmax.toml
+                 ${dist_dir}/configs/large_reservoir_dense.toml ${dist_dir}/configs/large_reservoir_sparse.toml)
+set_tests_properties(mpi.sixteen_ranks_and_large_reservoirs PROPERTIES LABELS "mpi" ENVIRONMENT "${SPSARL_MPI_ENV}" TIMEOUT 300)
+# Two simulated hosts (network + UTS namespaces, a veth pair, TCP between the daemons); skipped
+# (exit 77) where namespaces cannot be made, e.g. without root.
+add_test(NAME mpi.two_hosts
+         COMMAND ${dist_dir}/two_hosts.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE}
+                 ${dist_work}/two-hosts ${dist_dir}/configs/cartpole_softmax.toml)
+set_tests_properties(mpi.two_hosts PROPERTIES LABELS "mpi" ENVIRONMENT "${SPSARL_MPI_ENV}" TIMEOUT 300
+                     SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
