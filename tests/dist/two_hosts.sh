@@ -41,7 +41,20 @@ for ns in "$ns1" "$ns2"; do
 done
 ip -n "$ns1" link set "veth1-$tag" up
 ip -n "$ns2" link set "veth2-$tag" up
-ip netns exec "$ns1" ping -c 1 -W 2 "$addr2" >/dev/null 2>&1 || skip "the veth pair carries no traffic"
+# A TCP round trip host 1 -> host 2 (no ping on a minimal Debian): listen in host 2, connect from host 1.
+ip netns exec "$ns2" /usr/bin/python3 -c "
+import socket; s = socket.socket(); s.bind(('$addr2', 47999)); s.listen(1); s.settimeout(10); c, _ = s.accept(); c.send(b'ok')" &
+probe=$!
+ok=0
+for _ in $(seq 50); do
+  if ip netns exec "$ns1" /usr/bin/python3 -c "
+import socket, sys; s = socket.create_connection(('$addr2', 47999), timeout=1); sys.exit(s.recv(2) != b'ok')" 2>/dev/null; then
+    ok=1; break
+  fi
+  sleep 0.1
+done
+wait $probe 2>/dev/null || true
+[ $ok = 1 ] || skip "the veth pair carries no traffic"
 
 rm -rf "$work" && mkdir -p "$work"
 # The rsh agent: `agent HOST COMMAND...` runs COMMAND on HOST, i.e. inside its namespaces.
@@ -62,7 +75,7 @@ printf '%s slots=1\n%s slots=1\n' "$addr1" "$addr2" > "$work/hostfile"
 on_host1() { ip netns exec "$ns1" unshare --uts sh -c 'hostname spsarl-host1 && exec "$@"' sh "$@"; }
 mpi2() {
   on_host1 "$mpiexec" -np 2 --hostfile "$work/hostfile" --mca plm_rsh_agent "$work/agent.sh" \
-    --mca pml ob1 --mca btl tcp,self --mca btl_tcp_if_include "$net" --mca oob_tcp_if_include "$net" \
+    --mca pml ob1 --mca btl tcp,self --mca osc pt2pt --mca btl_tcp_if_include "$net" --mca oob_tcp_if_include "$net" \
     -x OMPI_ALLOW_RUN_AS_ROOT -x OMPI_ALLOW_RUN_AS_ROOT_CONFIRM "$@"
 }
 
@@ -100,17 +113,21 @@ long=(--set run.iterations=400 --set run.checkpoint_every=5)
 "$spsarl" train --config "$cfg" "${long[@]}" --out "$work/long-serial.h5" --quiet
 ( timeout 300 bash -c "$(declare -f on_host1 mpi2); ns1=$ns1 work=$work mpiexec=$mpiexec net=$net; \
     mpi2 '$spsarl' train --config '$cfg' ${long[*]} --out '$work/long.h5' --quiet" \
-    > "$work/killed.out" 2>&1; echo $? > "$work/killed.rc" ) &
+    > "$work/killed.out" 2>&1 ) &
 job=$!
 for _ in $(seq 600); do [ -e "$work/long.h5.ckpt" ] && break; sleep 0.05; done
 [ -e "$work/long.h5.ckpt" ] || { echo "FAIL: no checkpoint appeared"; exit 1; }
-daemon=$(for pid in $(ip netns pids "$ns2"); do
-  [ "$(cat /proc/$pid/comm 2>/dev/null)" = orted ] && echo "$pid"; done | head -n 1)
+daemon=
+for pid in $(ip netns pids "$ns2"); do
+  if [ "$(cat /proc/$pid/comm 2>/dev/null)" = orted ]; then daemon=$pid; break; fi
+done
 [ -n "$daemon" ] || { echo "FAIL: no orted in host 2's namespace"; exit 1; }
 kill -9 "$daemon"
 t0=$(date +%s)
-wait $job || true
-rc=$(cat "$work/killed.rc")
+set +e
+wait $job
+rc=$?
+set -e
 echo "mpirun ended with exit code $rc $(( $(date +%s) - t0 )) s after the daemon was killed"
 tail -n 4 "$work/killed.out" | sed 's/^/  | /'
 [ "$rc" != 0 ] && [ "$rc" != 124 ] || { echo "FAIL: killing the daemon did not end the job cleanly (rc $rc)"; exit 1; }
