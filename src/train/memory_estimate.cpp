@@ -19,7 +19,10 @@ namespace {
 // string is copied once into the file's header+payload buffer.
 constexpr std::size_t kCheckpointBytesPerEntry = 2 * 21 + 8;
 constexpr std::size_t kRunners = 2;  // the trainer's and the evaluator's
-constexpr std::size_t kKrylovVectors = 40;  // Spectra's subspace (policy/esn.cpp)
+constexpr std::size_t kKrylovVectors = 120;  // Spectra's subspace (policy/esn.cpp)
+// Code, libraries (HDF5, MPI, Boost) and small buffers: peak RSS of a 40-unit run is ~18 MB
+// serial (scale.sh), more under MPI.
+constexpr std::size_t kProcessBaseline = 48u << 20;
 
 double gib(std::size_t b) { return static_cast<double>(b) / (1024.0 * 1024.0 * 1024.0); }
 
@@ -27,8 +30,9 @@ double gib(std::size_t b) { return static_cast<double>(b) / (1024.0 * 1024.0 * 1
 
 std::string MemoryEstimate::describe() const {
   return fmt::format("{:.2f} GiB (θ vectors {:.2f}, ESN {:.2f}, SPSA pattern {:.2f}, initialisation {:.2f}, "
-                     "checkpoint {:.2f})",
-                     gib(total()), gib(theta_vectors), gib(esn), gib(spsa), gib(init_transient), gib(checkpoint));
+                     "checkpoint {:.2f}, process {:.2f})",
+                     gib(total()), gib(theta_vectors), gib(esn), gib(spsa), gib(init_transient), gib(checkpoint),
+                     gib(baseline));
 }
 
 MemoryEstimate estimate_memory(const config::Config& c) {
@@ -45,6 +49,7 @@ MemoryEstimate estimate_memory(const config::Config& c) {
   const std::size_t nnz = n * static_cast<std::size_t>(policy::nonzeros_per_row(esn.reservoir_connectivity, esn.reservoir_size));
   m.init_transient = sizeof(double) * (n * n + d + kKrylovVectors * n) + (3 * nnz < 2 * n * n ? 12 * nnz : 0);
   m.checkpoint = kCheckpointBytesPerEntry * d;
+  m.baseline = kProcessBaseline;
   return m;
 }
 

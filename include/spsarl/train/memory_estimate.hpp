@@ -16,8 +16,9 @@ struct MemoryEstimate {
   std::size_t spsa = 0;            ///< SPSA's sparsity pattern (one byte per entry, per runner)
   std::size_t init_transient = 0;  ///< the double W_h and eigensolver workspace while θ_0 is built
   std::size_t checkpoint = 0;      ///< the text archive of θ while a checkpoint is written
+  std::size_t baseline = 0;        ///< code, libraries and small buffers of any run
   [[nodiscard]] std::size_t total() const noexcept {
-    return theta_vectors + esn + spsa + init_transient + checkpoint;
+    return theta_vectors + esn + spsa + init_transient + checkpoint + baseline;
   }
   /// "2.1 GiB (θ vectors 1.0 GiB, ESN 0.2 GiB, ...)".
   [[nodiscard]] std::string describe() const;

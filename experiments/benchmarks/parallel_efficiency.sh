@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# Parallel efficiency against what this machine can give. In one script, medians of REPS:
+#   T1    one serial `spsarl train` (Acrobot det., N = 16, 1000 iterations)
+#   Tind  P = 2 independent serial runs side by side (the machine's throughput for 2 processes)
+#   Tmpi  `mpirun -np 2 spsarl train` of the same run
+#   Tup   `mpirun -np 2 true` (mpirun start-up and tear-down alone)
+# and reports the MPI speed-up end to end (T1/Tmpi) and without start-up (T1/(Tmpi-Tup)), each
+# as a fraction of the independent-process speed-up 2*T1/Tind, plus the load imbalance of the
+# static split and a dynamic schedule's estimate from the MPI log. Writes OUT (JSON) and prints
+# a Markdown table.
+# usage: experiments/benchmarks/parallel_efficiency.sh [--build DIR] [--reps N] [--iterations K] [--out FILE]
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+build=build/release reps=3 iterations=1000 out=experiments/results/scale/parallel_efficiency.json
+while [ $# -gt 0 ]; do
+  case $1 in
+    --build) build=$2; shift 2 ;;
+    --reps) reps=$2; shift 2 ;;
+    --iterations) iterations=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    *) echo "usage: $0 [--build DIR] [--reps N] [--iterations K] [--out FILE]" >&2; exit 2 ;;
+  esac
+done
+if [ "$(id -u)" -eq 0 ]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
+mkdir -p "$(dirname "$out")"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+spsarl=$build/spsarl
+args=(train --config experiments/configs/acrobot_deterministic.toml --set spsa.directions=16
+      --set run.iterations=$iterations --quiet)
+ms() { echo $(( ($(date +%s%N) - $1) / 1000000 )); }
+t1=() tind=() tmpi=() tup=()
+for rep in $(seq "$reps"); do
+  rm -rf "$work"/*.h5*
+  t0=$(date +%s%N); mpirun --oversubscribe -np 2 true; tup+=("$(ms $t0)")
+  t0=$(date +%s%N); "$spsarl" "${args[@]}" --out "$work/serial.h5"; t1+=("$(ms $t0)")
+  t0=$(date +%s%N)
+  "$spsarl" "${args[@]}" --out "$work/ind0.h5" & a=$!
+  "$spsarl" "${args[@]}" --out "$work/ind1.h5" & b=$!
+  wait $a $b; tind+=("$(ms $t0)")
+  t0=$(date +%s%N); mpirun --oversubscribe -np 2 "$spsarl" "${args[@]}" --out "$work/mpi.h5"; tmpi+=("$(ms $t0)")
+done
+/usr/bin/python3 - "$out" "$work/mpi.h5" "${t1[*]}" "${tind[*]}" "${tmpi[*]}" "${tup[*]}" <<'PY'
+import json, statistics, sys, h5py
+out, log = sys.argv[1], sys.argv[2]
+t1, tind, tmpi, tup = ([float(x) / 1000 for x in a.split()] for a in sys.argv[3:7])
+m = statistics.median
+run = h5py.File(log, "r")["runs"]
+run = run[list(run)[0]]
+r = {"T1_s": m(t1), "Tind_s": m(tind), "Tmpi_s": m(tmpi), "Tup_s": m(tup),
+     "raw": {"T1": t1, "Tind": tind, "Tmpi": tmpi, "Tup": tup},
+     "load_imbalance_static": float(run.attrs["load_imbalance_static"]),
+     "load_imbalance_dynamic_estimate": float(run.attrs["load_imbalance_dynamic_estimate"]),
+     "wire_root_bytes_per_iteration": float(run.attrs["wire_root_bytes_per_iteration"])}
+r["speedup_independent"] = 2 * r["T1_s"] / r["Tind_s"]
+r["speedup_mpi_end_to_end"] = r["T1_s"] / r["Tmpi_s"]
+r["speedup_mpi_without_startup"] = (r["T1_s"] - r["Tup_s"]) / (r["Tmpi_s"] - r["Tup_s"])
+r["fraction_end_to_end"] = r["speedup_mpi_end_to_end"] / r["speedup_independent"]
+r["fraction_without_startup"] = r["speedup_mpi_without_startup"] / r["speedup_independent"]
+json.dump(r, open(out, "w"), indent=1)
+print("| measure | median |\n|---|---:|")
+print(f"| T1, one serial run | {r['T1_s']:.2f} s |")
+print(f"| Tind, 2 independent serial runs side by side | {r['Tind_s']:.2f} s (speed-up {r['speedup_independent']:.3f}x) |")
+print(f"| Tmpi, mpirun -np 2 | {r['Tmpi_s']:.2f} s (speed-up {r['speedup_mpi_end_to_end']:.3f}x end to end) |")
+print(f"| Tup, mpirun -np 2 true | {r['Tup_s']:.2f} s |")
+print(f"| MPI speed-up without start-up | {r['speedup_mpi_without_startup']:.3f}x |")
+print(f"| MPI / independent, end to end | {100 * r['fraction_end_to_end']:.1f} % |")
+print(f"| MPI / independent, without start-up | {100 * r['fraction_without_startup']:.1f} % |")
+print(f"| load imbalance: static / dynamic estimate | {r['load_imbalance_static']:.3f}x / {r['load_imbalance_dynamic_estimate']:.3f}x |")
+PY
