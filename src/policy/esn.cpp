@@ -173,7 +173,7 @@ bool sparse_kernel_pays(int reservoir_size, double reservoir_connectivity) noexc
   if (reservoir_size < kSparseKernelMinSize || reservoir_size <= 0) return false;
   const double density = static_cast<double>(nonzeros_per_row(reservoir_connectivity, reservoir_size)) /
                          static_cast<double>(reservoir_size);
-  return density <= kSparseKernelMaxDensity;
+  return density <= (reservoir_size >= kSparseKernelLargeSize ? kSparseKernelMaxDensityLarge : kSparseKernelMaxDensity);
 }
 
 namespace {

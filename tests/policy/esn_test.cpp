@@ -308,7 +308,7 @@ std::vector<double> trajectory(const EsnConfig& c, const Eigen::VectorXd& theta,
 
 TEST(EsnKernels, SparseKernelMatchesDense) {
   EsnConfig c{.n_inputs = 3, .n_outputs = 2, .reservoir_size = 150, .input_connectivity = 0.7,
-              .reservoir_connectivity = 0.05, .spectral_radius = 1.1, .leaking_rate = 0.3,
+              .reservoir_connectivity = 0.04, .spectral_radius = 1.1, .leaking_rate = 0.3,
               .output_scaling = 1.0};
   Eigen::VectorXd theta = initial_theta(c, 21);
   bool sparse = false;
@@ -318,7 +318,7 @@ TEST(EsnKernels, SparseKernelMatchesDense) {
   c.kernel = EsnKernel::kSparse;
   EXPECT_EQ(trajectory(c, theta, 3000, &sparse), dense);  // == : equal values
   EXPECT_TRUE(sparse);
-  c.kernel = EsnKernel::kAuto;  // 8 of 150 per row: the measured rule picks sparse
+  c.kernel = EsnKernel::kAuto;  // 6 of 150 per row: the measured rule picks sparse
   EXPECT_EQ(trajectory(c, theta, 300, &sparse), std::vector<double>(dense.begin(), dense.begin() + 300 * 152));
   EXPECT_TRUE(sparse);
 
@@ -339,6 +339,9 @@ TEST(EsnKernels, ParseAndRule) {
   EXPECT_FALSE(sparse_kernel_pays(40, 0.05));
   EXPECT_FALSE(sparse_kernel_pays(1000, 0.7));
   EXPECT_TRUE(sparse_kernel_pays(1000, 0.01));
+  EXPECT_TRUE(sparse_kernel_pays(1000, 0.2));
+  EXPECT_FALSE(sparse_kernel_pays(200, 0.2));
+  EXPECT_TRUE(sparse_kernel_pays(200, 0.05));
 }
 
 }  // namespace

@@ -42,10 +42,15 @@ struct EsnConfig {
 };
 
 /// The measured rule behind EsnKernel::kAuto (experiments/benchmarks/policy_bench.cpp,
-/// BM_EsnStepKernel): the sparse kernel pays when W_h keeps at most kSparseKernelMaxDensity of
-/// its entries and the reservoir has at least kSparseKernelMinSize units.
-inline constexpr double kSparseKernelMaxDensity = 0.2;
+/// BM_EsnStepKernel, experiments/results/scale/kernel_crossover.txt): the sparse kernel pays
+/// from kSparseKernelMinSize units when W_h keeps at most kSparseKernelMaxDensity of its
+/// entries, or kSparseKernelMaxDensityLarge from kSparseKernelLargeSize units, where the dense
+/// kernel streams more memory than the caches hold (crossover ~0.1 at n = 100-200, ~0.2 at
+/// n = 1000, 0.3-0.5 at n = 5000).
+inline constexpr double kSparseKernelMaxDensity = 0.05;
+inline constexpr double kSparseKernelMaxDensityLarge = 0.2;
 inline constexpr int kSparseKernelMinSize = 100;
+inline constexpr int kSparseKernelLargeSize = 1000;
 [[nodiscard]] bool sparse_kernel_pays(int reservoir_size, double reservoir_connectivity) noexcept;
 
 /// Bytes an Esn of `config` holds (its float matrices, the sparse arrays when the kernel is
