@@ -1,6 +1,6 @@
 // Prints a 64-bit digest of 20000 ESN steps (state and output bits) for a fixed θ and input
 // sequence. Built twice by tests/policy/tests.cmake, with and without the AVX2 kernel clones,
-// so CTest can check that the ISA the loader picks never changes a bit.
+// so CTest can check that the ISA the loader picks never changes a bit (dense and sparse kernels).
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -17,10 +17,14 @@ int main() {
     std::memcpy(&b, &v, sizeof b);
     digest = (digest ^ b) * 0x100000001b3ull;
   };
-  for (int n_h : {40, 13}) {
+  // 40 and 13 units dense; 300 units with 6 non-zeros per row on the sparse kernel (and the
+  // iterative spectral radius).
+  for (int n_h : {40, 13, 300}) {
+    const bool sparse = n_h == 300;
     const policy::EsnConfig cfg{.n_inputs = 4, .n_outputs = 3, .reservoir_size = n_h,
-                                .input_connectivity = 0.7, .reservoir_connectivity = 0.7,
-                                .spectral_radius = 1.0, .leaking_rate = 0.3, .output_scaling = 1.0};
+                                .input_connectivity = 0.7, .reservoir_connectivity = sparse ? 0.02 : 0.7,
+                                .spectral_radius = 1.0, .leaking_rate = 0.3, .output_scaling = 1.0,
+                                .kernel = sparse ? policy::EsnKernel::kSparse : policy::EsnKernel::kDense};
     const Eigen::VectorXd theta = policy::initial_theta(cfg, 42);
     policy::Esn esn(cfg);
     esn.set_theta({theta.data(), static_cast<std::size_t>(theta.size())});
