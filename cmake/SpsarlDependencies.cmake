@@ -43,6 +43,13 @@ target_include_directories(spsarl_spectra SYSTEM INTERFACE ${SPSARL_SPECTRA_INCL
 
 if(SPSARL_BUILD_TESTS)
   spsarl_require(GTest "libgtest-dev libgmock-dev")
+  # The two-simulated-hosts MPI test (tests/dist/two_hosts.sh) builds network namespaces with
+  # `ip`; without it the test is skipped, not failed.
+  find_program(SPSARL_IP_COMMAND ip PATHS /usr/sbin /sbin)
+  if(NOT SPSARL_IP_COMMAND)
+    message(WARNING "spsarl: 'ip' not found: mpi.two_hosts will be skipped. On Debian 12 install it with:\n"
+                    "  apt-get install -y iproute2")
+  endif()
 endif()
 if(SPSARL_BUILD_BENCHMARKS)
   spsarl_require(benchmark libbenchmark-dev)
