@@ -56,35 +56,15 @@ double esn_step_seconds(spsarl::train::EpisodeRunner& r, const Eigen::VectorXd& 
   return median(samples);
 }
 
-}  // namespace
+// The trainer's pieces of `iterations` SPSA iterations, each timed on its own (medians).
+struct IterationTimes {
+  double delta = 0, rollout = 0, update = 0, log = 0, hash = 0, steps = 0;
+};
 
-int main(int argc, char** argv) try {
+IterationTimes time_iterations(const spsarl::config::Config& cfg, spsarl::train::EpisodeRunner& runner,
+                               Eigen::VectorXd& theta, spsarl::io::RunLog& log, int iterations) {
   using namespace spsarl;
-  if (argc < 4) {
-    std::fprintf(stderr, "usage: scale_probe CONFIG ITERATIONS OUT_DIR [--set key=value]...\n");
-    return 2;
-  }
-  std::vector<std::string> sets;
-  for (int i = 4; i + 1 < argc; i += 2) sets.emplace_back(argv[i + 1]);
-  const config::Config cfg = config::load_config(argv[1], sets);
-  const int iterations = std::stoi(argv[2]);
-  const std::filesystem::path out_dir = argv[3];
-  std::filesystem::create_directories(out_dir);
-
-  auto t0 = Clock::now();
-  train::EpisodeRunner runner(cfg);  // θ_0 (spectral radius), ESN, SPSA: what every rank builds
-  const double init_s = since(t0);
   const optim::Spsa& spsa = runner.spsa();
-  Eigen::VectorXd theta = runner.theta_initial();
-  const double step_s = esn_step_seconds(runner, theta);
-  const bool sparse_kernel = runner.policy().esn().sparse_enabled();
-
-  io::RunInfo info{.name = "scale", .config_toml = "", .config_hash = cfg.hash(), .seed = cfg.run.seed,
-                   .method = "spsa", .variant = cfg.spsa.variant, .resolved = cfg.resolved(),
-                   .layout = runner.layout(), .theta_initial = theta};
-  std::filesystem::remove(out_dir / "scale.h5");
-  io::RunLog log = io::RunLog::open(out_dir / "scale.h5", info, io::OpenMode::kCreate);
-
   const int n_dirs = cfg.spsa.directions;
   Eigen::VectorXd scratch(theta.size());
   std::vector<double> t_delta, t_roll, t_update, t_log, t_hash, fp(static_cast<std::size_t>(n_dirs)),
@@ -125,6 +105,39 @@ int main(int argc, char** argv) try {
     (void)h;
     t_hash.push_back(since(t));
   }
+  return {median(t_delta), median(t_roll), median(t_update), median(t_log), median(t_hash),
+          static_cast<double>(steps) / iterations};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  using namespace spsarl;
+  if (argc < 4) {
+    std::fprintf(stderr, "usage: scale_probe CONFIG ITERATIONS OUT_DIR [--set key=value]...\n");
+    return 2;
+  }
+  std::vector<std::string> sets;
+  for (int i = 4; i + 1 < argc; i += 2) sets.emplace_back(argv[i + 1]);
+  const config::Config cfg = config::load_config(argv[1], sets);
+  const int iterations = std::stoi(argv[2]);
+  const std::filesystem::path out_dir = argv[3];
+  std::filesystem::create_directories(out_dir);
+
+  auto t0 = Clock::now();
+  train::EpisodeRunner runner(cfg);  // θ_0 (spectral radius), ESN, SPSA: what every rank builds
+  const double init_s = since(t0);
+  Eigen::VectorXd theta = runner.theta_initial();
+  const double step_s = esn_step_seconds(runner, theta);
+  const bool sparse_kernel = runner.policy().esn().sparse_enabled();
+
+  io::RunInfo info{.name = "scale", .config_toml = "", .config_hash = cfg.hash(), .spsarl_version = "", .seed = cfg.run.seed,
+                   .method = "spsa", .variant = cfg.spsa.variant, .resolved = cfg.resolved(),
+                   .layout = runner.layout(), .theta_initial = theta};
+  std::filesystem::remove(out_dir / "scale.h5");
+  io::RunLog log = io::RunLog::open(out_dir / "scale.h5", info, io::OpenMode::kCreate);
+
+  const IterationTimes it = time_iterations(cfg, runner, theta, log, iterations);
   log.close();
 
   io::Checkpoint c;
@@ -146,8 +159,8 @@ int main(int argc, char** argv) try {
       "\"hash_s\": %.6g, \"steps_per_iteration\": %.6g, \"checkpoint_bytes\": %.0f, \"checkpoint_s\": %.6g, "
       "\"checkpoint_load_s\": %.6g, \"peak_rss_bytes\": %.0f, \"estimate_bytes\": %.0f}\n",
       cfg.policy.reservoir_size, cfg.policy.reservoir_connectivity, static_cast<long long>(theta.size()),
-      sparse_kernel ? "true" : "false", init_s, step_s, median(t_roll), median(t_delta), median(t_update),
-      median(t_log), median(t_hash), static_cast<double>(steps) / iterations, ckpt_bytes, ckpt_s, ckpt_load_s,
+      sparse_kernel ? "true" : "false", init_s, step_s, it.rollout, it.delta, it.update, it.log, it.hash, it.steps,
+      ckpt_bytes, ckpt_s, ckpt_load_s,
       peak_rss_bytes(), static_cast<double>(train::estimate_memory(cfg).total()));
   std::filesystem::remove_all(out_dir);
   return 0;

@@ -5,6 +5,7 @@
 #include "spsarl/env/registry.hpp"
 
 #include "fake_env.hpp"
+#include "spsarl/optim/spsa.hpp"
 
 #include <gtest/gtest.h>
 
@@ -156,6 +157,34 @@ TEST(Rollout, ClassicControlEnvironments) {
     EXPECT_LE(ra.steps, a.env->max_episode_steps()) << c.id;
     EXPECT_TRUE(std::isfinite(ra.total_reward)) << c.id;
   }
+}
+
+
+// The large-reservoir hot paths: θ± forming, the update, set_theta and the sparse-kernel step
+// allocate nothing once their objects exist.
+TEST(Rollout, LargeReservoirHotPathsAllocateNothing) {
+  const EsnConfig c{.n_inputs = 2, .n_outputs = 3, .reservoir_size = 300, .input_connectivity = 1.0,
+                    .reservoir_connectivity = 0.02, .kernel = EsnKernel::kSparse};
+  const Eigen::VectorXd theta0 = initial_theta(c, 4);
+  optim::SpsaOptions o;
+  o.gains = optim::SpsaGains{.l = 1e-3, .c = 0.1, .L = 0, .alpha = 0.602, .gamma = 0.101};
+  o.directions = 4;
+  o.keep_sparsity = true;
+  const optim::Spsa spsa(o, esn_layout(c), theta0);
+  Eigen::VectorXd theta = theta0, plus(theta0.size());
+  Esn esn(c);
+  const std::vector<double> fp{1, 2, 3, 4}, fm{0, 1, 5, 2}, s{0.3, -0.2};
+  const long before = g_allocations.load();
+  for (std::int64_t k = 0; k < 3; ++k) {
+    const optim::Ask a = spsa.ask(k);
+    spsa.perturbed(a, 1, -1, theta, plus);
+    esn.set_theta({plus.data(), static_cast<std::size_t>(plus.size())});
+    esn.reset();
+    for (int t = 0; t < 50; ++t) (void)esn.step(s);
+    (void)spsa.tell(a, fp, fm, theta);
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_TRUE(esn.using_sparse());
 }
 
 }  // namespace

@@ -5,7 +5,6 @@
 #include "spsarl/optim/blocks.hpp"
 
 #include <Eigen/Core>
-#include <Eigen/SparseCore>
 
 #include <cstdint>
 #include <span>
