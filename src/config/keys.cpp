@@ -163,7 +163,7 @@ void add_policy_and_spsa_keys(std::vector<Key>& k) {
       field("policy", "reservoir_connectivity", &C::policy, &PolicySection::reservoir_connectivity,
             unit_interval(false), "fraction of non-zeros per row of W_h, in (0, 1]"),
       field("policy", "spectral_radius", &C::policy, &PolicySection::spectral_radius, positive(),
-            "W_h is rescaled to this largest \\|eigenvalue\\|"),
+            "W_h is rescaled to this largest \\|eigenvalue\\| (full decomposition up to 200 units, Arnoldi above: \"Scale\")"),
       field("policy", "leaking_rate", &C::policy, &PolicySection::leaking_rate, unit_interval(false),
             "β of eq. (3), in (0, 1]"),
       field("policy", "output_scaling", &C::policy, &PolicySection::output_scaling, positive(),

@@ -2,6 +2,7 @@
 #include "spsarl/train/esn_setup.hpp"
 
 #include "spsarl/env/registry.hpp"
+#include "spsarl/train/memory_estimate.hpp"
 
 namespace spsarl::train {
 
@@ -17,6 +18,10 @@ policy::EsnConfig esn_config(const config::Config& c, const env::Env& env) {
       .spectral_radius = c.policy.spectral_radius,
       .leaking_rate = c.policy.leaking_rate,
       .output_scaling = c.policy.output_scaling,
+      // θ± keep W_h's sparsity pattern only with keep_sparsity or when W_h is never perturbed;
+      // otherwise the sparse kernel could not serve a single perturbed episode.
+      .kernel = c.spsa.keep_sparsity || c.spsa.variant == optim::Variant::kOutput ? policy::EsnKernel::kAuto
+                                                                                : policy::EsnKernel::kDense,
   };
 }
 
@@ -33,6 +38,7 @@ optim::SpsaOptions spsa_options(const config::Config& c) {
 }
 
 EsnSetup make_esn_setup(const config::Config& c) {
+  check_memory_fits(c, available_memory_bytes());  // refuse before θ_0 is built
   EsnSetup s;
   s.env = env::make(c.env.id, env::Options{.max_episode_steps = c.env.max_episode_steps});
   s.filter = std::make_unique<env::ObservationFilter>(*s.env, c.env.observation);
