@@ -72,8 +72,14 @@ case $mode in
       exec "$target" "${limits[@]}" -max_total_time="$seconds" -print_final_stats=1 \
         -artifact_prefix="$work/artifacts/" "$work/corpus"
     fi
+    # In fork mode libFuzzer exits 70/77 when it saw (and ignored) timeouts or crashes: the triage
+    # decides. Any other status, or no normal end, is a failure of the run itself.
+    status=0
     "$target" "${limits[@]}" -max_total_time="$seconds" -print_final_stats=1 -fork=1 -ignore_crashes=1 \
-      -ignore_timeouts=1 -ignore_ooms=1 -artifact_prefix="$work/artifacts/" "$work/corpus"
+      -ignore_timeouts=1 -ignore_ooms=1 -artifact_prefix="$work/artifacts/" "$work/corpus" 2>&1 |
+      tee "$work/fuzz.log" || status=${PIPESTATUS[0]}
+    case $status in 0 | 70 | 71 | 77) ;; *) echo "run_fuzzer.sh: libFuzzer exited $status" >&2; exit 1 ;; esac
+    grep -q '^INFO: exiting:' "$work/fuzz.log" || { echo "run_fuzzer.sh: libFuzzer did not finish" >&2; exit 1; }
     triage "$work"/artifacts/*
     ;;
   known)
