@@ -189,12 +189,9 @@ struct Trajectory {
   std::vector<std::pair<std::size_t, std::size_t>> episodes;
 };
 
-Trajectory read_trajectory(const std::filesystem::path& path) {
-  const std::string name = path.filename().string();
-  const std::vector<std::string> lines = read_lines(path);
-  if (lines.empty()) throw FormatError{where(name, 1) + ": empty file, expected a header"};
-  Trajectory traj;
-  for (std::string_view h : split(lines[0])) traj.header.emplace_back(h);
+// Reads the header line: the fixed columns, then state_0.. and obs_0.. .
+void read_header(const std::string& name, const std::string& line, Trajectory& traj) {
+  for (std::string_view h : split(line)) traj.header.emplace_back(h);
   static constexpr std::array<std::string_view, kFixedColumns> kFixed = {
       "episode", "t", "action", "reward", "terminated", "truncated"};
   for (int i = 0; i < kFixedColumns; ++i) {
@@ -224,7 +221,68 @@ Trajectory read_trajectory(const std::filesystem::path& path) {
     throw FormatError{where(name, 1) + ": header has " + std::to_string(traj.state_dim) +
                       " state and " + std::to_string(traj.obs_dim) + " obs columns"};
   }
+}
 
+// One data line being read, for messages that name its line, column and text.
+struct Line {
+  const std::string& name;
+  long number;
+  const std::vector<std::string>& header;
+  std::vector<std::string_view> fields;
+  [[nodiscard]] FormatError bad(std::size_t c, const std::string& what) const {
+    return FormatError{where(name, number) + ", column " + std::to_string(c + 1) + " (" + header[c] +
+                       "): " + what + " '" + std::string(fields[c]) + "'"};
+  }
+  [[nodiscard]] double real(std::size_t c) const {
+    const std::optional<double> v = parse_double(fields[c]);
+    if (!v) throw bad(c, "not a number");
+    return *v;
+  }
+  [[nodiscard]] bool flag(std::size_t c) const {
+    if (fields[c] == "0") return false;
+    if (fields[c] == "1") return true;
+    throw bad(c, "not a 0/1 flag");
+  }
+};
+
+// Where a data line is: its episode and t (its order in the file is checked by the caller).
+Row parse_position(const Line& l) {
+  Row row;
+  row.line = l.number;
+  const std::optional<long> episode = parse_long(l.fields[0]);
+  if (!episode) throw l.bad(0, "not an integer");
+  const std::optional<long> t = parse_long(l.fields[1]);
+  if (!t) throw l.bad(1, "not an integer");
+  row.episode = *episode;
+  row.t = *t;
+  return row;
+}
+
+// The values of a data line whose position is known and in order.
+void parse_values(const Line& l, const Trajectory& traj, Row& row) {
+  if (row.t == 0) {
+    // After reset: no action or reward, both flags 0.
+    if (!l.fields[2].empty()) row.action = l.real(2);
+    if (!l.fields[3].empty()) row.reward = l.real(3);
+    if (l.flag(4) || l.flag(5)) throw l.bad(l.flag(4) ? 4 : 5, "a flag is 1 at t = 0:");
+  } else {
+    row.action = l.real(2);
+    row.reward = l.real(3);
+    row.terminated = l.flag(4);
+    row.truncated = l.flag(5);
+  }
+  for (int i = 0; i < traj.state_dim; ++i)
+    row.state[static_cast<std::size_t>(i)] = l.real(static_cast<std::size_t>(kFixedColumns + i));
+  for (int i = 0; i < traj.obs_dim; ++i)
+    row.obs[static_cast<std::size_t>(i)] = l.real(static_cast<std::size_t>(kFixedColumns + traj.state_dim + i));
+}
+
+Trajectory read_trajectory(const std::filesystem::path& path) {
+  const std::string name = path.filename().string();
+  const std::vector<std::string> lines = read_lines(path);
+  if (lines.empty()) throw FormatError{where(name, 1) + ": empty file, expected a header"};
+  Trajectory traj;
+  read_header(name, lines[0], traj);
   bool previous_done = true;  // the first row must start an episode
   long expected_episode = 0;
   for (std::size_t li = 1; li < lines.size(); ++li) {
@@ -233,68 +291,24 @@ Trajectory read_trajectory(const std::filesystem::path& path) {
       if (li + 1 == lines.size()) break;  // a final newline-only line
       throw FormatError{where(name, line_no) + ": empty line"};
     }
-    const std::vector<std::string_view> f = split(lines[li]);
-    if (f.size() != traj.header.size()) {
+    const Line l{name, line_no, traj.header, split(lines[li])};
+    if (l.fields.size() != traj.header.size()) {
       throw FormatError{where(name, line_no) + ": expected " + std::to_string(traj.header.size()) +
-                        " columns, found " + std::to_string(f.size())};
+                        " columns, found " + std::to_string(l.fields.size())};
     }
-    auto bad = [&](std::size_t c, const std::string& what) {
-      return FormatError{where(name, line_no) + ", column " + std::to_string(c + 1) + " (" +
-                         traj.header[c] + "): " + what + " '" + std::string(f[c]) + "'"};
-    };
-    auto number = [&](std::size_t c) {
-      const std::optional<double> v = parse_double(f[c]);
-      if (!v) throw bad(c, "not a number");
-      return *v;
-    };
-    auto flag = [&](std::size_t c) {
-      if (f[c] == "0") return false;
-      if (f[c] == "1") return true;
-      throw bad(c, "not a 0/1 flag");
-    };
-    Row row;
-    row.line = line_no;
-    const std::optional<long> episode = parse_long(f[0]);
-    if (!episode) throw bad(0, "not an integer");
-    const std::optional<long> t = parse_long(f[1]);
-    if (!t) throw bad(1, "not an integer");
-    row.episode = *episode;
-    row.t = *t;
+    Row row = parse_position(l);
     const bool new_episode = traj.rows.empty() || row.episode != traj.rows.back().episode;
     if (new_episode) {
-      if (row.episode != expected_episode) {
-        throw bad(0, "rows out of order: expected episode " + std::to_string(expected_episode) +
-                         ", found");
-      }
-      if (row.t != 0) throw bad(1, "rows out of order: an episode must start at t = 0, found");
+      if (row.episode != expected_episode)
+        throw l.bad(0, "rows out of order: expected episode " + std::to_string(expected_episode) + ", found");
+      if (row.t != 0) throw l.bad(1, "rows out of order: an episode must start at t = 0, found");
       ++expected_episode;
     } else {
-      if (previous_done) {
-        throw bad(1, "row after the end of its episode (a flag was 1 on the previous row):");
-      }
-      if (row.t != traj.rows.back().t + 1) {
-        throw bad(1, "rows out of order: expected t = " + std::to_string(traj.rows.back().t + 1) +
-                         ", found");
-      }
+      if (previous_done) throw l.bad(1, "row after the end of its episode (a flag was 1 on the previous row):");
+      if (row.t != traj.rows.back().t + 1)
+        throw l.bad(1, "rows out of order: expected t = " + std::to_string(traj.rows.back().t + 1) + ", found");
     }
-    if (row.t == 0) {
-      // After reset: no action or reward, both flags 0.
-      if (!f[2].empty()) row.action = number(2);
-      if (!f[3].empty()) row.reward = number(3);
-      if (flag(4) || flag(5)) throw bad(flag(4) ? 4 : 5, "a flag is 1 at t = 0:");
-    } else {
-      row.action = number(2);
-      row.reward = number(3);
-      row.terminated = flag(4);
-      row.truncated = flag(5);
-    }
-    for (int i = 0; i < traj.state_dim; ++i) {
-      row.state[static_cast<std::size_t>(i)] = number(static_cast<std::size_t>(kFixedColumns + i));
-    }
-    for (int i = 0; i < traj.obs_dim; ++i) {
-      row.obs[static_cast<std::size_t>(i)] =
-          number(static_cast<std::size_t>(kFixedColumns + traj.state_dim + i));
-    }
+    parse_values(l, traj, row);
     previous_done = row.terminated || row.truncated;
     if (new_episode) {
       if (!traj.episodes.empty()) traj.episodes.back().second = traj.rows.size();
@@ -517,6 +531,86 @@ class Replayer {
 
 }  // namespace
 
+namespace {
+
+// Which environment a trajectory file records: episodes.csv, else its name, else its columns.
+bool choose_env(const std::filesystem::path& path, const Trajectory& traj, const std::map<long, EpisodeInfo>* infos,
+                FileReport& report, DirectoryReport& out) {
+  const std::string name = path.filename().string();
+  if (infos != nullptr && !infos->empty() && !infos->begin()->second.env_id.empty()) {
+    report.env_id = infos->begin()->second.env_id;
+    report.env_source = "episodes.csv";
+  } else if (auto by_name = env_from_file_name(path.stem().string())) {
+    report.env_id = *by_name;
+    report.env_source = "file name";
+  } else if (auto by_columns = env_from_columns(traj)) {
+    report.env_id = *by_columns;
+    report.env_source = "columns";
+  } else {
+    out.errors.push_back(where(name, 1) + ": cannot tell the environment (" + std::to_string(traj.state_dim) +
+                         " state and " + std::to_string(traj.obs_dim) + " obs columns)");
+    return false;
+  }
+  return true;
+}
+
+// Replays every episode of one trajectory file; problems go to `out`.
+void check_file(const std::filesystem::path& path, const EpisodeIndex& index, const Tolerances& tolerances,
+                DirectoryReport& out) {
+  const std::string name = path.filename().string();
+  Trajectory traj;
+  try {
+    traj = read_trajectory(path);
+  } catch (const FormatError& e) {
+    out.errors.push_back(e.message);
+    return;
+  }
+  FileReport report;
+  report.file = name;
+  const auto indexed = index.find(name);
+  const std::map<long, EpisodeInfo>* infos = indexed == index.end() ? nullptr : &indexed->second;
+  if (!choose_env(path, traj, infos, report, out)) return;
+  std::unique_ptr<Env> env;
+  try {
+    env = make(report.env_id);
+  } catch (const std::invalid_argument& e) {
+    out.errors.push_back(where(name, 1) + ": " + e.what());
+    return;
+  }
+  if (static_cast<int>(env->state().size()) != traj.state_dim || env->observation_dim() != traj.obs_dim) {
+    out.errors.push_back(where(name, 1) + ": " + report.env_id + " has " + std::to_string(env->state().size()) +
+                         " state and " + std::to_string(env->observation_dim()) + " obs values, the file " +
+                         std::to_string(traj.state_dim) + " and " + std::to_string(traj.obs_dim));
+    return;
+  }
+  Replayer replay(report, traj, tolerances);
+  for (const auto& [begin, end] : traj.episodes) {
+    const Row& first = traj.rows[begin];
+    const EpisodeInfo* info = nullptr;
+    if (infos != nullptr) {
+      const auto it = infos->find(first.episode);
+      if (it != infos->end()) info = &it->second;
+    }
+    if (info != nullptr && info->steps && *info->steps != static_cast<long>(end - begin - 1))
+      out.errors.push_back(where("episodes.csv", info->line) + ": " + name + " episode " +
+                           std::to_string(first.episode) + " has " + std::to_string(end - begin - 1) +
+                           " steps, the index says " + std::to_string(*info->steps));
+    // Without an index entry every episode gets the whole-episode check.
+    bool check_whole = true;
+    if (info != nullptr && (info->alt_same_length || info->alt_max_state_dev)) {
+      check_whole = info->alt_same_length.value_or(1) == 1 &&
+                    info->alt_max_state_dev.value_or(0.0) <= tolerances.max_alt_state_dev;
+    }
+    ++report.episodes;
+    report.steps += static_cast<int>(end - begin - 1);
+    replay.one_step(*env, begin, end);
+    replay.whole_episode(*env, begin, end, check_whole);
+  }
+  out.files.push_back(std::move(report));
+}
+
+}  // namespace
+
 DirectoryReport check_directory(const std::filesystem::path& dir, const Tolerances& tolerances) {
   DirectoryReport out;
   std::error_code ec;
@@ -537,7 +631,6 @@ DirectoryReport check_directory(const std::filesystem::path& dir, const Toleranc
   if (ec) out.errors.push_back(dir.string() + ": " + ec.message());
   std::sort(files.begin(), files.end());
   if (files.empty()) out.errors.push_back(dir.string() + ": no trajectory CSV files");
-
   EpisodeIndex index;
   if (index_path) {
     try {
@@ -546,81 +639,7 @@ DirectoryReport check_directory(const std::filesystem::path& dir, const Toleranc
       out.errors.push_back(e.message);
     }
   }
-
-  for (const std::filesystem::path& path : files) {
-    const std::string name = path.filename().string();
-    Trajectory traj;
-    try {
-      traj = read_trajectory(path);
-    } catch (const FormatError& e) {
-      out.errors.push_back(e.message);
-      continue;
-    }
-    FileReport report;
-    report.file = name;
-    const auto indexed = index.find(name);
-    const std::map<long, EpisodeInfo>* infos = indexed == index.end() ? nullptr : &indexed->second;
-    if (infos != nullptr && !infos->empty() && !infos->begin()->second.env_id.empty()) {
-      report.env_id = infos->begin()->second.env_id;
-      report.env_source = "episodes.csv";
-    } else if (auto by_name = env_from_file_name(path.stem().string())) {
-      report.env_id = *by_name;
-      report.env_source = "file name";
-    } else if (auto by_columns = env_from_columns(traj)) {
-      report.env_id = *by_columns;
-      report.env_source = "columns";
-    } else {
-      out.errors.push_back(where(name, 1) + ": cannot tell the environment (" +
-                           std::to_string(traj.state_dim) + " state and " +
-                           std::to_string(traj.obs_dim) + " obs columns)");
-      continue;
-    }
-    std::unique_ptr<Env> env;
-    try {
-      env = make(report.env_id);
-    } catch (const std::invalid_argument& e) {
-      out.errors.push_back(where(name, 1) + ": " + e.what());
-      continue;
-    }
-    if (static_cast<int>(env->state().size()) != traj.state_dim ||
-        env->observation_dim() != traj.obs_dim) {
-      out.errors.push_back(where(name, 1) + ": " + report.env_id + " has " +
-                           std::to_string(env->state().size()) + " state and " +
-                           std::to_string(env->observation_dim()) + " obs values, the file " +
-                           std::to_string(traj.state_dim) + " and " + std::to_string(traj.obs_dim));
-      continue;
-    }
-
-    bool index_error = false;
-    Replayer replay(report, traj, tolerances);
-    for (const auto& [begin, end] : traj.episodes) {
-      const Row& first = traj.rows[begin];
-      const EpisodeInfo* info = nullptr;
-      if (infos != nullptr) {
-        const auto it = infos->find(first.episode);
-        if (it != infos->end()) info = &it->second;
-      }
-      if (info != nullptr && info->steps && *info->steps != static_cast<long>(end - begin - 1)) {
-        out.errors.push_back(where("episodes.csv", info->line) + ": " + name + " episode " +
-                             std::to_string(first.episode) + " has " +
-                             std::to_string(end - begin - 1) + " steps, the index says " +
-                             std::to_string(*info->steps));
-        index_error = true;
-      }
-      // Without an index entry every episode gets the whole-episode check.
-      bool check_whole = true;
-      if (info != nullptr && (info->alt_same_length || info->alt_max_state_dev)) {
-        check_whole = info->alt_same_length.value_or(1) == 1 &&
-                      info->alt_max_state_dev.value_or(0.0) <= tolerances.max_alt_state_dev;
-      }
-      ++report.episodes;
-      report.steps += static_cast<int>(end - begin - 1);
-      replay.one_step(*env, begin, end);
-      replay.whole_episode(*env, begin, end, check_whole);
-    }
-    (void)index_error;
-    out.files.push_back(std::move(report));
-  }
+  for (const std::filesystem::path& path : files) check_file(path, index, tolerances, out);
   return out;
 }
 

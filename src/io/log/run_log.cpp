@@ -346,6 +346,13 @@ RunLog RunLog::create_new(const std::filesystem::path& path, const std::filesyst
 }
 
 RunLog RunLog::create_replacing(const std::filesystem::path& path, const RunInfo& info) {
+  // Only a regular file is ever replaced: renaming over /dev/full or a FIFO would destroy it.
+  std::error_code st_ec;
+  const auto type = std::filesystem::symlink_status(path, st_ec).type();
+  if (type == std::filesystem::file_type::symlink)
+    throw RunLogError(path, "is a symbolic link; --overwrite needs the path of the file itself");
+  if (type != std::filesystem::file_type::not_found && type != std::filesystem::file_type::regular)
+    throw RunLogError(path, "exists and is not a regular file; refusing to replace it");
   const detail::ExclusiveFileLock old(path);  // held until the old file is replaced
   std::filesystem::path tmp = path;
   tmp += ".new." + std::to_string(::getpid());
