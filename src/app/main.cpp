@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -16,12 +17,40 @@
 
 namespace {
 
+// The range check is the run layer's; CLI11 reports its message as a command-line error.
+CLI::Validator seed_check() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        try {
+          spsarl::run::parse_seed("", text);
+        } catch (const std::invalid_argument& e) {
+          return e.what();
+        }
+        return {};
+      },
+      "SEED");
+}
+
+// CLI11 reads an unknown first word as a missing subcommand; name it, with the closest command.
+bool unknown_command(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return false;
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) names.push_back(sub->get_name());
+  if (std::find(names.begin(), names.end(), argv[1]) != names.end()) return false;
+  const auto best = spsarl::config::closest_name(argv[1], names);
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  fmt::print(stderr, "spsarl: unknown command '{}'{}; the commands are: {}\n", argv[1],
+             best ? fmt::format(" (did you mean {}?)", *best) : "", list);
+  return true;
+}
+
 CLI::App* add_train(CLI::App& app, spsarl::run::TrainOptions& train, CLI::Option*& resume) {
   CLI::App* t = app.add_subcommand("train", "Train a policy and log the run to HDF5");
   t->add_option("--config", train.config, "TOML config (see experiments/configs); with --resume, default: the checkpoint's");
   t->add_option("--set", train.sets, "Override a config value: section.key=value (repeatable)");
   t->add_option("--variant", train.variant, "SPSA variant: output, all or alternating");
-  t->add_option("--seed", train.seed, "Run seed");
+  t->add_option("--seed", train.seed, "Run seed, 0 .. 2^63-1 (run.seed is a TOML integer)")->check(seed_check());
   t->add_option("--method", train.method, "spsa (default), q, sarsa or actor_critic");
   t->add_option("--out", train.out, "HDF5 run log to write")->required();
   t->add_flag("--overwrite", train.overwrite, "Replace an existing output file");
@@ -75,6 +104,7 @@ int main(int argc, char** argv) {
 
   // CLI11_PARSE would exit with CLI11's own codes (104, 106, 109, ...); the documented code for
   // any command-line syntax error is kExitUsage. --help and --version still exit 0.
+  if (unknown_command(app, argc, argv)) return spsarl::run::kExitUsage;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -4,10 +4,16 @@
 
 #include <fmt/format.h>
 
+#include <cctype>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
-#include <fstream>
+#include <cerrno>
+#include <cstring>
 #include <set>
-#include <sstream>
 #include <toml++/toml.h>
 
 #include "keys.hpp"
@@ -54,9 +60,20 @@ const std::map<std::string, std::set<std::string>>& schema() {
   throw ConfigError(fmt::format("{}: {}: {}", source, key, why));
 }
 
+// A word a user means as a string (`--set spsa.variant=all`, `--set env.id=CartPole-v1`): letters,
+// digits and `_-.+:/` only. Anything else that is not valid TOML (`[1,`, `"abc`) is a typo in the
+// value, reported as such rather than passed on as a string for the key to reject.
+bool bare_word(const std::string& v) {
+  if (v.empty()) return false;
+  return std::all_of(v.begin(), v.end(), [](char ch) {
+    return std::isalnum(static_cast<unsigned char>(ch)) || std::strchr("_-.+:/", ch) != nullptr;
+  });
+}
+
 // "section.key=value": the value is parsed as TOML; a bare word that is not valid TOML
 // (for example `--set spsa.variant=all`) is taken as a string, which is what a user means.
-void apply_override(toml::table& root, const std::string& assignment, const std::string& source) {
+// `origin` names the command-line option the assignment came from, for messages.
+void apply_override(toml::table& root, const std::string& assignment, const std::string& origin) {
   const auto eq = assignment.find('=');
   const auto dot = assignment.find('.');
   if (eq == std::string::npos || dot == std::string::npos || dot > eq)
@@ -69,14 +86,47 @@ void apply_override(toml::table& root, const std::string& assignment, const std:
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + value);
-  } catch (const toml::parse_error&) {
+  } catch (const toml::parse_error& e) {
+    if (!bare_word(value))
+      throw ConfigError(fmt::format("{}: {}.{}: the value '{}' is not valid TOML ({}); quote a string as "
+                                    "'\"...\"'",
+                                    origin, section, key, value, e.description()));
     parsed = toml::table{{"v", value}};
   }
   if (!root.contains(section)) root.insert(section, toml::table{});
   toml::node* s = root.get(section);
-  if (!s->is_table()) fail(source, section, "is not a table");
+  if (!s->is_table()) fail(origin, section, "is not a table");
   s->as_table()->insert_or_assign(key, *parsed.get("v"));
 }
+
+// Where each key's value came from: the last override that set it, else the file.
+class Origins {
+ public:
+  Origins(const std::string& file, const std::vector<std::string>& overrides, const std::vector<std::string>& names)
+      : file_(file) {
+    for (std::size_t i = 0; i < overrides.size(); ++i) {
+      const std::string& o = overrides[i];
+      const std::string name = i < names.size() ? names[i] : "--set " + o;
+      const auto eq = o.find('=');
+      const std::string key = o.substr(0, eq);
+      of_key_[key] = name;
+      of_section_[key.substr(0, key.find('.'))] = name;
+    }
+  }
+  [[nodiscard]] const std::string& of(const std::string& full_key) const {
+    const auto it = of_key_.find(full_key);
+    return it == of_key_.end() ? file_ : it->second;
+  }
+  /// A section that only an override introduced is blamed on it.
+  [[nodiscard]] const std::string& of_section(const std::string& section, bool in_file) const {
+    const auto it = of_section_.find(section);
+    return in_file || it == of_section_.end() ? file_ : it->second;
+  }
+
+ private:
+  const std::string& file_;
+  std::map<std::string, std::string> of_key_, of_section_;
+};
 
 std::string join_names(const auto& names) {
   std::string out;
@@ -84,20 +134,31 @@ std::string join_names(const auto& names) {
   return out;
 }
 
-void check_known_keys(const toml::table& root, const std::string& source) {
+std::string suggestion(const std::string& word, const std::vector<std::string>& known) {
+  const auto best = closest_name(word, known);
+  return best ? fmt::format("did you mean {}? ", *best) : std::string();
+}
+
+void check_known_keys(const toml::table& root, const toml::table& file, const Origins& origins) {
+  std::vector<std::string> sections, all_keys;
+  for (const auto& [name, ks] : schema()) {
+    sections.push_back(name);
+    for (const auto& k : ks) all_keys.push_back(name + "." + k);
+  }
   for (const auto& [k, node] : root) {
     const std::string section(k.str());
     const auto it = schema().find(section);
-    if (it == schema().end()) {
-      std::vector<std::string> known;
-      for (const auto& [name, ks] : schema()) known.push_back(name);
-      fail(source, section, fmt::format("unknown section (known: {})", join_names(known)));
-    }
-    if (!node.is_table()) fail(source, section, "must be a table ([" + section + "])");
-    for (const auto& [kk, v] : *node.as_table())
+    const std::string& src = origins.of_section(section, file.contains(section));
+    if (it == schema().end())
+      fail(src, section, fmt::format("unknown section ({}known: {})", suggestion(section, sections), join_names(sections)));
+    if (!node.is_table()) fail(src, section, "must be a table ([" + section + "])");
+    for (const auto& [kk, v] : *node.as_table()) {
+      const std::string full = section + "." + std::string(kk.str());
       if (!it->second.contains(std::string(kk.str())))
-        fail(source, section + "." + std::string(kk.str()),
-             fmt::format("unknown key (known in [{}]: {})", section, join_names(it->second)));
+        fail(origins.of(full), full,
+             fmt::format("unknown key ({}known in [{}]: {})", suggestion(full, all_keys), section,
+                         join_names(it->second)));
+    }
   }
 }
 
@@ -109,7 +170,7 @@ const toml::node* find(const toml::table& root, const Key& k) {
 }  // namespace
 
 Config parse_config(const std::string& text, const std::string& source_name,
-                    const std::vector<std::string>& overrides) {
+                    const std::vector<std::string>& overrides, const std::vector<std::string>& override_names) {
   toml::table root;
   try {
     root = toml::parse(text, source_name);
@@ -118,33 +179,113 @@ Config parse_config(const std::string& text, const std::string& source_name,
     throw ConfigError(fmt::format("{}:{}:{}: invalid TOML: {}", source_name, where.line,
                                   where.column, e.description()));
   }
-  for (const std::string& o : overrides) apply_override(root, o, source_name);
-  check_known_keys(root, source_name);
+  const toml::table file = root;
+  const Origins origins(source_name, overrides, override_names);
+  for (const std::string& o : overrides) apply_override(root, o, origins.of(o.substr(0, o.find('='))));
+  check_known_keys(root, file, origins);
 
   Config c;
   c.source_name = source_name;
   c.source_text = text;
   c.overrides = overrides;
   for (const Key& k : keys())
-    if (const toml::node* n = find(root, k)) k.read(*n, c, source_name);
+    if (const toml::node* n = find(root, k)) k.read(*n, c, origins.of(k.full_name()));
   for (const Key& k : keys())
-    if (k.check) k.check(c, source_name);
-  detail::check_rules(c);
+    if (k.check) k.check(c, origins.of(k.full_name()));
+  detail::check_rules(c, [&](const std::string& key) -> const std::string& { return origins.of(key); });
   return c;
 }
 
-Config load_config(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
+namespace {
+
+// Reads a config file in full, refusing what cannot be a config: a device or FIFO (it might
+// never end or block), more than kMaxConfigBytes (/dev/zero, a log given by mistake), a read
+// error (/proc/self/mem) and binary content.
+std::string read_config_file(const std::filesystem::path& path) {
+  const std::string name = path.string();
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec))
-    throw ConfigError(fmt::format("{}: config file not found", path.string()));
-  if (std::filesystem::is_directory(path, ec))
-    throw ConfigError(fmt::format("{}: is a directory, not a config file", path.string()));
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(fmt::format("{}: cannot read config file", path.string()));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw ConfigError(fmt::format("{}: error while reading config file", path.string()));
-  return parse_config(text.str(), path.string(), overrides);
+  const auto st = std::filesystem::status(path, ec);
+  if (st.type() == std::filesystem::file_type::not_found)
+    throw ConfigError(fmt::format("{}: config file not found", name));
+  if (st.type() == std::filesystem::file_type::directory)
+    throw ConfigError(fmt::format("{}: is a directory, not a config file", name));
+  if (ec) throw ConfigError(fmt::format("{}: cannot read config file: {}", name, ec.message()));
+  if (st.type() != std::filesystem::file_type::regular)
+    throw ConfigError(fmt::format("{}: is not a regular file (a device, FIFO or socket), not a config file", name));
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throw ConfigError(fmt::format("{}: cannot read config file: {}", name, std::strerror(errno)));
+  std::string text;
+  char buf[65536];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      throw ConfigError(fmt::format("{}: error while reading config file: {}", name, std::strerror(err)));
+    }
+    if (n == 0) break;
+    text.append(buf, static_cast<std::size_t>(n));
+    if (text.size() > kMaxConfigBytes) {
+      ::close(fd);
+      throw ConfigError(fmt::format("{}: larger than {} bytes (1 MiB), the limit of a config file; is it a config?",
+                                    name, kMaxConfigBytes));
+    }
+  }
+  ::close(fd);
+  return text;
+}
+
+// A run log or other binary file given as --config: say what it is instead of a TOML error.
+void check_text(const std::string& text, const std::string& name) {
+  if (text.rfind("\x89HDF\r\n\x1a\n", 0) == 0)
+    throw ConfigError(fmt::format("{}: is an HDF5 file (a run log?), not a TOML config", name));
+  if (const auto nul = text.find('\0'); nul != std::string::npos)
+    throw ConfigError(fmt::format("{}: is not a text file (a NUL byte at offset {}), not a TOML config", name, nul));
+}
+
+}  // namespace
+
+Config load_config(const std::filesystem::path& path, const std::vector<std::string>& overrides,
+                   const std::vector<std::string>& override_names) {
+  const std::string text = read_config_file(path);
+  check_text(text, path.string());
+  // An empty file is far more often a mistake (a failed copy, the wrong path) than a request for
+  // the defaults, which must be asked for explicitly.
+  bool empty = false;
+  try {
+    empty = toml::parse(text, path.string()).empty();
+  } catch (const toml::parse_error&) {
+    // parse_config reports it with the line and column
+  }
+  if (empty)
+    throw ConfigError(fmt::format("{}: the config file holds no settings (empty, or only comments); to run with "
+                                  "every default, write a config with just the line [run]",
+                                  path.string()));
+  return parse_config(text, path.string(), overrides, override_names);
+}
+
+std::optional<std::string> closest_name(std::string_view word, const std::vector<std::string>& candidates) {
+  // Optimal string alignment distance: a swap of two neighbours ("trian") counts as one edit.
+  auto distance = [](std::string_view a, std::string_view b) {
+    std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+    for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+    for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i)
+      for (std::size_t j = 1; j <= b.size(); ++j) {
+        d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+          d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
+    return d[a.size()][b.size()];
+  };
+  std::optional<std::string> best;
+  std::size_t best_d = std::min<std::size_t>(2, word.size() / 2) + 1;  // at most 2 edits, fewer for short words
+  for (const auto& c : candidates) {
+    const std::size_t dist = distance(word, c);
+    if (dist < best_d) best = c, best_d = dist;
+  }
+  return best;
 }
 
 Resolved Config::resolved() const {

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "spsarl/env/registry.hpp"
+#include "spsarl/optim/gains.hpp"
 #include "toml_value.hpp"
 
 namespace spsarl::config::detail {
@@ -238,14 +239,40 @@ const std::vector<Key>& keys() {
   return table;
 }
 
-void check_rules(const Config& c) {
-  const std::string& src = c.source_name;
+namespace {
+
+// l_k and c_k at the first and the last iteration must be positive and finite: a gain that
+// underflows to 0 (spsa.alpha = 1e300) makes a run that cannot learn, one that is 0 or inf makes
+// every return NaN. Both are monotone in k, so the two ends bound every iteration.
+void check_gains(const Config& c, const SourceOf& source_of) {
+  if (c.run.method != Method::kSpsa) return;
+  const optim::SpsaGains g{c.spsa.learning_rate(), c.spsa.c, c.spsa.L, c.spsa.alpha, c.spsa.gamma};
+  const std::int64_t last = c.run.iterations - 1;
+  const auto bad = [](double v) { return !(v > 0.0) || !std::isfinite(v); };
+  for (const std::int64_t k : {std::int64_t{0}, last}) {
+    if (bad(g.l_k(k)))
+      Where{source_of("spsa.alpha"), "spsa.alpha"}.fail(fmt::format(
+          "l_{} = l/(L+k+1)^alpha = {} with l = {}, L = {}, alpha = {}: the step size must stay positive and "
+          "finite, or the run cannot learn; choose a smaller spsa.alpha or spsa.L",
+          k, g.l_k(k), g.l, g.L, g.alpha));
+    if (bad(g.c_k(k)))
+      Where{source_of("spsa.gamma"), "spsa.gamma"}.fail(fmt::format(
+          "c_{} = c/(k+1)^gamma = {} with c = {}, gamma = {}: the perturbation must stay positive and finite; "
+          "choose a smaller spsa.gamma",
+          k, g.c_k(k), g.c, g.gamma));
+  }
+}
+
+}  // namespace
+
+void check_rules(const Config& c, const SourceOf& source_of) {
   std::unique_ptr<env::Env> e;
   try {
     e = env::make(c.env.id, env::Options{.max_episode_steps = c.env.max_episode_steps});
   } catch (const std::invalid_argument& ex) {
-    Where{src, "env.id"}.fail(ex.what());
+    Where{source_of("env.id"), "env.id"}.fail(ex.what());
   }
+  const std::string& src = source_of("policy.head");
   const bool continuous = e->action_type() == env::ActionType::kContinuous;
   const std::string head(enum_name(c.policy.head));
   if (continuous != (c.policy.head == policy::HeadKind::kGaussian))
@@ -259,6 +286,7 @@ void check_rules(const Config& c) {
                                                enum_name(c.run.method), head));
   if (c.run.method == Method::kActorCritic && c.policy.head == policy::HeadKind::kGreedy)
     Where{src, "policy.head"}.fail("run.method 'actor_critic' needs a stochastic head: 'softmax' or 'gaussian'");
+  check_gains(c, source_of);
 }
 
 }  // namespace spsarl::config::detail

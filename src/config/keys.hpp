@@ -27,7 +27,11 @@ struct Key {
 /// Every key, sections in the order run, env, policy, spsa, baseline.
 const std::vector<Key>& keys();
 
-/// Checks that involve several keys (a head that fits the environment, ...); throws ConfigError.
-void check_rules(const Config& c);
+/// Where a key's value came from (the file, or the --set that overrode it), for messages.
+using SourceOf = std::function<const std::string&(const std::string& key)>;
+
+/// Checks that involve several keys (a head that fits the environment, gains that can learn,
+/// ...); throws ConfigError naming the source of the key blamed.
+void check_rules(const Config& c, const SourceOf& source_of);
 
 }  // namespace spsarl::config::detail

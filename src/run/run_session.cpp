@@ -21,6 +21,15 @@ std::vector<std::string> config_overrides(const TrainOptions& o) {
   return overrides;
 }
 
+std::vector<std::string> config_override_names(const TrainOptions& o) {
+  std::vector<std::string> names;
+  for (const auto& s : o.sets) names.push_back("--set " + s);
+  if (o.variant) names.push_back("--variant " + *o.variant);
+  if (o.seed) names.push_back("--seed " + std::to_string(*o.seed));
+  if (o.method) names.push_back("--method " + *o.method);
+  return names;
+}
+
 int exit_code(train::RunStatus status) noexcept {
   switch (status) {
     case train::RunStatus::kCompleted: return kExitOk;
@@ -50,12 +59,14 @@ void prepare(RunSession::State& s) {
   const TrainOptions& o = s.options;
   const std::vector<std::string> overrides = config_overrides(o);
   if (o.out.empty()) throw std::runtime_error("--out RUN.h5 is required");
+  check_train_options(o);
   s.checkpoint_path = o.checkpoint.empty() ? io::checkpoint_sibling(o.out, ".ckpt") : o.checkpoint;
+  detail::check_output_path_lengths(o.out, s.checkpoint_path);
   // Every rank reads the checkpoint itself (shared filesystem): all restore the identical state
   // without a broadcast.
   std::optional<detail::ResumeSource> resume;
   if (o.resume) resume = detail::load_resume_source(o.resume_from.empty() ? s.checkpoint_path : o.resume_from);
-  s.config = detail::resolve_config(o, overrides, resume);
+  s.config = detail::resolve_config(o, overrides, config_override_names(o), resume);
   detail::check_output_paths(o.out, s.checkpoint_path);
   s.algo = make_algorithm(s.config, s.comm, [] { return stop_requested(); });
   s.identity = detail::make_identity(s.config);

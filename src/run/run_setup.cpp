@@ -29,12 +29,16 @@ ResumeSource load_resume_source(const std::filesystem::path& path) {
 }
 
 config::Config resolve_config(const TrainOptions& o, const std::vector<std::string>& overrides,
-                              const std::optional<ResumeSource>& resume) {
-  if (!o.config.empty()) return config::load_config(o.config, overrides);
+                              const std::vector<std::string>& names, const std::optional<ResumeSource>& resume) {
+  if (!o.config.empty()) return config::load_config(o.config, overrides, names);
   if (!resume) throw std::runtime_error("--config is required (it may be omitted only with --resume)");
   std::vector<std::string> all = resume->checkpoint.config_overrides;
+  std::vector<std::string> all_names;
+  for (const auto& a : all) all_names.push_back("the checkpoint's recorded --set " + a);
   all.insert(all.end(), overrides.begin(), overrides.end());
-  return config::parse_config(resume->checkpoint.config_toml, "config of checkpoint " + resume->path.string(), all);
+  all_names.insert(all_names.end(), names.begin(), names.end());
+  return config::parse_config(resume->checkpoint.config_toml, "config of checkpoint " + resume->path.string(), all,
+                              all_names);
 }
 
 namespace {
@@ -57,8 +61,13 @@ void check_output_paths(const std::filesystem::path& out, const std::filesystem:
   require_regular_or_absent(out, "output");
   require_regular_or_absent(checkpoint, "checkpoint");
   // A checkpoint written over the log (or over the log's .tmp/.prev siblings) would destroy it.
-  std::error_code ec;
-  const auto canon = [&](const std::filesystem::path& p) { return std::filesystem::weakly_canonical(p, ec); };
+  // A path weakly_canonical cannot resolve is compared as written (made absolute), never as the
+  // empty path an error returns, which would make any two such paths "equal".
+  const auto canon = [](const std::filesystem::path& p) {
+    std::error_code ec;
+    auto c = std::filesystem::weakly_canonical(p, ec);
+    return ec ? std::filesystem::absolute(p, ec).lexically_normal() : c;
+  };
   const auto log = canon(out);
   for (const auto& c : {checkpoint, io::checkpoint_sibling(checkpoint, ".tmp"), io::checkpoint_sibling(checkpoint, ".prev")})
     if (canon(c) == log)

@@ -27,8 +27,9 @@ ResumeSource load_resume_source(const std::filesystem::path& path);
 
 /// The run's config: --config with the overrides, or else the checkpoint's own config (its text
 /// and recorded overrides, then these).
+/// `names` say where each override came from (config_override_names), for messages.
 config::Config resolve_config(const TrainOptions& o, const std::vector<std::string>& overrides,
-                              const std::optional<ResumeSource>& resume);
+                              const std::vector<std::string>& names, const std::optional<ResumeSource>& resume);
 
 /// Refuses outputs that are devices or directories, missing directories, and a checkpoint path
 /// that would land on the log.
@@ -57,5 +58,13 @@ OpenedLog reopen_run_log(const std::filesystem::path& out, const io::RunInfo& in
 io::RunLog create_run_log(const TrainOptions& o, const std::filesystem::path& checkpoint, const io::RunInfo& info);
 
 std::string join(const std::vector<std::string>& v, const char* sep);
+
+/// Refuses a path with a component longer than NAME_MAX or a length of PATH_MAX or more; `what`
+/// names the option it came from.
+void check_path_length(const std::filesystem::path& p, const std::string& what);
+/// The log's and the checkpoint's paths (with the checkpoint's `.tmp` and `.prev`), before
+/// training starts rather than at the first checkpoint.
+void check_output_path_lengths(const std::filesystem::path& out, const std::filesystem::path& checkpoint,
+                               const std::string& what = "--out");
 
 }  // namespace spsarl::run::detail

@@ -1,4 +1,6 @@
 // The sweep loop: rank groups, dynamic run assignment, one plan per run, one exit code.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <optional>
 
@@ -33,7 +35,27 @@ bool apply_plan(RunPlan plan, TrainOptions& t, int& worst) {
   return false;
 }
 
-// Every rank learns whether the root could set up, so none waits for a root that gave up.
+// Results never depend on the group size (keyed randomness), so a layout other than the one
+// asked for is a warning, not an error: the sweep is still correct, only its parallelism differs.
+void warn_about_groups(const SweepOptions& o, dist::Communicator* world, SweepReporter& reporter) {
+  const int ranks = world == nullptr ? 1 : world->size();
+  if (o.group_size <= 1 || world == nullptr || world->rank() != 0) {
+    if (world == nullptr && o.group_size > 1)
+      reporter.sweep_warning(fmt::format("--group-size {} has no effect without an MPI launch (mpirun -np N); the "
+                                         "runs train one after another on 1 process",
+                                         o.group_size));
+    return;
+  }
+  if (o.group_size > ranks)
+    reporter.sweep_warning(fmt::format("--group-size {} is larger than the {} ranks: every run trains on all {} ranks",
+                                       o.group_size, ranks, ranks));
+  else if (ranks % o.group_size != 0)
+    reporter.sweep_warning(fmt::format("--group-size {} does not divide the {} ranks: the last group has {} rank(s)",
+                                       o.group_size, ranks, ranks % o.group_size));
+}
+
+// The root checks the whole plan before any run starts, and every rank learns whether it may
+// go on, so none waits for a root that gave up.
 std::optional<std::vector<SweepRun>> plan_on_all_ranks(const SweepOptions& o, dist::Communicator* world,
                                                        SweepReporter& reporter) {
   const bool root = world == nullptr || world->rank() == 0;
@@ -41,14 +63,26 @@ std::optional<std::vector<SweepRun>> plan_on_all_ranks(const SweepOptions& o, di
   std::uint64_t ok = 1;
   try {
     runs = plan_sweep(o);
-    if (o.group_size < 1) throw std::invalid_argument("--group-size must be at least 1");
-    if (root) std::filesystem::create_directories(o.out_dir);
   } catch (const std::exception& e) {
     if (root) reporter.sweep_error(e.what());
     ok = 0;
   }
+  if (ok == 1 && root) {
+    const std::vector<std::string> problems = check_sweep(o, runs);
+    for (const auto& m : problems) reporter.sweep_error(m);
+    if (!problems.empty()) ok = 0;
+  }
+  if (ok == 1 && root) {
+    try {
+      std::filesystem::create_directories(o.out_dir);
+    } catch (const std::exception& e) {
+      reporter.sweep_error(e.what());
+      ok = 0;
+    }
+  }
   if (world != nullptr) world->broadcast(&ok, sizeof ok, 0);
   if (ok == 0) return std::nullopt;
+  warn_about_groups(o, world, reporter);
   return runs;
 }
 

@@ -143,8 +143,11 @@ struct Config {
 
 /// Parses TOML text, applies `overrides` ("section.key=value", value in TOML syntax; a bare
 /// word is taken as a string) and validates. Throws ConfigError.
+/// `override_names[i]`, if given, names where overrides[i] came from in messages (e.g. "--seed 5";
+/// default "--set <assignment>"): an error in a value set on the command line blames it, not the file.
 Config parse_config(const std::string& text, const std::string& source_name,
-                    const std::vector<std::string>& overrides = {});
+                    const std::vector<std::string>& overrides = {},
+                    const std::vector<std::string>& override_names = {});
 /// One key of the config reference: its name, default (as resolved() writes it) and meaning.
 struct KeyDoc {
   std::string key;
@@ -156,9 +159,18 @@ std::vector<KeyDoc> key_reference();
 /// key_reference() as the Markdown table of README.md's "Config reference".
 std::string key_reference_markdown();
 
-/// Reads and parses a file. A missing or unreadable file is a ConfigError naming it.
+/// The largest config file load_config reads.
+inline constexpr std::size_t kMaxConfigBytes = std::size_t{1} << 20;
+
+/// Reads and parses a file. A missing, unreadable, non-regular (device, FIFO), oversized
+/// (> kMaxConfigBytes), binary or empty (no settings: ask for the defaults with just `[run]`)
+/// file is a ConfigError naming it.
 Config load_config(const std::filesystem::path& path,
-                   const std::vector<std::string>& overrides = {});
+                   const std::vector<std::string>& overrides = {},
+                   const std::vector<std::string>& override_names = {});
+
+/// The candidate closest to `word` by edit distance (at most 2 edits), for "did you mean".
+std::optional<std::string> closest_name(std::string_view word, const std::vector<std::string>& candidates);
 
 
 /// Keys whose values differ between two resolved configs, as "key: old -> new"; a key on one

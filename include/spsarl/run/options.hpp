@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace spsarl::run {
@@ -49,8 +50,22 @@ inline constexpr int kExitUsage = 2;      ///< command-line syntax (CLI11)
 inline constexpr int kExitDiverged = 3;   ///< a NaN/inf return stopped the run; the log says where
 inline constexpr int kExitInterrupted = 130;
 
+/// The largest seed: run.seed is a TOML integer, which is signed 64-bit.
+inline constexpr std::uint64_t kMaxSeed = 9223372036854775807ULL;
+
+/// Parses one seed (0 .. kMaxSeed) given to `option`; throws std::invalid_argument naming the
+/// option and the value.
+std::uint64_t parse_seed(std::string_view option, std::string_view text);
+
 /// The config overrides the options stand for: the --set list, then --variant, --seed and
 /// --method as `spsa.variant`, `run.seed` and `run.method` assignments.
 std::vector<std::string> config_overrides(const TrainOptions& options);
+/// Where each of config_overrides() came from, for messages: "--set ...", "--seed 5", ...
+std::vector<std::string> config_override_names(const TrainOptions& options);
+
+/// Refuses options that contradict each other or would be ignored (--resume with --overwrite,
+/// --force without --resume, --seed with --set run.seed, ...) and an --out or --checkpoint that
+/// is the config file. Throws std::invalid_argument.
+void check_train_options(const TrainOptions& options);
 
 }  // namespace spsarl::run

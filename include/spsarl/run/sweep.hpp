@@ -26,10 +26,17 @@ struct SweepRun {
   std::filesystem::path out;
 };
 
-/// Parses "0-9" or "0,3,5" (throws std::invalid_argument).
+/// The most runs one sweep may plan (configs x variants x seeds), checked before the plan is built.
+inline constexpr std::uint64_t kMaxSweepRuns = 100000;
+
+/// Parses "0-9" or "0,3,5": seeds 0 .. kMaxSeed, at most kMaxSweepRuns of them, none twice
+/// (throws std::invalid_argument naming --seeds and the value).
 std::vector<std::uint64_t> parse_seeds(const std::string& text);
 /// The runs of a sweep, in order: configs, then variants, then seeds.
 std::vector<SweepRun> plan_sweep(const SweepOptions& options);
+/// Every problem of the plan found before any run starts, each once: contradicting options, every
+/// config with its overrides and each variant, and every output path. Empty: the plan is good.
+std::vector<std::string> check_sweep(const SweepOptions& options, const std::vector<SweepRun>& runs);
 
 /// What a sweep decides about one run before its group trains it.
 enum class RunPlan : std::uint64_t {
@@ -48,6 +55,8 @@ class SweepReporter : public TrainReporter {
  public:
   /// The sweep could not start (root only).
   virtual void sweep_error(const std::string& message) { (void)message; }
+  /// Something the sweep accepted but the user should know (root only).
+  virtual void sweep_warning(const std::string& message) { (void)message; }
   /// Run `index` (0-based) of `total` was planned as `plan` (`why` explains a conflict).
   virtual void planned(std::int64_t index, std::size_t total, const SweepRun& run, RunPlan plan,
                        const std::string& why) {

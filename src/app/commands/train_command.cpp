@@ -26,9 +26,11 @@ void print_wire(const run::WireReport& w) {
 // Prints what `spsarl train` (alone or as a run of a sweep) reports.
 class ConsoleReporter : public run::SweepReporter {
  public:
-  explicit ConsoleReporter(bool sweep_quiet = false) : sweep_quiet_(sweep_quiet) {}
+  ConsoleReporter() = default;
+  ConsoleReporter(bool sweep, bool sweep_quiet) : prefix_(sweep ? "spsarl sweep" : "spsarl train"), sweep_quiet_(sweep_quiet) {}
 
-  void error(const std::string& message) override { fmt::print(stderr, "spsarl train: error: {}\n", message); }
+  // In a sweep a run's error is the sweep's: one voice for everything `spsarl sweep` says.
+  void error(const std::string& message) override { fmt::print(stderr, "{}: error: {}\n", prefix_, message); }
 
   void started(const run::RunSession& session, const run::TrainOptions& o) override {
     const run::StartInfo& st = session.start();
@@ -68,6 +70,9 @@ class ConsoleReporter : public run::SweepReporter {
   }
 
   void sweep_error(const std::string& message) override { fmt::print(stderr, "spsarl sweep: error: {}\n", message); }
+  void sweep_warning(const std::string& message) override {
+    fmt::print(stderr, "spsarl sweep: warning: {}\n", message);
+  }
 
   void planned(std::int64_t i, std::size_t n, const run::SweepRun& r, run::RunPlan plan,
                const std::string& why) override {
@@ -97,7 +102,8 @@ class ConsoleReporter : public run::SweepReporter {
   }
 
  private:
-  bool sweep_quiet_;
+  const char* prefix_ = "spsarl train";
+  bool sweep_quiet_ = false;
   std::optional<Progress> progress_;
 };
 
@@ -109,7 +115,7 @@ int run_train(const run::TrainOptions& options, dist::Communicator* comm) {
 }
 
 int run_sweep(const run::SweepOptions& options, dist::Communicator* world) {
-  ConsoleReporter reporter(options.quiet);
+  ConsoleReporter reporter(true, options.quiet);
   return run::sweep(options, world, reporter);
 }
 
