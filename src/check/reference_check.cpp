@@ -2,6 +2,7 @@
 #include "spsarl/check/reference_check.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <array>
 #include <cerrno>
 #include <cmath>
@@ -163,6 +164,37 @@ EpisodeIndex read_episode_index(const std::filesystem::path& path) {
     index[std::string(f[*file_col])][*episode] = std::move(info);
   }
   return index;
+}
+
+// What read_episode_index does not look at: every row's file must exist beside the index, and
+// its seeds (reset_seed, action_rng_seed) must be whole numbers 0 .. 2^64-1, as Gymnasium's
+// seeding accepts. Kept apart from the reader, which is format-only. Assumes the index parsed.
+std::vector<std::string> check_index_rows(const std::filesystem::path& path) {
+  const std::string name = path.filename().string();
+  const std::vector<std::string> lines = read_lines(path);
+  const std::vector<std::string_view> header = split(lines[0]);
+  std::vector<std::string> errors;
+  for (std::size_t li = 1; li < lines.size(); ++li) {
+    if (lines[li].empty()) continue;
+    const std::vector<std::string_view> f = split(lines[li]);
+    for (std::size_t col = 0; col < header.size() && col < f.size(); ++col) {
+      const std::string at = where(name, static_cast<long>(li) + 1) + ", column " + std::to_string(col + 1) + " (" +
+                             std::string(header[col]) + "): ";
+      if (header[col] == "file") {
+        std::error_code ec;
+        const std::string file(f[col]);
+        if (file.empty() || file.find('/') != std::string::npos ||
+            !std::filesystem::is_regular_file(path.parent_path() / file, ec))
+          errors.push_back(at + "names '" + file + "', which is not a file beside " + name);
+      } else if ((header[col] == "reset_seed" || header[col] == "action_rng_seed") && !f[col].empty()) {
+        std::uint64_t seed = 0;
+        const auto [ptr, ec] = std::from_chars(f[col].data(), f[col].data() + f[col].size(), seed);
+        if (ec != std::errc() || ptr != f[col].data() + f[col].size())
+          errors.push_back(at + "'" + std::string(f[col]) + "' is not a seed (a whole number 0 .. 2^64-1)");
+      }
+    }
+  }
+  return errors;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -542,6 +574,7 @@ DirectoryReport check_directory(const std::filesystem::path& dir, const Toleranc
   if (index_path) {
     try {
       index = read_episode_index(*index_path);
+      for (std::string& e : check_index_rows(*index_path)) out.errors.push_back(std::move(e));
     } catch (const FormatError& e) {
       out.errors.push_back(e.message);
     }

@@ -12,8 +12,8 @@
 namespace spsarl::run {
 
 std::uint64_t parse_seed(std::string_view option, std::string_view text) {
-  // CLI11 prefixes its own option name; a caller without one gets "--seeds 7x: ...".
-  const std::string who = option.empty() ? std::string() : fmt::format("{} {}: ", option, text);
+  // CLI11 prefixes its own option name ("--seed: ..."); others pass theirs.
+  const std::string who = option.empty() ? std::string() : fmt::format("{}: ", option);
   std::uint64_t v = 0;
   const char* end = text.data() + text.size();
   const auto [ptr, ec] = std::from_chars(text.data(), end, v);

@@ -172,6 +172,150 @@ case "$case" in
     allow_changes=1
     SPSARL_TEST_NAN_AT=5 expect 3 "run diverged at iteration 5" run --config "$small" --out d.h5
     py 'import h5py, numpy as np; f=h5py.File("d.h5","r"); g=f["runs"][list(f["runs"])[0]]; s=g.attrs["status"]; t=g["theta_final"][:]; print(s, g.attrs["status_iteration"]); assert s=="diverged" and np.all(np.isfinite(t)) and g.attrs["status_iteration"]==5' || exit 1 ;;
+  # --- issue 10 mishaps (items 4, 5, 6, 9, 10): each failed on the code before the fix -------
+  # unreadable, oversized, non-regular, binary and empty configs
+  config_read_error)
+    expect 1 "/proc/self/mem: error while reading config file" run --config /proc/self/mem --out x.h5 ;;
+  config_empty)
+    : >c.toml
+    expect 1 "c.toml: the config file holds no settings" run --config c.toml --out x.h5
+    grep -qF "[run]" "$out_txt" || { echo "FAIL: the message does not say how to ask for the defaults"; exit 1; } ;;
+  config_comments_only)
+    printf '# nothing here\n  \n\t# still nothing\n' >c.toml
+    expect 1 "c.toml: the config file holds no settings" run --config c.toml --out x.h5 ;;
+  config_dev_zero)
+    expect 1 "/dev/zero: is not a regular file" run --config /dev/zero --out x.h5 ;;
+  config_fifo)
+    mkfifo f.toml
+    expect 1 "f.toml: is not a regular file" timeout 20 "$spsarl" train --quiet --config f.toml --out x.h5 ;;
+  config_too_large)
+    cp "$small" c.toml && py 'open("c.toml","a").write(("#" + "x" * 1023 + "\n") * 1100)'
+    expect 1 "c.toml: larger than 1048576 bytes (1 MiB)" run --config c.toml --out x.h5 ;;
+  config_is_run_log)
+    fixture
+    expect 1 "run.h5: is an HDF5 file (a run log?), not a TOML config" run --config run.h5 --out x.h5 ;;
+  config_nul_bytes)
+    printf '[run]\nname = "a"\n\0\0\n' >c.toml
+    expect 1 "c.toml: is not a text file (a NUL byte at offset 17)" run --config c.toml --out x.h5 ;;
+  sweep_config_empty)
+    : >c.toml
+    expect 1 "spsarl sweep: error: c.toml: the config file holds no settings" "$spsarl" sweep --quiet --config c.toml --out-dir sw ;;
+  # a sweep's whole plan is checked before any run starts, each error once
+  sweep_bad_variant_before_any_run)
+    expect 1 "spsarl sweep: error: --variants bogus: spsa.variant: 'bogus' is not one of" \
+      "$spsarl" sweep --quiet --config "$small" --variants all,bogus --seeds 0-2 --out-dir sw
+    [ "$(grep -c "bogus" "$out_txt")" = 1 ] || { echo "FAIL: the error is not reported exactly once"; exit 1; }
+    ! grep -q "spsarl train" "$out_txt" || { echo "FAIL: a sweep error in train's voice"; exit 1; } ;;
+  sweep_bad_set_reported_once)
+    expect 1 "spsarl sweep: error: --set spsa.c=0: spsa.c: must be positive" \
+      "$spsarl" sweep --quiet --config "$small" --set spsa.c=0 --seeds 0-4 --out-dir sw
+    [ "$(grep -c "spsa.c" "$out_txt")" = 1 ] || { echo "FAIL: the error is not reported exactly once"; exit 1; } ;;
+  sweep_second_config_bad)
+    printf '[run]\niterations = 0\n' >bad.toml
+    expect 1 "bad.toml: run.iterations: must be at least 1" \
+      "$spsarl" sweep --quiet --config "$small" --config bad.toml --out-dir sw ;;
+  sweep_resume_with_overwrite)
+    expect 1 "--resume and --overwrite contradict each other" \
+      "$spsarl" sweep --quiet --config "$small" --resume --overwrite --out-dir sw ;;
+  sweep_set_seed)
+    expect 1 "--set run.seed=3: a sweep sets run.seed from --seeds" \
+      "$spsarl" sweep --quiet --config "$small" --set run.seed=3 --out-dir sw ;;
+  sweep_duplicate_seed)
+    expect 1 "--seeds 1,0-2: seed 1 is listed twice" "$spsarl" sweep --quiet --config "$small" --seeds 1,0-2 --out-dir sw ;;
+  sweep_duplicate_variant)
+    expect 1 "--variants: 'all' is listed twice" "$spsarl" sweep --quiet --config "$small" --variants all,all --out-dir sw ;;
+  sweep_out_dir_is_file)
+    echo x >sw
+    expect 1 "--out-dir sw exists and is not a directory" "$spsarl" sweep --quiet --config "$small" --out-dir sw ;;
+  # oversized sweeps and seeds
+  sweep_seeds_overflow)
+    expect 1 "--seeds: 99999999999999999999 is out of range: a seed is 0 .. 9223372036854775807" \
+      "$spsarl" sweep --quiet --config "$small" --seeds 99999999999999999999 --out-dir sw ;;
+  sweep_seeds_huge_range)
+    # 1 GB of address space is far more than a refusal needs; the unfixed sweep grew to 2.1 GB.
+    expect 1 "more than the 100000 runs a sweep may have" \
+      bash -c 'ulimit -v 1000000; exec "$@"' _ "$spsarl" sweep --quiet --config "$small" --seeds 0-999999999999 --out-dir sw ;;
+  sweep_too_many_runs)
+    expect 1 "3 variants x 40001 seeds = 120003 runs, more than the 100000" \
+      "$spsarl" sweep --quiet --config "$small" --variants output,all,alternating --seeds 0-40000 --out-dir sw ;;
+  sweep_seed_range_overflow)
+    expect 1 "--seeds: 18446744073709551616 is out of range" \
+      "$spsarl" sweep --quiet --config "$small" --seeds 0-18446744073709551616 --out-dir sw ;;
+  # messages that name the real cause and its source
+  cli_seed_negative)
+    expect 2 "--seed: '-1' is not a seed" "$spsarl" train --config "$small" --out x.h5 --seed -1 ;;
+  cli_seed_above_toml_range)
+    expect 2 "9223372036854775808 is out of range: a seed is 0 .. 9223372036854775807" \
+      "$spsarl" train --config "$small" --out x.h5 --seed 9223372036854775808 ;;
+  cli_unknown_command)
+    expect 2 "unknown command 'trian' (did you mean train?)" "$spsarl" trian --config "$small" ;;
+  set_invalid_toml_value)
+    expect 1 "--set spsa.c=[1,: spsa.c: the value '[1,' is not valid TOML" run --config "$small" --set 'spsa.c=[1,' --out x.h5 ;;
+  set_type_error_blames_set)
+    expect 1 "--set run.iterations=ten: run.iterations: expected an integer" run --config "$small" --set run.iterations=ten --out x.h5 ;;
+  set_range_error_blames_set)
+    expect 1 "--set policy.leaking_rate=2: policy.leaking_rate: must be in (0, 1]" run --config "$small" --set policy.leaking_rate=2 --out x.h5 ;;
+  set_unknown_key_suggestion)
+    expect 1 "--set spsa.cc=1: spsa.cc: unknown key (did you mean spsa.c?" run --config "$small" --set spsa.cc=1 --out x.h5 ;;
+  set_unknown_section_blames_set)
+    expect 1 "--set polcy.head=greedy: polcy: unknown section (did you mean policy?" run --config "$small" --set polcy.head=greedy --out x.h5 ;;
+  config_unknown_key_suggestion)
+    printf '[spsa]\nalpah = 0.6\n' >c.toml
+    expect 1 "c.toml: spsa.alpah: unknown key (did you mean spsa.alpha?" run --config c.toml --out x.h5 ;;
+  out_name_too_long)
+    expect 1 "longer than the 255 a file name may have (NAME_MAX)" run --config "$small" --out "$(printf 'a%.0s' $(seq 300)).h5" ;;
+  checkpoint_sibling_name_too_long)
+    # The checkpoint's own name fits, its .ckpt.tmp sibling does not: refused before the log exists.
+    expect 1 "longer than the 255 a file name may have" run --config "$small" --out x.h5 --checkpoint "$(printf 'c%.0s' $(seq 248)).ckpt" ;;
+  out_sibling_name_too_long)
+    # x.h5 fits in 255 bytes, its default checkpoint x.h5.ckpt.prev does not.
+    expect 1 "longer than the 255 a file name may have" run --config "$small" --out "$(printf 'o%.0s' $(seq 246)).h5" ;;
+  out_path_too_long)
+    long=$(printf 'd%.0s' $(seq 250)); p=.; for _ in $(seq 18); do p=$p/$long; done
+    expect 1 "longer than the 4095 a path may have (PATH_MAX)" run --config "$small" --out "$p/x.h5" ;;
+  # accepted in silence before: now an error, or a one-line warning where nothing is wrong
+  resume_with_overwrite)
+    fixture
+    expect 1 "--resume and --overwrite contradict each other" run --config "$small" --out run.h5 --resume --overwrite ;;
+  force_without_resume)
+    expect 1 "--force only applies with --resume" run --config "$small" --out x.h5 --force ;;
+  seed_and_set_seed)
+    expect 1 "--seed 3 and --set run.seed=4 both set run.seed" run --config "$small" --out x.h5 --seed 3 --set run.seed=4 ;;
+  variant_and_set_variant)
+    expect 1 "--variant all and --set spsa.variant=output both set spsa.variant" run --config "$small" --out x.h5 --variant all --set spsa.variant=output ;;
+  method_and_set_method)
+    expect 1 "--method q and --set run.method=spsa both set run.method" run --config "$small" --out x.h5 --method q --set run.method=spsa ;;
+  out_is_config)
+    cp "$small" c.toml
+    expect 1 "--out c.toml is the config file --config c.toml" run --config c.toml --out c.toml --overwrite ;;
+  checkpoint_is_config)
+    cp "$small" c.toml
+    expect 1 "--checkpoint ./c.toml is the config file" run --config c.toml --out x.h5 --checkpoint ./c.toml --overwrite ;;
+  gains_step_underflow)
+    expect 1 "--set spsa.alpha=1e300: spsa.alpha: l_0 = l/(L+k+1)^alpha = 0" run --config "$small" --set spsa.alpha=1e300 --out x.h5 ;;
+  gains_perturbation_underflow)
+    expect 1 "spsa.gamma: c_11 = c/(k+1)^gamma = 0" run --config "$small" --set spsa.gamma=1e300 --out x.h5 ;;
+  sweep_group_size_serial)
+    allow_changes=1
+    expect 0 "spsarl sweep: warning: --group-size 2 has no effect without an MPI launch" \
+      "$spsarl" sweep --quiet --config "$small" --group-size 2 --out-dir sw ;;
+  sweep_group_size_above_ranks)
+    [ -n "${SPSARL_MPIEXEC:-}" ] || { echo "SKIP: no mpiexec"; exit 77; }
+    allow_changes=1
+    expect 0 "spsarl sweep: warning: --group-size 3 is larger than the 2 ranks" \
+      "$SPSARL_MPIEXEC" --oversubscribe -np 2 "$spsarl" sweep --quiet --config "$small" --group-size 3 --out-dir sw
+    [ "$(grep -c "warning" "$out_txt")" = 1 ] || { echo "FAIL: the warning is not printed exactly once"; exit 1; } ;;
+  sweep_group_size_not_dividing)
+    [ -n "${SPSARL_MPIEXEC:-}" ] || { echo "SKIP: no mpiexec"; exit 77; }
+    allow_changes=1
+    expect 0 "spsarl sweep: warning: --group-size 2 does not divide the 3 ranks: the last group has 1 rank(s)" \
+      "$SPSARL_MPIEXEC" --oversubscribe -np 3 "$spsarl" sweep --quiet --config "$small" --seeds 0-2 --group-size 2 --out-dir sw ;;
+  gym_check_index_missing_file)
+    cp -r "$here/../data/gym-reference" g && sed -i '2s/,acrobot.csv,/,acrobat.csv,/' g/episodes.csv
+    expect 1 "episodes.csv:2, column 2 (file): names 'acrobat.csv', which is not a file" "$spsarl" gym-check g ;;
+  gym_check_index_absurd_seed)
+    cp -r "$here/../data/gym-reference" g && sed -i '3s/^Acrobot-v1,acrobot.csv,1,1,/Acrobot-v1,acrobot.csv,1,-7,/' g/episodes.csv
+    expect 1 "episodes.csv:3, column 4 (reset_seed): '-7' is not a seed" "$spsarl" gym-check g ;;
   *)
     echo "unknown case '$case'"
     exit 2 ;;

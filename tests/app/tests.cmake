@@ -19,7 +19,9 @@ foreach(line IN LISTS bad_input_lines)
   add_test(NAME bad_input.${case}
            COMMAND ${app_dir}/bad_input.sh $<TARGET_FILE:spsarl> ${app_work}/bad-input/${case} ${case})
   # 77: the case needs something this machine does not allow (mounting a tmpfs as non-root).
-  set_tests_properties(bad_input.${case} PROPERTIES LABELS "bad_input" TIMEOUT 60 SKIP_RETURN_CODE 77)
+  # SPSARL_MPIEXEC: the cases of a sweep under mpiexec (-np 2 or 3) use it.
+  set_tests_properties(bad_input.${case} PROPERTIES LABELS "bad_input" TIMEOUT 60 SKIP_RETURN_CODE 77
+                       ENVIRONMENT "${SPSARL_MPI_ENV};SPSARL_MPIEXEC=${MPIEXEC_EXECUTABLE}")
 endforeach()
 
 add_test(NAME app.config_reference_in_readme
