@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <set>
 #include <array>
 #include <cerrno>
 #include <cmath>
@@ -166,35 +167,37 @@ EpisodeIndex read_episode_index(const std::filesystem::path& path) {
   return index;
 }
 
-// What read_episode_index does not look at: every row's file must exist beside the index, and
-// its seeds (reset_seed, action_rng_seed) must be whole numbers 0 .. 2^64-1, as Gymnasium's
-// seeding accepts. Kept apart from the reader, which is format-only. Assumes the index parsed.
-std::vector<std::string> check_index_rows(const std::filesystem::path& path) {
+// What read_episode_index does not look at: its seeds (reset_seed, action_rng_seed) must be
+// whole numbers 0 .. 2^64-1, as Gymnasium's seeding accepts (an error), and a file it names that
+// is not beside it is said once (a warning: a partial copy of the set is legitimate). Kept apart
+// from the reader, which is format-only. Assumes the index parsed.
+void check_index_rows(const std::filesystem::path& path, DirectoryReport& out) {
   const std::string name = path.filename().string();
   const std::vector<std::string> lines = read_lines(path);
   const std::vector<std::string_view> header = split(lines[0]);
-  std::vector<std::string> errors;
+  std::set<std::string> missing;
   for (std::size_t li = 1; li < lines.size(); ++li) {
     if (lines[li].empty()) continue;
     const std::vector<std::string_view> f = split(lines[li]);
     for (std::size_t col = 0; col < header.size() && col < f.size(); ++col) {
       const std::string at = where(name, static_cast<long>(li) + 1) + ", column " + std::to_string(col + 1) + " (" +
                              std::string(header[col]) + "): ";
-      if (header[col] == "file") {
-        std::error_code ec;
-        const std::string file(f[col]);
-        if (file.empty() || file.find('/') != std::string::npos ||
-            !std::filesystem::is_regular_file(path.parent_path() / file, ec))
-          errors.push_back(at + "names '" + file + "', which is not a file beside " + name);
+      std::error_code ec;
+      const std::string file(f[col]);
+      if (header[col] == "file" && !missing.contains(file) &&
+          (file.empty() || file.find('/') != std::string::npos ||
+           !std::filesystem::is_regular_file(path.parent_path() / file, ec))) {
+        missing.insert(file);
+        out.warnings.push_back(at + "names '" + file + "', which is not a file beside " + name +
+                               "; its episodes are not checked");
       } else if ((header[col] == "reset_seed" || header[col] == "action_rng_seed") && !f[col].empty()) {
         std::uint64_t seed = 0;
-        const auto [ptr, ec] = std::from_chars(f[col].data(), f[col].data() + f[col].size(), seed);
-        if (ec != std::errc() || ptr != f[col].data() + f[col].size())
-          errors.push_back(at + "'" + std::string(f[col]) + "' is not a seed (a whole number 0 .. 2^64-1)");
+        const auto [ptr, rc] = std::from_chars(f[col].data(), f[col].data() + f[col].size(), seed);
+        if (rc != std::errc() || ptr != f[col].data() + f[col].size())
+          out.errors.push_back(at + "'" + file + "' is not a seed (a whole number 0 .. 2^64-1)");
       }
     }
   }
-  return errors;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -574,7 +577,7 @@ DirectoryReport check_directory(const std::filesystem::path& dir, const Toleranc
   if (index_path) {
     try {
       index = read_episode_index(*index_path);
-      for (std::string& e : check_index_rows(*index_path)) out.errors.push_back(std::move(e));
+      check_index_rows(*index_path, out);
     } catch (const FormatError& e) {
       out.errors.push_back(e.message);
     }

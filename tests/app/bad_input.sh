@@ -311,8 +311,10 @@ case "$case" in
     expect 0 "spsarl sweep: warning: --group-size 2 does not divide the 3 ranks: the last group has 1 rank(s)" \
       "$SPSARL_MPIEXEC" --oversubscribe -np 3 "$spsarl" sweep --quiet --config "$small" --seeds 0-2 --group-size 2 --out-dir sw ;;
   gym_check_index_missing_file)
-    cp -r "$here/../data/gym-reference" g && sed -i '2s/,acrobot.csv,/,acrobat.csv,/' g/episodes.csv
-    expect 1 "episodes.csv:2, column 2 (file): names 'acrobat.csv', which is not a file" "$spsarl" gym-check g ;;
+    # A warning, not an error: a partial copy of the reference set is legitimate.
+    cp -r "$here/../data/gym-reference" g && sed -i '2,3s/,acrobot.csv,/,acrobat.csv,/' g/episodes.csv
+    expect 0 "warning: episodes.csv:2, column 2 (file): names 'acrobat.csv', which is not a file" "$spsarl" gym-check g
+    [ "$(grep -c "acrobat" "$out_txt")" = 1 ] || { echo "FAIL: the warning is not printed once"; exit 1; } ;;
   gym_check_index_absurd_seed)
     cp -r "$here/../data/gym-reference" g && sed -i '3s/^Acrobot-v1,acrobot.csv,1,1,/Acrobot-v1,acrobot.csv,1,-7,/' g/episodes.csv
     expect 1 "episodes.csv:3, column 4 (reset_seed): '-7' is not a seed" "$spsarl" gym-check g ;;

@@ -42,6 +42,9 @@ struct FileReport {
 struct DirectoryReport {
   std::vector<FileReport> files;    ///< the files that parsed, sorted by name
   std::vector<std::string> errors;  ///< malformed files and directory problems, "file:line: ..."
+  /// Accepted but worth saying: e.g. an index row naming a file that is not in the directory (a
+  /// partial copy of the reference set is legitimate, so its episodes are just not checked).
+  std::vector<std::string> warnings;
   [[nodiscard]] bool ok() const noexcept {
     if (!errors.empty() || files.empty()) return false;
     for (const FileReport& f : files) {

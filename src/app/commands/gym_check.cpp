@@ -11,6 +11,7 @@ namespace spsarl::app {
 
 int run_gym_check(const std::filesystem::path& dir, std::ostream& out, std::ostream& err) {
   const check::DirectoryReport report = check::check_directory(dir);
+  for (const std::string& w : report.warnings) err << "gym-check: warning: " << w << '\n';
   for (const std::string& e : report.errors) err << "gym-check: error: " << e << '\n';
   for (const check::FileReport& f : report.files) {
     for (const std::string& m : f.messages) err << "gym-check: mismatch: " << m << '\n';
