@@ -178,5 +178,36 @@ TEST(Config, ShippedConfigsAreValid) {
   EXPECT_GE(n, 11);  // 5 SPSA configs (with quickstart) + 6 baseline configs
 }
 
+TEST(ConfigMishaps, ClosestNameSuggestsWithinTwoEdits) {
+  const std::vector<std::string> cmds{"train", "sweep", "gym-check", "config-keys"};
+  EXPECT_EQ(closest_name("trian", cmds), "train");  // a swap is one edit
+  EXPECT_EQ(closest_name("swep", cmds), "sweep");
+  EXPECT_EQ(closest_name("xyzzy", cmds), std::nullopt);
+}
+
+TEST(ConfigMishaps, AnOverrideIsBlamedForItsOwnError) {
+  try {
+    parse_config("[run]\n", "f.toml", {"run.iterations=ten"}, {"--set run.iterations=ten"});
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("--set run.iterations=ten: run.iterations: expected an integer"));
+  }
+  EXPECT_THROW(parse_config("[run]\n", "f.toml", {"spsa.c=[1,"}), ConfigError);
+  EXPECT_NO_THROW(parse_config("[run]\n", "f.toml", {"env.id=CartPole-v1"}));  // a bare word is a string
+}
+
+TEST(ConfigMishaps, EmptyAndBinaryFilesAreRefused) {
+  const auto dir = std::filesystem::temp_directory_path() / "spsarl_config_mishaps";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "empty.toml") << "# only a comment\n";
+  EXPECT_THROW(load_config(dir / "empty.toml"), ConfigError);
+  std::ofstream(dir / "defaults.toml") << "[run]\n";
+  EXPECT_NO_THROW(load_config(dir / "defaults.toml"));  // the documented way to ask for the defaults
+  std::ofstream(dir / "nul.toml") << std::string("[run]\n\0", 7);
+  EXPECT_THROW(load_config(dir / "nul.toml"), ConfigError);
+  EXPECT_THROW(load_config("/dev/zero"), ConfigError);
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace spsarl::config
