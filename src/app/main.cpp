@@ -67,10 +67,10 @@ CLI::App* add_sweep(CLI::App& app, spsarl::run::SweepOptions& sweep) {
   CLI::App* s = app.add_subcommand("sweep", "Train many runs (configs x variants x seeds), in parallel under MPI");
   s->add_option("--config", sweep.configs, "TOML config (repeatable)")->required();
   s->add_option("--variants", sweep.variants, "SPSA variants, comma separated (default: the config's)")->delimiter(',');
-  s->add_option("--seeds", sweep.seeds, "Seeds: 0-9 or 0,3,5 (default 0)");
+  s->add_option("--seeds", sweep.seeds, "Seeds: 0-9 or 0,3,5 (default 0), each 0 .. 2^63-1; at most 100000 runs in all");
   s->add_option("--set", sweep.sets, "Override a config value in every run: section.key=value");
   s->add_option("--out-dir", sweep.out_dir, "Directory for one HDF5 log per run")->required();
-  s->add_option("--group-size", sweep.group_size, "Ranks per run under MPI (default 1)");
+  s->add_option("--group-size", sweep.group_size, "Ranks per run under MPI (default 1); best a divisor of the rank count");
   s->add_flag("--overwrite", sweep.overwrite, "Replace existing logs");
   s->add_flag("--resume", sweep.resume, "Continue interrupted runs from their checkpoints");
   s->add_flag("--quiet", sweep.quiet, "No per-run lines");

@@ -255,6 +255,9 @@ case "$case" in
     expect 1 "--set run.iterations=ten: run.iterations: expected an integer" run --config "$small" --set run.iterations=ten --out x.h5 ;;
   set_range_error_blames_set)
     expect 1 "--set policy.leaking_rate=2: policy.leaking_rate: must be in (0, 1]" run --config "$small" --set policy.leaking_rate=2 --out x.h5 ;;
+  set_integer_overflow)
+    expect 1 "--set run.iterations=99999999999999999999: run.iterations: 99999999999999999999 is out of range" \
+      run --config "$small" --set run.iterations=99999999999999999999 --out x.h5 ;;
   set_unknown_key_suggestion)
     expect 1 "--set spsa.cc=1: spsa.cc: unknown key (did you mean spsa.c?" run --config "$small" --set spsa.cc=1 --out x.h5 ;;
   set_unknown_section_blames_set)
