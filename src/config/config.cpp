@@ -88,7 +88,8 @@ void apply_override(toml::table& root, const std::string& assignment, const std:
     parsed = toml::parse("v = " + value);
   } catch (const toml::parse_error& e) {
     // Digits that TOML refused are an integer too large for it, not a word meant as a string.
-    if (value.find_first_not_of("+-0123456789_") == std::string::npos && value.find_first_of("0123456789") != std::string::npos)
+    if (value.find_first_not_of("+-0123456789_") == std::string::npos &&
+        value.find_first_of("0123456789") != std::string::npos)
       throw ConfigError(fmt::format("{}: {}.{}: {} is out of range: a TOML integer is -2^63 .. 2^63-1", origin,
                                     section, key, value));
     if (!bare_word(value))
