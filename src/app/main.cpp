@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -17,12 +18,40 @@
 
 namespace {
 
+// The range check is the run layer's; CLI11 reports its message as a command-line error.
+CLI::Validator seed_check() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        try {
+          spsarl::run::parse_seed("", text);
+        } catch (const std::invalid_argument& e) {
+          return e.what();
+        }
+        return {};
+      },
+      "SEED");
+}
+
+// CLI11 reads an unknown first word as a missing subcommand; name it, with the closest command.
+bool unknown_command(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return false;
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) names.push_back(sub->get_name());
+  if (std::find(names.begin(), names.end(), argv[1]) != names.end()) return false;
+  const auto best = spsarl::config::closest_name(argv[1], names);
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  spsarl::app::console::err("spsarl: unknown command '{}'{}; the commands are: {}\n", argv[1],
+             best ? fmt::format(" (did you mean {}?)", *best) : "", list);
+  return true;
+}
+
 CLI::App* add_train(CLI::App& app, spsarl::run::TrainOptions& train, CLI::Option*& resume) {
   CLI::App* t = app.add_subcommand("train", "Train a policy and log the run to HDF5");
   t->add_option("--config", train.config, "TOML config (see experiments/configs); with --resume, default: the checkpoint's");
   t->add_option("--set", train.sets, "Override a config value: section.key=value (repeatable)");
   t->add_option("--variant", train.variant, "SPSA variant: output, all or alternating");
-  t->add_option("--seed", train.seed, "Run seed");
+  t->add_option("--seed", train.seed, "Run seed, 0 .. 2^63-1 (run.seed is a TOML integer)")->check(seed_check());
   t->add_option("--method", train.method, "spsa (default), q, sarsa or actor_critic");
   t->add_option("--out", train.out, "HDF5 run log to write")->required();
   t->add_flag("--overwrite", train.overwrite, "Replace an existing output file");
@@ -39,10 +68,10 @@ CLI::App* add_sweep(CLI::App& app, spsarl::run::SweepOptions& sweep) {
   CLI::App* s = app.add_subcommand("sweep", "Train many runs (configs x variants x seeds), in parallel under MPI");
   s->add_option("--config", sweep.configs, "TOML config (repeatable)")->required();
   s->add_option("--variants", sweep.variants, "SPSA variants, comma separated (default: the config's)")->delimiter(',');
-  s->add_option("--seeds", sweep.seeds, "Seeds: 0-9 or 0,3,5 (default 0)");
+  s->add_option("--seeds", sweep.seeds, "Seeds: 0-9 or 0,3,5 (default 0), each 0 .. 2^63-1; at most 100000 runs in all");
   s->add_option("--set", sweep.sets, "Override a config value in every run: section.key=value");
   s->add_option("--out-dir", sweep.out_dir, "Directory for one HDF5 log per run")->required();
-  s->add_option("--group-size", sweep.group_size, "Ranks per run under MPI (default 1)");
+  s->add_option("--group-size", sweep.group_size, "Ranks per run under MPI (default 1); best a divisor of the rank count");
   s->add_flag("--overwrite", sweep.overwrite, "Replace existing logs");
   s->add_flag("--resume", sweep.resume, "Continue interrupted runs from their checkpoints");
   s->add_flag("--quiet", sweep.quiet, "No per-run lines");
@@ -79,6 +108,7 @@ int main(int argc, char** argv) {
 
   // CLI11_PARSE would exit with CLI11's own codes (104, 106, 109, ...); the documented code for
   // any command-line syntax error is kExitUsage. --help and --version still exit 0.
+  if (unknown_command(app, argc, argv)) return spsarl::run::kExitUsage;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
