@@ -101,14 +101,18 @@ print(r.stderr, end=""); sys.exit(0 if r.returncode == 1 and "open in another pr
   signal_usr1) stop_with USR1 ;;
   signal_xcpu) stop_with XCPU ;;
   signal_alrm) stop_with ALRM ;;
-  signal_pipe)  # `| head`: the reader went away; the run stops cleanly at its next line (5 s)
-    long=$long_full
-    { "$spsarl" train --config "$long" --out p.h5 2>&1; echo "rc=$?" >rc.txt; } | head -c 20 >/dev/null
-    for _ in $(seq 100); do [ -f rc.txt ] && break; sleep 0.1; done
+  signal_pipe)  # `| head`: the reader went away; the run stops cleanly at its next line (~5 s)
+    { "$spsarl" train --config "$long" --set run.iterations=1000000 --out p.h5 2>&1; echo "rc=$?" >rc.txt; } |
+      head -c 20 >/dev/null
+    for _ in $(seq 300); do [ -f rc.txt ] && break; sleep 0.1; done
     cat rc.txt; grep -q "rc=130" rc.txt || fail "not exit 130"
-    expect_status p.h5 "$(status p.h5 | cut -d' ' -f1-3)"  # readable
     [ "$(status p.h5 | cut -d' ' -f1)" = interrupted ] || fail "status is not interrupted"
-    resumes_exactly p.h5 "$long" ;;
+    # The checkpoint and the log agree: resumed to a few more iterations (--force: a shorter run),
+    # it equals a fresh run of that length (no gain depends on the total).
+    n=$(( $(status p.h5 | cut -d' ' -f2) + 5 ))
+    "$spsarl" train --config "$long" --set run.iterations=$n --resume --force --out p.h5 --quiet || fail "resume failed"
+    "$spsarl" train --config "$long" --set run.iterations=$n --out ref.h5 --quiet || fail "reference run failed"
+    /usr/bin/python3 "$compare" p.h5 ref.h5 || fail "resumed p.h5 differs from an uninterrupted run" ;;
   signal_during_setup)  # before anything is written a signal ends the process at once
     "$spsarl" train --config "$small" --set policy.reservoir_size=3000 --out z.h5 --quiet 2>err.txt & pid=$!
     sleep 0.2; kill -INT "$pid"; wait "$pid"; rc=$?

@@ -45,7 +45,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const spsarl::config::Config c = spsarl::config::parse_config(toml, "fuzz.toml", overrides);
     // What train does with a loaded config: resolve, hash, and compare with itself.
     (void)c.hash();
-    if (!spsarl::config::diff_configs(c, c).empty()) __builtin_trap();
+    if (!spsarl::config::diff_resolved(c.resolved(), c.resolved()).empty()) __builtin_trap();
   } catch (const spsarl::config::ConfigError& e) {
     if (verbose()) std::fprintf(stderr, "%s\n", e.what());
   }

@@ -481,15 +481,10 @@ const std::filesystem::path& RunLog::path() const {
   return impl_->path;
 }
 
-RunContents read_run(const std::filesystem::path& path) {
-  detail::silence_hdf5_errors();
-  Handle file = open_file(path, /*writer=*/false);
-  const std::string name = single_run_name(file.get(), path);
-  Handle run = checked(H5Gopen2(file.get(), ("runs/" + name).c_str(), H5P_DEFAULT), path,
-                       "cannot open group /runs/" + name);
-  hid_t r = run.get();
+namespace {
 
-  RunContents out;
+// The run group's attributes: RunInfo's identity, the status, and the extras.
+void read_run_attributes(hid_t r, const std::filesystem::path& path, RunContents& out) {
   RunInfo& info = out.info;
   info.name = detail::read_string_attribute(r, "name", path);
   info.config_toml = detail::read_string_attribute(r, "config_toml", path);
@@ -510,6 +505,10 @@ RunContents read_run(const std::filesystem::path& path) {
     }
   }
 
+}
+
+// The resolved config and θ's block layout.
+void read_config_and_layout(hid_t r, const std::filesystem::path& path, RunInfo& info) {
   {
     Handle config = checked(H5Gopen2(r, "config", H5P_DEFAULT), path, "cannot open group config");
     for (const std::string& key : detail::attribute_names(config.get(), path)) {
@@ -532,15 +531,11 @@ RunContents read_run(const std::filesystem::path& path) {
       info.layout.push_back(optim::Block{names[i], offsets[i], rows[i], cols[i]});
     }
   }
-  auto to_vector = [](const std::vector<double>& v) {
-    return Eigen::VectorXd(
-        Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
-  };
-  info.theta_initial = to_vector(detail::read_double_dataset(r, "theta_initial", path));
-  if (detail::has_link(r, "theta_final", path)) {
-    out.theta_final = to_vector(detail::read_double_dataset(r, "theta_final", path));
-  }
+}
 
+// Every iteration dataset, as rows (the common prefix if they differ in length).
+std::vector<IterationStats> read_rows(hid_t r, const std::filesystem::path& path) {
+  std::vector<IterationStats> rows;
   Handle iterations =
       checked(H5Gopen2(r, "iterations", H5P_DEFAULT), path, "cannot open group iterations");
   std::size_t n = 0;
@@ -569,17 +564,43 @@ RunContents read_run(const std::filesystem::path& path) {
         },
         field.member);
   }
-  out.rows.resize(n);
+  rows.resize(n);
   for (std::size_t i = 0; i < kFields.size(); ++i) {
     std::visit(
         [&](auto member) {
           using T = typename MemberType<decltype(member)>::type;
           const auto& col = std::get<std::vector<T>>(columns[i]);
-          for (std::size_t k = 0; k < n; ++k) out.rows[k].*member = col[k];
+          for (std::size_t k = 0; k < n; ++k) rows[k].*member = col[k];
         },
         kFields[i].member);
   }
 
+  return rows;
+}
+
+}  // namespace
+
+RunContents read_run(const std::filesystem::path& path) {
+  detail::silence_hdf5_errors();
+  Handle file = open_file(path, /*writer=*/false);
+  const std::string name = single_run_name(file.get(), path);
+  Handle run = checked(H5Gopen2(file.get(), ("runs/" + name).c_str(), H5P_DEFAULT), path,
+                       "cannot open group /runs/" + name);
+  hid_t r = run.get();
+  RunContents out;
+  read_run_attributes(r, path, out);
+  read_config_and_layout(r, path, out.info);
+  RunInfo& info = out.info;
+  auto to_vector = [](const std::vector<double>& v) {
+    return Eigen::VectorXd(
+        Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+  };
+  info.theta_initial = to_vector(detail::read_double_dataset(r, "theta_initial", path));
+  if (detail::has_link(r, "theta_final", path)) {
+    out.theta_final = to_vector(detail::read_double_dataset(r, "theta_final", path));
+  }
+
+  out.rows = read_rows(r, path);
   for (const std::string& link : detail::link_names(r, path)) {
     if (contains(kRunLinks, link)) continue;
     out.vectors[link] = detail::read_double_dataset(r, link, path);
