@@ -14,6 +14,7 @@
 
 #include <fmt/format.h>
 
+#include "spsarl/core/hash.hpp"
 #include "spsarl/io/checkpoint.hpp"
 
 // SPSARL_FUZZ_VERBOSE=1 prints each refused input's message (to read a regression run).
@@ -30,7 +31,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } else {
     const std::string payload(in);
     file = fmt::format("spsarl-checkpoint\nformat_version 1\npayload_bytes {}\npayload_fnv1a64 {:016x}\n\n",
-                       payload.size(), spsarl::io::fnv1a64(payload)) + payload;
+                       payload.size(), spsarl::fnv1a64(payload)) + payload;
   }
   try {
     const spsarl::io::Checkpoint c = spsarl::io::parse_checkpoint(file, "fuzz.ckpt");
