@@ -234,7 +234,7 @@ case "$case" in
   sweep_seeds_huge_range)
     # 1 GB of address space is far more than a refusal needs; the unfixed sweep grew to 2.1 GB.
     # AddressSanitizer reserves terabytes of shadow memory at start-up, so no ulimit -v fits it.
-    if ldd "$spsarl" 2>/dev/null | grep -q libasan; then echo "SKIP: ulimit -v and ASan exclude each other"; exit 77; fi
+    if [ "$(ldd "$spsarl" 2>/dev/null | grep -c libasan)" != 0 ]; then echo "SKIP: ulimit -v and ASan exclude each other"; exit 77; fi
     expect 1 "more than the 100000 runs a sweep may have" \
       bash -c 'ulimit -v 1000000; exec "$@"' _ "$spsarl" sweep --quiet --config "$small" --seeds 0-999999999999 --out-dir sw ;;
   sweep_too_many_runs)
