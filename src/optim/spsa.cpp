@@ -328,16 +328,7 @@ void Spsa::gradient(const Ask& a, std::span<const double> f_plus, std::span<cons
                                 " entries, expected " + std::to_string(dimension_));
   }
   out.setZero();
-  double g[kChunk];
-  for (int b = 0; b < block_count(); ++b) {
-    if (!block_active(a, b)) continue;
-    const Block& blk = layout_[static_cast<std::size_t>(b)];
-    for_chunks(blk.offset, blk.offset + blk.size(), [&](Eigen::Index i0, Eigen::Index n) {
-      gradient_chunk(a, f_plus, f_minus, i0, n, g);
-      for (Eigen::Index t = 0; t < n; ++t)
-        if (in_pattern(i0 + t)) out[i0 + t] = g[t];
-    });
-  }
+  visit_gradient(a, f_plus, f_minus, [&](Eigen::Index i, double g) { out[i] = g; });
 }
 
 // Calls f(i, g_i) for every active entry in increasing i, g computed a chunk at a time on the
