@@ -31,7 +31,7 @@ culprit() {
     out=$(sed -n '/allocated by thread/,$p' <<<"$out")
   fi
   { grep -E '^ +#[0-9]+ ' <<<"$out" || true; } |
-    { grep -vE '__interceptor_|__sanitizer|__asan|__ubsan|__lsan|fuzzer::|libc\.so|libstdc\+\+|operator new|in (malloc|calloc|realloc|free) ' || true; } |
+    { grep -vE '__interceptor_|__sanitizer|__asan|__ubsan|__lsan|fuzzer::|libc\.so|sysdeps/|libstdc\+\+|operator new|in (malloc|calloc|realloc|free) ' || true; } |
     head -1
 }
 
@@ -78,8 +78,13 @@ case $mode in
     "$target" "${limits[@]}" -max_total_time="$seconds" -print_final_stats=1 -fork=1 -ignore_crashes=1 \
       -ignore_timeouts=1 -ignore_ooms=1 -artifact_prefix="$work/artifacts/" "$work/corpus" 2>&1 |
       tee "$work/fuzz.log" || status=${PIPESTATUS[0]}
-    case $status in 0 | 70 | 71 | 77) ;; *) echo "run_fuzzer.sh: libFuzzer exited $status" >&2; exit 1 ;; esac
-    grep -q '^INFO: exiting:' "$work/fuzz.log" || { echo "run_fuzzer.sh: libFuzzer did not finish" >&2; exit 1; }
+    # The fork driver ends with "INFO: exiting: N" and exits N, the status of its last job: a job
+    # killed by a sanitizer report exits 1 (ASan's exitcode), a libFuzzer-detected crash 77 etc.
+    # So any N is a normal end once that line is there; a status other than N is not.
+    last=$(sed -n 's/^INFO: exiting: \([0-9]*\) .*/\1/p' "$work/fuzz.log" | tail -1)
+    [ -n "$last" ] || { echo "run_fuzzer.sh: libFuzzer did not finish (exit $status)" >&2; exit 1; }
+    [ "$status" = "$last" ] || [ "$status" = 0 ] ||
+      { echo "run_fuzzer.sh: libFuzzer exited $status after reporting $last" >&2; exit 1; }
     triage "$work"/artifacts/*
     ;;
   known)
