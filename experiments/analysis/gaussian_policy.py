@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Action densities of a trained Gaussian ESN policy on MountainCarContinuous, like Fig. 3b of
-Ramamurthy et al. (2018): fig3b.png.
+Ramamurthy et al. (2018): fig3b.<format> (--format png|pdf|svg, --dpi; in PDF/SVG the
+scatter of visited states is rasterised at --dpi to keep the file small).
 
 The ESN forward pass is re-implemented in numpy from theta_final, theta_layout and the resolved
 config of the log (policy.leaking_rate):
@@ -18,6 +19,7 @@ position of N(mean, sd^2) clipped to [-1, 1]: a density on (-1, 1) plus point ma
 
     /usr/bin/python3 experiments/analysis/gaussian_policy.py LOG [LOG...] --out DIR
         [--episodes 5] [--actions sample|mean] [--positions -1.0 -0.5 0.0 0.4] [--seed 0]
+        [--format png|pdf|svg] [--dpi 120]
 
 With several logs (or a directory) the run with the best mean evaluation return over its last
 100 iterations is used.
@@ -36,7 +38,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import figure_output as FO  # noqa: E402
 import spsarl_logs as L  # noqa: E402
+import wording as W  # noqa: E402
 
 # MountainCarContinuous-v0 (Gymnasium).
 MIN_POS, MAX_POS = -1.2, 0.6
@@ -168,7 +172,7 @@ def pick_run(runs: list) -> "L.Run":
     return max(cands, key=lambda r: float(np.mean(r.eval_return[-100:])))
 
 
-def plot(run, esn, visited, returns, positions, tol, actions, out_path) -> None:
+def plot(run, esn, visited, returns, positions, tol, actions, out_path, fmt="png", dpi=120.0) -> None:
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 4.8), gridspec_kw=dict(width_ratios=[1.3, 1]))
     grid = np.linspace(-1, 1, 401)[1:-1]
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
@@ -180,7 +184,7 @@ def plot(run, esn, visited, returns, positions, tol, actions, out_path) -> None:
         xr = visited["x"][idx]
         c = colors[i % len(colors)]
         ax.plot(grid, dens, color=c,
-                label=f"x ≈ {p:+.2f}: {idx.size} states, x∈[{xr.min():.2f}, {xr.max():.2f}]"
+                label=f"x ≈ {p:+.2f}: {W.plural(idx.size, 'state')}, x∈[{xr.min():.2f}, {xr.max():.2f}]"
                       f"; P(a=-1)={m_lo:.2f}, P(a=+1)={m_hi:.2f}")
         top = max(float(np.max(dens)), 1e-9)
         for edge, mass in ((-1.0, m_lo), (1.0, m_hi)):
@@ -192,7 +196,8 @@ def plot(run, esn, visited, returns, positions, tol, actions, out_path) -> None:
     ax.set_title("action density at selected positions", fontsize=10)
     ax.legend(fontsize=7, loc="upper center")
     ax.grid(alpha=0.3)
-    sc = ax2.scatter(visited["x"], visited["mean"], c=visited["v"], s=4, cmap="coolwarm")
+    sc = ax2.scatter(visited["x"], visited["mean"], c=visited["v"], s=4, cmap="coolwarm",
+                     rasterized=True)
     fig.colorbar(sc, ax=ax2, label="velocity (hidden from the policy)")
     ax2.set_xlabel("position x (the policy's only input)")
     ax2.set_ylabel("mean action")
@@ -200,7 +205,7 @@ def plot(run, esn, visited, returns, positions, tol, actions, out_path) -> None:
     ax2.grid(alpha=0.3)
     fig.suptitle(f"Gaussian ESN policy, MountainCarContinuous: {run.method}, seed {run.seed} "
                  f"({os.path.basename(run.path)})", fontsize=11)
-    caption = (f"{len(returns)} simulated episodes ({actions} actions), returns "
+    caption = (f"{W.plural(len(returns), 'simulated episode')} ({actions} actions), returns "
                f"{np.mean(returns):.1f} ± {np.std(returns):.1f}. Each curve is a mixture of clipped "
                f"N(mean, sd²) over the visited states within {tol:g} of the position: the policy sees "
                f"the position only,\nso its action distribution there depends on the reservoir state, "
@@ -208,8 +213,7 @@ def plot(run, esn, visited, returns, positions, tol, actions, out_path) -> None:
                f"(height = mass × curve peak).")
     fig.text(0.01, 0.01, caption, fontsize=7, ha="left", va="bottom")
     fig.tight_layout(rect=(0, 0.08, 1, 0.95))
-    fig.savefig(out_path, dpi=120)
-    plt.close(fig)
+    FO.save(fig, out_path, fmt, dpi)
 
 
 def main(argv=None) -> int:
@@ -222,7 +226,12 @@ def main(argv=None) -> int:
     ap.add_argument("--tolerance", type=float, default=0.05,
                     help="visited states within this distance of a position are mixed (default 0.05)")
     ap.add_argument("--seed", type=int, default=0, help="simulation RNG seed")
+    FO.add_figure_arguments(ap)
     args = ap.parse_args(argv)
+    FO.check_figure_arguments(ap, args)
+    if args.episodes < 1:
+        ap.error("--episodes must be >= 1")
+    args.format = args.format or "png"
     runs = L.load_from_args(args)
     run = pick_run(runs)
     try:
@@ -234,8 +243,9 @@ def main(argv=None) -> int:
                          f"(W_s {esn.w_s.shape}, W_a {esn.w_a.shape})")
     visited, returns = simulate(esn, args.episodes, args.actions, args.seed)
     os.makedirs(args.out, exist_ok=True)
-    out = os.path.join(args.out, "fig3b.png")
-    plot(run, esn, visited, returns, args.positions, args.tolerance, args.actions, out)
+    out = os.path.join(args.out, f"fig3b.{args.format}")
+    plot(run, esn, visited, returns, args.positions, args.tolerance, args.actions, out,
+         args.format, args.dpi)
     print(f"using {run.path} (seed {run.seed}, {run.method})", file=sys.stderr)
     print(out)
     return 0

@@ -1,19 +1,28 @@
 #!/usr/bin/python3
-"""Learning curves like Fig. 2 of Ramamurthy et al. (2018): one PNG per task (fig2_<task>.png).
+"""Learning curves like Fig. 2 of Ramamurthy et al. (2018): one figure per task,
+fig2_<task>.<format> (--format png|pdf|svg, --dpi).
 
-For every method: the evaluation return per iteration (the return of the evaluation episode of
-the updated theta), averaged over seeds, with a 95% band over seeds. The band is a Student-t
-interval, mean +- t_{0.975, n-1} * sd / sqrt(n), computed per iteration over the seeds' (smoothed)
-curves; with one seed no band is drawn. Seeds with fewer iterations simply stop contributing
-(the band uses the seeds present at each iteration).
+For every method: the evaluation return (the return of the evaluation episode of the updated
+theta) over --x iterations (default), cumulative environment steps or wall-clock time, with a
+95% band over seeds:
+- --stat mean (default): mean over seeds, band mean +- t_{0.975, n-1} * sd / sqrt(n);
+- --stat iqm: IQM over seeds, band the IQM's 95% stratified bootstrap CI (rliable's method;
+  --bootstrap-resamples, --bootstrap-seed).
+With one seed no band is drawn. Seeds with fewer iterations stop contributing (the band uses
+the seeds present at each x); there the line is dashed and the band hatched, and the legend
+says "k of n runs incomplete" when runs did not complete (status or fewer iterations than
+planned). For steps/time the seeds' x values differ: each seed's curve is interpolated onto a
+common grid, as the caption says. Bands are clipped to the task's achievable return range
+(return_range.py; --return-range LO HI for an env the scripts do not know, --no-band-clip).
 
 Smoothing: each seed's curve is first smoothed by a trailing rolling mean of --smooth N
 iterations (default 10: light, so the curve stays close to the raw data; --smooth 1 plots the
 raw per-iteration mean). --paper-smoothing uses the authors' windows instead (200 for Acrobot,
 50 for MountainCarContinuous, none for MountainCar) and clips Acrobot returns at -500 as they
-did. The faint thin line under each mean is the unsmoothed mean over seeds.
+did. The faint thin line under each curve is the unsmoothed statistic over seeds.
 
     /usr/bin/python3 experiments/analysis/learning_curves.py LOGS... --out DIR [--smooth N]
+        [--x iterations|steps|time] [--stat mean|iqm] [--format png|pdf|svg] [--dpi D]
 """
 from __future__ import annotations
 
@@ -28,9 +37,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import curve_plot as CP  # noqa: E402
+import curves as C  # noqa: E402
+import figure_output as FO  # noqa: E402
 import paper_results as P  # noqa: E402
 import spsarl_logs as L  # noqa: E402
-import spsarl_stats as S  # noqa: E402
+import wording as W  # noqa: E402
 
 # The authors' scoring rules (paper_results.py, experiments/METHOD.md#scoring): clip level and
 # rolling window per task.
@@ -41,44 +53,45 @@ COLORS = {"all_spsa": "tab:blue", "alternating_spsa": "tab:orange", "output_spsa
           "output_q": "tab:red", "output_sarsa": "tab:purple", "actor_critic": "tab:brown"}
 
 
-def stack(curves) -> np.ndarray:
-    """seeds x max_len matrix, NaN-padded."""
-    n = max((c.size for c in curves), default=0)
-    m = np.full((len(curves), n), np.nan)
-    for i, c in enumerate(curves):
-        m[i, :c.size] = c
-    return m
-
-
-def plot_task(task: str, by_method: dict, out_dir: str, smooth: int, paper: bool) -> str:
+def plot_task(task: str, by_method: dict, out_dir: str, args) -> str:
+    """One figure for `task`: a curve per method. Returns the file written."""
+    paper = args.paper_smoothing
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    seed_counts = []
+    seed_counts, drawn = [], []
     for method in L.ordered(by_method, L.METHODS):
         runs = by_method[method]
-        raw = []
-        for r in runs:
-            y = r.eval_return.copy()
-            if paper and task in PAPER_CLIP:
-                y = np.maximum(y, PAPER_CLIP[task])
-            raw.append(y)
-        window = PAPER_WINDOW.get(task, 1) if paper else smooth
-        sm = [S.rolling_mean(y, window) for y in raw]
-        raw_m, sm_m = stack(raw), stack(sm)
-        if raw_m.shape[1] == 0:
+        clip = PAPER_CLIP.get(task) if paper else None
+        window = PAPER_WINDOW.get(task, 1) if paper else args.smooth
+        curve = C.build(runs, window, args.x_mode, args.stat,
+                        transform=(lambda y, c=clip: np.maximum(y, c)) if clip is not None else (lambda y: y),
+                        resamples=args.bootstrap_resamples, seed=args.bootstrap_seed,
+                        value_range=CP.value_range(args))
+        if curve is None:
             continue
-        x = np.arange(sm_m.shape[1])
-        mean, lo, hi = S.t_ci(sm_m)
-        color = COLORS.get(method)
-        n = len(runs)
-        seed_counts.append(n)
-        line, = ax.plot(x, mean, lw=1.6, color=color, label=f"{method} (n={n})")
-        if window > 1:
-            ax.plot(x, np.nanmean(raw_m, axis=0), lw=0.5, alpha=0.25, color=line.get_color())
-        if n >= 2:
-            ax.fill_between(x, lo, hi, color=line.get_color(), alpha=0.2, lw=0)
-    ax.set_xlabel("iteration")
+        seed_counts.append(curve.n_runs)
+        drawn.append(curve)
+        CP.draw(ax, curve, CP.legend_label(method, curve), color=COLORS.get(method),
+                faint_raw=window > 1)
+    ax.set_xlabel(C.X_LABELS[args.x_mode])
+    ax.set_ylabel(_ylabel(task, args))
+    head = f"{L.TASK_TITLES.get(task, task)}\n{W.count_range(seed_counts, 'seed')} per method"
+    ax.set_title("; ".join([head] + CP.notes(drawn, args.stat, args.bootstrap_resamples)[:1]),
+                 fontsize=10)
+    extra = CP.notes(drawn, args.stat, args.bootstrap_resamples)[1:]
+    if extra:
+        fig.text(0.01, 0.005, "; ".join(extra), fontsize=7, ha="left", va="bottom", wrap=True)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="lower right")
+    fig.tight_layout(rect=(0, 0.03 if extra else 0, 1, 1))
+    path = os.path.join(out_dir, f"fig2_{task}.{args.format}")
+    return FO.save(fig, path, args.format, args.dpi)
+
+
+def _ylabel(task: str, args) -> str:
     ylabel = "evaluation episode return"
-    if paper:
+    if args.stat == "iqm":
+        ylabel = "IQM of " + ylabel
+    if args.paper_smoothing:
         w = PAPER_WINDOW.get(task, 1)
         extra = []
         if task in PAPER_CLIP:
@@ -86,22 +99,9 @@ def plot_task(task: str, by_method: dict, out_dir: str, smooth: int, paper: bool
         if w > 1:
             extra.append(f"rolling mean {w}")
         ylabel += f" ({', '.join(extra)})" if extra else ""
-    elif smooth > 1:
-        ylabel += f" (rolling mean {smooth})"
-    ax.set_ylabel(ylabel)
-    if seed_counts and min(seed_counts) == max(seed_counts):
-        seeds = f"{seed_counts[0]} seeds"
-    else:
-        seeds = f"{min(seed_counts, default=0)}-{max(seed_counts, default=0)} seeds"
-    ax.set_title(f"{L.TASK_TITLES.get(task, task)}\n{seeds} per method; band: 95% t-interval over seeds",
-                 fontsize=10)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="lower right")
-    fig.tight_layout()
-    path = os.path.join(out_dir, f"fig2_{task}.png")
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    elif args.smooth > 1:
+        ylabel += f" (rolling mean {args.smooth})"
+    return ylabel
 
 
 def main(argv=None) -> int:
@@ -111,16 +111,21 @@ def main(argv=None) -> int:
                     help="trailing rolling-mean window per seed before averaging (1 = raw; default 10)")
     ap.add_argument("--paper-smoothing", action="store_true",
                     help="use the authors' clip (-500, Acrobot) and windows (200 Acrobot, 50 MCC)")
+    CP.add_curve_arguments(ap)
+    FO.add_figure_arguments(ap)
     args = ap.parse_args(argv)
     if args.smooth < 1:
         ap.error("--smooth must be >= 1")
+    CP.check_curve_arguments(ap, args)
+    FO.check_figure_arguments(ap, args)
+    args.format = args.format or "png"
     runs = L.load_from_args(args)
     if not runs:
         raise SystemExit("error: no readable run logs")
     os.makedirs(args.out, exist_ok=True)
     groups = L.group_runs(runs)
     for task in L.ordered(groups, L.TASKS):
-        print(plot_task(task, groups[task], args.out, args.smooth, args.paper_smoothing))
+        print(plot_task(task, groups[task], args.out, args))
     return 0
 
 

@@ -111,6 +111,20 @@ class Run:
     def eval_return(self) -> np.ndarray:
         return self.iterations["eval_return"]
 
+    @property
+    def planned_iterations(self) -> Optional[int]:
+        """run.iterations of the config (None if absent or unreadable)."""
+        try:
+            return int(self.config["run.iterations"])
+        except (KeyError, ValueError):
+            return None
+
+    @property
+    def incomplete(self) -> bool:
+        """Not a finished run: status other than completed, or fewer rows than planned."""
+        planned = self.planned_iterations
+        return self.status != "completed" or (planned is not None and self.n_iterations < planned)
+
     def block(self, name: str, final: bool = True) -> np.ndarray:
         theta = self.theta_final if final else self.theta_initial
         if theta is None:

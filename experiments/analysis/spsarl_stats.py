@@ -8,8 +8,13 @@ Conventions, used by learning_curves.py and summary_table.py:
 - std: sample standard deviation (ddof=1); NaN for a single value.
 - iqm: interquartile mean, scipy.stats.trim_mean(x, 0.25) / rliable convention: sort, drop
   floor(n/4) values at each end, average the rest (n < 4: the plain mean).
-- bootstrap_ci: percentile bootstrap of the mean, 10000 resamples, numpy default_rng(0)
-  (reproducible); NaN for fewer than 2 values.
+- bootstrap_ci: percentile bootstrap of the MEAN, 10000 resamples, numpy default_rng(0)
+  (reproducible); NaN for fewer than 2 values. Not a CI of the IQM.
+- stratified_iqm_ci: rliable's interval for the IQM (Agarwal et al. 2021): resample the runs
+  of each task (stratum) with replacement, keeping each task's run count, take the IQM of all
+  resampled scores pooled, repeat; percentile CI. Fixed seed, configurable resamples.
+- iqm_band: per point of a runs x points matrix, the IQM and that CI (one stratum: the runs
+  present at the point, resampled as whole runs).
 - t_ci: mean +- t_{0.975, n-1} * sd / sqrt(n), per column (learning-curve bands).
 """
 from __future__ import annotations
@@ -81,3 +86,70 @@ def t_ci(matrix):
         t = np.array([t975(int(k) - 1) if k >= 2 else math.nan for k in n])
         half = t * sd / np.sqrt(n)
     return mean, mean - half, mean + half
+
+
+def stratified_resamples(strata, resamples: int, rng) -> list:
+    """One (resamples x n_s) matrix per stratum: each row a resample of that stratum's values
+    with replacement, of the stratum's own size (runs never move between tasks)."""
+    out = []
+    for values in strata:
+        v = np.asarray(values, dtype=np.float64)
+        out.append(v[rng.integers(0, v.size, size=(resamples, v.size))])
+    return out
+
+
+def _iqm_rows(m: np.ndarray) -> np.ndarray:
+    """IQM of every row of a matrix (the iqm() convention along axis 1)."""
+    m = np.sort(m, axis=1)
+    k = m.shape[1] // 4
+    return m[:, k:m.shape[1] - k].mean(axis=1)
+
+
+def stratified_iqm_ci(strata, resamples: int = 10000, seed: int = 0, level: float = 0.95):
+    """Percentile CI of the IQM of the pooled scores, by the stratified bootstrap: `strata` is
+    a list of 1-D score arrays, one per task. NaN when fewer than 2 scores in all."""
+    strata = [np.asarray(s, dtype=np.float64).reshape(-1) for s in strata]
+    strata = [s for s in strata if s.size]
+    if sum(s.size for s in strata) < 2:
+        return (math.nan, math.nan)
+    rng = np.random.default_rng(seed)
+    pooled = np.concatenate(stratified_resamples(strata, resamples, rng), axis=1)
+    stats = _iqm_rows(pooled)
+    a = (1 - level) / 2
+    return (float(np.quantile(stats, a)), float(np.quantile(stats, 1 - a)))
+
+
+def iqm_band(matrix, resamples: int = 2000, seed: int = 0, level: float = 0.95, chunk: int = 64):
+    """Per column of a runs x points matrix (NaN = run absent): IQM and the percentile CI of the
+    IQM from resampling the present runs as whole curves. Returns (iqm, lo, hi); lo/hi NaN
+    where fewer than 2 runs are present. Columns with the same runs present share one draw of
+    resample indices, so a band is one resampling of runs, not of independent points."""
+    m = np.asarray(matrix, dtype=np.float64)
+    npts = m.shape[1] if m.ndim == 2 else 0
+    centre, lo, hi = (np.full(npts, np.nan) for _ in range(3))
+    if npts == 0:
+        return centre, lo, hi
+    present = ~np.isnan(m)
+    patterns = {}
+    for j in range(npts):
+        patterns.setdefault(present[:, j].tobytes(), []).append(j)
+    rng = np.random.default_rng(seed)
+    a = (1 - level) / 2
+    for key, cols in patterns.items():
+        rows = np.flatnonzero(np.frombuffer(key, dtype=bool))
+        if rows.size == 0:
+            continue
+        v = m[np.ix_(rows, cols)]
+        centre[cols] = _iqm_rows(v.T)
+        if rows.size < 2:
+            continue
+        idx = rng.integers(0, rows.size, size=(resamples, rows.size))
+        for c0 in range(0, len(cols), chunk):
+            block = v[:, c0:c0 + chunk]                   # runs x c
+            res = np.sort(block[idx], axis=1)             # resamples x runs x c
+            k = rows.size // 4
+            stats = res[:, k:rows.size - k, :].mean(axis=1)
+            q = np.quantile(stats, [a, 1 - a], axis=0)
+            sel = cols[c0:c0 + chunk]
+            lo[sel], hi[sel] = q[0], q[1]
+    return centre, lo, hi

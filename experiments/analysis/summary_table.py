@@ -5,8 +5,11 @@ Per task and method, three scores, each labelled in the output:
 
 (a) all seeds. Per seed: the mean of the raw evaluation returns of the last 100 iterations
     (all iterations if the run has fewer). Over seeds: mean, sample standard deviation (ddof=1),
-    IQM (interquartile mean: drop floor(n/4) seeds at each end, scipy trim_mean(0.25)), and a
-    percentile-bootstrap 95% CI of the mean (10000 resamples, numpy default_rng(0)).
+    a percentile-bootstrap 95% CI of the mean, the IQM (interquartile mean: drop floor(n/4)
+    seeds at each end, scipy trim_mean(0.25)) and the IQM's 95% stratified bootstrap CI
+    (rliable's method: seeds resampled with replacement within the task, IQM recomputed,
+    percentile interval). Both bootstraps: --bootstrap-resamples (10000) draws from numpy
+    default_rng(--bootstrap-seed, 0), so the table is reproducible.
 (b) the authors' failed-run filter (experiments/METHOD.md#failed-run-filter): the same
     per-seed scores and statistics over the seeds that survive the filter. A seed fails if the
     last value of its smoothed curve is a failure: Acrobot returns clipped at -500 and smoothed
@@ -20,7 +23,11 @@ Per task and method, three scores, each labelled in the output:
 The paper's values (Fig. 3a) and the scoring rules are read from paper_results.py, beside this
 script; experiments/METHOD.md#scoring explains them.
 
+A run is incomplete when its status is not `completed` or it has fewer iterations than its
+config's run.iterations; the table says "k of n runs incomplete" beside the method.
+
     /usr/bin/python3 experiments/analysis/summary_table.py LOGS... --out DIR
+        [--bootstrap-resamples 10000] [--bootstrap-seed 0]
 """
 from __future__ import annotations
 
@@ -36,6 +43,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import paper_results as P  # noqa: E402
 import spsarl_logs as L  # noqa: E402
 import spsarl_stats as S  # noqa: E402
+import wording as W  # noqa: E402
 
 LAST = P.LAST_ITERATIONS
 
@@ -74,11 +82,16 @@ def failed(task: str, y: np.ndarray) -> bool:
     return bool(paper_curve(task, y)[-1] <= r["fail_at_or_below"])
 
 
+# Bootstrap settings of both CIs (main() sets them from the command line).
+BOOTSTRAP = dict(resamples=10000, seed=0)
+
+
 def stats(values) -> dict:
     v = np.asarray(values, dtype=np.float64)
-    lo, hi = S.bootstrap_ci(v)
+    lo, hi = S.bootstrap_ci(v, **BOOTSTRAP)
+    iqm_lo, iqm_hi = S.stratified_iqm_ci([v], **BOOTSTRAP)  # one task: the stratum
     return dict(n=int(v.size), mean=float(np.mean(v)) if v.size else math.nan, std=S.std(v),
-                iqm=S.iqm(v), ci_lo=lo, ci_hi=hi)
+                mean_ci_lo=lo, mean_ci_hi=hi, iqm=S.iqm(v), iqm_ci_lo=iqm_lo, iqm_ci_hi=iqm_hi)
 
 
 def summarise(task: str, method: str, runs: list) -> dict:
@@ -96,7 +109,7 @@ def summarise(task: str, method: str, runs: list) -> dict:
     row = dict(task=task, method=method,
                paper=PAPER_FIG3A.get(method, {}).get(task, math.nan),
                n_seeds=len(runs),
-               n_incomplete=sum(r.status != "completed" for r in runs),
+               n_incomplete=sum(r.incomplete for r in runs),
                n_short=sum(r.n_iterations < LAST for r in runs),
                seeds=" ".join(str(r.seed) for r in runs))
     row.update({f"all_{k}": v for k, v in a.items() if k != "n"})
@@ -107,10 +120,11 @@ def summarise(task: str, method: str, runs: list) -> dict:
     return row
 
 
+STAT_COLUMNS = ["mean", "std", "mean_ci_lo", "mean_ci_hi", "iqm", "iqm_ci_lo", "iqm_ci_hi"]
 CSV_COLUMNS = ["task", "method", "paper", "n_seeds", "n_incomplete", "n_short",
-               "all_mean", "all_std", "all_iqm", "all_ci_lo", "all_ci_hi",
+               *(f"all_{c}" for c in STAT_COLUMNS),
                "filter_rule", "n_kept", "n_failed", "failed_seeds",
-               "filtered_mean", "filtered_std", "filtered_iqm", "filtered_ci_lo", "filtered_ci_hi",
+               *(f"filtered_{c}" for c in STAT_COLUMNS),
                "paper_style_filtered", "paper_style_all", "seeds"]
 
 
@@ -162,48 +176,70 @@ def _ci(lo, hi) -> str:
     return f"[{fmt(lo)}, {fmt(hi)}]" if fmt(lo) else "—"
 
 
+def _iqm_ci(iqm, lo, hi) -> str:
+    return f"{fmt(iqm)} {_ci(lo, hi)}" if fmt(iqm) else "—"
+
+
+def method_notes(r: dict) -> str:
+    """"all_spsa (1 of 10 runs incomplete; 2 runs with < 100 iterations)"."""
+    notes = []
+    if r["n_incomplete"]:
+        notes.append(W.incomplete_note(r["n_incomplete"], r["n_seeds"]))
+    if r["n_short"]:
+        notes.append(f"{W.plural(r['n_short'], 'run')} with < {LAST} iterations")
+    return r["method"] + (f" ({'; '.join(notes)})" if notes else "")
+
+
+def table_row(r: dict) -> str:
+    paper = fmt(r["paper"]) or "—"
+    if not r["n_seeds"]:
+        return f"| {r['method']} | {paper} | 0 | no runs | | | | | | | |"
+    kept = f"{r['n_kept']}/{r['n_seeds']}"
+    if r["failed_seeds"]:
+        kept += f" (failed: {r['failed_seeds']})"
+    c = (fmt(r["paper_style_filtered"]) or "—") + f" ({fmt(r['paper_style_all'])})"
+    cells = [method_notes(r), paper, str(r["n_seeds"])]
+    for part in ("all", "filtered"):
+        cells += [_pm(r[f"{part}_mean"], r[f"{part}_std"]),
+                  _ci(r[f"{part}_mean_ci_lo"], r[f"{part}_mean_ci_hi"]),
+                  _iqm_ci(r[f"{part}_iqm"], r[f"{part}_iqm_ci_lo"], r[f"{part}_iqm_ci_hi"])]
+        if part == "all":
+            cells.append(kept)
+    return "| " + " | ".join(cells + [c]) + " |"
+
+
+def header(resamples: int, seed: int) -> list:
+    return ["# Fig. 3a: mean evaluation return over the last 100 iterations", "",
+            "Generated by `experiments/analysis/summary_table.py` from spsarl run logs. Columns:", "",
+            "- **paper**: Fig. 3a of Ramamurthy et al. (2018), 10 seeds, as listed in `experiments/analysis/paper_results.py` "
+            "(the authors clipped, smoothed and filtered failed runs; compare with (c)).",
+            "- **(a) all seeds**: per seed, the mean raw evaluation return of the last 100 iterations; "
+            "then over seeds: mean ± sample sd; the mean's percentile-bootstrap 95% CI; the IQM "
+            "(interquartile mean) with, in brackets, the IQM's 95% stratified bootstrap CI (rliable's "
+            "method: seeds resampled within the task, IQM recomputed, percentile interval). "
+            f"Both bootstraps: {resamples} resamples, seed {seed}.",
+            "- **(b) failed runs removed**: the same per-seed scores over the seeds that pass the "
+            "authors' filter (rule given per task).",
+            "- **(c) paper-style**: clipped + smoothed curves, last 100 values pooled over the seeds "
+            "that pass the filter (the authors' computation); in brackets the same over all seeds.",
+            "- n: seeds counted; kept/n: seeds that pass the filter (failed seeds listed). A run is "
+            "incomplete if its status is not `completed` or it has fewer iterations than planned.", ""]
+
+
 def write_markdown(rows: list, path: str) -> None:
-    out = ["# Fig. 3a: mean evaluation return over the last 100 iterations", "",
-           "Generated by `experiments/analysis/summary_table.py` from spsarl run logs. Columns:", "",
-           "- **paper**: Fig. 3a of Ramamurthy et al. (2018), 10 seeds, as listed in `experiments/analysis/paper_results.py` "
-           "(the authors clipped, smoothed and filtered failed runs; compare with (c)).",
-           "- **(a) all seeds**: per seed, the mean raw evaluation return of the last 100 iterations; "
-           "then over seeds: mean ± sample sd, IQM (interquartile mean), percentile-bootstrap 95% CI "
-           "of the mean (10000 resamples, seed 0).",
-           "- **(b) failed runs removed**: the same per-seed scores over the seeds that pass the "
-           "authors' filter (rule given per task).",
-           "- **(c) paper-style**: clipped + smoothed curves, last 100 values pooled over the seeds "
-           "that pass the filter (the authors' computation); in brackets the same over all seeds.",
-           "- n: seeds counted; kept/n: seeds that pass the filter (failed seeds listed).", ""]
+    out = header(BOOTSTRAP["resamples"], BOOTSTRAP["seed"])
     by_task = {}
     for r in rows:
         by_task.setdefault(r["task"], []).append(r)
     for task, trs in by_task.items():
         out += [f"## {L.TASK_TITLES.get(task, task)} (`{task}`)", "",
                 f"Filter: {rule_text(task)}.", "",
-                "| method | paper | n | (a) mean ± sd | (a) IQM | (a) 95% CI | kept/n | (b) mean ± sd "
-                "| (b) IQM | (b) 95% CI | (c) paper-style: filtered (all seeds) |",
+                "| method | paper | n | (a) mean ± sd | (a) mean, 95% bootstrap CI "
+                "| (a) IQM [IQM, 95% stratified bootstrap CI] | kept/n | (b) mean ± sd "
+                "| (b) mean, 95% bootstrap CI | (b) IQM [IQM, 95% stratified bootstrap CI] "
+                "| (c) paper-style: filtered (all seeds) |",
                 "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
-        for r in trs:
-            paper = fmt(r["paper"]) or "—"
-            if not r["n_seeds"]:
-                out.append(f"| {r['method']} | {paper} | 0 | no runs | | | | | | | |")
-                continue
-            kept = f"{r['n_kept']}/{r['n_seeds']}"
-            if r["failed_seeds"]:
-                kept += f" (failed: {r['failed_seeds']})"
-            c = fmt(r["paper_style_filtered"]) or "—"
-            c += f" ({fmt(r['paper_style_all'])})"
-            notes = []
-            if r["n_incomplete"]:
-                notes.append(f"{r['n_incomplete']} not completed")
-            if r["n_short"]:
-                notes.append(f"{r['n_short']} with < {LAST} iterations")
-            method = r["method"] + (f" ({'; '.join(notes)})" if notes else "")
-            out.append(f"| {method} | {paper} | {r['n_seeds']} | {_pm(r['all_mean'], r['all_std'])} "
-                       f"| {fmt(r['all_iqm'])} | {_ci(r['all_ci_lo'], r['all_ci_hi'])} | {kept} "
-                       f"| {_pm(r['filtered_mean'], r['filtered_std'])} | {fmt(r['filtered_iqm']) or '—'} "
-                       f"| {_ci(r['filtered_ci_lo'], r['filtered_ci_hi'])} | {c} |")
+        out += [table_row(r) for r in trs]
         out.append("")
     with open(path, "w") as f:
         f.write("\n".join(out))
@@ -212,7 +248,14 @@ def write_markdown(rows: list, path: str) -> None:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     L.add_log_arguments(ap)
+    ap.add_argument("--bootstrap-resamples", type=int, default=10000,
+                    help="resamples of both bootstrap CIs (default 10000)")
+    ap.add_argument("--bootstrap-seed", type=int, default=0,
+                    help="seed of the bootstraps' numpy generator (default 0)")
     args = ap.parse_args(argv)
+    if args.bootstrap_resamples < 1:
+        ap.error("--bootstrap-resamples must be >= 1")
+    BOOTSTRAP.update(resamples=args.bootstrap_resamples, seed=args.bootstrap_seed)
     runs = L.load_from_args(args)
     if not runs:
         raise SystemExit("error: no readable run logs")

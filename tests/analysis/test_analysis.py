@@ -187,7 +187,8 @@ class SummaryTest(TempDir):
         self.assertAlmostEqual(r["paper_style_filtered"], 25.0)
         self.assertAlmostEqual(r["paper_style_all"], 19.0)
         self.assertEqual(r["paper"], 85.34)
-        self.assertTrue(10.0 <= r["filtered_ci_lo"] < r["filtered_ci_hi"] <= 40.0)
+        self.assertTrue(10.0 <= r["filtered_mean_ci_lo"] < r["filtered_mean_ci_hi"] <= 40.0)
+        self.assertTrue(10.0 <= r["filtered_iqm_ci_lo"] < r["filtered_iqm_ci_hi"] <= 40.0)
         # Methods in the paper's table without runs still get a row.
         self.assertEqual(self.rows()[("mountaincar_continuous", "actor_critic")]["n_seeds"], 0)
 
