@@ -92,9 +92,11 @@ def pack_theta(w_s: np.ndarray, w_h: np.ndarray, w_a: np.ndarray) -> np.ndarray:
 def write_log(path: str, task: str, eval_return, *, method_kind: str = "spsa", variant: str = "all",
               seed: int = 0, status: str = "completed", config: dict | None = None,
               layout: list | None = None, theta_initial=None, theta_final=None,
-              n_h: int | None = None, rng: np.random.Generator | None = None) -> str:
+              n_h: int | None = None, rng: np.random.Generator | None = None,
+              episode_steps=None, wall_time=None) -> str:
     """Writes one run log. eval_return: one value per iteration. The layout defaults to the
-    task's ESN shape; theta_initial/theta_final default to random values of that size."""
+    task's ESN shape; theta_initial/theta_final default to random values of that size;
+    episode_steps (per iteration) and wall_time (cumulative seconds) to made-up values."""
     rng = rng or np.random.default_rng(seed)
     spec = TASK_SPECS.get(task, TASK_SPECS["mountaincar_continuous"])
     eval_return = np.asarray(eval_return, dtype=np.float64)
@@ -145,8 +147,8 @@ def write_log(path: str, task: str, eval_return, *, method_kind: str = "spsa", v
             "f_minus": (eval_return + rng.normal(0, 1, n)).astype("<f8"),
             "eval_return": eval_return.astype("<f8"),
             "eval_steps": steps.astype("<i8"),
-            "episode_steps": (3 * steps).astype("<i8"),
-            "wall_time": (0.01 * (k + 1)).astype("<f8"),
+            "episode_steps": np.asarray(3 * steps if episode_steps is None else episode_steps).astype("<i8"),
+            "wall_time": np.asarray(0.01 * (k + 1) if wall_time is None else wall_time).astype("<f8"),
             "active_block": np.full(n, -1 if variant != "alternating" else 0, dtype="<i4"),
             "gradient_norm": np.abs(rng.normal(1, 0.1, n)).astype("<f8"),
         }

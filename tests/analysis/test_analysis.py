@@ -23,12 +23,19 @@ sys.path.insert(0, ANALYSIS)
 
 import h5py  # noqa: E402
 
+import compare_curves as CC  # noqa: E402
+import curve_plot as CP  # noqa: E402
+import curves as C  # noqa: E402
 import gaussian_policy as G  # noqa: E402
 import learning_curves as LC  # noqa: E402
 import make_fake_logs as F  # noqa: E402
+import return_range as R  # noqa: E402
 import spsarl_logs as L  # noqa: E402
 import spsarl_stats as S  # noqa: E402
 import summary_table as T  # noqa: E402
+import wording as W  # noqa: E402
+
+import matplotlib.pyplot as plt  # noqa: E402  (Agg: set by the scripts above)
 
 
 def quiet(fn, *a, **kw):
@@ -313,6 +320,374 @@ class GaussianPolicyTest(TempDir):
         out = os.path.join(self.dir, "out")
         quiet(G.main, [self.dir, "--out", out, "--episodes", "2"])
         self.assertGreater(os.path.getsize(os.path.join(out, "fig3b.png")), 1000)
+
+
+def cfg(env_id, steps="default", **extra):
+    c = {"env.id": env_id, "env.max_episode_steps": str(steps)}
+    c.update(extra)
+    return c
+
+
+class ReturnRangeTest(TempDir):
+    def test_bounds_per_env(self):
+        self.assertEqual(R.return_range(cfg("Acrobot-v1")), (-500.0, 0.0))
+        self.assertEqual(R.return_range(cfg("Acrobot-v1", 2000)), (-2000.0, 0.0))
+        self.assertEqual(R.return_range(cfg("MountainCar-v0")), (-200.0, 0.0))
+        self.assertEqual(R.return_range(cfg("CartPole-v1")), (0.0, 500.0))
+        self.assertEqual(R.return_range(cfg("CartPole-v1", 100)), (0.0, 100.0))
+        lo, hi = R.return_range(cfg("Pendulum-v1"))
+        self.assertAlmostEqual(R.PENDULUM_MAX_COST, 16.2736044, places=7)
+        self.assertAlmostEqual(lo, -16.2736044 * 200, places=4)
+        self.assertEqual(hi, 0.0)
+        lo, hi = R.return_range(cfg("MountainCarContinuous-v0"))
+        self.assertAlmostEqual(lo, -0.1 * 999)
+        self.assertEqual(hi, 100.0)
+        self.assertEqual(R.return_range({"env.id": "MountainCar-v0"}), (-200.0, 0.0))  # key absent
+
+    def test_custom_env_not_clipped_unless_stated(self):
+        self.assertIsNone(R.return_range(cfg("MyMaze-v3")))
+        self.assertIsNone(R.return_range(cfg("MyMaze-v3", 300)))
+        self.assertIsNone(R.return_range(cfg("Acrobot-v1", "many")))  # unreadable limit
+        self.assertEqual(R.return_range(cfg("MyMaze-v3", **{"env.return_min": "-5",
+                                                           "env.return_max": "7.5"})), (-5.0, 7.5))
+        self.assertIsNone(R.return_range(cfg("MyMaze-v3", **{"env.return_min": "1",
+                                                             "env.return_max": "1"})))
+        self.assertEqual(R.union_range([cfg("Acrobot-v1"), cfg("Acrobot-v1", 2000)]), (-2000.0, 0.0))
+        self.assertIsNone(R.union_range([cfg("Acrobot-v1"), cfg("MyMaze-v3")]))
+
+    def spread_runs(self, env_id):
+        # Seeds at -1 and 0 and one at -3: the t-interval of the mean runs past 0.
+        config = F.resolved_config("acrobot_deterministic", "spsa", "all", 0, 20,
+                                   extra={"env.id": env_id})
+        for seed, v in enumerate((0.0, -1.0, -3.0)):
+            self.log(f"{env_id}-{seed}.h5", "acrobot_deterministic", np.full(20, v), seed=seed,
+                     config=config)
+        return L.load_runs([self.dir], warn=lambda m: None)
+
+    def test_band_clipped_on_acrobot(self):
+        runs = self.spread_runs("Acrobot-v1")
+        self.assertEqual(R.union_range([r.config for r in runs]), (-2000.0, 0.0))
+        free = C.build(runs, 1, value_range=None)
+        self.assertGreater(np.nanmax(free.hi), 0.0)       # the unclipped band passes 0
+        clipped = C.build(runs, 1)
+        self.assertEqual(clipped.value_range, (-2000.0, 0.0))
+        self.assertEqual(np.nanmax(clipped.hi), 0.0)
+        np.testing.assert_allclose(clipped.lo, free.lo)   # the low side was inside the range
+        given = C.build(runs, 1, value_range=(-2.0, -0.5))
+        self.assertEqual((np.nanmin(given.lo), np.nanmax(given.hi)), (-2.0, -0.5))
+        note = CP.notes([clipped], "mean", 0)
+        self.assertIn("bands clipped to the achievable return range [-2000, 0]", note)
+
+    def test_custom_env_band_unclipped(self):
+        runs = self.spread_runs("MyMaze-v3")
+        curve = C.build(runs, 1)
+        self.assertIsNone(curve.value_range)
+        self.assertGreater(np.nanmax(curve.hi), 0.0)
+        self.assertFalse(any("clipped" in n for n in CP.notes([curve], "mean", 0)))
+
+
+PNG_SIG, PDF_SIG = b"\x89PNG\r\n\x1a\n", b"%PDF-"
+
+
+def signature_ok(path, fmt):
+    with open(path, "rb") as f:
+        data = f.read()
+    if fmt == "png":
+        return data.startswith(PNG_SIG)
+    if fmt == "pdf":
+        return data.startswith(PDF_SIG) and data.rstrip().endswith(b"%%EOF")
+    return data.lstrip().startswith(b"<?xml") and b"<svg" in data[:2000] and data.rstrip().endswith(b"</svg>")
+
+
+def png_size(path):
+    with open(path, "rb") as f:
+        head = f.read(24)
+    return int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big")
+
+
+class FormatTest(TempDir):
+    def setUp(self):
+        super().setUp()
+        for seed in range(3):
+            self.log(f"a{seed}.h5", "acrobot_stochastic", np.linspace(-2000, -150, 60) + seed, seed=seed)
+
+    def test_learning_curves_each_format(self):
+        for fmt in ("png", "pdf", "svg"):
+            out = os.path.join(self.dir, fmt)
+            quiet(LC.main, [self.dir, "--out", out, "--format", fmt, "--dpi", "60"])
+            p = os.path.join(out, f"fig2_acrobot_stochastic.{fmt}")
+            self.assertTrue(signature_ok(p, fmt), p)
+            self.assertEqual(os.listdir(out), [os.path.basename(p)])
+
+    def test_dpi_sets_png_pixels_and_output_is_reproducible(self):
+        sizes = {}
+        for dpi in (50, 100):
+            out = os.path.join(self.dir, f"d{dpi}")
+            quiet(LC.main, [self.dir, "--out", out, "--dpi", str(dpi)])
+            sizes[dpi] = png_size(os.path.join(out, "fig2_acrobot_stochastic.png"))
+        self.assertEqual(sizes[50], (350, 225))  # figsize 7 x 4.5 inches
+        self.assertEqual(sizes[100], (700, 450))
+        blobs = []
+        for i in range(2):
+            out = os.path.join(self.dir, f"svg{i}")
+            quiet(LC.main, [self.dir, "--out", out, "--format", "svg"])
+            with open(os.path.join(out, "fig2_acrobot_stochastic.svg"), "rb") as f:
+                blobs.append(f.read())
+        self.assertEqual(blobs[0], blobs[1])
+
+    def test_compare_curves_format_from_extension_or_option(self):
+        group = ["--group", "g", self.dir]
+        p = os.path.join(self.dir, "c", "cmp.pdf")
+        quiet(CC.main, group + ["--out", p])
+        self.assertTrue(signature_ok(p, "pdf"))
+        quiet(CC.main, group + ["--out", os.path.join(self.dir, "c", "cmp"), "--format", "svg"])
+        self.assertTrue(signature_ok(os.path.join(self.dir, "c", "cmp.svg"), "svg"))
+        with self.assertRaises(SystemExit) as cm:  # contradiction: refused, nothing written
+            quiet(CC.main, group + ["--out", os.path.join(self.dir, "c", "x.png"), "--format", "svg"])
+        self.assertEqual(cm.exception.code, 2)
+        self.assertFalse(os.path.exists(os.path.join(self.dir, "c", "x.png")))
+        self.assertFalse(os.path.exists(os.path.join(self.dir, "c", "x.png.svg")))
+
+    def test_bad_dpi_refused_before_writing(self):
+        out = os.path.join(self.dir, "bad")
+        for dpi in ("0", "-5"):
+            with self.assertRaises(SystemExit) as cm:
+                quiet(LC.main, [self.dir, "--out", out, "--dpi", dpi])
+            self.assertEqual(cm.exception.code, 2)
+        with self.assertRaises(SystemExit):
+            quiet(LC.main, [self.dir, "--out", out, "--format", "jpg"])
+        self.assertFalse(os.path.exists(out))
+
+    def test_gaussian_policy_svg(self):
+        cfg_ = F.resolved_config("mountaincar_continuous", "spsa", "all", 0, 4, n_h=2)
+        theta = F.pack_theta(np.array([[0.5], [-1.0]]), np.array([[0.1, 0.7], [-0.3, 0.2]]),
+                             np.array([[1.0, -2.0], [0.5, 0.25]]))
+        self.log("g.h5", "mountaincar_continuous", np.zeros(4), config=cfg_, layout=F.esn_layout(1, 2, 2),
+                 theta_initial=np.zeros(theta.size), theta_final=theta)
+        out = os.path.join(self.dir, "g")
+        quiet(G.main, [os.path.join(self.dir, "g.h5"), "--out", out, "--episodes", "1",
+                       "--format", "svg", "--dpi", "50"])
+        self.assertTrue(signature_ok(os.path.join(out, "fig3b.svg"), "svg"))
+
+
+class XModeTest(TempDir):
+    def two_runs(self):
+        """Run A takes 10 steps per iteration, run B 20; both return 'x' (cumulative steps)."""
+        k = np.arange(1, 21, dtype=np.float64)
+        self.log("a.h5", "mountaincar_deterministic", -200 + 10 * k, seed=0,
+                 episode_steps=np.full(20, 10), wall_time=0.5 * k)
+        self.log("b.h5", "mountaincar_deterministic", -200 + 20 * k[:10], seed=1,
+                 episode_steps=np.full(10, 20), wall_time=2.0 * k[:10])
+        return L.load_runs([self.dir], warn=lambda m: None)
+
+    def test_x_of_a_run(self):
+        a = [r for r in self.two_runs() if r.seed == 0][0]
+        np.testing.assert_array_equal(C.run_x(a, "iterations"), np.arange(20))
+        np.testing.assert_array_equal(C.run_x(a, "steps"), 10 * np.arange(1, 21))
+        np.testing.assert_array_equal(C.run_x(a, "time"), 0.5 * np.arange(1, 21))
+
+    def test_iterations_share_the_grid(self):
+        curve = C.build(self.two_runs(), 1, "iterations", value_range=None)
+        self.assertEqual(curve.interpolated, 0)
+        np.testing.assert_array_equal(curve.x, np.arange(20))
+        np.testing.assert_array_equal(curve.count, [2] * 10 + [1] * 10)
+        self.assertAlmostEqual(curve.centre[0], -200 + 15)  # (10 + 20) / 2 at iteration 0
+
+    def test_steps_interpolated_onto_common_grid(self):
+        curve = C.build(self.two_runs(), 1, "steps", value_range=None)
+        self.assertEqual(curve.interpolated, 20)       # as many points as the longest run
+        self.assertEqual((curve.x[0], curve.x[-1]), (20.0, 200.0))  # latest start, last end
+        both = curve.x <= 200.0
+        # Both runs return -200 + steps: the interpolated mean is exactly that, where both exist.
+        np.testing.assert_allclose(curve.centre[both], -200 + curve.x[both])
+        self.assertTrue(np.all(curve.count == 2))      # B's steps span [20, 200] too
+        self.assertTrue(any("interpolated" in n for n in CP.notes([curve], "mean", 0)))
+
+    def test_time_interpolated_and_partial_coverage(self):
+        curve = C.build(self.two_runs(), 1, "time", value_range=None)
+        self.assertEqual((curve.x[0], curve.x[-1]), (2.0, 20.0))
+        np.testing.assert_array_equal(curve.count, np.where(curve.x <= 10.0, 2, 1))
+        # At time t run A has done 2t iterations (return -200 + 20 t), B t/2 (-200 + 10 t).
+        inside = curve.x <= 10.0
+        np.testing.assert_allclose(curve.centre[inside], -200 + 15 * curve.x[inside])
+
+    def test_cli_x_modes(self):
+        self.two_runs()
+        for mode in ("iterations", "steps", "time"):
+            out = os.path.join(self.dir, mode)
+            quiet(LC.main, [self.dir, "--out", out, "--x", mode, "--smooth", "1", "--dpi", "40"])
+            self.assertTrue(signature_ok(os.path.join(out, "fig2_mountaincar_deterministic.png"), "png"))
+        with self.assertRaises(SystemExit):
+            quiet(LC.main, [self.dir, "--out", out, "--x", "episodes"])
+
+
+class IqmCiTest(unittest.TestCase):
+    def test_constant_data_zero_width(self):
+        self.assertEqual(S.stratified_iqm_ci([[3.0, 3.0, 3.0, 3.0]]), (3.0, 3.0))
+        self.assertEqual(S.stratified_iqm_ci([[-1.0] * 5, [-1.0] * 3]), (-1.0, -1.0))
+
+    def test_stratification_keeps_tasks_apart(self):
+        # Constant within each task: every stratified resample has two 0s and two 10s, whose
+        # IQM is 5; resampling the pooled runs instead mixes the tasks and gives a wide CI.
+        self.assertEqual(S.stratified_iqm_ci([[0.0, 0.0], [10.0, 10.0]]), (5.0, 5.0))
+        lo, hi = S.stratified_iqm_ci([[0.0, 0.0, 10.0, 10.0]])
+        self.assertLess(lo, 5.0)
+        self.assertGreater(hi, 5.0)
+
+    def test_resamples_keep_per_task_counts(self):
+        rng = np.random.default_rng(1)
+        a, b = [1.0, 2.0, 3.0], [10.0, 20.0, 30.0, 40.0, 50.0]
+        ra, rb = S.stratified_resamples([a, b], 500, rng)
+        self.assertEqual(ra.shape, (500, 3))
+        self.assertEqual(rb.shape, (500, 5))
+        self.assertTrue(set(np.unique(ra)) <= set(a))
+        self.assertTrue(set(np.unique(rb)) <= set(b))
+
+    def test_known_quantiles(self):
+        # Two scores 0, 1: the IQM of a resample (n=2: the mean) is 0, 0.5 or 1 with
+        # probabilities 1/4, 1/2, 1/4, so the 2.5% and 97.5% quantiles are 0 and 1.
+        self.assertEqual(S.stratified_iqm_ci([[0.0, 1.0]]), (0.0, 1.0))
+        # Scores 0, 0, 0, 1: with j ones in a resample the IQM (mean of the middle two) is 0
+        # for j <= 1 (P = 189/256), 0.5 for j = 2 (54/256), 1 for j >= 3 (13/256 = 5.1%).
+        x = [[0.0, 0.0, 0.0, 1.0]]
+        self.assertEqual(S.stratified_iqm_ci(x, level=0.95), (0.0, 1.0))   # 97.5% > 1 - 5.1%
+        self.assertEqual(S.stratified_iqm_ci(x, level=0.80), (0.0, 0.5))   # 90% < 1 - 5.1%
+        stats = S._iqm_rows(S.stratified_resamples(x, 20000, np.random.default_rng(0))[0])
+        self.assertAlmostEqual(np.mean(stats == 1.0), 13 / 256, delta=0.006)
+
+    def test_reproducible_and_configurable(self):
+        x = [np.random.default_rng(5).normal(0, 1, 12)]
+        self.assertEqual(S.stratified_iqm_ci(x, seed=3), S.stratified_iqm_ci(x, seed=3))
+        self.assertNotEqual(S.stratified_iqm_ci(x, seed=3), S.stratified_iqm_ci(x, seed=4))
+        self.assertNotEqual(S.stratified_iqm_ci(x, resamples=50), S.stratified_iqm_ci(x))
+        self.assertTrue(all(math.isnan(v) for v in S.stratified_iqm_ci([[1.0]])))
+
+    def test_band_equals_the_ci_per_point(self):
+        m = np.random.default_rng(2).normal(0, 1, (7, 5))
+        iqm, lo, hi = S.iqm_band(m, resamples=300, seed=9)
+        for j in range(5):
+            self.assertAlmostEqual(iqm[j], S.iqm(m[:, j]))
+            self.assertEqual((lo[j], hi[j]), S.stratified_iqm_ci([m[:, j]], resamples=300, seed=9))
+        m[3:, 4] = np.nan  # 3 runs present at the last point, 1 at none
+        m[1:, 3] = np.nan
+        iqm, lo, hi = S.iqm_band(m, resamples=300)
+        self.assertAlmostEqual(iqm[4], S.iqm(m[:3, 4]))
+        self.assertTrue(math.isnan(lo[3]) and math.isnan(hi[3]))
+        self.assertEqual(iqm[3], m[0, 3])
+
+    def test_table_labels_and_values(self):
+        d = tempfile.mkdtemp(prefix="spsarl_iqm_")
+        try:
+            for seed, v in enumerate((10.0, 20.0, 30.0, 40.0, -5.0)):
+                F.write_log(os.path.join(d, f"m{seed}.h5"), "mountaincar_continuous", np.full(150, v),
+                            seed=seed)
+            runs = L.load_runs([d], warn=lambda m: None)
+            r = [x for x in T.build_rows(runs) if x["method"] == "all_spsa"][0]
+            self.assertEqual((r["all_iqm_ci_lo"], r["all_iqm_ci_hi"]),
+                             S.stratified_iqm_ci([[10.0, 20.0, 30.0, 40.0, -5.0]]))
+            self.assertEqual((r["all_mean_ci_lo"], r["all_mean_ci_hi"]),
+                             S.bootstrap_ci([10.0, 20.0, 30.0, 40.0, -5.0]))
+            quiet(T.main, [d, "--out", d, "--bootstrap-resamples", "500", "--bootstrap-seed", "2"])
+            with open(os.path.join(d, "fig3a.md")) as f:
+                md = f.read()
+            self.assertIn("IQM [IQM, 95% stratified bootstrap CI]", md)
+            self.assertIn("mean, 95% bootstrap CI", md)
+            self.assertNotIn("| (a) 95% CI |", md)
+            lo, hi = S.stratified_iqm_ci([[10.0, 20.0, 30.0, 40.0, -5.0]], resamples=500, seed=2)
+            self.assertIn(f"20.00 [{lo:.2f}, {hi:.2f}]", md)
+            self.assertIn("500 resamples, seed 2", md)
+        finally:
+            shutil.rmtree(d, ignore_errors=True)
+
+
+class IncompleteTest(TempDir):
+    def runs(self):
+        self.log("ok.h5", "acrobot_stochastic", np.full(200, -150.0), seed=0)
+        self.log("div.h5", "acrobot_stochastic", np.full(200, -160.0), seed=1, status="diverged")
+        short = F.resolved_config("acrobot_stochastic", "spsa", "all", 2, 1000)  # planned 1000
+        self.log("short.h5", "acrobot_stochastic", np.full(120, -170.0), seed=2, config=short)
+        return L.load_runs([self.dir], warn=lambda m: None)
+
+    def test_run_flags(self):
+        flags = {r.seed: (r.planned_iterations, r.incomplete) for r in self.runs()}
+        self.assertEqual(flags, {0: (200, False), 1: (200, True), 2: (1000, True)})
+
+    def test_curve_marks_incomplete(self):
+        curve = C.build(self.runs(), 1)
+        self.assertEqual((curve.n_runs, curve.n_incomplete), (3, 2))
+        label = CP.legend_label("all_spsa", curve)
+        self.assertEqual(label, "all_spsa (n=3; 2 of 3 runs incomplete)")
+        fig, ax = plt.subplots()
+        CP.draw(ax, curve, label)
+        styles = [ln.get_linestyle() for ln in ax.get_lines()]
+        self.assertEqual(styles, ["-", "--"])  # dashed after iteration 119: one run has stopped
+        dashed = ax.get_lines()[1].get_ydata()
+        self.assertTrue(np.all(np.isnan(dashed[:119])) and not np.isnan(dashed[119:]).any())
+        self.assertIn("///", [c.get_hatch() for c in ax.collections])
+        plt.close(fig)
+        self.assertIn("dashed/hatched: not every run has data there", CP.notes([curve], "mean", 0))
+
+    def test_complete_curve_has_no_marks(self):
+        for seed in range(2):
+            self.log(f"c{seed}.h5", "acrobot_stochastic", np.full(50, -100.0 - seed), seed=seed)
+        curve = C.build(L.load_runs([self.dir], warn=lambda m: None), 1)
+        self.assertEqual(CP.legend_label("x", curve), "x (n=2)")
+        fig, ax = plt.subplots()
+        CP.draw(ax, curve, "x")
+        self.assertEqual([ln.get_linestyle() for ln in ax.get_lines()], ["-"])
+        self.assertNotIn("///", [c.get_hatch() for c in ax.collections])
+        plt.close(fig)
+
+    def test_table_marks_incomplete(self):
+        self.runs()
+        out = os.path.join(self.dir, "t")
+        quiet(T.main, [self.dir, "--out", out])
+        with open(os.path.join(out, "fig3a.md")) as f:
+            md = f.read()
+        self.assertIn("| all_spsa (2 of 3 runs incomplete) |", md)
+        with open(os.path.join(out, "fig3a.csv")) as f:
+            row = [x for x in csv.DictReader(f) if x["method"] == "all_spsa"][0]
+        self.assertEqual(row["n_incomplete"], "2")
+
+
+class WordingTest(unittest.TestCase):
+    def test_plurals(self):
+        self.assertEqual(W.plural(1, "seed"), "1 seed")
+        self.assertEqual(W.plural(0, "seed"), "0 seeds")
+        self.assertEqual(W.plural(10, "seed"), "10 seeds")
+        self.assertEqual(W.plural(2, "mouse", "mice"), "2 mice")
+        self.assertEqual(W.count_range([1, 1], "seed"), "1 seed")
+        self.assertEqual(W.count_range([3, 3], "seed"), "3 seeds")
+        self.assertEqual(W.count_range([1, 3], "seed"), "1-3 seeds")
+        self.assertEqual(W.count_range([], "seed"), "0 seeds")
+        self.assertEqual(W.incomplete_note(1, 1), "1 of 1 run incomplete")
+        self.assertEqual(W.incomplete_note(1, 10), "1 of 10 runs incomplete")
+        self.assertEqual(W.incomplete_note(0, 10), "")
+
+    def test_one_short_run_in_table(self):
+        d = tempfile.mkdtemp(prefix="spsarl_words_")
+        try:
+            F.write_log(os.path.join(d, "one.h5"), "mountaincar_deterministic", np.full(50, -200.0))
+            runs = L.load_runs([d], warn=lambda m: None)
+            r = [x for x in T.build_rows(runs) if x["method"] == "all_spsa"][0]
+            self.assertEqual(T.method_notes(r), "all_spsa (1 run with < 100 iterations)")
+        finally:
+            shutil.rmtree(d, ignore_errors=True)
+
+    def test_figure_title_counts(self):
+        d = tempfile.mkdtemp(prefix="spsarl_title_")
+        titles = []
+        real_save = LC.FO.save
+        LC.FO.save = lambda fig, path, fmt, dpi: (titles.append(fig.axes[0].get_title()),
+                                                  real_save(fig, path, fmt, dpi))[1]
+        try:
+            F.write_log(os.path.join(d, "one.h5"), "mountaincar_continuous", np.linspace(0, 50, 30))
+            quiet(LC.main, [d, "--out", d])
+        finally:
+            LC.FO.save = real_save
+            shutil.rmtree(d, ignore_errors=True)
+        self.assertIn("1 seed per method", titles[0])
+        self.assertNotIn("1 seeds", titles[0])
 
 
 if __name__ == "__main__":
