@@ -94,10 +94,11 @@ def _centre(m: np.ndarray, stat: str) -> np.ndarray:
 
 def build(runs: list, window: int, x_mode: str = "iterations", stat: str = "mean",
           transform: Callable = lambda y: y, resamples: int = 2000, seed: int = 0,
-          value_range="auto") -> Optional[Curve]:
+          value_range="auto", floor: Optional[float] = None) -> Optional[Curve]:
     """The curve of `runs` (None if no run has a row). transform is applied to each run's raw
-    evaluation returns before smoothing (the authors' clip); value_range "auto" derives the
-    band's clip range from the logs, None disables clipping, a (lo, hi) pair is used as given."""
+    evaluation returns before smoothing (the authors' clip); floor is the value it clips at,
+    so the band's range starts there. value_range "auto" derives the band's clip range from
+    the logs, None disables clipping, a (lo, hi) pair is used as given."""
     runs = [r for r in runs if r.n_iterations > 0]
     if not runs:
         return None
@@ -109,6 +110,8 @@ def build(runs: list, window: int, x_mode: str = "iterations", stat: str = "mean
     centre, lo, hi = _centre_band(m, stat, resamples, seed)
     if value_range == "auto":
         value_range = R.union_range([r.config for r in runs])
+        if value_range is not None and floor is not None:
+            value_range = (max(value_range[0], floor), value_range[1])
     if value_range is not None:
         lo, hi = np.clip(lo, *value_range), np.clip(hi, *value_range)
     return Curve(x=grid, centre=centre, lo=lo, hi=hi, raw_centre=_centre(m_raw, stat),

@@ -65,7 +65,7 @@ def plot_task(task: str, by_method: dict, out_dir: str, args) -> str:
         curve = C.build(runs, window, args.x_mode, args.stat,
                         transform=(lambda y, c=clip: np.maximum(y, c)) if clip is not None else (lambda y: y),
                         resamples=args.bootstrap_resamples, seed=args.bootstrap_seed,
-                        value_range=CP.value_range(args))
+                        value_range=CP.value_range(args), floor=clip)
         if curve is None:
             continue
         seed_counts.append(curve.n_runs)

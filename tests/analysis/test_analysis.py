@@ -378,6 +378,18 @@ class ReturnRangeTest(TempDir):
         note = CP.notes([clipped], "mean", 0)
         self.assertIn("bands clipped to the achievable return range [-2000, 0]", note)
 
+    def test_band_floor_of_the_authors_clip(self):
+        config = F.resolved_config("acrobot_deterministic", "spsa", "all", 0, 20)
+        for seed, v in enumerate((-400.0, -480.0, -1500.0)):
+            self.log(f"p{seed}.h5", "acrobot_deterministic", np.full(20, v), seed=seed, config=config)
+        runs = L.load_runs([self.dir], warn=lambda m: None)
+        clip = lambda y: np.maximum(y, -500.0)  # noqa: E731
+        free = C.build(runs, 1, transform=clip, value_range=None)
+        self.assertLess(np.nanmin(free.lo), -500.0)
+        curve = C.build(runs, 1, transform=clip, floor=-500.0)
+        self.assertEqual(curve.value_range, (-500.0, 0.0))
+        self.assertEqual(np.nanmin(curve.lo), -500.0)
+
     def test_custom_env_band_unclipped(self):
         runs = self.spread_runs("MyMaze-v3")
         curve = C.build(runs, 1)
