@@ -62,8 +62,7 @@ def plot_task(task: str, by_method: dict, out_dir: str, args) -> str:
         runs = by_method[method]
         clip = PAPER_CLIP.get(task) if paper else None
         window = PAPER_WINDOW.get(task, 1) if paper else args.smooth
-        curve = C.build(runs, window, args.x_mode, args.stat,
-                        transform=(lambda y, c=clip: np.maximum(y, c)) if clip is not None else (lambda y: y),
+        curve = C.build(runs, window, args.x_mode, args.stat, transform=_clipper(clip),
                         resamples=args.bootstrap_resamples, seed=args.bootstrap_seed,
                         value_range=CP.value_range(args), floor=clip)
         if curve is None:
@@ -75,9 +74,8 @@ def plot_task(task: str, by_method: dict, out_dir: str, args) -> str:
     ax.set_xlabel(C.X_LABELS[args.x_mode])
     ax.set_ylabel(_ylabel(task, args))
     head = f"{L.TASK_TITLES.get(task, task)}\n{W.count_range(seed_counts, 'seed')} per method"
-    ax.set_title("; ".join([head] + CP.notes(drawn, args.stat, args.bootstrap_resamples)[:1]),
-                 fontsize=10)
-    extra = CP.notes(drawn, args.stat, args.bootstrap_resamples)[1:]
+    band, *extra = CP.notes(drawn, args.stat, args.bootstrap_resamples)
+    ax.set_title(f"{head}; {band}", fontsize=10)
     if extra:
         fig.text(0.01, 0.005, "; ".join(extra), fontsize=7, ha="left", va="bottom", wrap=True)
     ax.grid(alpha=0.3)
@@ -85,6 +83,13 @@ def plot_task(task: str, by_method: dict, out_dir: str, args) -> str:
     fig.tight_layout(rect=(0, 0.03 if extra else 0, 1, 1))
     path = os.path.join(out_dir, f"fig2_{task}.{args.format}")
     return FO.save(fig, path, args.format, args.dpi)
+
+
+def _clipper(clip):
+    """The authors' clip of raw returns (identity without one)."""
+    if clip is None:
+        return lambda y: y
+    return lambda y: np.maximum(y, clip)
 
 
 def _ylabel(task: str, args) -> str:

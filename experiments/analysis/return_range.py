@@ -5,13 +5,13 @@ where no return can be (past 0 on Acrobot, below -200 on MountainCar).
 The bounds follow from each environment's reward per step and its time limit T
 (`env.max_episode_steps` of the log's config; `default` is Gymnasium's limit):
 
-| env id                   | reward per step                         | T default | return range        |
-|--------------------------|-----------------------------------------|----------:|---------------------|
-| Acrobot-v1               | -1, or 0 on the step that reaches goal  |       500 | [-T, 0]             |
-| MountainCar-v0           | -1                                      |       200 | [-T, 0]             |
-| CartPole-v1              | +1                                      |       500 | [0, T]              |
-| Pendulum-v1              | -(th^2 + 0.1 thdot^2 + 0.001 u^2) >= -(pi^2 + 0.1*8^2 + 0.001*2^2) = -16.2736044 | 200 | [-16.2736044 T, 0] |
-| MountainCarContinuous-v0 | -0.1 a^2, +100 on the goal step; a is clipped to [-1, 1] by the policy | 999 | [-0.1 T, 100] |
+- Acrobot-v1 (T 500): -1 per step, 0 on the step that reaches the goal: [-T, 0].
+- MountainCar-v0 (T 200): -1 per step: [-T, 0].
+- CartPole-v1 (T 500): +1 per step: [0, T].
+- Pendulum-v1 (T 200): -(th^2 + 0.1 thdot^2 + 0.001 u^2) per step, at least
+  -(pi^2 + 0.1 * 8^2 + 0.001 * 2^2) = -16.2736044: [-16.2736044 T, 0].
+- MountainCarContinuous-v0 (T 999): -0.1 a^2 per step (a clipped to [-1, 1] by both spsarl
+  policies) and +100 on the goal step: [-0.1 T, 100].
 
 The bounds are those of the reward, not always reachable (MountainCar cannot score 0): a band
 clipped to them never hides a possible return. An env id not in the table (users can register
