@@ -14,7 +14,7 @@ The bounds follow from each environment's reward per step and its time limit T
   policies) and +100 on the goal step: [-0.1 T, 100].
 
 The bounds are those of the reward, not always reachable (MountainCar cannot score 0): a band
-clipped to them never hides a possible return. An env id not in the table (users can register
+clipped to them never hides a possible return. An env id not listed here (users can register
 their own) gets no clipping unless the log states a range: config keys `env.return_min` and
 `env.return_max` (not written by spsarl itself; a custom writer may add them), or the caller's
 --return-range.
