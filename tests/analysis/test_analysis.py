@@ -470,6 +470,18 @@ class FormatTest(TempDir):
             quiet(LC.main, [self.dir, "--out", out, "--format", "jpg"])
         self.assertFalse(os.path.exists(out))
 
+    def test_bad_curve_options_refused(self):
+        out = os.path.join(self.dir, "bad")
+        for extra in (["--return-range", "0", "-1"], ["--return-range", "-1", "0", "--no-band-clip"],
+                      ["--bootstrap-resamples", "0"], ["--stat", "median"]):
+            with self.assertRaises(SystemExit) as cm:
+                quiet(LC.main, [self.dir, "--out", out] + extra)
+            self.assertEqual(cm.exception.code, 2, extra)
+        self.assertFalse(os.path.exists(out))
+        quiet(LC.main, [self.dir, "--out", out, "--return-range", "-1000", "0", "--stat", "iqm",
+                        "--bootstrap-resamples", "50", "--dpi", "40"])
+        self.assertTrue(signature_ok(os.path.join(out, "fig2_acrobot_stochastic.png"), "png"))
+
     def test_gaussian_policy_svg(self):
         cfg_ = F.resolved_config("mountaincar_continuous", "spsa", "all", 0, 4, n_h=2)
         theta = F.pack_theta(np.array([[0.5], [-1.0]]), np.array([[0.1, 0.7], [-0.3, 0.2]]),
