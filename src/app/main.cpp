@@ -53,6 +53,7 @@ CLI::App* add_train(CLI::App& app, spsarl::run::TrainOptions& train, CLI::Option
   t->add_option("--variant", train.variant, "SPSA variant: output, all or alternating");
   t->add_option("--seed", train.seed, "Run seed, 0 .. 2^63-1 (run.seed is a TOML integer)")->check(seed_check());
   t->add_option("--method", train.method, "spsa (default), q, sarsa or actor_critic");
+  t->add_option("--tag", train.tag, "Extra part of the run name: <run.name>-<variant>-<TAG>-seed<k> (what a --grid sweep sets)");
   t->add_option("--out", train.out, "HDF5 run log to write")->required();
   t->add_flag("--overwrite", train.overwrite, "Replace an existing output file");
   t->add_flag("--quiet", train.quiet, "No progress line");
@@ -70,6 +71,8 @@ CLI::App* add_sweep(CLI::App& app, spsarl::run::SweepOptions& sweep) {
   s->add_option("--variants", sweep.variants, "SPSA variants, comma separated (default: the config's)")->delimiter(',');
   s->add_option("--seeds", sweep.seeds, "Seeds: 0-9 or 0,3,5 (default 0), each 0 .. 2^63-1; at most 100000 runs in all");
   s->add_option("--set", sweep.sets, "Override a config value in every run: section.key=value");
+  s->add_option("--grid", sweep.grids,
+                "Sweep a config key over values: section.key=v1,v2,... (repeatable: the Cartesian product)");
   s->add_option("--out-dir", sweep.out_dir, "Directory for one HDF5 log per run")->required();
   s->add_option("--group-size", sweep.group_size, "Ranks per run under MPI (default 1); best a divisor of the rank count");
   s->add_flag("--overwrite", sweep.overwrite, "Replace existing logs");

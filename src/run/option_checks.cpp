@@ -67,6 +67,10 @@ void check_train_options(const TrainOptions& o) {
       throw std::invalid_argument(fmt::format("--method {} and --set {} both set run.method: pass one of them",
                                               *o.method, s));
   }
+  // The tag becomes part of the run name and so of sweep log file names: portable characters only.
+  if (o.tag.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-.") != std::string::npos)
+    throw std::invalid_argument(
+        fmt::format("--tag {}: may contain only letters, digits, '_', '-' and '.'", shortened(o.tag)));
   if (o.config.empty()) return;
   // With --overwrite the config would be replaced by the log it describes; without, the
   // message would only say the file exists.

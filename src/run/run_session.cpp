@@ -110,7 +110,7 @@ void prepare(RunSession::State& s) {
   s.config = detail::resolve_config(o, overrides, config_override_names(o), resume);
   detail::check_output_paths(o.out, s.checkpoint_path);
   s.algo = make_algorithm(s.config, s.comm, [] { return stop_requested(); });
-  s.identity = detail::make_identity(s.config);
+  s.identity = detail::make_identity(s.config, o.tag);
   s.start.run_name = s.identity.name;
   if (resume) s.start.forced_changes = detail::apply_resume(*resume, o.force, s.identity, *s.algo.algorithm);
   if (resume && same_file(resume->path, s.checkpoint_path)) s.checkpoint_saved = resume->checkpoint.next_iteration;

@@ -75,15 +75,15 @@ void check_output_paths(const std::filesystem::path& out, const std::filesystem:
                                            checkpoint.string(), out.string()));
 }
 
-std::string run_name(const config::Config& c) {
+std::string run_name(const config::Config& c, const std::string& tag) {
   const std::string_view kind = c.run.method == config::Method::kSpsa ? optim::to_string(c.spsa.variant)
                                                                      : config::to_string(c.run.method);
-  return fmt::format("{}-{}-seed{}", c.run.name, kind, c.run.seed);
+  return fmt::format("{}-{}{}-seed{}", c.run.name, kind, tag.empty() ? "" : "-" + tag, c.run.seed);
 }
 
-io::RunIdentity make_identity(const config::Config& c) {
+io::RunIdentity make_identity(const config::Config& c, const std::string& tag) {
   io::RunIdentity id;
-  id.name = run_name(c);
+  id.name = run_name(c, tag);
   id.spsarl_version = kVersion;
   id.config_toml = c.source_text;
   id.config_overrides = c.overrides;

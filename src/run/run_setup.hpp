@@ -36,11 +36,12 @@ config::Config resolve_config(const TrainOptions& o, const std::vector<std::stri
 /// that would land on the log.
 void check_output_paths(const std::filesystem::path& out, const std::filesystem::path& checkpoint);
 
-/// "<task>-<variant>-seed<k>" for SPSA, "<task>-<method>-seed<k>" for a baseline.
-std::string run_name(const config::Config& c);
+/// "<task>-<variant>-seed<k>" for SPSA, "<task>-<method>-seed<k>" for a baseline;
+/// "<task>-<variant>-<tag>-seed<k>" with a tag (TrainOptions::tag).
+std::string run_name(const config::Config& c, const std::string& tag = {});
 
 /// The identity every checkpoint and the log of this run record.
-io::RunIdentity make_identity(const config::Config& c);
+io::RunIdentity make_identity(const config::Config& c, const std::string& tag = {});
 
 /// Checks that `resume` is a checkpoint of this run and fits the config; adopts its config hash
 /// into `identity`; restores `algorithm`. Returns the config changes --force accepted.

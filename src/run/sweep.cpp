@@ -3,10 +3,12 @@
 
 #include <algorithm>
 #include <optional>
+#include <utility>
 
 #include "spsarl/dist/mpi_session.hpp"
 #include "spsarl/run/sweep.hpp"
 #include "sweep_internal.hpp"
+#include "sweep_manifest.hpp"
 
 namespace spsarl::run {
 namespace {
@@ -54,8 +56,32 @@ void warn_about_groups(const SweepOptions& o, dist::Communicator* world, SweepRe
                                        o.group_size, ranks, ranks % o.group_size));
 }
 
+// The root's checks before anything is written, then its writes: the output directory, the
+// renames of old-rule logs and the manifest. Returns false if the sweep must not start.
+bool prepare_on_root(const SweepOptions& o, std::vector<SweepRun>& runs, int ranks, SweepReporter& reporter) {
+  std::vector<std::string> problems = check_sweep(o, runs);
+  if (problems.empty())
+    if (auto m = detail::manifest_problem(o, runs)) problems.push_back(*m);
+  for (const auto& m : problems) reporter.sweep_error(m);
+  if (!problems.empty()) return false;
+  try {
+    std::filesystem::create_directories(o.out_dir);
+    for (const auto& r : detail::migrate_legacy_logs(o, runs))
+      reporter.sweep_warning(fmt::format("renamed {} (a log's file name is now its run name)", r));
+    if (const std::size_t n = detail::open_manifest(o, runs, ranks); n > 0)
+      reporter.sweep_warning(fmt::format("{} run(s) of an earlier sweep into {} were still 'running' in its manifest "
+                                         "(that job was killed or ran out of time): marked 'interrupted'",
+                                         n, o.out_dir.string()));
+  } catch (const std::exception& e) {
+    reporter.sweep_error(e.what());
+    return false;
+  }
+  return true;
+}
+
 // The root checks the whole plan before any run starts, and every rank learns whether it may
-// go on, so none waits for a root that gave up.
+// go on, so none waits for a root that gave up. Every rank names the runs itself (the same
+// config files on a shared filesystem), so no plan has to be sent.
 std::optional<std::vector<SweepRun>> plan_on_all_ranks(const SweepOptions& o, dist::Communicator* world,
                                                        SweepReporter& reporter) {
   const bool root = world == nullptr || world->rank() == 0;
@@ -67,28 +93,76 @@ std::optional<std::vector<SweepRun>> plan_on_all_ranks(const SweepOptions& o, di
     if (root) reporter.sweep_error(e.what());
     ok = 0;
   }
-  if (ok == 1 && root) {
-    const std::vector<std::string> problems = check_sweep(o, runs);
-    for (const auto& m : problems) reporter.sweep_error(m);
-    if (!problems.empty()) ok = 0;
-  }
-  if (ok == 1 && root) {
-    try {
-      std::filesystem::create_directories(o.out_dir);
-    } catch (const std::exception& e) {
-      reporter.sweep_error(e.what());
-      ok = 0;
-    }
-  }
+  if (ok == 1 && root && !prepare_on_root(o, runs, world == nullptr ? 1 : world->size(), reporter)) ok = 0;
+  if (ok == 1 && !root) (void)check_sweep(o, runs);
   if (world != nullptr) world->broadcast(&ok, sizeof ok, 0);
   if (ok == 0) return std::nullopt;
   warn_about_groups(o, world, reporter);
   return runs;
 }
 
+// Passes everything on and keeps the last error and outcome of the current run for the manifest.
+class RecordingReporter : public SweepReporter {
+ public:
+  explicit RecordingReporter(SweepReporter& inner) : inner_(inner) {}
+  void error(const std::string& m) override { last_ = m, inner_.error(m); }
+  void started(const RunSession& s, const TrainOptions& t) override { inner_.started(s, t); }
+  train::TrainerObserver* progress(const RunSession& s, const TrainOptions& t) override { return inner_.progress(s, t); }
+  void finished(const RunSession& s, const TrainOptions& t, const RunOutcome& r) override {
+    last_ = r.message;
+    inner_.finished(s, t, r);
+  }
+  void sweep_error(const std::string& m) override { inner_.sweep_error(m); }
+  void sweep_warning(const std::string& m) override { inner_.sweep_warning(m); }
+  void planned(std::int64_t i, std::size_t n, const SweepRun& r, RunPlan p, const std::string& why) override {
+    inner_.planned(i, n, r, p, why);
+  }
+  void trained(std::int64_t i, std::size_t n, const SweepRun& r, int rc) override { inner_.trained(i, n, r, rc); }
+  std::string take() { return std::exchange(last_, {}); }
+
+ private:
+  SweepReporter& inner_;
+  std::string last_;
+};
+
+const char* status_of_exit(int rc) {
+  switch (rc) {
+    case kExitOk: return "completed";
+    case kExitDiverged: return "diverged";
+    case kExitInterrupted: return "interrupted";
+    default: return "failed";
+  }
+}
+
+// The manifest entry a plan decision gives before training (nothing for kStop: still planned).
+std::optional<std::pair<const char*, std::string>> status_of_plan(RunPlan plan, const std::string& why) {
+  switch (plan) {
+    case RunPlan::kSkip: return std::pair{"completed", std::string("completed earlier; not run again")};
+    case RunPlan::kDiverged: return std::pair{"diverged", std::string("diverged earlier; not run again")};
+    case RunPlan::kConflict: return std::pair{"failed", why};
+    case RunPlan::kResume: return std::pair{"running", std::string("resumed from its checkpoint")};
+    case RunPlan::kRestart: return std::pair{"running", std::string("restarted: it had no checkpoint yet")};
+    case RunPlan::kRun: return std::pair{"running", std::string()};
+    case RunPlan::kStop: return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+// A manifest that cannot be updated costs no run: it is reported and the sweep's exit code says so.
+void record(const SweepOptions& o, std::int64_t i, const char* status, const std::string& message,
+            std::optional<int> rc, SweepReporter& reporter, int& worst) {
+  try {
+    detail::update_manifest(o.out_dir, static_cast<std::size_t>(i), status, message, rc);
+  } catch (const std::exception& e) {
+    reporter.sweep_error(e.what());
+    worst = std::max(worst, kExitError);
+  }
+}
+
 }  // namespace
 
-int sweep(const SweepOptions& o, dist::Communicator* world, SweepReporter& reporter) {
+int sweep(const SweepOptions& o, dist::Communicator* world, SweepReporter& outer) {
+  RecordingReporter reporter(outer);
   const std::optional<std::vector<SweepRun>> planned = plan_on_all_ranks(o, world, reporter);
   if (!planned) return kExitError;
   const std::vector<SweepRun>& runs = *planned;
@@ -113,12 +187,20 @@ int sweep(const SweepOptions& o, dist::Communicator* world, SweepReporter& repor
     std::string why;
     auto plan = static_cast<std::uint64_t>(group_root ? detail::plan_run(o, t, why) : RunPlan::kRun);
     if (group_comm) group_comm->broadcast(&plan, sizeof plan, 0);
-    if (group_root) reporter.planned(i, runs.size(), r, static_cast<RunPlan>(plan), why);
+    if (group_root) {
+      reporter.planned(i, runs.size(), r, static_cast<RunPlan>(plan), why);
+      if (const auto s = status_of_plan(static_cast<RunPlan>(plan), why))
+        record(o, i, s->first, s->second, std::nullopt, reporter, worst);
+    }
     if (static_cast<RunPlan>(plan) == RunPlan::kStop) break;
     if (!apply_plan(static_cast<RunPlan>(plan), t, worst)) continue;
     // Every rank hears its own run's errors (a set-up error names the rank that found it).
+    (void)reporter.take();
     const int rc = train(t, group_comm ? &*group_comm : nullptr, reporter);
-    if (group_root) reporter.trained(i, runs.size(), r, rc);
+    if (group_root) {
+      reporter.trained(i, runs.size(), r, rc);
+      record(o, i, status_of_exit(rc), reporter.take(), rc, reporter, worst);
+    }
     worst = std::max(worst, rc);
     if (rc == kExitInterrupted) break;  // SIGINT/SIGTERM stops the sweep, not just one run
   }

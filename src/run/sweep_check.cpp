@@ -2,7 +2,10 @@
 // anywhere in the plan is reported once, and nothing is trained or written.
 #include <fmt/format.h>
 
+#include <map>
+#include <optional>
 #include <set>
+#include <tuple>
 #include <stdexcept>
 
 #include "run_setup.hpp"
@@ -43,32 +46,73 @@ void check_sweep_options(const SweepOptions& o, Problems& p) {
     p.add(fmt::format("--out-dir {} exists and is not a directory", o.out_dir.string()));
 }
 
-// Each config is loaded once per variant (the seed changes nothing a config check looks at but
-// its range, which --seeds checked), with the names of the options the overrides came from.
-void check_configs(const SweepOptions& o, const std::vector<SweepRun>& runs, Problems& p) {
-  std::set<std::pair<std::filesystem::path, std::string>> done;
-  for (const SweepRun& r : runs) {
-    if (!done.emplace(r.config, r.variant).second) continue;
-    const TrainOptions t = detail::train_options(o, r);
-    std::vector<std::string> names;
-    for (const auto& s : o.sets) names.push_back("--set " + s);
-    if (t.variant) names.push_back("--variants " + *t.variant);
-    names.push_back(fmt::format("--seeds {}", r.seed));
-    try {
-      config::load_config(r.config, config_overrides(t), names);
-    } catch (const std::exception& e) {
-      p.add(e.what());
+std::string describe(const GridPoint& point) {
+  std::string out;
+  for (const auto& [key, value] : point) out += fmt::format("{}{}={}", out.empty() ? "" : " ", key, value);
+  return out;
+}
+
+// Each config is loaded once per variant and grid point (the seed changes nothing a config check
+// looks at but its range, which --seeds checked), with the names of the options the overrides
+// came from. Each run of that group then gets its name and hash from a copy with its seed.
+void check_configs(const SweepOptions& o, std::vector<SweepRun>& runs, Problems& p) {
+  std::map<std::tuple<std::filesystem::path, std::string, std::string>, const GridPoint*> same_config;
+  std::optional<config::Config> loaded;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    SweepRun& r = runs[i];
+    const bool first_of_group = i == 0 || runs[i - 1].config != r.config || runs[i - 1].variant != r.variant ||
+                                runs[i - 1].grid != r.grid;
+    if (first_of_group) {
+      loaded.reset();
+      const TrainOptions t = detail::train_options(o, r);
+      std::vector<std::string> names;
+      for (const auto& s : o.sets) names.push_back("--set " + s);
+      for (const auto& [key, value] : r.grid) names.push_back(fmt::format("--grid {}={}", key, value));
+      if (t.variant) names.push_back("--variants " + *t.variant);
+      names.push_back(fmt::format("--seeds {}", r.seed));
+      try {
+        loaded = config::load_config(r.config, config_overrides(t), names);
+      } catch (const std::exception& e) {
+        p.add(e.what());
+      }
+      // Two values that read the same (1e-3 and 0.001) would be one run under two names.
+      if (loaded && !r.grid.empty()) {
+        const auto [it, fresh] = same_config.emplace(std::tuple(r.config, r.variant, loaded->hash()), &r.grid);
+        if (!fresh)
+          p.add(fmt::format("--grid: {} and {} give the same config ({}); list each value once", describe(*it->second),
+                            describe(r.grid), r.config.string()));
+      }
     }
+    if (!loaded) continue;
+    loaded->run.seed = r.seed;
+    r.name = detail::run_name(*loaded, grid_tag(r.grid));
+    r.config_hash = loaded->hash();
+    r.out = o.out_dir / (r.name + ".h5");
+  }
+}
+
+// The log's file name is the run name, so two runs of one name would share a log.
+void check_names(const std::vector<SweepRun>& runs, Problems& p) {
+  std::map<std::string, const SweepRun*> by_name;
+  for (const SweepRun& r : runs) {
+    if (r.name.empty()) continue;
+    const auto [it, fresh] = by_name.emplace(r.name, &r);
+    if (!fresh)
+      p.add(fmt::format("sweep: {} and {} would both write {} (both are the run {}); give one of them another "
+                        "run.name",
+                        it->second->config.string(), r.config.string(), r.out.string(), r.name));
   }
 }
 
 }  // namespace
 
-std::vector<std::string> check_sweep(const SweepOptions& o, const std::vector<SweepRun>& runs) {
+std::vector<std::string> check_sweep(const SweepOptions& o, std::vector<SweepRun>& runs) {
   Problems p;
   check_sweep_options(o, p);
   check_configs(o, runs, p);
+  check_names(runs, p);
   for (const SweepRun& r : runs) {
+    if (r.out.empty()) continue;
     try {
       detail::check_output_path_lengths(r.out, io::checkpoint_sibling(r.out, ".ckpt"), "log");
     } catch (const std::exception& e) {

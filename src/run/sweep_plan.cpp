@@ -1,7 +1,7 @@
 // A sweep's plan: the seed list, the runs in order, and the decision for one run's log.
 #include <fmt/format.h>
 
-#include <map>
+#include <algorithm>
 #include <set>
 #include <stdexcept>
 #include <utility>
@@ -58,6 +58,43 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
   return out;
 }
 
+namespace {
+
+// Every grid point, the last axis varying fastest (like nested loops in --grid order).
+std::vector<GridPoint> grid_points(const std::vector<GridAxis>& axes) {
+  std::vector<GridPoint> points(1);
+  for (const GridAxis& axis : axes) {
+    std::vector<GridPoint> next;
+    next.reserve(points.size() * axis.values.size());
+    for (const GridPoint& p : points)
+      for (const std::string& v : axis.values) {
+        next.push_back(p);
+        next.back().emplace_back(axis.key, v);
+      }
+    points = std::move(next);
+  }
+  return points;
+}
+
+// The size of the plan, counted before anything is enumerated (saturating: a product of many
+// long lists must not wrap around to a small number).
+void check_plan_size(const SweepOptions& o, const std::vector<GridAxis>& axes, std::size_t variants,
+                     std::size_t seeds) {
+  // Doubles: exact up to 2^53 and never wrapping, so a product of long lists cannot look small.
+  double points = 1;
+  for (const GridAxis& a : axes) points *= static_cast<double>(a.values.size());
+  const double n = static_cast<double>(o.configs.size()) * static_cast<double>(variants) * points *
+                   static_cast<double>(seeds);
+  if (n <= static_cast<double>(kMaxSweepRuns)) return;
+  const auto count = [](double x) { return x < 1e15 ? fmt::format("{:.0f}", x) : fmt::format("{:.3g}", x); };
+  const std::string grid = axes.empty() ? "" : fmt::format("{} grid points x ", count(points));
+  throw std::invalid_argument(fmt::format("sweep: {} configs x {} variants x {}{} seeds = {} runs, more than the {} a "
+                                          "sweep may have; split it into several sweeps",
+                                          o.configs.size(), variants, grid, seeds, count(n), kMaxSweepRuns));
+}
+
+}  // namespace
+
 std::vector<SweepRun> plan_sweep(const SweepOptions& o) {
   if (o.configs.empty()) throw std::invalid_argument("sweep: at least one --config is needed");
   const std::vector<std::uint64_t> seeds = parse_seeds(o.seeds);
@@ -66,26 +103,15 @@ std::vector<SweepRun> plan_sweep(const SweepOptions& o) {
     for (std::size_t b = a + 1; b < o.variants.size(); ++b)
       if (o.variants[a] == o.variants[b])
         throw std::invalid_argument(fmt::format("--variants: '{}' is listed twice", o.variants[a]));
-  const std::uint64_t n = static_cast<std::uint64_t>(o.configs.size()) * variants.size() * seeds.size();
-  if (n > kMaxSweepRuns)
-    throw std::invalid_argument(fmt::format("sweep: {} configs x {} variants x {} seeds = {} runs, more than the {} a "
-                                            "sweep may have; split it into several sweeps",
-                                            o.configs.size(), variants.size(), seeds.size(), n, kMaxSweepRuns));
+  const std::vector<GridAxis> axes = parse_grids(o);
+  check_plan_size(o, axes, variants.size(), seeds.size());
+  const std::vector<GridPoint> points = grid_points(axes);
   std::vector<SweepRun> runs;
-  runs.reserve(n);
+  runs.reserve(o.configs.size() * variants.size() * points.size() * seeds.size());
   for (const auto& c : o.configs)
     for (const auto& v : variants)
-      for (const auto s : seeds)
-        runs.push_back({c, v, s,
-                        o.out_dir / fmt::format("{}{}-seed{}.h5", c.stem().string(), v.empty() ? "" : "-" + v, s)});
-  // Logs are named after the config's file name: two configs of the same name would share logs.
-  std::map<std::filesystem::path, const SweepRun*> by_out;
-  for (const SweepRun& r : runs) {
-    const auto [it, fresh] = by_out.emplace(r.out, &r);
-    if (!fresh)
-      throw std::invalid_argument(fmt::format("sweep: {} and {} would both write {}; rename one of the configs",
-                                              it->second->config.string(), r.config.string(), r.out.string()));
-  }
+      for (const GridPoint& p : points)
+        for (const auto s : seeds) runs.push_back({c, v, p, s, {}, {}, {}});
   return runs;
 }
 
@@ -95,6 +121,8 @@ TrainOptions train_options(const SweepOptions& o, const SweepRun& r) {
   TrainOptions t;
   t.config = r.config;
   t.sets = o.sets;
+  for (const auto& [key, value] : r.grid) t.sets.push_back(key + "=" + value);
+  t.tag = grid_tag(r.grid);
   if (!r.variant.empty()) t.variant = r.variant;
   t.seed = r.seed;
   t.out = r.out;

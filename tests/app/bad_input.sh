@@ -243,6 +243,65 @@ case "$case" in
   sweep_seed_range_overflow)
     expect 1 "--seeds: 18446744073709551616 is out of range" \
       "$spsarl" sweep --quiet --config "$small" --seeds 0-18446744073709551616 --out-dir sw ;;
+  # --grid: every value checked through the key table before anything is written
+  sweep_grid_unknown_key)
+    expect 1 "--grid spsa.bogus=1: spsa.bogus: unknown key" \
+      "$spsarl" sweep --quiet --config "$small" --grid spsa.bogus=1,2 --out-dir sw ;;
+  sweep_grid_bad_value)
+    expect 1 "--grid spsa.c=0: spsa.c: must be positive" \
+      "$spsarl" sweep --quiet --config "$small" --grid spsa.l=1e-3,1e-2 --grid spsa.c=0.1,0 --seeds 0-2 --out-dir sw
+    [ "$(grep -c "must be positive" "$out_txt")" = 1 ] || { echo "FAIL: not reported once"; exit 1; } ;;
+  sweep_grid_wrong_type)
+    expect 1 "--grid run.iterations=ten: run.iterations: expected an integer" \
+      "$spsarl" sweep --quiet --config "$small" --grid run.iterations=5,ten --out-dir sw ;;
+  sweep_grid_no_values)
+    expect 1 "--grid spsa.c=: no values" "$spsarl" sweep --quiet --config "$small" --grid spsa.c= --out-dir sw ;;
+  sweep_grid_no_equals)
+    expect 1 "--grid spsa.c: expected section.key=value1,value2" \
+      "$spsarl" sweep --quiet --config "$small" --grid spsa.c --out-dir sw ;;
+  sweep_grid_empty_value)
+    expect 1 "--grid spsa.c=0.1,,0.2: an empty value" \
+      "$spsarl" sweep --quiet --config "$small" --grid spsa.c=0.1,,0.2 --out-dir sw ;;
+  sweep_grid_duplicate_key)
+    expect 1 "--grid spsa.c is given twice" \
+      "$spsarl" sweep --quiet --config "$small" --grid spsa.c=0.1 --grid spsa.c=0.2 --out-dir sw ;;
+  sweep_grid_duplicate_value)
+    expect 1 "the value 0.1 is listed twice" "$spsarl" sweep --quiet --config "$small" --grid spsa.c=0.1,0.1 --out-dir sw ;;
+  sweep_grid_same_value_spelled_twice)
+    expect 1 "--grid: spsa.l=1e-3 and spsa.l=0.001 give the same config" \
+      "$spsarl" sweep --quiet --config "$small" --grid spsa.l=1e-3,0.001 --out-dir sw ;;
+  sweep_grid_and_set_same_key)
+    expect 1 "--grid spsa.c=0.1,0.2 and --set spsa.c=0.3 both set spsa.c" \
+      "$spsarl" sweep --quiet --config "$small" --grid spsa.c=0.1,0.2 --set spsa.c=0.3 --out-dir sw ;;
+  sweep_grid_seed)
+    expect 1 "a sweep sets run.seed from --seeds; use --seeds" \
+      "$spsarl" sweep --quiet --config "$small" --grid run.seed=1,2 --out-dir sw ;;
+  sweep_grid_too_large)
+    expect 1 "1 configs x 1 variants x 400 grid points x 300 seeds = 120000 runs, more than the 100000" \
+      "$spsarl" sweep --quiet --config "$small" --grid "spsa.l=$(seq -s, 1 20)" --grid "spsa.c=$(seq -s, 1 20)" \
+      --seeds 0-299 --out-dir sw ;;
+  sweep_grid_huge_product)
+    # Counted, never enumerated: 10^12 grid points are refused at once in little memory.
+    list=$(seq -s, 1 10000)
+    expect 1 "1000000000000 grid points x 1 seeds = 1000000000000 runs" \
+      bash -c 'ulimit -v 1000000; exec "$@"' _ "$spsarl" sweep --quiet --config "$small" --grid "spsa.l=$list" \
+      --grid "spsa.c=$list" --grid "spsa.L=$list" --out-dir sw ;;
+  # the manifest of a sweep directory is never replaced by another plan's
+  sweep_manifest_other_plan)
+    "$spsarl" sweep --quiet --config "$small" --seeds 0-1 --out-dir sw || { echo "fixture failed"; exit 1; }
+    expect 1 "sw/manifest.json plans another sweep (2 runs" \
+      "$spsarl" sweep --quiet --config "$small" --seeds 0-2 --out-dir sw --resume ;;
+  sweep_manifest_other_plan_overwrite)
+    "$spsarl" sweep --quiet --config "$small" --seeds 0-1 --out-dir sw || { echo "fixture failed"; exit 1; }
+    expect 1 "plans another sweep" "$spsarl" sweep --quiet --config "$small" --grid spsa.c=0.2,0.3 --out-dir sw --overwrite ;;
+  sweep_manifest_damaged)
+    mkdir sw && printf '{"format": "spsarl-sweep-manifest", "runs": [' >sw/manifest.json
+    expect 1 "sweep manifest sw/manifest.json: malformed JSON" "$spsarl" sweep --quiet --config "$small" --out-dir sw ;;
+  sweep_manifest_not_ours)
+    mkdir sw && printf '{"runs": []}\n' >sw/manifest.json
+    expect 1 "not an spsarl sweep manifest" "$spsarl" sweep --quiet --config "$small" --out-dir sw ;;
+  sweep_tag_bad_characters)
+    expect 1 "--tag a/b: may contain only letters, digits" run --config "$small" --tag a/b --out x.h5 ;;
   # messages that name the real cause and its source
   cli_seed_negative)
     expect 2 "--seed: '-1' is not a seed" "$spsarl" train --config "$small" --out x.h5 --seed -1 ;;

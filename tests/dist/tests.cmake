@@ -41,3 +41,19 @@ add_test(NAME mpi.two_hosts
                  ${dist_work}/two-hosts ${dist_dir}/configs/cartpole_softmax.toml)
 set_tests_properties(mpi.two_hosts PROPERTIES LABELS "mpi" ENVIRONMENT "${SPSARL_MPI_ENV}" TIMEOUT 300
                      SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+# Grid sweeps, the naming rule, the sweep manifest and the SLURM batch script (issue 12).
+add_test(NAME mpi.sweep_grid
+         COMMAND ${dist_dir}/sweep_grid.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE} ${dist_work}/sweep-grid
+                 ${dist_dir}/configs/cartpole_softmax.toml)
+add_test(NAME mpi.sweep_manifest
+         COMMAND ${dist_dir}/sweep_manifest.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE} ${dist_work}/sweep-manifest
+                 ${dist_dir}/configs/acrobot_long.toml)
+add_test(NAME mpi.slurm_sbatch_resume
+         COMMAND ${dist_dir}/slurm_sweep.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE} ${dist_work}/slurm
+                 ${PROJECT_SOURCE_DIR}/experiments/slurm/sweep.sbatch ${dist_dir}/configs/acrobot_long.toml)
+set_tests_properties(mpi.sweep_grid mpi.sweep_manifest mpi.slurm_sbatch_resume
+                     PROPERTIES LABELS "mpi;sweep" ENVIRONMENT "${SPSARL_MPI_ENV}" TIMEOUT 600)
+add_test(NAME sweep.naming_rule_and_old_logs
+         COMMAND ${dist_dir}/sweep_naming.sh $<TARGET_FILE:spsarl> ${dist_work}/sweep-naming
+                 ${dist_dir}/configs/cartpole_softmax.toml ${dist_dir}/configs/cartpole_q.toml)
+set_tests_properties(sweep.naming_rule_and_old_logs PROPERTIES LABELS "sweep" TIMEOUT 300)

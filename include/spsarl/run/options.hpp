@@ -18,6 +18,9 @@ struct TrainOptions {
   std::optional<std::string> variant;   ///< --variant (same as --set spsa.variant=...)
   std::optional<std::uint64_t> seed;    ///< --seed (same as --set run.seed=...)
   std::optional<std::string> method;    ///< --method (same as --set run.method=...)
+  /// --tag: an extra part of the run name, `<run.name>-<variant>-<tag>-seed<k>` (a grid sweep
+  /// sets it to the run's grid values); letters, digits, '_', '-' and '.' only.
+  std::string tag;
   std::filesystem::path out;            ///< --out RUN.h5
   bool overwrite = false;
   bool quiet = false;
@@ -36,6 +39,8 @@ struct SweepOptions {
   std::vector<std::string> variants;   ///< empty: each config's own variant
   std::string seeds = "0";             ///< "0-9" or "0,3,5"
   std::vector<std::string> sets;
+  /// --grid section.key=v1,v2,...: one axis each, in order; the sweep runs their Cartesian product.
+  std::vector<std::string> grids;
   std::filesystem::path out_dir;
   int group_size = 1;
   bool overwrite = false;

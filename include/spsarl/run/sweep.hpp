@@ -18,25 +18,58 @@ class Communicator;
 
 namespace spsarl::run {
 
-/// One run of a sweep, in sweep order.
+/// One value of each --grid axis: (key, value as given), in --grid order.
+using GridPoint = std::vector<std::pair<std::string, std::string>>;
+
+/// One run of a sweep, in sweep order. plan_sweep fills the first four; check_sweep, which loads
+/// each config, the rest.
 struct SweepRun {
   std::filesystem::path config;
   std::string variant;  ///< empty: the config's own
+  GridPoint grid;       ///< empty without --grid
   std::uint64_t seed = 0;
-  std::filesystem::path out;
+  std::string name;         ///< the run name, `<run.name>-<variant|method>[-<grid tag>]-seed<k>`
+  std::string config_hash;  ///< of the config with every override of this run
+  std::filesystem::path out;  ///< `<out-dir>/<name>.h5`: the log's file stem is the run name
 };
 
-/// The most runs one sweep may plan (configs x variants x seeds), checked before the plan is built.
+/// One --grid axis: a config key and its values, in the order given.
+struct GridAxis {
+  std::string key;
+  std::vector<std::string> values;
+};
+
+/// The most runs one sweep may plan (configs x variants x grid points x seeds), checked before
+/// the plan is built.
 inline constexpr std::uint64_t kMaxSweepRuns = 100000;
+
+/// Parses the --grid options ("section.key=v1,v2,..."; commas inside [...] or quotes do not
+/// split). Refuses a malformed option, an empty list or value, a key given twice, a value listed
+/// twice, a key also given by --set, run.seed (use --seeds) and spsa.variant with --variants
+/// (std::invalid_argument naming --grid). Whether key and values are valid config settings is
+/// check_sweep's job (the key table of src/config/keys.cpp, as for --set).
+std::vector<GridAxis> parse_grids(const SweepOptions& options);
+/// The run-name part of one grid point: encode_grid_item("key=value") of each axis, joined with
+/// '-'. Injective, and only letters, digits, '.' and '_' appear in an item (see README, "Grid
+/// sweeps").
+std::string grid_tag(const GridPoint& point);
+/// "key=value" with '_' -> "__", '=' -> "_e", '-' -> "_m", '+' -> "_p", and any other byte
+/// outside [A-Za-z0-9.] -> "_xHH" (lower-case hex).
+std::string encode_grid_item(const std::string& key, const std::string& value);
+/// The run name a sweep before this naming rule gave the log's file:
+/// `<config stem>[-<variant>]-seed<k>.h5` (only for runs without a grid).
+std::filesystem::path legacy_log_path(const SweepOptions& options, const SweepRun& run);
 
 /// Parses "0-9" or "0,3,5": seeds 0 .. kMaxSeed, at most kMaxSweepRuns of them, none twice
 /// (throws std::invalid_argument naming --seeds and the value).
 std::vector<std::uint64_t> parse_seeds(const std::string& text);
-/// The runs of a sweep, in order: configs, then variants, then seeds.
+/// The runs of a sweep, in order: configs, then variants, then grid points (the last --grid
+/// varying fastest), then seeds. Names, hashes and paths are left to check_sweep.
 std::vector<SweepRun> plan_sweep(const SweepOptions& options);
 /// Every problem of the plan found before any run starts, each once: contradicting options, every
-/// config with its overrides and each variant, and every output path. Empty: the plan is good.
-std::vector<std::string> check_sweep(const SweepOptions& options, const std::vector<SweepRun>& runs);
+/// config with its overrides, each variant and grid value, two runs of one name, and every output
+/// path. Fills each run's name, config hash and log path. Empty: the plan is good.
+std::vector<std::string> check_sweep(const SweepOptions& options, std::vector<SweepRun>& runs);
 
 /// What a sweep decides about one run before its group trains it.
 enum class RunPlan : std::uint64_t {

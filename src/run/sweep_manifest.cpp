@@ -1,0 +1,221 @@
+// The sweep manifest: what a sweep planned and how far each run got, in one JSON file that any
+// group root may update. Updates take an exclusive POSIX record lock (fcntl, which NFS and
+// Lustre with `flock` mounts honour across nodes), read the current file, change one entry and
+// replace the file by a fsynced temporary, so a reader never sees a half-written manifest and
+// no group's update overwrites another's.
+#include "sweep_manifest.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "json.hpp"
+#include "spsarl/core/hash.hpp"
+#include "spsarl/version.hpp"  // generated: kVersion
+
+namespace spsarl::run::detail {
+namespace {
+
+constexpr const char* kFormat = "spsarl-sweep-manifest";
+constexpr int kFormatVersion = 1;
+
+std::filesystem::path manifest_path(const std::filesystem::path& dir) { return dir / kManifestName; }
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  ::gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+[[noreturn]] void fail(const std::filesystem::path& p, const std::string& what) {
+  throw std::runtime_error(fmt::format("sweep manifest {}: {}", p.string(), what));
+}
+
+json::Value read_manifest(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) fail(p, "cannot be read");
+  std::ostringstream text;
+  text << in.rdbuf();
+  json::Value v;
+  try {
+    v = json::parse(text.str());
+  } catch (const std::exception& e) {
+    fail(p, e.what());
+  }
+  const json::Object* o = v.object();
+  const auto runs = o ? o->find("runs") : json::Object::const_iterator{};
+  if (o == nullptr || !o->count("format") || !o->at("format").string() || *o->at("format").string() != kFormat ||
+      runs == o->end() || runs->second.array() == nullptr)
+    fail(p, "not an spsarl sweep manifest (no \"format\": \"spsarl-sweep-manifest\" with a \"runs\" list)");
+  return v;
+}
+
+// Write to a temporary beside it, fsync, rename: the manifest is always a whole file.
+void replace_manifest(const std::filesystem::path& p, const json::Value& v) {
+  const std::string text = json::write(v);
+  const std::filesystem::path tmp = p.string() + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail(tmp, std::strerror(errno));
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = errno;
+      ::close(fd);
+      fail(tmp, std::strerror(err));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) fail(tmp, std::strerror(errno));
+  std::error_code ec;
+  std::filesystem::rename(tmp, p, ec);
+  if (ec) fail(p, ec.message());
+}
+
+// An exclusive lock on `<manifest>.lock` for the lifetime of the object.
+class ManifestLock {
+ public:
+  explicit ManifestLock(const std::filesystem::path& manifest) : path_(manifest.string() + ".lock") {
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) fail(path_, std::strerror(errno));
+    struct flock l {};
+    l.l_type = F_WRLCK;
+    l.l_whence = SEEK_SET;
+    while (::fcntl(fd_, F_SETLKW, &l) != 0) {
+      if (errno == EINTR) continue;  // a stop signal: the update still has to be made
+      const int err = errno;
+      ::close(fd_);
+      fail(path_, fmt::format("cannot be locked: {}", std::strerror(err)));
+    }
+  }
+  ~ManifestLock() { ::close(fd_); }  // closing releases the lock
+  ManifestLock(const ManifestLock&) = delete;
+  ManifestLock& operator=(const ManifestLock&) = delete;
+
+ private:
+  std::filesystem::path path_;
+  int fd_ = -1;
+};
+
+json::Value run_entry(std::size_t index, const SweepRun& r) {
+  json::Object grid;
+  for (const auto& [key, value] : r.grid) grid[key] = value;
+  return json::Object{{"index", static_cast<std::uint64_t>(index)},
+                      {"name", r.name},
+                      {"log", r.out.filename().string()},
+                      {"config", r.config.string()},
+                      {"config_hash", r.config_hash},
+                      {"seed", r.seed},
+                      {"variant", r.variant},
+                      {"grid", std::move(grid)},
+                      {"status", "planned"},
+                      {"message", ""},
+                      {"exit_code", nullptr},
+                      {"updated", utc_now()}};
+}
+
+json::Value fresh_manifest(const SweepOptions& o, const std::vector<SweepRun>& runs, int ranks) {
+  json::Array list;
+  list.reserve(runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) list.push_back(run_entry(i, runs[i]));
+  return json::Object{{"format", kFormat},
+                      {"format_version", kFormatVersion},
+                      {"spsarl_version", kVersion},
+                      {"plan_hash", plan_hash(runs)},
+                      {"run_count", static_cast<std::uint64_t>(runs.size())},
+                      {"seeds", o.seeds},
+                      {"ranks", ranks},
+                      {"group_size", o.group_size},
+                      {"created", utc_now()},
+                      {"updated", utc_now()},
+                      {"runs", std::move(list)}};
+}
+
+std::string text_of(const json::Object& o, const char* key) {
+  const auto it = o.find(key);
+  return it != o.end() && it->second.string() ? *it->second.string() : std::string();
+}
+
+}  // namespace
+
+std::string plan_hash(const std::vector<SweepRun>& runs) {
+  Fnv1a64 h;
+  for (const SweepRun& r : runs)
+    h.add(r.name).add("\n").add(r.out.filename().string()).add("\n").add(r.config_hash).add("\n").add(
+        std::to_string(r.seed)).add("\n");
+  return fmt::format("{:016x}", h.value());
+}
+
+std::optional<std::string> manifest_problem(const SweepOptions& o, const std::vector<SweepRun>& runs) {
+  const std::filesystem::path p = manifest_path(o.out_dir);
+  std::error_code ec;
+  if (!std::filesystem::exists(p, ec)) return std::nullopt;
+  try {
+    const json::Value v = read_manifest(p);
+    const json::Object& m = *v.object();
+    const std::string theirs = text_of(m, "plan_hash"), ours = plan_hash(runs);
+    if (theirs == ours) return std::nullopt;
+    return fmt::format("{} plans another sweep ({} runs, plan hash {}; this one: {} runs, plan hash {}): its logs "
+                       "and manifest are kept; use another --out-dir, or repeat that sweep's options to resume it",
+                       p.string(), m.at("runs").array()->size(), theirs, runs.size(), ours);
+  } catch (const std::exception& e) {
+    return fmt::format("{}; it is left as it is: move it away or use another --out-dir", e.what());
+  }
+}
+
+std::size_t open_manifest(const SweepOptions& o, const std::vector<SweepRun>& runs, int ranks) {
+  const std::filesystem::path p = manifest_path(o.out_dir);
+  const ManifestLock lock(p);
+  std::error_code ec;
+  if (o.overwrite || !std::filesystem::exists(p, ec)) {
+    replace_manifest(p, fresh_manifest(o, runs, ranks));
+    return 0;
+  }
+  json::Value v = read_manifest(p);  // manifest_problem checked it is this plan
+  json::Object& m = *v.object();
+  std::size_t orphans = 0;
+  for (json::Value& run : *m.at("runs").array()) {
+    json::Object* r = run.object();
+    if (r == nullptr || text_of(*r, "status") != "running") continue;
+    ++orphans;
+    (*r)["status"] = "interrupted";
+    (*r)["message"] = "the sweep that ran it ended before the run did (killed, or out of time)";
+    (*r)["updated"] = utc_now();
+  }
+  m["ranks"] = ranks;
+  m["group_size"] = o.group_size;
+  m["updated"] = utc_now();
+  replace_manifest(p, v);
+  return orphans;
+}
+
+void update_manifest(const std::filesystem::path& out_dir, std::size_t index, const std::string& status,
+                     const std::string& message, std::optional<int> exit_code) {
+  const std::filesystem::path p = manifest_path(out_dir);
+  const ManifestLock lock(p);
+  json::Value v = read_manifest(p);
+  json::Object& m = *v.object();
+  json::Array& list = *m.at("runs").array();
+  if (index >= list.size() || list[index].object() == nullptr) fail(p, fmt::format("has no run {}", index));
+  json::Object& r = *list[index].object();
+  r["status"] = status;
+  r["message"] = message;
+  r["exit_code"] = exit_code ? json::Value(*exit_code) : json::Value(nullptr);
+  r["updated"] = utc_now();
+  m["updated"] = r["updated"];
+  replace_manifest(p, v);
+}
+
+}  // namespace spsarl::run::detail
