@@ -37,13 +37,13 @@ mpirun --oversubscribe -np "$ranks" "$bin" sweep --resume --quiet --seeds "$s" -
 L=$paper/logs
 $py experiments/analysis/compare_curves.py --title "Acrobot (deterministic): 1 vs 16 directions, 1000 iterations" \
   --group "all_spsa, N=1 (paper setting)" $L/acrobot_deterministic-all-seed*.h5 \
-  --group "all_spsa, N=16, l=1.28e-4" $out/parallel/acrobot_deterministic_n16-seed*.h5 --out "$out/parallel_acrobot_deterministic.png"
+  --group "all_spsa, N=16, l=1.28e-4" $out/parallel/acrobot_deterministic_n16-all-seed*.h5 --out "$out/parallel_acrobot_deterministic.png"
 $py experiments/analysis/compare_curves.py --title "MountainCar (deterministic): 1 vs 16 directions, 1000 iterations" \
   --group "all_spsa, N=1 (paper setting)" $L/mountaincar_deterministic-all-seed*.h5 \
-  --group "all_spsa, N=16, l=1.6e-2" $out/parallel/mountaincar_deterministic_n16-seed*.h5 --out "$out/parallel_mountaincar_deterministic.png"
+  --group "all_spsa, N=16, l=1.6e-2" $out/parallel/mountaincar_deterministic_n16-all-seed*.h5 --out "$out/parallel_mountaincar_deterministic.png"
 $py experiments/analysis/compare_curves.py --title "MountainCarContinuous: 1 vs 16x4 episodes, 200 iterations" \
   --group "output_spsa, N=1 (paper setting)" $L/mountaincar_continuous-output-seed*.h5 \
-  --group "output_spsa, N=16, M=4, l=4e-2, c=0.1, β=0.1, ρ=1.2" $out/parallel/mountaincar_continuous_n16-seed*.h5 --out "$out/parallel_mountaincar_continuous.png"
+  --group "output_spsa, N=16, M=4, l=4e-2, c=0.1, β=0.1, ρ=1.2" $out/parallel/mountaincar_continuous_n16-output-seed*.h5 --out "$out/parallel_mountaincar_continuous.png"
 for task in acrobot_deterministic mountaincar_deterministic acrobot_stochastic mountaincar_continuous; do
   $py experiments/analysis/compare_curves.py --title "$task: alternating_spsa block schedules" \
     --group "cyclic W_s, W_h, W_a (paper)" $L/$task-alternating-seed*.h5 \

@@ -109,7 +109,8 @@ def write_log(path: str, task: str, eval_return, *, method_kind: str = "spsa", v
         theta_initial = rng.uniform(-0.5, 0.5, size)
     if theta_final is None:
         theta_final = rng.uniform(-0.5, 0.5, size)
-    name = f"{config.get('run.name', task)}-{variant}-seed{seed}"
+    # spsarl's run name: <run.name>-<variant>-seed<k>, or <run.name>-<method>-seed<k> for a baseline.
+    name = f"{config.get('run.name', task)}-{variant if method_kind == 'spsa' else method_kind}-seed{seed}"
     toml = f'[run]\nname = "{task}"\nseed = {seed}\n'
     with h5py.File(path, "w", libver="earliest") as f:
         f.attrs.create("spsarl_schema_version", np.int64(1))
@@ -201,7 +202,8 @@ def main(argv=None) -> int:
             for seed in range(args.seeds):
                 failed = seed == 7 and task != "mountaincar_deterministic"
                 ret = fake_curve(task, method, seed, failed)
-                p = os.path.join(args.out, f"{task}-{method}-seed{seed}.h5")
+                # The file stem is the run name, as `spsarl sweep` names its logs.
+                p = os.path.join(args.out, f"{task}-{variant or kind}-seed{seed}.h5")
                 write_log(p, task, ret, method_kind=kind, variant=variant, seed=seed)
                 count += 1
     print(f"wrote {count} fake logs to {args.out}", file=sys.stderr)

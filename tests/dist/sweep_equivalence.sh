@@ -10,9 +10,10 @@ rm -rf "$work" && mkdir -p "$work/alone"
   --seeds 0-1 --group-size 2 --out-dir "$work/sweep"
 n=0
 for cfg in "$a" "$b"; do
+  task=$(sed -n 's/^name = "\(.*\)"$/\1/p' "$cfg")  # run.name: the sweep's log is named after the run
   for v in all output; do
     for s in 0 1; do
-      out="$work/alone/$(basename "$cfg" .toml)-$v-seed$s.h5"
+      out="$work/alone/$task-$v-seed$s.h5"
       "$spsarl" train --config "$cfg" --variant "$v" --seed "$s" --out "$out" --quiet
       /usr/bin/python3 "$here/compare_logs.py" "$out" "$work/sweep/$(basename "$out")"
       n=$((n + 1))

@@ -17,8 +17,14 @@ out=$("$spsarl" sweep --config "$work/a/run.toml" --config "$work/b/run.toml" "$
 "$spsarl" sweep --config "$work/a/run.toml" "${small[@]}" --out-dir "$work/o" --quiet || fail "first sweep"
 before=$(sha256sum "$work"/o/*)
 out=$("$spsarl" sweep --config "$work/a/run.toml" "${small[@]}" --set spsa.c=0.3 --out-dir "$work/o" 2>&1)
-[ $? -eq 1 ] && grep -q "holds a run of another config" <<<"$out" || fail "a changed --set was taken as done: $out"
+[ $? -eq 1 ] && grep -q "plans another sweep" <<<"$out" || fail "a changed --set passed the manifest: $out"
 [ "$before" = "$(sha256sum "$work"/o/*)" ] || fail "files changed"
+# Without a manifest (a directory of an older sweep) the log itself still refuses it.
+mv "$work/o/manifest.json" "$work/manifest.json"
+before=$(sha256sum "$work"/o/*)
+out=$("$spsarl" sweep --config "$work/a/run.toml" "${small[@]}" --set spsa.c=0.3 --out-dir "$work/o" 2>&1)
+[ $? -eq 1 ] && grep -q "holds a run of another config" <<<"$out" || fail "a changed --set was taken as done: $out"
+mv "$work/manifest.json" "$work/o/manifest.json"
 out=$("$spsarl" sweep --config "$work/a/run.toml" "${small[@]}" --out-dir "$work/o" 2>&1)
 [ $? -eq 0 ] && grep -q "already completed" <<<"$out" || fail "the same run was not skipped: $out"
 
