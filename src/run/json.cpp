@@ -28,7 +28,8 @@ class Reader {
     throw std::runtime_error(fmt::format("malformed JSON at byte {}: {}", i_, what));
   }
   void skip_space() {
-    while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\t' || s_[i_] == '\n' || s_[i_] == '\r')) ++i_;
+    while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\t' || s_[i_] == '\n' || s_[i_] == '\r'))
+      ++i_;
   }
   bool eat(char c) {
     skip_space();
@@ -84,7 +85,9 @@ class Reader {
 
   Value number() {
     const std::size_t start = i_;
-    while (i_ < s_.size() && std::string_view("+-0123456789.eE").find(s_[i_]) != std::string_view::npos) ++i_;
+    while (i_ < s_.size() &&
+           std::string_view("+-0123456789.eE").find(s_[i_]) != std::string_view::npos)
+      ++i_;
     double d = 0;
     const auto [ptr, ec] = std::from_chars(s_.data() + start, s_.data() + i_, d);
     if (start == i_ || ec != std::errc() || ptr != s_.data() + i_) fail("not a value");
@@ -122,19 +125,35 @@ class Reader {
     if (i_ >= s_.size()) fail("unterminated string");
     const char e = s_[i_++];
     switch (e) {
-      case '"': case '\\': case '/': out += e; return;
-      case 'b': out += '\b'; return;
-      case 'f': out += '\f'; return;
-      case 'n': out += '\n'; return;
-      case 'r': out += '\r'; return;
-      case 't': out += '\t'; return;
+      case '"':
+      case '\\':
+      case '/':
+        out += e;
+        return;
+      case 'b':
+        out += '\b';
+        return;
+      case 'f':
+        out += '\f';
+        return;
+      case 'n':
+        out += '\n';
+        return;
+      case 'r':
+        out += '\r';
+        return;
+      case 't':
+        out += '\t';
+        return;
       case 'u': {
         unsigned cp = hex4();
-        if (cp >= 0xD800 && cp < 0xDC00 && word("\\u")) cp = 0x10000 + ((cp - 0xD800) << 10) + (hex4() - 0xDC00);
+        if (cp >= 0xD800 && cp < 0xDC00 && word("\\u"))
+          cp = 0x10000 + ((cp - 0xD800) << 10) + (hex4() - 0xDC00);
         append_utf8(out, cp);
         return;
       }
-      default: fail("bad escape");
+      default:
+        fail("bad escape");
     }
   }
 
@@ -146,8 +165,10 @@ class Reader {
       if (i_ >= s_.size()) fail("unterminated string");
       const char c = s_[i_++];
       if (c == '"') return out;
-      if (c == '\\') escape(out);
-      else out += c;
+      if (c == '\\')
+        escape(out);
+      else
+        out += c;
     }
   }
 
@@ -158,11 +179,16 @@ class Reader {
 void write_string(std::string& out, const std::string& s) {
   out += '"';
   for (const char c : s) {
-    if (c == '"' || c == '\\') out += '\\', out += c;
-    else if (c == '\n') out += "\\n";
-    else if (c == '\t') out += "\\t";
-    else if (static_cast<unsigned char>(c) < 0x20) out += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
-    else out += c;
+    if (c == '"' || c == '\\')
+      out += '\\', out += c;
+    else if (c == '\n')
+      out += "\\n";
+    else if (c == '\t')
+      out += "\\t";
+    else if (static_cast<unsigned char>(c) < 0x20)
+      out += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
+    else
+      out += c;
   }
   out += '"';
 }

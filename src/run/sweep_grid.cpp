@@ -43,22 +43,28 @@ GridAxis parse_axis(const std::string& option) {
   const std::size_t eq = option.find('=');
   const std::string key = trimmed(option.substr(0, eq));
   if (eq == std::string::npos || key.empty())
-    throw std::invalid_argument(fmt::format("--grid {}: expected section.key=value1,value2,...", option));
+    throw std::invalid_argument(
+        fmt::format("--grid {}: expected section.key=value1,value2,...", option));
   GridAxis axis{key, {}};
   if (trimmed(option.substr(eq + 1)).empty())
-    throw std::invalid_argument(fmt::format("--grid {}: no values; list at least one after '='", option));
+    throw std::invalid_argument(
+        fmt::format("--grid {}: no values; list at least one after '='", option));
   std::set<std::string> seen;
   for (const std::string& v : split_values(option.substr(eq + 1))) {
-    if (v.empty()) throw std::invalid_argument(fmt::format("--grid {}: an empty value in the list", option));
+    if (v.empty())
+      throw std::invalid_argument(fmt::format("--grid {}: an empty value in the list", option));
     if (!seen.insert(v).second)
-      throw std::invalid_argument(fmt::format("--grid {}: the value {} is listed twice", option, v));
+      throw std::invalid_argument(
+          fmt::format("--grid {}: the value {} is listed twice", option, v));
     axis.values.push_back(v);
   }
   return axis;
 }
 
 // The key an override assigns ("spsa.c" of "spsa.c=0.2").
-std::string set_key(const std::string& assignment) { return trimmed(assignment.substr(0, assignment.find('='))); }
+std::string set_key(const std::string& assignment) {
+  return trimmed(assignment.substr(0, assignment.find('=')));
+}
 
 }  // namespace
 
@@ -69,11 +75,14 @@ std::vector<GridAxis> parse_grids(const SweepOptions& o) {
     for (const GridAxis& earlier : axes)
       if (earlier.key == axis.key)
         throw std::invalid_argument(
-            fmt::format("--grid {} is given twice; list all its values in one --grid {}=v1,v2,...", axis.key, axis.key));
+            fmt::format("--grid {} is given twice; list all its values in one --grid {}=v1,v2,...",
+                        axis.key, axis.key));
     if (axis.key == "run.seed")
-      throw std::invalid_argument(fmt::format("--grid {}: a sweep sets run.seed from --seeds; use --seeds", g));
+      throw std::invalid_argument(
+          fmt::format("--grid {}: a sweep sets run.seed from --seeds; use --seeds", g));
     if (axis.key == "spsa.variant" && !o.variants.empty())
-      throw std::invalid_argument(fmt::format("--grid {} and --variants both set spsa.variant: pass one of them", g));
+      throw std::invalid_argument(
+          fmt::format("--grid {} and --variants both set spsa.variant: pass one of them", g));
     for (const std::string& s : o.sets)
       if (set_key(s) == axis.key)
         throw std::invalid_argument(
@@ -105,13 +114,16 @@ std::string encode_grid_item(const std::string& key, const std::string& value) {
 
 std::string grid_tag(const GridPoint& point) {
   std::string tag;
-  for (const auto& [key, value] : point) tag += (tag.empty() ? "" : "-") + encode_grid_item(key, value);
+  for (const auto& [key, value] : point) {
+    if (!tag.empty()) tag += '-';
+    tag += encode_grid_item(key, value);
+  }
   return tag;
 }
 
 std::filesystem::path legacy_log_path(const SweepOptions& o, const SweepRun& r) {
-  return o.out_dir /
-         fmt::format("{}{}-seed{}.h5", r.config.stem().string(), r.variant.empty() ? "" : "-" + r.variant, r.seed);
+  return o.out_dir / fmt::format("{}{}-seed{}.h5", r.config.stem().string(),
+                                 r.variant.empty() ? "" : "-" + r.variant, r.seed);
 }
 
 }  // namespace spsarl::run

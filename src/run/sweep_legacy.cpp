@@ -13,7 +13,7 @@
 namespace spsarl::run::detail {
 namespace {
 
-bool exists(const std::filesystem::path& p) {
+bool present(const std::filesystem::path& p) {
   std::error_code ec;
   return std::filesystem::exists(p, ec);
 }
@@ -35,24 +35,26 @@ bool holds_run(const std::filesystem::path& log, const std::string& name) {
 
 }  // namespace
 
-std::vector<std::string> migrate_legacy_logs(const SweepOptions& o, const std::vector<SweepRun>& runs) {
+std::vector<std::string> migrate_legacy_logs(const SweepOptions& o,
+                                             const std::vector<SweepRun>& runs) {
   std::set<std::filesystem::path> planned;
   for (const SweepRun& r : runs) planned.insert(r.out);
   std::vector<std::string> renamed;
   for (const SweepRun& r : runs) {
     if (!r.grid.empty()) continue;  // grids came with the new rule
     const std::filesystem::path old = legacy_log_path(o, r);
-    if (old == r.out || planned.count(old) != 0 || !exists(old) || exists(r.out) ||
-        exists(io::checkpoint_sibling(r.out, ".ckpt")) || !holds_run(old, r.name))
+    if (old == r.out || planned.count(old) != 0 || !present(old) || present(r.out) ||
+        present(io::checkpoint_sibling(r.out, ".ckpt")) || !holds_run(old, r.name))
       continue;
     const auto from = run_files(old), to = run_files(r.out);
     for (std::size_t i = 0; i < from.size(); ++i) {
-      if (!exists(from[i])) continue;
+      if (!present(from[i])) continue;
       std::error_code ec;
       std::filesystem::rename(from[i], to[i], ec);
       if (ec)
-        throw std::runtime_error(fmt::format("cannot rename {} to {} (the log file name is now the run name): {}",
-                                             from[i].string(), to[i].string(), ec.message()));
+        throw std::runtime_error(
+            fmt::format("cannot rename {} to {} (the log file name is now the run name): {}",
+                        from[i].string(), to[i].string(), ec.message()));
     }
     renamed.push_back(fmt::format("{} -> {}", old.filename().string(), r.out.filename().string()));
   }

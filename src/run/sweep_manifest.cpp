@@ -6,9 +6,8 @@
 #include "sweep_manifest.hpp"
 
 #include <fcntl.h>
-#include <unistd.h>
-
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
@@ -27,7 +26,9 @@ namespace {
 constexpr const char* kFormat = "spsarl-sweep-manifest";
 constexpr int kFormatVersion = 1;
 
-std::filesystem::path manifest_path(const std::filesystem::path& dir) { return dir / kManifestName; }
+std::filesystem::path manifest_path(const std::filesystem::path& dir) {
+  return dir / kManifestName;
+}
 
 std::string utc_now() {
   const std::time_t t = std::time(nullptr);
@@ -55,9 +56,11 @@ json::Value read_manifest(const std::filesystem::path& p) {
   }
   const json::Object* o = v.object();
   const auto runs = o ? o->find("runs") : json::Object::const_iterator{};
-  if (o == nullptr || !o->count("format") || !o->at("format").string() || *o->at("format").string() != kFormat ||
-      runs == o->end() || runs->second.array() == nullptr)
-    fail(p, "not an spsarl sweep manifest (no \"format\": \"spsarl-sweep-manifest\" with a \"runs\" list)");
+  if (o == nullptr || !o->count("format") || !o->at("format").string() ||
+      *o->at("format").string() != kFormat || runs == o->end() || runs->second.array() == nullptr)
+    fail(p,
+         "not an spsarl sweep manifest (no \"format\": \"spsarl-sweep-manifest\" with a \"runs\" "
+         "list)");
   return v;
 }
 
@@ -87,7 +90,8 @@ void replace_manifest(const std::filesystem::path& p, const json::Value& v) {
 // An exclusive lock on `<manifest>.lock` for the lifetime of the object.
 class ManifestLock {
  public:
-  explicit ManifestLock(const std::filesystem::path& manifest) : path_(manifest.string() + ".lock") {
+  explicit ManifestLock(const std::filesystem::path& manifest)
+      : path_(manifest.string() + ".lock") {
     fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd_ < 0) fail(path_, std::strerror(errno));
     struct flock l {};
@@ -153,12 +157,19 @@ std::string text_of(const json::Object& o, const char* key) {
 std::string plan_hash(const std::vector<SweepRun>& runs) {
   Fnv1a64 h;
   for (const SweepRun& r : runs)
-    h.add(r.name).add("\n").add(r.out.filename().string()).add("\n").add(r.config_hash).add("\n").add(
-        std::to_string(r.seed)).add("\n");
+    h.add(r.name)
+        .add("\n")
+        .add(r.out.filename().string())
+        .add("\n")
+        .add(r.config_hash)
+        .add("\n")
+        .add(std::to_string(r.seed))
+        .add("\n");
   return fmt::format("{:016x}", h.value());
 }
 
-std::optional<std::string> manifest_problem(const SweepOptions& o, const std::vector<SweepRun>& runs) {
+std::optional<std::string> manifest_problem(const SweepOptions& o,
+                                            const std::vector<SweepRun>& runs) {
   const std::filesystem::path p = manifest_path(o.out_dir);
   std::error_code ec;
   if (!std::filesystem::exists(p, ec)) return std::nullopt;
@@ -167,9 +178,10 @@ std::optional<std::string> manifest_problem(const SweepOptions& o, const std::ve
     const json::Object& m = *v.object();
     const std::string theirs = text_of(m, "plan_hash"), ours = plan_hash(runs);
     if (theirs == ours) return std::nullopt;
-    return fmt::format("{} plans another sweep ({} runs, plan hash {}; this one: {} runs, plan hash {}): its logs "
-                       "and manifest are kept; use another --out-dir, or repeat that sweep's options to resume it",
-                       p.string(), m.at("runs").array()->size(), theirs, runs.size(), ours);
+    return fmt::format(
+        "{} plans another sweep ({} runs, plan hash {}; this one: {} runs, plan hash {}): its logs "
+        "and manifest are kept; use another --out-dir, or repeat that sweep's options to resume it",
+        p.string(), m.at("runs").array()->size(), theirs, runs.size(), ours);
   } catch (const std::exception& e) {
     return fmt::format("{}; it is left as it is: move it away or use another --out-dir", e.what());
   }
@@ -201,14 +213,16 @@ std::size_t open_manifest(const SweepOptions& o, const std::vector<SweepRun>& ru
   return orphans;
 }
 
-void update_manifest(const std::filesystem::path& out_dir, std::size_t index, const std::string& status,
-                     const std::string& message, std::optional<int> exit_code) {
+void update_manifest(const std::filesystem::path& out_dir, std::size_t index,
+                     const std::string& status, const std::string& message,
+                     std::optional<int> exit_code) {
   const std::filesystem::path p = manifest_path(out_dir);
   const ManifestLock lock(p);
   json::Value v = read_manifest(p);
   json::Object& m = *v.object();
   json::Array& list = *m.at("runs").array();
-  if (index >= list.size() || list[index].object() == nullptr) fail(p, fmt::format("has no run {}", index));
+  if (index >= list.size() || list[index].object() == nullptr)
+    fail(p, fmt::format("has no run {}", index));
   json::Object& r = *list[index].object();
   r["status"] = status;
   r["message"] = message;

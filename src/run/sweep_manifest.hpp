@@ -20,7 +20,8 @@ std::string plan_hash(const std::vector<SweepRun>& runs);
 
 /// Read only, before anything is written: why the manifest in --out-dir forbids this sweep
 /// (it plans other runs, or cannot be read), or nothing.
-std::optional<std::string> manifest_problem(const SweepOptions& o, const std::vector<SweepRun>& runs);
+std::optional<std::string> manifest_problem(const SweepOptions& o,
+                                            const std::vector<SweepRun>& runs);
 
 /// The sweep's root, once the plan is accepted: writes a manifest of planned runs, or keeps the
 /// statuses of an existing one of the same plan (runs it left "running" become "interrupted":
@@ -31,7 +32,8 @@ std::size_t open_manifest(const SweepOptions& o, const std::vector<SweepRun>& ru
 /// One run's new status (planned, running, completed, diverged, failed, interrupted), with a
 /// message and the run's exit code (nothing: not finished). Called by a group root; throws
 /// std::runtime_error if the manifest cannot be read or replaced.
-void update_manifest(const std::filesystem::path& out_dir, std::size_t index, const std::string& status,
-                     const std::string& message, std::optional<int> exit_code);
+void update_manifest(const std::filesystem::path& out_dir, std::size_t index,
+                     const std::string& status, const std::string& message,
+                     std::optional<int> exit_code);
 
 }  // namespace spsarl::run::detail

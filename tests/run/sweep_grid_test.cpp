@@ -64,9 +64,9 @@ TEST(Grid, PlanIsTheProductTimesSeedsWithTheLastAxisFastest) {
 }
 
 TEST(Grid, RefusesATooLargeProductBeforeEnumeratingIt) {
-  std::string many = "spsa.l=";
-  for (int i = 0; i < 1000; ++i) many += (i ? "," : "") + std::to_string(i + 1);
-  SweepOptions o = with_grids({many, "spsa.c=" + many.substr(7), "spsa.L=" + many.substr(7)});
+  std::string values = "1";
+  for (int i = 2; i <= 1000; ++i) values.append(",").append(std::to_string(i));
+  SweepOptions o = with_grids({"spsa.l=" + values, "spsa.c=" + values, "spsa.L=" + values});
   try {
     (void)plan_sweep(o);
     ADD_FAILURE() << "a 10^9-point grid was planned";
@@ -83,17 +83,23 @@ TEST(Grid, EncodingIsPortableAndInjective) {
   EXPECT_EQ(grid_tag({{"spsa.l", "1e-3"}, {"spsa.c", "0.1"}}), "spsa.l_e1e_m3-spsa.c_e0.1");
   // Values that differ only where escapes could collide still give distinct names.
   std::set<std::string> names;
-  for (const std::string v : {"a_e", "a=", "a_", "a__", "a-", "a_m", "a+", "a_p", "a/", "a_x2f", "a b", "a\xcf\x80"}) {
+  for (const std::string v :
+       {"a_e", "a=", "a_", "a__", "a-", "a_m", "a+", "a_p", "a/", "a_x2f", "a b", "a\xcf\x80"}) {
     const std::string e = encode_grid_item("k", v);
     EXPECT_TRUE(names.insert(e).second) << v << " -> " << e;
-    EXPECT_EQ(e.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789._"), std::string::npos)
+    EXPECT_EQ(
+        e.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789._"),
+        std::string::npos)
         << e;
   }
 }
 
 TEST(ManifestJson, RoundTripsWhatItWrites) {
-  json::Object run{{"name", "a\"b\\c\n\x01θ"}, {"seed", std::uint64_t{9223372036854775807ULL}}, {"exit_code", nullptr},
-                   {"ok", true}, {"grid", json::Object{{"spsa.l", "1e-3"}}}};
+  json::Object run{{"name", "a\"b\\c\n\x01θ"},
+                   {"seed", std::uint64_t{9223372036854775807ULL}},
+                   {"exit_code", nullptr},
+                   {"ok", true},
+                   {"grid", json::Object{{"spsa.l", "1e-3"}}}};
   const json::Value doc = json::Object{{"runs", json::Array{run, run}}, {"format_version", 1}};
   const std::string text = json::write(doc);
   EXPECT_EQ(json::write(json::parse(text)), text);
