@@ -52,11 +52,59 @@ std::string describe(const GridPoint& point) {
   return out;
 }
 
+// The config of run `r` with its overrides, named by the options they came from (throws).
+config::Config load_run_config(const SweepOptions& o, const SweepRun& r) {
+  const TrainOptions t = detail::train_options(o, r);
+  std::vector<std::string> names;
+  for (const auto& s : o.sets) names.push_back("--set " + s);
+  for (const auto& [key, value] : r.grid) names.push_back(fmt::format("--grid {}={}", key, value));
+  if (t.variant) names.push_back("--variants " + *t.variant);
+  names.push_back(fmt::format("--seeds {}", r.seed));
+  return config::load_config(r.config, config_overrides(t), names);
+}
+
+// Each grid value is first tried alone with the config and variant, so a bad value is reported
+// once, not once for every grid point it is part of, and an unknown key once, not once a value.
+// True: a value of `r` is bad.
+class GridValueCheck {
+ public:
+  GridValueCheck() {
+    for (const config::KeyDoc& k : config::key_reference()) known_.insert(k.key);
+  }
+
+  bool bad(const SweepOptions& o, const SweepRun& r, Problems& p) {
+    bool any = false;
+    for (const auto& item : r.grid) {
+      const bool known = known_.count(item.first) != 0;
+      const std::string id = fmt::format("{}\n{}\n{}={}", r.config.string(), r.variant, item.first,
+                                         known ? item.second : std::string());
+      auto [it, fresh] = verdict_.emplace(id, false);
+      if (fresh) {
+        SweepRun alone = r;
+        alone.grid = {item};
+        try {
+          (void)load_run_config(o, alone);
+        } catch (const std::exception& e) {
+          p.add(e.what());
+          it->second = true;
+        }
+      }
+      any = any || it->second;
+    }
+    return any;
+  }
+
+ private:
+  std::set<std::string> known_;          ///< every config key, "section.key"
+  std::map<std::string, bool> verdict_;  ///< id -> the value is bad
+};
+
 // Each config is loaded once per variant and grid point (the seed changes nothing a config check
 // looks at but its range, which --seeds checked), with the names of the options the overrides
 // came from. Each run of that group then gets its name and hash from a copy with its seed.
 void check_configs(const SweepOptions& o, std::vector<SweepRun>& runs, Problems& p) {
   std::map<std::tuple<std::filesystem::path, std::string, std::string>, const GridPoint*> same_config;
+  GridValueCheck values;
   std::optional<config::Config> loaded;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     SweepRun& r = runs[i];
@@ -64,14 +112,9 @@ void check_configs(const SweepOptions& o, std::vector<SweepRun>& runs, Problems&
                                 runs[i - 1].grid != r.grid;
     if (first_of_group) {
       loaded.reset();
-      const TrainOptions t = detail::train_options(o, r);
-      std::vector<std::string> names;
-      for (const auto& s : o.sets) names.push_back("--set " + s);
-      for (const auto& [key, value] : r.grid) names.push_back(fmt::format("--grid {}={}", key, value));
-      if (t.variant) names.push_back("--variants " + *t.variant);
-      names.push_back(fmt::format("--seeds {}", r.seed));
+      if (values.bad(o, r, p)) continue;
       try {
-        loaded = config::load_config(r.config, config_overrides(t), names);
+        loaded = load_run_config(o, r);
       } catch (const std::exception& e) {
         p.add(e.what());
       }

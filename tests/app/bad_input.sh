@@ -246,11 +246,13 @@ case "$case" in
   # --grid: every value checked through the key table before anything is written
   sweep_grid_unknown_key)
     expect 1 "--grid spsa.bogus=1: spsa.bogus: unknown key" \
-      "$spsarl" sweep --quiet --config "$small" --grid spsa.bogus=1,2 --out-dir sw ;;
+      "$spsarl" sweep --quiet --config "$small" --grid spsa.bogus=1,2 --grid spsa.c=0.1,0.2 --out-dir sw
+    [ "$(grep -c "unknown key" "$out_txt")" = 1 ] || { echo "FAIL: not reported once"; exit 1; } ;;
   sweep_grid_bad_value)
     expect 1 "--grid spsa.c=0: spsa.c: must be positive" \
-      "$spsarl" sweep --quiet --config "$small" --grid spsa.l=1e-3,1e-2 --grid spsa.c=0.1,0 --seeds 0-2 --out-dir sw
-    [ "$(grep -c "must be positive" "$out_txt")" = 1 ] || { echo "FAIL: not reported once"; exit 1; } ;;
+      "$spsarl" sweep --quiet --config "$small" --grid spsa.l=1e-3,1e-2 --grid spsa.c=0.1,0,-1 --seeds 0-2 --out-dir sw
+    grep -qF -- "--grid spsa.c=-1: spsa.c: must be positive" "$out_txt" || { echo "FAIL: -1 not reported"; exit 1; }
+    [ "$(grep -c "must be positive" "$out_txt")" = 2 ] || { echo "FAIL: not reported once each"; exit 1; } ;;
   sweep_grid_wrong_type)
     expect 1 "--grid run.iterations=ten: run.iterations: expected an integer" \
       "$spsarl" sweep --quiet --config "$small" --grid run.iterations=5,ten --out-dir sw ;;
