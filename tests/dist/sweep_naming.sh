@@ -33,7 +33,8 @@ PY
 mkdir -p "$work/old"
 train() { "$spsarl" train --config "$work/cfg/mytask.toml" "${set_[@]}" --quiet "$@"; }
 train --seed 0 --out "$work/old/mytask-seed0.h5" || fail "legacy run 0"
-train --seed 1 --out "$work/old/mytask-seed1.h5" &
+# spsarl itself in the background (not a function's subshell), so the signal reaches it.
+"$spsarl" train --config "$work/cfg/mytask.toml" "${set_[@]}" --quiet --seed 1 --out "$work/old/mytask-seed1.h5" &
 pid=$!
 for _ in $(seq 1 1500); do [ -e "$work/old/mytask-seed1.h5.ckpt" ] && break; sleep 0.01; done
 kill -TERM $pid
