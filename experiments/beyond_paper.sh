@@ -21,7 +21,7 @@ while [ $# -gt 0 ]; do
 done
 bin=$build/spsarl
 [ -x "$bin" ] || { echo "beyond_paper: $bin not found" >&2; exit 1; }
-[ -d "$paper/logs" ] || { echo "beyond_paper: $paper/logs not found; run experiments/reproduce_paper.sh first" >&2; exit 1; }
+[ -d "$paper/logs/spsa" ] || { echo "beyond_paper: $paper/logs/spsa not found; run experiments/reproduce_paper.sh first" >&2; exit 1; }
 if [ "$(id -u)" -eq 0 ]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
 C=experiments/configs py=/usr/bin/python3 s="0-$((seeds - 1))"
 start=$(date +%s)
@@ -34,7 +34,7 @@ mpirun --oversubscribe -np "$ranks" "$bin" sweep --resume --quiet --seeds "$s" -
   --config $C/acrobot_deterministic.toml --config $C/mountaincar_deterministic.toml \
   --config $C/acrobot_stochastic.toml --config $C/mountaincar_continuous.toml
 
-L=$paper/logs
+L=$paper/logs/spsa  # reproduce_paper.sh: one directory per sweep
 $py experiments/analysis/compare_curves.py --title "Acrobot (deterministic): 1 vs 16 directions, 1000 iterations" \
   --group "all_spsa, N=1 (paper setting)" $L/acrobot_deterministic-all-seed*.h5 \
   --group "all_spsa, N=16, l=1.28e-4" $out/parallel/acrobot_deterministic_n16-all-seed*.h5 --out "$out/parallel_acrobot_deterministic.png"

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Reproduces the paper's four experiments end to end (Ramamurthy et al. 2018; experiments/METHOD.md):
 #   the three SPSA variants on each task, ESN Q-learning and SARSA on the two deterministic tasks,
-#   actor-critic on the two stochastic tasks; S seeds each, in two `mpirun ... spsarl sweep` calls;
+#   actor-critic on the two stochastic tasks; S seeds each, in two `mpirun ... spsarl sweep` calls
+#   (logs in DIR/logs/spsa and DIR/logs/baselines: one sweep, one manifest per directory);
 #   then Fig. 2 (DIR/fig2_<task>.png), Fig. 3a (DIR/fig3a.md, DIR/fig3a.csv) and Fig. 3b (DIR/fig3b.png).
 # Re-running it skips the runs that are already completed and resumes checkpointed ones.
 # usage: experiments/reproduce_paper.sh [--ranks N] [--seeds S] [--out DIR] [--build DIR]
@@ -26,23 +27,33 @@ bin=$build/spsarl
 [ "$seeds" -ge 1 ] || { echo "reproduce_paper: --seeds must be at least 1" >&2; exit 2; }
 if [ "$(id -u)" -eq 0 ]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
 C=experiments/configs
-mkdir -p "$out/logs"
+mkdir -p "$out/logs/spsa" "$out/logs/baselines"
+# Before each sweep had its own directory (and its manifest), both wrote to DIR/logs: move those
+# logs to where their sweep now looks, which then renames them to their run names and resumes them.
+for f in "$out"/logs/*.h5 "$out"/logs/*.h5.ckpt "$out"/logs/*.h5.ckpt.prev; do
+  [ -e "$f" ] || continue
+  case $(basename "$f") in
+    *-all-seed*|*-alternating-seed*|*-output-seed*) mv -n "$f" "$out/logs/spsa/" ;;
+    *) mv -n "$f" "$out/logs/baselines/" ;;
+  esac
+  echo "reproduce_paper: moved $f to the directory of its sweep"
+done
 start=$(date +%s%N)
 
 echo "== SPSA: 4 tasks x 3 variants x $seeds seeds on $ranks ranks"
 mpirun --oversubscribe -np "$ranks" "$bin" sweep --resume --quiet \
   --config $C/acrobot_deterministic.toml --config $C/mountaincar_deterministic.toml \
   --config $C/acrobot_stochastic.toml --config $C/mountaincar_continuous.toml \
-  --variants all,alternating,output --seeds "0-$((seeds - 1))" --out-dir "$out/logs"
+  --variants all,alternating,output --seeds "0-$((seeds - 1))" --out-dir "$out/logs/spsa"
 
 echo "== baselines: Q and SARSA (deterministic tasks), actor-critic (stochastic tasks)"
 mpirun --oversubscribe -np "$ranks" "$bin" sweep --resume --quiet \
   --config $C/acrobot_deterministic_q.toml --config $C/acrobot_deterministic_sarsa.toml \
   --config $C/mountaincar_deterministic_q.toml --config $C/mountaincar_deterministic_sarsa.toml \
   --config $C/acrobot_stochastic_ac.toml --config $C/mountaincar_continuous_ac.toml \
-  --seeds "0-$((seeds - 1))" --out-dir "$out/logs"
+  --seeds "0-$((seeds - 1))" --out-dir "$out/logs/baselines"
 
-echo "== analysis"
+echo "== analysis (the scripts search DIR/logs recursively)"
 py=/usr/bin/python3
 $py experiments/analysis/learning_curves.py "$out/logs" --out "$out" --strict
 $py experiments/analysis/summary_table.py "$out/logs" --out "$out" --strict
