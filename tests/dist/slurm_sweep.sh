@@ -26,14 +26,17 @@ echo "\$*" >>"$work/scontrol.txt"
 SH
 chmod +x "$work/bin/srun" "$work/bin/scontrol"
 opts=(--config "$cfg" --seeds 0-3 --group-size 1)
-job() {  # job RESTART_COUNT [extra env]: the batch script as SLURM would start it
-  env PATH="$work/bin:$PATH" SLURM_JOB_ID=4242 SLURM_NTASKS=2 SLURM_SUBMIT_DIR="$work" SLURM_RESTART_COUNT="$1" \
-    SPSARL="$spsarl" bash "$script" "${opts[@]}" --out-dir "$work/shared/runs"
+# job RESTART_COUNT: the batch script as SLURM would start it (an array, so the background job
+# below is the batch shell itself and not a function's subshell).
+job() {
+  launch=(env PATH="$work/bin:$PATH" SLURM_JOB_ID=4242 SLURM_NTASKS=2 SLURM_SUBMIT_DIR="$work"
+          SLURM_RESTART_COUNT="$1" SPSARL="$spsarl" bash "$script" "${opts[@]}" --out-dir "$work/shared/runs")
 }
 
 "$mpiexec" --oversubscribe -np 2 "$spsarl" sweep "${opts[@]}" --out-dir "$work/reference" --quiet || fail "reference"
 
-job 0 >"$work/launch1.txt" 2>&1 &
+job 0
+"${launch[@]}" >"$work/launch1.txt" 2>&1 &
 pid=$!
 for _ in $(seq 1 1500); do compgen -G "$work/shared/runs/*.ckpt" >/dev/null && break; sleep 0.02; done
 kill -USR1 $pid
@@ -46,7 +49,8 @@ grep -q "srun exited 130" "$work/launch1.txt" || fail "the ranks did not stop wi
 grep -Eq '"status": "interrupted"' "$work/shared/runs/manifest.json" || fail "no interrupted run in the manifest"
 
 rm -f "$work/scontrol.txt"
-job 1 >"$work/launch2.txt" 2>&1 || { cat "$work/launch2.txt"; fail "second launch"; }
+job 1
+"${launch[@]}" >"$work/launch2.txt" 2>&1 || { cat "$work/launch2.txt"; fail "second launch"; }
 cat "$work/launch2.txt"
 [ ! -e "$work/scontrol.txt" ] || fail "a finished sweep requeued itself"
 for ref in "$work"/reference/*.h5; do

@@ -10,7 +10,8 @@ spsarl=$1 mpiexec=$2 work=$3 cfg=$4
 rm -rf "$work" && mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 d=$work/m
-sweep() { "$mpiexec" --oversubscribe -np 2 "$spsarl" sweep --config "$cfg" --seeds 0-3 --out-dir "$d" --quiet "$@"; }
+cmd=("$mpiexec" --oversubscribe -np 2 "$spsarl" sweep --config "$cfg" --seeds 0-3 --out-dir "$d" --quiet)
+sweep() { "${cmd[@]}" "$@"; }
 statuses() {  # statuses [EXPECTED_COUNTS_PY_EXPR]: prints status per run, checks the expression
   /usr/bin/python3 - "$d/manifest.json" "$1" <<'PY'
 import collections, json, sys
@@ -18,7 +19,7 @@ m = json.load(open(sys.argv[1]))
 runs = m["runs"]
 c = collections.Counter(r["status"] for r in runs)
 print({r["name"]: (r["status"], r["exit_code"], r["message"]) for r in runs})
-ok = eval(sys.argv[2], {"c": c, "runs": runs, "m": m})
+ok = eval("(" + sys.argv[2] + ")", {"c": c, "runs": runs, "m": m})
 sys.exit(0 if ok else f"FAIL: manifest statuses {dict(c)} do not satisfy {sys.argv[2]}")
 PY
 }
@@ -30,7 +31,7 @@ wait_for_checkpoint() {
   return 1
 }
 
-sweep &
+"${cmd[@]}" &  # mpirun itself in the background (not a function's subshell), so the signal reaches it
 pid=$!
 wait_for_checkpoint || fail "no checkpoint appeared"
 statuses 'c["running"] >= 1 and len(runs) == 4' || exit 1
@@ -53,11 +54,11 @@ statuses 'c["completed"] == 4 and all(r["exit_code"] in (0, None) for r in runs)
 
 # kill -9 of the whole job: its runs stay "running" until the next sweep marks them.
 rm -rf "$d"
-sweep &
+"${cmd[@]}" &
 pid=$!
 wait_for_checkpoint || fail "no checkpoint appeared (kill -9 case)"
-pkill_target=$(pgrep -P $pid) || true
-kill -KILL $pid ${pkill_target:-} 2>/dev/null
+ranks=$(pgrep -P $pid) || true
+kill -KILL $pid ${ranks:-} 2>/dev/null
 wait $pid 2>/dev/null
 sleep 1
 statuses 'c["running"] >= 1' || exit 1
