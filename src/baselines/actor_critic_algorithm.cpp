@@ -38,22 +38,27 @@ ActorCriticOptions options_of(const config::Config& c, const EsnTask& task) {
   };
 }
 
-optim::BlockLayout ac_layout(const policy::EsnConfig& esn, bool gaussian) {
+// [W_s, W_h], then per readout its weights and (with a bias) its bias column: softmax W_logits
+// (b_logits); Gaussian W_mu (b_mu), W_sd (b_sd); the critic W_v (b_v).
+optim::BlockLayout ac_layout(const policy::EsnConfig& esn, bool gaussian, bool bias) {
   optim::BlockLayout l = policy::esn_layout(esn);
   const Eigen::Index n_h = esn.reservoir_size;
   Eigen::Index offset = l[2].offset;
   l.resize(2);
   auto add = [&](const char* name, Eigen::Index rows) {
-    l.push_back({.name = name, .offset = offset, .rows = rows, .cols = n_h});
+    l.push_back({.name = std::string("W_") + name, .offset = offset, .rows = rows, .cols = n_h});
     offset += rows * n_h;
+    if (!bias) return;
+    l.push_back({.name = std::string("b_") + name, .offset = offset, .rows = rows, .cols = 1});
+    offset += rows;
   };
   if (gaussian) {
-    add("W_mu", esn.n_outputs / 2);
-    add("W_sd", esn.n_outputs / 2);
+    add("mu", esn.n_outputs / 2);
+    add("sd", esn.n_outputs / 2);
   } else {
-    add("W_logits", esn.n_outputs);
+    add("logits", esn.n_outputs);
   }
-  add("W_v", 1);
+  add("v", 1);
   return l;
 }
 
@@ -72,16 +77,15 @@ ActorCriticAlgorithm::ActorCriticAlgorithm(const config::Config& c)
     : config_(c),
       task_(c),
       gaussian_(c.policy.head == policy::HeadKind::kGaussian),
-      layout_(ac_layout(task_.esn_config(), gaussian_)),
+      layout_(ac_layout(task_.esn_config(), gaussian_, task_.bias())),
       ac_(options_of(c, task_)),
       h_next_(Eigen::VectorXd::Zero(task_.n_features())) {
   const Eigen::VectorXd& esn0 = task_.esn_theta_initial();
-  eval_theta_ = esn0;
   const Eigen::Index n_res = task_.reservoir_size_in_theta();
   if (!gaussian_) {
     const optim::Block w_a = policy::esn_layout(task_.esn_config())[2];
-    ac_.actor() = Eigen::Map<const Eigen::MatrixXd>(esn0.data() + w_a.offset, w_a.rows, w_a.cols);
-  }  // Gaussian: the actor stays zero (the constructor's value)
+    ac_.actor().leftCols(w_a.cols) = Eigen::Map<const Eigen::MatrixXd>(esn0.data() + w_a.offset, w_a.rows, w_a.cols);
+  }  // Gaussian: the actor stays zero (the constructor's value); every bias starts at zero
   theta0_ = Eigen::VectorXd::Zero(optim::layout_size(layout_));
   theta0_.head(n_res) = esn0.head(n_res);
   theta_ = theta0_;
@@ -89,34 +93,35 @@ ActorCriticAlgorithm::ActorCriticAlgorithm(const config::Config& c)
   theta0_ = theta_;
 }
 
-void ActorCriticAlgorithm::sync_theta() {
-  const Eigen::MatrixXd& w = ac_.actor();
-  const Eigen::Index n = w.rows();
+// Each readout's rows, split into θ's blocks in layout order: [W | b] → W_<name>, b_<name>.
+template <class Visit>
+void ActorCriticAlgorithm::for_each_part(Visit&& visit) {
+  const Eigen::Index n_h = task_.reservoir_units();
+  const Eigen::Index n = ac_.actor().rows();
+  std::size_t block = 2;
+  auto readout = [&](auto&& rows) {
+    visit(layout_[block++], rows.leftCols(n_h));
+    if (task_.bias()) visit(layout_[block++], rows.rightCols(1));
+  };
   if (gaussian_) {
-    copy_block(layout_, 2, w.topRows(n / 2), theta_);
-    copy_block(layout_, 3, w.bottomRows(n / 2), theta_);
+    readout(ac_.actor().topRows(n / 2));
+    readout(ac_.actor().bottomRows(n / 2));
   } else {
-    copy_block(layout_, 2, w, theta_);
+    readout(ac_.actor().topRows(n));
   }
-  copy_block(layout_, layout_.size() - 1, ac_.critic().transpose(), theta_);
-  // The head's W_a is W_π itself ([W_mu; W_sd] for the Gaussian: means first, as head.hpp wants).
-  const optim::Block w_a = policy::esn_layout(task_.esn_config())[2];
-  Eigen::Map<Eigen::MatrixXd>(eval_theta_.data() + w_a.offset, w_a.rows, w_a.cols) = w;
+  readout(ac_.critic().transpose());
+}
+
+void ActorCriticAlgorithm::sync_theta() {
+  for_each_part([&](const optim::Block& b, auto&& part) {
+    Eigen::Map<Eigen::MatrixXd>(theta_.data() + b.offset, b.rows, b.cols) = part;
+  });
 }
 
 void ActorCriticAlgorithm::load_theta() {
-  const Eigen::Index n = ac_.actor().rows();
-  auto block = [&](std::size_t i) {
-    const optim::Block& b = layout_[i];
-    return Eigen::Map<const Eigen::MatrixXd>(theta_.data() + b.offset, b.rows, b.cols);
-  };
-  if (gaussian_) {
-    ac_.actor().topRows(n / 2) = block(2);
-    ac_.actor().bottomRows(n / 2) = block(3);
-  } else {
-    ac_.actor() = block(2);
-  }
-  ac_.critic() = block(layout_.size() - 1).transpose();
+  for_each_part([&](const optim::Block& b, auto&& part) {
+    part = Eigen::Map<const Eigen::MatrixXd>(theta_.data() + b.offset, b.rows, b.cols);
+  });
 }
 
 train::StateVectors ActorCriticAlgorithm::state() const {
@@ -184,13 +189,18 @@ train::TrainResult ActorCriticAlgorithm::run(train::TrainerObserver& observer) {
   return run_episodic(next_k_, config_.run.iterations, theta_, observer,
                       EpisodicSteps{.learning_rate = config_.baseline.actor_learning_rate,
                                     .train = [this](std::int64_t k) { return train_episode(k); },
-                                    .finite = [this] { return ac_.actor().allFinite() && ac_.critic().allFinite(); },
+                                    .check =
+                                        [this] {
+                                          const double max = config_.baseline.max_readout_norm;
+                                          std::string p = readout_problem("the actor readout", ac_.actor(), max);
+                                          return p.empty() ? readout_problem("the critic readout", ac_.critic(), max)
+                                                           : p;
+                                        },
                                     .evaluate =
                                         [this](std::int64_t k) {
                                           sync_theta();
-                                          return task_.evaluate(k, eval_theta_);
-                                        },
-                                    .diverged = "the actor or critic"});
+                                          return task_.evaluate(k, ac_.actor());
+                                        }});
 }
 
 }  // namespace spsarl::baselines

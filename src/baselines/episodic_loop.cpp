@@ -9,6 +9,13 @@
 
 namespace spsarl::baselines {
 
+std::string readout_problem(const char* what, const Eigen::Ref<const Eigen::MatrixXd>& w, double max_norm) {
+  if (!w.allFinite()) return fmt::format("{} is not finite", what);
+  const double norm = w.norm();
+  if (norm > max_norm) return fmt::format("{}'s norm {:.3g} exceeds baseline.max_readout_norm = {:g}", what, norm, max_norm);
+  return {};
+}
+
 train::TrainResult run_episodic(std::int64_t& next_k, std::int64_t iterations, const Eigen::VectorXd& theta,
                                 train::TrainerObserver& observer, const EpisodicSteps& steps) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -23,11 +30,12 @@ train::TrainResult run_episodic(std::int64_t& next_k, std::int64_t iterations, c
                             .active_block = -1,
                             .gradient_norm = ep.td_error_norm};
     s.episode_steps = ep.steps;
-    if (!steps.finite() || !std::isfinite(ep.td_error_norm)) {
+    std::string problem = std::isfinite(ep.td_error_norm) ? steps.check() : "the TD error is not finite";
+    if (!problem.empty()) {
       s.eval_return = std::numeric_limits<double>::quiet_NaN();
       s.wall_time = seconds();
-      observer.on_iteration(s, k, theta);  // θ of the last finite state: iteration k did not happen
-      return {train::RunStatus::kDiverged, fmt::format("iteration {}: {} is not finite", k, steps.diverged), k};
+      observer.on_iteration(s, k, theta);  // θ of the last healthy state: iteration k did not happen
+      return {train::RunStatus::kDiverged, fmt::format("iteration {}: {}", k, problem), k};
     }
     const EsnTask::Evaluation ev = steps.evaluate(k);
     s.eval_return = ev.mean_return;

@@ -1,6 +1,8 @@
 // The environment, reservoir and evaluation protocol the baselines share with SPSA.
 #include "spsarl/baselines/esn_task.hpp"
 
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "spsarl/env/registry.hpp"
@@ -13,13 +15,17 @@ namespace spsarl::baselines {
 EsnTask::EsnTask(const config::Config& c)
     : seed_(c.run.seed),
       crn_(c.spsa.common_random_numbers),
+      bias_(c.baseline.readout_bias),
       evaluation_episodes_(c.spsa.evaluation_episodes),
       task_(train::make_esn_setup(c)),
       reservoir_params_(task_.layout[0].size() + task_.layout[1].size()),
       esn_(task_.esn),
-      eval_policy_(std::make_unique<policy::EsnPolicy>(task_.esn, task_.head)) {
-  eval_policy_->check_compatible(*task_.env, *task_.filter);
-  // The training ESN only provides h_t: its readout (θ_0's W_a) is computed but never used.
+      x_(Eigen::VectorXd::Ones(n_features())),
+      y_(Eigen::VectorXd::Zero(task_.esn.n_outputs)) {
+  const policy::HeadKind head = task_.head;
+  if (head != policy::HeadKind::kGreedy && head != policy::HeadKind::kSoftmax && head != policy::HeadKind::kGaussian)
+    throw std::invalid_argument("baselines: the head must be greedy, softmax or gaussian");
+  policy::EsnPolicy(task_.esn, head).check_compatible(*task_.env, *task_.filter);
   const Eigen::VectorXd& theta0 = task_.theta_initial;
   esn_.set_theta({theta0.data(), static_cast<std::size_t>(theta0.size())});
 }
@@ -34,20 +40,46 @@ Eigen::Map<const Eigen::VectorXd> EsnTask::advance() {
   task_.filter->apply(task_.env->observation(), s_);
   esn_.step({s_.data(), static_cast<std::size_t>(task_.filter->output_dim())});
   const std::span<const double> h = esn_.state();
-  return {h.data(), static_cast<Eigen::Index>(h.size())};
+  // x = [h; 1]: the constant stays in x_'s last entry (set once), so a bias is the last column of W.
+  x_.head(static_cast<Eigen::Index>(h.size())) = Eigen::Map<const Eigen::VectorXd>(h.data(), static_cast<Eigen::Index>(h.size()));
+  return {x_.data(), x_.size()};
 }
 
-EsnTask::Evaluation EsnTask::evaluate(std::int64_t k, const Eigen::VectorXd& esn_theta) {
+double EsnTask::episode(std::uint64_t env_seed, rng::Stream& actions, const Eigen::MatrixXd& readout,
+                        std::int64_t& steps) {
+  env::Env& env = *task_.env;
+  std::array<double, env::kMaxActionDim> a_buf{};
+  const std::span<double> action(a_buf.data(), static_cast<std::size_t>(env.action_dim()));
+  const std::span<const double> y(y_.data(), static_cast<std::size_t>(y_.size()));
+  double total = 0.0;
+  Eigen::Map<const Eigen::VectorXd> x = begin_episode(env_seed);
+  for (;;) {
+    y_.noalias() = readout * x;
+    if (!y_.allFinite()) return std::numeric_limits<double>::quiet_NaN();
+    env::StepResult r;
+    switch (task_.head) {
+      case policy::HeadKind::kGreedy: r = env.step(policy::greedy_action(y)); break;
+      case policy::HeadKind::kSoftmax: r = env.step(policy::softmax_action(y, actions)); break;
+      default:  // kGaussian (the constructor admits no other head)
+        policy::gaussian_action(y, env.action_low(), env.action_high(), actions, action);
+        r = env.step(std::span<const double>(action));
+    }
+    total += r.reward;
+    ++steps;
+    if (r.done()) return total;
+    x = advance();
+  }
+}
+
+EsnTask::Evaluation EsnTask::evaluate(std::int64_t k, const Eigen::MatrixXd& readout) {
+  if (readout.rows() != y_.size() || readout.cols() != x_.size())
+    throw std::logic_error("EsnTask::evaluate: readout shape does not match the head and features");
   Evaluation out;
   for (int e = 0; e < evaluation_episodes_; ++e) {
     const train::WorkItem item{.iteration = k, .direction = 0, .sign = train::Sign::kEvaluation, .episode = e};
     const std::uint64_t env_seed = rng::derive_seed(train::episode_key(seed_, item, crn_, rng::Purpose::kEnvReset));
     rng::Stream actions(train::episode_key(seed_, item, crn_, rng::Purpose::kAction));
-    const policy::EpisodeResult r = policy::run_episode(
-        *task_.env, *task_.filter, *eval_policy_, {esn_theta.data(), static_cast<std::size_t>(esn_theta.size())}, env_seed,
-        actions);
-    out.mean_return += r.total_reward;
-    out.steps += r.steps;
+    out.mean_return += episode(env_seed, actions, readout, out.steps);
   }
   out.mean_return /= evaluation_episodes_;
   return out;

@@ -19,10 +19,12 @@ int epsilon_greedy(std::span<const double> q, double epsilon, rng::Stream& strea
   return policy::greedy_action(q);
 }
 
-LinearTd::LinearTd(TdRule rule, int n_actions, int n_features, double discount, double learning_rate)
+LinearTd::LinearTd(TdRule rule, int n_actions, int n_features, double discount, double learning_rate,
+                   bool normalized_step)
     : rule_(rule),
       discount_(discount),
       lr_(learning_rate),
+      normalized_(normalized_step),
       w_(Eigen::MatrixXd::Zero(n_actions, n_features)),
       h_(Eigen::VectorXd::Zero(n_features)),
       q_(Eigen::VectorXd::Zero(n_actions)),
@@ -47,7 +49,8 @@ int LinearTd::observe(double reward, StepEnd end, const Eigen::Ref<const Eigen::
     next_value = rule_ == TdRule::kQLearning ? q_next_.maxCoeff() : q_next_[a_next];
   }
   delta_ = td_target(reward, next_value, discount_, end) - q_[a_];
-  w_.row(a_) += (lr_ * delta_) * h_.transpose();
+  const double step = normalized_ ? lr_ / (1.0 + h_.squaredNorm()) : lr_;
+  w_.row(a_) += (step * delta_) * h_.transpose();
   if (a_next >= 0) {
     h_ = h_next;
     a_ = a_next;

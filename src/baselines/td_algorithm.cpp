@@ -20,24 +20,43 @@ TdRule rule_of(config::Method method) {
                               std::string(config::to_string(method)) + "'");
 }
 
+optim::BlockLayout td_layout(const policy::EsnConfig& esn, bool bias) {
+  optim::BlockLayout l = policy::esn_layout(esn);
+  l[2].name = "W_q";
+  if (bias) l.push_back({.name = "b_q", .offset = l[2].offset + l[2].size(), .rows = l[2].rows, .cols = 1});
+  return l;
+}
+
 }  // namespace
 
 TdAlgorithm::TdAlgorithm(const config::Config& c)
     : config_(c),
       task_(c),
-      layout_(policy::esn_layout(task_.esn_config())),
-      theta0_(task_.esn_theta_initial()),
+      layout_(td_layout(task_.esn_config(), task_.bias())),
       td_(rule_of(c.run.method), task_.esn_config().n_outputs, task_.n_features(), c.baseline.discount,
-          c.baseline.learning_rate) {
-  layout_[2].name = "W_q";
+          c.baseline.learning_rate, c.baseline.normalized_step) {
   const optim::Block& q = layout_[2];
-  // "output": Q starts from θ_0's W_a, so θ_0 is the SPSA runs' θ_0 (same init); "zero": Q = 0.
+  // "output": W_q starts from θ_0's W_a, so [W_s, W_h, W_q] is the SPSA runs' θ_0 (same init);
+  // "zero": W_q = 0. The bias starts at 0 either way.
+  theta0_ = Eigen::VectorXd::Zero(optim::layout_size(layout_));
+  const Eigen::VectorXd& esn0 = task_.esn_theta_initial();
+  theta0_.head(esn0.size()) = esn0;
   if (c.baseline.q_init == config::QInit::kZero) theta0_.segment(q.offset, q.size()).setZero();
-  td_.weights() = Eigen::Map<const Eigen::MatrixXd>(theta0_.data() + q.offset, q.rows, q.cols);
   theta_ = theta0_;
+  load_weights();
 }
 
-void TdAlgorithm::sync_theta() { copy_block(layout_, 2, td_.weights(), theta_); }
+void TdAlgorithm::sync_theta() {
+  const Eigen::Index n_h = task_.reservoir_units();
+  copy_block(layout_, 2, td_.weights().leftCols(n_h), theta_);
+  if (task_.bias()) copy_block(layout_, 3, td_.weights().rightCols(1), theta_);
+}
+
+void TdAlgorithm::load_weights() {
+  // θ's W_q and b_q blocks are contiguous and column-major: together they are [W_q | b_q].
+  const optim::Block& q = layout_[2];
+  td_.weights() = Eigen::Map<const Eigen::MatrixXd>(theta_.data() + q.offset, q.rows, task_.n_features());
+}
 
 void TdAlgorithm::restore(std::int64_t next_iteration, const train::StateVectors& state) {
   const auto it = state.find("theta");
@@ -53,8 +72,7 @@ void TdAlgorithm::restore(std::int64_t next_iteration, const train::StateVectors
   if (it->second.head(n_res) != theta0_.head(n_res))
     throw std::invalid_argument("restore: the reservoir (W_s, W_h) differs from this config's θ_0");
   theta_ = it->second;
-  const optim::Block& q = layout_[2];
-  td_.weights() = Eigen::Map<const Eigen::MatrixXd>(theta_.data() + q.offset, q.rows, q.cols);
+  load_weights();
   next_k_ = next_iteration;
 }
 
@@ -90,13 +108,16 @@ train::TrainResult TdAlgorithm::run(train::TrainerObserver& observer) {
   return run_episodic(next_k_, config_.run.iterations, theta_, observer,
                       EpisodicSteps{.learning_rate = config_.baseline.learning_rate,
                                     .train = [this](std::int64_t k) { return train_episode(k); },
-                                    .finite = [this] { return td_.weights().allFinite(); },
+                                    .check =
+                                        [this] {
+                                          return readout_problem("the Q readout", td_.weights(),
+                                                                 config_.baseline.max_readout_norm);
+                                        },
                                     .evaluate =
                                         [this](std::int64_t k) {
                                           sync_theta();
-                                          return task_.evaluate(k, theta_);
-                                        },
-                                    .diverged = "the Q readout"});
+                                          return task_.evaluate(k, td_.weights());
+                                        }});
 }
 
 }  // namespace spsarl::baselines

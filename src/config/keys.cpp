@@ -221,6 +221,14 @@ void add_baseline_keys(std::vector<Key>& k) {
       field<BaselineSection, bool>("baseline", "bootstrap_terminal", &C::baseline,
                                    &BaselineSection::bootstrap_terminal, {},
                                    "true reproduces the authors' code, which bootstrapped through terminal states"),
+      field<BaselineSection, bool>("baseline", "readout_bias", &C::baseline, &BaselineSection::readout_bias, {},
+                                   "a bias on the Q, actor and critic readouts (y = W h + b), as the authors "
+                                   "([METHOD.md#readout-bias](experiments/METHOD.md#readout-bias))"),
+      field<BaselineSection, bool>("baseline", "normalized_step", &C::baseline, &BaselineSection::normalized_step,
+                                   {}, "Q/SARSA: SGD step lr / (1 + ‖x‖²) (normalised LMS) instead of lr"),
+      field("baseline", "max_readout_norm", &C::baseline, &BaselineSection::max_readout_norm, positive(),
+            "a learnt readout whose norm exceeds this stops the run as `diverged` "
+            "([METHOD.md#readout-divergence](experiments/METHOD.md#readout-divergence))"),
   });
 }
 

@@ -172,6 +172,12 @@ case "$case" in
     allow_changes=1
     SPSARL_TEST_NAN_AT=5 expect 3 "run diverged at iteration 5" run --config "$small" --out d.h5
     py 'import h5py, numpy as np; f=h5py.File("d.h5","r"); g=f["runs"][list(f["runs"])[0]]; s=g.attrs["status"]; t=g["theta_final"][:]; print(s, g.attrs["status_iteration"]); assert s=="diverged" and np.all(np.isfinite(t)) and g.attrs["status_iteration"]==5' || exit 1 ;;
+  diverged_readout_norm)
+    # A baseline readout past baseline.max_readout_norm is a divergence, not a completed run.
+    allow_changes=1
+    expect 3 "the Q readout's norm" run --config "$small" --method q --set env.id=MountainCar-v0 \
+      --set baseline.max_readout_norm=1.0 --out d.h5
+    py 'import h5py, numpy as np; f=h5py.File("d.h5","r"); g=f["runs"][list(f["runs"])[0]]; s=g.attrs["status"]; m=g.attrs["status_message"]; print(s, m); assert s=="diverged" and "exceeds baseline.max_readout_norm = 1" in m; t=g["theta_final"][:]; assert np.linalg.norm(t[-33:]) <= 1.0' || exit 1 ;;
   # --- issue 10 mishaps (items 4, 5, 6, 9, 10): each failed on the code before the fix -------
   # unreadable, oversized, non-regular, binary and empty configs
   config_read_error)

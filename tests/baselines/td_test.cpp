@@ -40,6 +40,21 @@ TEST(TdTarget, LinearTdUsesTheRightTarget) {
   }
 }
 
+TEST(TdTarget, NormalizedStepDividesByOnePlusTheFeatureNorm) {
+  // h = (1, 2): ‖h‖² = 5. Terminal reward 4 on Q = 0: δ = 4; the plain step moves W[a, :] by
+  // lr δ hᵀ, the normalised one by lr δ hᵀ / (1 + 5), so Q(h, a) moves by lr δ ‖h‖² / 6 < lr δ.
+  const Eigen::Vector2d h(1.0, 2.0);
+  for (bool normalized : {false, true}) {
+    LinearTd td(TdRule::kQLearning, 1, 2, 1.0, 0.1, normalized);
+    rng::Stream s(rng::Key{.purpose = rng::Purpose::kTest});
+    (void)td.start(h, 0.0, s);
+    (void)td.observe(4.0, StepEnd::kTerminated, Eigen::VectorXd::Zero(0), 0.0, s);
+    const double step = normalized ? 0.1 / 6.0 : 0.1;
+    EXPECT_DOUBLE_EQ(td.weights()(0, 0), step * 4.0 * 1.0);
+    EXPECT_DOUBLE_EQ(td.weights()(0, 1), step * 4.0 * 2.0);
+  }
+}
+
 TEST(Epsilon, LinearScheduleAndDraws) {
   EXPECT_DOUBLE_EQ(epsilon_at(0, 1.0, 0.05, 100), 1.0);
   EXPECT_DOUBLE_EQ(epsilon_at(50, 1.0, 0.0, 100), 0.5);

@@ -8,6 +8,8 @@
 //   δ = r + γ V(h') · (1 − terminated) − V(h)       (the advantage)
 //   critic: Adam on ∇ ½ δ² = −δ h                   (δ's target held fixed: semi-gradient)
 //   actor:  RMSProp on −∇ [δ log π(a|h) + β H(π(·|h))]
+// A readout bias is a constant last feature (h = [h_reservoir; 1], esn_task.hpp): the last
+// column of W_π and the last entry of w_v are the biases, updated by the same optimisers.
 // Both gradients use the values before either update. A truncated step bootstraps (it is not
 // terminal). With `bootstrap_terminal` the terminal factor is dropped, as the authors' code did.
 //

@@ -5,8 +5,8 @@
 //
 // Per iteration k: one training episode (keys training_key(seed, k, ·): kEnvReset, and one
 // kAction stream for the actor's samples), then the evaluation episodes of the stochastic
-// policy, keyed as SPSA keys its kEvaluation items, run by the config's head on
-// [W_s, W_h, W_π]. (The Gaussian head there uses σ = softplus(y), without the 1e-5 floor of
+// policy, keyed as SPSA keys its kEvaluation items, run by the config's head on y = W_π x
+// (esn_task.hpp). (The Gaussian head there uses σ = softplus(y), without the 1e-5 floor of
 // training: a difference of 1e-5 in σ.)
 //
 // Initialisation: a softmax actor starts from θ_0's W_a (so the actor ESN is the SPSA runs' θ_0;
@@ -18,9 +18,12 @@
 // (δ = r + γ V(h') − V(h) on the terminal step too); baseline.bootstrap_terminal = true does that.
 //
 // θ (layout): softmax: W_s, W_h, W_logits (n_actions × n_h), W_v (1 × n_h); Gaussian: W_s, W_h,
-// W_mu (n_a × n_h), W_sd (n_a × n_h, pre-softplus), W_v (1 × n_h). state(): "theta", plus
-// "actor_rmsprop_v" (RMSProp squares over W_π column-major, W_π = [W_mu; W_sd] stacked for
-// Gaussian), "critic_adam_m", "critic_adam_v" and "critic_adam_t" (the step count, one entry).
+// W_mu (n_a × n_h), W_sd (n_a × n_h, pre-softplus), W_v (1 × n_h). With baseline.readout_bias
+// each readout block is followed by its bias column: b_logits (n_actions × 1), b_mu and b_sd
+// (n_a × 1), b_v (1 × 1). The learner holds each readout as [W | b] over the features [h; 1].
+// state(): "theta", plus "actor_rmsprop_v" (RMSProp squares over the learner's W_π column-major,
+// W_π = [W_mu; W_sd] stacked for Gaussian, the bias column last), "critic_adam_m",
+// "critic_adam_v" (over [w_v; b_v]) and "critic_adam_t" (the step count, one entry).
 #pragma once
 
 #include <Eigen/Core>
@@ -50,7 +53,9 @@ class ActorCriticAlgorithm final : public train::Algorithm {
 
  private:
   TrainingEpisode train_episode(std::int64_t k);
-  void sync_theta();  // θ and the evaluation θ ← the learner's readouts
+  template <class Visit>
+  void for_each_part(Visit&& visit);  // (θ block, the readout part it holds), in layout order
+  void sync_theta();  // θ ← the learner's readouts
   void load_theta();  // the learner's readouts ← θ
 
   config::Config config_;
@@ -58,7 +63,6 @@ class ActorCriticAlgorithm final : public train::Algorithm {
   bool gaussian_;
   optim::BlockLayout layout_;
   Eigen::VectorXd theta0_, theta_;
-  Eigen::VectorXd eval_theta_;  // [W_s, W_h, W_π] for the head
   LinearActorCritic ac_;
   Eigen::VectorXd h_next_;      // copy of h' (the reservoir overwrites its state)
   std::int64_t next_k_ = 0;

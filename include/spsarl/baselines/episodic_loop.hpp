@@ -1,4 +1,6 @@
-// The iteration loop every baseline shares: one training episode, a divergence check, the
+// The iteration loop every baseline shares: one training episode, a divergence check (a
+// non-finite TD error, or a readout that is not finite or whose norm passed
+// baseline.max_readout_norm: the run stops as diverged, θ of the previous iteration kept), the
 // evaluation episode of the updated policy, then the observer, exactly as SPSA's iterations
 // are logged (one row per iteration, the same evaluation protocol).
 #pragma once
@@ -24,10 +26,17 @@ struct TrainingEpisode {
 struct EpisodicSteps {
   double learning_rate = 0.0;                               ///< logged as l_k
   std::function<TrainingEpisode(std::int64_t k)> train;     ///< one training episode of iteration k
-  std::function<bool()> finite;                             ///< are the learner's weights finite?
+  /// After the training episode: empty if the learner is healthy, else what diverged (see
+  /// readout_problem), for the status message.
+  std::function<std::string()> check;
   std::function<EsnTask::Evaluation(std::int64_t k)> evaluate;  ///< sync θ, run the evaluation
-  std::string diverged;                                     ///< what is not finite, for the status
 };
+
+/// Empty if readout `w` (named `what`, e.g. "the Q readout") is finite with a Frobenius norm of
+/// at most `max_norm` (baseline.max_readout_norm), else the reason, e.g. "the Q readout's norm
+/// 3.1e+04 exceeds baseline.max_readout_norm = 1e+04" (experiments/METHOD.md#readout-divergence).
+[[nodiscard]] std::string readout_problem(const char* what, const Eigen::Ref<const Eigen::MatrixXd>& w,
+                                          double max_norm);
 
 /// Runs iterations next_k .. iterations-1. `next_k` is advanced after each completed iteration,
 /// so during `on_iteration` the algorithm's state is the state to resume from; `theta` is what

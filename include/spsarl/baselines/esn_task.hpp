@@ -1,7 +1,12 @@
 // What the baselines share with the SPSA runs of the same config: the environment and its
 // observation filter, the ESN initialised exactly as SPSA initialises it (train::esn_config +
 // policy::initial_theta with the run seed), the keyed episode seeds, and the evaluation protocol
-// (the episodes SPSA logs as its work items of sign kEvaluation, run through policy::run_episode).
+// (the episodes SPSA logs as its work items of sign kEvaluation, with the config's head).
+//
+// Precision: training and evaluation both compute the readout y = W x in double from the float
+// reservoir state, so the evaluated policy is exactly the trained one. (Before the readout bias
+// existed, evaluation ran the ESN's float readout on [W_s, W_h, W]: the same policy up to a
+// rounding of ~1e-7 in y.)
 #pragma once
 
 #include <Eigen/Core>
@@ -41,32 +46,43 @@ class EsnTask {
   [[nodiscard]] const policy::EsnConfig& esn_config() const noexcept { return task_.esn; }
   /// θ_0 of the SPSA run of this config: [W_s, W_h, W_a] (policy::esn_layout).
   [[nodiscard]] const Eigen::VectorXd& esn_theta_initial() const noexcept { return task_.theta_initial; }
-  [[nodiscard]] int n_features() const noexcept { return task_.esn.reservoir_size; }
+  /// n_h, the reservoir units.
+  [[nodiscard]] int reservoir_units() const noexcept { return task_.esn.reservoir_size; }
+  /// Whether the readouts have a bias (baseline.readout_bias): the features end with a constant 1.
+  [[nodiscard]] bool bias() const noexcept { return bias_; }
+  /// Size of the readouts' input x: n_h, plus 1 with a bias (x = [h; 1], so W x = W_h-part h + b).
+  [[nodiscard]] int n_features() const noexcept { return task_.esn.reservoir_size + (bias_ ? 1 : 0); }
   /// W_s and W_h of θ_0 (the fixed reservoir), as the first blocks of a flat vector.
   [[nodiscard]] Eigen::Index reservoir_size_in_theta() const noexcept { return reservoir_params_; }
 
   /// Zeroes the reservoir, resets the environment with `env_seed` and feeds the first
-  /// observation; returns h_0 (valid until the next call).
+  /// observation; returns the features x_0 (valid until the next call).
   Eigen::Map<const Eigen::VectorXd> begin_episode(std::uint64_t env_seed);
-  /// Feeds the environment's current observation to the reservoir; returns h_t.
+  /// Feeds the environment's current observation to the reservoir; returns x_t = h_t (or [h_t; 1]).
   Eigen::Map<const Eigen::VectorXd> advance();
 
-  /// Mean return and total steps of iteration k's evaluation episodes of `esn_theta`
-  /// ([W_s, W_h, W_a] with the config's head), keyed as SPSA keys its kEvaluation items.
+  /// Mean return and total steps of iteration k's evaluation episodes of the policy whose head
+  /// input is y = readout · x (n_outputs × n_features: [W | b] with a bias), with the config's
+  /// head, keyed as SPSA keys its kEvaluation items. A non-finite y ends the episode with a NaN
+  /// return, as policy::run_episode does.
   struct Evaluation {
     double mean_return = 0.0;
     std::int64_t steps = 0;
   };
-  Evaluation evaluate(std::int64_t k, const Eigen::VectorXd& esn_theta);
+  Evaluation evaluate(std::int64_t k, const Eigen::MatrixXd& readout);
 
  private:
+  double episode(std::uint64_t env_seed, rng::Stream& actions, const Eigen::MatrixXd& readout, std::int64_t& steps);
+
   std::uint64_t seed_;
   bool crn_;
+  bool bias_;
   int evaluation_episodes_;
   train::EsnSetup task_;  // built exactly as SPSA's episode runners build theirs
   Eigen::Index reservoir_params_;
-  policy::Esn esn_;                                // training: reservoir features only
-  std::unique_ptr<policy::EsnPolicy> eval_policy_;  // evaluation: ESN + the config's head
+  policy::Esn esn_;       // the reservoir: its readout (θ_0's W_a) is computed but never used
+  Eigen::VectorXd x_;     // features [h; 1] (the 1 only with a bias)
+  Eigen::VectorXd y_;     // the head's input in evaluation
   std::array<double, env::kMaxObservationDim> s_{};
 };
 

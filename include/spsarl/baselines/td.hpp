@@ -3,9 +3,11 @@
 // by the ESN loop (td_algorithm.hpp), where the features are the reservoir state h_t.
 //
 // Q(h, a) = W_q[a, :] · h, a linear readout of n_actions × n_features. Semi-gradient TD(0):
-//   δ = target − Q(h, a),  W_q[a, :] += lr · δ · hᵀ
+//   δ = target − Q(h, a),  W_q[a, :] += lr · δ · hᵀ   (lr / (1 + ‖h‖²) with normalized_step)
 // with target r (terminated), r + γ max_a' Q(h', a') (Q-learning) or r + γ Q(h', a') for the
 // next action actually taken (SARSA). A time-limit truncation is not terminal: it bootstraps.
+// A readout bias is a constant last feature (h = [h_reservoir; 1], esn_task.hpp): its column of
+// W_q is b, learnt by the same rule.
 #pragma once
 
 #include <Eigen/Core>
@@ -46,7 +48,10 @@ enum class StepEnd {
 /// construction.
 class LinearTd {
  public:
-  LinearTd(TdRule rule, int n_actions, int n_features, double discount, double learning_rate);
+  /// `normalized_step`: the step is learning_rate / (1 + ‖h‖²) (normalised LMS), which keeps the
+  /// update's change of Q(h, a) below lr · δ whatever the scale of the features.
+  LinearTd(TdRule rule, int n_actions, int n_features, double discount, double learning_rate,
+           bool normalized_step = false);
 
   [[nodiscard]] TdRule rule() const noexcept { return rule_; }
   [[nodiscard]] Eigen::MatrixXd& weights() noexcept { return w_; }
@@ -72,6 +77,7 @@ class LinearTd {
  private:
   TdRule rule_;
   double discount_, lr_;
+  bool normalized_;
   Eigen::MatrixXd w_;       // n_actions × n_features
   Eigen::VectorXd h_, q_;   // current features and Q(h, ·)
   Eigen::VectorXd q_next_;  // Q(h', ·)

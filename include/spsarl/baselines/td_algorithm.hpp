@@ -7,11 +7,11 @@
 // then the evaluation episodes of the greedy policy argmax_a Q(h, a), i.e. the greedy head on
 // θ = [W_s, W_h, W_q], exactly as SPSA evaluates θ_{k+1}.
 //
-// θ (layout): W_s (n_h × n_in), W_h (n_h × n_h), W_q (n_actions × n_h): esn_layout with the
-// readout block renamed, so θ is also a valid greedy ESN θ for `spsarl` tools. state():
-// {"theta"}: W_q is the only learnt state (SGD has no moments; ε is a function of k).
-// Precision: training computes Q = W_q h in double from the float reservoir state; evaluation
-// uses the ESN kernel's float readout, so a greedy tie closer than ~1e-6 may break differently.
+// θ (layout): W_s (n_h × n_in), W_h (n_h × n_h), W_q (n_actions × n_h), then with
+// baseline.readout_bias the bias b_q (n_actions × 1): Q(h, ·) = W_q h + b_q. Without the bias θ
+// is esn_layout with the readout block renamed (a valid greedy ESN θ); with it, its first three
+// blocks are. state(): {"theta"}: W_q and b_q are the only learnt state (SGD has no moments; ε is
+// a function of k). Training and evaluation compute Q in double from the float reservoir state.
 #pragma once
 
 #include <Eigen/Core>
@@ -42,7 +42,8 @@ class TdAlgorithm final : public train::Algorithm {
 
  private:
   TrainingEpisode train_episode(std::int64_t k);
-  void sync_theta();  // θ's W_q block ← the learner's weights
+  void sync_theta();    // θ's W_q (and b_q) blocks ← the learner's weights
+  void load_weights();  // the learner's weights ← θ's W_q (and b_q) blocks
 
   config::Config config_;
   EsnTask task_;

@@ -118,6 +118,15 @@ struct BaselineSection {
   /// true reproduces the authors' code, whose TD error bootstraps through terminal states
   /// (δ = r + γ V(h') − V(h) even when the episode terminated); false treats V(terminal) = 0.
   bool bootstrap_terminal = false;
+  /// A bias b on every learnt readout (Q, actor, critic: y = W h + b), as the authors' fully
+  /// connected layers had (experiments/METHOD.md#readout-bias). false: y = W h, the readouts
+  /// of spsarl before the bias existed.
+  bool readout_bias = true;
+  /// Q/SARSA: SGD step lr / (1 + ‖x‖²) instead of lr (normalised LMS; x = the readout's input).
+  bool normalized_step = false;
+  /// A run whose learnt readout (Frobenius norm over W and b) exceeds this after an iteration is
+  /// stopped as diverged (experiments/METHOD.md#readout-divergence).
+  double max_readout_norm = 1e4;
 };
 
 /// Every resolved value as (section.key, text), sorted by key (Config::resolved()).
