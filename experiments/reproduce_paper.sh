@@ -36,11 +36,16 @@ mpirun --oversubscribe -np "$ranks" "$bin" sweep --resume --quiet \
   --variants all,alternating,output --seeds "0-$((seeds - 1))" --out-dir "$out/logs"
 
 echo "== baselines: Q and SARSA (deterministic tasks), actor-critic (stochastic tasks)"
+# Exit 3: a baseline diverged (its readout passed baseline.max_readout_norm, METHOD.md#readout-divergence).
+# That is a result to report (the run is logged as diverged and scored on its completed iterations).
+rc=0
 mpirun --oversubscribe -np "$ranks" "$bin" sweep --resume --quiet \
   --config $C/acrobot_deterministic_q.toml --config $C/acrobot_deterministic_sarsa.toml \
   --config $C/mountaincar_deterministic_q.toml --config $C/mountaincar_deterministic_sarsa.toml \
   --config $C/acrobot_stochastic_ac.toml --config $C/mountaincar_continuous_ac.toml \
-  --seeds "0-$((seeds - 1))" --out-dir "$out/logs"
+  --seeds "0-$((seeds - 1))" --out-dir "$out/logs" || rc=$?
+[ "$rc" = 0 ] || [ "$rc" = 3 ] || exit "$rc"
+[ "$rc" = 0 ] || echo "reproduce_paper: some baseline runs diverged (see their logs' status_message)"
 
 echo "== analysis"
 py=/usr/bin/python3

@@ -81,15 +81,22 @@ def stats(values) -> dict:
                 iqm=S.iqm(v), ci_lo=lo, ci_hi=hi)
 
 
+def finite_returns(run) -> np.ndarray:
+    """The evaluation returns without the NaN of a diverged run's last row (LOG_SCHEMA.md): a
+    diverged run is scored on the iterations it completed."""
+    y = np.asarray(run.eval_return, dtype=np.float64)
+    return y[np.isfinite(y)]
+
+
 def summarise(task: str, method: str, runs: list) -> dict:
-    runs = [r for r in runs if r.n_iterations > 0]
-    per_seed = np.array([float(np.mean(r.eval_return[-LAST:])) for r in runs])
-    fails = [failed(task, r.eval_return) for r in runs]
+    runs = [r for r in runs if finite_returns(r).size > 0]
+    per_seed = np.array([float(np.mean(finite_returns(r)[-LAST:])) for r in runs])
+    fails = [failed(task, finite_returns(r)) for r in runs]
     kept = [r for r, f in zip(runs, fails) if not f]
     kept_scores = np.array([s for s, f in zip(per_seed, fails) if not f])
 
     def pooled(rs):
-        vals = [paper_curve(task, r.eval_return)[-LAST:] for r in rs]
+        vals = [paper_curve(task, finite_returns(r))[-LAST:] for r in rs]
         return float(np.mean(np.concatenate(vals))) if vals else math.nan
 
     a, b = stats(per_seed), stats(kept_scores)

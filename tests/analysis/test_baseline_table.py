@@ -19,6 +19,7 @@ sys.path.insert(0, os.path.normpath(os.path.join(HERE, "..", "..", "experiments"
 import baseline_table as B  # noqa: E402
 import make_fake_logs as F  # noqa: E402
 import spsarl_logs as L  # noqa: E402
+import summary_table as T  # noqa: E402
 
 
 class BaselineTable(unittest.TestCase):
@@ -55,6 +56,15 @@ class BaselineTable(unittest.TestCase):
         self.assertEqual(s["seeds"], "0 1")
         self.assertIn("1 completed, 1 diverged", B.table([s], paper=-150.7))
         self.assertIn("-150.7", B.table([s], paper=-150.7))
+
+    def test_summary_table_scores_a_diverged_run_on_its_completed_iterations(self):
+        self.write("s", 0, [-200.0] * 100 + [-150.0] * 100)
+        with np.errstate(invalid="ignore"):
+            self.write("s", 1, [-130.0] * 150 + [math.nan], status="diverged")
+        runs = L.load_runs([os.path.join(self.dir, "s")], strict=True)
+        row = T.summarise("mountaincar_deterministic", "output_q", runs)
+        self.assertAlmostEqual(row["all_mean"], -140.0)  # not NaN: the diverged row has no return
+        self.assertEqual(row["n_incomplete"], 1)
 
     def test_goal_episodes_count_training_returns_above_the_time_out(self):
         path = self.write("g", 0, [-200.0] * 10)
