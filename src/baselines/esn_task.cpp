@@ -52,9 +52,9 @@ double EsnTask::episode(std::uint64_t env_seed, rng::Stream& actions, const Eige
   const std::span<double> action(a_buf.data(), static_cast<std::size_t>(env.action_dim()));
   const std::span<const double> y(y_.data(), static_cast<std::size_t>(y_.size()));
   double total = 0.0;
-  Eigen::Map<const Eigen::VectorXd> x = begin_episode(env_seed);
+  (void)begin_episode(env_seed);  // x_ holds the features of the current observation
   for (;;) {
-    y_.noalias() = readout * x;
+    y_.noalias() = readout * x_;
     if (!y_.allFinite()) return std::numeric_limits<double>::quiet_NaN();
     env::StepResult r;
     switch (task_.head) {
@@ -67,7 +67,7 @@ double EsnTask::episode(std::uint64_t env_seed, rng::Stream& actions, const Eige
     total += r.reward;
     ++steps;
     if (r.done()) return total;
-    x = advance();
+    (void)advance();
   }
 }
 
