@@ -84,7 +84,8 @@ ActorCriticAlgorithm::ActorCriticAlgorithm(const config::Config& c)
   const Eigen::Index n_res = task_.reservoir_size_in_theta();
   if (!gaussian_) {
     const optim::Block w_a = policy::esn_layout(task_.esn_config())[2];
-    ac_.actor().leftCols(w_a.cols) = Eigen::Map<const Eigen::MatrixXd>(esn0.data() + w_a.offset, w_a.rows, w_a.cols);
+    ac_.actor().leftCols(w_a.cols) =
+        Eigen::Map<const Eigen::MatrixXd>(esn0.data() + w_a.offset, w_a.rows, w_a.cols);
   }  // Gaussian: the actor stays zero (the constructor's value); every bias starts at zero
   theta0_ = Eigen::VectorXd::Zero(optim::layout_size(layout_));
   theta0_.head(n_res) = esn0.head(n_res);
@@ -186,21 +187,23 @@ TrainingEpisode ActorCriticAlgorithm::train_episode(std::int64_t k) {
 }
 
 train::TrainResult ActorCriticAlgorithm::run(train::TrainerObserver& observer) {
-  return run_episodic(next_k_, config_.run.iterations, theta_, observer,
-                      EpisodicSteps{.learning_rate = config_.baseline.actor_learning_rate,
-                                    .train = [this](std::int64_t k) { return train_episode(k); },
-                                    .check =
-                                        [this] {
-                                          const double max = config_.baseline.max_readout_norm;
-                                          std::string p = readout_problem("the actor readout", ac_.actor(), max);
-                                          return p.empty() ? readout_problem("the critic readout", ac_.critic(), max)
-                                                           : p;
-                                        },
-                                    .evaluate =
-                                        [this](std::int64_t k) {
-                                          sync_theta();
-                                          return task_.evaluate(k, ac_.actor());
-                                        }});
+  return run_episodic(
+      next_k_, config_.run.iterations, theta_, observer,
+      EpisodicSteps{.learning_rate = config_.baseline.actor_learning_rate,
+                    .train = [this](std::int64_t k) { return train_episode(k); },
+                    .check =
+                        [this] {
+                          const double max = config_.baseline.max_readout_norm;
+                          std::string p = readout_problem("the actor readout", ac_.actor(), max);
+                          return p.empty()
+                                     ? readout_problem("the critic readout", ac_.critic(), max)
+                                     : p;
+                        },
+                    .evaluate =
+                        [this](std::int64_t k) {
+                          sync_theta();
+                          return task_.evaluate(k, ac_.actor());
+                        }});
 }
 
 }  // namespace spsarl::baselines

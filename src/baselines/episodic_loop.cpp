@@ -9,10 +9,13 @@
 
 namespace spsarl::baselines {
 
-std::string readout_problem(const char* what, const Eigen::Ref<const Eigen::MatrixXd>& w, double max_norm) {
+std::string readout_problem(const char* what, const Eigen::Ref<const Eigen::MatrixXd>& w,
+                            double max_norm) {
   if (!w.allFinite()) return fmt::format("{} is not finite", what);
   const double norm = w.norm();
-  if (norm > max_norm) return fmt::format("{}'s norm {:.3g} exceeds baseline.max_readout_norm = {:g}", what, norm, max_norm);
+  if (norm > max_norm)
+    return fmt::format("{}'s norm {:.3g} exceeds baseline.max_readout_norm = {:g}", what, norm,
+                       max_norm);
   return {};
 }
 
@@ -30,11 +33,13 @@ train::TrainResult run_episodic(std::int64_t& next_k, std::int64_t iterations, c
                             .active_block = -1,
                             .gradient_norm = ep.td_error_norm};
     s.episode_steps = ep.steps;
-    std::string problem = std::isfinite(ep.td_error_norm) ? steps.check() : "the TD error is not finite";
+    std::string problem =
+        std::isfinite(ep.td_error_norm) ? steps.check() : "the TD error is not finite";
     if (!problem.empty()) {
       s.eval_return = std::numeric_limits<double>::quiet_NaN();
       s.wall_time = seconds();
-      observer.on_iteration(s, k, theta);  // θ of the last healthy state: iteration k did not happen
+      observer.on_iteration(s, k,
+                            theta);  // θ of the last healthy state: iteration k did not happen
       return {train::RunStatus::kDiverged, fmt::format("iteration {}: {}", k, problem), k};
     }
     const EsnTask::Evaluation ev = steps.evaluate(k);

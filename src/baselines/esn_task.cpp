@@ -23,7 +23,8 @@ EsnTask::EsnTask(const config::Config& c)
       x_(Eigen::VectorXd::Ones(n_features())),
       y_(Eigen::VectorXd::Zero(task_.esn.n_outputs)) {
   const policy::HeadKind head = task_.head;
-  if (head != policy::HeadKind::kGreedy && head != policy::HeadKind::kSoftmax && head != policy::HeadKind::kGaussian)
+  if (head != policy::HeadKind::kGreedy && head != policy::HeadKind::kSoftmax &&
+      head != policy::HeadKind::kGaussian)
     throw std::invalid_argument("baselines: the head must be greedy, softmax or gaussian");
   policy::EsnPolicy(task_.esn, head).check_compatible(*task_.env, *task_.filter);
   const Eigen::VectorXd& theta0 = task_.theta_initial;
@@ -40,13 +41,14 @@ Eigen::Map<const Eigen::VectorXd> EsnTask::advance() {
   task_.filter->apply(task_.env->observation(), s_);
   esn_.step({s_.data(), static_cast<std::size_t>(task_.filter->output_dim())});
   const std::span<const double> h = esn_.state();
-  // x = [h; 1]: the constant stays in x_'s last entry (set once), so a bias is the last column of W.
-  x_.head(static_cast<Eigen::Index>(h.size())) = Eigen::Map<const Eigen::VectorXd>(h.data(), static_cast<Eigen::Index>(h.size()));
+  // x = [h; 1]: the 1 stays in x_'s last entry (set once); a bias is the last column of W.
+  x_.head(static_cast<Eigen::Index>(h.size())) =
+      Eigen::Map<const Eigen::VectorXd>(h.data(), static_cast<Eigen::Index>(h.size()));
   return {x_.data(), x_.size()};
 }
 
-double EsnTask::episode(std::uint64_t env_seed, rng::Stream& actions, const Eigen::MatrixXd& readout,
-                        std::int64_t& steps) {
+double EsnTask::episode(std::uint64_t env_seed, rng::Stream& actions,
+                        const Eigen::MatrixXd& readout, std::int64_t& steps) {
   env::Env& env = *task_.env;
   std::array<double, env::kMaxActionDim> a_buf{};
   const std::span<double> action(a_buf.data(), static_cast<std::size_t>(env.action_dim()));
@@ -58,8 +60,12 @@ double EsnTask::episode(std::uint64_t env_seed, rng::Stream& actions, const Eige
     if (!y_.allFinite()) return std::numeric_limits<double>::quiet_NaN();
     env::StepResult r;
     switch (task_.head) {
-      case policy::HeadKind::kGreedy: r = env.step(policy::greedy_action(y)); break;
-      case policy::HeadKind::kSoftmax: r = env.step(policy::softmax_action(y, actions)); break;
+      case policy::HeadKind::kGreedy:
+        r = env.step(policy::greedy_action(y));
+        break;
+      case policy::HeadKind::kSoftmax:
+        r = env.step(policy::softmax_action(y, actions));
+        break;
       default:  // kGaussian (the constructor admits no other head)
         policy::gaussian_action(y, env.action_low(), env.action_high(), actions, action);
         r = env.step(std::span<const double>(action));

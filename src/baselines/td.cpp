@@ -19,8 +19,8 @@ int epsilon_greedy(std::span<const double> q, double epsilon, rng::Stream& strea
   return policy::greedy_action(q);
 }
 
-LinearTd::LinearTd(TdRule rule, int n_actions, int n_features, double discount, double learning_rate,
-                   bool normalized_step)
+LinearTd::LinearTd(TdRule rule, int n_actions, int n_features, double discount,
+                   double learning_rate, bool normalized_step)
     : rule_(rule),
       discount_(discount),
       lr_(learning_rate),

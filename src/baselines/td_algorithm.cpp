@@ -23,7 +23,8 @@ TdRule rule_of(config::Method method) {
 optim::BlockLayout td_layout(const policy::EsnConfig& esn, bool bias) {
   optim::BlockLayout l = policy::esn_layout(esn);
   l[2].name = "W_q";
-  if (bias) l.push_back({.name = "b_q", .offset = l[2].offset + l[2].size(), .rows = l[2].rows, .cols = 1});
+  if (bias)
+    l.push_back({.name = "b_q", .offset = l[2].offset + l[2].size(), .rows = l[2].rows, .cols = 1});
   return l;
 }
 
@@ -33,8 +34,8 @@ TdAlgorithm::TdAlgorithm(const config::Config& c)
     : config_(c),
       task_(c),
       layout_(td_layout(task_.esn_config(), task_.bias())),
-      td_(rule_of(c.run.method), task_.esn_config().n_outputs, task_.n_features(), c.baseline.discount,
-          c.baseline.learning_rate, c.baseline.normalized_step) {
+      td_(rule_of(c.run.method), task_.esn_config().n_outputs, task_.n_features(),
+          c.baseline.discount, c.baseline.learning_rate, c.baseline.normalized_step) {
   const optim::Block& q = layout_[2];
   // "output": W_q starts from θ_0's W_a, so [W_s, W_h, W_q] is the SPSA runs' θ_0 (same init);
   // "zero": W_q = 0. The bias starts at 0 either way.
@@ -55,7 +56,8 @@ void TdAlgorithm::sync_theta() {
 void TdAlgorithm::load_weights() {
   // θ's W_q and b_q blocks are contiguous and column-major: together they are [W_q | b_q].
   const optim::Block& q = layout_[2];
-  td_.weights() = Eigen::Map<const Eigen::MatrixXd>(theta_.data() + q.offset, q.rows, task_.n_features());
+  td_.weights() =
+      Eigen::Map<const Eigen::MatrixXd>(theta_.data() + q.offset, q.rows, task_.n_features());
 }
 
 void TdAlgorithm::restore(std::int64_t next_iteration, const train::StateVectors& state) {

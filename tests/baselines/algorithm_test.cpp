@@ -122,9 +122,11 @@ TEST_P(BaselineAlgorithmNoBias, DeterministicAndResumable) {
 INSTANTIATE_TEST_SUITE_P(Methods, BaselineAlgorithmNoBias,
                          ::testing::Values(Case{"q", "MountainCar-v0", "greedy"},
                                            Case{"actor_critic", "Acrobot-v1", "softmax"},
-                                           Case{"actor_critic", "MountainCarContinuous-v0", "gaussian"}),
+                                           Case{"actor_critic", "MountainCarContinuous-v0",
+                                                "gaussian"}),
                          [](const auto& param_info) {
-                           return std::string(param_info.param.method) + "_" + param_info.param.head;
+                           return std::string(param_info.param.method) + "_" +
+                                  param_info.param.head;
                          });
 
 INSTANTIATE_TEST_SUITE_P(Methods, BaselineAlgorithm,
@@ -165,15 +167,20 @@ TEST(BaselineFactory, SharesTheSpsaInitialisationAndNamesBlocks) {
     return names;
   };
   auto ac = run::make_baseline(make_config("actor_critic", "MountainCarContinuous-v0", "gaussian", 100));
-  EXPECT_EQ(names_of(*ac), (std::vector<std::string>{"W_s", "W_h", "W_mu", "b_mu", "W_sd", "b_sd", "W_v", "b_v"}));
+  EXPECT_EQ(names_of(*ac),
+            (std::vector<std::string>{"W_s", "W_h", "W_mu", "b_mu", "W_sd", "b_sd", "W_v", "b_v"}));
   EXPECT_EQ(ac->state().size(), 5u);
-  EXPECT_EQ(ac->theta_initial().tail(3 * 41).norm(), 0.0);  // mean, sd and value readouts start at zero
-  config::Config ac_plain = make_config("actor_critic", "MountainCarContinuous-v0", "gaussian", 100);
+  // The mean, sd and value readouts and their biases start at zero.
+  EXPECT_EQ(ac->theta_initial().tail(3 * 41).norm(), 0.0);
+  config::Config ac_plain =
+      make_config("actor_critic", "MountainCarContinuous-v0", "gaussian", 100);
   ac_plain.baseline.readout_bias = false;
-  EXPECT_EQ(names_of(*run::make_baseline(ac_plain)), (std::vector<std::string>{"W_s", "W_h", "W_mu", "W_sd", "W_v"}));
+  EXPECT_EQ(names_of(*run::make_baseline(ac_plain)),
+            (std::vector<std::string>{"W_s", "W_h", "W_mu", "W_sd", "W_v"}));
   config::Config softmax = make_config("actor_critic", "Acrobot-v1", "softmax", 100);
   auto sm = run::make_baseline(softmax);
-  EXPECT_EQ(names_of(*sm), (std::vector<std::string>{"W_s", "W_h", "W_logits", "b_logits", "W_v", "b_v"}));
+  EXPECT_EQ(names_of(*sm),
+            (std::vector<std::string>{"W_s", "W_h", "W_logits", "b_logits", "W_v", "b_v"}));
   // The softmax actor starts from θ_0's W_a (the SPSA runs' θ_0), its bias from zero.
   const optim::Block w_a = spsa.layout()[2];
   EXPECT_EQ(sm->theta_initial().segment(sm->layout()[2].offset, w_a.size()),
@@ -219,7 +226,8 @@ TEST(ReadoutBias, EvaluationUsesTheBias) {
     const EsnTask::Evaluation ev = task.evaluate(4, readout);
     // The same episode with the action held constant.
     std::unique_ptr<env::Env> e = env::make("Acrobot-v1", {.max_episode_steps = 200});
-    const train::WorkItem item{.iteration = 4, .direction = 0, .sign = train::Sign::kEvaluation, .episode = 0};
+    const train::WorkItem item{
+        .iteration = 4, .direction = 0, .sign = train::Sign::kEvaluation, .episode = 0};
     e->reset(rng::derive_seed(train::episode_key(c.run.seed, item, true, rng::Purpose::kEnvReset)));
     double total = 0.0;
     std::int64_t steps = 0;
@@ -240,14 +248,17 @@ TEST(ReadoutBias, EvaluationUsesTheBias) {
   Eigen::VectorXd theta = setup.theta_initial;
   const optim::Block w_a = setup.layout[2];
   theta.segment(w_a.offset, w_a.size()) *= 50.0;  // a readout far from greedy ties
-  const Eigen::MatrixXd w = Eigen::Map<const Eigen::MatrixXd>(theta.data() + w_a.offset, w_a.rows, w_a.cols);
+  const Eigen::MatrixXd w =
+      Eigen::Map<const Eigen::MatrixXd>(theta.data() + w_a.offset, w_a.rows, w_a.cols);
   policy::EsnPolicy policy(setup.esn, setup.head);
   for (std::int64_t k = 0; k < 3; ++k) {
-    const train::WorkItem item{.iteration = k, .direction = 0, .sign = train::Sign::kEvaluation, .episode = 0};
+    const train::WorkItem item{
+        .iteration = k, .direction = 0, .sign = train::Sign::kEvaluation, .episode = 0};
     rng::Stream actions(train::episode_key(plain.run.seed, item, true, rng::Purpose::kAction));
     const policy::EpisodeResult r = policy::run_episode(
         *setup.env, *setup.filter, policy, {theta.data(), static_cast<std::size_t>(theta.size())},
-        rng::derive_seed(train::episode_key(plain.run.seed, item, true, rng::Purpose::kEnvReset)), actions);
+        rng::derive_seed(train::episode_key(plain.run.seed, item, true, rng::Purpose::kEnvReset)),
+        actions);
     const EsnTask::Evaluation ev = no_bias.evaluate(k, w);
     EXPECT_EQ(ev.mean_return, r.total_reward) << "k = " << k;
     EXPECT_EQ(ev.steps, r.steps);
@@ -257,7 +268,8 @@ TEST(ReadoutBias, EvaluationUsesTheBias) {
 TEST(ReadoutDivergence, ProblemNamesTheNormAndTheLimit) {
   Eigen::MatrixXd w = Eigen::MatrixXd::Constant(2, 2, 3.0);  // Frobenius norm 6
   EXPECT_EQ(readout_problem("the Q readout", w, 6.0), "");
-  EXPECT_EQ(readout_problem("the Q readout", w, 5.0), "the Q readout's norm 6 exceeds baseline.max_readout_norm = 5");
+  EXPECT_EQ(readout_problem("the Q readout", w, 5.0),
+            "the Q readout's norm 6 exceeds baseline.max_readout_norm = 5");
   w(1, 0) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(readout_problem("the Q readout", w, 1e300), "the Q readout is not finite");
   w(1, 0) = std::numeric_limits<double>::infinity();
@@ -267,8 +279,9 @@ TEST(ReadoutDivergence, ProblemNamesTheNormAndTheLimit) {
 // A readout that grows past baseline.max_readout_norm stops the run as diverged, at the first
 // iteration whose training episode took it there, with θ of the iteration before.
 TEST(ReadoutDivergence, ARunPastTheNormLimitIsDiverged) {
-  for (const Case p : {Case{"q", "MountainCar-v0", "greedy"}, Case{"sarsa", "MountainCar-v0", "greedy"},
-                       Case{"actor_critic", "Acrobot-v1", "softmax"}}) {
+  for (const Case p :
+       {Case{"q", "MountainCar-v0", "greedy"}, Case{"sarsa", "MountainCar-v0", "greedy"},
+        Case{"actor_critic", "Acrobot-v1", "softmax"}}) {
     config::Config c = make_config(p.method, p.env, p.head, 150);
     auto free_run = run::make_baseline(c);
     Recorder all;
@@ -285,12 +298,15 @@ TEST(ReadoutDivergence, ARunPastTheNormLimitIsDiverged) {
     r.algorithm = limited.get();
     const train::TrainResult res = limited->run(r);
     ASSERT_EQ(res.status, train::RunStatus::kDiverged) << p.method;
-    EXPECT_NE(res.message.find("exceeds baseline.max_readout_norm"), std::string::npos) << res.message;
+    EXPECT_NE(res.message.find("exceeds baseline.max_readout_norm"), std::string::npos)
+        << res.message;
     ASSERT_GE(res.next_iteration, 2);
     EXPECT_EQ(static_cast<std::int64_t>(r.stats.size()), res.next_iteration + 1);
-    EXPECT_TRUE(std::isnan(r.stats.back().eval_return));  // the diverged iteration has no evaluation
+    EXPECT_TRUE(
+        std::isnan(r.stats.back().eval_return));  // the diverged iteration has no evaluation
     EXPECT_EQ(limited->next_iteration(), res.next_iteration);
-    EXPECT_EQ(limited->theta(), all.states[static_cast<std::size_t>(res.next_iteration - 1)].at("theta"));
+    EXPECT_EQ(limited->theta(),
+              all.states[static_cast<std::size_t>(res.next_iteration - 1)].at("theta"));
     EXPECT_LE(readout_norm(limited->theta()), c.baseline.max_readout_norm);
   }
 }

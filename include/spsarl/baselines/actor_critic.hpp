@@ -17,7 +17,8 @@
 // policy is a censored Gaussian: atoms P_lo = Φ(α), P_hi = Φ(−b) at the bounds
 // (α = (low − μ)/σ, b = (high − μ)/σ) and the density N(μ, σ) between them. kClipped uses its
 // entropy (atoms counted discretely, the interior differentially):
-//   H = −P_lo log P_lo − P_hi log P_hi + (Φ(b) − Φ(α)) (log σ + ½ log 2π + ½) − ½ (b φ(b) − α φ(α)),
+//   H = −P_lo log P_lo − P_hi log P_hi + (Φ(b) − Φ(α)) (log σ + ½ log 2π + ½) − ½ (b φ(b) − α
+//   φ(α)),
 // which is bounded in σ (→ log 2 as σ → ∞, maximal near σ ≈ the bound width) and equals the
 // Gaussian's log σ + ½ log 2πe when the bounds are many σ away. kUnclipped uses the Gaussian's
 // entropy, unbounded in σ: with clipped actions the reward no longer opposes a growing σ once the

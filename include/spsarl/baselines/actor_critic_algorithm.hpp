@@ -55,7 +55,7 @@ class ActorCriticAlgorithm final : public train::Algorithm {
   TrainingEpisode train_episode(std::int64_t k);
   template <class Visit>
   void for_each_part(Visit&& visit);  // (θ block, the readout part it holds), in layout order
-  void sync_theta();  // θ ← the learner's readouts
+  void sync_theta();                  // θ ← the learner's readouts
   void load_theta();  // the learner's readouts ← θ
 
   config::Config config_;

@@ -35,7 +35,8 @@ struct EpisodicSteps {
 /// Empty if readout `w` (named `what`, e.g. "the Q readout") is finite with a Frobenius norm of
 /// at most `max_norm` (baseline.max_readout_norm), else the reason, e.g. "the Q readout's norm
 /// 3.1e+04 exceeds baseline.max_readout_norm = 1e+04" (experiments/METHOD.md#readout-divergence).
-[[nodiscard]] std::string readout_problem(const char* what, const Eigen::Ref<const Eigen::MatrixXd>& w,
+[[nodiscard]] std::string readout_problem(const char* what,
+                                          const Eigen::Ref<const Eigen::MatrixXd>& w,
                                           double max_norm);
 
 /// Runs iterations next_k .. iterations-1. `next_k` is advanced after each completed iteration,

@@ -51,7 +51,9 @@ class EsnTask {
   /// Whether the readouts have a bias (baseline.readout_bias): the features end with a constant 1.
   [[nodiscard]] bool bias() const noexcept { return bias_; }
   /// Size of the readouts' input x: n_h, plus 1 with a bias (x = [h; 1], so W x = W_h-part h + b).
-  [[nodiscard]] int n_features() const noexcept { return task_.esn.reservoir_size + (bias_ ? 1 : 0); }
+  [[nodiscard]] int n_features() const noexcept {
+    return task_.esn.reservoir_size + (bias_ ? 1 : 0);
+  }
   /// W_s and W_h of θ_0 (the fixed reservoir), as the first blocks of a flat vector.
   [[nodiscard]] Eigen::Index reservoir_size_in_theta() const noexcept { return reservoir_params_; }
 
@@ -72,7 +74,8 @@ class EsnTask {
   Evaluation evaluate(std::int64_t k, const Eigen::MatrixXd& readout);
 
  private:
-  double episode(std::uint64_t env_seed, rng::Stream& actions, const Eigen::MatrixXd& readout, std::int64_t& steps);
+  double episode(std::uint64_t env_seed, rng::Stream& actions, const Eigen::MatrixXd& readout,
+                 std::int64_t& steps);
 
   std::uint64_t seed_;
   bool crn_;
@@ -80,9 +83,9 @@ class EsnTask {
   int evaluation_episodes_;
   train::EsnSetup task_;  // built exactly as SPSA's episode runners build theirs
   Eigen::Index reservoir_params_;
-  policy::Esn esn_;       // the reservoir: its readout (θ_0's W_a) is computed but never used
-  Eigen::VectorXd x_;     // features [h; 1] (the 1 only with a bias)
-  Eigen::VectorXd y_;     // the head's input in evaluation
+  policy::Esn esn_;    // the reservoir: its readout (θ_0's W_a) is computed but never used
+  Eigen::VectorXd x_;  // features [h; 1] (the 1 only with a bias)
+  Eigen::VectorXd y_;  // the head's input in evaluation
   std::array<double, env::kMaxObservationDim> s_{};
 };
 
