@@ -75,13 +75,19 @@ sweep "bias/mountaincar_continuous_ac_beta0_heldout/off" 100-109 "$C/mountaincar
   echo
   $py $table --paper 72.6 --group "bias off=$runs/bias/mountaincar_continuous_ac_beta0_heldout/off"
 } >"$out/readout_bias.md"
-# The README's Results rows of the baselines, scored as Fig. 3a (with the authors' scoring too).
+# The README's Results rows of the baselines, scored as Fig. 3a (with the authors' scoring too),
+# and MountainCarContinuous actor-critic without the entropy bonus (seeds 0-9 and 100-109).
 for b in on off; do
-  mkdir -p "$out/fig3a_bias_$b"
+  mkdir -p "$out/fig3a_bias_$b" "$out/fig3a_mcc_ac_beta0_bias_$b"
   $py experiments/analysis/summary_table.py $(for cfg in acrobot_deterministic_q acrobot_deterministic_sarsa \
       mountaincar_deterministic_q mountaincar_deterministic_sarsa acrobot_stochastic_ac mountaincar_continuous_ac; do
       echo "$runs/bias/$cfg/$b"; done) --out "$out/fig3a_bias_$b" >/dev/null
+  $py experiments/analysis/summary_table.py "$runs/bias/mountaincar_continuous_ac_beta0/$b" \
+    --out "$out/fig3a_mcc_ac_beta0_bias_$b" >/dev/null
 done
+mkdir -p "$out/fig3a_mcc_ac_beta0_heldout_bias_off"
+$py experiments/analysis/summary_table.py "$runs/bias/mountaincar_continuous_ac_beta0_heldout/off" \
+  --out "$out/fig3a_mcc_ac_beta0_heldout_bias_off" >/dev/null
 
 echo "== 2. MountainCar Q/SARSA study, tuning seeds 100-102"
 # name|overrides (space-separated --set values)
