@@ -3,6 +3,7 @@
 // continuation as the uninterrupted run).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -218,30 +219,51 @@ TEST(ReadoutBias, FeaturesEndWithAConstantOne) {
 // constant action (which no bias-free readout of a zero-mean reservoir can), and a bias-free W
 // gives the policy SPSA's episode rollout gives on [W_s, W_h, W].
 TEST(ReadoutBias, EvaluationUsesTheBias) {
-  const config::Config c = make_config("q", "Acrobot-v1", "greedy", 200);
+  // Greedy (CartPole: pushing left and right always fall at different steps from this start).
+  const config::Config c = make_config("q", "CartPole-v1", "greedy", 200);
   EsnTask task(c);
-  for (int action = 0; action < 3; ++action) {
-    Eigen::MatrixXd readout = Eigen::MatrixXd::Zero(3, 41);
+  const train::WorkItem item{.iteration = 4, .direction = 0, .sign = train::Sign::kEvaluation, .episode = 0};
+  const std::uint64_t env_seed = rng::derive_seed(train::episode_key(c.run.seed, item, true, rng::Purpose::kEnvReset));
+  auto constant_episode = [&](const char* id, int max_steps, auto act) {
+    std::unique_ptr<env::Env> e = env::make(id, {.max_episode_steps = max_steps});
+    e->reset(env_seed);
+    EsnTask::Evaluation ev;
+    for (;;) {
+      const env::StepResult r = act(*e);
+      ev.mean_return += r.reward;
+      ++ev.steps;
+      if (r.done()) return ev;
+    }
+  };
+  std::vector<std::int64_t> steps;
+  for (int action = 0; action < 2; ++action) {
+    Eigen::MatrixXd readout = Eigen::MatrixXd::Zero(2, 41);
     readout(action, 40) = 1.0;
     const EsnTask::Evaluation ev = task.evaluate(4, readout);
-    // The same episode with the action held constant.
-    std::unique_ptr<env::Env> e = env::make("Acrobot-v1", {.max_episode_steps = 200});
-    const train::WorkItem item{
-        .iteration = 4, .direction = 0, .sign = train::Sign::kEvaluation, .episode = 0};
-    e->reset(rng::derive_seed(train::episode_key(c.run.seed, item, true, rng::Purpose::kEnvReset)));
-    double total = 0.0;
-    std::int64_t steps = 0;
-    for (;;) {
-      const env::StepResult r = e->step(action);
-      total += r.reward;
-      ++steps;
-      if (r.done()) break;
-    }
-    EXPECT_EQ(ev.mean_return, total) << "action " << action;
-    EXPECT_EQ(ev.steps, steps);
+    const EsnTask::Evaluation want =
+        constant_episode("CartPole-v1", 200, [&](env::Env& e) { return e.step(action); });
+    EXPECT_EQ(ev.mean_return, want.mean_return) << "action " << action;
+    EXPECT_EQ(ev.steps, want.steps);
+    steps.push_back(ev.steps);
   }
+  EXPECT_NE(steps[0], steps[1]);  // so the bias, not a default action, chose them
 
-  config::Config plain = c;
+  // Gaussian: a bias of +1 on the mean and −50 on σ's input (σ ≈ 2e-22) is the constant action +1.
+  const config::Config g = make_config("actor_critic", "MountainCarContinuous-v0", "gaussian", 300);
+  EsnTask gtask(g);
+  Eigen::MatrixXd readout = Eigen::MatrixXd::Zero(2, 41);
+  readout(0, 40) = 1.0;
+  readout(1, 40) = -50.0;
+  const std::array<double, 1> push{1.0};
+  const EsnTask::Evaluation want = constant_episode("MountainCarContinuous-v0", 300, [&](env::Env& e) {
+    return e.step(std::span<const double>(push));
+  });
+  EXPECT_EQ(gtask.evaluate(4, readout).mean_return, want.mean_return);
+  readout(0, 40) = 0.0;  // without the mean's bias the sampled actions cost differently
+  EXPECT_NE(gtask.evaluate(4, readout).mean_return, want.mean_return);
+
+  // Without the bias: the policy SPSA's rollout gives on [W_s, W_h, W] (Acrobot, greedy).
+  config::Config plain = make_config("q", "Acrobot-v1", "greedy", 200);
   plain.baseline.readout_bias = false;
   EsnTask no_bias(plain);
   train::EsnSetup setup = train::make_esn_setup(plain);
@@ -252,12 +274,12 @@ TEST(ReadoutBias, EvaluationUsesTheBias) {
       Eigen::Map<const Eigen::MatrixXd>(theta.data() + w_a.offset, w_a.rows, w_a.cols);
   policy::EsnPolicy policy(setup.esn, setup.head);
   for (std::int64_t k = 0; k < 3; ++k) {
-    const train::WorkItem item{
+    const train::WorkItem item_k{
         .iteration = k, .direction = 0, .sign = train::Sign::kEvaluation, .episode = 0};
-    rng::Stream actions(train::episode_key(plain.run.seed, item, true, rng::Purpose::kAction));
+    rng::Stream actions(train::episode_key(plain.run.seed, item_k, true, rng::Purpose::kAction));
     const policy::EpisodeResult r = policy::run_episode(
         *setup.env, *setup.filter, policy, {theta.data(), static_cast<std::size_t>(theta.size())},
-        rng::derive_seed(train::episode_key(plain.run.seed, item, true, rng::Purpose::kEnvReset)),
+        rng::derive_seed(train::episode_key(plain.run.seed, item_k, true, rng::Purpose::kEnvReset)),
         actions);
     const EsnTask::Evaluation ev = no_bias.evaluate(k, w);
     EXPECT_EQ(ev.mean_return, r.total_reward) << "k = " << k;
