@@ -54,6 +54,11 @@ for b in on off; do
 done
 sweep "bias/mountaincar_continuous_ac_beta0_heldout/off" 100-109 "$C/mountaincar_continuous_ac.toml" \
   --set baseline.entropy_bonus=0.0 --set baseline.readout_bias=false
+# MountainCar Q/SARSA as spsarl ran them before the norm limit: no bias, no limit (METHOD.md#readout-divergence).
+for m in q sarsa; do
+  sweep "no_limit/mountaincar_deterministic_$m" 0-9 "$C/mountaincar_deterministic_$m.toml" \
+    --set baseline.readout_bias=false --set baseline.max_readout_norm=1e300
+done
 {
   echo "# Readout bias on and off: every baseline config, seeds 0-9"
   echo
@@ -74,6 +79,11 @@ sweep "bias/mountaincar_continuous_ac_beta0_heldout/off" 100-109 "$C/mountaincar
   echo "## mountaincar_continuous_ac_beta0, held-out seeds 100-109, bias off (the README's earlier figure)"
   echo
   $py $table --paper 72.6 --group "bias off=$runs/bias/mountaincar_continuous_ac_beta0_heldout/off"
+  echo
+  echo "## MountainCar Q and SARSA without the bias and without the norm limit (max_readout_norm = 1e300)"
+  echo
+  $py $table --group "q=$runs/no_limit/mountaincar_deterministic_q" \
+    --group "sarsa=$runs/no_limit/mountaincar_deterministic_sarsa"
 } >"$out/readout_bias.md"
 # The README's Results rows of the baselines, scored as Fig. 3a (with the authors' scoring too),
 # and MountainCarContinuous actor-critic without the entropy bonus (seeds 0-9 and 100-109).
