@@ -4,6 +4,11 @@
 #   Tind  P = 2 independent serial runs side by side (the machine's throughput for 2 processes)
 #   Tmpi  `mpirun -np 2 spsarl train` of the same run
 #   Tup   `mpirun -np 2 true` (mpirun start-up and tear-down alone)
+#   Tyield `mpirun -np 2 --mca mpi_yield_when_idle 1 spsarl train`: a rank waiting in a
+#         collective yields its core instead of spinning, which matters when ranks share cores
+#         with other work
+# The four runs of a repetition follow each other, repetition after repetition, so a change of
+# the machine's load hits every measure alike.
 # and reports the MPI speed-up end to end (T1/Tmpi) and without start-up (T1/(Tmpi-Tup)), each
 # as a fraction of the independent-process speed-up 2*T1/Tind, plus the load imbalance of the
 # static split and a dynamic schedule's estimate from the MPI log. Writes OUT (JSON) and prints
@@ -29,7 +34,7 @@ spsarl=$build/spsarl
 args=(train --config experiments/configs/acrobot_deterministic.toml --set spsa.directions=16
       --set run.iterations=$iterations --quiet)
 ms() { echo $(( ($(date +%s%N) - $1) / 1000000 )); }
-t1=() tind=() tmpi=() tup=()
+t1=() tind=() tmpi=() tup=() tyield=()
 for rep in $(seq "$reps"); do
   rm -rf "$work"/*.h5*
   t0=$(date +%s%N); mpirun --oversubscribe -np 2 true; tup+=("$(ms $t0)")
@@ -39,16 +44,20 @@ for rep in $(seq "$reps"); do
   "$spsarl" "${args[@]}" --out "$work/ind1.h5" & b=$!
   wait $a $b; tind+=("$(ms $t0)")
   t0=$(date +%s%N); mpirun --oversubscribe -np 2 "$spsarl" "${args[@]}" --out "$work/mpi.h5"; tmpi+=("$(ms $t0)")
+  t0=$(date +%s%N)
+  mpirun --oversubscribe --mca mpi_yield_when_idle 1 -np 2 "$spsarl" "${args[@]}" --out "$work/yield.h5"
+  tyield+=("$(ms $t0)")
 done
-/usr/bin/python3 - "$out" "$work/mpi.h5" "${t1[*]}" "${tind[*]}" "${tmpi[*]}" "${tup[*]}" <<'PY'
+/usr/bin/python3 - "$out" "$work/mpi.h5" "${t1[*]}" "${tind[*]}" "${tmpi[*]}" "${tup[*]}" "${tyield[*]}" <<'PY'
 import json, statistics, sys, h5py
 out, log = sys.argv[1], sys.argv[2]
-t1, tind, tmpi, tup = ([float(x) / 1000 for x in a.split()] for a in sys.argv[3:7])
+t1, tind, tmpi, tup, tyield = ([float(x) / 1000 for x in a.split()] for a in sys.argv[3:8])
 m = statistics.median
 run = h5py.File(log, "r")["runs"]
 run = run[list(run)[0]]
 r = {"T1_s": m(t1), "Tind_s": m(tind), "Tmpi_s": m(tmpi), "Tup_s": m(tup),
-     "raw": {"T1": t1, "Tind": tind, "Tmpi": tmpi, "Tup": tup},
+     "Tyield_s": m(tyield),
+     "raw": {"T1": t1, "Tind": tind, "Tmpi": tmpi, "Tup": tup, "Tyield": tyield},
      "load_imbalance_static": float(run.attrs["load_imbalance_static"]),
      "load_imbalance_dynamic_estimate": float(run.attrs["load_imbalance_dynamic_estimate"]),
      "wire_root_bytes_per_iteration": float(run.attrs["wire_root_bytes_per_iteration"])}
@@ -57,6 +66,9 @@ r["speedup_mpi_end_to_end"] = r["T1_s"] / r["Tmpi_s"]
 r["speedup_mpi_without_startup"] = (r["T1_s"] - r["Tup_s"]) / (r["Tmpi_s"] - r["Tup_s"])
 r["fraction_end_to_end"] = r["speedup_mpi_end_to_end"] / r["speedup_independent"]
 r["fraction_without_startup"] = r["speedup_mpi_without_startup"] / r["speedup_independent"]
+r["fraction_yield_end_to_end"] = r["T1_s"] / r["Tyield_s"] / r["speedup_independent"]
+# Per repetition (the runs of one repetition saw the same load): MPI / independent throughput.
+r["fraction_per_rep"] = [b / (2 * c) for b, c in zip(tind, tmpi)]  # (T1/Tmpi) / (2 T1/Tind)
 json.dump(r, open(out, "w"), indent=1)
 print("| measure | median |\n|---|---:|")
 print(f"| T1, one serial run | {r['T1_s']:.2f} s |")
@@ -66,5 +78,7 @@ print(f"| Tup, mpirun -np 2 true | {r['Tup_s']:.2f} s |")
 print(f"| MPI speed-up without start-up | {r['speedup_mpi_without_startup']:.3f}x |")
 print(f"| MPI / independent, end to end | {100 * r['fraction_end_to_end']:.1f} % |")
 print(f"| MPI / independent, without start-up | {100 * r['fraction_without_startup']:.1f} % |")
+print(f"| Tyield, mpirun -np 2 --mca mpi_yield_when_idle 1 | {r['Tyield_s']:.2f} s ({100 * r['fraction_yield_end_to_end']:.1f} % of independent) |")
+print(f"| MPI / independent per repetition | {' / '.join(f'{100 * x:.1f}' for x in r['fraction_per_rep'])} % |")
 print(f"| load imbalance: static / dynamic estimate | {r['load_imbalance_static']:.3f}x / {r['load_imbalance_dynamic_estimate']:.3f}x |")
 PY

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -121,6 +122,12 @@ IterationTimes time_iterations(const spsarl::config::Config& cfg, Probe& runner,
           static_cast<double>(steps) / iterations};
 }
 
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) try {
@@ -136,9 +143,13 @@ int main(int argc, char** argv) try {
   const std::filesystem::path out_dir = argv[3];
   std::filesystem::create_directories(out_dir);
 
+  // Wall and CPU time: on a shared machine the wall time also counts the time slices other
+  // processes took; the CPU time does not.
   auto t0 = Clock::now();
+  const double cpu0 = cpu_seconds();
   Probe runner(cfg);
   const double init_s = since(t0);
+  const double init_cpu_s = cpu_seconds() - cpu0;
   Eigen::VectorXd theta = runner.task.theta_initial;
   const double step_s = esn_step_seconds(runner.policy, theta);
   const bool sparse_kernel = runner.policy.esn().sparse_enabled();
@@ -172,12 +183,12 @@ int main(int argc, char** argv) try {
   const double ckpt_load_s = since(t0);
 
   std::printf(
-      "{\"n\": %d, \"connectivity\": %.6g, \"dim\": %lld, \"sparse_kernel\": %s, \"init_s\": %.6g, "
+      "{\"n\": %d, \"connectivity\": %.6g, \"dim\": %lld, \"sparse_kernel\": %s, \"init_s\": %.6g, \"init_cpu_s\": %.6g, "
       "\"esn_step_s\": %.6g, \"rollout_s\": %.6g, \"delta_s\": %.6g, \"update_s\": %.6g, \"log_s\": %.6g, "
       "\"hash_s\": %.6g, \"steps_per_iteration\": %.6g, \"checkpoint_bytes\": %.0f, \"checkpoint_s\": %.6g, "
       "\"checkpoint_load_s\": %.6g, \"peak_rss_bytes\": %.0f, \"estimate_bytes\": %.0f}\n",
       cfg.policy.reservoir_size, cfg.policy.reservoir_connectivity, static_cast<long long>(theta.size()),
-      sparse_kernel ? "true" : "false", init_s, step_s, it.rollout, it.delta, it.update, it.log, it.hash, it.steps,
+      sparse_kernel ? "true" : "false", init_s, init_cpu_s, step_s, it.rollout, it.delta, it.update, it.log, it.hash, it.steps,
       ckpt_bytes, ckpt_s, ckpt_load_s,
       peak_rss_bytes(), static_cast<double>(train::estimate_memory(cfg).total()));
   std::filesystem::remove_all(out_dir);

@@ -7,6 +7,7 @@ import sys
 
 COLUMNS = [  # (key, header, scale, unit format)
     ("init_s", "init", 1e3, "{:.1f} ms"),
+    ("init_cpu_s", "init CPU", 1e3, "{:.1f} ms"),
     ("esn_step_s", "ESN step", 1e6, "{:.2f} µs"),
     ("rollout_s", "rollouts / it", 1e3, "{:.1f} ms"),
     ("delta_s", "δ + θ± / it", 1e3, "{:.2f} ms"),
@@ -17,6 +18,7 @@ COLUMNS = [  # (key, header, scale, unit format)
     ("estimate_bytes", "estimate", 2**-20, "{:.0f} MiB"),
     ("checkpoint_bytes", "checkpoint", 2**-20, "{:.1f} MiB"),
     ("checkpoint_s", "ckpt write", 1e3, "{:.0f} ms"),
+    ("checkpoint_load_s", "ckpt read", 1e3, "{:.0f} ms"),
     ("wire_root_bytes_per_iteration", "wire B / it", 1, "{:.0f}"),
 ]
 

@@ -41,19 +41,29 @@ rng::Stream init_stream(std::uint64_t run_seed, std::uint64_t block) {
 // Fills a sparse (rows × cols) matrix: per row `nnz` columns chosen by a partial Fisher-Yates
 // shuffle, entries U[-0.5, 0.5). Column choice and value draws alternate row by row, so the
 // result depends only on the stream.
-void fill_sparse(Eigen::MatrixXd& m, int nnz, rng::Stream& stream) {
+//
+// Rows are drawn in order but m is column-major: a row's entries lie a column apart (40 kB at
+// n = 5000), and writing them one at a time cost a cache and TLB miss each, 20 of the 46 s of
+// a 70 %-dense n = 5000 initialisation. A block of rows is drawn into a row-major buffer and
+// copied column by column instead; the values are the same.
+void fill_sparse(Eigen::Ref<Eigen::MatrixXd> m, int nnz, rng::Stream& stream) {
+  constexpr Eigen::Index kRowBlock = 64;
   const auto cols = static_cast<std::uint64_t>(m.cols());
   std::vector<Eigen::Index> idx(static_cast<std::size_t>(cols));
-  m.setZero();
-  for (Eigen::Index r = 0; r < m.rows(); ++r) {
-    std::iota(idx.begin(), idx.end(), Eigen::Index{0});
-    for (std::uint64_t t = 0; t < static_cast<std::uint64_t>(nnz); ++t) {
-      const std::uint64_t pick = t + stream.below(cols - t);
-      std::swap(idx[t], idx[pick]);
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> block(std::min(kRowBlock, m.rows()),
+                                                                                m.cols());
+  for (Eigen::Index r0 = 0; r0 < m.rows(); r0 += kRowBlock) {
+    const Eigen::Index rows = std::min(kRowBlock, m.rows() - r0);
+    block.setZero();
+    for (Eigen::Index r = 0; r < rows; ++r) {
+      std::iota(idx.begin(), idx.end(), Eigen::Index{0});
+      for (std::uint64_t t = 0; t < static_cast<std::uint64_t>(nnz); ++t) {
+        const std::uint64_t pick = t + stream.below(cols - t);
+        std::swap(idx[t], idx[pick]);
+      }
+      for (std::size_t t = 0; t < static_cast<std::size_t>(nnz); ++t) block(r, idx[t]) = stream.uniform(-0.5, 0.5);
     }
-    for (std::size_t t = 0; t < static_cast<std::size_t>(nnz); ++t) {
-      m(r, idx[t]) = stream.uniform(-0.5, 0.5);
-    }
+    m.middleRows(r0, rows) = block.topRows(rows);
   }
 }
 
@@ -126,20 +136,68 @@ void recurrent_pre_sparse(const std::int32_t* __restrict col_start, const std::i
   }
 }
 
+// y = A x for the Arnoldi iteration on a large dense W_h (column-major, leading dimension
+// `lda`). Each y[i] is one chain of multiplies and adds in column order, so, as for the step
+// kernels, the AVX2 and baseline clones give the same bits. 2.6 times faster than Eigen's
+// product here (n = 5000, which Eigen runs two doubles at a time), and the products are
+// nearly all of a dense initialisation's time.
+SPSARL_KERNEL_CLONES
+void dense_product(const double* __restrict a, std::size_t n, std::size_t lda, const double* __restrict x,
+                   double* __restrict y) {
+  for (std::size_t i = 0; i < n; ++i) y[i] = 0.0;
+  std::size_t j = 0;
+  for (; j + 4 <= n; j += 4) {
+    const double* __restrict c0 = a + j * lda;
+    const double* __restrict c1 = c0 + lda;
+    const double* __restrict c2 = c1 + lda;
+    const double* __restrict c3 = c2 + lda;
+    const double x0 = x[j], x1 = x[j + 1], x2 = x[j + 2], x3 = x[j + 3];
+    for (std::size_t i = 0; i < n; ++i) y[i] = y[i] + c0[i] * x0 + c1[i] * x1 + c2[i] * x2 + c3[i] * x3;
+  }
+  for (; j < n; ++j) {
+    const double* __restrict c = a + j * lda;
+    const double xj = x[j];
+    for (std::size_t i = 0; i < n; ++i) y[i] = y[i] + c[i] * xj;
+  }
+}
+
+// Spectra's matrix operation for dense_product.
+class DenseColumnProduct {
+ public:
+  using Scalar = double;
+  explicit DenseColumnProduct(Eigen::Ref<const Eigen::MatrixXd> m) : m_(m) {}
+  [[nodiscard]] Eigen::Index rows() const { return m_.rows(); }
+  [[nodiscard]] Eigen::Index cols() const { return m_.cols(); }
+  void perform_op(const double* x, double* y) const {
+    dense_product(m_.data(), static_cast<std::size_t>(m_.rows()), static_cast<std::size_t>(m_.outerStride()), x, y);
+  }
+
+ private:
+  Eigen::Ref<const Eigen::MatrixXd> m_;
+};
+
 // Arnoldi on `op` for the few eigenvalues of largest magnitude. Several are requested because
 // a random reservoir's spectrum fills a disc: the outermost eigenvalues are close in modulus,
 // and asking for one alone converges slowly to whichever of them Arnoldi meets first.
+//
+// Measured on random reservoirs (n = 1000 and 3000, densities 0.002 to 0.7, against the full
+// decomposition; n = 5000 dense) : one eigenvalue alone converged to the wrong one of two
+// close moduli (-1%); 4 or more matched to 1e-9 or better. kNcv = 120 took the fewest
+// products at n = 5000 on one seed (929, against 1460 for 8 in 80 and 911 for 20 in 200), but
+// on another 1157 against 597 in a 300-vector subspace. At n = 1000 and 2000 the larger
+// subspace did not pay (301 against 237 products, 495 against 467: a restart costs n ncv^2).
+// Dense reservoirs from kLargeSubspaceMinSize units, where each product reads 72 MB or more,
+// therefore use 300; smaller and sparse ones keep 120.
+constexpr int kNcv = 120;
+constexpr int kLargeDenseNcv = 300;
+constexpr Eigen::Index kLargeSubspaceMinSize = 3000;
+
 template <class Op>
-double largest_magnitude(Op& op, Eigen::Index n) {
-  // Measured on random reservoirs (n = 1000 and 3000, densities 0.002 to 0.7, against the full
-  // decomposition; n = 5000 dense) : one eigenvalue alone converged to the wrong one of two
-  // close moduli (-1%); 4 or more matched to 1e-9 or better. 4 in a 120-vector subspace took
-  // the fewest products at n = 5000 (929, against 1460 for 8 in 80 and 911 for 20 in 200).
+double largest_magnitude(Op& op, Eigen::Index n, int ncv_wanted = kNcv) {
   constexpr int kNev = 4;        // eigenvalues requested
-  constexpr int kNcv = 120;      // Krylov subspace dimension
   constexpr int kMaxRestarts = 1000;
   const int nev = static_cast<int>(std::min<Eigen::Index>(kNev, n - 2));
-  const int ncv = static_cast<int>(std::min<Eigen::Index>(std::max(kNcv, 2 * nev + 1), n));
+  const int ncv = static_cast<int>(std::min<Eigen::Index>(std::max(ncv_wanted, 2 * nev + 1), n));
   Spectra::GenEigsSolver<Op> eigs(op, nev, ncv);
   eigs.init();  // Spectra's fixed-seed starting vector: every rank starts from the same bits
   eigs.compute(Spectra::SortRule::LargestMagn, kMaxRestarts, kIterativeEigenTolerance);
@@ -233,13 +291,13 @@ int nonzeros_per_row(double connectivity, int row_length) {
   return std::clamp(static_cast<int>(k), 1, row_length);
 }
 
-double spectral_radius(const Eigen::MatrixXd& m) {
+double spectral_radius(Eigen::Ref<const Eigen::MatrixXd> m) {
   if (m.rows() != m.cols() || m.rows() == 0)
     throw std::invalid_argument("spectral_radius: matrix must be square and non-empty");
   return m.rows() <= kDenseEigenMaxSize ? spectral_radius_dense(m) : spectral_radius_iterative(m);
 }
 
-double spectral_radius_iterative(const Eigen::MatrixXd& m) {
+double spectral_radius_iterative(Eigen::Ref<const Eigen::MatrixXd> m) {
   if (m.rows() != m.cols() || m.rows() < 3)
     throw std::invalid_argument("spectral_radius_iterative: matrix must be square with n >= 3");
   const Eigen::Index nnz = (m.array() != 0.0).count();
@@ -249,11 +307,17 @@ double spectral_radius_iterative(const Eigen::MatrixXd& m) {
     Spectra::SparseGenMatProd<double> op(sparse);
     return largest_magnitude(op, m.rows());
   }
+  // Below kOwnDenseProductMinSize Eigen's product is kept: its summation order differs from
+  // dense_product's, and every config below that size keeps the bits it had.
+  if (m.rows() >= kOwnDenseProductMinSize) {
+    DenseColumnProduct op(m);
+    return largest_magnitude(op, m.rows(), m.rows() >= kLargeSubspaceMinSize ? kLargeDenseNcv : kNcv);
+  }
   Spectra::DenseGenMatProd<double> op(m);
   return largest_magnitude(op, m.rows());
 }
 
-double spectral_radius_dense(const Eigen::MatrixXd& m) {
+double spectral_radius_dense(Eigen::Ref<const Eigen::MatrixXd> m) {
   if (m.rows() != m.cols() || m.rows() == 0)
     throw std::invalid_argument("spectral_radius: matrix must be square and non-empty");
   Eigen::EigenSolver<Eigen::MatrixXd> solver(m, /*computeEigenvectors=*/false);
@@ -281,7 +345,7 @@ void rescale(Eigen::Ref<Eigen::MatrixXd> m, double target, double rho) {
 // Filling W_h is O(n^2) but the eigensolver dominates at large n, so its result is remembered
 // per (reservoir size, connectivity, seed). The solver is deterministic, so a remembered value
 // is bit for bit the value a recomputation would give.
-double remembered_radius(const Eigen::MatrixXd& w_h, const EsnConfig& c, std::uint64_t seed) {
+double remembered_radius(Eigen::Ref<const Eigen::MatrixXd> w_h, const EsnConfig& c, std::uint64_t seed) {
   if (w_h.rows() <= kDenseEigenMaxSize) return spectral_radius(w_h);
   using MemoKey = std::tuple<int, double, std::uint64_t>;
   static std::mutex mutex;
@@ -310,12 +374,14 @@ Eigen::VectorXd initial_theta(const EsnConfig& c, std::uint64_t run_seed) {
   const optim::BlockLayout layout = esn_layout(c);  // validates c
   const Eigen::Index n_in = c.n_inputs, n_h = c.reservoir_size, n_out = c.n_outputs;
   Eigen::VectorXd theta(optim::layout_size(layout));
-
-  Eigen::MatrixXd w_s(n_h, n_in);
+  // The blocks are filled in place, column-major as the layout promises: no second copy of
+  // W_h (200 MB at n = 5000).
+  using Block = Eigen::Map<Eigen::MatrixXd>;
+  Block w_s(theta.data() + layout[0].offset, n_h, n_in);
   rng::Stream s_stream = init_stream(run_seed, kBlockWs);
   fill_sparse(w_s, nonzeros_per_row(c.input_connectivity, c.n_inputs), s_stream);
 
-  Eigen::MatrixXd w_h(n_h, n_h);
+  Block w_h(theta.data() + layout[1].offset, n_h, n_h);
   rng::Stream h_stream = init_stream(run_seed, kBlockWh);
   fill_sparse(w_h, nonzeros_per_row(c.reservoir_connectivity, c.reservoir_size), h_stream);
   if (c.spectral_radius == 0.0) {
@@ -324,15 +390,10 @@ Eigen::VectorXd initial_theta(const EsnConfig& c, std::uint64_t run_seed) {
     rescale(w_h, c.spectral_radius, remembered_radius(w_h, c, run_seed));
   }
 
-  Eigen::MatrixXd w_a(n_out, n_h);
+  Block w_a(theta.data() + layout[2].offset, n_out, n_h);
   rng::Stream a_stream = init_stream(run_seed, kBlockWa);
   for (Eigen::Index j = 0; j < n_h; ++j)
     for (Eigen::Index i = 0; i < n_out; ++i) w_a(i, j) = a_stream.uniform(-0.5, 0.5) * c.output_scaling;
-
-  // Column-major, as the layout promises (Eigen's default storage order).
-  theta.segment(layout[0].offset, layout[0].size()) = w_s.reshaped();
-  theta.segment(layout[1].offset, layout[1].size()) = w_h.reshaped();
-  theta.segment(layout[2].offset, layout[2].size()) = w_a.reshaped();
   return theta;
 }
 

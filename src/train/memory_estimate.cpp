@@ -15,11 +15,11 @@
 namespace spsarl::train {
 namespace {
 
-// A Boost text archive writes a uint64 bit pattern as up to 20 digits and a space; the payload
-// string is copied once into the file's header+payload buffer.
-constexpr std::size_t kCheckpointBytesPerEntry = 2 * 21 + 8;
+// A checkpoint holds a copy of θ (Algorithm::state()); the file is streamed from it (format 2
+// of include/spsarl/io/checkpoint.hpp), with no further copy.
+constexpr std::size_t kCheckpointBytesPerEntry = sizeof(double);
 constexpr std::size_t kRunners = 2;  // the trainer's and the evaluator's
-constexpr std::size_t kKrylovVectors = 120;  // Spectra's subspace (policy/esn.cpp)
+constexpr std::size_t kKrylovVectors = 300;  // Spectra's largest subspace (policy/esn.cpp)
 // Code, libraries (HDF5, MPI, Boost) and small buffers: peak RSS of a 40-unit run is ~18 MB
 // serial (scale.sh), more under MPI.
 constexpr std::size_t kProcessBaseline = 48u << 20;
@@ -44,10 +44,10 @@ MemoryEstimate estimate_memory(const config::Config& c) {
   m.theta_vectors = sizeof(double) * d * (1 + 2 * kRunners);
   m.esn = kRunners * policy::esn_memory_bytes(esn);
   m.spsa = kRunners * d;
-  // initial_theta holds the double W_h and θ; the iterative eigensolver adds its Krylov basis
+  // initial_theta fills W_h inside θ (plus a 64-row block); the iterative eigensolver adds its Krylov basis
   // and, for a sparse W_h, a compressed copy (12 bytes a non-zero).
   const std::size_t nnz = n * static_cast<std::size_t>(policy::nonzeros_per_row(esn.reservoir_connectivity, esn.reservoir_size));
-  m.init_transient = sizeof(double) * (n * n + d + kKrylovVectors * n) + (3 * nnz < 2 * n * n ? 12 * nnz : 0);
+  m.init_transient = sizeof(double) * (d + (64 + kKrylovVectors) * n) + (3 * nnz < 2 * n * n ? 12 * nnz : 0);
   m.checkpoint = kCheckpointBytesPerEntry * d;
   m.baseline = kProcessBaseline;
   return m;

@@ -2,16 +2,20 @@
 // CheckpointError for every way a file can be bad.
 #include "spsarl/io/checkpoint.hpp"
 
+#include "spsarl/core/hash.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <bit>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <limits>
 #include <random>
+#include <span>
 
 namespace spsarl::io {
 namespace {
@@ -73,6 +77,16 @@ class CheckpointTest : public ::testing::Test {
 
   fs::path dir_;
 };
+
+// The format-2 header (fixed-width numbers, as save_checkpoint writes it).
+std::string fmt_header(std::uint64_t payload_bytes, std::uint64_t checksum, std::uint64_t archive_bytes) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "spsarl-checkpoint\nformat_version 2\npayload_bytes %020ju\npayload_fnv1a64 %016jx\narchive_bytes %020ju\n\n",
+                static_cast<std::uintmax_t>(payload_bytes), static_cast<std::uintmax_t>(checksum),
+                static_cast<std::uintmax_t>(archive_bytes));
+  return buf;
+}
 
 void expect_bit_equal(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   ASSERT_EQ(a.size(), b.size());
@@ -246,6 +260,83 @@ TEST_F(CheckpointTest, NewerFormatVersionIsRefused) {
   write(dir_ / "c.ckpt", full);
   expect_error(dir_ / "c.ckpt",
                "written by a newer spsarl: format 99 > " + std::to_string(kCheckpointFormatVersion));
+}
+
+// Format 2: the payload is the archive, then each state vector's doubles in name order, raw.
+TEST_F(CheckpointTest, Format2StoresTheValuesRawAfterTheArchive) {
+  Checkpoint c = sample();
+  c.state["theta"] = Eigen::VectorXd::Random(1000);
+  save_checkpoint(dir_ / "c.ckpt", c);
+  const std::string full = read(dir_ / "c.ckpt");
+  EXPECT_THAT(full, HasSubstr("\nformat_version 2\n"));
+  const std::size_t payload = full.find("\n\n") + 2;
+  const std::size_t at = full.find("archive_bytes ");
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t archive = std::stoull(full.substr(at + 14, 20));
+  // "empty" sorts before "theta": no bytes, then theta's 8000.
+  ASSERT_EQ(full.size(), payload + archive + 8 * 1000);
+  EXPECT_EQ(std::memcmp(full.data() + payload + archive, c.state["theta"].data(), 8 * 1000), 0);
+  expect_bit_equal(load_checkpoint(dir_ / "c.ckpt").state.at("theta"), c.state["theta"]);
+}
+
+// Rewrites a format-2 file's header for `payload` (keeping its archive length): a file whose
+// checksum is right but whose contents are not, as a hand edit could make.
+std::string restamped(const std::string& full, const std::string& payload) {
+  const std::size_t at = full.find("archive_bytes ");
+  const std::uint64_t archive = std::stoull(full.substr(at + 14, 20));
+  return fmt_header(payload.size(), fnv1a64(payload), archive) + payload;
+}
+
+TEST_F(CheckpointTest, Format2ValueBytesMustMatchTheVectorLengths) {
+  save_checkpoint(dir_ / "c.ckpt", sample());
+  const std::string full = read(dir_ / "c.ckpt");
+  const std::string payload = full.substr(full.find("\n\n") + 2);
+  write(dir_ / "long.ckpt", restamped(full, payload + std::string(8, '\0')));
+  expect_error(dir_ / "long.ckpt", "the vectors hold 72 bytes of values, the payload 80");
+  write(dir_ / "short.ckpt", restamped(full, payload.substr(0, payload.size() - 8)));
+  expect_error(dir_ / "short.ckpt", "vector length 9 exceeds the 8 values the payload holds");
+}
+
+TEST_F(CheckpointTest, Format2ArchiveLongerThanThePayloadIsRefused) {
+  save_checkpoint(dir_ / "c.ckpt", sample());
+  std::string full = read(dir_ / "c.ckpt");
+  const std::size_t at = full.find("archive_bytes ") + 14;
+  full.replace(at, 20, "99999999999999999999");
+  write(dir_ / "c.ckpt", full);
+  expect_error(dir_ / "c.ckpt", "bad archive_bytes line");
+}
+
+// Checkpoints written before format 2 must still resume.
+TEST_F(CheckpointTest, Format1FileStillLoads) {
+  const fs::path v1 = fs::path(SPSARL_TEST_DATA_DIR) / "checkpoint-format1.ckpt";
+  const Checkpoint c = load_checkpoint(v1);
+  EXPECT_EQ(c.format_version, 1u);
+  EXPECT_EQ(c.name, "app_small-all-seed5");
+  EXPECT_EQ(c.next_iteration, 3);
+  const Eigen::VectorXd& theta = c.state.at("theta");
+  EXPECT_EQ(theta.size(), 3 * 2 + 3 * 3 + 3 * 3);  // 3 units, 2 inputs, 3 actions
+  // The hash the run stored of θ: the values decoded are the bits it had.
+  EXPECT_EQ(Fnv1a64{}.add(std::as_bytes(std::span<const double>(theta.data(), static_cast<std::size_t>(theta.size()))))
+                .value(),
+            c.theta_hash);
+  // Saved again, it becomes format 2 with the same contents.
+  save_checkpoint(dir_ / "v2.ckpt", c);
+  const Checkpoint again = load_checkpoint(dir_ / "v2.ckpt");
+  EXPECT_EQ(again.format_version, kCheckpointFormatVersion);
+  EXPECT_EQ(again.config_toml, c.config_toml);
+  EXPECT_EQ(again.saved_unix_time, c.saved_unix_time);
+  ASSERT_EQ(again.state.size(), c.state.size());
+  for (const auto& [name, v] : c.state) expect_bit_equal(again.state.at(name), v);
+}
+
+TEST_F(CheckpointTest, Format1CorruptionIsStillDetected) {
+  const std::string v1 = read(fs::path(SPSARL_TEST_DATA_DIR) / "checkpoint-format1.ckpt");
+  std::string bad = v1;
+  bad[bad.size() - 30] = static_cast<char>(bad[bad.size() - 30] ^ 0x01);
+  write(dir_ / "bad.ckpt", bad);
+  expect_error(dir_ / "bad.ckpt", "corrupted checkpoint: payload checksum");
+  write(dir_ / "short.ckpt", v1.substr(0, v1.size() - 5));
+  expect_error(dir_ / "short.ckpt", "truncated checkpoint: payload has");
 }
 
 TEST_F(CheckpointTest, WriteTimeAndSizeOf40UnitEsn) {

@@ -1,6 +1,7 @@
 // Prints a 64-bit digest of 20000 ESN steps (state and output bits) for a fixed θ and input
 // sequence. Built twice by tests/policy/tests.cmake, with and without the AVX2 kernel clones,
-// so CTest can check that the ISA the loader picks never changes a bit (dense and sparse kernels).
+// so CTest can check that the ISA the loader picks never changes a bit (dense and sparse kernels,
+// and the Arnoldi product of a large dense W_h, through θ_0 of a 1000-unit reservoir).
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -37,6 +38,11 @@ int main() {
       for (double h : esn.state()) mix(h);
     }
   }
+  // policy::kOwnDenseProductMinSize units, 70 % dense: the spectral radius comes from the
+  // cloned dense_product; all of θ_0 depends on it through the rescaled W_h.
+  const policy::EsnConfig large{.n_inputs = 4, .n_outputs = 3, .reservoir_size = static_cast<int>(policy::kOwnDenseProductMinSize),
+                                .input_connectivity = 0.7, .reservoir_connectivity = 0.7, .spectral_radius = 1.0};
+  for (const double v : policy::initial_theta(large, 42)) mix(v);
   std::printf("%016llx\n", static_cast<unsigned long long>(digest));
   return 0;
 }

@@ -1,6 +1,8 @@
 // Tests of the ESN: layout, keyed initialisation (sparsity, spectral radius, scaling,
 // determinism), the echo state property, and the float kernel against the double reference.
 #include "spsarl/policy/esn.hpp"
+
+#include "spsarl/core/hash.hpp"
 #include "spsarl/policy/esn_reference.hpp"
 #include "spsarl/rng/keyed.hpp"
 
@@ -11,6 +13,7 @@
 #include <cstdio>
 #include <cstring>
 #include <tuple>
+#include <span>
 #include <stdexcept>
 #include <vector>
 
@@ -288,6 +291,42 @@ TEST(SpectralRadius, DenseUpToTheThresholdIterativeAbove) {
   const Eigen::VectorXd theta = initial_theta(big, 3);
   const Eigen::Map<const Eigen::MatrixXd> w_h(theta.data() + l[1].offset, 400, 400);
   EXPECT_NEAR(spectral_radius_dense(w_h), 0.9, 1e-8);
+}
+
+// θ_0 of configs below kOwnDenseProductMinSize units (and of sparse ones) keeps the bits it had
+// before the large-reservoir initialisation was reworked (row blocks, the own dense product,
+// the 300-vector subspace): FNV-1a of θ_0 recorded with the earlier code. A change here changes
+// every such run's results.
+TEST(InitialTheta, BitsOfSmallAndSparseReservoirsAreUnchanged) {
+  struct Case {
+    int n;
+    double connectivity;
+    std::uint64_t fnv;
+  };
+  for (const Case c : {Case{40, 0.7, 0x8de0ae07e6c3c734}, Case{250, 0.7, 0x75d17cc310eda030},
+                       Case{300, 0.7, 0xb993c02a7526447e}, Case{300, 0.05, 0xf4c1cbe33dc00fd7},
+                       Case{400, 0.3, 0x9dda4af9d2067a95}, Case{1000, 0.01, 0xf90dffe2e8ddbce4}}) {
+    const EsnConfig cfg{.n_inputs = 4, .n_outputs = 3, .reservoir_size = c.n, .input_connectivity = 0.5,
+                        .reservoir_connectivity = c.connectivity, .spectral_radius = 0.9};
+    const Eigen::VectorXd theta = initial_theta(cfg, 7);
+    const std::uint64_t fnv =
+        Fnv1a64{}.add(std::as_bytes(std::span<const double>(theta.data(), static_cast<std::size_t>(theta.size())))).value();
+    EXPECT_EQ(fnv, c.fnv) << "n " << c.n << " connectivity " << c.connectivity;
+  }
+}
+
+// The large dense path (own product, 300-vector subspace) against the full decomposition.
+TEST(SpectralRadius, LargeDensePathMatchesTheFullDecomposition) {
+  const Eigen::Index n = kOwnDenseProductMinSize + 3;  // also a column count that is not a multiple of 4
+  const Eigen::MatrixXd m = random_reservoir(n, 0.7, 11);
+  const double full = spectral_radius_dense(m);
+  EXPECT_NEAR(spectral_radius_iterative(m), full, 1e-8 * full);
+  // A block of a larger matrix (leading dimension > rows) gives the same value as a copy.
+  Eigen::MatrixXd big = Eigen::MatrixXd::Zero(n + 5, n);
+  big.topRows(n) = m;
+  const double in_block = spectral_radius_iterative(big.topRows(n));
+  const double copied = spectral_radius_iterative(m);
+  EXPECT_EQ(std::memcmp(&in_block, &copied, sizeof in_block), 0);
 }
 
 // Runs `steps` ESN steps of θ from the same inputs; returns outputs and states, concatenated.

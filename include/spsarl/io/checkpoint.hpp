@@ -3,23 +3,33 @@
 // Boost.Serialization stays behind src/io/checkpoint/: nothing in this header needs Boost.
 //
 // clang-format off
-// ## Checkpoint file format, version 1
+// ## Checkpoint file format, version 2
 //
-// A checkpoint is a text file: a header of `key value` lines, one empty line, then the payload.
+// A header of `key value` lines, one empty line, then the payload.
 //
-//     spsarl-checkpoint                 <- magic line, exactly this
-//     format_version 1
-//     payload_bytes 12345               <- byte length of the payload after the empty line
-//     payload_fnv1a64 0123456789abcdef  <- FNV-1a 64 of those payload bytes (hex)
-//                                       <- empty line
-//     22 serialization::archive 19 ...  <- payload: a boost::archive::text_oarchive
+//     spsarl-checkpoint                                <- magic line, exactly this
+//     format_version 2
+//     payload_bytes 00000000000000012345               <- byte length of the payload (20 digits)
+//     payload_fnv1a64 0123456789abcdef                 <- FNV-1a 64 of the payload bytes (hex)
+//     archive_bytes 00000000000000002345               <- how many of them are the archive (20 digits)
+//                                                      <- empty line
+//     22 serialization::archive 19 ...                 <- the archive: a boost::archive::text_oarchive
+//     <raw doubles>                                    <- the state vectors' values
 //
-// The payload is a Boost text archive (portable across platforms; it records the Boost archive
-// version) of the Checkpoint fields in declaration order. Doubles are stored as the 64-bit
-// integer of their IEEE-754 bit pattern, so every value (-0.0, denormals, inf, NaN payloads)
-// round-trips bit for bit, independent of the stream's float formatting. The header's length
-// and checksum detect truncation and corruption that would still parse; the format version is
-// checked before the payload is touched, so a file of a newer spsarl is refused by name.
+// The archive (portable; it records the Boost archive version) holds the Checkpoint fields in
+// declaration order, each state vector as its name and length only. The values follow it: each
+// state vector in name order, as IEEE-754 little-endian doubles, so every value (-0.0,
+// denormals, inf, NaN payloads) round-trips bit for bit. They are streamed from and into the
+// vectors in chunks: a checkpoint of d parameters is 8d bytes plus the archive and needs no
+// second copy of θ in memory (format 1 wrote up to 21 digits per value into an in-memory text,
+// 357 MiB and 18 s at d = 25M). The numbers in the header have fixed widths because the header
+// is written twice, before the payload and, with its length and checksum, over it afterwards.
+// The header's length and checksum detect truncation and corruption that would still parse; the
+// format version is checked before the payload is touched, so a file of a newer spsarl is
+// refused by name.
+//
+// Format 1 (read, no longer written) had no archive_bytes line and variable-width numbers; its
+// payload was one text archive with each value's bit pattern as a decimal integer inside it.
 //
 // ## Atomic replace
 //
@@ -46,7 +56,7 @@
 namespace spsarl::io {
 
 /// The format version this spsarl writes; load_checkpoint refuses newer ones.
-inline constexpr std::uint32_t kCheckpointFormatVersion = 1;
+inline constexpr std::uint32_t kCheckpointFormatVersion = 2;
 
 /// Everything needed to resume a run bit-identically, plus what identifies the run (the
 /// RunIdentity its log holds too; here spsarl_version is the version that wrote the file).

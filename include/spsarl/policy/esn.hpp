@@ -78,16 +78,20 @@ inline constexpr Eigen::Index kDenseEigenMaxSize = 200;
 /// Largest |eigenvalue| of a square matrix: spectral_radius_dense up to kDenseEigenMaxSize,
 /// spectral_radius_iterative above. Deterministic: the same binary and matrix give the same
 /// bits on every rank. Throws std::runtime_error if the eigenvalue iteration does not converge.
-[[nodiscard]] double spectral_radius(const Eigen::MatrixXd& m);
+[[nodiscard]] double spectral_radius(Eigen::Ref<const Eigen::MatrixXd> m);
 /// Eigen::EigenSolver on the dense matrix (all n eigenvalues).
-[[nodiscard]] double spectral_radius_dense(const Eigen::MatrixXd& m);
+[[nodiscard]] double spectral_radius_dense(Eigen::Ref<const Eigen::MatrixXd> m);
 /// Implicitly restarted Arnoldi (Spectra::GenEigsSolver, a fixed starting vector) for the few
 /// largest-magnitude eigenvalues, on the sparse or the dense matrix, whichever stores fewer
 /// bytes. Spectra's residual tolerance is kIterativeEigenTolerance; the modulus it returns
 /// matched the full decomposition to 1e-9 relative or better in every measured case (tests
 /// require 1e-8). O(nnz) per product, a few hundred products.
-[[nodiscard]] double spectral_radius_iterative(const Eigen::MatrixXd& m);
+[[nodiscard]] double spectral_radius_iterative(Eigen::Ref<const Eigen::MatrixXd> m);
 inline constexpr double kIterativeEigenTolerance = 1e-6;
+/// From this size a dense W_h's Arnoldi products use spsarl's own fixed-order kernel (AVX2 and
+/// baseline clones agree bit for bit) instead of Eigen's; smaller sizes keep Eigen's product,
+/// so their radius, hence their runs, keep the bits they had before the kernel existed.
+inline constexpr Eigen::Index kOwnDenseProductMinSize = 1000;
 
 /// Rescales `m` in place so that its spectral radius equals `target` (>= 0). Throws
 /// std::runtime_error if `m` is zero or numerically nilpotent (no rescaling can reach `target`).

@@ -1,6 +1,7 @@
-// Checkpoint save/load: the header (magic, format version, length, FNV-1a), the Boost text
-// archive payload, and the atomic write-fsync-rename sequence. Format documented in
-// include/spsarl/io/checkpoint.hpp.
+// Checkpoint save/load: the header (magic, format version, lengths, FNV-1a), the payload (a
+// Boost text archive of the fields, then the state vectors' raw values, streamed in chunks
+// straight from and into the vectors), and the atomic write-fsync-rename sequence. Format
+// documented in include/spsarl/io/checkpoint.hpp.
 #include "spsarl/io/checkpoint.hpp"
 
 #include <fcntl.h>
@@ -8,18 +9,15 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
-#include <boost/archive/archive_exception.hpp>
-#include <boost/archive/text_iarchive.hpp>
-#include <boost/archive/text_oarchive.hpp>
 #include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 #include <string_view>
 
+#include "payload.hpp"
 #include "spsarl/core/hash.hpp"
 
 namespace spsarl::io {
@@ -31,149 +29,92 @@ namespace {
 
 constexpr std::string_view kMagic = "spsarl-checkpoint";
 
-// Upper bound on any element count or string length read from a payload: the bytes left in
-// it. A length that a checksum-valid but hand-edited file could hold must never drive a huge
-// allocation.
-struct Reader {
-  boost::archive::text_iarchive& ar;
-  std::istream& is;  // the archive's stream
-  std::size_t size;  // of the payload
+// Format 2 writes the values as the host's doubles; every platform spsarl builds on is
+// little-endian, and the format says so.
+static_assert(std::endian::native == std::endian::little, "checkpoint format 2 stores little-endian doubles");
 
-  std::uint64_t left() {
-    const auto at = static_cast<std::streamoff>(is.tellg());
-    return at < 0 || static_cast<std::uint64_t>(at) > size ? 0 : size - static_cast<std::uint64_t>(at);
-  }
-  std::uint64_t count() {
-    std::uint64_t n = 0;
-    ar >> n;
-    if (n > left()) throw std::runtime_error(fmt::format("element count {} exceeds the payload size", n));
-    return n;
-  }
-  // Boost's string loader resizes the string to the length it reads before reading a byte, so
-  // a corrupted length would allocate up to 2^64 bytes: strings are read here instead, in
-  // Boost's layout (length, one space, the bytes), with the length checked first.
-  std::string string() {
-    std::uint64_t n = 0;
-    ar >> n;
-    if (n > left()) throw std::runtime_error(fmt::format("string length {} exceeds the payload size", n));
-    is.get();  // the separating space
-    std::string s(n, '\0');
-    is.read(s.data(), static_cast<std::streamsize>(n));
-    if (static_cast<std::uint64_t>(is.gcount()) != n) throw std::runtime_error("string runs past the payload");
-    return s;
-  }
-  Eigen::VectorXd vector() {
-    const std::uint64_t n = count();
-    Eigen::VectorXd v(static_cast<Eigen::Index>(n));
-    for (Eigen::Index i = 0; i < v.size(); ++i) {
-      std::uint64_t bits = 0;
-      ar >> bits;
-      v[i] = std::bit_cast<double>(bits);
-    }
-    return v;
-  }
-};
-
-// Field order is the format: append new fields at the end and bump kCheckpointFormatVersion.
-std::string encode_payload(const Checkpoint& c) {
-  std::ostringstream os;
-  {
-    boost::archive::text_oarchive ar(os);
-    auto put_string = [&](const std::string& s) { ar << s; };
-    auto put_vector = [&](const Eigen::VectorXd& v) {
-      const auto n = static_cast<std::uint64_t>(v.size());
-      ar << n;
-      // The bit pattern, not the decimal value: exact for -0.0, denormals, inf and NaN.
-      for (Eigen::Index i = 0; i < v.size(); ++i) {
-        const auto bits = std::bit_cast<std::uint64_t>(v[i]);
-        ar << bits;
-      }
-    };
-    ar << c.format_version;
-    put_string(c.spsarl_version);
-    put_string(c.name);
-    put_string(c.config_toml);
-    const auto n_over = static_cast<std::uint64_t>(c.config_overrides.size());
-    ar << n_over;
-    for (const auto& s : c.config_overrides) put_string(s);
-    put_string(c.config_hash);
-    const auto n_res = static_cast<std::uint64_t>(c.resolved.size());
-    ar << n_res;
-    for (const auto& [k, v] : c.resolved) {
-      put_string(k);
-      put_string(v);
-    }
-    ar << c.seed;
-    put_string(c.method);
-    put_string(c.variant);
-    ar << c.next_iteration;
-    const auto n_state = static_cast<std::uint64_t>(c.state.size());
-    ar << n_state;
-    for (const auto& [name, v] : c.state) {
-      put_string(name);
-      put_vector(v);
-    }
-    ar << c.log_rows << c.theta_hash << c.saved_unix_time;
-  }  // the archive writes its trailer on destruction
-  return os.str();
-}
-
-// What a Boost text archive starts with: its signature, as a length-prefixed string.
-constexpr std::string_view kArchiveSignature = "22 serialization::archive ";
-
-Checkpoint decode_payload(const std::string& payload) {
-  // Boost's archive constructor reads that string with its unchecked loader (see Reader), so
-  // anything else must be refused before an archive is made.
-  if (!payload.starts_with(kArchiveSignature)) throw std::runtime_error("not a Boost text archive (no signature)");
-  std::istringstream is(payload);
-  boost::archive::text_iarchive ar(is);
-  Reader r{ar, is, payload.size()};
-  Checkpoint c;
-  ar >> c.format_version;
-  c.spsarl_version = r.string();
-  c.name = r.string();
-  c.config_toml = r.string();
-  for (std::uint64_t i = 0, n = r.count(); i < n; ++i) c.config_overrides.push_back(r.string());
-  c.config_hash = r.string();
-  for (std::uint64_t i = 0, n = r.count(); i < n; ++i) {
-    std::string k = r.string();
-    c.resolved.emplace_back(std::move(k), r.string());
-  }
-  ar >> c.seed;
-  c.method = r.string();
-  c.variant = r.string();
-  ar >> c.next_iteration;
-  for (std::uint64_t i = 0, n = r.count(); i < n; ++i) {
-    std::string name = r.string();
-    c.state[name] = r.vector();
-  }
-  ar >> c.log_rows >> c.theta_hash >> c.saved_unix_time;
-  return c;
-}
+// Bytes hashed, written or read per system call: large enough to amortise the calls, small
+// enough that the hash reads them while they are still in the cache.
+constexpr std::size_t kChunkBytes = std::size_t{4} << 20;
 
 std::string errno_text(int e) { return std::strerror(e); }
 
-// Writes all of `data` to a new file and fsyncs it: ENOSPC and EIO surface here, not later.
-void write_file_synced(const std::filesystem::path& path, const std::string& data) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw CheckpointError(path, "cannot create file: " + errno_text(errno));
-  std::size_t done = 0;
-  while (done < data.size()) {
-    const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int e = errno;
-      ::close(fd);
-      throw CheckpointError(path, "cannot write: " + errno_text(e));
+// The format-2 header. Its numbers have fixed widths so that the header written before the
+// payload (with zeros) and the one written over it afterwards have the same length.
+std::string header_v2(std::uint64_t payload_bytes, std::uint64_t checksum, std::uint64_t archive_bytes) {
+  return fmt::format("{}\nformat_version {}\npayload_bytes {:020}\npayload_fnv1a64 {:016x}\narchive_bytes {:020}\n\n",
+                     kMagic, kCheckpointFormatVersion, payload_bytes, checksum, archive_bytes);
+}
+
+// An open file written in order; `hashed` bytes also feed the payload checksum.
+class FileWriter {
+ public:
+  explicit FileWriter(const std::filesystem::path& path) : path_(path) {
+    fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw CheckpointError(path, "cannot create file: " + errno_text(errno));
+  }
+  FileWriter(const FileWriter&) = delete;
+  FileWriter& operator=(const FileWriter&) = delete;
+  ~FileWriter() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+
+  void put(const char* data, std::size_t size, std::uint64_t offset) {
+    for (std::size_t done = 0; done < size;) {
+      const ssize_t n = ::pwrite(fd_, data + done, size - done, static_cast<off_t>(offset + done));
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) throw CheckpointError(path_, "cannot write: " + errno_text(errno));
+      done += static_cast<std::size_t>(n);
     }
-    done += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0) {
-    const int e = errno;
-    ::close(fd);
-    throw CheckpointError(path, "cannot fsync: " + errno_text(e));
+  void append(const char* data, std::size_t size) {
+    put(data, size, end_);
+    end_ += size;
   }
-  if (::close(fd) != 0) throw CheckpointError(path, "cannot close: " + errno_text(errno));
+  void append_hashed(const char* data, std::size_t size) {
+    for (std::size_t at = 0; at < size; at += kChunkBytes) {
+      const std::size_t n = std::min(kChunkBytes, size - at);
+      hash_.add(std::string_view(data + at, n));
+      append(data + at, n);
+    }
+    payload_bytes_ += size;
+  }
+  // fsync, so that ENOSPC and EIO surface here, not after the rename.
+  void sync_and_close() {
+    if (::fsync(fd_) != 0) throw CheckpointError(path_, "cannot fsync: " + errno_text(errno));
+    const int fd = fd_;
+    fd_ = -1;
+    if (::close(fd) != 0) throw CheckpointError(path_, "cannot close: " + errno_text(errno));
+  }
+  [[nodiscard]] std::uint64_t checksum() const noexcept { return hash_.value(); }
+  [[nodiscard]] std::uint64_t payload_bytes() const noexcept { return payload_bytes_; }
+
+ private:
+  std::filesystem::path path_;
+  int fd_ = -1;
+  std::uint64_t end_ = 0;
+  std::uint64_t payload_bytes_ = 0;
+  Fnv1a64 hash_;
+};
+
+// Writes the whole format-2 file: a placeholder header, the archive, each state vector's
+// values from its own memory (no copy of θ is made), then the real header over the placeholder.
+void write_checkpoint_file(const std::filesystem::path& path, const Checkpoint& c, std::int64_t saved_unix_time) {
+  std::string archive;
+  try {
+    archive = detail::encode_archive_v2(c, saved_unix_time);
+  } catch (const std::exception& e) {
+    throw CheckpointError(path, std::string("cannot serialize: ") + e.what());
+  }
+  FileWriter out(path);
+  const std::string placeholder = header_v2(0, 0, 0);
+  out.append(placeholder.data(), placeholder.size());
+  out.append_hashed(archive.data(), archive.size());
+  for (const auto& [name, v] : c.state)
+    out.append_hashed(reinterpret_cast<const char*>(v.data()), sizeof(double) * static_cast<std::size_t>(v.size()));
+  const std::string header = header_v2(out.payload_bytes(), out.checksum(), archive.size());
+  out.put(header.data(), header.size(), 0);
+  out.sync_and_close();
 }
 
 void fsync_directory(const std::filesystem::path& dir) {
@@ -213,6 +154,166 @@ bool header_value(std::string_view line, std::string_view key, T& value, int bas
   return ec == std::errc{} && p == v.data() + v.size();
 }
 
+// Random access to a checkpoint's bytes: a file (read with pread, never whole) or a buffer.
+class ByteSource {
+ public:
+  virtual ~ByteSource() = default;
+  [[nodiscard]] virtual std::uint64_t size() const = 0;
+  /// Exactly `n` bytes at `offset` into `dst` (the caller keeps offset + n <= size()).
+  virtual void read(std::uint64_t offset, char* dst, std::size_t n) const = 0;
+};
+
+class MemorySource : public ByteSource {
+ public:
+  explicit MemorySource(std::string_view bytes) : bytes_(bytes) {}
+  [[nodiscard]] std::uint64_t size() const override { return bytes_.size(); }
+  void read(std::uint64_t offset, char* dst, std::size_t n) const override {
+    std::memcpy(dst, bytes_.data() + offset, n);
+  }
+
+ private:
+  std::string_view bytes_;
+};
+
+class FileSource : public ByteSource {
+ public:
+  explicit FileSource(const std::filesystem::path& path) : path_(path) {
+    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) throw CheckpointError(path, "cannot open for reading: " + errno_text(errno));
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0) {
+      const int e = errno;
+      ::close(fd_);
+      throw CheckpointError(path, "cannot stat: " + errno_text(e));
+    }
+    size_ = static_cast<std::uint64_t>(st.st_size);
+  }
+  FileSource(const FileSource&) = delete;
+  FileSource& operator=(const FileSource&) = delete;
+  ~FileSource() override { ::close(fd_); }
+  [[nodiscard]] std::uint64_t size() const override { return size_; }
+  void read(std::uint64_t offset, char* dst, std::size_t n) const override {
+    for (std::size_t done = 0; done < n;) {
+      const ssize_t got = ::pread(fd_, dst + done, n - done, static_cast<off_t>(offset + done));
+      if (got < 0 && errno == EINTR) continue;
+      if (got < 0) throw CheckpointError(path_, "read error: " + errno_text(errno));
+      if (got == 0) throw CheckpointError(path_, "truncated checkpoint: the file shrank while it was read");
+      done += static_cast<std::size_t>(got);
+    }
+  }
+
+ private:
+  std::filesystem::path path_;
+  int fd_ = -1;
+  std::uint64_t size_ = 0;
+};
+
+std::string read_string(const ByteSource& src, std::uint64_t offset, std::uint64_t n) {
+  std::string s(n, '\0');
+  src.read(offset, s.data(), s.size());
+  return s;
+}
+
+// What the header says about the payload.
+struct Header {
+  std::uint32_t version = 0;
+  std::uint64_t payload_bytes = 0;
+  std::uint64_t checksum = 0;
+  std::uint64_t archive_bytes = 0;  // format 2
+  std::uint64_t payload_offset = 0;
+};
+
+// The header is short; it must lie within the first few kilobytes.
+constexpr std::uint64_t kHeaderWindow = 4096;
+
+Header parse_header(const ByteSource& src, const std::filesystem::path& path) {
+  const std::string text = read_string(src, 0, std::min(src.size(), kHeaderWindow));
+  auto truncated = [&] { return CheckpointError(path, "truncated checkpoint: the header is incomplete"); };
+  std::size_t pos = 0;
+  std::string_view line;
+  if (!next_line(text, pos, line) || line != kMagic) {
+    if (std::string_view(text).substr(0, std::min(text.size(), kMagic.size())) == kMagic.substr(0, std::min(text.size(), kMagic.size())))
+      throw truncated();
+    throw CheckpointError(path, "not an spsarl checkpoint (wrong magic line)");
+  }
+  Header h;
+  if (!next_line(text, pos, line)) throw truncated();
+  if (!header_value(line, "format_version", h.version) || h.version == 0)
+    throw CheckpointError(path, "corrupted checkpoint: bad format_version line");
+  if (h.version > kCheckpointFormatVersion)
+    throw CheckpointError(path, fmt::format("written by a newer spsarl: format {} > {}; upgrade spsarl to resume it",
+                                            h.version, kCheckpointFormatVersion));
+  if (!next_line(text, pos, line)) throw truncated();
+  if (!header_value(line, "payload_bytes", h.payload_bytes))
+    throw CheckpointError(path, "corrupted checkpoint: bad payload_bytes line");
+  if (!next_line(text, pos, line)) throw truncated();
+  if (!header_value(line, "payload_fnv1a64", h.checksum, 16))
+    throw CheckpointError(path, "corrupted checkpoint: bad payload_fnv1a64 line");
+  if (h.version >= 2) {
+    if (!next_line(text, pos, line)) throw truncated();
+    if (!header_value(line, "archive_bytes", h.archive_bytes) || h.archive_bytes > h.payload_bytes)
+      throw CheckpointError(path, "corrupted checkpoint: bad archive_bytes line");
+  }
+  if (!next_line(text, pos, line)) throw truncated();
+  if (!line.empty()) throw CheckpointError(path, "corrupted checkpoint: no empty line after the header");
+  h.payload_offset = pos;
+  return h;
+}
+
+// Length and checksum of the payload, read in chunks: nothing of it is decoded before both hold.
+void verify_payload(const ByteSource& src, const Header& h, const std::filesystem::path& path) {
+  const std::uint64_t have = src.size() - h.payload_offset;
+  if (have < h.payload_bytes)
+    throw CheckpointError(path, fmt::format("truncated checkpoint: payload has {} of {} bytes", have, h.payload_bytes));
+  if (have > h.payload_bytes)
+    throw CheckpointError(path, fmt::format("corrupted checkpoint: {} bytes after the payload", have - h.payload_bytes));
+  Fnv1a64 hash;
+  std::string chunk(static_cast<std::size_t>(std::min<std::uint64_t>(kChunkBytes, h.payload_bytes)), '\0');
+  for (std::uint64_t at = 0; at < h.payload_bytes; at += chunk.size()) {
+    const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(chunk.size(), h.payload_bytes - at));
+    src.read(h.payload_offset + at, chunk.data(), n);
+    hash.add(std::string_view(chunk.data(), n));
+  }
+  if (hash.value() != h.checksum)
+    throw CheckpointError(path, fmt::format("corrupted checkpoint: payload checksum {:016x} != {:016x} in the header",
+                                            hash.value(), h.checksum));
+}
+
+// Decodes a verified payload; format 2 reads each vector's values straight into it.
+Checkpoint decode(const ByteSource& src, const Header& h) {
+  if (h.version == 1) return detail::decode_payload_v1(read_string(src, h.payload_offset, h.payload_bytes));
+  const std::uint64_t value_bytes = h.payload_bytes - h.archive_bytes;
+  Checkpoint c = detail::decode_archive_v2(read_string(src, h.payload_offset, h.archive_bytes), value_bytes);
+  std::uint64_t at = h.payload_offset + h.archive_bytes, used = 0;
+  for (auto& [name, v] : c.state) {
+    const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(v.size());
+    src.read(at, reinterpret_cast<char*>(v.data()), bytes);
+    at += bytes;
+    used += bytes;
+  }
+  if (used != value_bytes)
+    throw std::runtime_error(fmt::format("the vectors hold {} bytes of values, the payload {}", used, value_bytes));
+  return c;
+}
+
+Checkpoint parse(const ByteSource& src, const std::filesystem::path& path) {
+  if (src.size() == 0) throw CheckpointError(path, "empty file (truncated checkpoint?)");
+  const Header h = parse_header(src, path);
+  verify_payload(src, h, path);
+  Checkpoint c;
+  try {
+    c = decode(src, h);
+  } catch (const CheckpointError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw CheckpointError(path, std::string("corrupted checkpoint: cannot parse the payload: ") + e.what());
+  }
+  if (c.format_version != h.version)
+    throw CheckpointError(path, fmt::format("corrupted checkpoint: payload format {} != header format {}",
+                                            c.format_version, h.version));
+  return c;
+}
+
 }  // namespace
 
 std::filesystem::path checkpoint_sibling(const std::filesystem::path& path, const char* suffix) {
@@ -226,21 +327,12 @@ void save_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
   const auto prev = checkpoint_sibling(path, ".prev");
   for (const auto& p : {path, tmp, prev}) require_regular_or_absent(p);
 
-  Checkpoint stamped = c;
-  stamped.format_version = kCheckpointFormatVersion;
-  if (stamped.saved_unix_time == 0)
-    stamped.saved_unix_time = std::chrono::duration_cast<std::chrono::seconds>(
-                                  std::chrono::system_clock::now().time_since_epoch()).count();
-  std::string payload;
+  const std::int64_t saved_unix_time =
+      c.saved_unix_time != 0 ? c.saved_unix_time
+                             : std::chrono::duration_cast<std::chrono::seconds>(
+                                   std::chrono::system_clock::now().time_since_epoch()).count();
   try {
-    payload = encode_payload(stamped);
-  } catch (const std::exception& e) {
-    throw CheckpointError(path, std::string("cannot serialize: ") + e.what());
-  }
-  const std::string file = fmt::format("{}\nformat_version {}\npayload_bytes {}\npayload_fnv1a64 {:016x}\n\n{}", kMagic,
-                                       kCheckpointFormatVersion, payload.size(), spsarl::fnv1a64(payload), payload);
-  try {
-    write_file_synced(tmp, file);
+    write_checkpoint_file(tmp, c, saved_unix_time);
   } catch (...) {
     std::error_code ec;
     std::filesystem::remove(tmp, ec);  // a partial .tmp is garbage; PATH is untouched
@@ -269,59 +361,13 @@ Checkpoint load_checkpoint(const std::filesystem::path& path) {
   if (st.type() == std::filesystem::file_type::not_found)
     throw CheckpointError(path, "no such file (nothing to resume from)");
   if (st.type() == std::filesystem::file_type::directory) throw CheckpointError(path, "is a directory, not a checkpoint");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw CheckpointError(path, "cannot open for reading: " + errno_text(errno));
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw CheckpointError(path, "read error: " + errno_text(errno));
-  return parse_checkpoint(text, path);
+  const FileSource src(path);
+  return parse(src, path);
 }
 
 Checkpoint parse_checkpoint(std::string_view file_bytes, const std::filesystem::path& path) {
-  const std::string text(file_bytes);
-  if (text.empty()) throw CheckpointError(path, "empty file (truncated checkpoint?)");
-
-  std::size_t pos = 0;
-  std::string_view line;
-  if (!next_line(text, pos, line) || line != kMagic) {
-    if (std::string_view(text).substr(0, std::min(text.size(), kMagic.size())) == kMagic.substr(0, std::min(text.size(), kMagic.size())))
-      throw CheckpointError(path, "truncated checkpoint: the header is incomplete");
-    throw CheckpointError(path, "not an spsarl checkpoint (wrong magic line)");
-  }
-  std::uint32_t version = 0;
-  if (!next_line(text, pos, line)) throw CheckpointError(path, "truncated checkpoint: the header is incomplete");
-  if (!header_value(line, "format_version", version) || version == 0)
-    throw CheckpointError(path, "corrupted checkpoint: bad format_version line");
-  if (version > kCheckpointFormatVersion)
-    throw CheckpointError(path, fmt::format("written by a newer spsarl: format {} > {}; upgrade spsarl to resume it",
-                                            version, kCheckpointFormatVersion));
-  std::uint64_t bytes = 0, checksum = 0;
-  if (!next_line(text, pos, line)) throw CheckpointError(path, "truncated checkpoint: the header is incomplete");
-  if (!header_value(line, "payload_bytes", bytes)) throw CheckpointError(path, "corrupted checkpoint: bad payload_bytes line");
-  if (!next_line(text, pos, line)) throw CheckpointError(path, "truncated checkpoint: the header is incomplete");
-  if (!header_value(line, "payload_fnv1a64", checksum, 16))
-    throw CheckpointError(path, "corrupted checkpoint: bad payload_fnv1a64 line");
-  if (!next_line(text, pos, line)) throw CheckpointError(path, "truncated checkpoint: the header is incomplete");
-  if (!line.empty()) throw CheckpointError(path, "corrupted checkpoint: no empty line after the header");
-
-  const std::size_t have = text.size() - pos;
-  if (have < bytes)
-    throw CheckpointError(path, fmt::format("truncated checkpoint: payload has {} of {} bytes", have, bytes));
-  if (have > bytes)
-    throw CheckpointError(path, fmt::format("corrupted checkpoint: {} bytes after the payload", have - bytes));
-  const std::string payload = text.substr(pos);
-  if (const std::uint64_t h = spsarl::fnv1a64(payload); h != checksum)
-    throw CheckpointError(path, fmt::format("corrupted checkpoint: payload checksum {:016x} != {:016x} in the header", h,
-                                            checksum));
-  Checkpoint c;
-  try {
-    c = decode_payload(payload);
-  } catch (const std::exception& e) {
-    throw CheckpointError(path, std::string("corrupted checkpoint: cannot parse the payload: ") + e.what());
-  }
-  if (c.format_version != version)
-    throw CheckpointError(path, fmt::format("corrupted checkpoint: payload format {} != header format {}",
-                                            c.format_version, version));
-  return c;
+  const MemorySource src(file_bytes);
+  return parse(src, path);
 }
 
 }  // namespace spsarl::io
