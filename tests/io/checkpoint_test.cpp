@@ -314,7 +314,7 @@ TEST_F(CheckpointTest, Format1FileStillLoads) {
   EXPECT_EQ(c.name, "app_small-all-seed5");
   EXPECT_EQ(c.next_iteration, 3);
   const Eigen::VectorXd& theta = c.state.at("theta");
-  EXPECT_EQ(theta.size(), 3 * 2 + 3 * 3 + 3 * 3);  // 3 units, 2 inputs, 3 actions
+  EXPECT_EQ(theta.size(), 3 * 2 + 3 * 3 + 2 * 3);  // 3 units: W_s 3x2, W_h 3x3, W_a 2x3
   // The hash the run stored of θ: the values decoded are the bits it had.
   EXPECT_EQ(Fnv1a64{}.add(std::as_bytes(std::span<const double>(theta.data(), static_cast<std::size_t>(theta.size()))))
                 .value(),

@@ -320,13 +320,13 @@ TEST(SpectralRadius, LargeDensePathMatchesTheFullDecomposition) {
   const Eigen::Index n = kOwnDenseProductMinSize + 3;  // also a column count that is not a multiple of 4
   const Eigen::MatrixXd m = random_reservoir(n, 0.7, 11);
   const double full = spectral_radius_dense(m);
-  EXPECT_NEAR(spectral_radius_iterative(m), full, 1e-8 * full);
-  // A block of a larger matrix (leading dimension > rows) gives the same value as a copy.
+  const double iterative = spectral_radius_iterative(m);
+  EXPECT_NEAR(iterative, full, 1e-8 * full);
+  // A block of a larger matrix (leading dimension > rows) gives the same bits.
   Eigen::MatrixXd big = Eigen::MatrixXd::Zero(n + 5, n);
   big.topRows(n) = m;
   const double in_block = spectral_radius_iterative(big.topRows(n));
-  const double copied = spectral_radius_iterative(m);
-  EXPECT_EQ(std::memcmp(&in_block, &copied, sizeof in_block), 0);
+  EXPECT_EQ(std::memcmp(&in_block, &iterative, sizeof in_block), 0);
 }
 
 // Runs `steps` ESN steps of θ from the same inputs; returns outputs and states, concatenated.
