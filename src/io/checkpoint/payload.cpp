@@ -25,12 +25,14 @@ struct Reader {
 
   std::uint64_t left() {
     const auto at = static_cast<std::streamoff>(is.tellg());
-    return at < 0 || static_cast<std::uint64_t>(at) > size ? 0 : size - static_cast<std::uint64_t>(at);
+    return at < 0 || static_cast<std::uint64_t>(at) > size ? 0
+                                                           : size - static_cast<std::uint64_t>(at);
   }
   std::uint64_t count() {
     std::uint64_t n = 0;
     ar >> n;
-    if (n > left()) throw std::runtime_error(fmt::format("element count {} exceeds the payload size", n));
+    if (n > left())
+      throw std::runtime_error(fmt::format("element count {} exceeds the payload size", n));
     return n;
   }
   // Boost's string loader resizes the string to the length it reads before reading a byte, so
@@ -39,11 +41,13 @@ struct Reader {
   std::string string() {
     std::uint64_t n = 0;
     ar >> n;
-    if (n > left()) throw std::runtime_error(fmt::format("string length {} exceeds the payload size", n));
+    if (n > left())
+      throw std::runtime_error(fmt::format("string length {} exceeds the payload size", n));
     is.get();  // the separating space
     std::string s(n, '\0');
     is.read(s.data(), static_cast<std::streamsize>(n));
-    if (static_cast<std::uint64_t>(is.gcount()) != n) throw std::runtime_error("string runs past the payload");
+    if (static_cast<std::uint64_t>(is.gcount()) != n)
+      throw std::runtime_error("string runs past the payload");
     return s;
   }
   // Format 1: the values' bit patterns, one archive integer each.
@@ -68,7 +72,8 @@ template <class ReadVector>
 Checkpoint decode_fields(const std::string& archive, ReadVector&& vector) {
   // Boost's archive constructor reads that string with its unchecked loader (see Reader), so
   // anything else must be refused before an archive is made.
-  if (!archive.starts_with(kArchiveSignature)) throw std::runtime_error("not a Boost text archive (no signature)");
+  if (!archive.starts_with(kArchiveSignature))
+    throw std::runtime_error("not a Boost text archive (no signature)");
   std::istringstream is(archive);
   boost::archive::text_iarchive ar(is);
   Reader r{ar, is, archive.size()};
@@ -144,7 +149,8 @@ Checkpoint decode_archive_v2(const std::string& archive, std::uint64_t value_byt
     std::uint64_t n = 0;
     r.ar >> n;
     if (n > entries_left)
-      throw std::runtime_error(fmt::format("vector length {} exceeds the {} values the payload holds", n, entries_left));
+      throw std::runtime_error(
+          fmt::format("vector length {} exceeds the {} values the payload holds", n, entries_left));
     entries_left -= n;
     return Eigen::VectorXd(static_cast<Eigen::Index>(n));
   });
