@@ -39,6 +39,25 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in
 spsarl_add_library(core DIRS core rng env policy optim
   PUBLIC Eigen3::Eigen spsarl_random123 PRIVATE spsarl_spectra)
 target_include_directories(spsarl_core PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
+
+# The build's identity (spsarl/build_info.hpp): the git commit is looked up at configure time
+# and again at every build (the target always runs; the file changes only with the commit).
+set(SPSARL_BUILD_INFO_CPP ${PROJECT_BINARY_DIR}/generated/build_info.cpp)
+set(SPSARL_GIT_COMMIT "" CACHE STRING "Git commit to report when building outside a checkout (default: unknown)")
+set(spsarl_build_info_args
+  -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DTEMPLATE=${PROJECT_SOURCE_DIR}/cmake/build_info.cpp.in
+  -DOUTPUT=${SPSARL_BUILD_INFO_CPP} -DSPSARL_VERSION=${PROJECT_VERSION}
+  "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}" -DSPSARL_GIT_COMMIT=${SPSARL_GIT_COMMIT})
+execute_process(COMMAND ${CMAKE_COMMAND} ${spsarl_build_info_args} -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+                        -P ${PROJECT_SOURCE_DIR}/cmake/SpsarlBuildInfoScript.cmake
+                COMMAND_ERROR_IS_FATAL ANY)
+add_custom_target(spsarl_build_info
+  COMMAND ${CMAKE_COMMAND} ${spsarl_build_info_args} -DBUILD_TYPE=$<CONFIG>
+          -P ${PROJECT_SOURCE_DIR}/cmake/SpsarlBuildInfoScript.cmake
+  BYPRODUCTS ${SPSARL_BUILD_INFO_CPP}
+  COMMENT "Looking up the git commit" VERBATIM)
+target_sources(spsarl_core PRIVATE ${SPSARL_BUILD_INFO_CPP})
+add_dependencies(spsarl_core spsarl_build_info)
 # GCC 12 at -O2 drops float32 rounding of adjacent (double)(float) stores in its SLP vectorizer
 # (measured with the Gymnasium reference data, see ../tests/data/README.md); the environments
 # must round observations exactly as Gymnasium does.

@@ -38,6 +38,7 @@ spsarl_add_test_dir(train spsarl::train)
 spsarl_add_test_dir(baselines spsarl::run)
 spsarl_add_test_dir(io spsarl::runlog spsarl::checkpoint)
 spsarl_add_test_dir(dist spsarl::dist)
+spsarl_add_test_dir(run spsarl::run)
 add_test(NAME analysis_scripts
          COMMAND /usr/bin/python3 -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/analysis)
 set_tests_properties(analysis_scripts PROPERTIES LABELS "analysis" TIMEOUT 300)

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Read spsarl HDF5 run logs (schema v1, see LOG_SCHEMA.md beside this file).
+"""Read spsarl HDF5 run logs (schema v2, and v1; see LOG_SCHEMA.md beside this file).
 
 One file holds exactly one run under /runs/<name>. Files are opened read-only and never
 modified. Run with Debian's /usr/bin/python3 (python3-h5py, python3-numpy).
@@ -31,7 +31,13 @@ except ImportError as e:  # pragma: no cover - environment problem, not a log pr
         "spsarl_logs needs h5py: run the analysis scripts with /usr/bin/python3 "
         "(Debian's python3-h5py), not the python3 on PATH") from e
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
+# v1 lacks the provenance, sessions/, config_resolved_toml and the datasets' units/description,
+# and stores counts (mpi_ranks, wire_*) as float64: it reads the same, with those left empty.
+READABLE_SCHEMA_VERSIONS = (1, 2)
+# Provenance attributes of the run group (the session that created the run).
+PROVENANCE_KEYS = ("spsarl_git_commit", "spsarl_git_describe", "build_type", "compiler", "command_line",
+                   "host", "start_time_utc", "ranks")
 
 ITERATION_FIELDS = ("iteration", "l_k", "c_k", "f_plus", "f_minus", "eval_return", "eval_steps",
                     "episode_steps", "wall_time", "active_block", "gradient_norm")
@@ -102,6 +108,10 @@ class Run:
     theta_initial: np.ndarray
     theta_final: Optional[np.ndarray]
     truncated: bool = False  # iteration datasets were uneven; the common prefix is kept
+    schema_version: int = SCHEMA_VERSION
+    config_resolved_toml: str = ""  # every value in force as TOML (v2; "" in a v1 log)
+    provenance: dict = dataclasses.field(default_factory=dict)  # PROVENANCE_KEYS present (v2)
+    sessions: list = dataclasses.field(default_factory=list)    # one dict per session (v2)
 
     @property
     def n_iterations(self) -> int:
@@ -170,9 +180,9 @@ def _read(path: str, f) -> Run:
     if "spsarl_schema_version" not in f.attrs:
         raise LogError(path, "not an spsarl run log (no spsarl_schema_version attribute on /)")
     version = int(np.asarray(f.attrs["spsarl_schema_version"]).reshape(-1)[0])
-    if version != SCHEMA_VERSION:
+    if version not in READABLE_SCHEMA_VERSIONS:
         raise LogError(path, f"spsarl run log schema version {version}; this reader knows "
-                             f"version {SCHEMA_VERSION}")
+                             f"versions {', '.join(map(str, READABLE_SCHEMA_VERSIONS))}")
     if "runs" not in f or not isinstance(f["runs"], h5py.Group):
         raise LogError(path, "not an spsarl run log (no /runs group)")
     names = list(f["runs"].keys())
@@ -210,6 +220,7 @@ def _read(path: str, f) -> Run:
     theta_final = np.asarray(g["theta_final"][()], dtype=np.float64) if "theta_final" in g else None
     method_kind = _text(a["method"])
     variant = _text(a["variant"])
+    provenance = {k: (int(a[k]) if k == "ranks" else _text(a[k])) for k in PROVENANCE_KEYS if k in a}
     return Run(
         path=path,
         name=_text(a["name"]),
@@ -229,7 +240,21 @@ def _read(path: str, f) -> Run:
         theta_initial=theta_initial,
         theta_final=theta_final,
         truncated=truncated,
+        schema_version=version,
+        config_resolved_toml=_text(a.get("config_resolved_toml", "")),
+        provenance=provenance,
+        sessions=_sessions(g),
     )
+
+
+def _sessions(g) -> list:
+    """sessions/ as one dict per session (text decoded, numbers as int); [] in a v1 log."""
+    if "sessions" not in g:
+        return []
+    columns = {k: g["sessions"][k][()] for k in g["sessions"].keys()}
+    n = min((len(v) for v in columns.values()), default=0)
+    return [{k: (_text(v[i]) if v.dtype.kind in "OSU" else int(v[i])) for k, v in columns.items()}
+            for i in range(n)]
 
 
 def expand_paths(paths: Iterable[str]) -> list:

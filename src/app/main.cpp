@@ -13,8 +13,9 @@
 #include "spsarl/app/train_command.hpp"
 #include "spsarl/config/config.hpp"
 #include "spsarl/dist/mpi_session.hpp"
+#include "spsarl/run/provenance.hpp"
 #include "spsarl/run/signals.hpp"
-#include "spsarl/version.hpp"
+#include "spsarl/build_info.hpp"
 
 namespace {
 
@@ -48,7 +49,10 @@ bool unknown_command(const CLI::App& app, int argc, char** argv) {
 
 CLI::App* add_train(CLI::App& app, spsarl::run::TrainOptions& train, CLI::Option*& resume) {
   CLI::App* t = app.add_subcommand("train", "Train a policy and log the run to HDF5");
-  t->add_option("--config", train.config, "TOML config (see experiments/configs); with --resume, default: the checkpoint's");
+  t->add_option("--config", train.config,
+                "TOML config (see experiments/configs), or a run log (.h5) to run its config again; with --resume, "
+                "default: the checkpoint's");
+  t->add_option("--run", train.run, "With a run log as --config: the run expected in it (refused if it holds another)");
   t->add_option("--set", train.sets, "Override a config value: section.key=value (repeatable)");
   t->add_option("--variant", train.variant, "SPSA variant: output, all or alternating");
   t->add_option("--seed", train.seed, "Run seed, 0 .. 2^63-1 (run.seed is a TOML integer)")->check(seed_check());
@@ -94,7 +98,10 @@ int main(int argc, char** argv) {
   // First of all: a closed stdin/stdout/stderr must not let a log file become fd 0-2.
   spsarl::app::console::make_standard_fds_safe();
   CLI::App app{"spsarl: SPSA training of echo-state-network policies (Ramamurthy et al., 2018)"};
-  app.set_version_flag("--version", spsarl::kVersion);
+  // Version, commit, build type and compiler (CLI11 adds the final newline).
+  std::string version = spsarl::version_text();
+  version.pop_back();
+  app.set_version_flag("--version", version, "Print version, git commit, build type and compiler, and exit");
   app.require_subcommand(1);
   spsarl::run::TrainOptions train;
   CLI::Option* resume = nullptr;
@@ -117,6 +124,10 @@ int main(int argc, char** argv) {
 
   // SIGINT/SIGTERM from here on stop a run cleanly between iterations (status `interrupted`).
   spsarl::run::install_stop_handlers();
+  // Recorded in every log this process writes (its provenance).
+  const std::string command = spsarl::run::command_line(argc, argv);
+  train.command_line = command;
+  sweep.command_line = command;
   if (t->parsed()) {
     train.resume = resume->count() > 0;
     const int rc = with_mpi(argc, argv, [&](spsarl::dist::Communicator* c) { return spsarl::app::run_train(train, c); });

@@ -18,6 +18,7 @@
 
 #include "keys.hpp"
 #include "spsarl/core/hash.hpp"
+#include "spsarl/version.hpp"
 #include "toml_guard.hpp"
 #include "toml_value.hpp"
 
@@ -198,6 +199,7 @@ Config parse_config(const std::string& text, const std::string& source_name,
   Config c;
   c.source_name = source_name;
   c.source_text = text;
+  c.original_text = text;
   c.overrides = overrides;
   for (const Key& k : keys())
     if (const toml::node* n = find(root, k)) k.read(*n, c, origins.of(k.full_name()));
@@ -250,7 +252,9 @@ std::string read_config_file(const std::filesystem::path& path) {
 // A run log or other binary file given as --config: say what it is instead of a TOML error.
 void check_text(const std::string& text, const std::string& name) {
   if (text.rfind("\x89HDF\r\n\x1a\n", 0) == 0)
-    throw ConfigError(fmt::format("{}: is an HDF5 file (a run log?), not a TOML config", name));
+    throw ConfigError(fmt::format("{}: is an HDF5 file (a run log?), not a TOML config (`spsarl train --config` "
+                                  "takes a run log to run its config again; this needs a TOML file)",
+                                  name));
   if (const auto nul = text.find('\0'); nul != std::string::npos)
     throw ConfigError(fmt::format("{}: is not a text file (a NUL byte at offset {}), not a TOML config", name, nul));
 }
@@ -310,6 +314,27 @@ std::string Config::hash() const {
   Fnv1a64 h;  // over "key=value\n" lines
   for (const auto& [k, v] : resolved()) h.add(k).add("=").add(v).add("\n");
   return fmt::format("{:016x}", h.value());
+}
+
+std::string Config::resolved_toml() const { return config::resolved_toml(resolved()); }
+
+std::string resolved_toml(const Resolved& r) {
+  std::map<std::string, const Key*> by_name;
+  for (const Key& k : keys()) by_name[k.full_name()] = &k;
+  // Sections in the key table's order (run, env, policy, spsa, baseline), keys sorted within.
+  std::vector<std::string> sections;
+  std::map<std::string, std::string> body;
+  for (const Key& k : keys())
+    if (std::find(sections.begin(), sections.end(), k.section) == sections.end()) sections.push_back(k.section);
+  for (const auto& [name, value] : r) {
+    const auto it = by_name.find(name);
+    if (it == by_name.end())
+      throw ConfigError(fmt::format("resolved config: unknown key '{}' (not a key of spsarl {})", name, kVersion));
+    if (const auto literal = it->second->toml(value)) body[it->second->section] += fmt::format("{} = {}\n", it->second->name, *literal);
+  }
+  std::string out;
+  for (const std::string& section : sections) out += fmt::format("{}[{}]\n{}", out.empty() ? "" : "\n", section, body[section]);
+  return out;
 }
 
 std::vector<KeyDoc> key_reference() {

@@ -61,8 +61,12 @@ Check<std::string> run_name_chars() {
 // A key stored in member `mem` of section `sec`.
 template <class S, class T>
 Key field(const char* section, const char* name, S Config::*sec, T S::*mem, Check<T> check, const char* meaning) {
-  Key k{section, name, meaning, {}, {}, {}};
+  Key k{section, name, meaning, {}, {}, {}, {}};
   const std::string full = k.full_name();
+  k.toml = [](const std::string& text) -> std::optional<std::string> {
+    if constexpr (kQuotedInToml<T>) return toml_quote(text);
+    return text;  // numbers in shortest round-trip form and true/false are TOML as written
+  };
   k.read = [sec, mem, full](const toml::node& n, Config& c, const std::string& source) {
     c.*sec.*mem = Value<T>::read(n, Where{source, full});
   };
@@ -77,7 +81,7 @@ Key field(const char* section, const char* name, S Config::*sec, T S::*mem, Chec
 // spsa.l: one number, or a table of per-variant numbers; resolved as the rate in force.
 Key learning_rate_key() {
   Key k{"spsa", "l", "learning rate l; a number, or per variant: `{ output = 5e-5, all = 1e-5, alternating = 2e-5 }`",
-        {}, {}, {}};
+        {}, {}, {}, {}};
   k.read = [](const toml::node& n, Config& c, const std::string& source) {
     const toml::table* t = n.as_table();
     if (t == nullptr) {
@@ -97,6 +101,8 @@ Key learning_rate_key() {
     }
   };
   k.format = [](const Config& c) { return Value<double>::format(c.spsa.learning_rate()); };
+  // The rate in force for the run's variant, as one number: the same run, whatever table it came from.
+  k.toml = [](const std::string& text) -> std::optional<std::string> { return text; };
   k.check = [](const Config& c, const std::string& source) {
     if (const auto why = positive()(c.spsa.l)) Where{source, "spsa.l"}.fail(*why);
     for (const auto& [v, l] : c.spsa.l_per_variant)
@@ -111,7 +117,7 @@ Key learning_rate_key() {
 // env.max_episode_steps: absent means Gymnasium's own limit.
 Key max_steps_key() {
   Key k{"env", "max_episode_steps", "time limit of an episode (default: Gymnasium's; the paper's Acrobot runs use 2000)",
-        {}, {}, {}};
+        {}, {}, {}, {}};
   k.read = [](const toml::node& n, Config& c, const std::string& source) {
     const Where w{source, "env.max_episode_steps"};
     const int steps = Value<int>::read(n, w);
@@ -120,6 +126,10 @@ Key max_steps_key() {
   };
   k.format = [](const Config& c) {
     return c.env.max_episode_steps ? std::to_string(*c.env.max_episode_steps) : std::string("default");
+  };
+  k.toml = [](const std::string& text) -> std::optional<std::string> {
+    if (text == "default") return std::nullopt;  // Gymnasium's limit is the key left out
+    return text;
   };
   return k;
 }
@@ -233,6 +243,22 @@ std::vector<Key> make_keys() {
 }
 
 }  // namespace
+
+std::string toml_quote(std::string_view text) {
+  std::string out = "\"";
+  for (const char ch : text) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (ch == '"' || ch == '\\') {
+      out += '\\';
+      out += ch;
+    } else if (u < 0x20 || u == 0x7f) {
+      out += fmt::format("\\u{:04X}", u);
+    } else {
+      out += ch;  // UTF-8 passes through: TOML strings are UTF-8
+    }
+  }
+  return out + "\"";
+}
 
 const std::vector<Key>& keys() {
   static const std::vector<Key> table = make_keys();

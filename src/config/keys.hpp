@@ -2,6 +2,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <toml++/toml.h>
@@ -21,8 +22,14 @@ struct Key {
   std::function<std::string(const Config&)> format;
   /// Range checks of the key alone, once every key is read; throws ConfigError.
   std::function<void(const Config&, const std::string& source)> check;
+  /// The TOML literal of a value as `format` wrote it (strings quoted), or nothing when that
+  /// text stands for "key absent" (`env.max_episode_steps = default`). Drives resolved_toml().
+  std::function<std::optional<std::string>(const std::string& formatted)> toml;
   [[nodiscard]] std::string full_name() const { return section + "." + name; }
 };
+
+/// `text` as a TOML basic string: quoted, with '"', '\\' and control characters escaped.
+std::string toml_quote(std::string_view text);
 
 /// Every key, sections in the order run, env, policy, spsa, baseline.
 const std::vector<Key>& keys();

@@ -81,6 +81,10 @@ E parse_enum(const Where& w, const std::string& text) {
 template <class T, class = void>
 struct Value;
 
+/// Whether Value<T>'s formatted text needs quoting to be a TOML literal (strings and enum names).
+template <class T>
+inline constexpr bool kQuotedInToml = std::is_same_v<T, std::string> || std::is_enum_v<T>;
+
 template <>
 struct Value<std::string> {
   static std::string read(const toml::node& n, const Where& w) {

@@ -12,6 +12,7 @@
 #include "spsarl/dist/mpi_session.hpp"
 #include "spsarl/run/make_algorithm.hpp"
 #include "spsarl/run/observers.hpp"
+#include "spsarl/run/provenance.hpp"
 #include "spsarl/run/signals.hpp"
 
 namespace spsarl::run {
@@ -72,6 +73,10 @@ void open_log(RunSession::State& s, const std::optional<detail::ResumeSource>& r
   io::RunInfo info;
   static_cast<io::RunIdentity&>(info) = s.identity;
   info.config_hash = s.config.hash();  // a resume keeps the log's own (kResume ignores it)
+  info.config_toml = s.config.original_text;  // the file as written (the identity's is what was parsed)
+  info.config_resolved_toml = s.config.resolved_toml();
+  const std::int64_t ranks = s.comm != nullptr ? s.comm->size() : 1;
+  info.session = current_session(o.command_line, ranks, resume ? resume->checkpoint.next_iteration : 0);
   info.layout = s.algo.algorithm->layout();
   info.theta_initial = s.algo.algorithm->theta_initial();
   if (!resume) {
@@ -92,6 +97,7 @@ void open_log(RunSession::State& s, const std::optional<detail::ResumeSource>& r
   s.wire = st.prior_wire;
   defer_stop_signals();
   s.log.emplace(detail::reopen_run_log(o.out, info, *resume, s.start.forced_changes));
+  s.log->add_session(info.session);  // the run attributes keep the creating session's provenance
   s.log->flush();
 }
 

@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 
+#include "spsarl/run/config_from_log.hpp"
 #include "spsarl/version.hpp"
 
 namespace spsarl::run::detail {
@@ -30,6 +31,10 @@ ResumeSource load_resume_source(const std::filesystem::path& path) {
 
 config::Config resolve_config(const TrainOptions& o, const std::vector<std::string>& overrides,
                               const std::vector<std::string>& names, const std::optional<ResumeSource>& resume) {
+  if (!o.config.empty() && is_run_log(o.config)) return config_from_log(o.config, o.run, overrides, names);
+  if (o.run)
+    throw std::runtime_error(fmt::format("--run {} needs --config to be a run log (an HDF5 file){}", *o.run,
+                                         o.config.empty() ? "" : fmt::format("; {} is not one", o.config.string())));
   if (!o.config.empty()) return config::load_config(o.config, overrides, names);
   if (!resume) throw std::runtime_error("--config is required (it may be omitted only with --resume)");
   std::vector<std::string> all = resume->checkpoint.config_overrides;

@@ -100,6 +100,7 @@ TrainOptions train_options(const SweepOptions& o, const SweepRun& r) {
   t.out = r.out;
   t.overwrite = o.overwrite;
   t.quiet = true;
+  t.command_line = o.command_line;
   return t;
 }
 

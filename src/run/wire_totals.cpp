@@ -2,6 +2,7 @@
 #include "wire_totals.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace spsarl::run::detail {
 namespace {
@@ -19,6 +20,14 @@ std::vector<double> vector(const io::RunContents& log, const char* key) {
 void add_per_rank(std::vector<double>& total, const std::vector<std::uint64_t>& now) {
   if (total.size() < now.size()) total.resize(now.size(), 0.0);
   for (std::size_t r = 0; r < now.size(); ++r) total[r] += static_cast<double>(now[r]);
+}
+
+// Counts are summed as doubles (exact below 2^53) and stored as the integers they are.
+std::int64_t count(double v) { return static_cast<std::int64_t>(std::llround(v)); }
+std::vector<std::int64_t> counts(const std::vector<double>& v) {
+  std::vector<std::int64_t> out;
+  for (const double x : v) out.push_back(count(x));
+  return out;
 }
 
 }  // namespace
@@ -53,16 +62,17 @@ double WireTotals::root_bytes_per_iteration() const {
 }
 
 void WireTotals::write(io::RunLog& log, int ranks) const {
-  log.write_vector("wire_bytes_sent_per_rank", sent);
-  log.write_vector("wire_bytes_received_per_rank", received);
+  log.write_vector("wire_bytes_sent_per_rank", counts(sent), "bytes", "bytes each rank sent, over all MPI sessions");
+  log.write_vector("wire_bytes_received_per_rank", counts(received), "bytes",
+                   "bytes each rank received, over all MPI sessions");
   log.set_attribute("wire_root_bytes_per_iteration", root_bytes_per_iteration());
-  log.set_attribute("wire_iterations", iterations);
-  log.set_attribute("mpi_ranks", static_cast<double>(ranks));
+  log.set_attribute("wire_iterations", count(iterations));
+  log.set_attribute("mpi_ranks", std::int64_t{ranks});
   log.set_attribute("load_imbalance_static", static_imbalance());
   log.set_attribute("load_imbalance_dynamic_estimate", dynamic_imbalance());
-  log.set_attribute("load_makespan_static_steps", static_makespan);
-  log.set_attribute("load_makespan_ideal_steps", ideal_makespan);
-  log.set_attribute("load_makespan_dynamic_estimate_steps", dynamic_makespan);
+  log.set_attribute("load_makespan_static_steps", count(static_makespan));
+  log.set_attribute("load_makespan_ideal_steps", ideal_makespan);  // steps / ranks: a fraction
+  log.set_attribute("load_makespan_dynamic_estimate_steps", count(dynamic_makespan));
 }
 
 }  // namespace spsarl::run::detail

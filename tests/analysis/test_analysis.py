@@ -62,6 +62,37 @@ class LoadTest(TempDir):
         self.assertEqual([(b.name, b.rows, b.cols) for b in r.layout],
                          [("W_s", 40, 4), ("W_h", 40, 40), ("W_a", 3, 40)])
 
+    def test_reads_v1_without_provenance(self):
+        r = L.load_run(self.log("v1.h5", "acrobot_stochastic", np.arange(3.0)))
+        self.assertEqual(r.schema_version, 1)
+        self.assertEqual((r.provenance, r.sessions, r.config_resolved_toml), ({}, [], ""))
+
+    def test_reads_v2_provenance_and_sessions(self):
+        p = self.log("v2.h5", "acrobot_stochastic", np.arange(3.0))
+        STR = h5py.string_dtype("utf-8")
+        with h5py.File(p, "r+") as f:
+            f.attrs["spsarl_schema_version"] = np.int64(2)
+            g = f["runs"][list(f["runs"])[0]]
+            for k, v in (("spsarl_git_commit", "a" * 40), ("host", "node-1"), ("command_line", "spsarl train"),
+                         ("start_time_utc", "2026-12-16T09:55:42Z"), ("config_resolved_toml", "[run]\n")):
+                g.attrs.create(k, v, dtype=STR)
+            g.attrs["ranks"] = np.int64(2)
+            s = g.create_group("sessions")
+            s.create_dataset("host", data=["node-1", "node-2"], dtype=STR)
+            s.create_dataset("first_iteration", data=np.array([0, 2], dtype="<i8"))
+        r = L.load_run(p)
+        self.assertEqual(r.schema_version, 2)
+        self.assertEqual(r.provenance["ranks"], 2)
+        self.assertEqual(r.provenance["host"], "node-1")
+        self.assertEqual(r.config_resolved_toml, "[run]\n")
+        self.assertEqual(r.sessions, [{"host": "node-1", "first_iteration": 0},
+                                      {"host": "node-2", "first_iteration": 2}])
+        with h5py.File(p, "r+") as f:
+            f.attrs["spsarl_schema_version"] = np.int64(3)
+        with self.assertRaises(L.LogError) as cm:
+            L.load_run(p)
+        self.assertIn("schema version 3", str(cm.exception))
+
     def test_method_labels_and_task_fallback(self):
         self.assertEqual(L.method_label("spsa", "output"), "output_spsa")
         self.assertEqual(L.method_label("q", ""), "output_q")

@@ -191,9 +191,39 @@ case "$case" in
   config_too_large)
     cp "$small" c.toml && py 'open("c.toml","a").write(("#" + "x" * 1023 + "\n") * 1100)'
     expect 1 "c.toml: larger than 1048576 bytes (1 MiB)" run --config c.toml --out x.h5 ;;
-  config_is_run_log)
+  sweep_config_is_run_log)
+    # `train --config RUN.h5` runs a log's config again; a sweep takes TOML configs only.
     fixture
-    expect 1 "run.h5: is an HDF5 file (a run log?), not a TOML config" run --config run.h5 --out x.h5 ;;
+    expect 1 "run.h5: is an HDF5 file (a run log?), not a TOML config" "$spsarl" sweep --quiet --config run.h5 --out-dir sw ;;
+  config_log_truncated)
+    fixture && head -c 3000 run.h5 >cut.h5
+    expect 1 "run log cut.h5: cannot open file: damaged or truncated HDF5 file" run --config cut.h5 --out x.h5 ;;
+  config_log_renamed_damaged)
+    # Recognised by its signature, not its name: a damaged log is reported as one.
+    fixture && head -c 3000 run.h5 >cut.toml
+    expect 1 "run log cut.toml: cannot open file: damaged or truncated" run --config cut.toml --out x.h5 ;;
+  config_log_wrong_run)
+    fixture
+    expect 1 "run log run.h5 holds run 'app_small-all-seed5', not 'app_small-all-seed6' (--run)" \
+      run --config run.h5 --run app_small-all-seed6 --out x.h5 ;;
+  config_log_without_runs)
+    py 'import h5py, numpy as np; f = h5py.File("other.h5", "w"); f.attrs["spsarl_schema_version"] = np.int64(2); f["data"] = [1.0]'
+    expect 1 "run log other.h5: not an spsarl run log (no spsarl_schema_version or /runs)" run --config other.h5 --out x.h5 ;;
+  config_log_empty_runs)
+    py 'import h5py, numpy as np; f = h5py.File("none.h5", "w"); f.attrs["spsarl_schema_version"] = np.int64(2); f.create_group("runs")'
+    expect 1 "run log none.h5: expected exactly one run under /runs, found 0" run --config none.h5 --out x.h5 ;;
+  config_log_foreign_hdf5)
+    py 'import h5py; h5py.File("foreign.h5", "w")["x"] = [1, 2, 3]'
+    expect 1 "run log foreign.h5: not an spsarl run log" run --config foreign.h5 --out x.h5 ;;
+  config_log_future_schema)
+    fixture && py 'import h5py, numpy as np; h5py.File("run.h5", "r+").attrs["spsarl_schema_version"] = np.int64(99)'
+    expect 1 "run log run.h5: spsarl run log schema version 99 is not supported" run --config run.h5 --out x.h5 ;;
+  config_log_is_out)
+    fixture
+    expect 1 "run.h5" run --config run.h5 --out run.h5 --overwrite ;;
+  run_name_without_log)
+    expect 1 "--run app_small-all-seed5 needs --config to be a run log (an HDF5 file)" \
+      run --config "$small" --run app_small-all-seed5 --out x.h5 ;;
   config_nul_bytes)
     printf '[run]\nname = "a"\n\0\0\n' >c.toml
     expect 1 "c.toml: is not a text file (a NUL byte at offset 17)" run --config c.toml --out x.h5 ;;

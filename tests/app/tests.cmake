@@ -39,3 +39,17 @@ foreach(line IN LISTS mishap_lines)
   set_tests_properties(mishap.${case} PROPERTIES LABELS "mishap" TIMEOUT 180)
 endforeach()
 set_tests_properties(mishap.mpi_statistics_across_resume PROPERTIES LABELS "mishap;mpi")
+
+# A run re-created from its log (`spsarl train --config RUN.h5`) is bit-identical to the original
+# (except wall_time and the session's provenance): serially, under MPI, and for a sweep's log.
+foreach(mode serial mpi sweep)
+  add_test(NAME recreate.${mode}
+           COMMAND ${app_dir}/recreate.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE} ${app_work}/recreate-${mode} ${mode})
+  set_tests_properties(recreate.${mode} PROPERTIES LABELS "recreate" TIMEOUT 300 ENVIRONMENT "${SPSARL_MPI_ENV}")
+endforeach()
+set_tests_properties(recreate.mpi PROPERTIES LABELS "recreate;mpi")
+
+# `spsarl --version` and the git commit lookup of cmake/SpsarlBuildInfoScript.cmake.
+add_test(NAME app.version_and_build_info
+         COMMAND ${app_dir}/build_info.sh $<TARGET_FILE:spsarl> ${PROJECT_SOURCE_DIR} $<CONFIG> ${app_work}/build-info)
+set_tests_properties(app.version_and_build_info PROPERTIES LABELS "app")

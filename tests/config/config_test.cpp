@@ -12,6 +12,7 @@ namespace {
 
 using ::testing::AllOf;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 const char* kBase = R"(
 [run]
@@ -176,6 +177,56 @@ TEST(Config, ShippedConfigsAreValid) {
     ++n;
   }
   EXPECT_GE(n, 11);  // 5 SPSA configs (with quickstart) + 6 baseline configs
+}
+
+// resolved_toml() is a config file that resolves to the same values: every shipped config, with
+// each variant and with overrides of every kind of value, comes back key for key.
+TEST(ResolvedToml, RoundTripsEveryShippedConfig) {
+  const std::filesystem::path dir = std::filesystem::path(SPSARL_TEST_DATA_DIR) / ".." / ".." / "experiments" / "configs";
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".toml") continue;
+    for (const char* v : {"output", "all", "alternating"}) {
+      SCOPED_TRACE(e.path().string() + " " + v);
+      const Config c = load_config(e.path(), {std::string("spsa.variant=") + v, "run.seed=9223372036854775807",
+                                              "spsa.c=0.123456789012345678", "run.name=\"x.y-z\""});
+      const Config back = parse_config(c.resolved_toml(), "resolved");
+      EXPECT_EQ(back.resolved(), c.resolved());
+      EXPECT_EQ(back.hash(), c.hash());
+      ++n;
+    }
+  }
+  EXPECT_GE(n, 33);
+}
+
+TEST(ResolvedToml, SectionsKeysAndLiterals) {
+  const Config c = parse_config(kBase, "cfg.toml", {"env.max_episode_steps=500"});
+  const std::string t = c.resolved_toml();
+  EXPECT_EQ(t.rfind("[run]\n", 0), 0u) << t;
+  EXPECT_THAT(t, HasSubstr("\n[baseline]\n"));
+  EXPECT_THAT(t, HasSubstr("name = \"t\"\n"));
+  EXPECT_THAT(t, HasSubstr("id = \"MountainCar-v0\"\n"));
+  EXPECT_THAT(t, HasSubstr("variant = \"all\"\n"));  // an enum is a TOML string
+  EXPECT_THAT(t, HasSubstr("max_episode_steps = 500\n"));
+  EXPECT_THAT(t, HasSubstr("common_random_numbers = true\n"));
+  // Gymnasium's own limit is the key left out, as in a config file.
+  EXPECT_THAT(parse_config(kBase, "cfg.toml").resolved_toml(), Not(HasSubstr("max_episode_steps")));
+}
+
+TEST(ResolvedToml, PerVariantRateBecomesTheRateInForce) {
+  const Config c = parse_config(kBase, "cfg.toml",
+                                {"spsa.l={ output = 5e-5, all = 1e-5 }", "spsa.variant=output"});
+  const Config back = parse_config(c.resolved_toml(), "resolved");
+  EXPECT_DOUBLE_EQ(back.spsa.learning_rate(), 5e-5);
+  EXPECT_EQ(back.hash(), c.hash());
+}
+
+TEST(ResolvedToml, QuotesAndRefusesUnknownKeys) {
+  // Text from an old log's config/ group: quotes, backslashes and control characters escaped.
+  const std::string t = resolved_toml({{"env.id", "a\"b\\c\n"}});
+  EXPECT_THAT(t, HasSubstr("id = \"a\\\"b\\\\c\\u000A\"\n"));
+  EXPECT_THAT([] { (void)resolved_toml({{"spsa.nonsense", "1"}}); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("unknown key 'spsa.nonsense'")));
 }
 
 TEST(ConfigMishaps, ClosestNameSuggestsWithinTwoEdits) {

@@ -48,6 +48,9 @@ RunInfo make_info(const std::string& name = "acrobot_stochastic-all-seed3") {
                    {"spsa.a", "0.1"},
                    {"esn.reservoir", "100"},
                    {"a.first_alphabetically", "x"}};
+  info.config_resolved_toml = "[env]\nname = \"acrobot\"\n";
+  info.session = SessionInfo{"0.1.0-test", "0123abc", "0123abc-dirty", "Release", "GNU 12.2.0",
+                             "spsarl train --config 'a b.toml' --out r.h5", "node-1", "2026-12-16T09:55:42Z", 4, 0};
   info.layout = {{"W_s", 0, 4, 6}, {"W_h", 24, 4, 4}, {"W_a", 40, 3, 4}};
   info.theta_initial = Eigen::VectorXd::LinSpaced(52, -1.0, 1.0);
   return info;
@@ -113,8 +116,10 @@ TEST_F(RunLogTest, RoundTripsEveryField) {
     log.set_attribute("wire_bytes_total", "123456789012");
     log.set_attribute("eval_seconds", 1.5);
     log.set_attribute("eval_seconds", 2.5);  // replaces
-    log.write_vector("bytes_per_rank", {1.0, 2.0, 3.0});
-    log.write_vector("empty", {});
+    log.write_vector("bytes_per_rank", std::vector<double>{1.0, 2.0, 3.0}, "bytes", "per rank");
+    log.write_vector("empty", std::vector<double>{}, "1", "nothing");
+    log.write_vector("counts", std::vector<std::int64_t>{9'007'199'254'740'993LL, -1}, "1", "exact int64");
+    log.set_attribute("ranks_seen", std::int64_t{9'007'199'254'740'993LL});  // not exact as a double
     log.write_theta_final(theta_final);
     log.set_status("completed", "reached max_iterations", 599);
   }  // the destructor closes
@@ -122,7 +127,15 @@ TEST_F(RunLogTest, RoundTripsEveryField) {
   const RunContents c = read_run(p);
   EXPECT_EQ(c.info.name, info.name);
   EXPECT_EQ(c.info.config_toml, info.config_toml);
+  EXPECT_EQ(c.info.config_resolved_toml, info.config_resolved_toml);
   EXPECT_EQ(c.info.config_hash, info.config_hash);
+  EXPECT_EQ(c.info.session.command_line, info.session.command_line);
+  EXPECT_EQ(c.info.session.git_describe, "0123abc-dirty");
+  EXPECT_EQ(c.info.session.ranks, 4);
+  ASSERT_EQ(c.sessions.size(), 1u);
+  EXPECT_EQ(c.sessions[0].host, "node-1");
+  EXPECT_EQ(c.sessions[0].start_time_utc, "2026-12-16T09:55:42Z");
+  EXPECT_EQ(c.sessions[0].spsarl_version, "0.1.0-test");
   EXPECT_EQ(c.info.spsarl_version, info.spsarl_version);
   EXPECT_EQ(c.info.seed, info.seed);
   EXPECT_EQ(c.info.method, info.method);
@@ -145,9 +158,12 @@ TEST_F(RunLogTest, RoundTripsEveryField) {
   EXPECT_EQ(c.status_iteration, 599);
   EXPECT_EQ(c.text_attributes.at("wire_bytes_total"), "123456789012");
   EXPECT_EQ(c.number_attributes.at("eval_seconds"), 2.5);
+  EXPECT_EQ(c.integer_attributes.at("ranks_seen"), 9'007'199'254'740'993LL);
+  EXPECT_EQ(c.integer_attributes.size(), 1u);
   EXPECT_EQ(c.text_attributes.size(), 1u);
-  EXPECT_EQ(c.number_attributes.size(), 1u);
+  EXPECT_EQ(c.number_attributes.size(), 2u);  // integers are numbers too
   EXPECT_EQ(c.vectors.at("bytes_per_rank"), (std::vector<double>{1.0, 2.0, 3.0}));
+  EXPECT_EQ(c.vectors.at("counts").size(), 2u);
   EXPECT_TRUE(c.vectors.at("empty").empty());
 }
 
@@ -299,8 +315,11 @@ TEST_F(RunLogTest, StatusAndThetaFinalCanBeReplaced) {
     EXPECT_THROW(log.set_status("exploded", "", 0), RunLogError);
     EXPECT_THROW(log.set_attribute("status", "x"), RunLogError);
     EXPECT_THROW(log.set_attribute("seed", 1.0), RunLogError);
-    EXPECT_THROW(log.write_vector("theta_final", {1.0}), RunLogError);
-    EXPECT_THROW(log.write_vector("a/b", {1.0}), RunLogError);
+    EXPECT_THROW(log.write_vector("theta_final", std::vector<double>{1.0}, "", ""), RunLogError);
+    EXPECT_THROW(log.write_vector("sessions", std::vector<std::int64_t>{1}, "", ""), RunLogError);
+    EXPECT_THROW(log.write_vector("a/b", std::vector<double>{1.0}, "", ""), RunLogError);
+    EXPECT_THROW(log.set_attribute("command_line", "x"), RunLogError);
+    EXPECT_THROW(log.set_attribute("ranks", std::int64_t{2}), RunLogError);
   }
   const RunContents c = read_run(p);
   EXPECT_EQ(c.status, "diverged");
@@ -439,7 +458,7 @@ TEST_F(RunLogTest, SurvivesKill9AfterFlush) {
   if (pid == 0) {
     try {
       RunLog log = RunLog::open(p, make_info(), OpenMode::kCreate);
-      log.write_vector("bytes_per_rank", {1.0, 2.0});
+      log.write_vector("bytes_per_rank", std::vector<double>{1.0, 2.0}, "bytes", "per rank");
       for (std::int64_t i = 0; i < kFlushed; ++i) {
         log.append(make_record(i));
         log.flush();
@@ -524,19 +543,41 @@ TEST_F(RunLogTest, H5pySeesTheDocumentedSchema) {
     for (std::int64_t i = 0; i < 5; ++i) log.append(make_record(i));
     log.write_theta_final(Eigen::VectorXd::Constant(52, 0.5));
     log.set_attribute("wire_bytes_total", "42");
-    log.write_vector("bytes_per_rank", {1.0, 2.0});
+    log.write_vector("bytes_per_rank", std::vector<double>{1.0, 2.0}, "bytes", "per rank");
+    log.write_vector("counts_per_rank", std::vector<std::int64_t>{3, 4}, "bytes", "counts");
+    log.set_attribute("a_count", std::int64_t{7});
+    SessionInfo resumed = make_info().session;
+    resumed.host = "node-2";
+    resumed.first_iteration = 3;
+    log.add_session(resumed);
     log.set_status("completed", "done", 4);
   }
   const char* script = R"(import sys, h5py, numpy as np
 f = h5py.File(sys.argv[1], "r")
-assert f.attrs["spsarl_schema_version"] == 1
+assert f.attrs["spsarl_schema_version"] == 2 and f.attrs["spsarl_schema_version"].dtype == np.int64
 assert isinstance(f.attrs["spsarl_version"], str)
 assert list(f["runs"].keys()) == ["acrobot_stochastic-all-seed3"], list(f["runs"].keys())
 run = f["runs/acrobot_stochastic-all-seed3"]
 a = run.attrs
-for k in ["name", "config_toml", "config_hash", "spsarl_version", "method", "variant",
-          "status", "status_message"]:
+for k in ["name", "config_toml", "config_resolved_toml", "config_hash", "spsarl_version", "method",
+          "variant", "status", "status_message", "spsarl_git_commit", "spsarl_git_describe",
+          "build_type", "compiler", "command_line", "host", "start_time_utc"]:
     assert isinstance(a[k], str), (k, type(a[k]))
+assert a["ranks"] == 4 and a["ranks"].dtype == np.int64
+assert a["a_count"] == 7 and a["a_count"].dtype == np.int64
+assert a["host"] == "node-1" and a["command_line"] == "spsarl train --config 'a b.toml' --out r.h5"
+s = run["sessions"]
+assert [h.decode() for h in s["host"][()]] == ["node-1", "node-2"], s["host"][()]
+assert list(s["first_iteration"][()]) == [0, 3] and s["first_iteration"].dtype == np.int64
+assert list(s["ranks"][()]) == [4, 4] and s["ranks"].dtype == np.int64
+# Every dataset says what it holds.
+def described(name, obj):
+    if isinstance(obj, h5py.Dataset):
+        assert isinstance(obj.attrs.get("units"), str), ("units", name)
+        assert obj.attrs.get("description"), ("description", name)
+run.visititems(described)
+assert run["iterations/wall_time"].attrs["units"] == "seconds"
+assert run["counts_per_rank"].dtype == np.int64
 assert a["name"] == "acrobot_stochastic-all-seed3"
 assert a["seed"] == 0xFFFFFFFFFFFFFFF3 and a["seed"].dtype == np.uint64
 assert a["status"] == "completed" and a["status_message"] == "done"
@@ -546,7 +587,7 @@ assert "\u03b8" in a["config_toml"]
 assert dict(run["config"].attrs) == {"env.name": "acrobot", "spsa.a": "0.1",
     "esn.reservoir": "100", "a.first_alphabetically": "x"}, dict(run["config"].attrs)
 assert set(run.keys()) == {"config", "iterations", "theta_layout", "theta_initial",
-                           "theta_final", "bytes_per_rank"}, set(run.keys())
+                           "theta_final", "bytes_per_rank", "counts_per_rank", "sessions"}, set(run.keys())
 lay = run["theta_layout"]
 assert set(lay.keys()) == {"names", "offsets", "rows", "cols"}
 assert [s.decode() for s in lay["names"][()]] == ["W_s", "W_h", "W_a"]
@@ -570,6 +611,63 @@ assert list(it["active_block"][()]) == [-1, 0, 1, 2, -1]
 assert it["episode_steps"][4] == 10000000004
 )";
   EXPECT_EQ(run_python(dir_, script, p.string()), 0);
+}
+
+// A schema v1 log (written before provenance, resolved TOML and int64 counts) is still read:
+// made here from a v2 log the way v1 differed (h5py), then read back.
+TEST_F(RunLogTest, ReadsSchemaVersion1Logs) {
+  if (!have_h5py()) GTEST_SKIP() << "needs /usr/bin/python3 with h5py";
+  const fs::path p = dir_ / "v1.h5";
+  {
+    RunLog log = RunLog::open(p, make_info(), OpenMode::kCreate);
+    for (std::int64_t i = 0; i < 3; ++i) log.append(make_record(i));
+    log.write_vector("wire_bytes_sent_per_rank", std::vector<std::int64_t>{10, 20}, "bytes", "sent");
+    log.set_attribute("mpi_ranks", std::int64_t{2});
+    log.set_status("completed", "", 3);
+  }
+  const char* script = R"(import sys, h5py, numpy as np
+with h5py.File(sys.argv[1], "r+") as f:
+    f.attrs["spsarl_schema_version"] = np.int64(1)
+    run = f["runs/acrobot_stochastic-all-seed3"]
+    for k in ["config_resolved_toml", "spsarl_git_commit", "spsarl_git_describe", "build_type",
+              "compiler", "command_line", "host", "start_time_utc", "ranks"]:
+        del run.attrs[k]
+    del run["sessions"]
+    run.attrs["mpi_ranks"] = np.float64(2)
+    v = run["wire_bytes_sent_per_rank"][()].astype(np.float64)
+    del run["wire_bytes_sent_per_rank"]
+    run["wire_bytes_sent_per_rank"] = v
+    def strip(name, obj):
+        if isinstance(obj, h5py.Dataset):
+            for a in ("units", "description"):
+                if a in obj.attrs:
+                    del obj.attrs[a]
+    run.visititems(strip)
+)";
+  ASSERT_EQ(run_python(dir_, script, p.string()), 0);
+  const RunContents c = read_run(p);
+  EXPECT_EQ(c.rows.size(), 3u);
+  EXPECT_TRUE(c.info.config_resolved_toml.empty());
+  EXPECT_TRUE(c.sessions.empty());
+  EXPECT_EQ(c.info.session.ranks, 0);
+  EXPECT_EQ(c.number_attributes.at("mpi_ranks"), 2.0);
+  EXPECT_FALSE(c.integer_attributes.contains("mpi_ranks"));
+  EXPECT_EQ(c.vectors.at("wire_bytes_sent_per_rank"), (std::vector<double>{10.0, 20.0}));
+  EXPECT_EQ(read_run_info(p).resolved, make_info().resolved);
+  // A version this build does not know is refused by name.
+  ASSERT_EQ(run_python(dir_, "import sys, h5py, numpy as np\nh5py.File(sys.argv[1], 'r+').attrs['spsarl_schema_version'] = np.int64(3)\n",
+                       p.string()),
+            0);
+  EXPECT_THROW(
+      {
+        try {
+          (void)read_run(p);
+        } catch (const RunLogFormatError& e) {
+          EXPECT_NE(std::string(e.what()).find("schema version 3 is not supported"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      RunLogFormatError);
 }
 
 // Not a pass/fail test: measures the cost of the trainer's append + flush per iteration.

@@ -131,7 +131,11 @@ struct Config {
   BaselineSection baseline;
 
   std::string source_name;  ///< file path or "<string>", for messages
-  std::string source_text;  ///< the file's full text, recorded in logs and checkpoints
+  std::string source_text;  ///< the text parsed (the file's), recorded in checkpoints to resume from
+  /// The config file's text as the user wrote it, recorded as a run log's `config_toml`: the
+  /// same as source_text, except for a config rebuilt from a run log (run::config_from_log),
+  /// where it is that log's own config_toml, so a re-created run's log records the same text.
+  std::string original_text;
   std::vector<std::string> overrides;  ///< the --set assignments applied, in order
 
   /// Every resolved value as (section.key, text), sorted by key. Used for logs, the config hash
@@ -139,7 +143,16 @@ struct Config {
   [[nodiscard]] Resolved resolved() const;
   /// 64-bit hash (hex) of `resolved()`: equal for equal effective configs.
   [[nodiscard]] std::string hash() const;
+  /// resolved_toml(resolved()): every value in force, as a config file.
+  [[nodiscard]] std::string resolved_toml() const;
 };
+
+/// A resolved config as TOML text that parse_config (and `spsarl train --config`) accepts and
+/// that resolves to exactly `r` again: one `[section]` per section, every key with its value
+/// (strings quoted; `env.max_episode_steps = default` left out). Works on the `key=value` pairs
+/// of any log's `config/` group, so older logs can be rebuilt too. A key this build does not
+/// know is a ConfigError naming it.
+std::string resolved_toml(const Resolved& r);
 
 /// Parses TOML text, applies `overrides` ("section.key=value", value in TOML syntax; a bare
 /// word is taken as a string) and validates. Throws ConfigError.

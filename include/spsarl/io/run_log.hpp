@@ -3,22 +3,28 @@
 // this header needs the HDF5 headers.
 //
 // clang-format off
-// ## Run log schema, version 1
+// ## Run log schema, version 2 (version 1 logs are read too: they lack the provenance,
+// sessions/, config_resolved_toml and units/description, and stored counts as float64)
 //
 // One HDF5 file holds exactly one run. Strings are variable-length UTF-8, integers
 // little-endian, reals IEEE float64. `<name>` is RunInfo::name, e.g. `acrobot_stochastic-all-seed3`.
+// Every dataset has string attributes `units` and `description`. The full reference is
+// experiments/analysis/LOG_SCHEMA.md.
 //
 // | path | kind | type | content |
 // | --- | --- | --- | --- |
-// | `/` @`spsarl_schema_version` | attribute | int64 | `1` |
+// | `/` @`spsarl_schema_version` | attribute | int64 | `2` |
 // | `/` @`spsarl_version` | attribute | string | version of the spsarl that created the file |
 // | `/runs/<name>` | group | | the run (exactly one per file) |
-// | `/runs/<name>` @`name`, @`config_toml`, @`config_hash`, @`spsarl_version`, @`method`, @`variant` | attributes | string | RunInfo fields; `variant` may be empty |
+// | `/runs/<name>` @`name`, @`config_toml`, @`config_resolved_toml`, @`config_hash`, @`spsarl_version`, @`method`, @`variant` | attributes | string | RunInfo fields; `variant` may be empty |
 // | `/runs/<name>` @`seed` | attribute | uint64 | RunInfo::seed |
+// | `/runs/<name>` @`spsarl_git_commit`, @`spsarl_git_describe`, @`build_type`, @`compiler`, @`command_line`, @`host`, @`start_time_utc` | attributes | string | RunInfo::session: the creating session's provenance |
+// | `/runs/<name>` @`ranks` | attribute | int64 | processes of the creating session |
+// | `/runs/<name>/sessions/<field>` | datasets [sessions] | string, int64 (`ranks`, `first_iteration`) | one entry per session (SessionInfo), appended by add_session |
 // | `/runs/<name>` @`status` | attribute | string | `running` at creation, then `completed`, `diverged`, `failed` or `interrupted` |
 // | `/runs/<name>` @`status_message` | attribute | string | free text, empty at creation |
 // | `/runs/<name>` @`status_iteration` | attribute | int64 | iteration the status refers to, `-1` at creation |
-// | `/runs/<name>` @*other* | attribute | string or float64 | extras from `set_attribute` (e.g. wire byte counts) |
+// | `/runs/<name>` @*other* | attribute | string, int64 or float64 | extras from `set_attribute` (e.g. wire byte counts) |
 // | `/runs/<name>/config` @*key* | attributes | string | one per resolved config key, creation order tracked |
 // | `/runs/<name>/theta_layout/names` | dataset [B] | string | block names in θ order (`W_s`, `W_h`, `W_a`) |
 // | `/runs/<name>/theta_layout/offsets` | dataset [B] | int64 | first index of each block in θ |
@@ -26,7 +32,7 @@
 // | `/runs/<name>/theta_initial` | dataset [n] | float64 | θ before the first iteration |
 // | `/runs/<name>/theta_final` | dataset [n] | float64 | θ at the end; absent until written |
 // | `/runs/<name>/iterations/<field>` | dataset [rows], max unlimited, chunks of 256 | see below | one row per iteration |
-// | `/runs/<name>/<vector>` | dataset [m] | float64 | extras from `write_vector` (e.g. per-rank byte counts) |
+// | `/runs/<name>/<vector>` | dataset [m] | float64 or int64 | extras from `write_vector` (e.g. per-rank byte counts) |
 //
 // Iteration fields (all the same length):
 //
@@ -82,9 +88,29 @@ namespace detail {
 struct RunLogImpl;  // HDF5 handles; defined in src/io/log/run_log.cpp
 }  // namespace detail
 
+/// The provenance of one session of a run (its creation, or a resume): what build ran it, how,
+/// where and when. Written as /runs/<name>/sessions/ entries; the creating session's also as
+/// run attributes.
+struct SessionInfo {
+  std::string spsarl_version;
+  std::string git_commit;    ///< BuildInfo::git_commit
+  std::string git_describe;  ///< BuildInfo::git_describe
+  std::string build_type;
+  std::string compiler;
+  std::string command_line;    ///< argv, shell-quoted and joined by spaces
+  std::string host;            ///< host name of the writing process
+  std::string start_time_utc;  ///< ISO 8601, e.g. 2026-12-16T09:55:42Z
+  std::int64_t ranks = 1;      ///< processes of the session (1 = serial)
+  std::int64_t first_iteration = 0;
+};
+
 /// Everything known about a run before its first iteration; written once as attributes and
 /// datasets of /runs/<name>. The identity's config_overrides are not stored in the log.
 struct RunInfo : RunIdentity {
+  /// Config::resolved_toml(): every value in force as config text, written as the run's
+  /// `config_resolved_toml` attribute. Empty when read from a log written before it existed.
+  std::string config_resolved_toml;
+  SessionInfo session;  ///< the creating session (read back: empty fields and ranks 0 in a v1 log)
   optim::BlockLayout layout;  ///< written as parallel datasets under /runs/<name>/theta_layout
   Eigen::VectorXd theta_initial;
 };
@@ -159,9 +185,19 @@ class RunLog {
   void set_attribute(std::string_view key, std::string_view value);
   /// Extra run attribute (float64); replaces an attribute of the same name.
   void set_attribute(std::string_view key, double value);
-  /// A 1-D float64 dataset /runs/<name>/<name> (replaced if present). Names used by the schema
-  /// (iterations, config, theta_*) and names containing '/' are refused.
-  void write_vector(std::string_view name, const std::vector<double>& v);
+  /// Extra run attribute (int64, for counts); replaces an attribute of the same name.
+  void set_attribute(std::string_view key, std::int64_t value);
+  /// A 1-D float64 dataset /runs/<name>/<name> (replaced if present), with its `units` and
+  /// `description` attributes. Names used by the schema (iterations, config, theta_*, sessions)
+  /// and names containing '/' are refused.
+  void write_vector(std::string_view name, const std::vector<double>& v, std::string_view units,
+                    std::string_view description);
+  /// The same as an int64 dataset (counts).
+  void write_vector(std::string_view name, const std::vector<std::int64_t>& v, std::string_view units,
+                    std::string_view description);
+  /// Appends a session (a resume) to /runs/<name>/sessions; the run attributes keep the
+  /// creating session's provenance.
+  void add_session(const SessionInfo& session);
   /// Flushes and closes the file, throwing on failure; afterwards only path() may be called.
   void close();
   [[nodiscard]] const std::filesystem::path& path() const;
@@ -183,12 +219,22 @@ struct RunContents {
   std::string status_message;
   std::int64_t status_iteration = -1;
   std::map<std::string, std::string> text_attributes;  ///< set_attribute(key, string)
-  std::map<std::string, double> number_attributes;     ///< set_attribute(key, double)
-  std::map<std::string, std::vector<double>> vectors;  ///< write_vector
+  std::map<std::string, double> number_attributes;     ///< set_attribute(key, double or int64)
+  std::map<std::string, std::int64_t> integer_attributes;  ///< the int64 ones of those, exactly
+  std::map<std::string, std::vector<double>> vectors;  ///< write_vector (int64 ones converted)
+  std::vector<SessionInfo> sessions;  ///< sessions/, in order (empty in a v1 log)
 };
 
 /// Reads the single run of the log at `path` (there is exactly one /runs/<name> per file).
 /// If the iteration datasets differ in length (a damaged file), the common prefix is returned.
 RunContents read_run(const std::filesystem::path& path);
+
+/// The identity and config of the single run of the log at `path` (RunInfo without layout and
+/// θ): what rebuilding its config needs, without reading the iteration rows.
+RunInfo read_run_info(const std::filesystem::path& path);
+
+/// Whether `path` starts with the HDF5 signature, at offset 0 or at 512, 1024, 2048, ... (after
+/// a user block), as HDF5 itself looks for it. Reads only those bytes; false if unreadable.
+bool has_hdf5_signature(const std::filesystem::path& path);
 
 }  // namespace spsarl::io

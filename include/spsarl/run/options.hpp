@@ -13,7 +13,8 @@
 namespace spsarl::run {
 
 struct TrainOptions {
-  std::filesystem::path config;
+  std::filesystem::path config;         ///< a TOML config, or a run log (HDF5) to run again
+  std::optional<std::string> run;       ///< --run NAME: with a run log as --config, the run expected in it
   std::vector<std::string> sets;        ///< --set section.key=value, in order
   std::optional<std::string> variant;   ///< --variant (same as --set spsa.variant=...)
   std::optional<std::uint64_t> seed;    ///< --seed (same as --set run.seed=...)
@@ -29,6 +30,9 @@ struct TrainOptions {
   /// --force: resume even though the config differs from the checkpoint's (the run's identity,
   /// i.e. name, seed, method and variant, must still match).
   bool force = false;
+  /// The command that started the run (run::command_line of argv), recorded in the log's
+  /// provenance; empty when the options come from elsewhere (a user's own main).
+  std::string command_line;
 };
 
 struct SweepOptions {
@@ -41,6 +45,7 @@ struct SweepOptions {
   bool overwrite = false;
   bool resume = false;  ///< continue runs that have a checkpoint (completed runs are always skipped)
   bool quiet = false;
+  std::string command_line;  ///< as TrainOptions::command_line, given to every run
 };
 
 /// Exit codes, documented in the README.

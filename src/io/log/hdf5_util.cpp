@@ -302,6 +302,13 @@ void write_string_dataset(hid_t loc, const std::string& name, const std::vector<
   write_fixed_dataset(loc, name, t.get(), t.get(), ptrs.data(), ptrs.size(), path);
 }
 
+void describe_dataset(hid_t loc, const std::string& name, std::string_view units, std::string_view description,
+                      const std::filesystem::path& path) {
+  Handle ds = checked(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), path, "cannot open dataset '" + name + "'");
+  write_string_attribute(ds.get(), "units", units, path);
+  write_string_attribute(ds.get(), "description", description, path);
+}
+
 std::size_t dataset_length(hid_t dataset, const std::string& name,
                            const std::filesystem::path& path) {
   Handle space = checked(H5Dget_space(dataset), path, "cannot read shape of '" + name + "'");

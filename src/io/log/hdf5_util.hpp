@@ -96,6 +96,9 @@ void write_fixed_dataset(hid_t loc, const std::string& name, hid_t mem_type, hid
                          const void* data, std::size_t n, const std::filesystem::path& path);
 void write_string_dataset(hid_t loc, const std::string& name, const std::vector<std::string>& v,
                           const std::filesystem::path& path);
+/// Writes the string attributes `units` and `description` of dataset `loc/name`.
+void describe_dataset(hid_t loc, const std::string& name, std::string_view units, std::string_view description,
+                      const std::filesystem::path& path);
 /// Length of a 1-D dataset (throws RunLogFormatError if it is not 1-D).
 std::size_t dataset_length(hid_t dataset, const std::string& name,
                            const std::filesystem::path& path);

@@ -28,7 +28,11 @@ RunLogError::RunLogError(const std::filesystem::path& path, const std::string& w
 
 namespace {
 
-constexpr std::int64_t kSchemaVersion = 1;
+// Version 2 added the provenance attributes and sessions/, config_resolved_toml, `units` and
+// `description` on every dataset, and stores counts as int64 (v1: float64). A v1 log differs
+// only in what it lacks and in those dtypes, so it is still read (counts come back as numbers).
+constexpr std::int64_t kSchemaVersion = 2;
+constexpr std::int64_t kOldestReadableSchema = 1;
 constexpr hsize_t kChunkRows = 256;
 
 // One iteration dataset per IterationStats member; the table keeps writer, reader and the
@@ -38,21 +42,28 @@ using FieldPtr = std::variant<std::int64_t IterationStats::*, double IterationSt
 struct Field {
   const char* name;
   FieldPtr member;
+  const char* units;  // written as the dataset's `units` and `description` attributes
+  const char* description;
 };
 constexpr std::array<Field, 11> kFields = {{
-    {"iteration", &IterationStats::iteration},
-    {"l_k", &IterationStats::l_k},
-    {"c_k", &IterationStats::c_k},
-    {"f_plus", &IterationStats::f_plus},
-    {"f_minus", &IterationStats::f_minus},
-    {"eval_return", &IterationStats::eval_return},
-    {"eval_steps", &IterationStats::eval_steps},
-    {"episode_steps", &IterationStats::episode_steps},
-    {"wall_time", &IterationStats::wall_time},
-    {"active_block", &IterationStats::active_block},
-    {"gradient_norm", &IterationStats::gradient_norm},
+    {"iteration", &IterationStats::iteration, "1", "iteration index k, from 0"},
+    {"l_k", &IterationStats::l_k, "1", "step size l_k of iteration k (baselines: their constant learning rate)"},
+    {"c_k", &IterationStats::c_k, "theta units", "perturbation size c_k of iteration k (baselines: 0)"},
+    {"f_plus", &IterationStats::f_plus, "return",
+     "mean return of theta_k + c_k delta over directions and episodes (baselines: the training episode's return)"},
+    {"f_minus", &IterationStats::f_minus, "return",
+     "mean return of theta_k - c_k delta over directions and episodes (baselines: NaN)"},
+    {"eval_return", &IterationStats::eval_return, "return",
+     "mean return of the evaluation episodes of theta_{k+1}: the learning curve"},
+    {"eval_steps", &IterationStats::eval_steps, "environment steps", "steps of the evaluation episodes"},
+    {"episode_steps", &IterationStats::episode_steps, "environment steps",
+     "every environment step of iteration k (perturbed episodes and evaluation)"},
+    {"wall_time", &IterationStats::wall_time, "seconds", "time since the run started when the row was complete"},
+    {"active_block", &IterationStats::active_block, "1",
+     "index into theta_layout of the block perturbed, -1 = all blocks"},
+    {"gradient_norm", &IterationStats::gradient_norm, "return per theta unit",
+     "2-norm of the gradient estimate (baselines: root sum of squared TD errors, in return units)"},
 }};
-
 template <class T>
 hid_t native_type() {
   if constexpr (std::is_same_v<T, double>) return H5T_NATIVE_DOUBLE;
@@ -73,12 +84,42 @@ struct MemberType<T IterationStats::*> {
 };
 
 // Attribute names of /runs/<name> that the schema owns; set_attribute may not overwrite them.
-const std::array<const char*, 10> kRunAttributes = {
-    "name",   "config_toml", "config_hash", "spsarl_version", "seed",
-    "method", "variant",     "status",      "status_message", "status_iteration"};
+const std::array<const char*, 19> kRunAttributes = {
+    "name",   "config_toml", "config_resolved_toml", "config_hash",    "spsarl_version",  "seed",
+    "method", "variant",     "status",               "status_message", "status_iteration",
+    // provenance of the session that created the run (sessions/ lists every session)
+    "spsarl_git_commit", "spsarl_git_describe", "build_type", "compiler", "command_line", "host",
+    "start_time_utc", "ranks"};
 // Link names of /runs/<name> that the schema owns; write_vector may not replace them.
-const std::array<const char*, 5> kRunLinks = {"iterations", "config", "theta_layout",
-                                              "theta_initial", "theta_final"};
+const std::array<const char*, 6> kRunLinks = {"iterations", "config", "theta_layout",
+                                              "theta_initial", "theta_final", "sessions"};
+
+// sessions/: one entry per session of the run (creation, then each resume), parallel datasets.
+struct SessionText {
+  const char* name;
+  std::string SessionInfo::*member;
+  const char* description;
+};
+const std::array<SessionText, 8> kSessionText = {{
+    {"spsarl_version", &SessionInfo::spsarl_version, "version of the spsarl that ran the session"},
+    {"spsarl_git_commit", &SessionInfo::git_commit, "git commit it was built from (rev-parse HEAD), or unknown"},
+    {"spsarl_git_describe", &SessionInfo::git_describe, "git describe --always --dirty of that build, or unknown"},
+    {"build_type", &SessionInfo::build_type, "CMake build type of that build"},
+    {"compiler", &SessionInfo::compiler, "compiler id and version of that build"},
+    {"command_line", &SessionInfo::command_line, "the command that ran the session, shell-quoted"},
+    {"host", &SessionInfo::host, "host name of the process that wrote the log"},
+    {"start_time_utc", &SessionInfo::start_time_utc, "UTC start of the session, ISO 8601"},
+}};
+struct SessionNumber {
+  const char* name;
+  std::int64_t SessionInfo::*member;
+  const char* units;
+  const char* description;
+};
+const std::array<SessionNumber, 2> kSessionNumbers = {{
+    {"ranks", &SessionInfo::ranks, "processes", "processes the session ran on (1 = serial)"},
+    {"first_iteration", &SessionInfo::first_iteration, "1", "the first iteration the session ran"},
+}};
 const std::array<const char*, 5> kStatuses = {"running", "completed", "diverged", "failed",
                                               "interrupted"};
 
@@ -136,9 +177,10 @@ std::string single_run_name(hid_t file, const std::filesystem::path& path) {
     throw RunLogFormatError(path, "not an spsarl run log (no spsarl_schema_version or /runs)");
   }
   std::int64_t version = detail::read_int64_attribute(file, "spsarl_schema_version", path);
-  if (version != kSchemaVersion) {
+  if (version < kOldestReadableSchema || version > kSchemaVersion) {
     throw RunLogFormatError(path, "spsarl run log schema version " + std::to_string(version) +
-                                      " is not supported (this build reads version " +
+                                      " is not supported (this build reads versions " +
+                                      std::to_string(kOldestReadableSchema) + " to " +
                                       std::to_string(kSchemaVersion) + ")");
   }
   Handle runs = checked(H5Gopen2(file, "runs", H5P_DEFAULT), path, "cannot open /runs");
@@ -148,6 +190,48 @@ std::string single_run_name(hid_t file, const std::filesystem::path& path) {
         path, "expected exactly one run under /runs, found " + std::to_string(names.size()));
   }
   return names.front();
+}
+
+// Rewrites every sessions/ dataset with `all` (a run has a handful of sessions).
+void write_sessions(hid_t g, const std::vector<SessionInfo>& all, const std::filesystem::path& path) {
+  for (const SessionText& t : kSessionText) {
+    std::vector<std::string> column;
+    for (const SessionInfo& s : all) column.push_back(s.*t.member);
+    detail::write_string_dataset(g, t.name, column, path);
+    detail::describe_dataset(g, t.name, "", t.description, path);
+  }
+  for (const SessionNumber& n : kSessionNumbers) {
+    std::vector<std::int64_t> column;
+    for (const SessionInfo& s : all) column.push_back(s.*n.member);
+    detail::write_fixed_dataset(g, n.name, H5T_NATIVE_INT64, H5T_STD_I64LE, column.data(), column.size(), path);
+    detail::describe_dataset(g, n.name, n.units, n.description, path);
+  }
+}
+
+// Every session sessions/ lists; empty for a log written before sessions existed (v1).
+std::vector<SessionInfo> read_sessions(hid_t r, const std::filesystem::path& path) {
+  std::vector<SessionInfo> out;
+  if (!detail::has_link(r, "sessions", path)) return out;
+  Handle g = checked(H5Gopen2(r, "sessions", H5P_DEFAULT), path, "cannot open group sessions");
+  std::size_t n = 0;
+  bool first = true;
+  auto fit = [&](std::size_t len, const char* name) {
+    if (!first && len != n) throw RunLogFormatError(path, std::string("sessions/") + name + " differs in length");
+    n = len;
+    first = false;
+    out.resize(n);
+  };
+  for (const SessionText& t : kSessionText) {
+    const auto column = detail::read_string_dataset(g.get(), t.name, path);
+    fit(column.size(), t.name);
+    for (std::size_t i = 0; i < n; ++i) out[i].*t.member = column[i];
+  }
+  for (const SessionNumber& c : kSessionNumbers) {
+    const auto column = detail::read_int64_dataset(g.get(), c.name, path);
+    fit(column.size(), c.name);
+    for (std::size_t i = 0; i < n; ++i) out[i].*c.member = column[i];
+  }
+  return out;
 }
 
 }  // namespace
@@ -175,19 +259,14 @@ struct detail::RunLogImpl {
   void set_extent(std::int64_t n);
 };
 
-void detail::RunLogImpl::create_layout(const RunInfo& info) {
-  const std::string version = info.spsarl_version.empty() ? kVersion : info.spsarl_version;
-  hid_t f = file.get();
-  detail::write_int64_attribute(f, "spsarl_schema_version", kSchemaVersion, path);
-  detail::write_string_attribute(f, "spsarl_version", kVersion, path);
+namespace {
 
-  Handle runs = checked(H5Gcreate2(f, "runs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), path,
-                        "cannot create group /runs");
-  run = checked(H5Gcreate2(runs.get(), info.name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                path, "cannot create group /runs/" + info.name);
-  hid_t r = run.get();
+// The run group's attributes: identity, initial status and the creating session's provenance.
+void write_run_attributes(hid_t r, const RunInfo& info, const std::filesystem::path& path) {
+  const std::string version = info.spsarl_version.empty() ? kVersion : info.spsarl_version;
   detail::write_string_attribute(r, "name", info.name, path);
   detail::write_string_attribute(r, "config_toml", info.config_toml, path);
+  detail::write_string_attribute(r, "config_resolved_toml", info.config_resolved_toml, path);
   detail::write_string_attribute(r, "config_hash", info.config_hash, path);
   detail::write_string_attribute(r, "spsarl_version", version, path);
   detail::write_uint64_attribute(r, "seed", info.seed, path);
@@ -196,7 +275,14 @@ void detail::RunLogImpl::create_layout(const RunInfo& info) {
   detail::write_string_attribute(r, "status", "running", path);
   detail::write_string_attribute(r, "status_message", "", path);
   detail::write_int64_attribute(r, "status_iteration", -1, path);
+  for (const SessionText& t : kSessionText)
+    if (std::string_view(t.name) != "spsarl_version")  // the run's spsarl_version is above
+      detail::write_string_attribute(r, t.name, info.session.*t.member, path);
+  detail::write_int64_attribute(r, "ranks", info.session.ranks, path);
+}
 
+// config/ (one attribute per resolved key), theta_layout/, theta_initial and sessions/.
+void write_config_and_layout(hid_t r, const RunInfo& info, const std::filesystem::path& path) {
   {
     // Creation order is tracked so read_run returns the resolved values in the config's order.
     Handle gcpl = checked(H5Pcreate(H5P_GROUP_CREATE), path, "cannot create property list");
@@ -211,29 +297,51 @@ void detail::RunLogImpl::create_layout(const RunInfo& info) {
       detail::write_string_attribute(config.get(), key, value, path);
     }
   }
-  {
-    Handle layout = checked(H5Gcreate2(r, "theta_layout", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                            path, "cannot create group theta_layout");
-    std::vector<std::string> names;
-    std::vector<std::int64_t> offsets, rows_v, cols;
-    for (const optim::Block& b : info.layout) {
-      names.push_back(b.name);
-      offsets.push_back(b.offset);
-      rows_v.push_back(b.rows);
-      cols.push_back(b.cols);
-    }
-    hid_t l = layout.get();
-    detail::write_string_dataset(l, "names", names, path);
-    detail::write_fixed_dataset(l, "offsets", H5T_NATIVE_INT64, H5T_STD_I64LE, offsets.data(),
-                                offsets.size(), path);
-    detail::write_fixed_dataset(l, "rows", H5T_NATIVE_INT64, H5T_STD_I64LE, rows_v.data(),
-                                rows_v.size(), path);
-    detail::write_fixed_dataset(l, "cols", H5T_NATIVE_INT64, H5T_STD_I64LE, cols.data(),
-                                cols.size(), path);
+  Handle layout = checked(H5Gcreate2(r, "theta_layout", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                          path, "cannot create group theta_layout");
+  std::vector<std::string> names;
+  std::vector<std::int64_t> offsets, rows_v, cols;
+  for (const optim::Block& b : info.layout) {
+    names.push_back(b.name);
+    offsets.push_back(b.offset);
+    rows_v.push_back(b.rows);
+    cols.push_back(b.cols);
   }
+  hid_t l = layout.get();
+  detail::write_string_dataset(l, "names", names, path);
+  detail::write_fixed_dataset(l, "offsets", H5T_NATIVE_INT64, H5T_STD_I64LE, offsets.data(),
+                              offsets.size(), path);
+  detail::write_fixed_dataset(l, "rows", H5T_NATIVE_INT64, H5T_STD_I64LE, rows_v.data(),
+                              rows_v.size(), path);
+  detail::write_fixed_dataset(l, "cols", H5T_NATIVE_INT64, H5T_STD_I64LE, cols.data(),
+                              cols.size(), path);
+  detail::describe_dataset(l, "names", "", "name of each block of theta, in theta order", path);
+  detail::describe_dataset(l, "offsets", "1", "index of the block's first entry in theta", path);
+  detail::describe_dataset(l, "rows", "1", "rows of the block (stored column-major)", path);
+  detail::describe_dataset(l, "cols", "1", "columns of the block (stored column-major)", path);
   detail::write_fixed_dataset(r, "theta_initial", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE,
                               info.theta_initial.data(),
                               static_cast<std::size_t>(info.theta_initial.size()), path);
+  detail::describe_dataset(r, "theta_initial", "theta units",
+                           "theta before the first iteration (blocks of theta_layout)", path);
+  Handle sessions = checked(H5Gcreate2(r, "sessions", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), path,
+                            "cannot create group sessions");
+  write_sessions(sessions.get(), {info.session}, path);
+}
+
+}  // namespace
+
+void detail::RunLogImpl::create_layout(const RunInfo& info) {
+  hid_t f = file.get();
+  detail::write_int64_attribute(f, "spsarl_schema_version", kSchemaVersion, path);
+  detail::write_string_attribute(f, "spsarl_version", kVersion, path);
+  Handle runs = checked(H5Gcreate2(f, "runs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), path,
+                        "cannot create group /runs");
+  run = checked(H5Gcreate2(runs.get(), info.name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                path, "cannot create group /runs/" + info.name);
+  hid_t r = run.get();
+  write_run_attributes(r, info, path);
+  write_config_and_layout(r, info, path);
 
   iterations = checked(H5Gcreate2(r, "iterations", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), path,
                        "cannot create group iterations");
@@ -250,6 +358,7 @@ void detail::RunLogImpl::create_layout(const RunInfo& info) {
     datasets[i] = checked(H5Dcreate2(iterations.get(), kFields[i].name, ft, space.get(),
                                      H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
                           path, std::string("cannot create dataset iterations/") + kFields[i].name);
+    detail::describe_dataset(iterations.get(), kFields[i].name, kFields[i].units, kFields[i].description, path);
   }
   rows = 0;
 }
@@ -436,6 +545,19 @@ void RunLog::write_theta_final(const Eigen::VectorXd& theta) {
   detail::RunLogImpl& m = live(impl_);
   detail::write_fixed_dataset(m.run.get(), "theta_final", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE,
                               theta.data(), static_cast<std::size_t>(theta.size()), m.path);
+  detail::describe_dataset(m.run.get(), "theta_final", "theta units",
+                           "theta at the end of the last session (blocks of theta_layout)", m.path);
+}
+
+void RunLog::add_session(const SessionInfo& session) {
+  detail::RunLogImpl& m = live(impl_);
+  std::vector<SessionInfo> all = read_sessions(m.run.get(), m.path);
+  all.push_back(session);
+  Handle g = detail::has_link(m.run.get(), "sessions", m.path)
+                 ? checked(H5Gopen2(m.run.get(), "sessions", H5P_DEFAULT), m.path, "cannot open group sessions")
+                 : checked(H5Gcreate2(m.run.get(), "sessions", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), m.path,
+                           "cannot create group sessions");
+  write_sessions(g.get(), all, m.path);
 }
 
 namespace {
@@ -459,15 +581,38 @@ void RunLog::set_attribute(std::string_view key, double value) {
   detail::write_double_attribute(m.run.get(), std::string(key), value, m.path);
 }
 
-void RunLog::write_vector(std::string_view name, const std::vector<double>& v) {
+void RunLog::set_attribute(std::string_view key, std::int64_t value) {
   detail::RunLogImpl& m = live(impl_);
+  check_attribute_key(m, key);
+  detail::write_int64_attribute(m.run.get(), std::string(key), value, m.path);
+}
+
+namespace {
+void check_vector_name(const detail::RunLogImpl& m, std::string_view name) {
   if (name.empty() || name.find('/') != std::string_view::npos || name == "." ||
       contains(kRunLinks, name)) {
     throw RunLogError(m.path, "dataset name '" + std::string(name) +
                                   "' is empty, contains '/', or is reserved by the schema");
   }
+}
+}  // namespace
+
+void RunLog::write_vector(std::string_view name, const std::vector<double>& v, std::string_view units,
+                          std::string_view description) {
+  detail::RunLogImpl& m = live(impl_);
+  check_vector_name(m, name);
   detail::write_fixed_dataset(m.run.get(), std::string(name), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE,
                               v.data(), v.size(), m.path);
+  detail::describe_dataset(m.run.get(), std::string(name), units, description, m.path);
+}
+
+void RunLog::write_vector(std::string_view name, const std::vector<std::int64_t>& v, std::string_view units,
+                          std::string_view description) {
+  detail::RunLogImpl& m = live(impl_);
+  check_vector_name(m, name);
+  detail::write_fixed_dataset(m.run.get(), std::string(name), H5T_NATIVE_INT64, H5T_STD_I64LE, v.data(),
+                              v.size(), m.path);
+  detail::describe_dataset(m.run.get(), std::string(name), units, description, m.path);
 }
 
 void RunLog::close() {
@@ -488,6 +633,9 @@ void read_run_attributes(hid_t r, const std::filesystem::path& path, RunContents
   RunInfo& info = out.info;
   info.name = detail::read_string_attribute(r, "name", path);
   info.config_toml = detail::read_string_attribute(r, "config_toml", path);
+  // Absent in logs written before it existed: the config/ group has the same values.
+  if (detail::has_attribute(r, "config_resolved_toml", path))
+    info.config_resolved_toml = detail::read_string_attribute(r, "config_resolved_toml", path);
   info.config_hash = detail::read_string_attribute(r, "config_hash", path);
   info.spsarl_version = detail::read_string_attribute(r, "spsarl_version", path);
   info.seed = detail::read_uint64_attribute(r, "seed", path);
@@ -496,25 +644,40 @@ void read_run_attributes(hid_t r, const std::filesystem::path& path, RunContents
   out.status = detail::read_string_attribute(r, "status", path);
   out.status_message = detail::read_string_attribute(r, "status_message", path);
   out.status_iteration = detail::read_int64_attribute(r, "status_iteration", path);
+  // The creating session's provenance; a v1 log has none of it (fields stay empty, ranks 0).
+  SessionInfo& session = info.session;
+  session.spsarl_version = info.spsarl_version;
+  session.ranks = 0;
+  for (const SessionText& t : kSessionText)
+    if (std::string_view(t.name) != "spsarl_version" && detail::has_attribute(r, t.name, path))
+      session.*t.member = detail::read_string_attribute(r, t.name, path);
+  if (detail::has_attribute(r, "ranks", path)) session.ranks = detail::read_int64_attribute(r, "ranks", path);
   for (const std::string& key : detail::attribute_names(r, path)) {
     if (contains(kRunAttributes, key)) continue;
-    if (detail::attribute_class(r, key, path) == H5T_STRING) {
+    const H5T_class_t kind = detail::attribute_class(r, key, path);
+    if (kind == H5T_STRING) {
       out.text_attributes[key] = detail::read_string_attribute(r, key, path);
-    } else {
-      out.number_attributes[key] = detail::read_double_attribute(r, key, path);
+      continue;
     }
+    // Counts are int64 since schema v2 (float64 before): both are numbers to a reader.
+    out.number_attributes[key] = detail::read_double_attribute(r, key, path);
+    if (kind == H5T_INTEGER) out.integer_attributes[key] = detail::read_int64_attribute(r, key, path);
   }
 
 }
 
+// The resolved config: one attribute per key of the config/ group.
+void read_resolved(hid_t r, const std::filesystem::path& path, RunInfo& info) {
+  if (!detail::has_link(r, "config", path)) throw RunLogFormatError(path, "group config is missing");
+  Handle config = checked(H5Gopen2(r, "config", H5P_DEFAULT), path, "cannot open group config");
+  for (const std::string& key : detail::attribute_names(config.get(), path)) {
+    info.resolved.emplace_back(key, detail::read_string_attribute(config.get(), key, path));
+  }
+}
+
 // The resolved config and θ's block layout.
 void read_config_and_layout(hid_t r, const std::filesystem::path& path, RunInfo& info) {
-  {
-    Handle config = checked(H5Gopen2(r, "config", H5P_DEFAULT), path, "cannot open group config");
-    for (const std::string& key : detail::attribute_names(config.get(), path)) {
-      info.resolved.emplace_back(key, detail::read_string_attribute(config.get(), key, path));
-    }
-  }
+  read_resolved(r, path, info);
   {
     Handle layout =
         checked(H5Gopen2(r, "theta_layout", H5P_DEFAULT), path, "cannot open group theta_layout");
@@ -580,6 +743,33 @@ std::vector<IterationStats> read_rows(hid_t r, const std::filesystem::path& path
 
 }  // namespace
 
+RunInfo read_run_info(const std::filesystem::path& path) {
+  detail::silence_hdf5_errors();
+  Handle file = open_file(path, /*writer=*/false);
+  const std::string name = single_run_name(file.get(), path);
+  Handle run = checked(H5Gopen2(file.get(), ("runs/" + name).c_str(), H5P_DEFAULT), path,
+                       "cannot open group /runs/" + name);
+  RunContents out;
+  read_run_attributes(run.get(), path, out);
+  read_resolved(run.get(), path, out.info);
+  return std::move(out.info);
+}
+
+bool has_hdf5_signature(const std::filesystem::path& path) {
+  static constexpr std::array<char, 8> kSignature = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) return false;
+  bool found = false;
+  // HDF5 looks at 0, then at every power of two from 512 on (a user block's possible sizes).
+  for (long offset = 0; !found && offset >= 0; offset = offset == 0 ? 512 : offset * 2) {
+    std::array<char, 8> head{};
+    if (std::fseek(f, offset, SEEK_SET) != 0 || std::fread(head.data(), 1, head.size(), f) != head.size()) break;
+    found = head == kSignature;
+  }
+  std::fclose(f);
+  return found;
+}
+
 RunContents read_run(const std::filesystem::path& path) {
   detail::silence_hdf5_errors();
   Handle file = open_file(path, /*writer=*/false);
@@ -601,6 +791,7 @@ RunContents read_run(const std::filesystem::path& path) {
   }
 
   out.rows = read_rows(r, path);
+  out.sessions = read_sessions(r, path);
   for (const std::string& link : detail::link_names(r, path)) {
     if (contains(kRunLinks, link)) continue;
     out.vectors[link] = detail::read_double_dataset(r, link, path);
