@@ -18,7 +18,8 @@ namespace spsarl::run {
 std::string shell_quote(std::string_view word) {
   constexpr std::string_view kSafe = "_@%+=:,./-";
   const bool safe = !word.empty() && std::all_of(word.begin(), word.end(), [&](char ch) {
-    return std::isalnum(static_cast<unsigned char>(ch)) != 0 || kSafe.find(ch) != std::string_view::npos;
+    return std::isalnum(static_cast<unsigned char>(ch)) != 0 ||
+           kSafe.find(ch) != std::string_view::npos;
   });
   if (safe) return std::string(word);
   std::string out = "'";
@@ -44,7 +45,8 @@ std::string utc_now_iso8601() {
   return buf.data();
 }
 
-io::SessionInfo current_session(const std::string& command, std::int64_t ranks, std::int64_t first_iteration) {
+io::SessionInfo current_session(const std::string& command, std::int64_t ranks,
+                                std::int64_t first_iteration) {
   const BuildInfo& b = build_info();
   io::SessionInfo s;
   s.spsarl_version = b.version;

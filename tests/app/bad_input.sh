@@ -220,7 +220,7 @@ case "$case" in
     expect 1 "run log run.h5: spsarl run log schema version 99 is not supported" run --config run.h5 --out x.h5 ;;
   config_log_is_out)
     fixture
-    expect 1 "run.h5" run --config run.h5 --out run.h5 --overwrite ;;
+    expect 1 "--out run.h5 is the config file --config run.h5" run --config run.h5 --out run.h5 --overwrite ;;
   run_name_without_log)
     expect 1 "--run app_small-all-seed5 needs --config to be a run log (an HDF5 file)" \
       run --config "$small" --run app_small-all-seed5 --out x.h5 ;;

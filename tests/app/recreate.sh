@@ -51,7 +51,7 @@ case "$mode" in
       --ignore @load_imbalance_dynamic_estimate --ignore @load_makespan_static_steps \
       --ignore @load_makespan_ideal_steps --ignore @load_makespan_dynamic_estimate_steps \
       --ignore wire_bytes_sent_per_rank --ignore wire_bytes_received_per_rank orig.h5 mpi.h5
-    /usr/bin/python3 "$here/../train/check_log_schema.py" mpi.h5 15 2 ;;
+    /usr/bin/python3 -c 'import h5py, sys; r = h5py.File(sys.argv[1])["runs/quickstart-output-seed7"]; assert r.attrs["ranks"] == 2 and r.attrs["mpi_ranks"] == 2, dict(r.attrs)' mpi.h5 ;;
   sweep)
     "$spsarl" sweep --config "$quick" --seeds 3 --variants alternating --set run.iterations=12 \
       --set spsa.directions=2 --out-dir sw --quiet

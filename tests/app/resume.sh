@@ -58,6 +58,22 @@ case "$mode" in
     wait "$pid" || rc=$?
     expect_rc "$rc" 0 "final resume"
     compare "$work/ref.h5" "$out"
+    # Everything else is the same too; sessions/ lists the creating session and each resume,
+    # while the run attributes keep the creating session's provenance.
+    compare --full --ignore sessions "$work/ref.h5" "$out"
+    /usr/bin/python3 - "$out" "$(echo $targets | wc -w)" <<'PY'
+import sys, h5py
+f = h5py.File(sys.argv[1], "r")
+r = f["runs"][list(f["runs"])[0]]
+s = r["sessions"]
+first = list(s["first_iteration"][()])
+assert len(first) == 1 + int(sys.argv[2]), first
+assert first[0] == 0 and all(a < b for a, b in zip(first, first[1:])), first
+assert s["start_time_utc"][0].decode() == r.attrs["start_time_utc"], (s["start_time_utc"][()], r.attrs["start_time_utc"])
+assert all(c.decode().endswith("--resume --quiet") for c in s["command_line"][1:]), s["command_line"][()]
+assert "--resume" not in r.attrs["command_line"], r.attrs["command_line"]
+print("sessions:", first)
+PY
 
     if [ "$mode" = serial ]; then
       # Other periods (flush every 5 rows, checkpoint every 13): after the kill the log may hold

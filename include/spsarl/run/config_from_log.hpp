@@ -17,7 +17,8 @@ namespace spsarl::run {
 /// error naming both). `overrides` (with `override_names`, as for config::parse_config) apply
 /// on top. The Config's original_text is the log's `config_toml`, so a run re-created from it
 /// logs the same text. Throws io::RunLogError (not a log, damaged, ...) or config::ConfigError.
-config::Config config_from_log(const std::filesystem::path& path, const std::optional<std::string>& run_name = {},
+config::Config config_from_log(const std::filesystem::path& path,
+                               const std::optional<std::string>& run_name = {},
                                const std::vector<std::string>& overrides = {},
                                const std::vector<std::string>& override_names = {});
 

@@ -22,6 +22,7 @@ std::string utc_now_iso8601();
 
 /// This process's session: the build, `command` (TrainOptions::command_line), the host name,
 /// the time now, `ranks` processes, starting at `first_iteration`.
-io::SessionInfo current_session(const std::string& command, std::int64_t ranks, std::int64_t first_iteration);
+io::SessionInfo current_session(const std::string& command, std::int64_t ranks,
+                                std::int64_t first_iteration);
 
 }  // namespace spsarl::run
