@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <map>
 #include <stdexcept>
 
 #include "spsarl/io/run_log.hpp"
@@ -31,12 +32,14 @@ config::Config config_from_log(const std::filesystem::path& path,
   const std::string source = fmt::format("config of run '{}' in {}{}", info.name, path.string(),
                                          legacy ? " (its config/ group)" : "");
   config::Config c = config::parse_config(text, source);
-  // Every key the log records must come back with its logged value; a key it lacks (added
-  // after the log was written) takes its default.
+  // Every key the log records must come back with its logged value (a key added after the log
+  // was written takes its default; one this build does not know was refused by resolved_toml).
+  const config::Resolved now_list = c.resolved();
+  const std::map<std::string, std::string> now(now_list.begin(), now_list.end());
   std::vector<std::string> changed;
-  const config::Resolved now = c.resolved();
-  for (const std::string& d : config::diff_resolved(info.resolved, now))
-    if (d.find("(not in the checkpoint)") == std::string::npos) changed.push_back(d);
+  for (const auto& [key, logged] : info.resolved)
+    if (const auto it = now.find(key); it != now.end() && it->second != logged)
+      changed.push_back(fmt::format("{}: {} -> {}", key, logged, it->second));
   if (!changed.empty())
     throw std::runtime_error(fmt::format("{}: this build reads it back differently: {}", source,
                                          fmt::join(changed, "; ")));

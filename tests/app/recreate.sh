@@ -46,11 +46,7 @@ case "$mode" in
     "$spsarl" train --config "$quick" "${overrides[@]}" --out orig.h5 --quiet
     "$mpiexec" --oversubscribe -np 2 "$spsarl" train --config orig.h5 --out mpi.h5 --quiet
     # The serial log has no MPI extras; the session ran on 2 ranks.
-    $compare --full --ignore @ranks --ignore sessions/ranks --ignore @mpi_ranks --ignore @wire_iterations \
-      --ignore @wire_root_bytes_per_iteration --ignore @load_imbalance_static \
-      --ignore @load_imbalance_dynamic_estimate --ignore @load_makespan_static_steps \
-      --ignore @load_makespan_ideal_steps --ignore @load_makespan_dynamic_estimate_steps \
-      --ignore wire_bytes_sent_per_rank --ignore wire_bytes_received_per_rank orig.h5 mpi.h5
+    $compare --full --ignore-mpi orig.h5 mpi.h5
     /usr/bin/python3 -c 'import h5py, sys; r = h5py.File(sys.argv[1])["runs/quickstart-output-seed7"]; assert r.attrs["ranks"] == 2 and r.attrs["mpi_ranks"] == 2, dict(r.attrs)' mpi.h5 ;;
   sweep)
     "$spsarl" sweep --config "$quick" --seeds 3 --variants alternating --set run.iterations=12 \

@@ -60,7 +60,10 @@ case "$mode" in
     compare "$work/ref.h5" "$out"
     # Everything else is the same too; sessions/ lists the creating session and each resume,
     # while the run attributes keep the creating session's provenance.
-    compare --full --ignore sessions "$work/ref.h5" "$out"
+    # (ref.h5 is serial: under MPI the rank counts and MPI extras differ by nature.)
+    mpi_items=
+    [ "$mode" = mpi ] && mpi_items=--ignore-mpi
+    compare --full --ignore sessions $mpi_items "$work/ref.h5" "$out"
     /usr/bin/python3 - "$out" "$(echo $targets | wc -w)" <<'PY'
 import sys, h5py
 f = h5py.File(sys.argv[1], "r")

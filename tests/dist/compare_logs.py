@@ -8,8 +8,10 @@ nature: the values of iterations/wall_time, the run attributes command_line, hos
 start_time_utc, and the same columns of sessions/. --ignore PATH (repeatable) leaves out more:
 an attribute as GROUP@NAME (e.g. /runs/x@ranks, or @NAME in any group), a dataset or group by
 its path relative to the run group (e.g. sessions/ranks, wire_bytes_sent_per_rank).
+--ignore-mpi leaves out what a serial and an MPI log of one run differ in: the rank counts and
+the MPI extras (wire_*, load_*, mpi_ranks).
 
-usage: compare_logs.py [--full] [--ignore PATH]... A.h5 B.h5"""
+usage: compare_logs.py [--full] [--ignore-mpi] [--ignore PATH]... A.h5 B.h5"""
 import sys
 
 import h5py
@@ -56,6 +58,12 @@ def main(a_path, b_path):
     print(f"identical: {a_path} {b_path} ({len(a['iterations']['iteration'])} iterations)")
     return 0
 
+
+# What only a log written under MPI has, or has other values of (--ignore-mpi).
+MPI_ITEMS = ("@ranks", "sessions/ranks", "@mpi_ranks", "@wire_iterations", "@wire_root_bytes_per_iteration",
+             "@load_imbalance_static", "@load_imbalance_dynamic_estimate", "@load_makespan_static_steps",
+             "@load_makespan_ideal_steps", "@load_makespan_dynamic_estimate_steps",
+             "wire_bytes_sent_per_rank", "wire_bytes_received_per_rank")
 
 # Differ between any two sessions of one run: when, where and by which command it ran.
 SESSION_ATTRIBUTES = ("command_line", "host", "start_time_utc")
@@ -139,8 +147,8 @@ def main_full(a_path, b_path, ignore):
 if __name__ == "__main__":
     args = sys.argv[1:]
     full = "--full" in args
-    args = [x for x in args if x != "--full"]
-    ignore = []
+    ignore = list(MPI_ITEMS) if "--ignore-mpi" in args else []
+    args = [x for x in args if x not in ("--full", "--ignore-mpi")]
     while "--ignore" in args:
         i = args.index("--ignore")
         if i + 1 >= len(args):
@@ -148,5 +156,5 @@ if __name__ == "__main__":
         ignore.append(args[i + 1])
         del args[i:i + 2]
     if len(args) != 2:
-        sys.exit("usage: compare_logs.py [--full] [--ignore PATH]... A.h5 B.h5")
+        sys.exit("usage: compare_logs.py [--full] [--ignore-mpi] [--ignore PATH]... A.h5 B.h5")
     sys.exit(main_full(args[0], args[1], ignore) if full else main(args[0], args[1]))
