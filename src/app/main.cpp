@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "spsarl/app/console.hpp"
+#include "spsarl/app/evaluate_command.hpp"
 #include "spsarl/app/gym_check.hpp"
 #include "spsarl/app/train_command.hpp"
 #include "spsarl/config/config.hpp"
@@ -78,6 +79,24 @@ CLI::App* add_sweep(CLI::App& app, spsarl::run::SweepOptions& sweep) {
   return s;
 }
 
+CLI::App* add_evaluate(CLI::App& app, spsarl::run::EvaluateOptions& o, bool& json) {
+  CLI::App* e = app.add_subcommand("evaluate", "Evaluate a trained policy from its run log on fresh episodes");
+  e->add_option("--log", o.log, "Run log, or a directory of run logs (a sweep: one row per run)")->required();
+  e->add_option("--run", o.run, "The run to evaluate (a log holds one run; in a directory: pick that run)");
+  e->add_option("--theta", o.theta, "final (default) or initial");
+  e->add_option("--episodes", o.episodes, "Number of episodes K, 1 .. 1000000")->required();
+  e->add_option("--seed", o.seed, "Evaluation seed S, 0 .. 2^63-1: episode i's seeds are keyed by (S, i)")
+      ->required()
+      ->check(seed_check());
+  e->add_option("--set", o.sets, "Override env.max_episode_steps=N (the only key that leaves the policy as trained)");
+  e->add_option("--mode", o.mode, "sample (default: stochastic heads sample) or mean (their mean/argmax action)");
+  e->add_flag("--json", json, "Print exactly one JSON object on stdout");
+  e->add_option("--out", o.out, "HDF5 evaluation file to write (per-episode returns and lengths)");
+  e->add_flag("--trajectories", o.trajectories, "With --out: also every step's observations, actions and rewards");
+  e->add_flag("--overwrite", o.overwrite, "Replace an existing evaluation file --out");
+  return e;
+}
+
 // Under mpirun/srun every rank runs the command; without a launcher, MPI is never initialised.
 template <class Command>
 int with_mpi(int& argc, char**& argv, Command command) {
@@ -104,6 +123,9 @@ int main(int argc, char** argv) {
   std::string gym_dir;
   CLI::App* g = app.add_subcommand("gym-check", "Replay Gymnasium reference trajectories and compare");
   g->add_option("DIR", gym_dir, "Directory of trajectory CSVs")->required();
+  spsarl::run::EvaluateOptions evaluate;
+  bool evaluate_json = false;
+  CLI::App* ev = add_evaluate(app, evaluate, evaluate_json);
   CLI::App* k = app.add_subcommand("config-keys", "Print every config key with its default and meaning (Markdown)");
 
   // CLI11_PARSE would exit with CLI11's own codes (104, 106, 109, ...); the documented code for
@@ -130,6 +152,9 @@ int main(int argc, char** argv) {
     return rc;
   }
   if (s->parsed()) return with_mpi(argc, argv, [&](spsarl::dist::Communicator* c) { return spsarl::app::run_sweep(sweep, c); });
+  if (ev->parsed())
+    return with_mpi(argc, argv,
+                    [&](spsarl::dist::Communicator* c) { return spsarl::app::run_evaluate(evaluate, evaluate_json, c); });
   if (g->parsed()) return spsarl::app::run_gym_check(gym_dir, std::cout, std::cerr);
   if (k->parsed()) {
     std::cout << spsarl::config::key_reference_markdown();

@@ -1,6 +1,8 @@
 // One-step actor-critic on a shared ESN reservoir: the episode loop around LinearActorCritic.
 #include "spsarl/baselines/actor_critic_algorithm.hpp"
 
+#include "spsarl/baselines/policy_theta.hpp"
+
 #include "spsarl/baselines/episodic_loop.hpp"
 
 #include <fmt/format.h>
@@ -99,9 +101,9 @@ void ActorCriticAlgorithm::sync_theta() {
     copy_block(layout_, 2, w, theta_);
   }
   copy_block(layout_, layout_.size() - 1, ac_.critic().transpose(), theta_);
-  // The head's W_a is W_π itself ([W_mu; W_sd] for the Gaussian: means first, as head.hpp wants).
-  const optim::Block w_a = policy::esn_layout(task_.esn_config())[2];
-  Eigen::Map<Eigen::MatrixXd>(eval_theta_.data() + w_a.offset, w_a.rows, w_a.cols) = w;
+  // The head's W_a is W_π itself ([W_mu; W_sd] for the Gaussian): the mapping `spsarl evaluate`
+  // applies to a logged θ, so the two can never disagree.
+  esn_policy_theta(layout_, theta_, policy::esn_layout(task_.esn_config()), eval_theta_);
 }
 
 void ActorCriticAlgorithm::load_theta() {

@@ -118,4 +118,10 @@ void gaussian_action(std::span<const double> y, std::span<const double> low,
   }
 }
 
+void gaussian_mean_action(std::span<const double> y, std::span<const double> low,
+                          std::span<const double> high, std::span<double> action) noexcept {
+  for (std::size_t i = 0; i < action.size(); ++i)
+    action[i] = std::clamp(gaussian_params(y, static_cast<int>(i)).mean, low[i], high[i]);
+}
+
 }  // namespace spsarl::policy

@@ -1,6 +1,7 @@
 // The episode rollout: filter → ESN → head → env, with fixed-size buffers and no allocation.
 #include "spsarl/policy/rollout.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -44,10 +45,22 @@ bool all_finite(std::span<const double> y) noexcept {
   return ok;
 }
 
-// The step loop, instantiated per head so the head dispatch is resolved outside the loop.
-template <HeadKind kHead>
+// What the step loop does with y_t: one instantiation per way of acting, so the dispatch is
+// resolved outside the loop.
+enum class Act { kArgmax, kSoftmaxSample, kGaussianSample, kGaussianMean };
+
+constexpr Act act_of(HeadKind head, ActionMode mode) {
+  switch (head) {
+    case HeadKind::kGreedy: return Act::kArgmax;
+    case HeadKind::kSoftmax: return mode == ActionMode::kMean ? Act::kArgmax : Act::kSoftmaxSample;
+    case HeadKind::kGaussian: return mode == ActionMode::kMean ? Act::kGaussianMean : Act::kGaussianSample;
+  }
+  throw std::invalid_argument("run_episode: unknown head kind");
+}
+
+template <Act kAct, bool kRecord>
 EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, Esn& esn,
-                           std::uint64_t env_seed, rng::Stream& action_stream) {
+                           std::uint64_t env_seed, rng::Stream& action_stream, StepRecorder* recorder) {
   std::array<double, env::kMaxObservationDim> s_buf{};
   std::array<double, env::kMaxActionDim> a_buf{};
   const std::span<const double> s(s_buf.data(), static_cast<std::size_t>(filter.output_dim()));
@@ -64,14 +77,34 @@ EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, 
       return result;
     }
     env::StepResult r;
-    if constexpr (kHead == HeadKind::kGreedy) {
-      r = env.step(greedy_action(y));
-    } else if constexpr (kHead == HeadKind::kSoftmax) {
-      r = env.step(softmax_action(y, action_stream));
-    } else {
+    int discrete = 0;
+    if constexpr (kAct == Act::kArgmax || kAct == Act::kSoftmaxSample) {
+      discrete = kAct == Act::kArgmax ? greedy_action(y) : softmax_action(y, action_stream);
+      if constexpr (kRecord) a_buf[0] = discrete;
+    } else if constexpr (kAct == Act::kGaussianSample) {
       gaussian_action(y, low, high, action_stream, action);
+    } else {
+      gaussian_mean_action(y, low, high, action);
+    }
+    // The state before the step, for the recorder (copied: step overwrites it).
+    std::array<double, 2 * env::kMaxObservationDim> state_buf{};
+    std::span<const double> state;
+    if constexpr (kRecord) {
+      const std::span<const double> live = env.state();
+      const std::size_t n = std::min(live.size(), state_buf.size());
+      std::copy_n(live.begin(), n, state_buf.begin());
+      state = std::span<const double>(state_buf.data(), n);
+    }
+    std::array<double, env::kMaxObservationDim> obs_copy{};
+    if constexpr (kRecord) std::copy(obs.begin(), obs.end(), obs_copy.begin());
+    if constexpr (kAct == Act::kArgmax || kAct == Act::kSoftmaxSample) {
+      r = env.step(discrete);
+    } else {
       r = env.step(std::span<const double>(action));
     }
+    if constexpr (kRecord)
+      recorder->on_step(s, std::span<const double>(obs_copy.data(), obs.size()), state,
+                        std::span<const double>(a_buf.data(), std::max<std::size_t>(1, action.size())), r.reward);
     result.total_reward += r.reward;
     ++result.steps;
     if (r.done()) {
@@ -83,23 +116,52 @@ EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, 
   }
 }
 
+template <bool kRecord>
+EpisodeResult dispatch(Act act, env::Env& env, const env::ObservationFilter& filter, Esn& esn,
+                       std::uint64_t env_seed, rng::Stream& actions, StepRecorder* recorder) {
+  switch (act) {
+    case Act::kArgmax: return episode_loop<Act::kArgmax, kRecord>(env, filter, esn, env_seed, actions, recorder);
+    case Act::kSoftmaxSample:
+      return episode_loop<Act::kSoftmaxSample, kRecord>(env, filter, esn, env_seed, actions, recorder);
+    case Act::kGaussianSample:
+      return episode_loop<Act::kGaussianSample, kRecord>(env, filter, esn, env_seed, actions, recorder);
+    case Act::kGaussianMean:
+      return episode_loop<Act::kGaussianMean, kRecord>(env, filter, esn, env_seed, actions, recorder);
+  }
+  throw std::invalid_argument("run_episode: unknown action rule");
+}
+
 }  // namespace
 
 EpisodeResult run_episode(env::Env& env, const env::ObservationFilter& filter, EsnPolicy& policy,
                           std::span<const double> theta, std::uint64_t env_seed,
                           rng::Stream& action_stream) {
+  return run_episode(env, filter, policy, theta, env_seed, action_stream, RolloutOptions{});
+}
+
+EpisodeResult run_episode(env::Env& env, const env::ObservationFilter& filter, EsnPolicy& policy,
+                          std::span<const double> theta, std::uint64_t env_seed, rng::Stream& action_stream,
+                          const RolloutOptions& options) {
   policy.check_compatible(env, filter);
   policy.set_theta(theta);
   policy.reset();
-  switch (policy.head()) {
-    case HeadKind::kGreedy:
-      return episode_loop<HeadKind::kGreedy>(env, filter, policy.esn(), env_seed, action_stream);
-    case HeadKind::kSoftmax:
-      return episode_loop<HeadKind::kSoftmax>(env, filter, policy.esn(), env_seed, action_stream);
-    case HeadKind::kGaussian:
-      return episode_loop<HeadKind::kGaussian>(env, filter, policy.esn(), env_seed, action_stream);
-  }
-  throw std::invalid_argument("run_episode: unknown head kind");
+  const Act act = act_of(policy.head(), options.mode);
+  if (options.recorder != nullptr)
+    return dispatch<true>(act, env, filter, policy.esn(), env_seed, action_stream, options.recorder);
+  return dispatch<false>(act, env, filter, policy.esn(), env_seed, action_stream, nullptr);
+}
+
+void Trajectory::on_step(std::span<const double> agent_input, std::span<const double> observation,
+                         std::span<const double> state, std::span<const double> action, double reward) {
+  agent_dim = static_cast<int>(agent_input.size());
+  observation_dim = static_cast<int>(observation.size());
+  state_dim = static_cast<int>(state.size());
+  action_dim = static_cast<int>(action.size());
+  agent_inputs.insert(agent_inputs.end(), agent_input.begin(), agent_input.end());
+  observations.insert(observations.end(), observation.begin(), observation.end());
+  states.insert(states.end(), state.begin(), state.end());
+  actions.insert(actions.end(), action.begin(), action.end());
+  rewards.push_back(reward);
 }
 
 }  // namespace spsarl::policy

@@ -39,3 +39,15 @@ foreach(line IN LISTS mishap_lines)
   set_tests_properties(mishap.${case} PROPERTIES LABELS "mishap" TIMEOUT 180)
 endforeach()
 set_tests_properties(mishap.mpi_statistics_across_resume PROPERTIES LABELS "mishap;mpi")
+
+# `spsarl evaluate` (tests/app/evaluate.sh): one CTest entry per `case` label.
+file(STRINGS ${app_dir}/evaluate.sh evaluate_lines REGEX "^  [a-z0-9_]+\\)")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${app_dir}/evaluate.sh)
+foreach(line IN LISTS evaluate_lines)
+  string(REGEX REPLACE "^  ([a-z0-9_]+)\\).*" "\\1" case "${line}")
+  add_test(NAME evaluate.${case}
+           COMMAND ${app_dir}/evaluate.sh $<TARGET_FILE:spsarl> ${app_work}/evaluate/${case} ${case})
+  set_tests_properties(evaluate.${case} PROPERTIES LABELS "evaluate" TIMEOUT 180 SKIP_RETURN_CODE 77
+                       ENVIRONMENT "${SPSARL_MPI_ENV};SPSARL_MPIEXEC=${MPIEXEC_EXECUTABLE}")
+endforeach()
+set_tests_properties(evaluate.rank_count_independence PROPERTIES LABELS "evaluate;mpi")

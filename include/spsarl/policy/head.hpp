@@ -60,4 +60,9 @@ void gaussian_action(std::span<const double> y, std::span<const double> low,
                      std::span<const double> high, rng::Stream& stream,
                      std::span<double> action) noexcept;
 
+/// The Gaussian head's mean action, clipped: action[i] = clip(mean_i, low[i], high[i]) (what
+/// `spsarl evaluate --mode mean` plays instead of a sample).
+void gaussian_mean_action(std::span<const double> y, std::span<const double> low,
+                          std::span<const double> high, std::span<double> action) noexcept;
+
 }  // namespace spsarl::policy

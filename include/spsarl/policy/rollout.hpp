@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <span>
+#include <vector>
 
 namespace spsarl::policy {
 
@@ -61,5 +62,43 @@ class EsnPolicy {
 EpisodeResult run_episode(env::Env& env, const env::ObservationFilter& filter, EsnPolicy& policy,
                           std::span<const double> theta, std::uint64_t env_seed,
                           rng::Stream& action_stream);
+
+/// How a stochastic head acts: sample (training and `spsarl evaluate`'s default), or play its
+/// mean action (softmax: the argmax, as the greedy head; Gaussian: the clipped mean). Greedy
+/// heads act the same in both modes.
+enum class ActionMode { kSample, kMean };
+
+/// Receives every step of an episode (evaluation trajectories). Step t passes what the action
+/// was chosen from, the action and the reward it earned.
+class StepRecorder {
+ public:
+  virtual ~StepRecorder() = default;
+  /// `agent_input`: s_t, the filtered observation the ESN saw; `observation` and `state`: the
+  /// environment's observation o_t and full internal state; `action`: a_t (a discrete action as
+  /// its index); `reward`: r_{t+1}.
+  virtual void on_step(std::span<const double> agent_input, std::span<const double> observation,
+                       std::span<const double> state, std::span<const double> action, double reward) = 0;
+};
+
+/// A recorder that keeps every step, row-major: rows() steps of each field.
+struct Trajectory final : StepRecorder {
+  int agent_dim = 0, observation_dim = 0, state_dim = 0, action_dim = 0;
+  std::vector<double> agent_inputs, observations, states, actions, rewards;
+
+  void on_step(std::span<const double> agent_input, std::span<const double> observation,
+               std::span<const double> state, std::span<const double> action, double reward) override;
+  [[nodiscard]] std::size_t rows() const noexcept { return rewards.size(); }
+};
+
+struct RolloutOptions {
+  ActionMode mode = ActionMode::kSample;
+  StepRecorder* recorder = nullptr;  ///< null: nothing recorded (the training path)
+};
+
+/// run_episode with an action mode and an optional recorder. The recording loop is a separate
+/// instantiation: the training path's loop is unchanged.
+EpisodeResult run_episode(env::Env& env, const env::ObservationFilter& filter, EsnPolicy& policy,
+                          std::span<const double> theta, std::uint64_t env_seed,
+                          rng::Stream& action_stream, const RolloutOptions& options);
 
 }  // namespace spsarl::policy

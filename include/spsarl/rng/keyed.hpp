@@ -25,6 +25,11 @@ enum class Purpose : std::uint64_t {
   kExplore = 5,   ///< epsilon-greedy exploration of the TD baselines
   kSchedule = 6,  ///< random block schedules
   kEnvInternal = 7,  ///< an environment's own draws from the seed it was reset with
+  /// `spsarl evaluate`: the reset seed and the action stream of evaluation episode i, keyed by
+  /// the evaluation seed (experiments/METHOD.md#evaluating-a-trained-policy). Purposes no
+  /// training draw uses, so evaluation episodes never repeat a training episode.
+  kEvalEnvReset = 8,
+  kEvalAction = 9,
   kTest = 99,     ///< tests only
 };
 

@@ -1,0 +1,44 @@
+// Episodes of one fixed policy, for `spsarl evaluate`: the run's environment, filter and ESN
+// (make_esn_setup, as training built them) rolled out by policy::run_episode on seeds keyed by
+// an evaluation seed S and the episode index alone (experiments/METHOD.md#evaluating-a-trained-policy).
+// Episode i gives the same result whoever runs it, so the episodes can be split over MPI ranks.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "spsarl/config/config.hpp"
+#include "spsarl/policy/rollout.hpp"
+#include "spsarl/rng/keyed.hpp"
+#include "spsarl/train/esn_setup.hpp"
+#include "spsarl/train/work_item.hpp"
+
+namespace spsarl::train {
+
+/// The key of evaluation episode `episode` with evaluation seed `eval_seed`, for `purpose`
+/// kEvalEnvReset (its reset seed) or kEvalAction (its action stream). These purposes are used
+/// by no training draw, so whatever S is, no evaluation episode repeats a training episode.
+[[nodiscard]] rng::Key evaluation_key(std::uint64_t eval_seed, std::int64_t episode, rng::Purpose purpose) noexcept;
+
+class PolicyEvaluator {
+ public:
+  /// `policy_theta` is an ESN θ ([W_s, W_h, W_a]) of the config's shape, acted on by the config's
+  /// head in `mode`. Throws std::invalid_argument on a θ of the wrong size.
+  PolicyEvaluator(const config::Config& config, Eigen::VectorXd policy_theta, policy::ActionMode mode,
+                  std::uint64_t eval_seed);
+
+  /// Episode `episode` (0-based), recording its steps into `recorder` if given.
+  EpisodeOutcome run(std::int64_t episode, policy::StepRecorder* recorder = nullptr);
+
+  /// The task as training built it (θ_0 included, for consistency checks).
+  [[nodiscard]] const EsnSetup& setup() const noexcept { return task_; }
+
+ private:
+  EsnSetup task_;
+  policy::EsnPolicy policy_;
+  Eigen::VectorXd theta_;
+  policy::ActionMode mode_;
+  std::uint64_t seed_;
+};
+
+}  // namespace spsarl::train

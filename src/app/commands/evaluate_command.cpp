@@ -1,0 +1,97 @@
+// `spsarl evaluate`: the table and the JSON object. Doubles are printed in their shortest
+// round-trip form (fmt's "{}"), so the JSON reproduces every bit; NaN and ±inf, which JSON
+// cannot hold, are printed as null.
+#include "spsarl/app/evaluate_command.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include "spsarl/app/console.hpp"
+#include "spsarl/dist/mpi_session.hpp"
+#include "spsarl/run/options.hpp"
+
+namespace spsarl::app {
+namespace {
+
+std::string number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : "null"; }
+
+std::string text(const std::string& s) {
+  std::string out = "\"";
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (ch == '"' || ch == '\\') out += fmt::format("\\{}", ch);
+    else if (c < 0x20) out += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
+    else out += ch;
+  }
+  return out + "\"";
+}
+
+template <class T, class F>
+std::string list(const std::vector<T>& v, F each) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? "," : "") + each(v[i]);
+  return out + "]";
+}
+
+// One run's fields (without the braces), shared by the single-run and the sweep object.
+std::string run_fields(const io::EvaluatedRun& r) {
+  const ReturnStats& s = r.stats;
+  return fmt::format(
+      "\"log\":{},\"run\":{},\"method\":{},\"head\":{},\"env\":{},\"training_status\":{},\"theta_iteration\":{},"
+      "\"max_episode_steps\":{},\"episodes\":{},\"steps\":{},\"mean\":{},\"std\":{},\"min\":{},\"max\":{},\"iqm\":{},"
+      "\"mean_length\":{},\"returns\":{},\"lengths\":{}",
+      text(r.log), text(r.run), text(r.method), text(r.head), text(r.env_id), text(r.training_status),
+      r.theta_iteration, r.max_episode_steps, s.episodes, s.steps, number(s.mean), number(s.std), number(s.min),
+      number(s.max), number(s.iqm), number(s.mean_length), list(r.returns, number),
+      list(r.lengths, [](std::int64_t n) { return std::to_string(n); }));
+}
+
+std::string json(const run::EvaluationResult& res) {
+  const io::EvaluationInfo& i = res.info;
+  const std::string common = fmt::format("\"theta\":{},\"mode\":{},\"seed\":{},\"sets\":{}", text(i.theta),
+                                         text(i.mode), i.seed, list(i.sets, text));
+  if (!res.directory) return fmt::format("{{{},{}}}\n", run_fields(res.runs.front()), common);
+  return fmt::format("{{\"log\":{},\"episodes\":{},{},\"runs\":{}}}\n", text(i.source), i.episodes, common,
+                     list(res.runs, [](const io::EvaluatedRun& r) { return "{" + run_fields(r) + "}"; }));
+}
+
+void table(const run::EvaluationResult& res) {
+  const io::EvaluationInfo& i = res.info;
+  std::string sets;
+  for (const std::string& s : i.sets) sets += ", --set " + s;
+  console::out("spsarl evaluate: {} episodes per run, θ {}, mode {}, seed {}{}\n", i.episodes, i.theta, i.mode,
+               i.seed, sets);
+  console::out("{:<40} {:>12} {:>10} {:>12} {:>12} {:>12} {:>10}\n", "run", "mean", "sd", "min", "max", "IQM",
+               "mean len");
+  for (const io::EvaluatedRun& r : res.runs) {
+    const ReturnStats& s = r.stats;
+    console::out("{:<40} {:>12.4f} {:>10.4f} {:>12.4f} {:>12.4f} {:>12.4f} {:>10.2f}\n", r.run, s.mean, s.std, s.min,
+                 s.max, s.iqm, s.mean_length);
+  }
+}
+
+}  // namespace
+
+int run_evaluate(const run::EvaluateOptions& options, bool as_json, dist::Communicator* comm) {
+  const bool root = comm == nullptr || comm->rank() == 0;
+  run::EvaluationResult res;
+  try {
+    res = run::evaluate(options, comm);
+  } catch (const std::exception& e) {
+    if (root) console::err("spsarl evaluate: error: {}\n", e.what());
+    return run::kExitError;
+  }
+  if (!root) return run::kExitOk;
+  if (as_json) {
+    console::write(stdout, json(res));
+  } else {
+    table(res);
+    if (!options.out.empty()) console::out("spsarl evaluate: wrote {}\n", options.out.string());
+  }
+  return run::kExitOk;
+}
+
+}  // namespace spsarl::app

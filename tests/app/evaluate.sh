@@ -1,0 +1,220 @@
+#!/usr/bin/env bash
+# One case of `spsarl evaluate` (CTest label "evaluate"; one test per `case` label, see tests.cmake).
+# Good cases check the printed figures against the JSON and the --out file (h5py); bad-input cases
+# check the exit code, the message, and that no file was added or changed (sha256).
+# usage: evaluate.sh SPSARL WORKDIR CASE   (SPSARL_MPIEXEC: mpiexec for the rank-count cases)
+set -uo pipefail
+spsarl=$1 work=$2 case=$3
+here=$(cd "$(dirname "$0")" && pwd)
+repo=$(cd "$here/../.." && pwd)
+rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
+out_txt=$work.out
+py() { /usr/bin/python3 -c "$@"; }
+fail() { echo "FAIL [$case]: $*"; exit 1; }
+snapshot() { find . -type f -print0 | LC_ALL=C sort -z | xargs -0 -r sha256sum; }
+
+# Short trained logs: the quickstart (MountainCar, greedy), CartPole softmax, and a Q-learning run.
+quickstart() { "$spsarl" train --quiet --config "$repo/experiments/configs/quickstart.toml" --set run.iterations=20 --out "${1:-qs.h5}" "${@:2}" || fail "training the fixture"; }
+softmax() { "$spsarl" train --quiet --config "$repo/tests/dist/configs/cartpole_softmax.toml" --set spsa.directions=2 --out "${1:-soft.h5}" || fail "training the fixture"; }
+ev() { "$spsarl" evaluate "$@"; }
+
+# expect RC MESSAGE CMD...: the exit code, the message, and no file added or changed.
+expect() {
+  local want_rc=$1 msg=$2 rc=0 before after
+  shift 2
+  before=$(snapshot)
+  "$@" >"$out_txt" 2>&1 || rc=$?
+  after=$(snapshot)
+  cat "$out_txt"
+  [ "$rc" = "$want_rc" ] || fail "exit code $rc, expected $want_rc"
+  grep -qF -- "$msg" "$out_txt" || fail "message lacks '$msg'"
+  [ "$before" = "$after" ] || { diff <(echo "$before") <(echo "$after"); fail "files changed"; }
+}
+
+# check_json FILE K: one JSON object whose statistics match its own returns (exact sums in order).
+check_json() {
+  py '
+import json, sys, math, functools, operator, statistics
+d = json.load(open(sys.argv[1]))
+k = int(sys.argv[2])
+for key in ["mean", "std", "iqm", "min", "max", "episodes", "steps", "returns", "lengths", "theta", "mode", "seed", "log", "run"]:
+    assert key in d, key
+r, n = d["returns"], d["lengths"]
+assert d["episodes"] == k == len(r) == len(n), (d["episodes"], len(r))
+assert d["mean"] == functools.reduce(operator.add, r) / k, d["mean"]
+assert d["steps"] == sum(n) and d["mean_length"] == sum(n) / k
+assert d["min"] == min(r) and d["max"] == max(r)
+s, cut = sorted(r), k // 4
+assert d["iqm"] == functools.reduce(operator.add, s[cut:k - cut]) / (k - 2 * cut)
+if k > 1: assert math.isclose(d["std"], statistics.stdev(r), rel_tol=1e-12, abs_tol=1e-12)
+print("json ok:", d["run"], d["mean"], d["iqm"])
+' "$1" "$2" || fail "JSON check"
+}
+
+case "$case" in
+  quickstart_table)
+    quickstart
+    ev --log qs.h5 --episodes 10 --seed 3 >"$out_txt" || fail "evaluate failed"
+    cat "$out_txt"
+    grep -q "quickstart-all-seed1" "$out_txt" || fail "no row for the run"
+    grep -q "IQM" "$out_txt" || fail "no IQM column"
+    ev --log qs.h5 --episodes 10 --seed 3 --json >j.json || fail "evaluate --json failed"
+    check_json j.json 10
+    # The table prints the JSON's mean.
+    mean=$(py 'import json; print("%.4f" % json.load(open("j.json"))["mean"])')
+    grep -qF -- "$mean" "$out_txt" || fail "table lacks the mean $mean" ;;
+  json_only_object)
+    quickstart
+    ev --log qs.h5 --episodes 7 --seed 0 --json >j.json 2>err.txt || fail "evaluate failed"
+    [ "$(wc -l <j.json)" = 1 ] || fail "stdout is not one line"
+    check_json j.json 7
+    py 'import json; d=json.load(open("j.json")); assert d["theta"]=="final" and d["mode"]=="sample" and d["seed"]==0 and d["run"]=="quickstart-all-seed1", d' || fail "fields" ;;
+  greedy_deterministic)
+    quickstart
+    ev --log qs.h5 --episodes 6 --seed 9 --json >a.json && ev --log qs.h5 --episodes 6 --seed 9 --json >b.json || fail "evaluate"
+    cmp a.json b.json || fail "two evaluations differ"
+    # The greedy head ignores --mode; another seed is another set of episodes.
+    ev --log qs.h5 --episodes 6 --seed 9 --mode mean --json >m.json || fail "evaluate --mode mean"
+    cmp a.json <(sed 's/"mode":"mean"/"mode":"sample"/' m.json) || fail "--mode mean changed a greedy policy"
+    ev --log qs.h5 --episodes 6 --seed 10 --json >c.json || fail "evaluate seed 10"
+    py 'import json; a=json.load(open("a.json")); c=json.load(open("c.json")); assert a["lengths"]!=c["lengths"] or a["returns"]!=c["returns"], "seed 9 and 10 gave the same episodes"' || fail "seeds"
+    # A longer time limit changes the episodes' lengths (MountainCar's default is 200).
+    ev --log qs.h5 --episodes 6 --seed 9 --set env.max_episode_steps=20 --json >s.json || fail "evaluate --set"
+    py 'import json; d=json.load(open("s.json")); assert d["max_episode_steps"]==20 and max(d["lengths"])<=20, d' || fail "--set" ;;
+  mean_vs_sample)
+    softmax
+    ev --log soft.h5 --episodes 12 --seed 2 --json >s.json && ev --log soft.h5 --episodes 12 --seed 2 --json --mode mean >m.json || fail "evaluate"
+    ev --log soft.h5 --episodes 12 --seed 2 --json --mode mean >m2.json || fail "evaluate"
+    cmp m.json m2.json || fail "--mode mean is not deterministic"
+    check_json s.json 12 && check_json m.json 12
+    py 'import json; s=json.load(open("s.json")); m=json.load(open("m.json")); assert s["head"]=="softmax" and m["mode"]=="mean"; assert s["lengths"]!=m["lengths"], "sampling equals the argmax"' || fail "mean vs sample" ;;
+  out_file)
+    softmax
+    ev --log soft.h5 --episodes 5 --seed 4 --out e.h5 --trajectories --json >j.json || fail "evaluate --out"
+    py '
+import h5py, json
+d = json.load(open("j.json"))
+with h5py.File("e.h5", "r") as f:
+    assert f.attrs["spsarl_eval_schema_version"] == 1 and f.attrs["episodes"] == 5 and f.attrs["seed"] == 4
+    assert f.attrs["theta"] == "final" and f.attrs["mode"] == "sample" and f.attrs["spsarl_version"]
+    g = f["evaluations"][d["run"]]
+    assert g["returns"].shape == (5,) and list(g["returns"][...]) == d["returns"]
+    assert list(g["lengths"][...]) == d["lengths"] and g.attrs["log"] == "soft.h5"
+    t, n = g["trajectories"], sum(d["lengths"])
+    assert t["observations"].shape == (n, 4) and t["states"].shape == (n, 4), t["observations"].shape
+    assert t["agent_inputs"].shape == (n, 2) and t["actions"].shape == (n, 1) and t["rewards"].shape == (n,)
+    assert list(t["offsets"][...]) == [sum(d["lengths"][:i]) for i in range(5)]
+    for i in range(5):
+        o = t["offsets"][i]
+        assert abs(t["rewards"][o:o + d["lengths"][i]].sum() - d["returns"][i]) < 1e-9
+print("out file ok")
+' || fail "evaluation file"
+    # Never overwritten without --overwrite; --overwrite replaces an evaluation file.
+    expect 1 "file exists; pass --overwrite" ev --log soft.h5 --episodes 3 --seed 4 --out e.h5
+    ev --log soft.h5 --episodes 3 --seed 4 --out e.h5 --overwrite >/dev/null || fail "--overwrite"
+    py 'import h5py; f=h5py.File("e.h5","r"); assert f.attrs["episodes"]==3' || fail "not replaced"
+    # --overwrite never replaces a run log.
+    cp soft.h5 other.h5
+    expect 1 "not an spsarl evaluation file" ev --log soft.h5 --episodes 3 --seed 4 --out other.h5 --overwrite ;;
+  rank_count_independence)
+    [ -n "${SPSARL_MPIEXEC:-}" ] || { echo "SKIP: no mpiexec"; exit 77; }
+    softmax
+    ev --log soft.h5 --episodes 11 --seed 5 --json --out e1.h5 --trajectories >serial.json || fail "serial"
+    for np in 2 3; do
+      "$SPSARL_MPIEXEC" --oversubscribe -np $np "$spsarl" evaluate --log soft.h5 --episodes 11 --seed 5 --json \
+        --out e$np.h5 --trajectories >np$np.json || fail "np $np"
+      cmp serial.json np$np.json || { diff serial.json np$np.json; fail "np $np differs from serial"; }
+    done
+    py '
+import h5py, numpy as np
+def load(p):
+    with h5py.File(p, "r") as f:
+        out = {}
+        f.visititems(lambda k, v: out.__setitem__(k, v[...]) if isinstance(v, h5py.Dataset) else None)
+        return out
+a = load("e1.h5")
+for p in ["e2.h5", "e3.h5"]:
+    b = load(p)
+    assert a.keys() == b.keys()
+    for k in a: assert np.array_equal(a[k], b[k]), (p, k)
+print("files identical:", sorted(a))
+' || fail "evaluation files differ across rank counts" ;;
+  sweep_directory)
+    "$spsarl" sweep --quiet --config "$repo/tests/app/configs/small.toml" --seeds 1,2 --set env.id=CartPole-v1 \
+      --set env.max_episode_steps=100 --out-dir sw || fail "sweep"
+    ev --log sw --episodes 4 --seed 0 >"$out_txt" || fail "evaluate dir"
+    cat "$out_txt"
+    [ "$(grep -c 'app_small-all-seed' "$out_txt")" = 2 ] || fail "not one row per run"
+    ev --log sw --episodes 4 --seed 0 --json >j.json || fail "evaluate dir --json"
+    py '
+import json
+d = json.load(open("j.json"))
+assert [r["run"] for r in d["runs"]] == ["app_small-all-seed1", "app_small-all-seed2"], d["runs"]
+assert all(len(r["returns"]) == 4 for r in d["runs"]) and d["episodes"] == 4
+' || fail "sweep JSON"
+    ev --log sw --run app_small-all-seed2 --episodes 4 --seed 0 --json >one.json || fail "--run in a directory"
+    py 'import json; a=json.load(open("one.json")); d=json.load(open("j.json")); assert a["returns"]==d["runs"][1]["returns"]' || fail "--run"
+    ev --log sw --episodes 2 --seed 0 --out sw.h5 >/dev/null || fail "--out of a directory"
+    py 'import h5py; f=h5py.File("sw.h5","r"); assert sorted(f["evaluations"])==["app_small-all-seed1","app_small-all-seed2"]' || fail "sweep file" ;;
+  baselines)
+    "$spsarl" train --quiet --config "$repo/tests/dist/configs/cartpole_q.toml" --set run.iterations=5 --out q.h5 || fail "train q"
+    ev --log q.h5 --episodes 3 --seed 1 --json >q.json || fail "evaluate q"
+    check_json q.json 3
+    # Actor-critic θ (W_logits or W_mu, W_sd, plus the critic's W_v) acts through the config's head.
+    "$spsarl" train --quiet --config "$repo/tests/dist/configs/cartpole_softmax.toml" --method actor_critic \
+      --set run.iterations=5 --out ac.h5 || fail "train actor_critic"
+    ev --log ac.h5 --episodes 3 --seed 1 --json --mode mean >ac.json || fail "evaluate actor_critic"
+    check_json ac.json 3
+    "$spsarl" train --quiet --config "$repo/tests/dist/configs/mcc_gaussian.toml" --method actor_critic \
+      --set run.iterations=3 --out gauss.h5 || fail "train gaussian actor_critic"
+    ev --log gauss.h5 --episodes 2 --seed 1 --json >g.json || fail "evaluate gaussian actor_critic"
+    check_json g.json 2 ;;
+  # --- bad input: clear message, exit 1 (2 for command-line syntax), no file written ----------
+  bad_missing_log)
+    expect 1 "no such file or directory" ev --log nope.h5 --episodes 3 --seed 0 --out e.h5 ;;
+  bad_corrupt_log)
+    quickstart
+    head -c 3000 qs.h5 >cut.h5
+    expect 1 "cannot read the run log" ev --log cut.h5 --episodes 3 --seed 0 --out e.h5
+    echo "not hdf5" >text.h5
+    expect 1 "not an HDF5 file" ev --log text.h5 --episodes 3 --seed 0 ;;
+  bad_run_name)
+    quickstart
+    expect 1 "holds no such run (it has: quickstart-all-seed1)" ev --log qs.h5 --run other --episodes 3 --seed 0 --out e.h5 ;;
+  bad_episodes)
+    quickstart
+    expect 1 "--episodes 0: must be 1 .. 1000000" ev --log qs.h5 --episodes 0 --seed 0 --out e.h5
+    expect 1 "--episodes -4: must be 1" ev --log qs.h5 --episodes -4 --seed 0
+    expect 1 "--episodes 1000000000: must be 1 .. 1000000" ev --log qs.h5 --episodes 1000000000 --seed 0
+    expect 2 "episodes" ev --log qs.h5 --episodes many --seed 0
+    expect 1 "--trajectories: " ev --log qs.h5 --episodes 1000000 --seed 0 --out e.h5 --trajectories ;;
+  bad_theta_mode)
+    quickstart
+    expect 1 "--theta best: run logs store θ only" ev --log qs.h5 --theta best --episodes 3 --seed 0 --out e.h5
+    expect 1 "--theta latest: expected final or initial" ev --log qs.h5 --theta latest --episodes 3 --seed 0
+    expect 1 "--mode greedy: expected sample or mean" ev --log qs.h5 --mode greedy --episodes 3 --seed 0 ;;
+  bad_set)
+    quickstart
+    expect 1 "--set policy.head=softmax: evaluate may change only env.max_episode_steps" ev --log qs.h5 --set policy.head=softmax --episodes 3 --seed 0 --out e.h5
+    expect 1 "evaluate may change only env.max_episode_steps" ev --log qs.h5 --set env.observation=full --episodes 3 --seed 0
+    expect 1 "--set env.max_episod_steps=5: unknown key (did you mean env.max_episode_steps?)" ev --log qs.h5 --set env.max_episod_steps=5 --episodes 3 --seed 0
+    expect 1 "env.max_episode_steps" ev --log qs.h5 --set env.max_episode_steps=-3 --episodes 3 --seed 0 ;;
+  bad_killed_run)
+    quickstart
+    py 'import h5py; f=h5py.File("qs.h5","r+"); del f["runs/quickstart-all-seed1/theta_final"]; f["runs/quickstart-all-seed1"].attrs["status"]="running"' || fail "fixture"
+    expect 1 "has no theta_final (status 'running'" ev --log qs.h5 --episodes 3 --seed 0 --out e.h5
+    grep -qF -- "--theta initial" "$out_txt" || fail "no --theta initial hint"
+    ev --log qs.h5 --theta initial --episodes 3 --seed 0 --json >j.json || fail "--theta initial"
+    check_json j.json 3 ;;
+  bad_outputs)
+    quickstart
+    expect 1 "is the run log being evaluated" ev --log qs.h5 --episodes 3 --seed 0 --out qs.h5 --overwrite
+    expect 1 "--trajectories needs --out" ev --log qs.h5 --episodes 3 --seed 0 --trajectories
+    expect 1 "does not exist" ev --log qs.h5 --episodes 3 --seed 0 --out nodir/e.h5
+    touch e.h5
+    expect 1 "file exists; pass --overwrite" ev --log qs.h5 --episodes 3 --seed 0 --out e.h5
+    mkdir empty
+    expect 1 "holds no run log" ev --log empty --episodes 3 --seed 0 ;;
+  *) echo "unknown case $case"; exit 2 ;;
+esac
+echo "PASS [$case]"
