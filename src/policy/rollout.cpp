@@ -77,7 +77,7 @@ EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, 
       return result;
     }
     env::StepResult r;
-    int discrete = 0;
+    [[maybe_unused]] int discrete = 0;
     if constexpr (kAct == Act::kArgmax || kAct == Act::kSoftmaxSample) {
       discrete = kAct == Act::kArgmax ? greedy_action(y) : softmax_action(y, action_stream);
       if constexpr (kRecord) a_buf[0] = discrete;
@@ -86,25 +86,16 @@ EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, 
     } else {
       gaussian_mean_action(y, low, high, action);
     }
-    // The state before the step, for the recorder (copied: step overwrites it).
-    std::array<double, 2 * env::kMaxObservationDim> state_buf{};
-    std::span<const double> state;
-    if constexpr (kRecord) {
-      const std::span<const double> live = env.state();
-      const std::size_t n = std::min(live.size(), state_buf.size());
-      std::copy_n(live.begin(), n, state_buf.begin());
-      state = std::span<const double>(state_buf.data(), n);
-    }
-    std::array<double, env::kMaxObservationDim> obs_copy{};
-    if constexpr (kRecord) std::copy(obs.begin(), obs.end(), obs_copy.begin());
+    // The recorder sees the step before the environment moves on (o_t and its state), then r_{t+1}.
+    if constexpr (kRecord)
+      recorder->on_action(s, obs, env.state(),
+                          std::span<const double>(a_buf.data(), std::max<std::size_t>(1, action.size())));
     if constexpr (kAct == Act::kArgmax || kAct == Act::kSoftmaxSample) {
       r = env.step(discrete);
     } else {
       r = env.step(std::span<const double>(action));
     }
-    if constexpr (kRecord)
-      recorder->on_step(s, std::span<const double>(obs_copy.data(), obs.size()), state,
-                        std::span<const double>(a_buf.data(), std::max<std::size_t>(1, action.size())), r.reward);
+    if constexpr (kRecord) recorder->on_reward(r.reward);
     result.total_reward += r.reward;
     ++result.steps;
     if (r.done()) {
@@ -151,8 +142,8 @@ EpisodeResult run_episode(env::Env& env, const env::ObservationFilter& filter, E
   return dispatch<false>(act, env, filter, policy.esn(), env_seed, action_stream, nullptr);
 }
 
-void Trajectory::on_step(std::span<const double> agent_input, std::span<const double> observation,
-                         std::span<const double> state, std::span<const double> action, double reward) {
+void Trajectory::on_action(std::span<const double> agent_input, std::span<const double> observation,
+                           std::span<const double> state, std::span<const double> action) {
   agent_dim = static_cast<int>(agent_input.size());
   observation_dim = static_cast<int>(observation.size());
   state_dim = static_cast<int>(state.size());
@@ -161,7 +152,8 @@ void Trajectory::on_step(std::span<const double> agent_input, std::span<const do
   observations.insert(observations.end(), observation.begin(), observation.end());
   states.insert(states.end(), state.begin(), state.end());
   actions.insert(actions.end(), action.begin(), action.end());
-  rewards.push_back(reward);
 }
+
+void Trajectory::on_reward(double reward) { rewards.push_back(reward); }
 
 }  // namespace spsarl::policy

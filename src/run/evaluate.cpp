@@ -77,7 +77,7 @@ const Eigen::VectorXd& chosen_theta(const io::RunContents& log, const EvaluateOp
 }
 
 EvaluationPlan plan_for(const std::filesystem::path& path, io::RunContents log, const EvaluateOptions& o) {
-  EvaluationPlan p{.path = path, .config = detail::config_from_log(log, path, o.sets), .policy_theta = {}, .run = {}};
+  EvaluationPlan p{.path = path, .config = detail::config_from_log(log, path, o.sets), .policy_theta = {}, .logged_reservoir = {}, .run = {}};
   const std::unique_ptr<env::Env> env =
       env::make(p.config.env.id, env::Options{.max_episode_steps = p.config.env.max_episode_steps});
   const policy::EsnConfig esn = train::esn_config(p.config, *env);
@@ -152,7 +152,7 @@ EvaluationResult evaluate(const EvaluateOptions& o, dist::Communicator* comm) {
   check_output(o, plans);
   const policy::ActionMode mode = o.mode == "mean" ? policy::ActionMode::kMean : policy::ActionMode::kSample;
   EvaluationResult result;
-  result.directory = std::filesystem::is_directory(o.log);
+  result.directory = std::filesystem::is_directory(o.log) && !o.run;  // --run picks one run
   result.info = io::EvaluationInfo{.source = o.log.string(), .theta = o.theta, .mode = o.mode, .seed = o.seed,
                                    .episodes = o.episodes, .sets = o.sets};
   for (EvaluationPlan& p : plans) {

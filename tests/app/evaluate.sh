@@ -70,17 +70,20 @@ case "$case" in
     check_json j.json 7
     py 'import json; d=json.load(open("j.json")); assert d["theta"]=="final" and d["mode"]=="sample" and d["seed"]==0 and d["run"]=="quickstart-all-seed1", d' || fail "fields" ;;
   greedy_deterministic)
-    quickstart
-    ev --log qs.h5 --episodes 6 --seed 9 --json >a.json && ev --log qs.h5 --episodes 6 --seed 9 --json >b.json || fail "evaluate"
+    # CartPole with a greedy head: episode lengths vary with the start state.
+    "$spsarl" train --quiet --config "$repo/tests/dist/configs/cartpole_softmax.toml" --set policy.head=greedy \
+      --set spsa.directions=2 --out greedy.h5 || fail "training the fixture"
+    ev --log greedy.h5 --episodes 8 --seed 9 --json >a.json && ev --log greedy.h5 --episodes 8 --seed 9 --json >b.json || fail "evaluate"
     cmp a.json b.json || fail "two evaluations differ"
+    check_json a.json 8
     # The greedy head ignores --mode; another seed is another set of episodes.
-    ev --log qs.h5 --episodes 6 --seed 9 --mode mean --json >m.json || fail "evaluate --mode mean"
+    ev --log greedy.h5 --episodes 8 --seed 9 --mode mean --json >m.json || fail "evaluate --mode mean"
     cmp a.json <(sed 's/"mode":"mean"/"mode":"sample"/' m.json) || fail "--mode mean changed a greedy policy"
-    ev --log qs.h5 --episodes 6 --seed 10 --json >c.json || fail "evaluate seed 10"
-    py 'import json; a=json.load(open("a.json")); c=json.load(open("c.json")); assert a["lengths"]!=c["lengths"] or a["returns"]!=c["returns"], "seed 9 and 10 gave the same episodes"' || fail "seeds"
-    # A longer time limit changes the episodes' lengths (MountainCar's default is 200).
-    ev --log qs.h5 --episodes 6 --seed 9 --set env.max_episode_steps=20 --json >s.json || fail "evaluate --set"
-    py 'import json; d=json.load(open("s.json")); assert d["max_episode_steps"]==20 and max(d["lengths"])<=20, d' || fail "--set" ;;
+    ev --log greedy.h5 --episodes 8 --seed 10 --json >c.json || fail "evaluate seed 10"
+    py 'import json; a=json.load(open("a.json")); c=json.load(open("c.json")); assert a["lengths"]!=c["lengths"], "seeds 9 and 10 gave the same episodes"' || fail "seeds"
+    # A shorter time limit (--set) cuts the episodes.
+    ev --log greedy.h5 --episodes 8 --seed 9 --set env.max_episode_steps=20 --json >s.json || fail "evaluate --set"
+    py 'import json; d=json.load(open("s.json")); assert d["max_episode_steps"]==20 and max(d["lengths"])<=20 and d["lengths"]!=json.load(open("a.json"))["lengths"], d' || fail "--set" ;;
   mean_vs_sample)
     softmax
     ev --log soft.h5 --episodes 12 --seed 2 --json >s.json && ev --log soft.h5 --episodes 12 --seed 2 --json --mode mean >m.json || fail "evaluate"

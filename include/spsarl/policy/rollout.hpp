@@ -68,16 +68,17 @@ EpisodeResult run_episode(env::Env& env, const env::ObservationFilter& filter, E
 /// heads act the same in both modes.
 enum class ActionMode { kSample, kMean };
 
-/// Receives every step of an episode (evaluation trajectories). Step t passes what the action
-/// was chosen from, the action and the reward it earned.
+/// Receives every step of an episode (evaluation trajectories): on_action when a_t is chosen,
+/// before the environment steps, then on_reward with r_{t+1}.
 class StepRecorder {
  public:
   virtual ~StepRecorder() = default;
   /// `agent_input`: s_t, the filtered observation the ESN saw; `observation` and `state`: the
   /// environment's observation o_t and full internal state; `action`: a_t (a discrete action as
-  /// its index); `reward`: r_{t+1}.
-  virtual void on_step(std::span<const double> agent_input, std::span<const double> observation,
-                       std::span<const double> state, std::span<const double> action, double reward) = 0;
+  /// its index). The spans are valid during the call only.
+  virtual void on_action(std::span<const double> agent_input, std::span<const double> observation,
+                         std::span<const double> state, std::span<const double> action) = 0;
+  virtual void on_reward(double reward) = 0;
 };
 
 /// A recorder that keeps every step, row-major: rows() steps of each field.
@@ -85,8 +86,9 @@ struct Trajectory final : StepRecorder {
   int agent_dim = 0, observation_dim = 0, state_dim = 0, action_dim = 0;
   std::vector<double> agent_inputs, observations, states, actions, rewards;
 
-  void on_step(std::span<const double> agent_input, std::span<const double> observation,
-               std::span<const double> state, std::span<const double> action, double reward) override;
+  void on_action(std::span<const double> agent_input, std::span<const double> observation,
+                 std::span<const double> state, std::span<const double> action) override;
+  void on_reward(double reward) override;
   [[nodiscard]] std::size_t rows() const noexcept { return rewards.size(); }
 };
 

@@ -42,7 +42,7 @@ inline constexpr const char* kEvaluateSetKeys[] = {"env.max_episode_steps"};
 struct EvaluationResult {
   io::EvaluationInfo info;
   std::vector<io::EvaluatedRun> runs;  ///< one per log, in file-name order
-  bool directory = false;              ///< --log named a directory
+  bool directory = false;              ///< --log named a directory (and no --run picked one run)
 };
 
 /// Checks everything (options, every log, θ, the output path) before running any episode, then

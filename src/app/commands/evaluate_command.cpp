@@ -32,7 +32,10 @@ std::string text(const std::string& s) {
 template <class T, class F>
 std::string list(const std::vector<T>& v, F each) {
   std::string out = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? "," : "") + each(v[i]);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (i > 0) out += ',';
+    out += each(v[i]);
+  }
   return out + "]";
 }
 
@@ -55,7 +58,7 @@ std::string json(const run::EvaluationResult& res) {
                                          text(i.mode), i.seed, list(i.sets, text));
   if (!res.directory) return fmt::format("{{{},{}}}\n", run_fields(res.runs.front()), common);
   return fmt::format("{{\"log\":{},\"episodes\":{},{},\"runs\":{}}}\n", text(i.source), i.episodes, common,
-                     list(res.runs, [](const io::EvaluatedRun& r) { return "{" + run_fields(r) + "}"; }));
+                     list(res.runs, [](const io::EvaluatedRun& r) { return fmt::format("{{{}}}", run_fields(r)); }));
 }
 
 void table(const run::EvaluationResult& res) {

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <stdexcept>
 #include <system_error>
+#include <type_traits>
 
 #include "file_lock.hpp"
 #include "hdf5_util.hpp"
