@@ -12,6 +12,7 @@
 #include "spsarl/dist/mpi_session.hpp"
 #include "spsarl/env/registry.hpp"
 #include "spsarl/policy/esn.hpp"
+#include "spsarl/run/config_from_log.hpp"
 #include "spsarl/train/esn_setup.hpp"
 
 namespace spsarl::run {
@@ -77,7 +78,10 @@ const Eigen::VectorXd& chosen_theta(const io::RunContents& log, const EvaluateOp
 }
 
 EvaluationPlan plan_for(const std::filesystem::path& path, io::RunContents log, const EvaluateOptions& o) {
-  EvaluationPlan p{.path = path, .config = detail::config_from_log(log, path, o.sets), .policy_theta = {}, .logged_reservoir = {}, .run = {}};
+  std::vector<std::string> set_names;
+  for (const std::string& s : o.sets) set_names.push_back("--set " + s);
+  EvaluationPlan p{.path = path, .config = config_from_log(path, {}, o.sets, set_names), .policy_theta = {},
+                   .logged_reservoir = {}, .run = {}};
   const std::unique_ptr<env::Env> env =
       env::make(p.config.env.id, env::Options{.max_episode_steps = p.config.env.max_episode_steps});
   const policy::EsnConfig esn = train::esn_config(p.config, *env);

@@ -1,5 +1,5 @@
 // The steps of `spsarl evaluate` (private to src/run): checks and loading (evaluate.cpp), the
-// episodes (evaluate_episodes.cpp) and the config of a log.
+// episodes (evaluate_episodes.cpp).
 #pragma once
 
 #include <Eigen/Core>
@@ -13,11 +13,6 @@
 #include "spsarl/run/evaluate.hpp"
 
 namespace spsarl::run::detail {
-
-/// The config a run was trained with, rebuilt from its log (text and resolved keys, checked
-/// against its hash), then `sets` applied.
-config::Config config_from_log(const io::RunContents& log, const std::filesystem::path& path,
-                               const std::vector<std::string>& sets);
 
 /// One log, checked and ready to run: its config and the ESN θ to act with.
 struct EvaluationPlan {
