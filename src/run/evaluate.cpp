@@ -26,28 +26,37 @@ void check_sets(const std::vector<std::string>& sets) {
   const std::vector<config::KeyDoc> keys = config::key_reference();
   for (const std::string& s : sets) {
     const std::string key = s.substr(0, s.find('='));
-    if (s.find('=') == std::string::npos) bad(fmt::format("--set {}: expected section.key=value", s));
-    if (std::find(std::begin(kEvaluateSetKeys), std::end(kEvaluateSetKeys), key) != std::end(kEvaluateSetKeys)) continue;
+    if (s.find('=') == std::string::npos)
+      bad(fmt::format("--set {}: expected section.key=value", s));
+    if (std::find(std::begin(kEvaluateSetKeys), std::end(kEvaluateSetKeys), key) !=
+        std::end(kEvaluateSetKeys))
+      continue;
     std::vector<std::string> names;
     for (const auto& k : keys) names.push_back(k.key);
     const bool known = std::find(names.begin(), names.end(), key) != names.end();
     const auto best = config::closest_name(key, names);
-    bad(known ? fmt::format("--set {}: evaluate may change only env.max_episode_steps; the policy, its "
-                            "environment and everything training used come from the log",
-                            s)
-              : fmt::format("--set {}: unknown key{}", s, best ? fmt::format(" (did you mean {}?)", *best) : ""));
+    bad(known ? fmt::format(
+                    "--set {}: evaluate may change only env.max_episode_steps; the policy, its "
+                    "environment and everything training used come from the log",
+                    s)
+              : fmt::format("--set {}: unknown key{}", s,
+                            best ? fmt::format(" (did you mean {}?)", *best) : ""));
   }
 }
 
 void check_options(const EvaluateOptions& o) {
   if (o.theta == "best")
-    bad("--theta best: run logs store θ only before the first iteration (theta_initial) and after the last "
-        "(theta_final), not at the iteration of the best evaluation return; use --theta final or initial");
-  if (o.theta != "final" && o.theta != "initial") bad(fmt::format("--theta {}: expected final or initial", o.theta));
-  if (o.mode != "sample" && o.mode != "mean") bad(fmt::format("--mode {}: expected sample or mean", o.mode));
+    bad("--theta best: run logs store θ only before the first iteration (theta_initial) and "
+        "after the last (theta_final), not at the iteration of the best evaluation return; use "
+        "--theta final or initial");
+  if (o.theta != "final" && o.theta != "initial")
+    bad(fmt::format("--theta {}: expected final or initial", o.theta));
+  if (o.mode != "sample" && o.mode != "mean")
+    bad(fmt::format("--mode {}: expected sample or mean", o.mode));
   if (o.episodes <= 0 || o.episodes > kMaxEvaluationEpisodes)
     bad(fmt::format("--episodes {}: must be 1 .. {}", o.episodes, kMaxEvaluationEpisodes));
-  if (o.trajectories && o.out.empty()) bad("--trajectories needs --out EVAL.h5 (trajectories are not printed)");
+  if (o.trajectories && o.out.empty())
+    bad("--trajectories needs --out EVAL.h5 (trajectories are not printed)");
   if (o.overwrite && o.out.empty()) bad("--overwrite needs --out");
   check_sets(o.sets);
   if (!o.out.empty()) detail::check_path_length(o.out, "--out");
@@ -56,14 +65,16 @@ void check_options(const EvaluateOptions& o) {
 // The run logs --log names: the file itself, or a directory's *.h5 files in name order.
 std::vector<std::filesystem::path> list_logs(const EvaluateOptions& o) {
   std::error_code ec;
-  if (!std::filesystem::exists(o.log, ec)) bad(fmt::format("--log {}: no such file or directory", o.log.string()));
+  if (!std::filesystem::exists(o.log, ec))
+    bad(fmt::format("--log {}: no such file or directory", o.log.string()));
   if (!std::filesystem::is_directory(o.log, ec)) return {o.log};
   std::vector<std::filesystem::path> logs;
   for (const auto& e : std::filesystem::directory_iterator(o.log, ec))
     if (e.path().extension() == ".h5" && e.is_regular_file()) logs.push_back(e.path());
   if (ec) bad(fmt::format("--log {}: cannot list the directory: {}", o.log.string(), ec.message()));
   std::sort(logs.begin(), logs.end());
-  if (logs.empty()) bad(fmt::format("--log {}: the directory holds no run log (*.h5)", o.log.string()));
+  if (logs.empty())
+    bad(fmt::format("--log {}: the directory holds no run log (*.h5)", o.log.string()));
   return logs;
 }
 
@@ -71,23 +82,30 @@ const Eigen::VectorXd& chosen_theta(const io::RunContents& log, const EvaluateOp
                                     const std::filesystem::path& path) {
   if (o.theta == "initial") return log.info.theta_initial;
   if (!log.theta_final)
-    bad(fmt::format("{}: run '{}' has no theta_final (status '{}': the run did not finish, e.g. it was killed); "
+    bad(
+        fmt::format("{}: run '{}' has no theta_final (status '{}': the run did not finish, e.g. it "
+                    "was killed); "
                     "evaluate --theta initial, or finish it with spsarl train --resume --out {}",
                     path.string(), log.info.name, log.status, path.string()));
   return *log.theta_final;
 }
 
-EvaluationPlan plan_for(const std::filesystem::path& path, io::RunContents log, const EvaluateOptions& o) {
+EvaluationPlan plan_for(const std::filesystem::path& path, io::RunContents log,
+                        const EvaluateOptions& o) {
   std::vector<std::string> set_names;
   for (const std::string& s : o.sets) set_names.push_back("--set " + s);
-  EvaluationPlan p{.path = path, .config = config_from_log(path, {}, o.sets, set_names), .policy_theta = {},
-                   .logged_reservoir = {}, .run = {}};
+  EvaluationPlan p{.path = path,
+                   .config = config_from_log(path, {}, o.sets, set_names),
+                   .policy_theta = {},
+                   .logged_reservoir = {},
+                   .run = {}};
   const std::unique_ptr<env::Env> env =
       env::make(p.config.env.id, env::Options{.max_episode_steps = p.config.env.max_episode_steps});
   const policy::EsnConfig esn = train::esn_config(p.config, *env);
   const optim::BlockLayout esn_layout = policy::esn_layout(esn);
   try {
-    baselines::esn_policy_theta(log.info.layout, chosen_theta(log, o, path), esn_layout, p.policy_theta);
+    baselines::esn_policy_theta(log.info.layout, chosen_theta(log, o, path), esn_layout,
+                                p.policy_theta);
   } catch (const std::invalid_argument& e) {
     bad(fmt::format("{}: cannot act with its θ: {}", path.string(), e.what()));
   }
@@ -103,7 +121,8 @@ EvaluationPlan plan_for(const std::filesystem::path& path, io::RunContents log, 
 }
 
 // Every log read and checked; the plans in log order.
-std::vector<EvaluationPlan> load_plans(const EvaluateOptions& o, const std::vector<std::filesystem::path>& logs) {
+std::vector<EvaluationPlan> load_plans(const EvaluateOptions& o,
+                                       const std::vector<std::filesystem::path>& logs) {
   std::vector<EvaluationPlan> plans;
   std::vector<std::string> names;
   for (const auto& path : logs) {
@@ -122,8 +141,8 @@ std::vector<EvaluationPlan> load_plans(const EvaluateOptions& o, const std::vect
     }
   }
   if (plans.empty())
-    bad(fmt::format("--run {}: {} holds no such run (it has: {})", o.run.value_or(""), o.log.string(),
-                    detail::join(names, ", ")));
+    bad(fmt::format("--run {}: {} holds no such run (it has: {})", o.run.value_or(""),
+                    o.log.string(), detail::join(names, ", ")));
   return plans;
 }
 
@@ -137,14 +156,18 @@ void check_output(const EvaluateOptions& o, const std::vector<EvaluationPlan>& p
   if (!o.trajectories) return;
   std::uint64_t bytes = 0;
   for (const EvaluationPlan& p : plans) {
-    const int width = 3 * env::kMaxObservationDim + env::kMaxActionDim + 1;  // a bound on one step's values
-    bytes += static_cast<std::uint64_t>(o.episodes) * static_cast<std::uint64_t>(p.run.max_episode_steps) *
+    const int width =
+        3 * env::kMaxObservationDim + env::kMaxActionDim + 1;  // a bound on one step's values
+    bytes += static_cast<std::uint64_t>(o.episodes) *
+             static_cast<std::uint64_t>(p.run.max_episode_steps) *
              static_cast<std::uint64_t>(width) * sizeof(double);
   }
   if (bytes > kMaxTrajectoryBytes)
-    bad(fmt::format("--trajectories: {} episodes of up to {} steps could hold {} MiB of trajectories, more than the "
-                    "{} MiB allowed; evaluate fewer episodes with --trajectories",
-                    o.episodes, plans.front().run.max_episode_steps, bytes >> 20, kMaxTrajectoryBytes >> 20));
+    bad(fmt::format(
+        "--trajectories: {} episodes of up to {} steps could hold {} MiB of trajectories, more "
+        "than the "
+        "{} MiB allowed; evaluate fewer episodes with --trajectories",
+        o.episodes, plans.front().run.max_episode_steps, bytes >> 20, kMaxTrajectoryBytes >> 20));
 }
 
 }  // namespace
@@ -154,11 +177,16 @@ EvaluationResult evaluate(const EvaluateOptions& o, dist::Communicator* comm) {
   const std::vector<std::filesystem::path> logs = list_logs(o);
   std::vector<EvaluationPlan> plans = load_plans(o, logs);
   check_output(o, plans);
-  const policy::ActionMode mode = o.mode == "mean" ? policy::ActionMode::kMean : policy::ActionMode::kSample;
+  const policy::ActionMode mode =
+      o.mode == "mean" ? policy::ActionMode::kMean : policy::ActionMode::kSample;
   EvaluationResult result;
   result.directory = std::filesystem::is_directory(o.log) && !o.run;  // --run picks one run
-  result.info = io::EvaluationInfo{.source = o.log.string(), .theta = o.theta, .mode = o.mode, .seed = o.seed,
-                                   .episodes = o.episodes, .sets = o.sets};
+  result.info = io::EvaluationInfo{.source = o.log.string(),
+                                   .theta = o.theta,
+                                   .mode = o.mode,
+                                   .seed = o.seed,
+                                   .episodes = o.episodes,
+                                   .sets = o.sets};
   for (EvaluationPlan& p : plans) {
     detail::run_episodes(p, o, mode, comm);
     result.runs.push_back(std::move(p.run));

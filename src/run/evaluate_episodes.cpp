@@ -36,8 +36,11 @@ void add_record(const std::vector<double>& r, io::EvaluatedRun& run) {
   t.state_dim = static_cast<int>(r[5]), t.action_dim = static_cast<int>(r[6]);
   t.offsets.push_back(static_cast<std::int64_t>(t.rewards.size()));
   auto at = r.begin() + 7;
-  for (auto [v, width] : {std::pair{&t.agent_inputs, t.agent_dim}, {&t.observations, t.observation_dim},
-                          {&t.states, t.state_dim}, {&t.actions, t.action_dim}, {&t.rewards, 1}}) {
+  for (auto [v, width] : {std::pair{&t.agent_inputs, t.agent_dim},
+                          {&t.observations, t.observation_dim},
+                          {&t.states, t.state_dim},
+                          {&t.actions, t.action_dim},
+                          {&t.rewards, 1}}) {
     const auto n = static_cast<std::ptrdiff_t>(rows * static_cast<std::size_t>(width));
     v->insert(v->end(), at, at + n);
     at += n;
@@ -46,22 +49,28 @@ void add_record(const std::vector<double>& r, io::EvaluatedRun& run) {
 
 }  // namespace
 
-void run_episodes(EvaluationPlan& plan, const EvaluateOptions& o, policy::ActionMode mode, dist::Communicator* comm) {
+void run_episodes(EvaluationPlan& plan, const EvaluateOptions& o, policy::ActionMode mode,
+                  dist::Communicator* comm) {
   train::PolicyEvaluator ev(plan.config, plan.policy_theta, mode, o.seed);
   // The reservoir is rebuilt from the config and the run seed; a log whose θ_0 it does not
   // reproduce was written by an spsarl that initialised differently.
   const Eigen::VectorXd& theta0 = ev.setup().theta_initial;
-  if (plan.logged_reservoir.size() > theta0.size() || plan.logged_reservoir != theta0.head(plan.logged_reservoir.size()))
-    throw std::runtime_error(plan.path.string() + ": the reservoir rebuilt from its config differs from its "
-                             "theta_initial (a log of an spsarl version that initialised differently?)");
+  if (plan.logged_reservoir.size() > theta0.size() ||
+      plan.logged_reservoir != theta0.head(plan.logged_reservoir.size()))
+    throw std::runtime_error(
+        plan.path.string() +
+        ": the reservoir rebuilt from its config differs from its "
+        "theta_initial (a log of an spsarl version that initialised differently?)");
   io::EvaluatedRun& run = plan.run;
   if (o.trajectories) run.trajectories.emplace();
   const auto k = static_cast<std::size_t>(o.episodes);
   if (comm == nullptr) {
-    for (std::size_t i = 0; i < k; ++i) add_record(episode_record(ev, static_cast<std::int64_t>(i), o.trajectories), run);
+    for (std::size_t i = 0; i < k; ++i)
+      add_record(episode_record(ev, static_cast<std::int64_t>(i), o.trajectories), run);
   } else {
-    const auto all = dist::spread_items(
-        *comm, k, [&](std::size_t i) { return episode_record(ev, static_cast<std::int64_t>(i), o.trajectories); });
+    const auto all = dist::spread_items(*comm, k, [&](std::size_t i) {
+      return episode_record(ev, static_cast<std::int64_t>(i), o.trajectories);
+    });
     for (const auto& r : all) add_record(r, run);
   }
   run.stats = summarize_returns(run.returns, run.lengths);

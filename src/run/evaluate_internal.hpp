@@ -19,11 +19,13 @@ struct EvaluationPlan {
   std::filesystem::path path;
   config::Config config;
   Eigen::VectorXd policy_theta;
-  Eigen::VectorXd logged_reservoir;  ///< W_s, W_h of the log's theta_initial: the rebuilt θ_0 must match
+  Eigen::VectorXd
+      logged_reservoir;  ///< W_s, W_h of the log's theta_initial: the rebuilt θ_0 must match
   io::EvaluatedRun run;  ///< identity filled; results empty
 };
 
 /// Runs the plan's K episodes (split over `comm`'s ranks if given) and fills its results.
-void run_episodes(EvaluationPlan& plan, const EvaluateOptions& o, policy::ActionMode mode, dist::Communicator* comm);
+void run_episodes(EvaluationPlan& plan, const EvaluateOptions& o, policy::ActionMode mode,
+                  dist::Communicator* comm);
 
 }  // namespace spsarl::run::detail

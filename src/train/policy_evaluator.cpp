@@ -8,8 +8,10 @@
 
 namespace spsarl::train {
 
-rng::Key evaluation_key(std::uint64_t eval_seed, std::int64_t episode, rng::Purpose purpose) noexcept {
-  return rng::Key{.run_seed = eval_seed, .purpose = purpose, .episode = static_cast<std::uint64_t>(episode)};
+rng::Key evaluation_key(std::uint64_t eval_seed, std::int64_t episode,
+                        rng::Purpose purpose) noexcept {
+  return rng::Key{
+      .run_seed = eval_seed, .purpose = purpose, .episode = static_cast<std::uint64_t>(episode)};
 }
 
 PolicyEvaluator::PolicyEvaluator(const config::Config& config, Eigen::VectorXd policy_theta,
@@ -20,17 +22,19 @@ PolicyEvaluator::PolicyEvaluator(const config::Config& config, Eigen::VectorXd p
       mode_(mode),
       seed_(eval_seed) {
   if (theta_.size() != task_.theta_initial.size())
-    throw std::invalid_argument(fmt::format("the policy θ has {} parameters, the config's ESN needs {}",
-                                            theta_.size(), task_.theta_initial.size()));
+    throw std::invalid_argument(
+        fmt::format("the policy θ has {} parameters, the config's ESN needs {}", theta_.size(),
+                    task_.theta_initial.size()));
   policy_.check_compatible(*task_.env, *task_.filter);
 }
 
 EpisodeOutcome PolicyEvaluator::run(std::int64_t episode, policy::StepRecorder* recorder) {
-  const std::uint64_t env_seed = rng::derive_seed(evaluation_key(seed_, episode, rng::Purpose::kEvalEnvReset));
+  const std::uint64_t env_seed =
+      rng::derive_seed(evaluation_key(seed_, episode, rng::Purpose::kEvalEnvReset));
   rng::Stream actions(evaluation_key(seed_, episode, rng::Purpose::kEvalAction));
   const policy::EpisodeResult r = policy::run_episode(
-      *task_.env, *task_.filter, policy_, {theta_.data(), static_cast<std::size_t>(theta_.size())}, env_seed,
-      actions, policy::RolloutOptions{.mode = mode_, .recorder = recorder});
+      *task_.env, *task_.filter, policy_, {theta_.data(), static_cast<std::size_t>(theta_.size())},
+      env_seed, actions, policy::RolloutOptions{.mode = mode_, .recorder = recorder});
   return EpisodeOutcome{.total_reward = r.total_reward, .steps = r.steps};
 }
 

@@ -19,7 +19,9 @@ optim::BlockLayout layout(std::initializer_list<std::pair<const char*, Eigen::In
   return l;
 }
 
-Eigen::VectorXd iota(Eigen::Index n) { return Eigen::VectorXd::LinSpaced(n, 0, static_cast<double>(n - 1)); }
+Eigen::VectorXd iota(Eigen::Index n) {
+  return Eigen::VectorXd::LinSpaced(n, 0, static_cast<double>(n - 1));
+}
 
 TEST(EsnPolicyTheta, SpsaAndQAreTheirOwnPolicy) {
   const optim::BlockLayout esn = layout({{"W_a", 3}});

@@ -19,7 +19,8 @@ namespace {
 TEST(InterquartileMean, CutsAQuarterRoundedDownFromEachEnd) {
   // K = 8: the middle 4 of 1..8 are 3, 4, 5, 6.
   EXPECT_DOUBLE_EQ(interquartile_mean(std::vector<double>{8, 1, 7, 2, 6, 3, 5, 4}), 4.5);
-  // K = 5: floor(5/4) = 1 cut from each end, the middle 3 averaged (scipy.stats.trim_mean(x, 0.25)).
+  // K = 5: floor(5/4) = 1 cut from each end, the middle 3 averaged (scipy.stats.trim_mean(x,
+  // 0.25)).
   EXPECT_DOUBLE_EQ(interquartile_mean(std::vector<double>{100, 1, 2, 3, -100}), 2.0);
   // K = 7: 1 cut from each end: mean of 2..6.
   EXPECT_DOUBLE_EQ(interquartile_mean(std::vector<double>{1, 2, 3, 4, 5, 6, 70}), 4.0);
@@ -47,14 +48,17 @@ TEST(SummarizeReturns, MeanSampleSdExtremesAndLengths) {
   EXPECT_DOUBLE_EQ(s.max, -90.0);
   EXPECT_DOUBLE_EQ(s.iqm, -100.0);
   EXPECT_DOUBLE_EQ(s.mean_length, 100.0);
-  EXPECT_DOUBLE_EQ(summarize_returns(std::vector<double>{3}, std::vector<std::int64_t>{7}).std, 0.0);
-  EXPECT_THROW((void)summarize_returns(std::vector<double>{}, std::vector<std::int64_t>{}), std::invalid_argument);
+  EXPECT_DOUBLE_EQ(summarize_returns(std::vector<double>{3}, std::vector<std::int64_t>{7}).std,
+                   0.0);
+  EXPECT_THROW((void)summarize_returns(std::vector<double>{}, std::vector<std::int64_t>{}),
+               std::invalid_argument);
 }
 
 TEST(SummarizeReturns, ADivergedEpisodeMakesEveryReturnStatisticNan) {
   const ReturnStats s = summarize_returns(std::vector<double>{1, std::nan(""), 3},
                                           std::vector<std::int64_t>{1, 2, 3});
-  EXPECT_TRUE(std::isnan(s.mean) && std::isnan(s.std) && std::isnan(s.min) && std::isnan(s.max) && std::isnan(s.iqm));
+  EXPECT_TRUE(std::isnan(s.mean) && std::isnan(s.std) && std::isnan(s.min) && std::isnan(s.max) &&
+              std::isnan(s.iqm));
   EXPECT_EQ(s.steps, 6);
 }
 
@@ -66,8 +70,9 @@ TEST(EvaluationKey, DisjointFromEveryTrainingKeyAndPerEpisode) {
     for (int j = 0; j < 3; ++j)
       for (Sign s : {Sign::kPlus, Sign::kMinus, Sign::kEvaluation})
         for (int e = 0; e < 3; ++e)
-          training.insert(rng::derive_seed(episode_key(7, {.iteration = k, .direction = j, .sign = s, .episode = e},
-                                                       false, rng::Purpose::kEnvReset)));
+          training.insert(rng::derive_seed(
+              episode_key(7, {.iteration = k, .direction = j, .sign = s, .episode = e}, false,
+                          rng::Purpose::kEnvReset)));
   for (std::int64_t i = 0; i < 200; ++i) {
     evaluation.insert(rng::derive_seed(evaluation_key(7, i, rng::Purpose::kEvalEnvReset)));
     EXPECT_NE(rng::derive_seed(evaluation_key(7, i, rng::Purpose::kEvalEnvReset)),
@@ -96,7 +101,8 @@ output_scaling = 3.0
 TEST(PolicyEvaluator, EpisodeIDependsOnlyOnSAndI) {
   const config::Config c = cartpole("softmax");
   const Eigen::VectorXd theta = make_esn_setup(c).theta_initial;
-  PolicyEvaluator a(c, theta, policy::ActionMode::kSample, 11), b(c, theta, policy::ActionMode::kSample, 11);
+  PolicyEvaluator a(c, theta, policy::ActionMode::kSample, 11),
+      b(c, theta, policy::ActionMode::kSample, 11);
   std::vector<EpisodeOutcome> forward;
   for (int i = 0; i < 6; ++i) forward.push_back(a.run(i));
   for (int i = 5; i >= 0; --i) {  // another evaluator, the other order: the same episodes
@@ -106,14 +112,16 @@ TEST(PolicyEvaluator, EpisodeIDependsOnlyOnSAndI) {
   }
   PolicyEvaluator other_seed(c, theta, policy::ActionMode::kSample, 12);
   int differ = 0;
-  for (int i = 0; i < 6; ++i) differ += other_seed.run(i).steps != forward[static_cast<std::size_t>(i)].steps;
+  for (int i = 0; i < 6; ++i)
+    differ += other_seed.run(i).steps != forward[static_cast<std::size_t>(i)].steps;
   EXPECT_GT(differ, 0);
 }
 
 TEST(PolicyEvaluator, MeanModeOfSoftmaxIsTheGreedyPolicy) {
   const config::Config soft = cartpole("softmax"), greedy = cartpole("greedy");
   const Eigen::VectorXd theta = make_esn_setup(soft).theta_initial;
-  PolicyEvaluator mean(soft, theta, policy::ActionMode::kMean, 1), argmax(greedy, theta, policy::ActionMode::kSample, 1);
+  PolicyEvaluator mean(soft, theta, policy::ActionMode::kMean, 1),
+      argmax(greedy, theta, policy::ActionMode::kSample, 1);
   PolicyEvaluator sample(soft, theta, policy::ActionMode::kSample, 1);
   int differ = 0;
   for (int i = 0; i < 8; ++i) {
@@ -147,7 +155,8 @@ TEST(PolicyEvaluator, RecordsOneRowPerStep) {
 
 TEST(PolicyEvaluator, RefusesAThetaOfAnotherShape) {
   const config::Config c = cartpole("greedy");
-  EXPECT_THROW(PolicyEvaluator(c, Eigen::VectorXd::Zero(5), policy::ActionMode::kSample, 0), std::invalid_argument);
+  EXPECT_THROW(PolicyEvaluator(c, Eigen::VectorXd::Zero(5), policy::ActionMode::kSample, 0),
+               std::invalid_argument);
 }
 
 }  // namespace

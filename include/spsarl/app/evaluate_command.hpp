@@ -11,6 +11,7 @@ class Communicator;
 namespace spsarl::app {
 
 /// Runs `spsarl evaluate`; under MPI every rank calls it and rank 0 prints. Returns the exit code.
-int run_evaluate(const run::EvaluateOptions& options, bool json, dist::Communicator* comm = nullptr);
+int run_evaluate(const run::EvaluateOptions& options, bool json,
+                 dist::Communicator* comm = nullptr);
 
 }  // namespace spsarl::app

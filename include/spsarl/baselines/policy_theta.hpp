@@ -15,7 +15,7 @@ namespace spsarl::baselines {
 /// Writes the ESN θ of `theta` (laid out by `layout`, one of the layouts above) into `out`,
 /// which `esn` (policy::esn_layout of the run's ESN) lays out. Throws std::invalid_argument
 /// naming the blocks when the layout is none of those or its shapes do not match `esn`.
-void esn_policy_theta(const optim::BlockLayout& layout, const Eigen::VectorXd& theta, const optim::BlockLayout& esn,
-                      Eigen::VectorXd& out);
+void esn_policy_theta(const optim::BlockLayout& layout, const Eigen::VectorXd& theta,
+                      const optim::BlockLayout& esn, Eigen::VectorXd& out);
 
 }  // namespace spsarl::baselines

@@ -10,12 +10,12 @@ namespace spsarl {
 
 struct ReturnStats {
   std::int64_t episodes = 0;
-  std::int64_t steps = 0;     ///< environment steps of all episodes
-  double mean = 0.0;          ///< of the returns, summed in episode order
-  double std = 0.0;           ///< sample standard deviation (K − 1 in the denominator; 0 for K = 1)
+  std::int64_t steps = 0;  ///< environment steps of all episodes
+  double mean = 0.0;       ///< of the returns, summed in episode order
+  double std = 0.0;        ///< sample standard deviation (K − 1 in the denominator; 0 for K = 1)
   double min = 0.0, max = 0.0;
-  double iqm = 0.0;           ///< interquartile_mean of the returns
-  double mean_length = 0.0;   ///< steps / episodes
+  double iqm = 0.0;          ///< interquartile_mean of the returns
+  double mean_length = 0.0;  ///< steps / episodes
 };
 
 /// The mean of the middle of the sorted values: floor(K/4) values are cut from each end and
@@ -25,6 +25,7 @@ struct ReturnStats {
 
 /// Every statistic of `returns` and `lengths` (the same size, K ≥ 1). A NaN return (a diverged
 /// episode) makes mean, std, min, max and iqm NaN.
-[[nodiscard]] ReturnStats summarize_returns(std::span<const double> returns, std::span<const std::int64_t> lengths);
+[[nodiscard]] ReturnStats summarize_returns(std::span<const double> returns,
+                                            std::span<const std::int64_t> lengths);
 
 }  // namespace spsarl

@@ -23,10 +23,11 @@ struct EvaluationTrajectories {
 
 /// One evaluated run.
 struct EvaluatedRun {
-  std::string run;           ///< the log's run name
-  std::string log;           ///< the log's path, as given
+  std::string run;  ///< the log's run name
+  std::string log;  ///< the log's path, as given
   std::string method, head, env_id, config_hash, training_status;
-  std::int64_t theta_iteration = 0;   ///< θ_k evaluated: 0 for theta_initial, the rows for theta_final
+  std::int64_t theta_iteration =
+      0;  ///< θ_k evaluated: 0 for theta_initial, the rows for theta_final
   std::int64_t max_episode_steps = 0;  ///< the time limit in force
   std::vector<double> returns;
   std::vector<std::int64_t> lengths;
@@ -36,9 +37,9 @@ struct EvaluatedRun {
 
 /// What describes the whole evaluation.
 struct EvaluationInfo {
-  std::string source;   ///< --log as given (a file or a directory)
-  std::string theta;    ///< "final" or "initial"
-  std::string mode;     ///< "sample" or "mean"
+  std::string source;  ///< --log as given (a file or a directory)
+  std::string theta;   ///< "final" or "initial"
+  std::string mode;    ///< "sample" or "mean"
   std::uint64_t seed = 0;
   std::int64_t episodes = 0;
   std::vector<std::string> sets;  ///< the --set assignments

@@ -20,16 +20,16 @@ class Communicator;
 namespace spsarl::run {
 
 struct EvaluateOptions {
-  std::filesystem::path log;        ///< --log: a run log, or a directory of run logs (a sweep)
-  std::optional<std::string> run;   ///< --run NAME: the run to evaluate (checked against the log)
-  std::string theta = "final";      ///< --theta final | initial (best: refused, see METHOD.md)
-  std::int64_t episodes = 0;        ///< --episodes K
-  std::uint64_t seed = 0;           ///< --seed S
-  std::vector<std::string> sets;    ///< --set: only env.max_episode_steps=...
-  std::string mode = "sample";      ///< --mode sample | mean
-  std::filesystem::path out;        ///< --out EVAL.h5 (empty: none)
-  bool trajectories = false;        ///< --trajectories (with --out)
-  bool overwrite = false;           ///< --overwrite an earlier evaluation file
+  std::filesystem::path log;       ///< --log: a run log, or a directory of run logs (a sweep)
+  std::optional<std::string> run;  ///< --run NAME: the run to evaluate (checked against the log)
+  std::string theta = "final";     ///< --theta final | initial (best: refused, see METHOD.md)
+  std::int64_t episodes = 0;       ///< --episodes K
+  std::uint64_t seed = 0;          ///< --seed S
+  std::vector<std::string> sets;   ///< --set: only env.max_episode_steps=...
+  std::string mode = "sample";     ///< --mode sample | mean
+  std::filesystem::path out;       ///< --out EVAL.h5 (empty: none)
+  bool trajectories = false;       ///< --trajectories (with --out)
+  bool overwrite = false;          ///< --overwrite an earlier evaluation file
 };
 
 /// The largest K: a million episodes of a 2000-step Acrobot is already about an hour here.

@@ -1,7 +1,8 @@
 // Episodes of one fixed policy, for `spsarl evaluate`: the run's environment, filter and ESN
 // (make_esn_setup, as training built them) rolled out by policy::run_episode on seeds keyed by
-// an evaluation seed S and the episode index alone (experiments/METHOD.md#evaluating-a-trained-policy).
-// Episode i gives the same result whoever runs it, so the episodes can be split over MPI ranks.
+// an evaluation seed S and the episode index alone
+// (experiments/METHOD.md#evaluating-a-trained-policy). Episode i gives the same result whoever runs
+// it, so the episodes can be split over MPI ranks.
 #pragma once
 
 #include <Eigen/Core>
@@ -18,14 +19,15 @@ namespace spsarl::train {
 /// The key of evaluation episode `episode` with evaluation seed `eval_seed`, for `purpose`
 /// kEvalEnvReset (its reset seed) or kEvalAction (its action stream). These purposes are used
 /// by no training draw, so whatever S is, no evaluation episode repeats a training episode.
-[[nodiscard]] rng::Key evaluation_key(std::uint64_t eval_seed, std::int64_t episode, rng::Purpose purpose) noexcept;
+[[nodiscard]] rng::Key evaluation_key(std::uint64_t eval_seed, std::int64_t episode,
+                                      rng::Purpose purpose) noexcept;
 
 class PolicyEvaluator {
  public:
   /// `policy_theta` is an ESN θ ([W_s, W_h, W_a]) of the config's shape, acted on by the config's
   /// head in `mode`. Throws std::invalid_argument on a θ of the wrong size.
-  PolicyEvaluator(const config::Config& config, Eigen::VectorXd policy_theta, policy::ActionMode mode,
-                  std::uint64_t eval_seed);
+  PolicyEvaluator(const config::Config& config, Eigen::VectorXd policy_theta,
+                  policy::ActionMode mode, std::uint64_t eval_seed);
 
   /// Episode `episode` (0-based), recording its steps into `recorder` if given.
   EpisodeOutcome run(std::int64_t episode, policy::StepRecorder* recorder = nullptr);

@@ -22,9 +22,12 @@ std::string text(const std::string& s) {
   std::string out = "\"";
   for (const char ch : s) {
     const auto c = static_cast<unsigned char>(ch);
-    if (ch == '"' || ch == '\\') out += fmt::format("\\{}", ch);
-    else if (c < 0x20) out += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
-    else out += ch;
+    if (ch == '"' || ch == '\\')
+      out += fmt::format("\\{}", ch);
+    else if (c < 0x20)
+      out += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
+    else
+      out += ch;
   }
   return out + "\"";
 }
@@ -43,36 +46,41 @@ std::string list(const std::vector<T>& v, F each) {
 std::string run_fields(const io::EvaluatedRun& r) {
   const ReturnStats& s = r.stats;
   return fmt::format(
-      "\"log\":{},\"run\":{},\"method\":{},\"head\":{},\"env\":{},\"training_status\":{},\"theta_iteration\":{},"
-      "\"max_episode_steps\":{},\"episodes\":{},\"steps\":{},\"mean\":{},\"std\":{},\"min\":{},\"max\":{},\"iqm\":{},"
+      "\"log\":{},\"run\":{},\"method\":{},\"head\":{},\"env\":{},\"training_status\":{},\"theta_"
+      "iteration\":{},"
+      "\"max_episode_steps\":{},\"episodes\":{},\"steps\":{},\"mean\":{},\"std\":{},\"min\":{},"
+      "\"max\":{},\"iqm\":{},"
       "\"mean_length\":{},\"returns\":{},\"lengths\":{}",
-      text(r.log), text(r.run), text(r.method), text(r.head), text(r.env_id), text(r.training_status),
-      r.theta_iteration, r.max_episode_steps, s.episodes, s.steps, number(s.mean), number(s.std), number(s.min),
-      number(s.max), number(s.iqm), number(s.mean_length), list(r.returns, number),
+      text(r.log), text(r.run), text(r.method), text(r.head), text(r.env_id),
+      text(r.training_status), r.theta_iteration, r.max_episode_steps, s.episodes, s.steps,
+      number(s.mean), number(s.std), number(s.min), number(s.max), number(s.iqm),
+      number(s.mean_length), list(r.returns, number),
       list(r.lengths, [](std::int64_t n) { return std::to_string(n); }));
 }
 
 std::string json(const run::EvaluationResult& res) {
   const io::EvaluationInfo& i = res.info;
-  const std::string common = fmt::format("\"theta\":{},\"mode\":{},\"seed\":{},\"sets\":{}", text(i.theta),
-                                         text(i.mode), i.seed, list(i.sets, text));
+  const std::string common = fmt::format("\"theta\":{},\"mode\":{},\"seed\":{},\"sets\":{}",
+                                         text(i.theta), text(i.mode), i.seed, list(i.sets, text));
   if (!res.directory) return fmt::format("{{{},{}}}\n", run_fields(res.runs.front()), common);
-  return fmt::format("{{\"log\":{},\"episodes\":{},{},\"runs\":{}}}\n", text(i.source), i.episodes, common,
-                     list(res.runs, [](const io::EvaluatedRun& r) { return fmt::format("{{{}}}", run_fields(r)); }));
+  return fmt::format("{{\"log\":{},\"episodes\":{},{},\"runs\":{}}}\n", text(i.source), i.episodes,
+                     common, list(res.runs, [](const io::EvaluatedRun& r) {
+                       return fmt::format("{{{}}}", run_fields(r));
+                     }));
 }
 
 void table(const run::EvaluationResult& res) {
   const io::EvaluationInfo& i = res.info;
   std::string sets;
   for (const std::string& s : i.sets) sets += ", --set " + s;
-  console::out("spsarl evaluate: {} episodes per run, θ {}, mode {}, seed {}{}\n", i.episodes, i.theta, i.mode,
-               i.seed, sets);
-  console::out("{:<40} {:>12} {:>10} {:>12} {:>12} {:>12} {:>10}\n", "run", "mean", "sd", "min", "max", "IQM",
-               "mean len");
+  console::out("spsarl evaluate: {} episodes per run, θ {}, mode {}, seed {}{}\n", i.episodes,
+               i.theta, i.mode, i.seed, sets);
+  console::out("{:<40} {:>12} {:>10} {:>12} {:>12} {:>12} {:>10}\n", "run", "mean", "sd", "min",
+               "max", "IQM", "mean len");
   for (const io::EvaluatedRun& r : res.runs) {
     const ReturnStats& s = r.stats;
-    console::out("{:<40} {:>12.4f} {:>10.4f} {:>12.4f} {:>12.4f} {:>12.4f} {:>10.2f}\n", r.run, s.mean, s.std, s.min,
-                 s.max, s.iqm, s.mean_length);
+    console::out("{:<40} {:>12.4f} {:>10.4f} {:>12.4f} {:>12.4f} {:>12.4f} {:>10.2f}\n", r.run,
+                 s.mean, s.std, s.min, s.max, s.iqm, s.mean_length);
   }
 }
 

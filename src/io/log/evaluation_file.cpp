@@ -50,46 +50,58 @@ void write_matrix(hid_t loc, const std::string& name, const std::vector<T>& v, s
   const hsize_t dims[2] = {cols == 0 ? 0 : v.size() / cols, cols};
   Handle space = checked(H5Screate_simple(2, dims, nullptr), path, "cannot create dataspace");
   const bool real = std::is_same_v<T, double>;
-  Handle ds = checked(H5Dcreate2(loc, name.c_str(), real ? H5T_IEEE_F64LE : H5T_STD_I64LE, space.get(), H5P_DEFAULT,
-                                 H5P_DEFAULT, H5P_DEFAULT),
+  Handle ds = checked(H5Dcreate2(loc, name.c_str(), real ? H5T_IEEE_F64LE : H5T_STD_I64LE,
+                                 space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                       path, "cannot create dataset '" + name + "'");
   if (!v.empty())
-    check(H5Dwrite(ds.get(), real ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()),
+    check(H5Dwrite(ds.get(), real ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64, H5S_ALL, H5S_ALL,
+                   H5P_DEFAULT, v.data()),
           path, "cannot write dataset '" + name + "'");
 }
 
-void write_trajectories(hid_t run, const EvaluationTrajectories& t, const std::filesystem::path& path) {
+void write_trajectories(hid_t run, const EvaluationTrajectories& t,
+                        const std::filesystem::path& path) {
   Handle g = checked(H5Gcreate2(run, "trajectories", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), path,
                      "cannot create group trajectories");
-  detail::write_fixed_dataset(g.get(), "offsets", H5T_NATIVE_INT64, H5T_STD_I64LE, t.offsets.data(), t.offsets.size(),
-                              path);
-  write_matrix(g.get(), "agent_inputs", t.agent_inputs, static_cast<std::size_t>(t.agent_dim), path);
-  write_matrix(g.get(), "observations", t.observations, static_cast<std::size_t>(t.observation_dim), path);
+  detail::write_fixed_dataset(g.get(), "offsets", H5T_NATIVE_INT64, H5T_STD_I64LE, t.offsets.data(),
+                              t.offsets.size(), path);
+  write_matrix(g.get(), "agent_inputs", t.agent_inputs, static_cast<std::size_t>(t.agent_dim),
+               path);
+  write_matrix(g.get(), "observations", t.observations, static_cast<std::size_t>(t.observation_dim),
+               path);
   write_matrix(g.get(), "states", t.states, static_cast<std::size_t>(t.state_dim), path);
   write_matrix(g.get(), "actions", t.actions, static_cast<std::size_t>(t.action_dim), path);
-  detail::write_fixed_dataset(g.get(), "rewards", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, t.rewards.data(), t.rewards.size(),
-                              path);
+  detail::write_fixed_dataset(g.get(), "rewards", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE,
+                              t.rewards.data(), t.rewards.size(), path);
 }
 
 void write_run(hid_t evaluations, const EvaluatedRun& r, const std::filesystem::path& path) {
-  Handle g = checked(H5Gcreate2(evaluations, r.run.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), path,
-                     "cannot create group /evaluations/" + r.run);
+  Handle g = checked(H5Gcreate2(evaluations, r.run.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                     path, "cannot create group /evaluations/" + r.run);
   const hid_t id = g.get();
-  for (const auto& [key, value] : {std::pair{"run", &r.run}, {"log", &r.log}, {"method", &r.method},
-                                   {"head", &r.head}, {"env_id", &r.env_id}, {"config_hash", &r.config_hash},
+  for (const auto& [key, value] : {std::pair{"run", &r.run},
+                                   {"log", &r.log},
+                                   {"method", &r.method},
+                                   {"head", &r.head},
+                                   {"env_id", &r.env_id},
+                                   {"config_hash", &r.config_hash},
                                    {"training_status", &r.training_status}})
     detail::write_string_attribute(id, key, *value, path);
   detail::write_int64_attribute(id, "theta_iteration", r.theta_iteration, path);
   detail::write_int64_attribute(id, "max_episode_steps", r.max_episode_steps, path);
   const ReturnStats& s = r.stats;
-  for (const auto& [key, value] : {std::pair{"mean", s.mean}, {"std", s.std}, {"min", s.min}, {"max", s.max},
-                                   {"iqm", s.iqm}, {"mean_length", s.mean_length}})
+  for (const auto& [key, value] : {std::pair{"mean", s.mean},
+                                   {"std", s.std},
+                                   {"min", s.min},
+                                   {"max", s.max},
+                                   {"iqm", s.iqm},
+                                   {"mean_length", s.mean_length}})
     detail::write_double_attribute(id, key, value, path);
   detail::write_int64_attribute(id, "steps", s.steps, path);
-  detail::write_fixed_dataset(id, "returns", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, r.returns.data(), r.returns.size(),
-                              path);
-  detail::write_fixed_dataset(id, "lengths", H5T_NATIVE_INT64, H5T_STD_I64LE, r.lengths.data(), r.lengths.size(),
-                              path);
+  detail::write_fixed_dataset(id, "returns", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, r.returns.data(),
+                              r.returns.size(), path);
+  detail::write_fixed_dataset(id, "lengths", H5T_NATIVE_INT64, H5T_STD_I64LE, r.lengths.data(),
+                              r.lengths.size(), path);
   if (r.trajectories) write_trajectories(id, *r.trajectories, path);
 }
 
@@ -118,14 +130,18 @@ void check_evaluation_output(const std::filesystem::path& path, bool overwrite) 
   const auto type = std::filesystem::symlink_status(path, ec).type();
   if (type == std::filesystem::file_type::not_found) {
     const std::filesystem::path parent = path.has_parent_path() ? path.parent_path() : ".";
-    if (!std::filesystem::is_directory(parent, ec)) refuse(path, "its directory " + parent.string() + " does not exist");
+    if (!std::filesystem::is_directory(parent, ec))
+      refuse(path, "its directory " + parent.string() + " does not exist");
     return;
   }
-  if (!overwrite) refuse(path, "file exists; pass --overwrite to replace an earlier evaluation file");
+  if (!overwrite)
+    refuse(path, "file exists; pass --overwrite to replace an earlier evaluation file");
   if (type != std::filesystem::file_type::regular)
     refuse(path, "exists and is not a regular file; refusing to replace it");
   if (!is_evaluation_file(path))
-    refuse(path, "exists and is not an spsarl evaluation file (a run log?); --overwrite replaces only those");
+    refuse(path,
+           "exists and is not an spsarl evaluation file (a run log?); --overwrite replaces only "
+           "those");
   detail::require_not_open_elsewhere(path);
 }
 
@@ -137,7 +153,8 @@ void write_evaluation_file(const std::filesystem::path& path, const EvaluationIn
   std::error_code ec;
   std::filesystem::remove(tmp, ec);  // a leftover of a killed earlier attempt of this pid
   try {
-    Handle f = checked(H5Fcreate(tmp.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), path, "cannot create file");
+    Handle f = checked(H5Fcreate(tmp.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), path,
+                       "cannot create file");
     write_contents(f.get(), info, runs, path);
     check(H5Fflush(f.get(), H5F_SCOPE_LOCAL), path, "cannot flush file");
     if (!f.reset()) refuse(path, "cannot close file");
@@ -146,10 +163,12 @@ void write_evaluation_file(const std::filesystem::path& path, const EvaluationIn
     throw;
   }
   // Without --overwrite, link() fails on a file that appeared since the check: never clobbered.
-  const int rc = overwrite ? ::rename(tmp.c_str(), path.c_str()) : ::link(tmp.c_str(), path.c_str());
+  const int rc =
+      overwrite ? ::rename(tmp.c_str(), path.c_str()) : ::link(tmp.c_str(), path.c_str());
   const int e = errno;
   if (!overwrite || rc != 0) std::filesystem::remove(tmp, ec);
-  if (rc != 0) refuse(path, std::string("cannot move the finished file into place: ") + std::strerror(e));
+  if (rc != 0)
+    refuse(path, std::string("cannot move the finished file into place: ") + std::strerror(e));
   detail::sync_parent_directory(path);
 }
 
