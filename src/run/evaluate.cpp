@@ -70,7 +70,9 @@ std::vector<std::filesystem::path> list_logs(const EvaluateOptions& o) {
   if (!std::filesystem::is_directory(o.log, ec)) return {o.log};
   std::vector<std::filesystem::path> logs;
   for (const auto& e : std::filesystem::directory_iterator(o.log, ec))
-    if (e.path().extension() == ".h5" && e.is_regular_file()) logs.push_back(e.path());
+    // An evaluation file written into the directory is not a run of the sweep.
+    if (e.path().extension() == ".h5" && e.is_regular_file() && !io::is_evaluation_file(e.path()))
+      logs.push_back(e.path());
   if (ec) bad(fmt::format("--log {}: cannot list the directory: {}", o.log.string(), ec.message()));
   std::sort(logs.begin(), logs.end());
   if (logs.empty())

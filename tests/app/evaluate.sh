@@ -158,7 +158,11 @@ assert all(len(r["returns"]) == 4 for r in d["runs"]) and d["episodes"] == 4
     ev --log sw --run app_small-all-seed2 --episodes 4 --seed 0 --json >one.json || fail "--run in a directory"
     py 'import json; a=json.load(open("one.json")); d=json.load(open("j.json")); assert a["returns"]==d["runs"][1]["returns"]' || fail "--run"
     ev --log sw --episodes 2 --seed 0 --out sw.h5 >/dev/null || fail "--out of a directory"
-    py 'import h5py; f=h5py.File("sw.h5","r"); assert sorted(f["evaluations"])==["app_small-all-seed1","app_small-all-seed2"]' || fail "sweep file" ;;
+    py 'import h5py; f=h5py.File("sw.h5","r"); assert sorted(f["evaluations"])==["app_small-all-seed1","app_small-all-seed2"]' || fail "sweep file"
+    # An evaluation file kept in the directory is not taken for a run.
+    ev --log sw --episodes 2 --seed 0 --out sw/eval.h5 >/dev/null || fail "--out into the directory"
+    ev --log sw --episodes 4 --seed 0 --json >j2.json || fail "evaluate dir with an evaluation file in it"
+    cmp j.json j2.json || fail "the evaluation file changed the directory's result" ;;
   baselines)
     "$spsarl" train --quiet --config "$repo/tests/dist/configs/cartpole_q.toml" --set run.iterations=5 --out q.h5 || fail "train q"
     ev --log q.h5 --episodes 3 --seed 1 --json >q.json || fail "evaluate q"

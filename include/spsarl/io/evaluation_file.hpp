@@ -50,6 +50,9 @@ struct EvaluationInfo {
 /// (never a run log, a device or anything else) that no other process has open. Touches nothing.
 void check_evaluation_output(const std::filesystem::path& path, bool overwrite);
 
+/// Whether `path` is an HDF5 file with the evaluation file's schema marker (read only).
+[[nodiscard]] bool is_evaluation_file(const std::filesystem::path& path);
+
 /// Writes the file: built as `<path>.new.<pid>` and renamed into place only once complete
 /// (without `overwrite`, never over a file that appeared meanwhile).
 void write_evaluation_file(const std::filesystem::path& path, const EvaluationInfo& info,

@@ -28,20 +28,6 @@ constexpr const char* kSchemaAttribute = "spsarl_eval_schema_version";
   throw std::runtime_error("evaluation file " + path.string() + ": " + why);
 }
 
-bool is_evaluation_file(const std::filesystem::path& path) {
-  if (H5Fis_hdf5(path.c_str()) <= 0) {
-    H5Eclear2(H5E_DEFAULT);
-    return false;
-  }
-  Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
-  if (!f.valid()) {
-    H5Eclear2(H5E_DEFAULT);
-    return false;
-  }
-  const htri_t has = H5Aexists(f.get(), kSchemaAttribute);
-  H5Eclear2(H5E_DEFAULT);
-  return has > 0;
-}
 
 // A rows × cols float64 (or int64) dataset from row-major data.
 template <class T>
@@ -123,6 +109,22 @@ void write_contents(hid_t file, const EvaluationInfo& info, const std::vector<Ev
 }
 
 }  // namespace
+
+bool is_evaluation_file(const std::filesystem::path& path) {
+  detail::silence_hdf5_errors();
+  if (H5Fis_hdf5(path.c_str()) <= 0) {
+    H5Eclear2(H5E_DEFAULT);
+    return false;
+  }
+  Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  if (!f.valid()) {
+    H5Eclear2(H5E_DEFAULT);
+    return false;
+  }
+  const htri_t has = H5Aexists(f.get(), kSchemaAttribute);
+  H5Eclear2(H5E_DEFAULT);
+  return has > 0;
+}
 
 void check_evaluation_output(const std::filesystem::path& path, bool overwrite) {
   detail::silence_hdf5_errors();
