@@ -53,3 +53,15 @@ set_tests_properties(recreate.mpi PROPERTIES LABELS "recreate;mpi")
 add_test(NAME app.version_and_build_info
          COMMAND ${app_dir}/build_info.sh $<TARGET_FILE:spsarl> ${PROJECT_SOURCE_DIR} $<CONFIG> ${app_work}/build-info)
 set_tests_properties(app.version_and_build_info PROPERTIES LABELS "app")
+
+# `spsarl evaluate` (tests/app/evaluate.sh): one CTest entry per `case` label.
+file(STRINGS ${app_dir}/evaluate.sh evaluate_lines REGEX "^  [a-z0-9_]+\\)")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${app_dir}/evaluate.sh)
+foreach(line IN LISTS evaluate_lines)
+  string(REGEX REPLACE "^  ([a-z0-9_]+)\\).*" "\\1" case "${line}")
+  add_test(NAME evaluate.${case}
+           COMMAND ${app_dir}/evaluate.sh $<TARGET_FILE:spsarl> ${app_work}/evaluate/${case} ${case})
+  set_tests_properties(evaluate.${case} PROPERTIES LABELS "evaluate" TIMEOUT 180 SKIP_RETURN_CODE 77
+                       ENVIRONMENT "${SPSARL_MPI_ENV};SPSARL_MPIEXEC=${MPIEXEC_EXECUTABLE}")
+endforeach()
+set_tests_properties(evaluate.rank_count_independence PROPERTIES LABELS "evaluate;mpi")
