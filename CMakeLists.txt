@@ -11,16 +11,23 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(SPSARL_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(SPSARL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# Included with add_subdirectory, spsarl builds its libraries only (and the layers whose
+# dependencies are found: cmake/SpsarlDependencies.cmake); as the top-level project, everything.
+option(SPSARL_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(SPSARL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(SPSARL_INSTALL "Generate the install rules and the CMake package (cmake/SpsarlInstall.cmake)" ${PROJECT_IS_TOP_LEVEL})
 option(SPSARL_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(SPSARL_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; the fuzz preset)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
 include(SpsarlCompilerFlags)
 include(SpsarlDependencies)
 
 add_subdirectory(src)
+if(SPSARL_INSTALL)
+  include(SpsarlInstall)
+endif()
 
 if(SPSARL_BUILD_TESTS)
   enable_testing()

@@ -1,37 +1,44 @@
-# Finds every required dependency; a missing one stops configuration with the Debian package
-# that provides it, because that is the only thing a user needs to know to fix it.
-# `cmake/install-deps.sh` installs all of them.
+# Finds the dependencies. The numeric core (spsarl::core) needs only Eigen, Random123 and
+# Spectra; every other layer needs more (README "Layers"):
+#   check      fmt                     runlog      HDF5, fmt
+#   config     toml++, fmt             checkpoint  Boost.Serialization, fmt
+#   train, baselines  (config)         dist        MPI (train)
+#   run        all of the above        app, cli, the `spsarl` executable  CLI11 (run, check)
+#
+# As the top-level project (SPSARL_REQUIRE_ALL, default ON there) a missing dependency stops
+# configuration with the Debian package that provides it, because that is the only thing a
+# user needs to know to fix it; `cmake/install-deps.sh` installs all of them. Included with
+# add_subdirectory (default OFF), a missing optional dependency only leaves out the layers that
+# need it, so a project that wants the core alone needs Eigen, Random123 and Spectra only.
 
-macro(spsarl_require name debian_pkg)
+option(SPSARL_REQUIRE_ALL "Fail when any dependency is missing (else build the layers that can be built)"
+       ${PROJECT_IS_TOP_LEVEL})
+
+# Sets SPSARL_HAVE_<name>. `required` packages are needed by the core.
+macro(spsarl_find name debian_pkg required)
   find_package(${name} ${ARGN} QUIET)
-  if(NOT ${name}_FOUND)
+  set(SPSARL_HAVE_${name} ${${name}_FOUND})
+  if(NOT ${name}_FOUND AND (${required} OR SPSARL_REQUIRE_ALL))
     message(FATAL_ERROR
       "spsarl: dependency '${name}' not found. On Debian 12 install it with:\n"
       "  apt-get install -y ${debian_pkg}\n"
       "or run: sudo bash cmake/install-deps.sh")
+  elseif(NOT ${name}_FOUND)
+    message(STATUS "spsarl: ${name} not found (${debian_pkg}): the layers that need it are not built")
   endif()
 endmacro()
 
-spsarl_require(Eigen3 libeigen3-dev 3.4 NO_MODULE)
-spsarl_require(MPI "libopenmpi-dev openmpi-bin" COMPONENTS CXX)
-spsarl_require(Boost libboost-serialization-dev 1.74 COMPONENTS serialization)
-spsarl_require(HDF5 libhdf5-dev COMPONENTS C CXX)
-spsarl_require(tomlplusplus libtomlplusplus-dev)
-spsarl_require(CLI11 libcli11-dev)
-spsarl_require(fmt libfmt-dev)
+spsarl_find(Eigen3 libeigen3-dev TRUE 3.4 NO_MODULE)
+spsarl_find(Random123 librandom123-dev TRUE)  # cmake/FindRandom123.cmake: it ships no CMake package
+spsarl_find(MPI "libopenmpi-dev openmpi-bin" FALSE COMPONENTS CXX)
+spsarl_find(Boost libboost-serialization-dev FALSE 1.74 COMPONENTS serialization)
+spsarl_find(HDF5 libhdf5-dev FALSE COMPONENTS C CXX)
+spsarl_find(tomlplusplus libtomlplusplus-dev FALSE)
+spsarl_find(CLI11 libcli11-dev FALSE)
+spsarl_find(fmt libfmt-dev FALSE)
 
-# Random123 is header-only and ships no CMake package.
-find_path(SPSARL_RANDOM123_INCLUDE_DIR Random123/philox.h)
-if(NOT SPSARL_RANDOM123_INCLUDE_DIR)
-  message(FATAL_ERROR
-    "spsarl: Random123 (Random123/philox.h) not found. On Debian 12 install it with:\n"
-    "  apt-get install -y librandom123-dev")
-endif()
-add_library(spsarl_random123 INTERFACE)
-target_include_directories(spsarl_random123 SYSTEM INTERFACE ${SPSARL_RANDOM123_INCLUDE_DIR})
-
-# Spectra (the iterative eigensolver of large reservoirs) is header-only on top of Eigen and
-# ships no CMake package on Debian 12.
+# Spectra (the iterative eigensolver of large reservoirs) is header-only on top of Eigen, ships
+# no CMake package on Debian 12, and is used by the core's sources only (never its headers).
 find_path(SPSARL_SPECTRA_INCLUDE_DIR Spectra/GenEigsSolver.h)
 if(NOT SPSARL_SPECTRA_INCLUDE_DIR)
   message(FATAL_ERROR
@@ -41,8 +48,41 @@ endif()
 add_library(spsarl_spectra INTERFACE)
 target_include_directories(spsarl_spectra SYSTEM INTERFACE ${SPSARL_SPECTRA_INCLUDE_DIR})
 
+# Which layers can be built (src/CMakeLists.txt): each needs its own packages and the layers below.
+set(SPSARL_HAVE_check ${SPSARL_HAVE_fmt})
+if(SPSARL_HAVE_tomlplusplus AND SPSARL_HAVE_fmt)
+  set(SPSARL_HAVE_config ON)
+else()
+  set(SPSARL_HAVE_config OFF)
+endif()
+set(SPSARL_HAVE_runlog OFF)
+if(SPSARL_HAVE_HDF5 AND SPSARL_HAVE_fmt)
+  set(SPSARL_HAVE_runlog ON)
+endif()
+set(SPSARL_HAVE_checkpoint OFF)
+if(SPSARL_HAVE_Boost AND SPSARL_HAVE_fmt)
+  set(SPSARL_HAVE_checkpoint ON)
+endif()
+set(SPSARL_HAVE_dist OFF)
+if(SPSARL_HAVE_MPI AND SPSARL_HAVE_config)
+  set(SPSARL_HAVE_dist ON)
+endif()
+set(SPSARL_HAVE_run OFF)
+if(SPSARL_HAVE_dist AND SPSARL_HAVE_runlog AND SPSARL_HAVE_checkpoint)
+  set(SPSARL_HAVE_run ON)
+endif()
+set(SPSARL_HAVE_app OFF)
+if(SPSARL_HAVE_run AND SPSARL_HAVE_check AND SPSARL_HAVE_CLI11)
+  set(SPSARL_HAVE_app ON)
+endif()
+
+# Tests and benchmarks exercise the whole program.
+if((SPSARL_BUILD_TESTS OR SPSARL_BUILD_BENCHMARKS) AND NOT SPSARL_HAVE_app)
+  message(FATAL_ERROR "spsarl: the tests and benchmarks need every dependency; "
+                      "configure with -DSPSARL_BUILD_TESTS=OFF -DSPSARL_BUILD_BENCHMARKS=OFF for the core alone")
+endif()
 if(SPSARL_BUILD_TESTS)
-  spsarl_require(GTest "libgtest-dev libgmock-dev")
+  spsarl_find(GTest "libgtest-dev libgmock-dev" TRUE)
   # The two-simulated-hosts MPI test (tests/dist/two_hosts.sh) builds network namespaces with
   # `ip`; without it the test is skipped, not failed.
   find_program(SPSARL_IP_COMMAND ip PATHS /usr/sbin /sbin)
@@ -52,5 +92,5 @@ if(SPSARL_BUILD_TESTS)
   endif()
 endif()
 if(SPSARL_BUILD_BENCHMARKS)
-  spsarl_require(benchmark libbenchmark-dev)
+  spsarl_find(benchmark libbenchmark-dev TRUE)
 endif()

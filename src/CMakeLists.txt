@@ -10,34 +10,35 @@
 #   dist        the MPI evaluator and sweeps (the only code that includes <mpi.h>)
 #   run         the run layer: sessions (start, resume, log, checkpoints, stop), observers,
 #               sweeps and the algorithm factory (above train, baselines, dist and io)
-#   app         the `spsarl` command line: parsing and printing only
+#   app         the `spsarl` commands: parsing and printing only
+#   cli         spsarl::app::run_cli, the whole command line as one call (the `spsarl`
+#               executable, and a user's own executable with extra environments)
+# A layer whose dependencies were not found is left out (cmake/SpsarlDependencies.cmake), and
+# every layer built is installed with its exported target spsarl::<layer> (cmake/SpsarlInstall.cmake).
 function(spsarl_add_library name)
-  cmake_parse_arguments(ARG "" "" "DIRS;PUBLIC;PRIVATE" ${ARGN})
-  set(sources)
+  cmake_parse_arguments(ARG "" "" "DIRS;SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  set(sources ${ARG_SOURCES})
   foreach(dir IN LISTS ARG_DIRS)
     file(GLOB dir_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp")
     list(APPEND sources ${dir_sources})
   endforeach()
-  if(sources)
-    add_library(spsarl_${name} STATIC ${sources})
-    target_include_directories(spsarl_${name} PUBLIC
-      $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-    target_link_libraries(spsarl_${name} PUBLIC ${ARG_PUBLIC} PRIVATE spsarl_flags ${ARG_PRIVATE})
-    set_target_properties(spsarl_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  else()
-    # A layer without sources yet (header-only so far) still gives its usage requirements.
-    add_library(spsarl_${name} INTERFACE)
-    target_include_directories(spsarl_${name} INTERFACE ${PROJECT_SOURCE_DIR}/include)
-    target_link_libraries(spsarl_${name} INTERFACE ${ARG_PUBLIC})
-  endif()
+  add_library(spsarl_${name} STATIC ${sources})
+  target_include_directories(spsarl_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  # The flags and the header-only Spectra are build details: an installed static library's
+  # link interface names only real dependencies.
+  target_link_libraries(spsarl_${name} PUBLIC ${ARG_PUBLIC} PRIVATE $<BUILD_INTERFACE:spsarl_flags> ${ARG_PRIVATE})
+  set_target_properties(spsarl_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${name}
+                                                  OUTPUT_NAME spsarl_${name})
   add_library(spsarl::${name} ALIAS spsarl_${name})
+  set_property(GLOBAL APPEND PROPERTY SPSARL_LAYERS ${name})
 endfunction()
 
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in
                ${PROJECT_BINARY_DIR}/generated/spsarl/version.hpp @ONLY)
 
 spsarl_add_library(core DIRS core rng env policy optim
-  PUBLIC Eigen3::Eigen spsarl_random123 PRIVATE spsarl_spectra)
+  PUBLIC Eigen3::Eigen Random123::Random123 PRIVATE $<BUILD_INTERFACE:spsarl_spectra>)
 target_include_directories(spsarl_core PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
 # GCC 12 at -O2 drops float32 rounding of adjacent (double)(float) stores in its SLP vectorizer
 # (measured with the Gymnasium reference data, see ../tests/data/README.md); the environments
@@ -45,20 +46,34 @@ target_include_directories(spsarl_core PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/env/*.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)
 
 # Gymnasium parity checking (`spsarl gym-check`): CSV tooling, kept out of the numeric core.
-spsarl_add_library(check DIRS check PUBLIC spsarl::core PRIVATE fmt::fmt)
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/check/reference_check.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)
-
-spsarl_add_library(config DIRS config PUBLIC spsarl::core PRIVATE tomlplusplus::tomlplusplus fmt::fmt)
-spsarl_add_library(train DIRS train PUBLIC spsarl::core spsarl::config PRIVATE fmt::fmt)
-spsarl_add_library(baselines DIRS baselines PUBLIC spsarl::train PRIVATE fmt::fmt)
-spsarl_add_library(runlog DIRS io/log PUBLIC spsarl::core PRIVATE HDF5::HDF5 fmt::fmt)
-spsarl_add_library(checkpoint DIRS io/checkpoint PUBLIC spsarl::core PRIVATE Boost::serialization fmt::fmt)
-spsarl_add_library(dist DIRS dist PUBLIC spsarl::train PRIVATE MPI::MPI_CXX fmt::fmt)
-spsarl_add_library(run DIRS run
-  PUBLIC spsarl::train spsarl::baselines spsarl::runlog spsarl::checkpoint spsarl::dist spsarl::config
-  PRIVATE fmt::fmt)
-spsarl_add_library(app DIRS app/commands PUBLIC spsarl::run spsarl::check PRIVATE CLI11::CLI11 fmt::fmt)
-
-add_executable(spsarl app/main.cpp)
-target_link_libraries(spsarl PRIVATE spsarl::app spsarl_flags CLI11::CLI11 fmt::fmt)
-set_target_properties(spsarl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+if(SPSARL_HAVE_check)
+  spsarl_add_library(check DIRS check PUBLIC spsarl::core PRIVATE fmt::fmt)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/check/reference_check.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)
+endif()
+if(SPSARL_HAVE_config)
+  spsarl_add_library(config DIRS config PUBLIC spsarl::core PRIVATE tomlplusplus::tomlplusplus fmt::fmt)
+  spsarl_add_library(train DIRS train PUBLIC spsarl::core spsarl::config PRIVATE fmt::fmt)
+  spsarl_add_library(baselines DIRS baselines PUBLIC spsarl::train PRIVATE fmt::fmt)
+endif()
+if(SPSARL_HAVE_runlog)
+  spsarl_add_library(runlog DIRS io/log PUBLIC spsarl::core PRIVATE HDF5::HDF5 fmt::fmt)
+endif()
+if(SPSARL_HAVE_checkpoint)
+  spsarl_add_library(checkpoint DIRS io/checkpoint PUBLIC spsarl::core PRIVATE Boost::serialization fmt::fmt)
+endif()
+if(SPSARL_HAVE_dist)
+  spsarl_add_library(dist DIRS dist PUBLIC spsarl::train PRIVATE MPI::MPI_CXX fmt::fmt)
+endif()
+if(SPSARL_HAVE_run)
+  spsarl_add_library(run DIRS run
+    PUBLIC spsarl::train spsarl::baselines spsarl::runlog spsarl::checkpoint spsarl::dist spsarl::config
+    PRIVATE fmt::fmt)
+endif()
+if(SPSARL_HAVE_app)
+  # app/console.hpp includes <fmt/format.h>: fmt is part of app's interface.
+  spsarl_add_library(app DIRS app/commands PUBLIC spsarl::run spsarl::check fmt::fmt PRIVATE CLI11::CLI11)
+  spsarl_add_library(cli SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cpp PUBLIC spsarl::app PRIVATE CLI11::CLI11 fmt::fmt)
+  add_executable(spsarl app/spsarl.cpp)
+  target_link_libraries(spsarl PRIVATE spsarl::cli spsarl_flags)
+  set_target_properties(spsarl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+endif()

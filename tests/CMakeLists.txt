@@ -42,3 +42,4 @@ add_test(NAME analysis_scripts
          COMMAND /usr/bin/python3 -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/analysis)
 set_tests_properties(analysis_scripts PROPERTIES LABELS "analysis" TIMEOUT 300)
 spsarl_add_test_dir(app spsarl::app)
+spsarl_add_test_dir(package)

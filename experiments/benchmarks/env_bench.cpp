@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <memory>
 #include <string_view>
+#include <vector>
 
 #include "spsarl/env/acrobot.hpp"
 #include "spsarl/env/cartpole.hpp"
@@ -73,7 +74,7 @@ void BM_Virtual(benchmark::State& state, std::string_view id) {
 void BM_Filtered(benchmark::State& state, std::string_view id) {
   const std::unique_ptr<Env> env = spsarl::env::make(id);
   const spsarl::env::ObservationFilter filter(*env, spsarl::env::ObservationMode::kPositions);
-  std::array<double, spsarl::env::kMaxObservationDim> out{};
+  std::vector<double> out(static_cast<std::size_t>(filter.output_dim()));
   std::uint64_t seed = 0;
   std::uint64_t i = 0;
   env->reset(seed);

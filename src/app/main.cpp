@@ -1,5 +1,8 @@
-// The `spsarl` command line: parses arguments (CLI11), dispatches to src/app/commands, and
-// returns the documented exit codes. Everything else lives in the run layer.
+// The `spsarl` command line as a library function, spsarl::app::run_cli (the `spsarl::cli`
+// target): parses arguments (CLI11), dispatches to src/app/commands, and returns the documented
+// exit codes. Everything else lives in the run layer. The `spsarl` executable (spsarl.cpp) and a
+// user's own executable with extra environments (experiments/custom_env) both just call it.
+// (The file keeps its old name so that changes to the command set merge where they used to go.)
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -8,6 +11,7 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "spsarl/app/cli.hpp"
 #include "spsarl/app/console.hpp"
 #include "spsarl/app/gym_check.hpp"
 #include "spsarl/app/train_command.hpp"
@@ -90,7 +94,7 @@ int with_mpi(int& argc, char**& argv, Command command) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int spsarl::app::run_cli(int argc, char** argv) {
   // First of all: a closed stdin/stdout/stderr must not let a log file become fd 0-2.
   spsarl::app::console::make_standard_fds_safe();
   CLI::App app{"spsarl: SPSA training of echo-state-network policies (Ramamurthy et al., 2018)"};

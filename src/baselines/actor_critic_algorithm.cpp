@@ -5,7 +5,6 @@
 
 #include <fmt/format.h>
 
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -74,7 +73,8 @@ ActorCriticAlgorithm::ActorCriticAlgorithm(const config::Config& c)
       gaussian_(c.policy.head == policy::HeadKind::kGaussian),
       layout_(ac_layout(task_.esn_config(), gaussian_)),
       ac_(options_of(c, task_)),
-      h_next_(Eigen::VectorXd::Zero(task_.n_features())) {
+      h_next_(Eigen::VectorXd::Zero(task_.n_features())),
+      action_(Eigen::VectorXd::Zero(gaussian_ ? task_.environment().action_dim() : 0)) {
   const Eigen::VectorXd& esn0 = task_.esn_theta_initial();
   eval_theta_ = esn0;
   const Eigen::Index n_res = task_.reservoir_size_in_theta();
@@ -153,8 +153,7 @@ TrainingEpisode ActorCriticAlgorithm::train_episode(std::int64_t k) {
   const std::uint64_t seed = config_.run.seed;
   rng::Stream actions(training_key(seed, k, rng::Purpose::kAction));
   env::Env& env = task_.environment();
-  std::array<double, env::kMaxActionDim> a_buf{};
-  const std::span<double> action(a_buf.data(), static_cast<std::size_t>(env.action_dim()));
+  const std::span<double> action(action_.data(), static_cast<std::size_t>(action_.size()));
 
   TrainingEpisode ep;
   double sq = 0.0;

@@ -17,7 +17,8 @@ EsnTask::EsnTask(const config::Config& c)
       task_(train::make_esn_setup(c)),
       reservoir_params_(task_.layout[0].size() + task_.layout[1].size()),
       esn_(task_.esn),
-      eval_policy_(std::make_unique<policy::EsnPolicy>(task_.esn, task_.head)) {
+      eval_policy_(std::make_unique<policy::EsnPolicy>(task_.esn, task_.head)),
+      s_(Eigen::VectorXd::Zero(task_.filter->output_dim())) {
   eval_policy_->check_compatible(*task_.env, *task_.filter);
   // The training ESN only provides h_t: its readout (θ_0's W_a) is computed but never used.
   const Eigen::VectorXd& theta0 = task_.theta_initial;
@@ -31,8 +32,9 @@ Eigen::Map<const Eigen::VectorXd> EsnTask::begin_episode(std::uint64_t env_seed)
 }
 
 Eigen::Map<const Eigen::VectorXd> EsnTask::advance() {
-  task_.filter->apply(task_.env->observation(), s_);
-  esn_.step({s_.data(), static_cast<std::size_t>(task_.filter->output_dim())});
+  const std::span<double> s(s_.data(), static_cast<std::size_t>(s_.size()));
+  task_.filter->apply(task_.env->observation(), s);
+  esn_.step(s);
   const std::span<const double> h = esn_.state();
   return {h.data(), static_cast<Eigen::Index>(h.size())};
 }

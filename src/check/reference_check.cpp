@@ -26,13 +26,15 @@
 namespace spsarl::check {
 using env::ActionType;
 using env::Env;
-using env::kMaxObservationDim;
 using env::make;
-using env::registered_ids;
+using env::builtin_ids;
 using env::StepResult;
 namespace {
 
+// Gymnasium's reference trajectories are of the five built-in environments (at most 4 state and
+// 6 observation values); fixed-size rows keep the reader simple and bound a hostile file's rows.
 constexpr int kMaxStateDim = 8;
+constexpr int kMaxObservationDim = 8;
 constexpr std::size_t kMaxMessages = 20;
 constexpr int kFixedColumns = 6;  // episode, t, action, reward, terminated, truncated
 
@@ -370,7 +372,7 @@ std::optional<std::string> env_from_file_name(const std::string& stem) {
   for (const auto& [file, id] : kNames) {
     if (stem == file) return std::string(id);
   }
-  for (std::string_view id : registered_ids()) {
+  for (std::string_view id : builtin_ids()) {
     if (stem == id) return std::string(id);
   }
   return std::nullopt;

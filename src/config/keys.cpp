@@ -143,7 +143,8 @@ void add_run_and_env_keys(std::vector<Key>& k) {
             "iterations between MPI replica checks of θ"),
       field<EnvSection, std::string>("env", "id", &C::env, &EnvSection::id, {},
                                      "Gymnasium id: `Acrobot-v1`, `MountainCar-v0`, `MountainCarContinuous-v0`, "
-                                     "`CartPole-v1`, `Pendulum-v1`"),
+                                     "`CartPole-v1`, `Pendulum-v1`, or an id your program registered "
+                                     "(\"Your own environment\")"),
       max_steps_key(),
       field<EnvSection, env::ObservationMode>(
           "env", "observation", &C::env, &EnvSection::observation, {},

@@ -16,25 +16,36 @@ ObservationMode parse_observation_mode(std::string_view text) {
 
 ObservationFilter::ObservationFilter(const Env& env, ObservationMode mode) : mode_(mode) {
   const int n = env.observation_dim();
-  if (n <= 0 || n > kMaxObservationDim) {
+  if (n <= 0) {
     throw std::invalid_argument(std::string(env.id()) + ": observation_dim " + std::to_string(n) +
-                                " outside 1.." + std::to_string(kMaxObservationDim));
+                                " must be at least 1");
+  }
+  const std::span<const double> low = env.observation_low();
+  const std::span<const double> high = env.observation_high();
+  if (low.size() != static_cast<std::size_t>(n) || high.size() != static_cast<std::size_t>(n)) {
+    throw std::invalid_argument(std::string(env.id()) + ": observation bounds have " +
+                                std::to_string(low.size()) + " and " + std::to_string(high.size()) +
+                                " values for observation_dim " + std::to_string(n));
   }
   if (mode == ObservationMode::kFull) {
-    for (int i = 0; i < n; ++i) kept_[static_cast<std::size_t>(i)] = i;
-    dim_ = n;
+    for (int i = 0; i < n; ++i) kept_.push_back(i);
   } else {
-    const std::span<const int> positions = env.position_indices();
-    for (const int index : positions) {
+    for (const int index : env.position_indices()) {
       if (index < 0 || index >= n) {
         throw std::invalid_argument(std::string(env.id()) + ": position index " +
                                     std::to_string(index) + " out of range");
       }
-      kept_[static_cast<std::size_t>(dim_++)] = index;
+      kept_.push_back(index);
     }
   }
-  const std::span<const double> low = env.observation_low();
-  const std::span<const double> high = env.observation_high();
+  if (kept_.empty()) {
+    throw std::invalid_argument(std::string(env.id()) +
+                                " has no position indices: its partially observable view is empty "
+                                "(use env.observation = \"full\")");
+  }
+  dim_ = static_cast<int>(kept_.size());
+  mean_.assign(kept_.size(), 0.0);
+  sd_.assign(kept_.size(), 1.0);
   const double sqrt12 = std::sqrt(12.0);
   for (int i = 0; i < dim_; ++i) {
     const auto k = static_cast<std::size_t>(i);

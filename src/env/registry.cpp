@@ -1,9 +1,14 @@
-// The environment registry (see registry.hpp).
+// The environment registry (see registry.hpp): the built-ins by a chain of comparisons, the
+// registered ones in a table behind a mutex (registration happens once, at start-up; `make`
+// runs when a config is checked and when a runner is built, never per step).
 #include "spsarl/env/registry.hpp"
 
 #include <array>
+#include <algorithm>
+#include <mutex>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "spsarl/env/acrobot.hpp"
 #include "spsarl/env/cartpole.hpp"
@@ -17,22 +22,95 @@ namespace {
 constexpr std::array<std::string_view, 5> kIds = {
     Acrobot::kId, MountainCar::kId, MountainCarContinuous::kId, CartPole::kId, Pendulum::kId};
 
-}  // namespace
+struct Registered {
+  EnvSpec spec;
+  EnvFactory factory;
+};
 
-std::unique_ptr<Env> make(std::string_view id, const Options& options) {
+struct Table {
+  std::mutex mutex;
+  std::vector<Registered> entries;  // in registration order
+};
+
+Table& table() {
+  static Table t;
+  return t;
+}
+
+std::unique_ptr<Env> make_builtin(std::string_view id, const Options& options) {
   if (id == Acrobot::kId) return std::make_unique<Acrobot>(options);
   if (id == MountainCar::kId) return std::make_unique<MountainCar>(options);
   if (id == MountainCarContinuous::kId) return std::make_unique<MountainCarContinuous>(options);
   if (id == CartPole::kId) return std::make_unique<CartPole>(options);
   if (id == Pendulum::kId) return std::make_unique<Pendulum>(options);
-  std::string message = "unknown environment id '" + std::string(id) + "'; known ids:";
-  for (std::size_t i = 0; i < kIds.size(); ++i) {
-    message += (i == 0 ? " " : ", ");
-    message += kIds[i];
-  }
-  throw std::invalid_argument(message);
+  return nullptr;
 }
 
-std::span<const std::string_view> registered_ids() noexcept { return kIds; }
+// The first difference between what `made` describes and its registered spec, or "".
+std::string mismatch(const EnvSpec& spec, const EnvSpec& made) {
+  if (made.id != spec.id) return "its id() is '" + made.id + "'";
+  if (made.observation_low != spec.observation_low || made.observation_high != spec.observation_high)
+    return "its observation bounds differ (" + std::to_string(made.observation_dim()) + " components, the spec has " +
+           std::to_string(spec.observation_dim()) + ")";
+  if (made.position_indices != spec.position_indices) return "its position indices differ";
+  if (made.num_actions != spec.num_actions) return "its number of discrete actions differs";
+  if (made.action_low != spec.action_low || made.action_high != spec.action_high) return "its action bounds differ";
+  if (made.state_dim != spec.state_dim) return "its state has " + std::to_string(made.state_dim) + " values";
+  return {};
+}
+
+}  // namespace
+
+std::span<const std::string_view> builtin_ids() noexcept { return kIds; }
+
+std::vector<std::string> registered_ids() {
+  std::vector<std::string> ids(kIds.begin(), kIds.end());
+  Table& t = table();
+  const std::lock_guard lock(t.mutex);
+  for (const Registered& r : t.entries) ids.push_back(r.spec.id);
+  return ids;
+}
+
+void register_env(EnvSpec spec, EnvFactory factory) {
+  validate(spec);
+  if (!factory) throw std::invalid_argument("register_env: '" + spec.id + "' has no factory");
+  if (std::find(kIds.begin(), kIds.end(), spec.id) != kIds.end())
+    throw std::invalid_argument("register_env: '" + spec.id + "' is a built-in environment");
+  Table& t = table();
+  const std::lock_guard lock(t.mutex);
+  for (const Registered& r : t.entries) {
+    if (r.spec.id == spec.id) throw std::invalid_argument("register_env: '" + spec.id + "' is already registered");
+  }
+  t.entries.push_back(Registered{std::move(spec), std::move(factory)});
+}
+
+std::unique_ptr<Env> make(std::string_view id, const Options& options) {
+  if (std::unique_ptr<Env> e = make_builtin(id, options)) return e;
+  Registered found;
+  {
+    Table& t = table();
+    const std::lock_guard lock(t.mutex);
+    const auto it = std::find_if(t.entries.begin(), t.entries.end(), [&](const Registered& r) { return r.spec.id == id; });
+    if (it != t.entries.end()) found = *it;  // a copy: the factory runs outside the lock
+  }
+  if (found.factory) {
+    if (options.max_episode_steps && *options.max_episode_steps <= 0)
+      throw std::invalid_argument(found.spec.id + ": max_episode_steps must be > 0, got " +
+                                  std::to_string(*options.max_episode_steps));
+    std::unique_ptr<Env> e = found.factory(found.spec, options);
+    if (!e) throw std::invalid_argument(found.spec.id + ": its factory returned no environment");
+    std::string bad = mismatch(found.spec, spec_of(*e));
+    const int limit = options.max_episode_steps.value_or(found.spec.max_episode_steps);
+    if (bad.empty() && e->max_episode_steps() != limit)
+      bad = "its TimeLimit is " + std::to_string(e->max_episode_steps()) + " steps, expected " + std::to_string(limit);
+    if (!bad.empty())
+      throw std::invalid_argument(found.spec.id + ": the environment does not match its registered spec: " + bad);
+    return e;
+  }
+  std::string message = "unknown environment id '" + std::string(id) + "'; known ids:";
+  const std::vector<std::string> ids = registered_ids();
+  for (std::size_t i = 0; i < ids.size(); ++i) message += (i == 0 ? " " : ", ") + ids[i];
+  throw std::invalid_argument(message);
+}
 
 }  // namespace spsarl::env

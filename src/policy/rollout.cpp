@@ -1,7 +1,6 @@
-// The episode rollout: filter → ESN → head → env, with fixed-size buffers and no allocation.
+// The episode rollout: filter → ESN → head → env, on the policy's buffers, with no allocation.
 #include "spsarl/policy/rollout.hpp"
 
-#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -16,14 +15,14 @@ EsnConfig esn_config_for(const env::Env& env, const env::ObservationFilter& filt
   return base;
 }
 
-EsnPolicy::EsnPolicy(const EsnConfig& config, HeadKind head) : esn_(config), head_(head) {}
+EsnPolicy::EsnPolicy(const EsnConfig& config, HeadKind head)
+    : esn_(config),
+      head_(head),
+      input_(Eigen::VectorXd::Zero(config.n_inputs)),
+      action_(Eigen::VectorXd::Zero(head == HeadKind::kGaussian ? config.n_outputs / 2 : 0)) {}
 
 void EsnPolicy::check_compatible(const env::Env& env, const env::ObservationFilter& filter) const {
   const int outputs = head_outputs(head_, env);  // checks the head against the env
-  if (env.action_dim() > env::kMaxActionDim || filter.output_dim() > env::kMaxObservationDim) {
-    throw std::invalid_argument("EsnPolicy: " + std::string(env.id()) +
-                                " exceeds kMaxActionDim or kMaxObservationDim");
-  }
   if (config().n_inputs != filter.output_dim()) {
     throw std::invalid_argument("EsnPolicy: the ESN has " + std::to_string(config().n_inputs) +
                                 " inputs but the observation filter gives " +
@@ -46,12 +45,14 @@ bool all_finite(std::span<const double> y) noexcept {
 
 // The step loop, instantiated per head so the head dispatch is resolved outside the loop.
 template <HeadKind kHead>
-EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, Esn& esn,
+EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, EsnPolicy& policy,
                            std::uint64_t env_seed, rng::Stream& action_stream) {
-  std::array<double, env::kMaxObservationDim> s_buf{};
-  std::array<double, env::kMaxActionDim> a_buf{};
-  const std::span<const double> s(s_buf.data(), static_cast<std::size_t>(filter.output_dim()));
-  const std::span<double> action(a_buf.data(), static_cast<std::size_t>(env.action_dim()));
+  // Sizes were checked by check_compatible: s_t has filter.output_dim() values, the Gaussian
+  // action env.action_dim().
+  Esn& esn = policy.esn();
+  const std::span<double> s_buf = policy.input_buffer();
+  const std::span<const double> s = s_buf;
+  const std::span<double> action = policy.action_buffer();
   const std::span<const double> low = env.action_low(), high = env.action_high();
 
   EpisodeResult result;
@@ -93,11 +94,11 @@ EpisodeResult run_episode(env::Env& env, const env::ObservationFilter& filter, E
   policy.reset();
   switch (policy.head()) {
     case HeadKind::kGreedy:
-      return episode_loop<HeadKind::kGreedy>(env, filter, policy.esn(), env_seed, action_stream);
+      return episode_loop<HeadKind::kGreedy>(env, filter, policy, env_seed, action_stream);
     case HeadKind::kSoftmax:
-      return episode_loop<HeadKind::kSoftmax>(env, filter, policy.esn(), env_seed, action_stream);
+      return episode_loop<HeadKind::kSoftmax>(env, filter, policy, env_seed, action_stream);
     case HeadKind::kGaussian:
-      return episode_loop<HeadKind::kGaussian>(env, filter, policy.esn(), env_seed, action_stream);
+      return episode_loop<HeadKind::kGaussian>(env, filter, policy, env_seed, action_stream);
   }
   throw std::invalid_argument("run_episode: unknown head kind");
 }

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdlib>
 #include <new>
+#include <vector>
 
 #include "spsarl/env/acrobot.hpp"
 #include "spsarl/env/cartpole.hpp"
@@ -34,11 +35,11 @@ namespace spsarl::env {
 namespace {
 
 TEST(Allocation, StepResetAndFilterAllocateNothing) {
-  for (std::string_view id : registered_ids()) {
+  for (std::string_view id : builtin_ids()) {
     SCOPED_TRACE(std::string(id));
     auto env = make(id);  // allocates, before counting
     const ObservationFilter filter(*env, ObservationMode::kPositions);
-    std::array<double, kMaxObservationDim> out{};
+    std::vector<double> out(static_cast<std::size_t>(filter.output_dim()));
     const long before = g_allocations.load();
     std::uint64_t seed = 0;
     env->reset(seed);

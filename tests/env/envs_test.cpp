@@ -260,7 +260,7 @@ TEST(Envs, ResetDrawsFromGymnasiumRanges) {
 }
 
 TEST(Envs, ObservationsAreFloat32) {
-  for (std::string_view id : registered_ids()) {
+  for (std::string_view id : builtin_ids()) {
     auto env = make(id);
     env->reset(5);
     for (int i = 0; i < 50; ++i) {
@@ -286,7 +286,7 @@ std::vector<double> trajectory(Env& env, std::uint64_t seed) {
 }
 
 TEST(Envs, SameSeedSameTrajectoryDifferentSeedDifferent) {
-  for (std::string_view id : registered_ids()) {
+  for (std::string_view id : builtin_ids()) {
     SCOPED_TRACE(std::string(id));
     auto a = make(id);
     auto b = make(id);
@@ -297,7 +297,7 @@ TEST(Envs, SameSeedSameTrajectoryDifferentSeedDifferent) {
 }
 
 TEST(Envs, CloneCopiesStateAndContinuesIdentically) {
-  for (std::string_view id : registered_ids()) {
+  for (std::string_view id : builtin_ids()) {
     SCOPED_TRACE(std::string(id));
     auto a = make(id, {.max_episode_steps = 50});
     a->reset(9);

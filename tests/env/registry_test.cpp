@@ -13,10 +13,12 @@ namespace {
 using ::testing::HasSubstr;
 
 TEST(Registry, KnowsTheFiveEnvironments) {
-  EXPECT_THAT(registered_ids(),
+  EXPECT_THAT(builtin_ids(),
               ::testing::ElementsAre("Acrobot-v1", "MountainCar-v0", "MountainCarContinuous-v0",
                                      "CartPole-v1", "Pendulum-v1"));
-  for (std::string_view id : registered_ids()) EXPECT_EQ(make(id)->id(), id);
+  for (std::string_view id : builtin_ids()) EXPECT_EQ(make(id)->id(), id);
+  // Without register_env, the built-ins are all there is.
+  EXPECT_THAT(registered_ids(), ::testing::ElementsAreArray(builtin_ids()));
 }
 
 TEST(Registry, UnknownIdNamesItAndListsKnownOnes) {

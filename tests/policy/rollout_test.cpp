@@ -5,6 +5,7 @@
 #include "spsarl/env/registry.hpp"
 
 #include "fake_env.hpp"
+#include "../env/wide_env.hpp"
 #include "spsarl/optim/spsa.hpp"
 
 #include <gtest/gtest.h>
@@ -107,6 +108,29 @@ TEST(Rollout, NoAllocationPerStep) {
     const long after = g_allocations.load();
     EXPECT_GT(r.steps, 10);
     EXPECT_EQ(after - before, 0) << "head " << to_string(head) << ", " << r.steps << " steps";
+  }
+}
+
+// A user environment wider than any built-in (30 observation values, 3 continuous action
+// dimensions): the buffers are sized from the environment, and a step still allocates nothing.
+TEST(Rollout, WideUserEnvironmentAllocatesNothingPerStep) {
+  for (const HeadKind head : {HeadKind::kGreedy, HeadKind::kSoftmax, HeadKind::kGaussian}) {
+    const bool continuous = head == HeadKind::kGaussian;
+    const env::EnvSpec spec = env::testing::WideEnv::spec(continuous);
+    Rig s(std::make_unique<env::testing::WideEnv>(spec, env::Options{}), head, 5, 0.5);
+    Rig t(std::make_unique<env::testing::WideEnv>(spec, env::Options{}), head, 5, 0.5);
+    EXPECT_EQ(s.policy.config().n_inputs, 29);
+    EXPECT_EQ(s.policy.config().n_outputs, continuous ? 6 : 3);
+    rng::Stream st = action_stream(0), tt = action_stream(0);
+    (void)run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 1, st);  // warm up
+    const long before = g_allocations.load();
+    const EpisodeResult r = run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 2, st);
+    EXPECT_EQ(g_allocations.load() - before, 0) << "head " << to_string(head) << ", " << r.steps << " steps";
+    EXPECT_GT(r.steps, 5);
+    (void)run_episode(*t.env, t.filter, t.policy, as_span(t.theta), 1, tt);
+    const EpisodeResult again = run_episode(*t.env, t.filter, t.policy, as_span(t.theta), 2, tt);
+    EXPECT_EQ(r.total_reward, again.total_reward);
+    EXPECT_EQ(r.steps, again.steps);
   }
 }
 

@@ -5,7 +5,7 @@ add_executable(esn_digest_baseline_isa ${CMAKE_CURRENT_SOURCE_DIR}/policy/esn_di
                                        ${PROJECT_SOURCE_DIR}/src/policy/esn.cpp)
 target_include_directories(esn_digest_baseline_isa PRIVATE ${PROJECT_SOURCE_DIR}/include)
 target_compile_definitions(esn_digest_baseline_isa PRIVATE SPSARL_NO_KERNEL_CLONES)
-target_link_libraries(esn_digest_baseline_isa PRIVATE Eigen3::Eigen spsarl_random123 spsarl_spectra spsarl_flags)
+target_link_libraries(esn_digest_baseline_isa PRIVATE Eigen3::Eigen Random123::Random123 spsarl_spectra spsarl_flags)
 add_test(NAME policy.kernel_clones_agree
          COMMAND sh -c "a=$($<TARGET_FILE:esn_digest>) && b=$($<TARGET_FILE:esn_digest_baseline_isa>) && echo \"clones $a baseline $b\" && [ \"$a\" = \"$b\" ]")
 set_tests_properties(policy.kernel_clones_agree PROPERTIES LABELS policy)

@@ -61,6 +61,7 @@ class ActorCriticAlgorithm final : public train::Algorithm {
   Eigen::VectorXd eval_theta_;  // [W_s, W_h, W_π] for the head
   LinearActorCritic ac_;
   Eigen::VectorXd h_next_;      // copy of h' (the reservoir overwrites its state)
+  Eigen::VectorXd action_;      // the Gaussian head's action, env action_dim() values (else empty)
   std::int64_t next_k_ = 0;
 };
 

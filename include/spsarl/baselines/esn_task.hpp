@@ -5,7 +5,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <array>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -67,7 +66,7 @@ class EsnTask {
   Eigen::Index reservoir_params_;
   policy::Esn esn_;                                // training: reservoir features only
   std::unique_ptr<policy::EsnPolicy> eval_policy_;  // evaluation: ESN + the config's head
-  std::array<double, env::kMaxObservationDim> s_{};
+  Eigen::VectorXd s_;  // the filtered observation, sized once to filter().output_dim()
 };
 
 /// Writes matrix `m` into block `block` of θ (column-major, as optim/blocks.hpp lays it out).

@@ -3,7 +3,10 @@
 // Concrete environments (acrobot.hpp, mountain_car.hpp, ...) are `final` classes whose step is
 // inline, so code that knows the type pays no virtual call; rollouts and tools that do not know
 // it use this interface. Observations, states and actions are exposed as spans over storage the
-// environment owns, so no step allocates.
+// environment owns, so no step allocates. Sizes are not limited: callers (the observation filter,
+// the rollout) size their buffers once from observation_dim() and action_dim(), never per step.
+// A user-defined environment implements this interface (most easily through env::CustomEnv,
+// custom_env.hpp) and is added to the registry with env::register_env (registry.hpp).
 #pragma once
 
 #include <cstdint>
@@ -13,10 +16,6 @@
 #include <string_view>
 
 namespace spsarl::env {
-
-/// Largest observation and action sizes of any environment (lets callers size fixed buffers).
-inline constexpr int kMaxObservationDim = 8;
-inline constexpr int kMaxActionDim = 2;
 
 enum class ActionType { kDiscrete, kContinuous };
 

@@ -3,9 +3,9 @@
 // then keep either every component or only the position (non-velocity) ones.
 #pragma once
 
-#include <array>
 #include <span>
 #include <string_view>
+#include <vector>
 
 #include "spsarl/env/env.hpp"
 
@@ -22,7 +22,8 @@ enum class ObservationMode {
 /// Standardises and selects observation components: out[i] = (obs[kept[i]] - mean_i) / sd_i,
 /// with mean = (lo + hi) / 2 and sd = (hi - lo) / sqrt(12) of the space's bounds. A component
 /// with an infinite bound (CartPole's velocities) has no uniform distribution; it gets mean 0
-/// and sd 1, i.e. passes through unscaled. Holds fixed-size storage; apply never allocates.
+/// and sd 1, i.e. passes through unscaled. Any observation size is accepted: the storage is sized
+/// once here, from the environment, and apply never allocates.
 class ObservationFilter {
  public:
   ObservationFilter(const Env& env, ObservationMode mode);
@@ -31,14 +32,14 @@ class ObservationFilter {
   [[nodiscard]] ObservationMode mode() const noexcept { return mode_; }
   /// Indices into the observation of the components kept, in output order.
   [[nodiscard]] std::span<const int> kept_indices() const noexcept {
-    return std::span<const int>(kept_.data(), static_cast<std::size_t>(dim_));
+    return kept_;
   }
   /// Per output component.
   [[nodiscard]] std::span<const double> mean() const noexcept {
-    return std::span<const double>(mean_.data(), static_cast<std::size_t>(dim_));
+    return mean_;
   }
   [[nodiscard]] std::span<const double> sd() const noexcept {
-    return std::span<const double>(sd_.data(), static_cast<std::size_t>(dim_));
+    return sd_;
   }
 
   /// `observation` must have the environment's observation_dim() values and `out` at least
@@ -53,9 +54,9 @@ class ObservationFilter {
  private:
   ObservationMode mode_;
   int dim_ = 0;
-  std::array<int, kMaxObservationDim> kept_{};
-  std::array<double, kMaxObservationDim> mean_{};
-  std::array<double, kMaxObservationDim> sd_{};
+  std::vector<int> kept_;     // dim_ entries each
+  std::vector<double> mean_;
+  std::vector<double> sd_;
 };
 
 }  // namespace spsarl::env

@@ -27,7 +27,9 @@ struct EpisodeResult {
 [[nodiscard]] EsnConfig esn_config_for(const env::Env& env, const env::ObservationFilter& filter,
                                        HeadKind head, EsnConfig base = {});
 
-/// An ESN with its action head. Owns all per-step storage; one per thread.
+/// An ESN with its action head. Owns all per-step storage, sized once from the config (the
+/// filtered observation s_t and, for the Gaussian head, the action), so an episode allocates
+/// nothing whatever the environment's sizes; one per thread.
 class EsnPolicy {
  public:
   EsnPolicy(const EsnConfig& config, HeadKind head);
@@ -47,9 +49,20 @@ class EsnPolicy {
   /// filter's output and the head's outputs.
   void check_compatible(const env::Env& env, const env::ObservationFilter& filter) const;
 
+  /// Scratch of the step loop: config().n_inputs values for s_t, and the Gaussian head's
+  /// n_outputs / 2 action values (empty for the discrete heads).
+  [[nodiscard]] std::span<double> input_buffer() noexcept {
+    return {input_.data(), static_cast<std::size_t>(input_.size())};
+  }
+  [[nodiscard]] std::span<double> action_buffer() noexcept {
+    return {action_.data(), static_cast<std::size_t>(action_.size())};
+  }
+
  private:
   Esn esn_;
   HeadKind head_;
+  Eigen::VectorXd input_;
+  Eigen::VectorXd action_;
 };
 
 /// Runs one episode of `policy` with parameters `theta`: set θ once, zero the reservoir, reset

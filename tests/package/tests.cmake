@@ -1,0 +1,17 @@
+# The installed package (label `package`): `cmake --install` of this build tree into a temporary
+# prefix, then projects of their own built against it with find_package, as a user would.
+#   package.custom_env      experiments/custom_env built against the prefix, trained under
+#                           mpirun -np 2, its HDF5 log checked, stopped and resumed bit-identically
+#   package.core_consumer   COMPONENTS core only, with every other dependency made unfindable;
+#                           the version file; a component whose dependency is missing
+#   package.subdirectory    add_subdirectory(spsarl) with the optional dependencies unfindable
+#                           configures and builds the core alone
+set(spsarl_package_env ${SPSARL_MPI_ENV} "SPSARL_CMAKE=${CMAKE_COMMAND}" "SPSARL_MPIEXEC=${MPIEXEC_EXECUTABLE}"
+    "SPSARL_CXX=${CMAKE_CXX_COMPILER}" "SPSARL_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}")
+foreach(case custom_env core_consumer subdirectory)
+  add_test(NAME package.${case}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/${case}.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/package_${case})
+  set_tests_properties(package.${case} PROPERTIES LABELS package TIMEOUT 400
+                       ENVIRONMENT "${spsarl_package_env}")
+endforeach()
