@@ -5,8 +5,9 @@
 // Dynamics (dt = 0.1): the action pushes with force -1, 0 or +1 (actions 0, 1, 2);
 // v <- v + F dt, x <- x + v dt; walls at |x| = 2 stop the mass. The start is x ~ U(-1, 1),
 // v ~ U(-0.5, 0.5). Reward -|x| per step, 200 steps an episode, no terminal state: the return
-// is minus the summed distance to the origin, about -60 for pushing towards the origin from the
-// position alone and about -10 for a controller that also brakes.
+// is minus the summed distance to the origin. Simulated over 500 starts: -279 doing nothing,
+// -72 to -76 for the best rules of the position alone (push towards the origin, with or without
+// a dead zone), -5 for a rule that also brakes, push = -sign(x + 0.5 v).
 //
 // Observation (12 values): [0] x plus N(0, 0.01^2) sensor noise; [1] v; [2..11] distractors
 // sin(w_i t + phi_i) with w_i = 0.1 (i + 1) and phases phi_i ~ U(0, 2 pi) drawn at reset.

@@ -6,6 +6,11 @@
 #                           the version file; a component whose dependency is missing
 #   package.subdirectory    add_subdirectory(spsarl) with the optional dependencies unfindable
 #                           configures and builds the core alone
+# Not in sanitizer builds: their static libraries need the sanitizer runtime, which a consumer
+# built with plain flags does not link (the release build tests the package).
+if(SPSARL_SANITIZE OR SPSARL_FUZZ)
+  return()
+endif()
 set(spsarl_package_env ${SPSARL_MPI_ENV} "SPSARL_CMAKE=${CMAKE_COMMAND}" "SPSARL_MPIEXEC=${MPIEXEC_EXECUTABLE}"
     "SPSARL_CXX=${CMAKE_CXX_COMPILER}" "SPSARL_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}")
 foreach(case custom_env core_consumer subdirectory)
