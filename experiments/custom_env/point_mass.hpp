@@ -32,7 +32,7 @@ class PointMassNoVel final : public spsarl::env::CustomEnv {
   static constexpr double kDt = 0.1;
   static constexpr double kWall = 2.0;
   static constexpr double kMaxSpeed = 2.0;
-  static constexpr double kSensorSd = 0.01;
+  static constexpr double kSensorSd = 0.001;
 
   /// What the registry needs to know: the id, the spaces and the velocity-free components.
   static spsarl::env::EnvSpec spec() {
