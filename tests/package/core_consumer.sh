@@ -24,7 +24,7 @@ grep -qx "reproducible" "$work/out.txt" || fail "not reproducible"
 
 for v in 1.0 0.2; do
   if configure "$work/v$v" -DSPSARL_WANT_VERSION=$v >"$work/v$v.txt" 2>&1; then fail "version $v accepted"; fi
-  grep -q "spsarlConfigVersion.cmake" "$work/v$v.txt" || { cat "$work/v$v.txt"; fail "no version message for $v"; }
+  grep -q "requested version \"$v\"" "$work/v$v.txt" || { cat "$work/v$v.txt"; fail "no version message for $v"; }
 done
 mkdir -p "$work/runlog"
 cat >"$work/runlog/CMakeLists.txt" <<'CMAKE'
