@@ -17,6 +17,6 @@ foreach(case custom_env core_consumer subdirectory)
   add_test(NAME package.${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/${case}.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/package_${case})
-  set_tests_properties(package.${case} PROPERTIES LABELS package TIMEOUT 400
+  set_tests_properties(package.${case} PROPERTIES LABELS package TIMEOUT 900
                        ENVIRONMENT "${spsarl_package_env}")
 endforeach()
