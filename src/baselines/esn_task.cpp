@@ -21,7 +21,9 @@ EsnTask::EsnTask(const config::Config& c)
       reservoir_params_(task_.layout[0].size() + task_.layout[1].size()),
       esn_(task_.esn),
       x_(Eigen::VectorXd::Ones(n_features())),
-      y_(Eigen::VectorXd::Zero(task_.esn.n_outputs)) {
+      y_(Eigen::VectorXd::Zero(task_.esn.n_outputs)),
+      s_(Eigen::VectorXd::Zero(task_.filter->output_dim())),
+      a_(Eigen::VectorXd::Zero(task_.env->action_dim())) {
   const policy::HeadKind head = task_.head;
   if (head != policy::HeadKind::kGreedy && head != policy::HeadKind::kSoftmax &&
       head != policy::HeadKind::kGaussian)
@@ -38,8 +40,9 @@ Eigen::Map<const Eigen::VectorXd> EsnTask::begin_episode(std::uint64_t env_seed)
 }
 
 Eigen::Map<const Eigen::VectorXd> EsnTask::advance() {
-  task_.filter->apply(task_.env->observation(), s_);
-  esn_.step({s_.data(), static_cast<std::size_t>(task_.filter->output_dim())});
+  const std::span<double> s(s_.data(), static_cast<std::size_t>(s_.size()));
+  task_.filter->apply(task_.env->observation(), s);
+  esn_.step(s);
   const std::span<const double> h = esn_.state();
   // x = [h; 1]: the 1 stays in x_'s last entry (set once); a bias is the last column of W.
   x_.head(static_cast<Eigen::Index>(h.size())) =
@@ -50,8 +53,7 @@ Eigen::Map<const Eigen::VectorXd> EsnTask::advance() {
 double EsnTask::episode(std::uint64_t env_seed, rng::Stream& actions,
                         const Eigen::MatrixXd& readout, std::int64_t& steps) {
   env::Env& env = *task_.env;
-  std::array<double, env::kMaxActionDim> a_buf{};
-  const std::span<double> action(a_buf.data(), static_cast<std::size_t>(env.action_dim()));
+  const std::span<double> action(a_.data(), static_cast<std::size_t>(a_.size()));
   const std::span<const double> y(y_.data(), static_cast<std::size_t>(y_.size()));
   double total = 0.0;
   (void)begin_episode(env_seed);  // x_ holds the features of the current observation

@@ -1,8 +1,6 @@
-// The episode rollout: filter → ESN → head → env, with fixed-size buffers and no allocation.
+// The episode rollout: filter → ESN → head → env, on the policy's buffers, with no allocation.
 #include "spsarl/policy/rollout.hpp"
 
-#include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -17,14 +15,14 @@ EsnConfig esn_config_for(const env::Env& env, const env::ObservationFilter& filt
   return base;
 }
 
-EsnPolicy::EsnPolicy(const EsnConfig& config, HeadKind head) : esn_(config), head_(head) {}
+EsnPolicy::EsnPolicy(const EsnConfig& config, HeadKind head)
+    : esn_(config),
+      head_(head),
+      input_(Eigen::VectorXd::Zero(config.n_inputs)),
+      action_(Eigen::VectorXd::Zero(head == HeadKind::kGaussian ? config.n_outputs / 2 : 0)) {}
 
 void EsnPolicy::check_compatible(const env::Env& env, const env::ObservationFilter& filter) const {
   const int outputs = head_outputs(head_, env);  // checks the head against the env
-  if (env.action_dim() > env::kMaxActionDim || filter.output_dim() > env::kMaxObservationDim) {
-    throw std::invalid_argument("EsnPolicy: " + std::string(env.id()) +
-                                " exceeds kMaxActionDim or kMaxObservationDim");
-  }
   if (config().n_inputs != filter.output_dim()) {
     throw std::invalid_argument("EsnPolicy: the ESN has " + std::to_string(config().n_inputs) +
                                 " inputs but the observation filter gives " +
@@ -59,12 +57,14 @@ constexpr Act act_of(HeadKind head, ActionMode mode) {
 }
 
 template <Act kAct, bool kRecord>
-EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, Esn& esn,
+EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, EsnPolicy& policy,
                            std::uint64_t env_seed, rng::Stream& action_stream, StepRecorder* recorder) {
-  std::array<double, env::kMaxObservationDim> s_buf{};
-  std::array<double, env::kMaxActionDim> a_buf{};
-  const std::span<const double> s(s_buf.data(), static_cast<std::size_t>(filter.output_dim()));
-  const std::span<double> action(a_buf.data(), static_cast<std::size_t>(env.action_dim()));
+  // Sizes were checked by check_compatible: s_t has filter.output_dim() values, the Gaussian
+  // action env.action_dim().
+  Esn& esn = policy.esn();
+  const std::span<double> s_buf = policy.input_buffer();
+  const std::span<const double> s = s_buf;
+  const std::span<double> action = policy.action_buffer();
   const std::span<const double> low = env.action_low(), high = env.action_high();
 
   EpisodeResult result;
@@ -80,16 +80,20 @@ EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, 
     [[maybe_unused]] int discrete = 0;
     if constexpr (kAct == Act::kArgmax || kAct == Act::kSoftmaxSample) {
       discrete = kAct == Act::kArgmax ? greedy_action(y) : softmax_action(y, action_stream);
-      if constexpr (kRecord) a_buf[0] = discrete;
     } else if constexpr (kAct == Act::kGaussianSample) {
       gaussian_action(y, low, high, action_stream, action);
     } else {
       gaussian_mean_action(y, low, high, action);
     }
     // The recorder sees the step before the environment moves on (o_t and its state), then r_{t+1}.
-    if constexpr (kRecord)
-      recorder->on_action(s, obs, env.state(),
-                          std::span<const double>(a_buf.data(), std::max<std::size_t>(1, action.size())));
+    if constexpr (kRecord) {
+      if constexpr (kAct == Act::kArgmax || kAct == Act::kSoftmaxSample) {
+        const double recorded = discrete;  // a discrete action is recorded as one value
+        recorder->on_action(s, obs, env.state(), std::span<const double>(&recorded, 1));
+      } else {
+        recorder->on_action(s, obs, env.state(), std::span<const double>(action));
+      }
+    }
     if constexpr (kAct == Act::kArgmax || kAct == Act::kSoftmaxSample) {
       r = env.step(discrete);
     } else {
@@ -108,16 +112,16 @@ EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, 
 }
 
 template <bool kRecord>
-EpisodeResult dispatch(Act act, env::Env& env, const env::ObservationFilter& filter, Esn& esn,
+EpisodeResult dispatch(Act act, env::Env& env, const env::ObservationFilter& filter, EsnPolicy& policy,
                        std::uint64_t env_seed, rng::Stream& actions, StepRecorder* recorder) {
   switch (act) {
-    case Act::kArgmax: return episode_loop<Act::kArgmax, kRecord>(env, filter, esn, env_seed, actions, recorder);
+    case Act::kArgmax: return episode_loop<Act::kArgmax, kRecord>(env, filter, policy, env_seed, actions, recorder);
     case Act::kSoftmaxSample:
-      return episode_loop<Act::kSoftmaxSample, kRecord>(env, filter, esn, env_seed, actions, recorder);
+      return episode_loop<Act::kSoftmaxSample, kRecord>(env, filter, policy, env_seed, actions, recorder);
     case Act::kGaussianSample:
-      return episode_loop<Act::kGaussianSample, kRecord>(env, filter, esn, env_seed, actions, recorder);
+      return episode_loop<Act::kGaussianSample, kRecord>(env, filter, policy, env_seed, actions, recorder);
     case Act::kGaussianMean:
-      return episode_loop<Act::kGaussianMean, kRecord>(env, filter, esn, env_seed, actions, recorder);
+      return episode_loop<Act::kGaussianMean, kRecord>(env, filter, policy, env_seed, actions, recorder);
   }
   throw std::invalid_argument("run_episode: unknown action rule");
 }
@@ -138,8 +142,8 @@ EpisodeResult run_episode(env::Env& env, const env::ObservationFilter& filter, E
   policy.reset();
   const Act act = act_of(policy.head(), options.mode);
   if (options.recorder != nullptr)
-    return dispatch<true>(act, env, filter, policy.esn(), env_seed, action_stream, options.recorder);
-  return dispatch<false>(act, env, filter, policy.esn(), env_seed, action_stream, nullptr);
+    return dispatch<true>(act, env, filter, policy, env_seed, action_stream, options.recorder);
+  return dispatch<false>(act, env, filter, policy, env_seed, action_stream, nullptr);
 }
 
 void Trajectory::on_action(std::span<const double> agent_input, std::span<const double> observation,

@@ -103,6 +103,8 @@ EvaluationPlan plan_for(const std::filesystem::path& path, io::RunContents log,
                    .run = {}};
   const std::unique_ptr<env::Env> env =
       env::make(p.config.env.id, env::Options{.max_episode_steps = p.config.env.max_episode_steps});
+  p.step_values = static_cast<std::uint64_t>(2 * env->observation_dim()) + env->state().size() +
+                  static_cast<std::uint64_t>(std::max(1, env->action_dim())) + 1;
   const policy::EsnConfig esn = train::esn_config(p.config, *env);
   const optim::BlockLayout esn_layout = policy::esn_layout(esn);
   try {
@@ -158,11 +160,8 @@ void check_output(const EvaluateOptions& o, const std::vector<EvaluationPlan>& p
   if (!o.trajectories) return;
   std::uint64_t bytes = 0;
   for (const EvaluationPlan& p : plans) {
-    const int width =
-        3 * env::kMaxObservationDim + env::kMaxActionDim + 1;  // a bound on one step's values
     bytes += static_cast<std::uint64_t>(o.episodes) *
-             static_cast<std::uint64_t>(p.run.max_episode_steps) *
-             static_cast<std::uint64_t>(width) * sizeof(double);
+             static_cast<std::uint64_t>(p.run.max_episode_steps) * p.step_values * sizeof(double);
   }
   if (bytes > kMaxTrajectoryBytes)
     bad(fmt::format(

@@ -22,6 +22,9 @@ struct EvaluationPlan {
   Eigen::VectorXd
       logged_reservoir;  ///< W_s, W_h of the log's theta_initial: the rebuilt θ_0 must match
   io::EvaluatedRun run;  ///< identity filled; results empty
+  /// Values one recorded step can hold (agent input, observation, state, action, reward): the
+  /// bound behind the --trajectories size check.
+  std::uint64_t step_values = 0;
 };
 
 /// Runs the plan's K episodes (split over `comm`'s ranks if given) and fills its results.

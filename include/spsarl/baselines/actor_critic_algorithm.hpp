@@ -65,6 +65,7 @@ class ActorCriticAlgorithm final : public train::Algorithm {
   Eigen::VectorXd theta0_, theta_;
   LinearActorCritic ac_;
   Eigen::VectorXd h_next_;      // copy of h' (the reservoir overwrites its state)
+  Eigen::VectorXd action_;      // the Gaussian head's action, env action_dim() values (else empty)
   std::int64_t next_k_ = 0;
 };
 

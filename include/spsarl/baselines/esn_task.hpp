@@ -10,7 +10,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <array>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -86,7 +85,8 @@ class EsnTask {
   policy::Esn esn_;    // the reservoir: its readout (θ_0's W_a) is computed but never used
   Eigen::VectorXd x_;  // features [h; 1] (the 1 only with a bias)
   Eigen::VectorXd y_;  // the head's input in evaluation
-  std::array<double, env::kMaxObservationDim> s_{};
+  Eigen::VectorXd s_;  // the filtered observation, sized once to filter().output_dim()
+  Eigen::VectorXd a_;  // a continuous action in evaluation, sized once to the env's action_dim()
 };
 
 /// Writes matrix `m` into block `block` of θ (column-major, as optim/blocks.hpp lays it out).
