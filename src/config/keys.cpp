@@ -156,7 +156,8 @@ void add_run_and_env_keys(std::vector<Key>& k) {
 void add_policy_and_spsa_keys(std::vector<Key>& k) {
   k.insert(k.end(), {
       field<PolicySection, policy::HeadKind>("policy", "head", &C::policy, &PolicySection::head, {},
-                                             "`greedy` or `softmax` (discrete), `gaussian` (continuous)"),
+                                             "`greedy` or `softmax` (discrete), `gaussian` or `deterministic` (continuous, "
+                                             "[METHOD.md#deterministic-head](experiments/METHOD.md#deterministic-head))"),
       field("policy", "reservoir_size", &C::policy, &PolicySection::reservoir_size, at_least<int>(1),
             "reservoir units"),
       field("policy", "input_connectivity", &C::policy, &PolicySection::input_connectivity, unit_interval(false),
@@ -275,17 +276,19 @@ void check_rules(const Config& c, const SourceOf& source_of) {
   const std::string& src = source_of("policy.head");
   const bool continuous = e->action_type() == env::ActionType::kContinuous;
   const std::string head(enum_name(c.policy.head));
-  if (continuous != (c.policy.head == policy::HeadKind::kGaussian))
+  if (continuous != policy::is_continuous(c.policy.head))
     Where{src, "policy.head"}.fail(fmt::format("'{}' does not fit {} ({} actions): use {}", head, c.env.id,
                                                continuous ? "continuous" : "discrete",
-                                               continuous ? "gaussian" : "greedy or softmax"));
+                                               continuous ? "gaussian or deterministic" : "greedy or softmax"));
   // The baselines' heads: Q/SARSA act greedily on Q (discrete actions), actor-critic samples.
   const bool td = c.run.method == Method::kQ || c.run.method == Method::kSarsa;
   if (td && c.policy.head != policy::HeadKind::kGreedy)
     Where{src, "policy.head"}.fail(fmt::format("run.method '{}' acts greedily on Q: use 'greedy', got '{}'",
                                                enum_name(c.run.method), head));
-  if (c.run.method == Method::kActorCritic && c.policy.head == policy::HeadKind::kGreedy)
-    Where{src, "policy.head"}.fail("run.method 'actor_critic' needs a stochastic head: 'softmax' or 'gaussian'");
+  if (c.run.method == Method::kActorCritic &&
+      (c.policy.head == policy::HeadKind::kGreedy || c.policy.head == policy::HeadKind::kDeterministic))
+    Where{src, "policy.head"}.fail(fmt::format(
+        "run.method 'actor_critic' needs a stochastic head: 'softmax' or 'gaussian', got '{}'", head));
   check_gains(c, source_of);
 }
 

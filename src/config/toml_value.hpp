@@ -43,9 +43,10 @@ inline constexpr EnumNames<optim::Variant, 3> kVariantNames{{{"output", optim::V
                                                              {"alternating", optim::Variant::kAlternating}}};
 inline constexpr EnumNames<optim::BlockSchedule, 2> kScheduleNames{
     {{"cyclic", optim::BlockSchedule::kCyclic}, {"random", optim::BlockSchedule::kRandom}}};
-inline constexpr EnumNames<policy::HeadKind, 3> kHeadNames{{{"greedy", policy::HeadKind::kGreedy},
+inline constexpr EnumNames<policy::HeadKind, 4> kHeadNames{{{"greedy", policy::HeadKind::kGreedy},
                                                             {"softmax", policy::HeadKind::kSoftmax},
-                                                            {"gaussian", policy::HeadKind::kGaussian}}};
+                                                            {"gaussian", policy::HeadKind::kGaussian},
+                                                            {"deterministic", policy::HeadKind::kDeterministic}}};
 inline constexpr EnumNames<env::ObservationMode, 2> kObservationNames{
     {{"positions", env::ObservationMode::kPositions}, {"full", env::ObservationMode::kFull}}};
 

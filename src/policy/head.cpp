@@ -1,4 +1,5 @@
-// Action heads: greedy, softmax and Gaussian (paper Sect. 3.4, experiments/METHOD.md#action-heads).
+// Action heads: greedy, softmax, Gaussian (paper Sect. 3.4) and the deterministic continuous head
+// (experiments/METHOD.md#action-heads).
 #include "spsarl/policy/head.hpp"
 
 #include <algorithm>
@@ -14,8 +15,9 @@ HeadKind parse_head_kind(std::string_view name) {
   if (name == "greedy") return HeadKind::kGreedy;
   if (name == "softmax") return HeadKind::kSoftmax;
   if (name == "gaussian") return HeadKind::kGaussian;
+  if (name == "deterministic") return HeadKind::kDeterministic;
   throw std::invalid_argument("unknown head '" + std::string(name) +
-                              "' (expected greedy, softmax or gaussian)");
+                              "' (expected greedy, softmax, gaussian or deterministic)");
 }
 
 std::string_view to_string(HeadKind kind) noexcept {
@@ -23,26 +25,34 @@ std::string_view to_string(HeadKind kind) noexcept {
     case HeadKind::kGreedy: return "greedy";
     case HeadKind::kSoftmax: return "softmax";
     case HeadKind::kGaussian: return "gaussian";
+    case HeadKind::kDeterministic: return "deterministic";
   }
   return "?";
 }
 
 void check_head_env(HeadKind kind, const env::Env& env) {
   const bool discrete = env.action_type() == env::ActionType::kDiscrete;
-  if (kind == HeadKind::kGaussian && discrete) {
-    throw std::invalid_argument("the gaussian head needs a continuous action space, but " +
-                                std::string(env.id()) + " is discrete (use greedy or softmax)");
+  if (is_continuous(kind) && discrete) {
+    throw std::invalid_argument("the " + std::string(to_string(kind)) +
+                                " head needs a continuous action space, but " + std::string(env.id()) +
+                                " is discrete (use greedy or softmax)");
   }
-  if (kind != HeadKind::kGaussian && !discrete) {
+  if (!is_continuous(kind) && !discrete) {
     throw std::invalid_argument("the " + std::string(to_string(kind)) +
                                 " head needs a discrete action space, but " + std::string(env.id()) +
-                                " is continuous (use gaussian)");
+                                " is continuous (use gaussian or deterministic)");
   }
 }
 
 int head_outputs(HeadKind kind, const env::Env& env) {
   check_head_env(kind, env);
-  return kind == HeadKind::kGaussian ? 2 * env.action_dim() : env.num_actions();
+  switch (kind) {
+    case HeadKind::kGaussian: return 2 * env.action_dim();
+    case HeadKind::kDeterministic: return env.action_dim();
+    case HeadKind::kGreedy:
+    case HeadKind::kSoftmax: break;
+  }
+  return env.num_actions();
 }
 
 int greedy_action(std::span<const double> y) noexcept {
@@ -116,6 +126,13 @@ void gaussian_action(std::span<const double> y, std::span<const double> low,
     const double a = p.mean + p.sd * stream.normal();
     action[i] = std::clamp(a, low[i], high[i]);
   }
+}
+
+void deterministic_action(std::span<const double> y, std::span<const double> low,
+                          std::span<const double> high, std::span<double> action) noexcept {
+  // Clipping, not tanh: inside the bounds the action is y itself, the Gaussian head's mean, so the
+  // two heads differ only by the sampling noise (experiments/METHOD.md#deterministic-head).
+  for (std::size_t i = 0; i < action.size(); ++i) action[i] = std::clamp(y[i], low[i], high[i]);
 }
 
 }  // namespace spsarl::policy

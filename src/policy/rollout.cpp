@@ -68,8 +68,11 @@ EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, 
       r = env.step(greedy_action(y));
     } else if constexpr (kHead == HeadKind::kSoftmax) {
       r = env.step(softmax_action(y, action_stream));
-    } else {
+    } else if constexpr (kHead == HeadKind::kGaussian) {
       gaussian_action(y, low, high, action_stream, action);
+      r = env.step(std::span<const double>(action));
+    } else {
+      deterministic_action(y, low, high, action);
       r = env.step(std::span<const double>(action));
     }
     result.total_reward += r.reward;
@@ -98,6 +101,8 @@ EpisodeResult run_episode(env::Env& env, const env::ObservationFilter& filter, E
       return episode_loop<HeadKind::kSoftmax>(env, filter, policy.esn(), env_seed, action_stream);
     case HeadKind::kGaussian:
       return episode_loop<HeadKind::kGaussian>(env, filter, policy.esn(), env_seed, action_stream);
+    case HeadKind::kDeterministic:
+      return episode_loop<HeadKind::kDeterministic>(env, filter, policy.esn(), env_seed, action_stream);
   }
   throw std::invalid_argument("run_episode: unknown head kind");
 }

@@ -8,6 +8,7 @@ from __future__ import annotations
 import contextlib
 import csv
 import io
+import json
 import math
 import os
 import shutil
@@ -26,6 +27,7 @@ import h5py  # noqa: E402
 import gaussian_policy as G  # noqa: E402
 import learning_curves as LC  # noqa: E402
 import make_fake_logs as F  # noqa: E402
+import memory_table as MT  # noqa: E402
 import spsarl_logs as L  # noqa: E402
 import spsarl_stats as S  # noqa: E402
 import summary_table as T  # noqa: E402
@@ -316,3 +318,56 @@ class GaussianPolicyTest(TempDir):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class MemoryTableTest(TempDir):
+    """memory_table.py: seed means from the evaluate JSONs, every seed counted, steps and wall
+    time from the logs, the zoo's RecurrentPPO numbers beside them."""
+
+    def write(self, task, seed, eval_mean, returns_per_iter):
+        logs, evals = os.path.join(self.dir, "logs"), os.path.join(self.dir, "evals")
+        os.makedirs(logs, exist_ok=True)
+        os.makedirs(evals, exist_ok=True)
+        F.write_log(os.path.join(logs, f"{task}-seed{seed}.h5"), task, returns_per_iter, seed=seed,
+                    variant="output")
+        with open(os.path.join(evals, f"{task}-seed{seed}.json"), "w") as f:
+            json.dump({"mean": eval_mean, "std": 0.0, "iqm": eval_mean, "episodes": 4, "steps": 40,
+                       "returns": [eval_mean] * 4}, f)
+        return logs, evals
+
+    def test_table(self):
+        means = [90.0, 95.0, -10.0, 93.0]  # one failed seed: counted, no filter
+        for s, m in enumerate(means):
+            logs, evals = self.write("mountaincar_continuous_novel", s, m, [-50.0, 20.0, 80.0])
+        out = os.path.join(self.dir, "out")
+        self.assertEqual(quiet(MT.main, ["--logs", logs, "--evals", evals, "--out", out]), 0)
+        rows = json.load(open(os.path.join(out, "memory_table.json")))
+        self.assertEqual(len(rows), 1)
+        r = rows[0]
+        self.assertEqual(r["seeds"], [0, 1, 2, 3])
+        self.assertAlmostEqual(r["spsarl_mean"], np.mean(means))
+        self.assertAlmostEqual(r["spsarl_sd"], np.std(means, ddof=1))
+        self.assertAlmostEqual(r["spsarl_iqm"], np.mean([90.0, 93.0]))
+        self.assertEqual(r["rppo_score"], 91.5)
+        self.assertEqual(r["rppo_budget_steps"], 300000)
+        # make_fake_logs: episode_steps = 3 * max(1, |return|) per iteration; wall_time 0.01 (k + 1).
+        self.assertAlmostEqual(r["spsarl_env_steps_per_seed"], 3 * (50 + 20 + 80))
+        self.assertAlmostEqual(r["spsarl_train_wall_s_median"], 0.03)
+        self.assertAlmostEqual(r["spsarl_train_wall_s_total"], 0.12)
+        with open(os.path.join(out, "memory_table.csv")) as f:
+            c = list(csv.DictReader(f))
+        self.assertEqual(c[0]["seeds"], "4")
+        self.assertEqual(list(c[0]), list(MT.COLUMNS))
+        md = open(os.path.join(out, "memory_table.md")).read()
+        self.assertIn("MountainCarContinuousNoVel-v0 | 91.5 ± 1.8 | 300k", md)
+        self.assertIn("| 67.0 ± 51.4 | 91.5 | 4 × 4 | 450 | 0.03 s per seed (0.12 s all seeds) |", md)
+
+    def test_missing_evaluation_is_an_error(self):
+        logs, evals = self.write("cartpole_novel", 0, 500.0, [10.0, 500.0])
+        os.remove(os.path.join(evals, "cartpole_novel-seed0.json"))
+        out = os.path.join(self.dir, "out")
+        self.assertEqual(quiet(MT.main, ["--logs", logs, "--evals", evals, "--out", out]), 1)
+        self.assertFalse(os.path.exists(out))
+
+    def test_no_logs_is_an_error(self):
+        self.assertEqual(quiet(MT.main, ["--logs", self.dir, "--evals", self.dir, "--out", self.dir + "/o"]), 1)

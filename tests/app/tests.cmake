@@ -39,3 +39,8 @@ foreach(line IN LISTS mishap_lines)
   set_tests_properties(mishap.${case} PROPERTIES LABELS "mishap" TIMEOUT 180)
 endforeach()
 set_tests_properties(mishap.mpi_statistics_across_resume PROPERTIES LABELS "mishap;mpi")
+
+# experiments/memory_tasks.sh on a tiny setting (label "quick": well under a minute).
+add_test(NAME app.memory_tasks_smoke
+         COMMAND ${app_dir}/memory_tasks_smoke.sh $<TARGET_FILE:spsarl> ${app_work}/memory-tasks)
+set_tests_properties(app.memory_tasks_smoke PROPERTIES LABELS "app;quick" TIMEOUT 120 ENVIRONMENT "${SPSARL_MPI_ENV}")

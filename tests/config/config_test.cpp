@@ -178,6 +178,36 @@ TEST(Config, ShippedConfigsAreValid) {
   EXPECT_GE(n, 11);  // 5 SPSA configs (with quickstart) + 6 baseline configs
 }
 
+// The memory-task configs (experiments/configs/memory/): valid, on the positions view and at
+// Gymnasium's default episode limit.
+TEST(Config, MemoryConfigsAreValid) {
+  const std::filesystem::path dir =
+      std::filesystem::path(SPSARL_TEST_DATA_DIR) / ".." / ".." / "experiments" / "configs" / "memory";
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".toml") continue;
+    SCOPED_TRACE(e.path().string());
+    const Config c = load_config(e.path());
+    EXPECT_EQ(c.env.observation, env::ObservationMode::kPositions);
+    EXPECT_FALSE(c.env.max_episode_steps.has_value());
+    ++n;
+  }
+  EXPECT_EQ(n, 4);
+}
+
+TEST(Config, DeterministicHead) {
+  const std::string continuous = std::string(kBase).replace(std::string(kBase).find("MountainCar-v0"), 14,
+                                                            "MountainCarContinuous-v0");
+  EXPECT_EQ(parse_config(continuous, "cfg.toml", {"policy.head=deterministic"}).policy.head,
+            policy::HeadKind::kDeterministic);
+  EXPECT_NO_THROW(parse_config(continuous, "cfg.toml", {"policy.head=gaussian"}));
+  EXPECT_THAT(error_of(kBase, {"policy.head=deterministic"}),
+              AllOf(HasSubstr("policy.head"), HasSubstr("greedy or softmax")));
+  EXPECT_THAT(error_of(continuous, {"policy.head=greedy"}), HasSubstr("gaussian or deterministic"));
+  EXPECT_THAT(error_of(continuous, {"policy.head=deterministic", "run.method=actor_critic"}),
+              AllOf(HasSubstr("stochastic head"), HasSubstr("deterministic")));
+}
+
 TEST(ConfigMishaps, ClosestNameSuggestsWithinTwoEdits) {
   const std::vector<std::string> cmds{"train", "sweep", "gym-check", "config-keys"};
   EXPECT_EQ(closest_name("trian", cmds), "train");  // a swap is one edit

@@ -1,5 +1,5 @@
 // Tests of the action heads: parsing, env matching, greedy ties, softmax sampling (chi-square),
-// Gaussian sampling (moments, clipping) and the density helpers.
+// Gaussian sampling (moments, clipping), the deterministic continuous head and the density helpers.
 #include "spsarl/policy/head.hpp"
 
 #include "fake_env.hpp"
@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <span>
 #include <cmath>
 #include <stdexcept>
 
@@ -23,10 +24,16 @@ TEST(Head, Parse) {
   EXPECT_EQ(parse_head_kind("greedy"), HeadKind::kGreedy);
   EXPECT_EQ(parse_head_kind("softmax"), HeadKind::kSoftmax);
   EXPECT_EQ(parse_head_kind("gaussian"), HeadKind::kGaussian);
+  EXPECT_EQ(parse_head_kind("deterministic"), HeadKind::kDeterministic);
   EXPECT_THROW((void)parse_head_kind("Greedy"), std::invalid_argument);
+  EXPECT_THROW((void)parse_head_kind("mean"), std::invalid_argument);
   EXPECT_THROW((void)parse_head_kind(""), std::invalid_argument);
-  for (const HeadKind k : {HeadKind::kGreedy, HeadKind::kSoftmax, HeadKind::kGaussian})
+  for (const HeadKind k : {HeadKind::kGreedy, HeadKind::kSoftmax, HeadKind::kGaussian, HeadKind::kDeterministic})
     EXPECT_EQ(parse_head_kind(to_string(k)), k);
+  EXPECT_TRUE(is_continuous(HeadKind::kGaussian));
+  EXPECT_TRUE(is_continuous(HeadKind::kDeterministic));
+  EXPECT_FALSE(is_continuous(HeadKind::kGreedy));
+  EXPECT_FALSE(is_continuous(HeadKind::kSoftmax));
 }
 
 TEST(Head, OutputsAndEnvMismatch) {
@@ -37,6 +44,39 @@ TEST(Head, OutputsAndEnvMismatch) {
   EXPECT_THROW((void)head_outputs(HeadKind::kGaussian, discrete), std::invalid_argument);
   EXPECT_THROW((void)head_outputs(HeadKind::kGreedy, continuous), std::invalid_argument);
   EXPECT_THROW(check_head_env(HeadKind::kSoftmax, continuous), std::invalid_argument);
+  EXPECT_EQ(head_outputs(HeadKind::kDeterministic, continuous), 1);  // the means only
+  EXPECT_THROW((void)head_outputs(HeadKind::kDeterministic, discrete), std::invalid_argument);
+}
+
+TEST(Head, DeterministicIsClippedMean) {
+  const std::array low{-1.0, -2.0}, high{1.0, 0.5};
+  std::array<double, 2> a{};
+  deterministic_action(std::array{0.3, -0.7}, low, high, a);
+  EXPECT_EQ(a[0], 0.3);
+  EXPECT_EQ(a[1], -0.7);
+  deterministic_action(std::array{1.5, -9.0}, low, high, a);
+  EXPECT_EQ(a[0], 1.0);
+  EXPECT_EQ(a[1], -2.0);
+  deterministic_action(std::array{-1.0000001, 0.5000001}, low, high, a);
+  EXPECT_EQ(a[0], -1.0);
+  EXPECT_EQ(a[1], 0.5);
+  // Only action.size() entries are written: a one-dimensional action ignores the rest of y.
+  std::array<double, 2> b{7.0, 7.0};
+  deterministic_action(std::array{0.25, 3.0}, low, high, std::span<double>(b.data(), 1));
+  EXPECT_EQ(b[0], 0.25);
+  EXPECT_EQ(b[1], 7.0);
+}
+
+// With the same means, the deterministic action is the Gaussian head's action as sd -> 0.
+TEST(Head, DeterministicIsGaussianWithoutNoise) {
+  const std::array low{-1.0}, high{1.0};
+  rng::Stream s = test_stream(3);
+  for (const double mean : {-1.7, -0.4, 0.0, 0.8, 2.5}) {
+    std::array<double, 1> d{}, g{};
+    deterministic_action(std::array{mean}, low, high, d);
+    gaussian_action(std::array{mean, -60.0}, low, high, s, g);  // softplus(-60) ~ 1e-26
+    EXPECT_NEAR(d[0], g[0], 1e-20) << mean;
+  }
 }
 
 TEST(Head, GreedyArgmaxLowestTie) {

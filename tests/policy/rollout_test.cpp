@@ -57,8 +57,8 @@ struct Rig {
 };
 
 TEST(Rollout, SameSeedsSameResult) {
-  for (const HeadKind head : {HeadKind::kGreedy, HeadKind::kSoftmax, HeadKind::kGaussian}) {
-    const auto type = head == HeadKind::kGaussian ? env::ActionType::kContinuous : env::ActionType::kDiscrete;
+  for (const HeadKind head : {HeadKind::kGreedy, HeadKind::kSoftmax, HeadKind::kGaussian, HeadKind::kDeterministic}) {
+    const auto type = is_continuous(head) ? env::ActionType::kContinuous : env::ActionType::kDiscrete;
     Rig a(std::make_unique<FakeEnv>(type), head, 3), b(std::make_unique<FakeEnv>(type), head, 3);
     rng::Stream sa = action_stream(0), sb = action_stream(0);
     const EpisodeResult ra = run_episode(*a.env, a.filter, a.policy, as_span(a.theta), 17, sa);
@@ -97,8 +97,8 @@ TEST(Rollout, AllocationCounterCounts) {
 }
 
 TEST(Rollout, NoAllocationPerStep) {
-  for (const HeadKind head : {HeadKind::kGreedy, HeadKind::kSoftmax, HeadKind::kGaussian}) {
-    const auto type = head == HeadKind::kGaussian ? env::ActionType::kContinuous : env::ActionType::kDiscrete;
+  for (const HeadKind head : {HeadKind::kGreedy, HeadKind::kSoftmax, HeadKind::kGaussian, HeadKind::kDeterministic}) {
+    const auto type = is_continuous(head) ? env::ActionType::kContinuous : env::ActionType::kDiscrete;
     Rig s(std::make_unique<FakeEnv>(type, 500), head, 5, 1e-3);
     rng::Stream st = action_stream(0);
     (void)run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 1, st);  // warm up
@@ -134,6 +134,22 @@ TEST(Rollout, RejectsMismatch) {
   EXPECT_THROW((void)run_episode(*discrete, positions, policy, as_span(short_theta), 1, st), std::invalid_argument);
 }
 
+// The deterministic head draws nothing: the action stream is left untouched and a different stream
+// gives the same episode, while the Gaussian head's episode depends on it.
+TEST(Rollout, DeterministicHeadIgnoresActionStream) {
+  Rig d(env::make("Pendulum-v1"), HeadKind::kDeterministic, 9, 1.0);
+  rng::Stream s1 = action_stream(1), s2 = action_stream(2);
+  const EpisodeResult r1 = run_episode(*d.env, d.filter, d.policy, as_span(d.theta), 5, s1);
+  const EpisodeResult r2 = run_episode(*d.env, d.filter, d.policy, as_span(d.theta), 5, s2);
+  EXPECT_EQ(r1.total_reward, r2.total_reward);
+  rng::Stream fresh = action_stream(1);
+  EXPECT_EQ(s1.uniform(), fresh.uniform());  // nothing was drawn from s1
+  Rig g(env::make("Pendulum-v1"), HeadKind::kGaussian, 9, 1.0);
+  rng::Stream g1 = action_stream(1), g2 = action_stream(2);
+  EXPECT_NE(run_episode(*g.env, g.filter, g.policy, as_span(g.theta), 5, g1).total_reward,
+            run_episode(*g.env, g.filter, g.policy, as_span(g.theta), 5, g2).total_reward);
+}
+
 // The registered environments (paper setups): reproducible, within the limit, allocation free.
 TEST(Rollout, ClassicControlEnvironments) {
   struct Case {
@@ -143,7 +159,9 @@ TEST(Rollout, ClassicControlEnvironments) {
   };
   for (const Case c : {Case{"Acrobot-v1", HeadKind::kGreedy, 4}, Case{"Acrobot-v1", HeadKind::kSoftmax, 4},
                        Case{"MountainCar-v0", HeadKind::kGreedy, 1},
-                       Case{"MountainCarContinuous-v0", HeadKind::kGaussian, 1}}) {
+                       Case{"MountainCarContinuous-v0", HeadKind::kGaussian, 1},
+                       Case{"MountainCarContinuous-v0", HeadKind::kDeterministic, 1},
+                       Case{"Pendulum-v1", HeadKind::kDeterministic, 2}, Case{"CartPole-v1", HeadKind::kGreedy, 2}}) {
     Rig a(env::make(c.id), c.head, 8, 0.1), b(env::make(c.id), c.head, 8, 0.1);
     EXPECT_EQ(a.policy.config().n_inputs, c.n_inputs) << c.id;
     rng::Stream sa = action_stream(3), sb = action_stream(3);

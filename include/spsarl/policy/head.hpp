@@ -1,5 +1,6 @@
-// The three action heads that turn the ESN output y_t into an action (paper section 3):
-// deterministic greedy (argmax), stochastic softmax, and Gaussian for continuous actions.
+// The action heads that turn the ESN output y_t into an action (paper section 3): deterministic
+// greedy (argmax), stochastic softmax, Gaussian for continuous actions, and (beyond the paper) the
+// deterministic continuous head, the clipped mean with no sampling.
 #pragma once
 
 #include "spsarl/env/env.hpp"
@@ -10,19 +11,24 @@
 
 namespace spsarl::policy {
 
-enum class HeadKind { kGreedy, kSoftmax, kGaussian };
+enum class HeadKind { kGreedy, kSoftmax, kGaussian, kDeterministic };
 
-/// "greedy" | "softmax" | "gaussian"; anything else throws std::invalid_argument.
+/// "greedy" | "softmax" | "gaussian" | "deterministic"; anything else throws std::invalid_argument.
 [[nodiscard]] HeadKind parse_head_kind(std::string_view name);
+/// True for the heads of continuous action spaces: gaussian and deterministic.
+[[nodiscard]] constexpr bool is_continuous(HeadKind kind) noexcept {
+  return kind == HeadKind::kGaussian || kind == HeadKind::kDeterministic;
+}
 /// The inverse of parse_head_kind.
 [[nodiscard]] std::string_view to_string(HeadKind kind) noexcept;
 
 /// Throws std::invalid_argument unless `kind` fits `env`: greedy and softmax need a discrete
-/// environment, gaussian a continuous one.
+/// environment, gaussian and deterministic a continuous one.
 void check_head_env(HeadKind kind, const env::Env& env);
 
 /// Number of ESN outputs the head needs: num_actions for greedy and softmax, 2 * action_dim for
-/// gaussian (means, then the pre-softplus standard deviations). Checks the match first.
+/// gaussian (means, then the pre-softplus standard deviations), action_dim for deterministic (the
+/// means only). Checks the match first.
 [[nodiscard]] int head_outputs(HeadKind kind, const env::Env& env);
 
 /// Index of the largest output; ties go to the lowest index. y must be non-empty.
@@ -59,5 +65,11 @@ struct GaussianParams {
 void gaussian_action(std::span<const double> y, std::span<const double> low,
                      std::span<const double> high, rng::Stream& stream,
                      std::span<double> action) noexcept;
+
+/// The deterministic continuous head: action[i] = clip(y[i], low[i], high[i]) for
+/// i < action.size(), the policy of evolution strategies and ARS (experiments/METHOD.md#deterministic-head).
+/// Draws nothing, so every episode of a θ differs only by its start state.
+void deterministic_action(std::span<const double> y, std::span<const double> low,
+                          std::span<const double> high, std::span<double> action) noexcept;
 
 }  // namespace spsarl::policy

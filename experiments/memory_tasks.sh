@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# Beyond the paper: the memory tasks of rl-baselines3-zoo's benchmark.md (CartPoleNoVel,
+# PendulumNoVel, MountainCarContinuousNoVel; Acrobot on the positions view for completeness),
+# spsarl's ESN + SPSA against the zoo's RecurrentPPO.
+#  1. trains seeds 0..N-1 of every task with `spsarl sweep` (experiments/configs/memory/, tuned on
+#     seeds 100 and up, see each config's comments), over MPI ranks;
+#  2. evaluates every final θ with `spsarl evaluate` on fresh episodes with the deterministic
+#     action (`--mode mean`);
+#  3. writes OUT/memory_table.{md,csv,json} (experiments/analysis/memory_table.py) and one
+#     learning-curve figure per task, OUT/curves_<task>.png.
+# A second call resumes: completed runs and existing evaluations are kept.
+# usage: experiments/memory_tasks.sh [--seeds N] [--tasks a,b,...] [--episodes K] [--ranks R]
+#                                    [--out DIR] [--build DIR] [--quick]
+#   --quick: a smoke run (3 iterations, 2 directions, 1 episode per F(θ±), 2 seeds, 5 evaluation
+#            episodes unless given) into runs/memory_quick unless --out is given.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+all_tasks=cartpole_novel,pendulum_novel,mountaincar_continuous_novel,acrobot_positions
+seeds="" episodes="" ranks=$(nproc) out="" build=build/release quick=0 tasks=$all_tasks
+while [ $# -gt 0 ]; do
+  case $1 in
+    --seeds) seeds=$2; shift 2 ;;
+    --tasks) tasks=$2; shift 2 ;;
+    --episodes) episodes=$2; shift 2 ;;
+    --ranks) ranks=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    --build) build=$2; shift 2 ;;
+    --quick) quick=1; shift ;;
+    *) echo "memory_tasks: unknown option $1" >&2; exit 2 ;;
+  esac
+done
+sets=()
+if [ "$quick" -eq 1 ]; then
+  : "${seeds:=2}" "${episodes:=5}" "${out:=runs/memory_quick}"
+  sets=(--set run.iterations=3 --set spsa.directions=2 --set spsa.episodes_per_evaluation=1)
+else
+  : "${seeds:=10}" "${episodes:=100}" "${out:=experiments/results/memory}"
+fi
+# Validate everything before the first run starts.
+positive() { [[ $2 =~ ^[1-9][0-9]*$ ]] || { echo "memory_tasks: $1 must be a positive integer, got '$2'" >&2; exit 2; }; }
+positive --seeds "$seeds"; positive --episodes "$episodes"; positive --ranks "$ranks"
+C=experiments/configs/memory
+IFS=, read -r -a task_list <<< "$tasks"
+for t in "${task_list[@]}"; do
+  [ -f "$C/$t.toml" ] || { echo "memory_tasks: unknown task '$t' (no $C/$t.toml; tasks: $all_tasks)" >&2; exit 2; }
+done
+bin=$build/spsarl py=/usr/bin/python3
+[ -x "$bin" ] || { echo "memory_tasks: $bin not found (build first, or pass --build DIR)" >&2; exit 1; }
+"$bin" evaluate --help > /dev/null 2>&1 || { echo "memory_tasks: $bin has no 'evaluate' command" >&2; exit 1; }
+if [ "$(id -u)" -eq 0 ]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
+launch=()
+[ "$ranks" -gt 1 ] && launch=(mpirun --oversubscribe -np "$ranks")
+# Evaluation seed: `evaluate` keys its episodes by it, apart from every training seed.
+eval_seed=20260
+mkdir -p "$out/logs" "$out/evals"
+start=$(date +%s)
+for t in "${task_list[@]}"; do
+  t0=$(date +%s)
+  "${launch[@]}" "$bin" sweep --resume --quiet --seeds "0-$((seeds - 1))" --out-dir "$out/logs" \
+    --config "$C/$t.toml" "${sets[@]}"
+  for ((s = 0; s < seeds; s++)); do
+    j=$out/evals/$t-seed$s.json
+    [ -s "$j" ] && continue
+    "$bin" evaluate --log "$out/logs/$t-seed$s.h5" --theta final --mode mean --episodes "$episodes" \
+      --seed "$eval_seed" --json > "$j.tmp"
+    mv "$j.tmp" "$j"
+  done
+  "$py" experiments/analysis/compare_curves.py --title "$t: evaluation return of θ_k, seeds 0-$((seeds - 1))" \
+    --group "spsarl ($t.toml)" $(for ((s = 0; s < seeds; s++)); do echo "$out/logs/$t-seed$s.h5"; done) \
+    --out "$out/curves_$t.png"
+  echo "memory_tasks: $t done in $(( $(date +%s) - t0 )) s"
+done
+"$py" experiments/analysis/memory_table.py --logs "$out/logs" --evals "$out/evals" --out "$out" --tasks "$tasks"
+echo "memory_tasks: done in $(( $(date +%s) - start )) s; table in $out/memory_table.md"
