@@ -66,6 +66,11 @@ void gaussian_action(std::span<const double> y, std::span<const double> low,
                      std::span<const double> high, rng::Stream& stream,
                      std::span<double> action) noexcept;
 
+/// The Gaussian head's mean action, clipped: action[i] = clip(mean_i, low[i], high[i]) (what
+/// `spsarl evaluate --mode mean` plays instead of a sample).
+void gaussian_mean_action(std::span<const double> y, std::span<const double> low,
+                          std::span<const double> high, std::span<double> action) noexcept;
+
 /// The deterministic continuous head: action[i] = clip(y[i], low[i], high[i]) for
 /// i < action.size(), the policy of evolution strategies and ARS (experiments/METHOD.md#deterministic-head).
 /// Draws nothing, so every episode of a θ differs only by its start state.
