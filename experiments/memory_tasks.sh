@@ -8,7 +8,9 @@
 #     action (`--mode mean`);
 #  3. writes OUT/memory_table.{md,csv,json} (experiments/analysis/memory_table.py) and one
 #     learning-curve figure per task, OUT/curves_<task>.png.
-# A second call resumes: completed runs and existing evaluations are kept.
+# A second call resumes: completed runs are kept (sweep --resume); the evaluations, cheap and
+# derived from the logs, are redone. OUT/logs is not committed (.gitignore): a fresh checkout trains
+# anew and reproduces the committed table, curves and OUT/evals/*.json.
 # usage: experiments/memory_tasks.sh [--seeds N] [--tasks a,b,...] [--episodes K] [--ranks R]
 #                                    [--out DIR] [--build DIR] [--quick]
 #   --quick: a smoke run (3 iterations, 2 directions, 1 episode per F(θ±), 2 seeds, 5 evaluation
@@ -60,7 +62,6 @@ for t in "${task_list[@]}"; do
     --config "$C/$t.toml" "${sets[@]}"
   for ((s = 0; s < seeds; s++)); do
     j=$out/evals/$t-seed$s.json
-    [ -s "$j" ] && continue
     "$bin" evaluate --log "$out/logs/$t-seed$s.h5" --theta final --mode mean --episodes "$episodes" \
       --seed "$eval_seed" --json > "$j.tmp"
     mv "$j.tmp" "$j"
