@@ -52,7 +52,8 @@ foreach(line IN LISTS evaluate_lines)
 endforeach()
 set_tests_properties(evaluate.rank_count_independence PROPERTIES LABELS "evaluate;mpi")
 
-# experiments/memory_tasks.sh on a tiny setting (label "quick": well under a minute).
+# experiments/memory_tasks.sh on a tiny setting (label "quick": about 3 s of CPU; the timeout
+# allows for a loaded machine).
 add_test(NAME app.memory_tasks_smoke
          COMMAND ${app_dir}/memory_tasks_smoke.sh $<TARGET_FILE:spsarl> ${app_work}/memory-tasks)
-set_tests_properties(app.memory_tasks_smoke PROPERTIES LABELS "app;quick" TIMEOUT 120 ENVIRONMENT "${SPSARL_MPI_ENV}")
+set_tests_properties(app.memory_tasks_smoke PROPERTIES LABELS "app;quick" TIMEOUT 300 ENVIRONMENT "${SPSARL_MPI_ENV}")

@@ -181,8 +181,8 @@ TEST(Config, ShippedConfigsAreValid) {
 // The memory-task configs (experiments/configs/memory/): valid, on the positions view and at
 // Gymnasium's default episode limit.
 TEST(Config, MemoryConfigsAreValid) {
-  const std::filesystem::path dir =
-      std::filesystem::path(SPSARL_TEST_DATA_DIR) / ".." / ".." / "experiments" / "configs" / "memory";
+  const std::filesystem::path dir = std::filesystem::path(SPSARL_TEST_DATA_DIR) / ".." / ".." /
+                                    "experiments" / "configs" / "memory";
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     if (e.path().extension() != ".toml") continue;
@@ -196,8 +196,8 @@ TEST(Config, MemoryConfigsAreValid) {
 }
 
 TEST(Config, DeterministicHead) {
-  const std::string continuous = std::string(kBase).replace(std::string(kBase).find("MountainCar-v0"), 14,
-                                                            "MountainCarContinuous-v0");
+  const std::string continuous = std::string(kBase).replace(
+      std::string(kBase).find("MountainCar-v0"), 14, "MountainCarContinuous-v0");
   EXPECT_EQ(parse_config(continuous, "cfg.toml", {"policy.head=deterministic"}).policy.head,
             policy::HeadKind::kDeterministic);
   EXPECT_NO_THROW(parse_config(continuous, "cfg.toml", {"policy.head=gaussian"}));

@@ -2,14 +2,14 @@
 // Gaussian sampling (moments, clipping), the deterministic continuous head and the density helpers.
 #include "spsarl/policy/head.hpp"
 
-#include "fake_env.hpp"
-
 #include <gtest/gtest.h>
 
 #include <array>
-#include <span>
 #include <cmath>
+#include <span>
 #include <stdexcept>
+
+#include "fake_env.hpp"
 
 namespace spsarl::policy {
 namespace {
@@ -28,7 +28,8 @@ TEST(Head, Parse) {
   EXPECT_THROW((void)parse_head_kind("Greedy"), std::invalid_argument);
   EXPECT_THROW((void)parse_head_kind("mean"), std::invalid_argument);
   EXPECT_THROW((void)parse_head_kind(""), std::invalid_argument);
-  for (const HeadKind k : {HeadKind::kGreedy, HeadKind::kSoftmax, HeadKind::kGaussian, HeadKind::kDeterministic})
+  for (const HeadKind k :
+       {HeadKind::kGreedy, HeadKind::kSoftmax, HeadKind::kGaussian, HeadKind::kDeterministic})
     EXPECT_EQ(parse_head_kind(to_string(k)), k);
   EXPECT_TRUE(is_continuous(HeadKind::kGaussian));
   EXPECT_TRUE(is_continuous(HeadKind::kDeterministic));

@@ -57,8 +57,10 @@ struct Rig {
 };
 
 TEST(Rollout, SameSeedsSameResult) {
-  for (const HeadKind head : {HeadKind::kGreedy, HeadKind::kSoftmax, HeadKind::kGaussian, HeadKind::kDeterministic}) {
-    const auto type = is_continuous(head) ? env::ActionType::kContinuous : env::ActionType::kDiscrete;
+  for (const HeadKind head :
+       {HeadKind::kGreedy, HeadKind::kSoftmax, HeadKind::kGaussian, HeadKind::kDeterministic}) {
+    const auto type =
+        is_continuous(head) ? env::ActionType::kContinuous : env::ActionType::kDiscrete;
     Rig a(std::make_unique<FakeEnv>(type), head, 3), b(std::make_unique<FakeEnv>(type), head, 3);
     rng::Stream sa = action_stream(0), sb = action_stream(0);
     const EpisodeResult ra = run_episode(*a.env, a.filter, a.policy, as_span(a.theta), 17, sa);
@@ -97,8 +99,10 @@ TEST(Rollout, AllocationCounterCounts) {
 }
 
 TEST(Rollout, NoAllocationPerStep) {
-  for (const HeadKind head : {HeadKind::kGreedy, HeadKind::kSoftmax, HeadKind::kGaussian, HeadKind::kDeterministic}) {
-    const auto type = is_continuous(head) ? env::ActionType::kContinuous : env::ActionType::kDiscrete;
+  for (const HeadKind head :
+       {HeadKind::kGreedy, HeadKind::kSoftmax, HeadKind::kGaussian, HeadKind::kDeterministic}) {
+    const auto type =
+        is_continuous(head) ? env::ActionType::kContinuous : env::ActionType::kDiscrete;
     Rig s(std::make_unique<FakeEnv>(type, 500), head, 5, 1e-3);
     rng::Stream st = action_stream(0);
     (void)run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 1, st);  // warm up
@@ -157,11 +161,13 @@ TEST(Rollout, ClassicControlEnvironments) {
     HeadKind head;
     int n_inputs;
   };
-  for (const Case c : {Case{"Acrobot-v1", HeadKind::kGreedy, 4}, Case{"Acrobot-v1", HeadKind::kSoftmax, 4},
-                       Case{"MountainCar-v0", HeadKind::kGreedy, 1},
-                       Case{"MountainCarContinuous-v0", HeadKind::kGaussian, 1},
-                       Case{"MountainCarContinuous-v0", HeadKind::kDeterministic, 1},
-                       Case{"Pendulum-v1", HeadKind::kDeterministic, 2}, Case{"CartPole-v1", HeadKind::kGreedy, 2}}) {
+  for (const Case c :
+       {Case{"Acrobot-v1", HeadKind::kGreedy, 4}, Case{"Acrobot-v1", HeadKind::kSoftmax, 4},
+        Case{"MountainCar-v0", HeadKind::kGreedy, 1},
+        Case{"MountainCarContinuous-v0", HeadKind::kGaussian, 1},
+        Case{"MountainCarContinuous-v0", HeadKind::kDeterministic, 1},
+        Case{"Pendulum-v1", HeadKind::kDeterministic, 2},
+        Case{"CartPole-v1", HeadKind::kGreedy, 2}}) {
     Rig a(env::make(c.id), c.head, 8, 0.1), b(env::make(c.id), c.head, 8, 0.1);
     EXPECT_EQ(a.policy.config().n_inputs, c.n_inputs) << c.id;
     rng::Stream sa = action_stream(3), sb = action_stream(3);

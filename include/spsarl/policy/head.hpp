@@ -72,8 +72,9 @@ void gaussian_mean_action(std::span<const double> y, std::span<const double> low
                           std::span<const double> high, std::span<double> action) noexcept;
 
 /// The deterministic continuous head: action[i] = clip(y[i], low[i], high[i]) for
-/// i < action.size(), the policy of evolution strategies and ARS (experiments/METHOD.md#deterministic-head).
-/// Draws nothing, so every episode of a θ differs only by its start state.
+/// i < action.size(), the policy of evolution strategies and ARS
+/// (experiments/METHOD.md#deterministic-head). Draws nothing, so every episode of a θ differs only
+/// by its start state.
 void deterministic_action(std::span<const double> y, std::span<const double> low,
                           std::span<const double> high, std::span<double> action) noexcept;
 
