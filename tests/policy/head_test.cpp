@@ -2,14 +2,14 @@
 // Gaussian sampling (moments, clipping), the deterministic continuous head and the density helpers.
 #include "spsarl/policy/head.hpp"
 
+#include "fake_env.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
 #include <cmath>
 #include <span>
 #include <stdexcept>
-
-#include "fake_env.hpp"
 
 namespace spsarl::policy {
 namespace {
