@@ -19,7 +19,11 @@ EsnPolicy::EsnPolicy(const EsnConfig& config, HeadKind head)
     : esn_(config),
       head_(head),
       input_(Eigen::VectorXd::Zero(config.n_inputs)),
-      action_(Eigen::VectorXd::Zero(head == HeadKind::kGaussian ? config.n_outputs / 2 : 0)) {}
+      // A continuous action: half the Gaussian's outputs (means, then sds), all the
+      // deterministic head's (means only); the discrete heads act through an index.
+      action_(Eigen::VectorXd::Zero(head == HeadKind::kGaussian        ? config.n_outputs / 2
+                                    : head == HeadKind::kDeterministic ? config.n_outputs
+                                                                       : 0)) {}
 
 void EsnPolicy::check_compatible(const env::Env& env, const env::ObservationFilter& filter) const {
   const int outputs = head_outputs(head_, env);  // checks the head against the env
@@ -45,13 +49,15 @@ bool all_finite(std::span<const double> y) noexcept {
 
 // What the step loop does with y_t: one instantiation per way of acting, so the dispatch is
 // resolved outside the loop.
-enum class Act { kArgmax, kSoftmaxSample, kGaussianSample, kGaussianMean };
+// kClipped: the deterministic head's action, clip(y) (its y holds the means only).
+enum class Act { kArgmax, kSoftmaxSample, kGaussianSample, kGaussianMean, kClipped };
 
 constexpr Act act_of(HeadKind head, ActionMode mode) {
   switch (head) {
     case HeadKind::kGreedy: return Act::kArgmax;
     case HeadKind::kSoftmax: return mode == ActionMode::kMean ? Act::kArgmax : Act::kSoftmaxSample;
     case HeadKind::kGaussian: return mode == ActionMode::kMean ? Act::kGaussianMean : Act::kGaussianSample;
+    case HeadKind::kDeterministic: return Act::kClipped;  // it has no sample to replace
   }
   throw std::invalid_argument("run_episode: unknown head kind");
 }
@@ -82,8 +88,10 @@ EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, 
       discrete = kAct == Act::kArgmax ? greedy_action(y) : softmax_action(y, action_stream);
     } else if constexpr (kAct == Act::kGaussianSample) {
       gaussian_action(y, low, high, action_stream, action);
-    } else {
+    } else if constexpr (kAct == Act::kGaussianMean) {
       gaussian_mean_action(y, low, high, action);
+    } else {
+      deterministic_action(y, low, high, action);
     }
     // The recorder sees the step before the environment moves on (o_t and its state), then r_{t+1}.
     if constexpr (kRecord) {
@@ -122,6 +130,7 @@ EpisodeResult dispatch(Act act, env::Env& env, const env::ObservationFilter& fil
       return episode_loop<Act::kGaussianSample, kRecord>(env, filter, policy, env_seed, actions, recorder);
     case Act::kGaussianMean:
       return episode_loop<Act::kGaussianMean, kRecord>(env, filter, policy, env_seed, actions, recorder);
+    case Act::kClipped: return episode_loop<Act::kClipped, kRecord>(env, filter, policy, env_seed, actions, recorder);
   }
   throw std::invalid_argument("run_episode: unknown action rule");
 }

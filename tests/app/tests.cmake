@@ -65,3 +65,9 @@ foreach(line IN LISTS evaluate_lines)
                        ENVIRONMENT "${SPSARL_MPI_ENV};SPSARL_MPIEXEC=${MPIEXEC_EXECUTABLE}")
 endforeach()
 set_tests_properties(evaluate.rank_count_independence PROPERTIES LABELS "evaluate;mpi")
+
+# experiments/memory_tasks.sh on a tiny setting (label "quick": about 3 s of CPU; the timeout
+# allows for a loaded machine).
+add_test(NAME app.memory_tasks_smoke
+         COMMAND ${app_dir}/memory_tasks_smoke.sh $<TARGET_FILE:spsarl> ${app_work}/memory-tasks)
+set_tests_properties(app.memory_tasks_smoke PROPERTIES LABELS "app;quick" TIMEOUT 300 ENVIRONMENT "${SPSARL_MPI_ENV}")

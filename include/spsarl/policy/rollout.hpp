@@ -50,8 +50,8 @@ class EsnPolicy {
   /// filter's output and the head's outputs.
   void check_compatible(const env::Env& env, const env::ObservationFilter& filter) const;
 
-  /// Scratch of the step loop: config().n_inputs values for s_t, and the Gaussian head's
-  /// n_outputs / 2 action values (empty for the discrete heads).
+  /// Scratch of the step loop: config().n_inputs values for s_t, and a continuous head's
+  /// action (env.action_dim() values; empty for the discrete heads).
   [[nodiscard]] std::span<double> input_buffer() noexcept {
     return {input_.data(), static_cast<std::size_t>(input_.size())};
   }
