@@ -56,18 +56,25 @@ launch=()
 eval_seed=20260
 mkdir -p "$out/logs" "$out/evals"
 start=$(date +%s)
+# One sweep directory per task: a directory holds one sweep plan (its manifest.json), and a log's
+# file name is its run name, <run.name>-<variant>-seed<k>.h5 (README, "Log names").
+log_of() {  # TASK SEED: the one log of that seed in the task's directory
+  local f=("$out/logs/$1"/*-seed"$2".h5)
+  [ -f "${f[0]}" ] && [ ${#f[@]} -eq 1 ] || { echo "memory_tasks: no single log of seed $2 in $out/logs/$1" >&2; exit 1; }
+  echo "${f[0]}"
+}
 for t in "${task_list[@]}"; do
   t0=$(date +%s)
-  "${launch[@]}" "$bin" sweep --resume --quiet --seeds "0-$((seeds - 1))" --out-dir "$out/logs" \
+  "${launch[@]}" "$bin" sweep --resume --quiet --seeds "0-$((seeds - 1))" --out-dir "$out/logs/$t" \
     --config "$C/$t.toml" "${sets[@]}"
   for ((s = 0; s < seeds; s++)); do
     j=$out/evals/$t-seed$s.json
-    "$bin" evaluate --log "$out/logs/$t-seed$s.h5" --theta final --mode mean --episodes "$episodes" \
+    "$bin" evaluate --log "$(log_of "$t" "$s")" --theta final --mode mean --episodes "$episodes" \
       --seed "$eval_seed" --json > "$j.tmp"
     mv "$j.tmp" "$j"
   done
   "$py" experiments/analysis/compare_curves.py --title "$t: evaluation return of θ_k, seeds 0-$((seeds - 1))" \
-    --group "spsarl ($t.toml)" $(for ((s = 0; s < seeds; s++)); do echo "$out/logs/$t-seed$s.h5"; done) \
+    --group "spsarl ($t.toml)" $(for ((s = 0; s < seeds; s++)); do log_of "$t" "$s"; done) \
     --out "$out/curves_$t.png"
   echo "memory_tasks: $t done in $(( $(date +%s) - t0 )) s"
 done

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The memory-task table: spsarl's final policies against RecurrentPPO (rl-baselines3-zoo).
 
-Reads, for every task, the sweep's run logs LOGS/<task>-seed<s>.h5 and the matching
+Reads, for every task, the sweep's run logs LOGS/<task>/<run name>.h5 (run names end in -seed<s>) and the matching
 `spsarl evaluate --json` outputs EVAL/<task>-seed<s>.json (written by experiments/memory_tasks.sh),
 and writes memory_table.md, memory_table.csv and memory_table.json to --out.
 
@@ -67,9 +67,9 @@ def load_eval(path: str) -> dict:
 def task_rows(logs: str, evals: str, task: str) -> list:
     """(seed, eval mean, episodes, env steps, train wall) for every log of the task."""
     rows = []
-    for p in sorted(glob.glob(os.path.join(logs, f"{task}-seed*.h5"))):
+    for p in sorted(glob.glob(os.path.join(logs, task, "*-seed*.h5"))):
         m = SEED_FILE.match(os.path.basename(p))
-        if not m or m["task"] != task:
+        if not m:  # the directory is the task's: every <run name>-seed<s>.h5 in it is one of its seeds
             continue
         run = spsarl_logs.load_run(p)
         ev_path = os.path.join(evals, f"{task}-seed{m['seed']}.json")

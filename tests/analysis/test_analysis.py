@@ -757,10 +757,11 @@ class MemoryTableTest(TempDir):
 
     def write(self, task, seed, eval_mean, returns_per_iter):
         logs, evals = os.path.join(self.dir, "logs"), os.path.join(self.dir, "evals")
-        os.makedirs(logs, exist_ok=True)
+        os.makedirs(os.path.join(logs, task), exist_ok=True)
         os.makedirs(evals, exist_ok=True)
-        F.write_log(os.path.join(logs, f"{task}-seed{seed}.h5"), task, returns_per_iter, seed=seed,
-                    variant="output")
+        # As memory_tasks.sh lays them out: one sweep directory per task, file name = run name.
+        F.write_log(os.path.join(logs, task, f"{task}-output-seed{seed}.h5"), task, returns_per_iter,
+                    seed=seed, variant="output")
         with open(os.path.join(evals, f"{task}-seed{seed}.json"), "w") as f:
             json.dump({"mean": eval_mean, "std": 0.0, "iqm": eval_mean, "episodes": 4, "steps": 40,
                        "returns": [eval_mean] * 4}, f)

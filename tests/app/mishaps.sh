@@ -115,7 +115,16 @@ print(r.stderr, end=""); sys.exit(0 if r.returncode == 1 and "open in another pr
     /usr/bin/python3 "$compare" p.h5 ref.h5 || fail "resumed p.h5 differs from an uninterrupted run" ;;
   signal_during_setup)  # before anything is written a signal ends the process at once
     "$spsarl" train --config "$small" --set policy.reservoir_size=3000 --out z.h5 --quiet 2>err.txt & pid=$!
-    sleep 0.2; kill -INT "$pid"; wait "$pid"; rc=$?
+    # A background job of a non-interactive shell starts with SIGINT ignored, so a SIGINT sent
+    # before spsarl installs its handler is lost (the run then trains to the end). Wait until the
+    # handler is in place (bit 1 of SigCgt, SIGINT = 2), then signal: still during set-up, which
+    # takes seconds for this reservoir.
+    for _ in $(seq 1000); do
+      caught=$(awk '/^SigCgt:/ {print $2}' "/proc/$pid/status" 2>/dev/null) || break
+      [ -n "$caught" ] && (( (16#$caught >> 1) & 1 )) && break
+      sleep 0.01
+    done
+    kill -INT "$pid"; wait "$pid"; rc=$?
     cat err.txt; [ "$rc" = 130 ] || fail "exit code $rc, expected 130"
     if [ -f z.h5 ]; then  # set-up had already finished: then it is a clean stop
       [ "$(status z.h5 | cut -d' ' -f1)" = interrupted ] || fail "status is not interrupted"

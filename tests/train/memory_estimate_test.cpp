@@ -17,8 +17,9 @@ TEST(MemoryEstimate, GrowsWithThetaAndCoversTheMeasuredPeak) {
   const MemoryEstimate small = estimate_memory(with_units(40));
   const MemoryEstimate big = estimate_memory(with_units(5000));
   EXPECT_LT(small.total(), std::size_t{64} << 20);
-  // scale.sh measured a peak RSS of 2.4 GiB for n = 5000 (d = 25M) in one process.
-  EXPECT_GT(big.total(), std::size_t{2400} << 20);
+  // scale.sh measured a peak RSS of 1095 MiB for a dense n = 5000 (d = 25M) in one process, since
+  // the initialisation draws W_h straight into θ and checkpoints stream (2381 MiB before).
+  EXPECT_GT(big.total(), std::size_t{1095} << 20);
   EXPECT_LT(big.total(), std::size_t{4} << 30);
   EXPECT_GT(big.theta_vectors, 5 * 25'000'000 * sizeof(double) - 1);
 }
