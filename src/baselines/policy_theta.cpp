@@ -29,6 +29,12 @@ std::vector<const optim::Block*> readout_blocks(const optim::BlockLayout& l) {
       names == V{"W_s", "W_h", "W_logits", "W_v"})
     return {&l[2]};
   if (names == V{"W_s", "W_h", "W_mu", "W_sd", "W_v"}) return {&l[2], &l[3]};
+  for (const std::string& n : names)
+    if (n.rfind("b_", 0) == 0)
+      throw std::invalid_argument(fmt::format(
+          "θ's blocks ({}) include a baseline readout bias ({}), which evaluate cannot act with "
+          "yet; train the baseline with baseline.readout_bias = false to evaluate it",
+          names_of(l), n));
   throw std::invalid_argument(
       fmt::format("θ's blocks ({}) are not a layout spsarl knows how to act with", names_of(l)));
 }

@@ -164,18 +164,21 @@ assert all(len(r["returns"]) == 4 for r in d["runs"]) and d["episodes"] == 4
     ev --log sw --episodes 4 --seed 0 --json >j2.json || fail "evaluate dir with an evaluation file in it"
     cmp j.json j2.json || fail "the evaluation file changed the directory's result" ;;
   baselines)
-    "$spsarl" train --quiet --config "$repo/tests/dist/configs/cartpole_q.toml" --set run.iterations=5 --out q.h5 || fail "train q"
+    "$spsarl" train --quiet --config "$repo/tests/dist/configs/cartpole_q.toml" --set run.iterations=5 --set baseline.readout_bias=false --out q.h5 || fail "train q"
     ev --log q.h5 --episodes 3 --seed 1 --json >q.json || fail "evaluate q"
     check_json q.json 3
     # Actor-critic θ (W_logits or W_mu, W_sd, plus the critic's W_v) acts through the config's head.
     "$spsarl" train --quiet --config "$repo/tests/dist/configs/cartpole_softmax.toml" --method actor_critic \
-      --set run.iterations=5 --out ac.h5 || fail "train actor_critic"
+      --set run.iterations=5 --set baseline.readout_bias=false --out ac.h5 || fail "train actor_critic"
     ev --log ac.h5 --episodes 3 --seed 1 --json --mode mean >ac.json || fail "evaluate actor_critic"
     check_json ac.json 3
     "$spsarl" train --quiet --config "$repo/tests/dist/configs/mcc_gaussian.toml" --method actor_critic \
-      --set run.iterations=3 --out gauss.h5 || fail "train gaussian actor_critic"
+      --set run.iterations=3 --set baseline.readout_bias=false --out gauss.h5 || fail "train gaussian actor_critic"
     ev --log gauss.h5 --episodes 2 --seed 1 --json >g.json || fail "evaluate gaussian actor_critic"
-    check_json g.json 2 ;;
+    check_json g.json 2
+    # A readout bias (the default, b_* blocks) is not acted with yet: refused, naming the way out.
+    "$spsarl" train --quiet --config "$repo/tests/dist/configs/cartpole_q.toml" --set run.iterations=2 --out qb.h5 || fail "train q with bias"
+    expect 1 "readout bias" ev --log qb.h5 --episodes 3 --seed 1 --out qb_eval.h5 ;;
   # --- bad input: clear message, exit 1 (2 for command-line syntax), no file written ----------
   bad_missing_log)
     expect 1 "no such file or directory" ev --log nope.h5 --episodes 3 --seed 0 --out e.h5 ;;
