@@ -321,8 +321,11 @@ case "$case" in
   sweep_grid_huge_product)
     # Counted, never enumerated: 10^12 grid points are refused at once in little memory.
     list=$(seq -s, 1 10000)
+    # Under AddressSanitizer (terabytes of shadow memory) no ulimit -v fits: check without it.
+    limit='ulimit -v 1000000;'
+    [ "$(ldd "$spsarl" 2>/dev/null | grep -c libasan)" != 0 ] && limit=''
     expect 1 "1000000000000 grid points x 1 seeds = 1000000000000 runs" \
-      bash -c 'ulimit -v 1000000; exec "$@"' _ "$spsarl" sweep --quiet --config "$small" --grid "spsa.l=$list" \
+      bash -c "$limit"' exec "$@"' _ "$spsarl" sweep --quiet --config "$small" --grid "spsa.l=$list" \
       --grid "spsa.c=$list" --grid "spsa.L=$list" --out-dir sw ;;
   # the manifest of a sweep directory is never replaced by another plan's
   sweep_manifest_other_plan)
