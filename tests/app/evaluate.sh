@@ -191,6 +191,12 @@ assert all(len(r["returns"]) == 4 for r in d["runs"]) and d["episodes"] == 4
   bad_run_name)
     quickstart
     expect 1 "holds no such run (it has: quickstart-all-seed1)" ev --log qs.h5 --run other --episodes 3 --seed 0 --out e.h5 ;;
+  bad_stdout_full)
+    # The JSON object is the result: a stdout that cannot take it (a full disk) fails the command.
+    quickstart
+    rc=0; ev --log qs.h5 --episodes 3 --seed 0 --json >/dev/full 2>err.txt || rc=$?
+    cat err.txt; [ "$rc" = 1 ] || fail "exit code $rc, expected 1"
+    grep -qF "could not write the JSON result" err.txt || fail "message lacks 'could not write the JSON result'" ;;
   bad_episodes)
     quickstart
     expect 1 "--episodes 0: must be 1 .. 1000000" ev --log qs.h5 --episodes 0 --seed 0 --out e.h5

@@ -17,6 +17,10 @@ void make_standard_fds_safe() noexcept;
 /// Writes `text` to `stream` and flushes; errors (EPIPE, ENOSPC, EBADF) are ignored.
 void write(std::FILE* stream, std::string_view text) noexcept;
 
+/// Like write, for output that is itself the command's result (`evaluate --json`): false if
+/// any of `text` did not reach the stream, so the command can fail instead of losing it.
+[[nodiscard]] bool write_result(std::FILE* stream, std::string_view text) noexcept;
+
 template <class... Args>
 void out(fmt::format_string<Args...> format, Args&&... args) noexcept {
   try {

@@ -20,11 +20,14 @@ void make_standard_fds_safe() noexcept {
   }
 }
 
-void write(std::FILE* stream, std::string_view text) noexcept {
-  if (stream == nullptr) return;
-  (void)std::fwrite(text.data(), 1, text.size(), stream);
-  (void)std::fflush(stream);
+void write(std::FILE* stream, std::string_view text) noexcept { (void)write_result(stream, text); }
+
+bool write_result(std::FILE* stream, std::string_view text) noexcept {
+  if (stream == nullptr) return false;
+  const bool ok = std::fwrite(text.data(), 1, text.size(), stream) == text.size() &&
+                  std::fflush(stream) == 0 && std::ferror(stream) == 0;
   std::clearerr(stream);  // a later line may succeed (e.g. the disk has room again)
+  return ok;
 }
 
 }  // namespace spsarl::app::console

@@ -97,7 +97,13 @@ int run_evaluate(const run::EvaluateOptions& options, bool as_json, dist::Commun
   }
   if (!root) return run::kExitOk;
   if (as_json) {
-    console::write(stdout, json(res));
+    // The JSON object is the result: if stdout cannot take it (closed, full, a broken pipe),
+    // fail rather than exit 0 with nothing delivered.
+    if (!console::write_result(stdout, json(res))) {
+      console::err("spsarl evaluate: error: could not write the JSON result to stdout{}\n",
+                   options.out.empty() ? "" : fmt::format(" (the evaluation file {} is written)", options.out.string()));
+      return run::kExitError;
+    }
   } else {
     table(res);
     if (!options.out.empty()) console::out("spsarl evaluate: wrote {}\n", options.out.string());
