@@ -312,7 +312,9 @@ Resolved Config::resolved() const {
 
 std::string Config::hash() const {
   Fnv1a64 h;  // over "key=value\n" lines
-  for (const auto& [k, v] : resolved()) h.add(k).add("=").add(v).add("\n");
+  for (const auto& [k, v] : resolved())
+    if (std::find(std::begin(kHashFreeKeys), std::end(kHashFreeKeys), k) == std::end(kHashFreeKeys))
+      h.add(k).add("=").add(v).add("\n");
   return fmt::format("{:016x}", h.value());
 }
 

@@ -151,6 +151,10 @@ void add_run_and_env_keys(std::vector<Key>& k) {
             "iterations between checkpoints"),
       field("run", "hash_check_every", &C::run, &RunSection::hash_check_every, at_least<std::int64_t>(1),
             "iterations between MPI replica checks of θ"),
+      field<RunSection, MpiSchedule>("run", "mpi_schedule", &C::run, &RunSection::mpi_schedule, {},
+                                     "how MPI ranks share an iteration's episodes: `static` (episode i on rank i mod P) "
+                                     "or `dynamic` (a free rank takes the next one from a shared counter); never "
+                                     "changes a result (\"Scheduling\")"),
       field<EnvSection, std::string>("env", "id", &C::env, &EnvSection::id, {},
                                      "Gymnasium id: `Acrobot-v1`, `MountainCar-v0`, `MountainCarContinuous-v0`, "
                                      "`CartPole-v1`, `Pendulum-v1`, or an id your program registered "

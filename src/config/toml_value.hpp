@@ -37,6 +37,8 @@ using EnumNames = std::array<std::pair<std::string_view, E>, N>;
 // The accepted names of each enum member, in the order messages list them.
 inline constexpr EnumNames<Method, 4> kMethodNames{
     {{"spsa", Method::kSpsa}, {"q", Method::kQ}, {"sarsa", Method::kSarsa}, {"actor_critic", Method::kActorCritic}}};
+inline constexpr EnumNames<MpiSchedule, 2> kMpiScheduleNames{
+    {{"static", MpiSchedule::kStatic}, {"dynamic", MpiSchedule::kDynamic}}};
 inline constexpr EnumNames<QInit, 2> kQInitNames{{{"output", QInit::kOutput}, {"zero", QInit::kZero}}};
 inline constexpr EnumNames<optim::Variant, 3> kVariantNames{{{"output", optim::Variant::kOutput},
                                                              {"all", optim::Variant::kAll},
@@ -52,6 +54,7 @@ inline constexpr EnumNames<env::ObservationMode, 2> kObservationNames{
 
 constexpr const auto& enum_names(Method) { return kMethodNames; }
 constexpr const auto& enum_names(QInit) { return kQInitNames; }
+constexpr const auto& enum_names(MpiSchedule) { return kMpiScheduleNames; }
 constexpr const auto& enum_names(optim::Variant) { return kVariantNames; }
 constexpr const auto& enum_names(optim::BlockSchedule) { return kScheduleNames; }
 constexpr const auto& enum_names(policy::HeadKind) { return kHeadNames; }

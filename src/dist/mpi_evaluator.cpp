@@ -1,4 +1,5 @@
-// Static round-robin split of work items over ranks, with the replica check and fault injection.
+// The iteration protocol: the key, the replica check, fault injection, and the two schedules
+// (static round-robin, dynamic shared counter) with their exchange of outcomes.
 #include "spsarl/dist/mpi_evaluator.hpp"
 
 #include <fmt/format.h>
@@ -39,11 +40,17 @@ MpiEvaluator::MpiEvaluator(const config::Config& config, Communicator comm, std:
       comm_(std::move(comm)),
       stop_source_(std::move(stop_source)),
       run_seed_(config.run.seed),
-      hash_every_(config.run.hash_check_every) {}
+      hash_every_(config.run.hash_check_every),
+      schedule_(config.run.mpi_schedule),
+      tickets_(comm_.size(), comm_.rank()) {}
+
+// Frees the counter's window (collective): every rank destroys its evaluator at the same point
+// of the run, and a rank that fails mid-run aborts the job before unwinding to here.
+MpiEvaluator::~MpiEvaluator() = default;
 
 void MpiEvaluator::evaluate(const optim::Spsa& spsa, const optim::Ask& ask, std::span<const train::WorkItem> items,
                             const Eigen::VectorXd& theta, std::span<train::EpisodeOutcome> out) {
-  const int p = comm_.size(), me = comm_.rank();
+  const int me = comm_.rank();
 
   // 1. The key. Every rank could compute it; broadcasting it keeps the ranks in lockstep and
   //    carries the root's stop decision, so all ranks stop at the same iteration.
@@ -58,34 +65,70 @@ void MpiEvaluator::evaluate(const optim::Spsa& spsa, const optim::Ask& ask, std:
   if (batches_ % hash_every_ == 0) replica_check(ask.k, theta);
   maybe_inject_fault(ask.k);
 
-  // 2. This rank's share: item i goes to rank i mod P.
+  // 2. The items, by the schedule in force; outcomes land by item index either way.
+  if (schedule_ == config::MpiSchedule::kDynamic)
+    run_dynamic(spsa, ask, items, theta, out);
+  else
+    run_static(spsa, ask, items, theta, out);
+  ++batches_;
+}
+
+// Item i on rank i mod P; every rank knows the split, hence every rank's byte count, so one
+// all-gather with no count exchange brings every outcome.
+void MpiEvaluator::run_static(const optim::Spsa& spsa, const optim::Ask& ask, std::span<const train::WorkItem> items,
+                              const Eigen::VectorXd& theta, std::span<train::EpisodeOutcome> out) {
+  const auto p = static_cast<std::size_t>(comm_.size()), me = static_cast<std::size_t>(comm_.rank());
   mine_.clear();
-  for (std::size_t i = static_cast<std::size_t>(me); i < items.size(); i += static_cast<std::size_t>(p)) {
+  for (std::size_t i = me; i < items.size(); i += p) {
     const train::EpisodeOutcome o = runner_.run(spsa, ask, items[i], theta);
     const WireOutcome w{o.total_reward, o.steps};
     const auto* bytes = reinterpret_cast<const unsigned char*>(&w);
     mine_.insert(mine_.end(), bytes, bytes + sizeof w);
   }
-
-  // 3. Scalars back, to everyone, then put in item order.
-  // Every rank knows the split (item i on rank i mod P), hence every rank's byte count.
-  counts_.assign(static_cast<std::size_t>(p), 0);
-  for (std::size_t r = 0; r < static_cast<std::size_t>(p); ++r)
-    counts_[r] = (items.size() > r ? (items.size() - r + static_cast<std::size_t>(p) - 1) / static_cast<std::size_t>(p) : 0) *
-                 sizeof(WireOutcome);
+  counts_.assign(p, 0);
+  for (std::size_t r = 0; r < p; ++r)
+    counts_[r] = (items.size() > r ? (items.size() - r + p - 1) / p : 0) * sizeof(WireOutcome);
   comm_.allgatherv_known(mine_.data(), counts_, all_);
+  per_rank_.assign(p, 0.0);
   std::size_t offset = 0;
-  for (int r = 0; r < p; ++r) {
-    const std::size_t n = counts_[static_cast<std::size_t>(r)] / sizeof(WireOutcome);
+  for (std::size_t r = 0; r < p; ++r) {
+    const std::size_t n = counts_[r] / sizeof(WireOutcome);
     for (std::size_t q = 0; q < n; ++q) {
       WireOutcome w;
       std::memcpy(&w, all_.data() + offset + q * sizeof w, sizeof w);
-      out[static_cast<std::size_t>(r) + q * static_cast<std::size_t>(p)] = {w.total_reward, w.steps};
+      out[r + q * p] = {w.total_reward, w.steps};
+      per_rank_[r] += static_cast<double>(w.steps);
     }
-    offset += counts_[static_cast<std::size_t>(r)];
+    offset += counts_[r];
   }
-  account_balance(out);
-  ++batches_;
+  balance_.add(out, per_rank_);
+}
+
+// A free rank takes the next item from the shared counter; the outcomes come back through a
+// bitwise-OR all-reduce of words only their runner wrote (dist::TicketBook, put_outcome).
+void MpiEvaluator::run_dynamic(const optim::Spsa& spsa, const optim::Ask& ask, std::span<const train::WorkItem> items,
+                               const Eigen::VectorXd& theta, std::span<train::EpisodeOutcome> out) {
+  const std::size_t n = items.size(), p = static_cast<std::size_t>(comm_.size());
+  // The first batch: every rank has passed the key broadcast, so all of them are here.
+  if (!dispenser_) dispenser_ = std::make_unique<ItemDispenser>(comm_);
+  words_.assign(exchange_words(n, p), 0);
+  std::uint64_t my_steps = 0;
+  const auto run_item = [&](std::size_t i) {
+    const train::EpisodeOutcome o = runner_.run(spsa, ask, items[i], theta);
+    put_outcome(words_, i, o);
+    my_steps += static_cast<std::uint64_t>(o.steps);
+  };
+  tickets_.begin(n);
+  if (const auto first = tickets_.first_item()) run_item(*first);
+  if (tickets_.draws())
+    while (const auto i = tickets_.item_of(dispenser_->next())) run_item(*i);
+  dispenser_->account(tickets_.end());
+  words_[2 * n + static_cast<std::size_t>(comm_.rank())] = my_steps;
+  comm_.allreduce_bor(words_);
+  take_outcomes(words_, out);
+  per_rank_.assign(p, 0.0);
+  for (std::size_t r = 0; r < p; ++r) per_rank_[r] = static_cast<double>(words_[2 * n + r]);
+  balance_.add(out, per_rank_);
 }
 
 void MpiEvaluator::replica_check(std::int64_t k, const Eigen::VectorXd& theta) {
@@ -105,22 +148,22 @@ void MpiEvaluator::replica_check(std::int64_t k, const Eigen::VectorXd& theta) {
         "replica check failed at iteration {}: θ on rank(s) {} differs from rank 0 (hash {:016x})", k, bad, hashes[0]));
 }
 
-void MpiEvaluator::account_balance(std::span<const train::EpisodeOutcome> out) {
-  const int p = comm_.size();
-  std::vector<double> per_rank(static_cast<std::size_t>(p), 0.0);
+void BalanceStats::add(std::span<const train::EpisodeOutcome> out, std::span<const double> steps_per_rank) {
+  const std::size_t p = steps_per_rank.size();
+  std::vector<double> static_share(p, 0.0), free_at(p, 0.0);
   double total = 0.0;
-  free_at_.assign(static_cast<std::size_t>(p), 0.0);
   for (std::size_t i = 0; i < out.size(); ++i) {
     const auto s = static_cast<double>(out[i].steps);
-    per_rank[i % static_cast<std::size_t>(p)] += s;
+    static_share[i % p] += s;
     total += s;
-    // A dynamic schedule hands item i to whichever rank frees up first.
-    *std::min_element(free_at_.begin(), free_at_.end()) += s;
+    // A first-free-rank schedule hands item i to whichever rank frees up first.
+    *std::min_element(free_at.begin(), free_at.end()) += s;
   }
-  balance_.static_makespan += *std::max_element(per_rank.begin(), per_rank.end());
-  balance_.greedy_makespan += *std::max_element(free_at_.begin(), free_at_.end());
-  balance_.ideal_makespan += total / p;
-  ++balance_.batches;
+  static_makespan += *std::max_element(static_share.begin(), static_share.end());
+  greedy_makespan += *std::max_element(free_at.begin(), free_at.end());
+  measured_makespan += *std::max_element(steps_per_rank.begin(), steps_per_rank.end());
+  ideal_makespan += total / static_cast<double>(p);
+  ++batches;
 }
 
 // Test-only: a rank that throws or dies at iteration k (train::FaultPlan).

@@ -127,6 +127,16 @@ void Communicator::allgatherv_known(const void* mine, std::span<const std::size_
   ++impl_->stats.messages;
 }
 
+void Communicator::allreduce_bor(std::span<std::uint64_t> words) {
+  check(MPI_Allreduce(MPI_IN_PLACE, words.data(), static_cast<int>(words.size()), MPI_UINT64_T, MPI_BOR, impl_->comm),
+        "MPI_Allreduce");
+  if (impl_->size > 1) {
+    impl_->stats.bytes_sent += words.size_bytes();
+    impl_->stats.bytes_received += words.size_bytes();
+  }
+  ++impl_->stats.messages;
+}
+
 void Communicator::barrier() { check(MPI_Barrier(impl_->comm), "MPI_Barrier"); }
 
 struct RunDispenser::Window {
@@ -159,6 +169,48 @@ std::int64_t RunDispenser::next() {
   world_.impl().stats.bytes_received += sizeof index;
   ++world_.impl().stats.messages;
   return index;
+}
+
+struct ItemDispenser::Window {
+  MPI_Win win = MPI_WIN_NULL;
+  std::int64_t* base = nullptr;
+};
+
+ItemDispenser::ItemDispenser(Communicator& comm) : window_(std::make_unique<Window>()), comm_(comm) {
+  const MPI_Aint bytes = comm.rank() == 0 ? static_cast<MPI_Aint>(sizeof(std::int64_t)) : 0;
+  check(MPI_Win_allocate(bytes, sizeof(std::int64_t), MPI_INFO_NULL, comm.impl().comm, &window_->base,
+                         &window_->win),
+        "MPI_Win_allocate (the dynamic schedule's item counter; on a TCP-only OpenMPI 4 cluster add "
+        "--mca osc pt2pt, or set run.mpi_schedule = \"static\")");
+  if (comm.rank() == 0) *window_->base = 0;
+  comm.barrier();  // the counter is initialised before anyone draws
+  // NOCHECK: nobody ever takes an exclusive lock, so no lock messages are needed (with osc
+  // pt2pt they would wait for the target's progress like any other request).
+  check(MPI_Win_lock_all(MPI_MODE_NOCHECK, window_->win), "MPI_Win_lock_all");
+}
+
+ItemDispenser::~ItemDispenser() {
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (finalized || window_->win == MPI_WIN_NULL) return;
+  MPI_Win_unlock_all(window_->win);
+  MPI_Win_free(&window_->win);
+}
+
+std::int64_t ItemDispenser::next() {
+  const std::int64_t one = 1;
+  std::int64_t ticket = 0;
+  check(MPI_Fetch_and_op(&one, &ticket, MPI_INT64_T, 0, 0, MPI_SUM, window_->win), "MPI_Fetch_and_op");
+  check(MPI_Win_flush(0, window_->win), "MPI_Win_flush");
+  return ticket;
+}
+
+void ItemDispenser::account(std::int64_t tickets) {
+  if (comm_.rank() != 0 || comm_.size() == 1) return;
+  const auto t = static_cast<std::uint64_t>(tickets);
+  comm_.impl().stats.bytes_received += t * sizeof(std::int64_t);
+  comm_.impl().stats.bytes_sent += t * sizeof(std::int64_t);
+  comm_.impl().stats.messages += t;
 }
 
 Session::Session(int& argc, char**& argv) {

@@ -162,6 +162,8 @@ std::optional<WireReport> gather_wire(dist::MpiEvaluator& mpi, detail::WireTotal
   w.root_bytes_per_iteration = totals.root_bytes_per_iteration();
   w.static_imbalance = totals.static_imbalance();
   w.dynamic_imbalance_estimate = totals.dynamic_imbalance();
+  w.measured_imbalance = totals.measured_imbalance();
+  w.schedule = mpi.schedule_name();
   return w;
 }
 

@@ -43,6 +43,10 @@ WireTotals WireTotals::from_log(const io::RunContents& log) {
   t.static_makespan = number(log, "load_makespan_static_steps");
   t.ideal_makespan = number(log, "load_makespan_ideal_steps");
   t.dynamic_makespan = number(log, "load_makespan_dynamic_estimate_steps");
+  // Logs from before run.mpi_schedule ran every session under the static split.
+  t.measured_makespan = log.number_attributes.contains("load_makespan_measured_steps")
+                            ? number(log, "load_makespan_measured_steps")
+                            : t.static_makespan;
   return t;
 }
 
@@ -54,6 +58,7 @@ void WireTotals::add(const std::vector<std::uint64_t>& sent_now, const std::vect
   static_makespan += balance.static_makespan;
   ideal_makespan += balance.ideal_makespan;
   dynamic_makespan += balance.greedy_makespan;
+  measured_makespan += balance.measured_makespan;
 }
 
 double WireTotals::root_bytes_per_iteration() const {
@@ -73,6 +78,8 @@ void WireTotals::write(io::RunLog& log, int ranks) const {
   log.set_attribute("load_makespan_static_steps", count(static_makespan));
   log.set_attribute("load_makespan_ideal_steps", ideal_makespan);  // steps / ranks: a fraction
   log.set_attribute("load_makespan_dynamic_estimate_steps", count(dynamic_makespan));
+  log.set_attribute("load_imbalance_measured", measured_imbalance());
+  log.set_attribute("load_makespan_measured_steps", count(measured_makespan));
 }
 
 }  // namespace spsarl::run::detail

@@ -15,6 +15,7 @@ struct WireTotals {
   std::vector<double> sent, received;  ///< bytes per rank (segments with fewer ranks add zeros)
   double iterations = 0.0;             ///< iterations run under MPI
   double static_makespan = 0.0, ideal_makespan = 0.0, dynamic_makespan = 0.0;  ///< env steps
+  double measured_makespan = 0.0;  ///< env steps of the busiest rank under the schedule(s) in force
 
   /// The totals a log recorded (empty for a log without them, e.g. of a serial run).
   static WireTotals from_log(const io::RunContents& log);
@@ -24,6 +25,9 @@ struct WireTotals {
   [[nodiscard]] double root_bytes_per_iteration() const;
   [[nodiscard]] double static_imbalance() const { return ideal_makespan > 0 ? static_makespan / ideal_makespan : 1.0; }
   [[nodiscard]] double dynamic_imbalance() const { return ideal_makespan > 0 ? dynamic_makespan / ideal_makespan : 1.0; }
+  [[nodiscard]] double measured_imbalance() const {
+    return ideal_makespan > 0 ? measured_makespan / ideal_makespan : 1.0;
+  }
   /// Records the totals (and the ratios derived from them) in the log.
   void write(io::RunLog& log, int ranks) const;
 };

@@ -7,6 +7,7 @@
 #   MODE serial:  kill -9 three times in one run (chain), plus a run with other flush/checkpoint
 #                 periods resumed without --config
 #   MODE mpi:     the same under `mpirun -np 2`, killing mpirun and all its ranks at once
+#   MODE mpi_dynamic: MODE mpi under the dynamic schedule (run.mpi_schedule = "dynamic")
 #   MODE sigterm: SIGTERM → clean stop (exit 130, status interrupted), then resume
 #   MODE mpi_sigterm: the same under `mpirun -np 2`, SIGTERM to every rank (as a scheduler does)
 set -euo pipefail
@@ -16,16 +17,22 @@ compare() { /usr/bin/python3 "$here/../dist/compare_logs.py" "$@"; }
 status_of() {
   /usr/bin/python3 -c 'import h5py,sys; f=h5py.File(sys.argv[1],"r"); g=f["runs"][list(f["runs"])[0]]; print(g.attrs["status"])' "$1"
 }
+# mpi_dynamic is mpi with the dynamic schedule in every launch (and in the serial reference, where
+# it changes nothing, so the two logs record the same config).
+sets=()
+if [ "$mode" = mpi_dynamic ]; then
+  mode=mpi sets=(--set run.mpi_schedule=dynamic)
+fi
 rm -rf "$work" && mkdir -p "$work"
-"$spsarl" train --config "$cfg" --out "$work/ref.h5" --quiet
+"$spsarl" train --config "$cfg" ${sets[@]+"${sets[@]}"} --out "$work/ref.h5" --quiet
 
 pid=
 # Starts `spsarl train ARGS...` in the background.
 launch() {
   if [ "$mode" = mpi ] || [ "$mode" = mpi_sigterm ]; then
-    "$mpiexec" --oversubscribe -np 2 "$spsarl" train "$@" --quiet >>"$work/out.txt" 2>&1 &
+    "$mpiexec" --oversubscribe -np 2 "$spsarl" train ${sets[@]+"${sets[@]}"} "$@" --quiet >>"$work/out.txt" 2>&1 &
   else
-    "$spsarl" train "$@" --quiet >>"$work/out.txt" 2>&1 &
+    "$spsarl" train ${sets[@]+"${sets[@]}"} "$@" --quiet >>"$work/out.txt" 2>&1 &
   fi
   pid=$!
 }

@@ -4,13 +4,13 @@
 set(app_dir ${CMAKE_CURRENT_SOURCE_DIR}/app)
 set(app_work ${CMAKE_CURRENT_BINARY_DIR}/app-work)
 
-foreach(mode serial mpi sigterm mpi_sigterm)
+foreach(mode serial mpi mpi_dynamic sigterm mpi_sigterm)
   add_test(NAME resume.${mode}
            COMMAND ${app_dir}/resume.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE} ${app_work}/resume-${mode}
                    ${app_dir}/configs/long.toml ${mode})
   set_tests_properties(resume.${mode} PROPERTIES LABELS "resume" TIMEOUT 300 ENVIRONMENT "${SPSARL_MPI_ENV}")
 endforeach()
-set_tests_properties(resume.mpi resume.mpi_sigterm PROPERTIES LABELS "resume;mpi")
+set_tests_properties(resume.mpi resume.mpi_dynamic resume.mpi_sigterm PROPERTIES LABELS "resume;mpi")
 
 file(STRINGS ${app_dir}/bad_input.sh bad_input_lines REGEX "^  [a-z0-9_]+\\)")
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${app_dir}/bad_input.sh)

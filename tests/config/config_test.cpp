@@ -131,6 +131,28 @@ TEST(Config, HashAndDiff) {
   EXPECT_THAT(d[0], AllOf(HasSubstr("spsa.c"), HasSubstr("0.1"), HasSubstr("0.2")));
 }
 
+// run.mpi_schedule decides who runs an episode, never its result: it is recorded (resolved()),
+// left out of the hash (kHashFreeKeys) and free to change on resume (kResumeFreeKeys).
+TEST(Config, MpiScheduleIsRecordedButNotHashed) {
+  const Config a = parse_config(kBase, "a");
+  const Config s = parse_config(kBase, "s", {"run.mpi_schedule=static"});
+  const Config d = parse_config(kBase, "d", {"run.mpi_schedule=dynamic"});
+  EXPECT_EQ(a.run.mpi_schedule, MpiSchedule::kStatic);
+  EXPECT_EQ(d.run.mpi_schedule, MpiSchedule::kDynamic);
+  EXPECT_EQ(a.hash(), d.hash());
+  EXPECT_EQ(s.hash(), d.hash());
+  // The hash spsarl wrote for this config before the key existed: old logs keep matching.
+  EXPECT_EQ(a.hash(), "acbf02e2780c363e");
+  bool found = false;
+  for (const auto& [k, v] : d.resolved()) found |= k == "run.mpi_schedule" && v == "dynamic";
+  EXPECT_TRUE(found);
+  EXPECT_THAT(d.resolved_toml(), HasSubstr("mpi_schedule = \"dynamic\""));
+  EXPECT_EQ(diff_resolved(a.resolved(), d.resolved()).size(), 1u);
+  EXPECT_TRUE(diff_resolved(a.resolved(), d.resolved(), kResumeFreeKeys).empty());
+  EXPECT_THAT(error_of(kBase, {"run.mpi_schedule=greedy"}),
+              AllOf(HasSubstr("run.mpi_schedule"), HasSubstr("'greedy' is not one of: static, dynamic")));
+}
+
 TEST(Config, BaselineMethodsAndKeys) {
   const Config d = parse_config(kBase, "cfg.toml");
   EXPECT_EQ(d.run.method, Method::kSpsa);

@@ -63,6 +63,7 @@ def main(a_path, b_path):
 MPI_ITEMS = ("@ranks", "sessions/ranks", "@mpi_ranks", "@wire_iterations", "@wire_root_bytes_per_iteration",
              "@load_imbalance_static", "@load_imbalance_dynamic_estimate", "@load_makespan_static_steps",
              "@load_makespan_ideal_steps", "@load_makespan_dynamic_estimate_steps",
+             "@load_imbalance_measured", "@load_makespan_measured_steps",
              "wire_bytes_sent_per_rank", "wire_bytes_received_per_rank")
 
 # Differ between any two sessions of one run: when, where and by which command it ran.

@@ -14,8 +14,24 @@ foreach(mode throw kill)
            COMMAND ${dist_dir}/no_hang.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE}
                    ${dist_work}/fail-${mode} ${dist_dir}/configs/cartpole_softmax.toml ${mode})
 endforeach()
+# The dynamic schedule (run.mpi_schedule = "dynamic"): bit-identity at 1, 2, 3 and 16 ranks,
+# deterministic wire figures, a schedule change on resume; and a failing rank under it, rank 0
+# being the one that holds the shared episode counter.
+add_test(NAME mpi.dynamic_schedule
+         COMMAND ${dist_dir}/dynamic_schedule.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE}
+                 ${dist_work}/dynamic ${dist_dir}/configs/cartpole_softmax.toml ${dist_dir}/configs/mcc_gaussian.toml)
+foreach(fail throw:1 kill:1 kill:0 throw:0)
+  string(REPLACE ":" ";" fail_parts ${fail})
+  list(GET fail_parts 0 mode)
+  list(GET fail_parts 1 rank)
+  add_test(NAME mpi.no_hang_dynamic_when_rank_${rank}_${mode}s
+           COMMAND ${dist_dir}/no_hang.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE}
+                   ${dist_work}/fail-dynamic-${mode}-${rank} ${dist_dir}/configs/cartpole_softmax.toml ${mode} ${rank}
+                   --set run.mpi_schedule=dynamic)
+  list(APPEND dynamic_fail_tests mpi.no_hang_dynamic_when_rank_${rank}_${mode}s)
+endforeach()
 set_tests_properties(mpi.rank_count_independence mpi.sweep_equivalence mpi.no_hang_when_a_rank_throws
-                     mpi.no_hang_when_a_rank_kills
+                     mpi.no_hang_when_a_rank_kills mpi.dynamic_schedule ${dynamic_fail_tests}
                      PROPERTIES LABELS "mpi" ENVIRONMENT "${SPSARL_MPI_ENV}" TIMEOUT 600)
 add_test(NAME mpi.replica_check_names_the_rank
          COMMAND ${dist_dir}/replica_check.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE}

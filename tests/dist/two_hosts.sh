@@ -4,8 +4,8 @@
 # joined by a veth pair whose addresses exist only inside the two namespaces. mpirun runs on
 # host 1 and starts host 2's daemon through an rsh agent that enters host 2's namespaces; the
 # hostfile names the two addresses, and the TCP BTL (pml ob1, no shared memory) is forced.
-# Checks: a `train` and a `sweep` across the hosts are bit-identical to serial; killing host
-# 2's daemon ends the job (no hang) and `train --resume` across the hosts completes a run
+# Checks: a `train` (under either run.mpi_schedule) and a `sweep` across the hosts are
+# bit-identical to serial; killing host 2's daemon ends the job (no hang) and `train --resume` across the hosts completes a run
 # bit-identical to an uninterrupted serial one. Exits 77 (CTest: skipped) saying why when
 # namespaces cannot be made. Removes its namespaces (and anything left in them) on exit.
 # usage: two_hosts.sh SPSARL MPIEXEC WORKDIR CONFIG
@@ -96,6 +96,12 @@ run = f["runs"][list(f["runs"])[0]]
 assert int(run.attrs["mpi_ranks"]) == 2, run.attrs["mpi_ranks"]
 print("wire bytes per iteration (root):", run.attrs["wire_root_bytes_per_iteration"])
 PY
+
+echo "== train across two hosts under the dynamic schedule = serial"
+# The counter lives in rank 0's window; over TCP with osc pt2pt a draw needs rank 0's progress.
+timeout 300 bash -c "$(declare -f on_host1 mpi2); ns1=$ns1 work=$work mpiexec=$mpiexec net=$net; \
+  mpi2 '$spsarl' train --config '$cfg' --set run.mpi_schedule=dynamic --out '$work/hosts-dynamic.h5'" | tail -n 3
+/usr/bin/python3 "$here/compare_logs.py" "$work/serial.h5" "$work/hosts-dynamic.h5"
 
 echo "== sweep across two hosts = serial sweep"
 "$spsarl" sweep --config "$cfg" --seeds 0-1 --out-dir "$work/sweep-serial" --quiet

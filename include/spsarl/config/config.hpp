@@ -38,6 +38,9 @@ enum class Method { kSpsa, kQ, kSarsa, kActorCritic };
 enum class QInit { kOutput, kZero };
 [[nodiscard]] std::string_view to_string(QInit q) noexcept;
 
+/// run.mpi_schedule: how the ranks of an MPI run share an iteration's episodes (dist::MpiEvaluator).
+enum class MpiSchedule { kStatic, kDynamic };
+
 /// Any problem with a config: the message names the file, the key and the reason.
 class ConfigError : public std::runtime_error {
  public:
@@ -52,6 +55,7 @@ struct RunSection {
   std::int64_t flush_every = 1;      ///< log rows are flushed to disk every this many iterations
   std::int64_t checkpoint_every = 50;
   std::int64_t hash_check_every = 10;  ///< MPI replica check of θ (iterations)
+  MpiSchedule mpi_schedule = MpiSchedule::kStatic;  ///< who runs which episode under MPI; never changes a result
 };
 
 struct EnvSection {
@@ -150,7 +154,7 @@ struct Config {
   /// Every resolved value as (section.key, text), sorted by key. Used for logs, the config hash
   /// and to name the keys that differ between two configs.
   [[nodiscard]] Resolved resolved() const;
-  /// 64-bit hash (hex) of `resolved()`: equal for equal effective configs.
+  /// 64-bit hash (hex) of `resolved()` without kHashFreeKeys: equal for equal effective configs.
   [[nodiscard]] std::string hash() const;
   /// resolved_toml(resolved()): every value in force, as a config file.
   [[nodiscard]] std::string resolved_toml() const;
@@ -204,6 +208,11 @@ std::vector<std::string> diff_resolved(const Resolved& before, const Resolved& a
 /// Config keys that change how a run is written, never what it computes: a resume may change
 /// them without --force.
 inline constexpr std::string_view kResumeFreeKeys[] = {"run.flush_every", "run.checkpoint_every",
-                                                       "run.hash_check_every"};
+                                                       "run.hash_check_every", "run.mpi_schedule"};
+
+/// Keys left out of Config::hash(): they decide only who computes what, never a bit of the
+/// result, so a run (or a sweep's finished log) keeps its hash under either value, and the
+/// hashes of configs written before the key existed are unchanged.
+inline constexpr std::string_view kHashFreeKeys[] = {"run.mpi_schedule"};
 
 }  // namespace spsarl::config

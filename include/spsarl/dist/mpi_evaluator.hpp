@@ -10,24 +10,33 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <span>
 #include <vector>
 
 #include "spsarl/config/config.hpp"
+#include "spsarl/dist/item_schedule.hpp"
 #include "spsarl/dist/mpi_session.hpp"
 #include "spsarl/train/evaluator.hpp"
 #include "spsarl/train/fault_plan.hpp"
 
 namespace spsarl::dist {
 
-/// Load balance of the static split, measured in environment steps (every rank knows every
-/// item's step count after the gather, so this costs no communication).
+/// Load balance in environment steps (every rank knows every item's step count after the
+/// exchange, so this costs no communication).
 struct BalanceStats {
   std::int64_t batches = 0;
-  double static_makespan = 0.0;   ///< Σ over batches of the busiest rank's steps
-  double ideal_makespan = 0.0;    ///< Σ of (all steps / ranks)
-  double greedy_makespan = 0.0;   ///< Σ of the makespan a dynamic (first-free-rank) schedule gets
+  double static_makespan = 0.0;    ///< Σ over batches of the busiest rank's steps under the static split
+  double ideal_makespan = 0.0;     ///< Σ of (all steps / ranks)
+  double greedy_makespan = 0.0;    ///< Σ of the makespan a first-free-rank schedule gets if every step costs the same
+  double measured_makespan = 0.0;  ///< Σ of the busiest rank's steps under the schedule in force
   [[nodiscard]] double static_imbalance() const { return ideal_makespan > 0 ? static_makespan / ideal_makespan : 1.0; }
   [[nodiscard]] double greedy_imbalance() const { return ideal_makespan > 0 ? greedy_makespan / ideal_makespan : 1.0; }
+  [[nodiscard]] double measured_imbalance() const {
+    return ideal_makespan > 0 ? measured_makespan / ideal_makespan : 1.0;
+  }
+  /// Adds one batch: every item's outcome and the steps each rank ran.
+  void add(std::span<const train::EpisodeOutcome> out, std::span<const double> steps_per_rank);
 };
 
 class MpiEvaluator final : public train::Evaluator {
@@ -35,6 +44,7 @@ class MpiEvaluator final : public train::Evaluator {
   /// `stop_source` is asked on the root only; its answer reaches every rank with the key.
   MpiEvaluator(const config::Config& config, Communicator comm, std::function<bool()> stop_source,
                const train::FaultPlan& faults = train::FaultPlan::from_environment());
+  ~MpiEvaluator() override;
 
   void evaluate(const optim::Spsa& spsa, const optim::Ask& ask, std::span<const train::WorkItem> items,
                 const Eigen::VectorXd& theta, std::span<train::EpisodeOutcome> out) override;
@@ -43,11 +53,18 @@ class MpiEvaluator final : public train::Evaluator {
   [[nodiscard]] bool stop_requested() const noexcept { return stop_; }
   [[nodiscard]] Communicator& comm() noexcept { return comm_; }
   [[nodiscard]] const BalanceStats& balance() const noexcept { return balance_; }
+  /// run.mpi_schedule as the config writes it: "static" or "dynamic".
+  [[nodiscard]] const char* schedule_name() const noexcept {
+    return schedule_ == config::MpiSchedule::kDynamic ? "dynamic" : "static";
+  }
 
  private:
   void replica_check(std::int64_t k, const Eigen::VectorXd& theta);
-  void account_balance(std::span<const train::EpisodeOutcome> out);
   void maybe_inject_fault(std::int64_t k) const;
+  void run_static(const optim::Spsa& spsa, const optim::Ask& ask, std::span<const train::WorkItem> items,
+                  const Eigen::VectorXd& theta, std::span<train::EpisodeOutcome> out);
+  void run_dynamic(const optim::Spsa& spsa, const optim::Ask& ask, std::span<const train::WorkItem> items,
+                   const Eigen::VectorXd& theta, std::span<train::EpisodeOutcome> out);
 
   train::EpisodeRunner runner_;
   train::FaultPlan faults_;
@@ -55,12 +72,16 @@ class MpiEvaluator final : public train::Evaluator {
   std::function<bool()> stop_source_;
   std::uint64_t run_seed_;
   std::int64_t hash_every_;
+  config::MpiSchedule schedule_;
+  std::unique_ptr<ItemDispenser> dispenser_;  // dynamic only, made at the first batch
+  TicketBook tickets_;
   std::int64_t batches_ = 0;
   bool stop_ = false;
   BalanceStats balance_;
   std::vector<unsigned char> mine_, all_;
   std::vector<std::size_t> counts_;
-  std::vector<double> free_at_;
+  std::vector<std::uint64_t> words_;
+  std::vector<double> per_rank_;
 };
 
 }  // namespace spsarl::dist

@@ -40,6 +40,10 @@ class Communicator {
   /// Every rank already knows every rank's byte count (`counts`, in rank order), so this is one
   /// collective, with no count exchange.
   void allgatherv_known(const void* mine, std::span<const std::size_t> counts, std::vector<unsigned char>& all);
+  /// Bitwise OR of every rank's `words`, in place on every rank (MPI_Allreduce, MPI_BOR): exact
+  /// for any bit pattern, so words each written by one rank arrive unchanged. Counted as the
+  /// words sent and received once (what any reduction algorithm must at least move).
+  void allreduce_bor(std::span<std::uint64_t> words);
   void barrier();
   /// Like broadcast, but a waiting rank sleeps between polls instead of spinning, for ranks
   /// that have nothing to do until the root finishes (baselines are sequential).
@@ -66,6 +70,31 @@ class RunDispenser {
   struct Window;
   std::unique_ptr<Window> window_;
   Communicator& world_;
+};
+
+/// The item counter of the dynamic schedule (`run.mpi_schedule = "dynamic"`): one 64-bit
+/// counter in an MPI window on rank 0 of `comm`, never reset, read with MPI_Fetch_and_op inside
+/// one passive-target epoch (MPI_Win_lock_all) that lasts as long as the dispenser, so a draw is
+/// one atomic and one flush, without a lock round trip. Collective: every rank of `comm`
+/// constructs and destroys it, at the same point of the protocol (never during set-up, where a
+/// rank that failed early would leave the others waiting in MPI_Win_allocate).
+class ItemDispenser {
+ public:
+  explicit ItemDispenser(Communicator& comm);
+  ~ItemDispenser();
+  ItemDispenser(const ItemDispenser&) = delete;
+  ItemDispenser& operator=(const ItemDispenser&) = delete;
+  /// The next ticket (0, 1, 2, ... over the dispenser's life, shared by all ranks).
+  std::int64_t next();
+  /// Counts a batch's `tickets` on the counter's rank only, as 8 bytes in and 8 out each: the
+  /// total per batch is fixed (dist::TicketBook), while which rank drew how many depends on
+  /// timing, so the wire figures stay reproducible.
+  void account(std::int64_t tickets);
+
+ private:
+  struct Window;
+  std::unique_ptr<Window> window_;
+  Communicator& comm_;
 };
 
 /// MPI_Init in the constructor, MPI_Finalize in the destructor.

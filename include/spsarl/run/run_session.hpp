@@ -36,6 +36,8 @@ struct WireReport {
   std::vector<std::uint64_t> sent, received;  ///< bytes per rank
   double root_bytes_per_iteration = 0.0;
   double static_imbalance = 1.0, dynamic_imbalance_estimate = 1.0;
+  double measured_imbalance = 1.0;  ///< of the schedule(s) the run used
+  std::string schedule;             ///< run.mpi_schedule of this session
 };
 
 /// How a run ended.

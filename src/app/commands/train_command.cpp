@@ -20,8 +20,9 @@ void print_wire(const run::WireReport& w) {
              w.received[0], w.root_bytes_per_iteration);
   for (std::size_t q = 1; q < w.sent.size(); ++q)
     console::out("wire: rank {} sent {} B, received {} B\n", q, w.sent[q], w.received[q]);
-  console::out("load balance (env steps): static split {:.3f}x ideal; a dynamic schedule would reach {:.3f}x\n",
-             w.static_imbalance, w.dynamic_imbalance_estimate);
+  console::out("load balance (env steps): {} schedule {:.3f}x ideal; static split {:.3f}x, first-free-rank "
+               "estimate {:.3f}x\n",
+               w.schedule, w.measured_imbalance, w.static_imbalance, w.dynamic_imbalance_estimate);
 }
 
 // Prints what `spsarl train` (alone or as a run of a sweep) reports.
