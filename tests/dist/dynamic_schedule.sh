@@ -84,4 +84,12 @@ wait "$pid" 2>/dev/null || rc=$?
   --resume --quiet 2>&1 | tee "$work/resume.txt"
 ! grep -q -- "--force" "$work/resume.txt" || { echo "FAIL: the schedule change needed --force"; exit 1; }
 compare "$work/long-serial.h5" "$work/switch.h5"
+/usr/bin/python3 - "$work/switch.h5" <<'PY'
+import sys, h5py
+f = h5py.File(sys.argv[1], "r")
+r = f["runs"][list(f["runs"])[0]]
+ranks = [int(x) for x in r["sessions"]["ranks"][()]]
+assert ranks == [3, 2], f"sessions ran on {ranks} ranks, expected [3, 2] (a kill, then the resume)"
+print("sessions on", ranks, "ranks")
+PY
 echo "ok: the dynamic schedule is bit-identical to serial at 1, 2, 3 and 16 ranks and across a resume"
