@@ -69,7 +69,8 @@ TEST(TicketBook, EveryItemRunsExactlyOnceInEveryBatchForAnyRankCount) {
     Simulation sim(p);
     for (const std::size_t n : {33u, 1u, 0u, 2u, 3u, 16u, 17u, 65u, 5u, 100u}) {
       const std::vector<int> runner = sim.batch(n);
-      for (std::size_t i = 0; i < n; ++i) EXPECT_GE(runner[i], 0) << "P=" << p << " n=" << n << " item " << i;
+      for (std::size_t i = 0; i < n; ++i)
+        EXPECT_GE(runner[i], 0) << "P=" << p << " n=" << n << " item " << i;
     }
   }
 }
@@ -85,7 +86,8 @@ TEST(TicketBook, FirstItemsArePreassignedAndNeedNoTicket) {
   b.end();
   b.begin(10);
   EXPECT_TRUE(b.draws());
-  EXPECT_EQ(b.item_of(0), std::optional<std::size_t>(4));  // tickets start after the 4 pre-assigned items
+  EXPECT_EQ(b.item_of(0),
+            std::optional<std::size_t>(4));  // tickets start after the 4 pre-assigned items
   EXPECT_EQ(b.item_of(5), std::optional<std::size_t>(9));
   EXPECT_EQ(b.item_of(6), std::nullopt);
   EXPECT_EQ(b.end(), 10);
@@ -101,7 +103,8 @@ TEST(TicketBook, RefusesABadRank) {
 }
 
 bool same_bits(const train::EpisodeOutcome& a, const train::EpisodeOutcome& b) {
-  return std::bit_cast<std::uint64_t>(a.total_reward) == std::bit_cast<std::uint64_t>(b.total_reward) &&
+  return std::bit_cast<std::uint64_t>(a.total_reward) ==
+             std::bit_cast<std::uint64_t>(b.total_reward) &&
          a.steps == b.steps;
 }
 
@@ -141,7 +144,8 @@ TEST(OutcomeWords, AnItemNoRankRanIsAnErrorNotAZeroOutcome) {
     EXPECT_STREQ(e.what(), "dynamic schedule: no rank ran item 1 of 3");
   }
   EXPECT_THROW(put_outcome(words, 1, {1.0, -1}), std::logic_error);
-  EXPECT_THROW(take_outcomes(std::span<const std::uint64_t>(words).first(5), out), std::logic_error);
+  EXPECT_THROW(take_outcomes(std::span<const std::uint64_t>(words).first(5), out),
+               std::logic_error);
 }
 
 TEST(BalanceStats, MakespansOfStaticGreedyMeasuredAndIdeal) {
