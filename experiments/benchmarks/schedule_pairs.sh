@@ -34,7 +34,7 @@ run() {  # run REP NAME SCHEDULE [MPIRUN_ARG...]
   local ms=$(( ($(date +%s%N) - t0) / 1000000 ))
   local b
   b=$(/usr/bin/python3 -c 'import h5py, sys; f = h5py.File(sys.argv[1], "r"); r = f["runs"][list(f["runs"])[0]]
-print(f"{r.attrs[\"load_imbalance_measured\"]:.3f}")' "$work/$name.h5")
+print("%.3f" % r.attrs["load_imbalance_measured"])' "$work/$name.h5")
   echo "rep$rep $name $ms $b" | tee -a "$work/times.txt"
   rm -f "$work/$name.h5"*
 }
