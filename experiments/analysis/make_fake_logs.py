@@ -93,10 +93,11 @@ def write_log(path: str, task: str, eval_return, *, method_kind: str = "spsa", v
               seed: int = 0, status: str = "completed", config: dict | None = None,
               layout: list | None = None, theta_initial=None, theta_final=None,
               n_h: int | None = None, rng: np.random.Generator | None = None,
-              episode_steps=None, wall_time=None) -> str:
+              episode_steps=None, wall_time=None, theta_best=None) -> str:
     """Writes one run log. eval_return: one value per iteration. The layout defaults to the
     task's ESN shape; theta_initial/theta_final default to random values of that size;
-    episode_steps (per iteration) and wall_time (cumulative seconds) to made-up values."""
+    episode_steps (per iteration) and wall_time (cumulative seconds) to made-up values.
+    theta_best (a θ) is written as theta_best with the attributes of eval_return's argmax."""
     rng = rng or np.random.default_rng(seed)
     spec = TASK_SPECS.get(task, TASK_SPECS["mountaincar_continuous"])
     eval_return = np.asarray(eval_return, dtype=np.float64)
@@ -137,6 +138,14 @@ def write_log(path: str, task: str, eval_return, *, method_kind: str = "spsa", v
         g.create_dataset("theta_initial", data=np.asarray(theta_initial, dtype="<f8"))
         if theta_final is not False:
             g.create_dataset("theta_final", data=np.asarray(theta_final, dtype="<f8"))
+        if theta_best is not None:
+            finite = not np.all(np.isnan(eval_return))
+            best = int(np.nanargmax(eval_return)) if finite else -1
+            d = g.create_dataset("theta_best", data=np.asarray(theta_best if finite else [], dtype="<f8"))
+            d.attrs["best_iteration"] = np.int64(best)
+            d.attrs["best_eval_return"] = np.float64(eval_return[best] if finite else np.nan)
+            d.attrs["first_iteration"] = np.int64(0)
+            d.attrs["next_iteration"] = np.int64(n)
         it = g.create_group("iterations")
         k = np.arange(n)
         steps = np.maximum(1, np.abs(eval_return)).astype(np.int64)

@@ -112,6 +112,7 @@ class Run:
     config_resolved_toml: str = ""  # every value in force as TOML (v2; "" in a v1 log)
     provenance: dict = dataclasses.field(default_factory=dict)  # PROVENANCE_KEYS present (v2)
     sessions: list = dataclasses.field(default_factory=list)    # one dict per session (v2)
+    best: Optional["BestTheta"] = None  # theta_best and its attributes (None: a log before it)
 
     @property
     def n_iterations(self) -> int:
@@ -143,6 +144,30 @@ class Run:
             if b.name == name:
                 return b.extract(theta)
         raise LogError(self.path, f"theta_layout has no block {name!r}")
+
+
+@dataclasses.dataclass
+class BestTheta:
+    """theta_best of a log (LOG_SCHEMA.md): the θ_{k+1} of the first highest eval_return among
+    rows first_iteration .. next_iteration-1; iteration -1 and an empty theta while there is none."""
+    theta: np.ndarray
+    iteration: int
+    eval_return: float
+    first_iteration: int
+    next_iteration: int
+
+    @property
+    def found(self) -> bool:
+        return self.iteration >= 0
+
+
+def _best(g) -> Optional[BestTheta]:
+    if "theta_best" not in g:
+        return None
+    d = g["theta_best"]
+    return BestTheta(theta=np.asarray(d[()], dtype=np.float64), iteration=int(d.attrs["best_iteration"]),
+                     eval_return=float(d.attrs["best_eval_return"]),
+                     first_iteration=int(d.attrs["first_iteration"]), next_iteration=int(d.attrs["next_iteration"]))
 
 
 def _text(v) -> str:
@@ -258,6 +283,7 @@ def _read(path: str, f) -> Run:
         config_resolved_toml=_text(a.get("config_resolved_toml", "")),
         provenance=provenance,
         sessions=_sessions(g),
+        best=_best(g),
     )
 
 

@@ -45,12 +45,8 @@ void check_sets(const std::vector<std::string>& sets) {
 }
 
 void check_options(const EvaluateOptions& o) {
-  if (o.theta == "best")
-    bad("--theta best: run logs store θ only before the first iteration (theta_initial) and "
-        "after the last (theta_final), not at the iteration of the best evaluation return; use "
-        "--theta final or initial");
-  if (o.theta != "final" && o.theta != "initial")
-    bad(fmt::format("--theta {}: expected final or initial", o.theta));
+  if (o.theta != "final" && o.theta != "initial" && o.theta != "best")
+    bad(fmt::format("--theta {}: expected final, initial or best", o.theta));
   if (o.mode != "sample" && o.mode != "mean")
     bad(fmt::format("--mode {}: expected sample or mean", o.mode));
   if (o.episodes <= 0 || o.episodes > kMaxEvaluationEpisodes)
@@ -80,18 +76,6 @@ std::vector<std::filesystem::path> list_logs(const EvaluateOptions& o) {
   return logs;
 }
 
-const Eigen::VectorXd& chosen_theta(const io::RunContents& log, const EvaluateOptions& o,
-                                    const std::filesystem::path& path) {
-  if (o.theta == "initial") return log.info.theta_initial;
-  if (!log.theta_final)
-    bad(
-        fmt::format("{}: run '{}' has no theta_final (status '{}': the run did not finish, e.g. it "
-                    "was killed); "
-                    "evaluate --theta initial, or finish it with spsarl train --resume --out {}",
-                    path.string(), log.info.name, log.status, path.string()));
-  return *log.theta_final;
-}
-
 EvaluationPlan plan_for(const std::filesystem::path& path, io::RunContents log,
                         const EvaluateOptions& o) {
   std::vector<std::string> set_names;
@@ -107,19 +91,18 @@ EvaluationPlan plan_for(const std::filesystem::path& path, io::RunContents log,
                   static_cast<std::uint64_t>(std::max(1, env->action_dim())) + 1;
   const policy::EsnConfig esn = train::esn_config(p.config, *env);
   const optim::BlockLayout esn_layout = policy::esn_layout(esn);
+  io::EvaluatedRun& r = p.run;
   try {
-    baselines::esn_policy_theta(log.info.layout, chosen_theta(log, o, path), esn_layout,
+    baselines::esn_policy_theta(log.info.layout, detail::chosen_theta(log, o.theta, path, r), esn_layout,
                                 p.policy_theta);
   } catch (const std::invalid_argument& e) {
     bad(fmt::format("{}: cannot act with its θ: {}", path.string(), e.what()));
   }
   p.logged_reservoir = log.info.theta_initial.head(std::min<Eigen::Index>(
       log.info.theta_initial.size(), esn_layout[0].size() + esn_layout[1].size()));
-  io::EvaluatedRun& r = p.run;
   r.run = log.info.name, r.log = path.string(), r.method = log.info.method;
   r.head = std::string(policy::to_string(p.config.policy.head)), r.env_id = p.config.env.id;
   r.config_hash = log.info.config_hash, r.training_status = log.status;
-  r.theta_iteration = o.theta == "initial" ? 0 : static_cast<std::int64_t>(log.rows.size());
   r.max_episode_steps = env->max_episode_steps();
   return p;
 }

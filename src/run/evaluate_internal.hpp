@@ -1,5 +1,5 @@
 // The steps of `spsarl evaluate` (private to src/run): checks and loading (evaluate.cpp), the
-// episodes (evaluate_episodes.cpp).
+// θ chosen (evaluate_theta.cpp), the episodes (evaluate_episodes.cpp).
 #pragma once
 
 #include <Eigen/Core>
@@ -26,6 +26,12 @@ struct EvaluationPlan {
   /// bound behind the --trajectories size check.
   std::uint64_t step_values = 0;
 };
+
+/// The θ of `log` that `theta` (--theta: initial, final or best) names, after the checks that it
+/// exists and (best) is the θ of the log's best eval_return; sets `r`'s theta_iteration and best.
+/// Throws std::runtime_error naming the log, the reason and the alternative.
+const Eigen::VectorXd& chosen_theta(const io::RunContents& log, const std::string& theta,
+                                    const std::filesystem::path& path, io::EvaluatedRun& r);
 
 /// Runs the plan's K episodes (split over `comm`'s ranks if given) and fills its results.
 void run_episodes(EvaluationPlan& plan, const EvaluateOptions& o, policy::ActionMode mode,

@@ -50,6 +50,7 @@ struct RunSession::State {
   config::Config config;
   AlgorithmBundle algo;
   std::optional<io::RunLog> log;
+  std::optional<BestThetaTracker> best;  // (root) θ_best, written to the log and every checkpoint
   std::filesystem::path checkpoint_path;
   io::RunIdentity identity;
   double wall_time_offset = 0.0;  // a resumed run's wall_time continues from the checkpoint's row
@@ -82,7 +83,7 @@ void open_log(RunSession::State& s, const std::optional<detail::ResumeSource>& r
   if (!resume) {
     defer_stop_signals();  // files are about to change: a signal now means a clean stop
     s.log.emplace(detail::create_run_log(o, s.checkpoint_path, info));
-    s.log->flush();
+    s.best->write(*s.log);  // an empty theta_best marks a log that tracks it (and flushes)
     return;
   }
   const detail::ResumeLogState st = detail::check_resume_log(o.out, *resume, s.config.run.iterations);
@@ -98,7 +99,7 @@ void open_log(RunSession::State& s, const std::optional<detail::ResumeSource>& r
   defer_stop_signals();
   s.log.emplace(detail::reopen_run_log(o.out, info, *resume, s.start.forced_changes));
   s.log->add_session(info.session);  // the run attributes keep the creating session's provenance
-  s.log->flush();
+  s.best->write(*s.log);  // the checkpoint's θ_best: the log may hold a later one (and flushes)
 }
 
 // Every check, then (root) the log. Nothing on disk changes before the last step.
@@ -120,7 +121,11 @@ void prepare(RunSession::State& s) {
   s.start.run_name = s.identity.name;
   if (resume) s.start.forced_changes = detail::apply_resume(*resume, o.force, s.identity, *s.algo.algorithm);
   if (resume && same_file(resume->path, s.checkpoint_path)) s.checkpoint_saved = resume->checkpoint.next_iteration;
-  if (s.root) open_log(s, resume);
+  if (s.root) {
+    const Eigen::Index dim = s.algo.algorithm->theta().size();
+    s.best.emplace(resume ? detail::resume_best(*resume, dim) : io::BestTheta{}, dim);
+    open_log(s, resume);
+  }
 }
 
 // Set-up errors are reported by the rank that found them, and every rank fails together:
@@ -204,8 +209,9 @@ RunOutcome train_loaded(RunSession::State& s, train::TrainerObserver* extra) {
   if (s.root) {
     writer.emplace(*s.log, s.config.run.flush_every, s.wall_time_offset);
     checkpointer.emplace(s.checkpoint_path, s.identity, algorithm, s.config.run.checkpoint_every, *writer,
-                         s.checkpoint_saved);
+                         &*s.best, s.checkpoint_saved);
     observers.add(*writer);
+    observers.add(*s.best);  // before the checkpointer, which saves what it has seen
     observers.add(*checkpointer);
   }
   observers.add(stop);
@@ -220,6 +226,7 @@ RunOutcome train_loaded(RunSession::State& s, train::TrainerObserver* extra) {
     // checkpoint cannot be written the log says "failed", not "completed".
     writer->flush();
     if (r.status != train::RunStatus::kDiverged) checkpointer->save(r.next_iteration);
+    s.best->write(*s.log);  // unless the checkpoint just wrote it
     s.log->write_theta_final(algorithm.theta());
     s.log->set_status(train::to_string(r.status), out.message, r.next_iteration);
   }

@@ -48,6 +48,11 @@ io::RunIdentity make_identity(const config::Config& c, const std::string& tag = 
 std::vector<std::string> apply_resume(const ResumeSource& resume, bool force, io::RunIdentity& identity,
                                       train::Algorithm& algorithm);
 
+/// The θ_best a resumed run continues from, moved out of the checkpoint after checks against it
+/// and the run's `dim` parameters. A checkpoint written before spsarl tracked θ_best (format 1
+/// or 2) gives none yet, tracked from its next iteration on (BestTheta::first_iteration).
+io::BestTheta resume_best(ResumeSource& resume, Eigen::Index dim);
+
 /// What the log of a resumed run holds, checked against the checkpoint (read only).
 struct ResumeLogState {
   double wall_time_offset = 0.0;  ///< wall_time of the checkpoint's last row

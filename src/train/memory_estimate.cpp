@@ -29,10 +29,10 @@ double gib(std::size_t b) { return static_cast<double>(b) / (1024.0 * 1024.0 * 1
 }  // namespace
 
 std::string MemoryEstimate::describe() const {
-  return fmt::format("{:.2f} GiB (θ vectors {:.2f}, ESN {:.2f}, SPSA pattern {:.2f}, initialisation {:.2f}, "
-                     "checkpoint {:.2f}, process {:.2f})",
-                     gib(total()), gib(theta_vectors), gib(esn), gib(spsa), gib(init_transient), gib(checkpoint),
-                     gib(baseline));
+  return fmt::format("{:.2f} GiB (θ vectors {:.2f}, θ_best {:.2f}, ESN {:.2f}, SPSA pattern {:.2f}, "
+                     "initialisation {:.2f}, checkpoint {:.2f}, process {:.2f})",
+                     gib(total()), gib(theta_vectors), gib(theta_best), gib(esn), gib(spsa), gib(init_transient),
+                     gib(checkpoint), gib(baseline));
 }
 
 MemoryEstimate estimate_memory(const config::Config& c) {
@@ -42,6 +42,8 @@ MemoryEstimate estimate_memory(const config::Config& c) {
   const auto n = static_cast<std::size_t>(esn.reservoir_size);
   MemoryEstimate m;
   m.theta_vectors = sizeof(double) * d * (1 + 2 * kRunners);
+  // One more θ on the root (run/observers.hpp, BestThetaTracker); a checkpoint borrows it, no copy.
+  m.theta_best = sizeof(double) * d;
   m.esn = kRunners * policy::esn_memory_bytes(esn);
   m.spsa = kRunners * d;
   // initial_theta fills W_h inside θ (plus a 64-row block); the iterative eigensolver adds its Krylov basis

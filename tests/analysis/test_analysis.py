@@ -71,6 +71,18 @@ class LoadTest(TempDir):
         self.assertEqual([(b.name, b.rows, b.cols) for b in r.layout],
                          [("W_s", 40, 4), ("W_h", 40, 40), ("W_a", 3, 40)])
 
+    def test_reads_theta_best(self):
+        theta = np.linspace(-1.0, 1.0, 1924)
+        r = L.load_run(self.log("b.h5", "acrobot_stochastic", np.array([-5.0, -2.0, np.nan, -2.0]), theta_best=theta))
+        self.assertTrue(r.best.found)
+        self.assertEqual((r.best.iteration, r.best.eval_return, r.best.first_iteration, r.best.next_iteration),
+                         (1, -2.0, 0, 4))
+        np.testing.assert_array_equal(r.best.theta, theta)
+        self.assertIsNone(L.load_run(self.log("old.h5", "acrobot_stochastic", np.arange(3.0))).best)
+        none = L.load_run(self.log("nan.h5", "acrobot_stochastic", np.full(2, np.nan), theta_best=theta))
+        self.assertFalse(none.best.found)
+        self.assertEqual(none.best.theta.shape, (0,))
+
     def test_reads_v1_without_provenance(self):
         r = L.load_run(self.log("v1.h5", "acrobot_stochastic", np.arange(3.0)))
         self.assertEqual(r.schema_version, 1)

@@ -51,6 +51,50 @@ print("json ok:", d["run"], d["mean"], d["iqm"])
 ' "$1" "$2" || fail "JSON check"
 }
 
+# check_best LOG [FIRST]: theta_best and its attributes follow the definition over the log's rows
+# (the θ_{k+1} of the first highest non-NaN eval_return among iterations FIRST .. next_iteration-1;
+# -1 and [0] if none), and it holds one value per parameter. Prints "k next_iteration".
+check_best() {
+  py '
+import sys, h5py, numpy as np
+f = h5py.File(sys.argv[1], "r")
+g = f["runs"][list(f["runs"])[0]]
+b, first = g["theta_best"], int(sys.argv[2])
+a = {k: b.attrs[k] for k in ("best_iteration", "best_eval_return", "first_iteration", "next_iteration")}
+assert a["best_iteration"].dtype == np.int64 and a["best_eval_return"].dtype == np.float64, a
+assert b.attrs["units"] == "theta units" and b.attrs["description"], dict(b.attrs)
+nxt, r = int(a["next_iteration"]), g["iterations/eval_return"][()]
+assert a["first_iteration"] == first and first <= nxt <= len(r), (a, len(r))
+window = r[first:nxt]
+if np.all(np.isnan(window)):
+    assert a["best_iteration"] == -1 and b.shape == (0,), (a, b.shape)
+else:
+    k = first + int(np.nanargmax(window))  # the first of equal maxima
+    assert a["best_iteration"] == k and a["best_eval_return"].tobytes() == r[k].tobytes(), (a, k, r[k])
+    assert b.shape == g["theta_initial"].shape and b.dtype == np.float64, b.shape
+print(int(a["best_iteration"]), nxt)
+' "$1" "${2:-0}" || fail "theta_best of $1 does not follow the definition"
+}
+
+# same_best A B: the two logs hold the same theta_best, bit for bit, with the same attributes.
+same_best() {
+  py '
+import sys, h5py
+a, b = (h5py.File(p, "r") for p in sys.argv[1:3])
+x, y = (f["runs"][list(f["runs"])[0]]["theta_best"] for f in (a, b))
+assert x[()].tobytes() == y[()].tobytes(), "theta_best values differ"
+for k in ("best_iteration", "best_eval_return", "first_iteration", "next_iteration"):
+    assert x.attrs[k].tobytes() == y.attrs[k].tobytes(), (k, x.attrs[k], y.attrs[k])
+print("same theta_best: iteration", x.attrs["best_iteration"], "of", x.attrs["next_iteration"])
+' "$1" "$2" || fail "theta_best of $1 and $2 differ"
+}
+
+# same_result A.json B.json: two evaluations agree in everything but the log path.
+same_result() {
+  py 'import json, sys; a, b = (json.load(open(p)) for p in sys.argv[1:3]); a.pop("log"); b.pop("log"); assert a == b, (a, b)' "$1" "$2" ||
+    fail "$1 and $2 differ"
+}
+
 case "$case" in
   quickstart_table)
     quickstart
@@ -179,6 +223,126 @@ assert all(len(r["returns"]) == 4 for r in d["runs"]) and d["episodes"] == 4
     # A readout bias (the default, b_* blocks) is not acted with yet: refused, naming the way out.
     "$spsarl" train --quiet --config "$repo/tests/dist/configs/cartpole_q.toml" --set run.iterations=2 --out qb.h5 || fail "train q with bias"
     expect 1 "readout bias" ev --log qb.h5 --episodes 3 --seed 1 --out qb_eval.h5 ;;
+  theta_best_fresh)
+    # A fresh SPSA log's theta_best follows the definition; --theta best acts with exactly it (the
+    # episodes of a copy of the log whose theta_final is theta_best), and says which θ it was.
+    softmax
+    read -r k next <<<"$(check_best soft.h5)"
+    [ "$next" = 12 ] || fail "theta_best considered $next iterations, expected 12"
+    ev --log soft.h5 --theta best --episodes 6 --seed 2 --json --out b.h5 >b.json || fail "evaluate --theta best"
+    check_json b.json 6
+    cp soft.h5 as_final.h5
+    py 'import h5py; f=h5py.File("as_final.h5","r+"); g=f["runs"][list(f["runs"])[0]]; t=g["theta_best"][()]; del g["theta_final"]; g["theta_final"]=t' || fail "fixture"
+    ev --log as_final.h5 --episodes 6 --seed 2 --json >f.json || fail "evaluate the copy"
+    py '
+import json, sys, h5py
+b, f, k = json.load(open("b.json")), json.load(open("f.json")), int(sys.argv[1])
+assert b["returns"] == f["returns"] and b["lengths"] == f["lengths"], (b["returns"], f["returns"])
+g = h5py.File("soft.h5", "r")["runs"][b["run"]]
+assert b["theta"] == "best" and b["theta_iteration"] == k + 1 and "best" not in f, b
+assert b["best"] == {"iteration": k, "eval_return": float(g["iterations/eval_return"][k]), "first_iteration": 0, "next_iteration": 12}, b["best"]
+e = h5py.File("b.h5", "r")
+r = e["evaluations"][b["run"]]
+assert e.attrs["theta"] == "best" and r.attrs["theta_iteration"] == k + 1 and r.attrs["best_iteration"] == k
+assert r.attrs["best_eval_return"] == b["best"]["eval_return"] and r.attrs["best_next_iteration"] == 12
+print("theta best: iteration", k)
+' "$k" || fail "--theta best result"
+    ev --log soft.h5 --theta best --episodes 6 --seed 2 >"$out_txt" || fail "evaluate --theta best (table)"
+    cat "$out_txt"
+    grep -qF "θ_best = θ_$((k + 1)) (eval_return" "$out_txt" || fail "the table does not name θ_best's iteration"
+    # MountainCar's greedy quickstart: equal returns keep the earliest (check_best's argmax).
+    quickstart
+    check_best qs.h5 >/dev/null ;;
+  theta_best_baselines)
+    # The baselines track θ_best the same way (their θ_{k+1} after iteration k's update).
+    "$spsarl" train --quiet --config "$repo/tests/dist/configs/cartpole_q.toml" --set run.iterations=8 --set baseline.readout_bias=false --out q.h5 || fail "train q"
+    read -r k next <<<"$(check_best q.h5)"
+    [ "$next" = 8 ] || fail "q: $next iterations considered"
+    ev --log q.h5 --theta best --episodes 3 --seed 1 --json >q.json || fail "evaluate q --theta best"
+    check_json q.json 3
+    py 'import json, sys; d=json.load(open("q.json")); assert d["best"]["iteration"] == int(sys.argv[1]) and d["theta_iteration"] == int(sys.argv[1]) + 1, d' "$k" || fail "q best"
+    "$spsarl" train --quiet --config "$repo/tests/dist/configs/cartpole_softmax.toml" --method actor_critic \
+      --set run.iterations=6 --set baseline.readout_bias=false --out ac.h5 || fail "train actor_critic"
+    check_best ac.h5 >/dev/null
+    ev --log ac.h5 --theta best --episodes 3 --seed 1 --json >ac.json || fail "evaluate actor_critic --theta best"
+    check_json ac.json 3 ;;
+  theta_best_old_log)
+    # A log written before θ_best was tracked (no theta_best) is refused, naming the alternatives.
+    quickstart
+    py 'import h5py; f=h5py.File("qs.h5","r+"); del f["runs/quickstart-all-seed1/theta_best"]' || fail "fixture"
+    expect 1 "has no theta_best: its log was written by an spsarl that did not record θ_best" \
+      ev --log qs.h5 --theta best --episodes 3 --seed 0 --out e.h5
+    grep -qF -- "--theta final" "$out_txt" || fail "no --theta final hint"
+    ev --log qs.h5 --episodes 3 --seed 0 --json >j.json || fail "--theta final of an old log"
+    check_json j.json 3 ;;
+  theta_best_unusable)
+    # No best yet (e.g. killed while θ_best was rewritten), or a theta_best that does not match
+    # its row: refused, nothing written.
+    quickstart
+    cp qs.h5 none.h5
+    py 'import h5py; f=h5py.File("none.h5","r+"); f["runs/quickstart-all-seed1/theta_best"].attrs["best_iteration"]=-1' || fail "fixture"
+    expect 1 "has no θ_best yet" ev --log none.h5 --theta best --episodes 3 --seed 0 --out e.h5
+    grep -qF -- "spsarl train --resume --out none.h5" "$out_txt" || fail "no resume hint"
+    py 'import h5py; f=h5py.File("qs.h5","r+"); f["runs/quickstart-all-seed1/theta_best"].attrs["best_eval_return"]=12.5' || fail "fixture"
+    expect 1 "does not match the log's iterations/eval_return" ev --log qs.h5 --theta best --episodes 3 --seed 0 --out e.h5 ;;
+  theta_best_interrupted)
+    # Stopped by SIGUSR1, the log has the θ_best of every row so far (evaluate uses it); resumed,
+    # the run ends with the θ_best of the uninterrupted run, bit for bit.
+    cfg=$repo/tests/app/configs/long.toml
+    "$spsarl" train --quiet --config "$cfg" --set run.iterations=600 --out ref.h5 || fail "reference run"
+    "$spsarl" train --quiet --config "$cfg" --set run.iterations=600 --out int.h5 & pid=$!
+    /usr/bin/python3 "$here/kill_at.py" int.h5 "$pid" 150 USR1 || fail "kill_at"
+    rc=0; wait "$pid" || rc=$?
+    [ "$rc" = 130 ] || fail "exit code $rc after SIGUSR1, expected 130"
+    rows=$(py 'import h5py; f=h5py.File("int.h5","r"); g=f["runs"][list(f["runs"])[0]]; assert g.attrs["status"]=="interrupted"; print(len(g["iterations/iteration"]))') || fail "not interrupted"
+    read -r k next <<<"$(check_best int.h5)"
+    [ "$next" = "$rows" ] && [ "$rows" -lt 600 ] || fail "interrupted at $rows rows, theta_best considered $next"
+    ev --log int.h5 --theta best --episodes 2 --seed 0 --json >int.json || fail "--theta best of the interrupted run"
+    "$spsarl" train --quiet --config "$cfg" --set run.iterations=600 --out int.h5 --resume || fail "resume"
+    check_best int.h5 >/dev/null
+    same_best ref.h5 int.h5
+    ev --log ref.h5 --theta best --episodes 2 --seed 0 --json >a.json && ev --log int.h5 --theta best --episodes 2 --seed 0 --json >b.json || fail "evaluate"
+    same_result a.json b.json ;;
+  theta_best_killed)
+    # After kill -9 the log keeps the θ_best written with the last checkpoint (evaluate uses it);
+    # the resume ends with the uninterrupted run's θ_best.
+    cfg=$repo/tests/app/configs/long.toml
+    "$spsarl" train --quiet --config "$cfg" --set run.iterations=600 --out ref.h5 || fail "reference run"
+    "$spsarl" train --quiet --config "$cfg" --set run.iterations=600 --out k.h5 & pid=$!
+    /usr/bin/python3 "$here/kill_at.py" k.h5 "$pid" 200 KILL || fail "kill_at"
+    wait "$pid" 2>/dev/null
+    read -r k next <<<"$(check_best k.h5)"
+    [ $((next % 7)) = 0 ] && [ "$next" -ge 196 ] || fail "theta_best after kill -9 considered $next iterations (checkpoint_every 7)"
+    ev --log k.h5 --theta best --episodes 2 --seed 0 --json >k.json || fail "--theta best of the killed run"
+    "$spsarl" train --quiet --config "$cfg" --set run.iterations=600 --out k.h5 --resume || fail "resume"
+    same_best ref.h5 k.h5 ;;
+  theta_best_mpi)
+    # Under mpirun -np 2 the root tracks θ_best of the same iterations: the same as serially.
+    [ -n "${SPSARL_MPIEXEC:-}" ] || { echo "SKIP: no mpiexec"; exit 77; }
+    softmax
+    "$SPSARL_MPIEXEC" --oversubscribe -np 2 "$spsarl" train --quiet --config "$repo/tests/dist/configs/cartpole_softmax.toml" \
+      --set spsa.directions=2 --out mpi.h5 || fail "training under MPI"
+    check_best mpi.h5 >/dev/null
+    same_best soft.h5 mpi.h5
+    ev --log soft.h5 --theta best --episodes 5 --seed 3 --json >a.json && ev --log mpi.h5 --theta best --episodes 5 --seed 3 --json >b.json || fail "evaluate"
+    same_result a.json b.json ;;
+  theta_best_old_checkpoint)
+    # A run resumed from a checkpoint that did not track θ_best (format 2) tracks it from there
+    # on (first_iteration); --theta best accepts it only if no earlier row did as well.
+    "$spsarl" train --quiet --config "$repo/tests/dist/configs/cartpole_softmax.toml" --set spsa.directions=2 \
+      --set run.iterations=6 --out old.h5 || fail "first session"
+    /usr/bin/python3 "$here/downgrade_checkpoint.py" old.h5.ckpt v2.ckpt && mv v2.ckpt old.h5.ckpt || fail "downgrade"
+    grep -aq "^format_version 2$" old.h5.ckpt || fail "not format 2"
+    "$spsarl" train --quiet --resume --out old.h5 --force --set run.iterations=12 || fail "resume from format 2"
+    read -r k next <<<"$(check_best old.h5 6)"
+    [ "$next" = 12 ] || fail "theta_best considered up to $next"
+    cp old.h5 low.h5
+    py 'import h5py; f=h5py.File("low.h5","r+"); g=f["runs"][list(f["runs"])[0]]; r=g["iterations/eval_return"]; r[0:6]=-1e9' || fail "fixture"
+    ev --log low.h5 --theta best --episodes 2 --seed 0 --json >low.json || fail "earlier rows all lower: accepted"
+    py 'import json, sys; d=json.load(open("low.json")); assert d["best"]["first_iteration"] == 6 and d["best"]["iteration"] == int(sys.argv[1]), d["best"]' "$k" || fail "best"
+    py 'import h5py; f=h5py.File("old.h5","r+"); g=f["runs"][list(f["runs"])[0]]; g["iterations/eval_return"][2]=1e9' || fail "fixture"
+    expect 1 "θ_best was tracked from iteration 6 on only" ev --log old.h5 --theta best --episodes 2 --seed 0 --out e.h5
+    grep -qF "iteration 2 before that" "$out_txt" || fail "the earlier iteration is not named" ;;
   # --- bad input: clear message, exit 1 (2 for command-line syntax), no file written ----------
   bad_missing_log)
     expect 1 "no such file or directory" ev --log nope.h5 --episodes 3 --seed 0 --out e.h5 ;;
@@ -206,8 +370,7 @@ assert all(len(r["returns"]) == 4 for r in d["runs"]) and d["episodes"] == 4
     expect 1 "--trajectories: " ev --log qs.h5 --episodes 1000000 --seed 0 --out e.h5 --trajectories ;;
   bad_theta_mode)
     quickstart
-    expect 1 "--theta best: run logs store θ only" ev --log qs.h5 --theta best --episodes 3 --seed 0 --out e.h5
-    expect 1 "--theta latest: expected final or initial" ev --log qs.h5 --theta latest --episodes 3 --seed 0
+    expect 1 "--theta latest: expected final, initial or best" ev --log qs.h5 --theta latest --episodes 3 --seed 0 --out e.h5
     expect 1 "--mode greedy: expected sample or mean" ev --log qs.h5 --mode greedy --episodes 3 --seed 0 ;;
   bad_set)
     quickstart

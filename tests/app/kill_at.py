@@ -2,11 +2,11 @@
 """Send SIGNAL to a running `spsarl train` once its log has at least ROWS iteration rows, then
 (for SIGKILL) check that h5py opens the log of the dead writer as it is, before any resume.
 
-usage: kill_at.py LOG PID ROWS SIGNAL(KILL|TERM) [--group]
+usage: kill_at.py LOG PID ROWS SIGNAL(KILL|TERM|USR1|...) [--group]
 With --group SIGKILL goes to PID and all its descendants at once (an mpirun and its ranks:
 OpenMPI puts each rank in a process group of its own, and ranks outlive a killed mpirun, so
 neither a process-group kill nor killing mpirun alone would stop them); SIGTERM goes to the
-descendants only (every rank, as a batch scheduler's SIGTERM).
+descendants only (every rank, as a batch scheduler's SIGTERM); so does any other signal.
 Prints the row count seen after the signal; exit 1 if the run ended before ROWS rows."""
 import os
 import signal
@@ -59,7 +59,7 @@ def send(pids, signum):
 
 def main(log, pid, target, sig, group):
     pid, target = int(pid), int(target)
-    signum = signal.SIGKILL if sig == "KILL" else signal.SIGTERM
+    signum = getattr(signal, "SIG" + sig)
     deadline = time.time() + 120
     while True:
         if time.time() > deadline:
@@ -75,8 +75,9 @@ def main(log, pid, target, sig, group):
         if status not in ("", "running") or (n >= 0 and state(pid) is None):
             sys.exit(f"the run ended ({status!r}, {n} rows) before reaching {target} rows")
         time.sleep(0.002)
-    # SIGTERM under --group goes to the ranks only (mpirun's descendants), as a batch scheduler
-    # signals every task of a job; mpirun's own SIGTERM handling is not what is tested.
+    # SIGTERM (any signal but SIGKILL) under --group goes to the ranks only (mpirun's
+    # descendants), as a batch scheduler signals every task of a job; mpirun's own SIGTERM
+    # handling is not what is tested.
     if group:
         victims = tree(pid) if signum == signal.SIGKILL else tree(pid)[1:]
     else:
@@ -92,7 +93,7 @@ def main(log, pid, target, sig, group):
         n_after, status = rows_and_status(log)
         print(f"kill -9 at >= {target} rows: log opens after the kill with {n_after} rows, status {status}")
     else:
-        print(f"SIGTERM sent at >= {target} rows")
+        print(f"SIG{sig} sent at >= {target} rows")
 
 
 if __name__ == "__main__":

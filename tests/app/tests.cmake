@@ -64,7 +64,7 @@ foreach(line IN LISTS evaluate_lines)
   set_tests_properties(evaluate.${case} PROPERTIES LABELS "evaluate" TIMEOUT 180 SKIP_RETURN_CODE 77
                        ENVIRONMENT "${SPSARL_MPI_ENV};SPSARL_MPIEXEC=${MPIEXEC_EXECUTABLE}")
 endforeach()
-set_tests_properties(evaluate.rank_count_independence PROPERTIES LABELS "evaluate;mpi")
+set_tests_properties(evaluate.rank_count_independence evaluate.theta_best_mpi PROPERTIES LABELS "evaluate;mpi")
 
 # experiments/memory_tasks.sh on a tiny setting (label "quick": about 3 s of CPU; the timeout
 # allows for a loaded machine).

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Compare two spsarl run logs bit for bit: every iteration field except wall_time, θ_initial,
-θ_final and the status. Exit 0 when identical, 1 with the first differences otherwise.
+θ_final, θ_best (values and attributes, when either log has it) and the status. Exit 0 when identical, 1 with the first differences otherwise.
 
 With --full, everything else too: every group, dataset (dtype, shape, bytes) and attribute
 (type and value) of both files, except what differs between two sessions of the same run by
@@ -48,6 +48,16 @@ def main(a_path, b_path):
             problems.append(f"{ds}: missing in one log")
         elif a[ds][:].tobytes() != b[ds][:].tobytes():
             problems.append(f"{ds}: differs (max |diff| {np.max(np.abs(a[ds][:] - b[ds][:]))})")
+    if "theta_best" in a or "theta_best" in b:
+        if "theta_best" not in a or "theta_best" not in b:
+            problems.append("theta_best: missing in one log")
+        else:
+            x, y = a["theta_best"], b["theta_best"]
+            if x[()].tobytes() != y[()].tobytes():
+                problems.append("theta_best: values differ")
+            for key in ("best_iteration", "best_eval_return", "first_iteration", "next_iteration"):
+                if np.asarray(x.attrs.get(key)).tobytes() != np.asarray(y.attrs.get(key)).tobytes():
+                    problems.append(f"theta_best@{key}: {x.attrs.get(key)!r} vs {y.attrs.get(key)!r}")
     if a.attrs["status"] != b.attrs["status"]:
         problems.append(f"status: {a.attrs['status']} vs {b.attrs['status']}")
     if problems:

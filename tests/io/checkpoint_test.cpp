@@ -78,12 +78,12 @@ class CheckpointTest : public ::testing::Test {
   fs::path dir_;
 };
 
-// The format-2 header (fixed-width numbers, as save_checkpoint writes it).
+// The header of the current format (fixed-width numbers, as save_checkpoint writes it).
 std::string fmt_header(std::uint64_t payload_bytes, std::uint64_t checksum, std::uint64_t archive_bytes) {
   char buf[200];
   std::snprintf(buf, sizeof buf,
-                "spsarl-checkpoint\nformat_version 2\npayload_bytes %020ju\npayload_fnv1a64 %016jx\narchive_bytes %020ju\n\n",
-                static_cast<std::uintmax_t>(payload_bytes), static_cast<std::uintmax_t>(checksum),
+                "spsarl-checkpoint\nformat_version %u\npayload_bytes %020ju\npayload_fnv1a64 %016jx\narchive_bytes %020ju\n\n",
+                kCheckpointFormatVersion, static_cast<std::uintmax_t>(payload_bytes), static_cast<std::uintmax_t>(checksum),
                 static_cast<std::uintmax_t>(archive_bytes));
   return buf;
 }
@@ -262,24 +262,56 @@ TEST_F(CheckpointTest, NewerFormatVersionIsRefused) {
                "written by a newer spsarl: format 99 > " + std::to_string(kCheckpointFormatVersion));
 }
 
-// Format 2: the payload is the archive, then each state vector's doubles in name order, raw.
-TEST_F(CheckpointTest, Format2StoresTheValuesRawAfterTheArchive) {
+// The payload is the archive, then each state vector's doubles in name order, then θ_best's, raw.
+TEST_F(CheckpointTest, Format3StoresTheValuesRawAfterTheArchive) {
   Checkpoint c = sample();
   c.state["theta"] = Eigen::VectorXd::Random(1000);
+  c.best = BestTheta{.first_iteration = 0, .next_iteration = 17, .iteration = 5, .eval_return = -12.5,
+                     .theta = Eigen::VectorXd::Random(1000)};
   save_checkpoint(dir_ / "c.ckpt", c);
   const std::string full = read(dir_ / "c.ckpt");
-  EXPECT_THAT(full, HasSubstr("\nformat_version 2\n"));
+  EXPECT_THAT(full, HasSubstr("\nformat_version 3\n"));
   const std::size_t payload = full.find("\n\n") + 2;
   const std::size_t at = full.find("archive_bytes ");
   ASSERT_NE(at, std::string::npos);
   const std::size_t archive = std::stoull(full.substr(at + 14, 20));
-  // "empty" sorts before "theta": no bytes, then theta's 8000.
-  ASSERT_EQ(full.size(), payload + archive + 8 * 1000);
+  // "empty" sorts before "theta": no bytes, then theta's 8000, then θ_best's 8000.
+  ASSERT_EQ(full.size(), payload + archive + 2 * 8 * 1000);
   EXPECT_EQ(std::memcmp(full.data() + payload + archive, c.state["theta"].data(), 8 * 1000), 0);
-  expect_bit_equal(load_checkpoint(dir_ / "c.ckpt").state.at("theta"), c.state["theta"]);
+  EXPECT_EQ(std::memcmp(full.data() + payload + archive + 8 * 1000, c.best->theta.data(), 8 * 1000), 0);
+  const Checkpoint r = load_checkpoint(dir_ / "c.ckpt");
+  expect_bit_equal(r.state.at("theta"), c.state["theta"]);
+  ASSERT_TRUE(r.best.has_value());
+  expect_bit_equal(r.best->theta, c.best->theta);
 }
 
-// Rewrites a format-2 file's header for `payload` (keeping its archive length): a file whose
+// θ_best's record round-trips bit for bit (a NaN return of "none yet" and -0.0 included); a
+// checkpoint without one (as an older format loads) stays without.
+TEST_F(CheckpointTest, BestThetaRoundTripsBitExact) {
+  for (const BestTheta& b :
+       {BestTheta{.first_iteration = 3, .next_iteration = 17, .iteration = 16, .eval_return = -0.0,
+                  .theta = Eigen::VectorXd::LinSpaced(9, -1.0, 1.0)},
+        BestTheta{.first_iteration = 17, .next_iteration = 17, .iteration = -1,
+                  .eval_return = std::bit_cast<double>(0x7ff8dead0000beefULL), .theta = Eigen::VectorXd::Zero(9)},
+        BestTheta{.first_iteration = 0, .next_iteration = 17, .iteration = 0,
+                  .eval_return = -std::numeric_limits<double>::infinity(), .theta = Eigen::VectorXd(0)}}) {
+    Checkpoint c = sample();
+    c.best = b;
+    save_checkpoint(dir_ / "c.ckpt", c);
+    const Checkpoint r = load_checkpoint(dir_ / "c.ckpt");
+    ASSERT_TRUE(r.best.has_value());
+    EXPECT_EQ(r.best->first_iteration, b.first_iteration);
+    EXPECT_EQ(r.best->next_iteration, b.next_iteration);
+    EXPECT_EQ(r.best->iteration, b.iteration);
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(r.best->eval_return), std::bit_cast<std::uint64_t>(b.eval_return));
+    expect_bit_equal(r.best->theta, b.theta);
+    expect_bit_equal(r.state.at("theta"), c.state.at("theta"));
+  }
+  save_checkpoint(dir_ / "none.ckpt", sample());
+  EXPECT_FALSE(load_checkpoint(dir_ / "none.ckpt").best.has_value());
+}
+
+// Rewrites a file's header for `payload` (keeping its archive length): a file whose
 // checksum is right but whose contents are not, as a hand edit could make.
 std::string restamped(const std::string& full, const std::string& payload) {
   const std::size_t at = full.find("archive_bytes ");
@@ -287,7 +319,7 @@ std::string restamped(const std::string& full, const std::string& payload) {
   return fmt_header(payload.size(), fnv1a64(payload), archive) + payload;
 }
 
-TEST_F(CheckpointTest, Format2ValueBytesMustMatchTheVectorLengths) {
+TEST_F(CheckpointTest, ValueBytesMustMatchTheVectorLengths) {
   save_checkpoint(dir_ / "c.ckpt", sample());
   const std::string full = read(dir_ / "c.ckpt");
   const std::string payload = full.substr(full.find("\n\n") + 2);
@@ -297,7 +329,7 @@ TEST_F(CheckpointTest, Format2ValueBytesMustMatchTheVectorLengths) {
   expect_error(dir_ / "short.ckpt", "vector length 9 exceeds the 8 values the payload holds");
 }
 
-TEST_F(CheckpointTest, Format2ArchiveLongerThanThePayloadIsRefused) {
+TEST_F(CheckpointTest, ArchiveLongerThanThePayloadIsRefused) {
   save_checkpoint(dir_ / "c.ckpt", sample());
   std::string full = read(dir_ / "c.ckpt");
   const std::size_t at = full.find("archive_bytes ") + 14;
@@ -319,14 +351,35 @@ TEST_F(CheckpointTest, Format1FileStillLoads) {
   EXPECT_EQ(Fnv1a64{}.add(std::as_bytes(std::span<const double>(theta.data(), static_cast<std::size_t>(theta.size()))))
                 .value(),
             c.theta_hash);
-  // Saved again, it becomes format 2 with the same contents.
-  save_checkpoint(dir_ / "v2.ckpt", c);
-  const Checkpoint again = load_checkpoint(dir_ / "v2.ckpt");
+  EXPECT_FALSE(c.best.has_value());  // format 1 did not track θ_best
+  // Saved again, it becomes the current format with the same contents.
+  save_checkpoint(dir_ / "v3.ckpt", c);
+  const Checkpoint again = load_checkpoint(dir_ / "v3.ckpt");
   EXPECT_EQ(again.format_version, kCheckpointFormatVersion);
   EXPECT_EQ(again.config_toml, c.config_toml);
   EXPECT_EQ(again.saved_unix_time, c.saved_unix_time);
   ASSERT_EQ(again.state.size(), c.state.size());
   for (const auto& [name, v] : c.state) expect_bit_equal(again.state.at(name), v);
+}
+
+// Format 2 (θ as raw doubles, no θ_best record) still loads, without a θ_best: the run resumes
+// tracking it from the checkpoint's iteration (run/run_setup.hpp, resume_best).
+TEST_F(CheckpointTest, Format2FileStillLoadsWithoutBestTheta) {
+  const Checkpoint c = load_checkpoint(fs::path(SPSARL_TEST_DATA_DIR) / "checkpoint-format2.ckpt");
+  EXPECT_EQ(c.format_version, 2u);
+  EXPECT_EQ(c.name, "app_small-all-seed5");
+  EXPECT_EQ(c.next_iteration, 3);
+  EXPECT_FALSE(c.best.has_value());
+  const Eigen::VectorXd& theta = c.state.at("theta");
+  EXPECT_EQ(theta.size(), 3 * 2 + 3 * 3 + 2 * 3);
+  EXPECT_EQ(Fnv1a64{}.add(std::as_bytes(std::span<const double>(theta.data(), static_cast<std::size_t>(theta.size()))))
+                .value(),
+            c.theta_hash);
+  save_checkpoint(dir_ / "v3.ckpt", c);
+  const Checkpoint again = load_checkpoint(dir_ / "v3.ckpt");
+  EXPECT_EQ(again.format_version, kCheckpointFormatVersion);
+  EXPECT_FALSE(again.best.has_value());
+  expect_bit_equal(again.state.at("theta"), theta);
 }
 
 TEST_F(CheckpointTest, Format1CorruptionIsStillDetected) {

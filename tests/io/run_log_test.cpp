@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -327,6 +328,53 @@ TEST_F(RunLogTest, StatusAndThetaFinalCanBeReplaced) {
   EXPECT_EQ(c.status_iteration, 17);
   ASSERT_TRUE(c.theta_final.has_value());
   EXPECT_EQ(*c.theta_final, Eigen::VectorXd::Constant(3, 2.0));
+}
+
+// theta_best: absent until written, [0] while there is no best, then θ_best rewritten in place
+// (the file does not grow by a θ per write), and attribute-only updates keep the values.
+TEST_F(RunLogTest, ThetaBestIsRewrittenInPlaceAndReadBack) {
+  const fs::path p = dir_ / "run.h5";
+  const Eigen::Index n = 4000;
+  RunInfo info = make_info();
+  RunLog log = RunLog::open(p, info, OpenMode::kCreate);
+  log.flush();
+  EXPECT_FALSE(read_run(p).theta_best.has_value());  // a log before θ_best was tracked looks so
+  BestTheta b{.first_iteration = 0, .next_iteration = 0, .iteration = -1,
+              .eval_return = std::numeric_limits<double>::quiet_NaN(), .theta = Eigen::VectorXd::Zero(n)};
+  log.write_theta_best(b);
+  {
+    const RunContents c = read_run(p);
+    ASSERT_TRUE(c.theta_best.has_value());
+    EXPECT_FALSE(c.theta_best->found());
+    EXPECT_EQ(c.theta_best->theta.size(), 0);  // the preallocated zeros are not written
+    EXPECT_TRUE(c.vectors.empty());            // not taken for a write_vector extra
+  }
+  b.iteration = 2, b.eval_return = -7.25, b.next_iteration = 3, b.theta = Eigen::VectorXd::LinSpaced(n, 0.0, 1.0);
+  log.write_theta_best(b);
+  const auto size_after_first = fs::file_size(p);
+  for (int i = 0; i < 10; ++i) {
+    b.iteration = 5 + i, b.next_iteration = 6 + i, b.eval_return = -3.0 + i;
+    b.theta = Eigen::VectorXd::Constant(n, 0.5 + i);
+    log.write_theta_best(b);
+  }
+  EXPECT_LT(fs::file_size(p), size_after_first + static_cast<std::uintmax_t>(n) * sizeof(double));
+  b.next_iteration = 40;
+  log.write_theta_best(b, /*theta_changed=*/false);
+  EXPECT_THROW(log.write_vector("theta_best", std::vector<double>{1.0}, "", ""), RunLogError);
+  log.close();
+  const RunContents c = read_run(p);
+  ASSERT_TRUE(c.theta_best.has_value());
+  EXPECT_EQ(c.theta_best->iteration, 14);
+  EXPECT_EQ(c.theta_best->eval_return, 6.0);
+  EXPECT_EQ(c.theta_best->first_iteration, 0);
+  EXPECT_EQ(c.theta_best->next_iteration, 40);
+  EXPECT_EQ(c.theta_best->theta, Eigen::VectorXd::Constant(n, 9.5));
+  // Back to none (a resume from a checkpoint that did not track θ_best) empties it.
+  RunLog again = RunLog::open(p, info, OpenMode::kResume);
+  again.write_theta_best(BestTheta{.first_iteration = 20, .next_iteration = 20});
+  again.close();
+  EXPECT_FALSE(read_run(p).theta_best->found());
+  EXPECT_EQ(read_run(p).theta_best->first_iteration, 20);
 }
 
 TEST_F(RunLogTest, MovedLogKeepsWorkingAndClosedLogRefuses) {

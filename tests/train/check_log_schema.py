@@ -70,4 +70,11 @@ n = int(sum(r["theta_layout"]["rows"][:] * r["theta_layout"]["cols"][:]))
 assert r["theta_initial"].shape == (n,) and r["theta_final"].shape == (n,)
 assert np.all(np.isfinite(r["theta_final"][:]))
 assert not np.array_equal(r["theta_initial"][:], r["theta_final"][:]), "θ did not change"
+# theta_best: the θ_{k+1} of the first highest eval_return, with its row and the rows considered.
+b, ret = r["theta_best"], r["iterations"]["eval_return"][:]
+assert b.shape == (n,) and b.dtype == np.float64 and np.all(np.isfinite(b[:])), b
+k = int(np.nanargmax(ret))
+assert b.attrs["best_iteration"] == k and b.attrs["best_iteration"].dtype == np.int64, b.attrs["best_iteration"]
+assert b.attrs["best_eval_return"] == ret[k] and b.attrs["best_eval_return"].dtype == np.float64
+assert b.attrs["first_iteration"] == 0 and b.attrs["next_iteration"] == iterations, dict(b.attrs)
 print(f"{path}: schema v2 ok, {iterations} rows, {n} parameters")

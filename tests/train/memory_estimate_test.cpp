@@ -22,6 +22,12 @@ TEST(MemoryEstimate, GrowsWithThetaAndCoversTheMeasuredPeak) {
   EXPECT_GT(big.total(), std::size_t{1095} << 20);
   EXPECT_LT(big.total(), std::size_t{4} << 30);
   EXPECT_GT(big.theta_vectors, 5 * 25'000'000 * sizeof(double) - 1);
+  // The root's θ_best: one more θ, counted in the total.
+  EXPECT_EQ(5 * big.theta_best, big.theta_vectors);  // θ_vectors: 5 θ-sized vectors
+  EXPECT_EQ(5 * small.theta_best, small.theta_vectors);
+  EXPECT_EQ(big.total(), big.theta_vectors + big.theta_best + big.esn + big.spsa + big.init_transient +
+                             big.checkpoint + big.baseline);
+  EXPECT_NE(big.describe().find("θ_best 0.19"), std::string::npos) << big.describe();
 }
 
 TEST(MemoryEstimate, RefusesWithAClearMessage) {

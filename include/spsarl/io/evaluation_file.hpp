@@ -21,14 +21,22 @@ struct EvaluationTrajectories {
   std::vector<double> agent_inputs, observations, states, actions, rewards;
 };
 
+/// Which θ_best `--theta best` evaluated: the log's io::BestTheta without θ.
+struct BestChoice {
+  std::int64_t iteration = -1;  ///< k: θ_best is θ_{k+1}, evaluated by row k's eval_return
+  double eval_return = 0.0;
+  std::int64_t first_iteration = 0, next_iteration = 0;  ///< chosen among rows first .. next-1
+};
+
 /// One evaluated run.
 struct EvaluatedRun {
   std::string run;  ///< the log's run name
   std::string log;  ///< the log's path, as given
   std::string method, head, env_id, config_hash, training_status;
   std::int64_t theta_iteration =
-      0;  ///< θ_k evaluated: 0 for theta_initial, the rows for theta_final
+      0;  ///< θ_k evaluated: 0 for theta_initial, the rows for theta_final, k+1 for theta_best
   std::int64_t max_episode_steps = 0;  ///< the time limit in force
+  std::optional<BestChoice> best;      ///< with --theta best
   std::vector<double> returns;
   std::vector<std::int64_t> lengths;
   ReturnStats stats;
@@ -38,7 +46,7 @@ struct EvaluatedRun {
 /// What describes the whole evaluation.
 struct EvaluationInfo {
   std::string source;  ///< --log as given (a file or a directory)
-  std::string theta;   ///< "final" or "initial"
+  std::string theta;   ///< "final", "initial" or "best"
   std::string mode;    ///< "sample" or "mean"
   std::uint64_t seed = 0;
   std::int64_t episodes = 0;

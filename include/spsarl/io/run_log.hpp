@@ -31,6 +31,9 @@
 // | `/runs/<name>/theta_layout/rows`, `.../cols` | dataset [B] | int64 | block shape; blocks are column-major |
 // | `/runs/<name>/theta_initial` | dataset [n] | float64 | θ before the first iteration |
 // | `/runs/<name>/theta_final` | dataset [n] | float64 | θ at the end; absent until written |
+// | `/runs/<name>/theta_best` | dataset [n] or [0] | float64 | θ_best (io::BestTheta), [0] while none; absent in logs of an spsarl before it |
+// | `/runs/<name>/theta_best` @`best_iteration`, @`first_iteration`, @`next_iteration` | attributes | int64 | BestTheta's iteration (-1 = none), first_iteration, next_iteration |
+// | `/runs/<name>/theta_best` @`best_eval_return` | attribute | float64 | BestTheta::eval_return |
 // | `/runs/<name>/iterations/<field>` | dataset [rows], max unlimited, chunks of 256 | see below | one row per iteration |
 // | `/runs/<name>/<vector>` | dataset [m] | float64 or int64 | extras from `write_vector` (e.g. per-rank byte counts) |
 //
@@ -79,6 +82,7 @@
 #include <vector>
 
 #include "spsarl/core/iteration_stats.hpp"
+#include "spsarl/io/best_theta.hpp"
 #include "spsarl/io/run_identity.hpp"
 #include "spsarl/optim/blocks.hpp"
 
@@ -180,6 +184,10 @@ class RunLog {
   void set_status(std::string_view status, std::string_view message, std::int64_t iteration);
   /// Writes /runs/<name>/theta_final, replacing an earlier one.
   void write_theta_final(const Eigen::VectorXd& theta);
+  /// Writes θ_best (/runs/<name>/theta_best and its attributes), then flushes. With
+  /// `theta_changed` false only the attributes are rewritten: θ_best's values must be the ones
+  /// written last. Crash-safe: a kill while the values are rewritten leaves best_iteration -1.
+  void write_theta_best(const BestTheta& best, bool theta_changed = true);
   /// Extra run attribute (string); replaces an attribute of the same name. Names used by the
   /// schema (name, seed, status, ...) are refused.
   void set_attribute(std::string_view key, std::string_view value);
@@ -215,6 +223,7 @@ struct RunContents {
   RunInfo info;
   std::vector<IterationStats> rows;
   std::optional<Eigen::VectorXd> theta_final;
+  std::optional<BestTheta> theta_best;  ///< absent in a log written before spsarl tracked θ_best
   std::string status;
   std::string status_message;
   std::int64_t status_iteration = -1;

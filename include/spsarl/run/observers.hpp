@@ -1,13 +1,15 @@
-// Composable hooks of a training run, in the style of ensmallen's callbacks: a log writer, a
-// checkpointer and a stop condition, fanned out by ObserverList (the CLI adds its progress line
-// the same way). Each does one job; any of them can stop the run.
+// Composable hooks of a training run, in the style of ensmallen's callbacks: a log writer, the
+// θ_best tracker, a checkpointer and a stop condition, fanned out by ObserverList (the CLI adds
+// its progress line the same way). Each does one job; any of them can stop the run.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <vector>
 
+#include "spsarl/io/best_theta.hpp"
 #include "spsarl/io/checkpoint.hpp"
 #include "spsarl/io/run_log.hpp"
 #include "spsarl/train/algorithm.hpp"
@@ -46,16 +48,57 @@ class LogWriter final : public train::TrainerObserver {
   std::int64_t since_flush_ = 0;
 };
 
-/// Saves a checkpoint every `every` iterations. The log is flushed first, so the log on disk
-/// always has at least the rows the checkpoint refers to.
+/// Tracks θ_best (io::BestTheta: the θ_{k+1} of the highest eval_return so far, ties keeping
+/// the earliest, NaN never counting) in one vector allocated up front: a new best is copied into
+/// it, so no iteration allocates. Must see every row (add it before the Checkpointer, which
+/// saves its state, so a checkpoint of iteration k+1 includes row k).
+class BestThetaTracker final : public train::TrainerObserver {
+ public:
+  /// Continues from `start` (a new run's empty BestTheta, or a checkpoint's), with its θ sized to
+  /// `dim` parameters now.
+  BestThetaTracker(io::BestTheta start, Eigen::Index dim);
+  void on_iteration(const train::IterationStats& s, std::int64_t next_iteration,
+                    const Eigen::VectorXd& theta_next) override;
+  /// Writes θ_best to `log` (which then flushes), unless it has not changed since the last write.
+  void write(io::RunLog& log);
+  [[nodiscard]] const io::BestTheta& best() const noexcept { return best_; }
+
+  /// θ_best moved into `slot` (its vector's storage, not a copy: a checkpoint of θ_best needs no
+  /// second θ in memory) for as long as the Loan lives, then moved back.
+  class Loan {
+   public:
+    Loan(BestThetaTracker& tracker, std::optional<io::BestTheta>& slot) : tracker_(tracker), slot_(slot) {
+      slot_ = std::move(tracker_.best_);
+    }
+    ~Loan() {
+      tracker_.best_ = std::move(*slot_);
+      slot_.reset();
+    }
+    Loan(const Loan&) = delete;
+    Loan& operator=(const Loan&) = delete;
+
+   private:
+    BestThetaTracker& tracker_;
+    std::optional<io::BestTheta>& slot_;
+  };
+
+ private:
+  io::BestTheta best_;
+  bool dirty_ = true;        // not yet written to the log since it changed
+  bool theta_dirty_ = true;  // the values too (not only next_iteration)
+};
+
+/// Saves a checkpoint every `every` iterations. The log is flushed first (rows, and θ_best when
+/// tracked), so the log on disk always has at least what the checkpoint refers to.
 class Checkpointer final : public train::TrainerObserver {
  public:
+  /// `best`: the run's θ_best tracker, saved in every checkpoint (null: none is saved).
   /// `already_saved`: the iteration whose checkpoint is already at `path` (a resume from it), so
   /// stopping right away does not rewrite it and rotate the only good one into `.prev`.
   Checkpointer(std::filesystem::path path, io::RunIdentity identity, const train::Algorithm& algorithm,
-               std::int64_t every, LogWriter& log, std::int64_t already_saved = -1)
+               std::int64_t every, LogWriter& log, BestThetaTracker* best, std::int64_t already_saved = -1)
       : path_(std::move(path)), identity_(std::move(identity)), algorithm_(algorithm), every_(every), log_(log),
-        last_saved_(already_saved) {}
+        best_(best), last_saved_(already_saved) {}
   void on_iteration(const train::IterationStats& s, std::int64_t next_iteration,
                     const Eigen::VectorXd& theta_next) override;
   /// Writes the checkpoint of the algorithm's current state (which must be `next_iteration`'s);
@@ -69,6 +112,7 @@ class Checkpointer final : public train::TrainerObserver {
   const train::Algorithm& algorithm_;
   std::int64_t every_;
   LogWriter& log_;
+  BestThetaTracker* best_;
   std::int64_t last_saved_;
 };
 

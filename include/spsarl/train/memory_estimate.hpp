@@ -12,13 +12,14 @@ namespace spsarl::train {
 /// Bytes by purpose; every figure is for one process (one MPI rank).
 struct MemoryEstimate {
   std::size_t theta_vectors = 0;   ///< the trainer's θ, and per runner θ_0 and the θ± scratch
+  std::size_t theta_best = 0;      ///< the root's θ_best, allocated when the run starts
   std::size_t esn = 0;             ///< the float ESN of each runner (policy::esn_memory_bytes)
   std::size_t spsa = 0;            ///< SPSA's sparsity pattern (one byte per entry, per runner)
   std::size_t init_transient = 0;  ///< the double W_h and eigensolver workspace while θ_0 is built
   std::size_t checkpoint = 0;      ///< the text archive of θ while a checkpoint is written
   std::size_t baseline = 0;        ///< code, libraries and small buffers of any run
   [[nodiscard]] std::size_t total() const noexcept {
-    return theta_vectors + esn + spsa + init_transient + checkpoint + baseline;
+    return theta_vectors + theta_best + esn + spsa + init_transient + checkpoint + baseline;
   }
   /// "2.1 GiB (θ vectors 1.0 GiB, ESN 0.2 GiB, ...)".
   [[nodiscard]] std::string describe() const;

@@ -42,6 +42,14 @@ std::string list(const std::vector<T>& v, F each) {
   return out + "]";
 }
 
+// With --theta best: which θ_best was evaluated, as `,"best":{...}`; otherwise nothing.
+std::string best_field(const io::EvaluatedRun& r) {
+  if (!r.best) return "";
+  const io::BestChoice& b = *r.best;
+  return fmt::format(",\"best\":{{\"iteration\":{},\"eval_return\":{},\"first_iteration\":{},\"next_iteration\":{}}}",
+                     b.iteration, number(b.eval_return), b.first_iteration, b.next_iteration);
+}
+
 // One run's fields (without the braces), shared by the single-run and the sweep object.
 std::string run_fields(const io::EvaluatedRun& r) {
   const ReturnStats& s = r.stats;
@@ -55,7 +63,8 @@ std::string run_fields(const io::EvaluatedRun& r) {
       text(r.training_status), r.theta_iteration, r.max_episode_steps, s.episodes, s.steps,
       number(s.mean), number(s.std), number(s.min), number(s.max), number(s.iqm),
       number(s.mean_length), list(r.returns, number),
-      list(r.lengths, [](std::int64_t n) { return std::to_string(n); }));
+      list(r.lengths, [](std::int64_t n) { return std::to_string(n); })) +
+      best_field(r);
 }
 
 std::string json(const run::EvaluationResult& res) {
@@ -82,6 +91,11 @@ void table(const run::EvaluationResult& res) {
     console::out("{:<40} {:>12.4f} {:>10.4f} {:>12.4f} {:>12.4f} {:>12.4f} {:>10.2f}\n", r.run,
                  s.mean, s.std, s.min, s.max, s.iqm, s.mean_length);
   }
+  for (const io::EvaluatedRun& r : res.runs)
+    if (r.best)
+      console::out("{}: θ_best = θ_{} (eval_return {} at iteration {}, best of iterations {} .. {})\n", r.run,
+                   r.theta_iteration, r.best->eval_return, r.best->iteration, r.best->first_iteration,
+                   r.best->next_iteration - 1);
 }
 
 }  // namespace

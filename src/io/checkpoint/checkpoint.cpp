@@ -16,6 +16,8 @@
 #include <chrono>
 #include <cstring>
 #include <string_view>
+#include <type_traits>
+#include <vector>
 
 #include "payload.hpp"
 #include "spsarl/core/hash.hpp"
@@ -29,9 +31,9 @@ namespace {
 
 constexpr std::string_view kMagic = "spsarl-checkpoint";
 
-// Format 2 writes the values as the host's doubles; every platform spsarl builds on is
+// Formats 2 and 3 write the values as the host's doubles; every platform spsarl builds on is
 // little-endian, and the format says so.
-static_assert(std::endian::native == std::endian::little, "checkpoint format 2 stores little-endian doubles");
+static_assert(std::endian::native == std::endian::little, "checkpoint formats 2 and 3 store little-endian doubles");
 
 // Bytes hashed, written or read per system call: large enough to amortise the calls, small
 // enough that the hash reads them while they are still in the cache.
@@ -39,7 +41,7 @@ constexpr std::size_t kChunkBytes = std::size_t{4} << 20;
 
 std::string errno_text(int e) { return std::strerror(e); }
 
-// The format-2 header. Its numbers have fixed widths so that the header written before the
+// The header (formats 2 and 3). Its numbers have fixed widths so that the header written before the
 // payload (with zeros) and the one written over it afterwards have the same length.
 std::string header_v2(std::uint64_t payload_bytes, std::uint64_t checksum, std::uint64_t archive_bytes) {
   return fmt::format("{}\nformat_version {}\npayload_bytes {:020}\npayload_fnv1a64 {:016x}\narchive_bytes {:020}\n\n",
@@ -97,12 +99,21 @@ class FileWriter {
   Fnv1a64 hash_;
 };
 
-// Writes the whole format-2 file: a placeholder header, the archive, each state vector's
-// values from its own memory (no copy of θ is made), then the real header over the placeholder.
+// The vectors whose values follow the archive, in file order: the state in name order, then θ_best.
+template <class C>  // Checkpoint or const Checkpoint
+auto value_order(C& c) {
+  std::vector<std::conditional_t<std::is_const_v<C>, const Eigen::VectorXd, Eigen::VectorXd>*> out;
+  for (auto& [name, v] : c.state) out.push_back(&v);
+  if (c.best) out.push_back(&c.best->theta);
+  return out;
+}
+
+// Writes the whole file: a placeholder header, the archive, each vector's values from its own
+// memory (no copy of θ is made), then the real header over the placeholder.
 void write_checkpoint_file(const std::filesystem::path& path, const Checkpoint& c, std::int64_t saved_unix_time) {
   std::string archive;
   try {
-    archive = detail::encode_archive_v2(c, saved_unix_time);
+    archive = detail::encode_archive(c, saved_unix_time);
   } catch (const std::exception& e) {
     throw CheckpointError(path, std::string("cannot serialize: ") + e.what());
   }
@@ -110,8 +121,8 @@ void write_checkpoint_file(const std::filesystem::path& path, const Checkpoint& 
   const std::string placeholder = header_v2(0, 0, 0);
   out.append(placeholder.data(), placeholder.size());
   out.append_hashed(archive.data(), archive.size());
-  for (const auto& [name, v] : c.state)
-    out.append_hashed(reinterpret_cast<const char*>(v.data()), sizeof(double) * static_cast<std::size_t>(v.size()));
+  for (const Eigen::VectorXd* v : value_order(c))
+    out.append_hashed(reinterpret_cast<const char*>(v->data()), sizeof(double) * static_cast<std::size_t>(v->size()));
   const std::string header = header_v2(out.payload_bytes(), out.checksum(), archive.size());
   out.put(header.data(), header.size(), 0);
   out.sync_and_close();
@@ -219,7 +230,7 @@ struct Header {
   std::uint32_t version = 0;
   std::uint64_t payload_bytes = 0;
   std::uint64_t checksum = 0;
-  std::uint64_t archive_bytes = 0;  // format 2
+  std::uint64_t archive_bytes = 0;  // formats 2 and 3
   std::uint64_t payload_offset = 0;
 };
 
@@ -279,15 +290,15 @@ void verify_payload(const ByteSource& src, const Header& h, const std::filesyste
                                             hash.value(), h.checksum));
 }
 
-// Decodes a verified payload; format 2 reads each vector's values straight into it.
+// Decodes a verified payload; formats 2 and 3 read each vector's values straight into it.
 Checkpoint decode(const ByteSource& src, const Header& h) {
   if (h.version == 1) return detail::decode_payload_v1(read_string(src, h.payload_offset, h.payload_bytes));
   const std::uint64_t value_bytes = h.payload_bytes - h.archive_bytes;
-  Checkpoint c = detail::decode_archive_v2(read_string(src, h.payload_offset, h.archive_bytes), value_bytes);
+  Checkpoint c = detail::decode_archive(read_string(src, h.payload_offset, h.archive_bytes), value_bytes);
   std::uint64_t at = h.payload_offset + h.archive_bytes, used = 0;
-  for (auto& [name, v] : c.state) {
-    const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(v.size());
-    src.read(at, reinterpret_cast<char*>(v.data()), bytes);
+  for (Eigen::VectorXd* v : value_order(c)) {
+    const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(v->size());
+    src.read(at, reinterpret_cast<char*>(v->data()), bytes);
     at += bytes;
     used += bytes;
   }

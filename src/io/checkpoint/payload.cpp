@@ -1,6 +1,7 @@
 // The checkpoint payload codecs: Boost text archives of the Checkpoint fields in declaration
 // order. Format 1 holds the state vectors' bit patterns as decimal integers inside the archive;
-// format 2 holds only their lengths, the values following the archive as raw bytes.
+// formats 2 and 3 hold only their lengths, the values following the archive as raw bytes, and
+// format 3 appends the θ_best record.
 #include "payload.hpp"
 
 #include <fmt/format.h>
@@ -66,8 +67,23 @@ struct Reader {
 // What a Boost text archive starts with: its signature, as a length-prefixed string.
 constexpr std::string_view kArchiveSignature = "22 serialization::archive ";
 
-// The fields of both formats; `vector` reads one state vector (format 1: its values; format 2:
-// its length).
+// Format 3's θ_best record: a 0/1 flag, then (with 1) its numbers and θ_best as `vector` reads it.
+template <class ReadVector>
+std::optional<BestTheta> best_record(Reader& r, ReadVector&& vector) {
+  std::uint32_t present = 0;
+  r.ar >> present;
+  if (present > 1) throw std::runtime_error(fmt::format("θ_best flag {} is not 0 or 1", present));
+  if (present == 0) return std::nullopt;
+  BestTheta b;
+  std::uint64_t bits = 0;
+  r.ar >> b.first_iteration >> b.next_iteration >> b.iteration >> bits;
+  b.eval_return = std::bit_cast<double>(bits);
+  b.theta = vector(r);
+  return b;
+}
+
+// The fields of every format; `vector` reads one state vector (format 1: its values; formats 2
+// and 3: its length).
 template <class ReadVector>
 Checkpoint decode_fields(const std::string& archive, ReadVector&& vector) {
   // Boost's archive constructor reads that string with its unchecked loader (see Reader), so
@@ -97,13 +113,14 @@ Checkpoint decode_fields(const std::string& archive, ReadVector&& vector) {
     c.state[name] = vector(r);
   }
   ar >> c.log_rows >> c.theta_hash >> c.saved_unix_time;
+  if (c.format_version >= 3) c.best = best_record(r, vector);
   return c;
 }
 
 }  // namespace
 
 // Field order is the format: append new fields at the end and bump kCheckpointFormatVersion.
-std::string encode_archive_v2(const Checkpoint& c, std::int64_t saved_unix_time) {
+std::string encode_archive(const Checkpoint& c, std::int64_t saved_unix_time) {
   std::ostringstream os;
   {
     boost::archive::text_oarchive ar(os);
@@ -135,6 +152,14 @@ std::string encode_archive_v2(const Checkpoint& c, std::int64_t saved_unix_time)
       ar << n;  // the values follow the archive (save_checkpoint streams them)
     }
     ar << c.log_rows << c.theta_hash << saved_unix_time;
+    const std::uint32_t present = c.best ? 1 : 0;
+    ar << present;
+    if (c.best) {
+      const BestTheta& b = *c.best;
+      const auto bits = std::bit_cast<std::uint64_t>(b.eval_return);  // NaN and -0.0 exactly
+      const auto n = static_cast<std::uint64_t>(b.theta.size());
+      ar << b.first_iteration << b.next_iteration << b.iteration << bits << n;  // values follow
+    }
   }  // the archive writes its trailer on destruction
   return os.str();
 }
@@ -143,7 +168,7 @@ Checkpoint decode_payload_v1(const std::string& payload) {
   return decode_fields(payload, [](Reader& r) { return r.vector(); });
 }
 
-Checkpoint decode_archive_v2(const std::string& archive, std::uint64_t value_bytes) {
+Checkpoint decode_archive(const std::string& archive, std::uint64_t value_bytes) {
   std::uint64_t entries_left = value_bytes / sizeof(double);
   return decode_fields(archive, [&](Reader& r) {
     std::uint64_t n = 0;

@@ -75,6 +75,12 @@ void write_run(hid_t evaluations, const EvaluatedRun& r, const std::filesystem::
     detail::write_string_attribute(id, key, *value, path);
   detail::write_int64_attribute(id, "theta_iteration", r.theta_iteration, path);
   detail::write_int64_attribute(id, "max_episode_steps", r.max_episode_steps, path);
+  if (r.best) {
+    detail::write_int64_attribute(id, "best_iteration", r.best->iteration, path);
+    detail::write_double_attribute(id, "best_eval_return", r.best->eval_return, path);
+    detail::write_int64_attribute(id, "best_first_iteration", r.best->first_iteration, path);
+    detail::write_int64_attribute(id, "best_next_iteration", r.best->next_iteration, path);
+  }
   const ReturnStats& s = r.stats;
   for (const auto& [key, value] : {std::pair{"mean", s.mean},
                                    {"std", s.std},

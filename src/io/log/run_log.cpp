@@ -15,6 +15,7 @@
 #include "file_lock.hpp"
 #include "hdf5_util.hpp"
 #include "spsarl/version.hpp"
+#include "theta_best_dataset.hpp"
 
 namespace spsarl::io {
 
@@ -91,8 +92,8 @@ const std::array<const char*, 19> kRunAttributes = {
     "spsarl_git_commit", "spsarl_git_describe", "build_type", "compiler", "command_line", "host",
     "start_time_utc", "ranks"};
 // Link names of /runs/<name> that the schema owns; write_vector may not replace them.
-const std::array<const char*, 6> kRunLinks = {"iterations", "config", "theta_layout",
-                                              "theta_initial", "theta_final", "sessions"};
+const std::array<const char*, 7> kRunLinks = {"iterations", "config",      "theta_layout", "theta_initial",
+                                              "theta_final", "theta_best", "sessions"};
 
 // sessions/: one entry per session of the run (creation, then each resume), parallel datasets.
 struct SessionText {
@@ -549,6 +550,11 @@ void RunLog::write_theta_final(const Eigen::VectorXd& theta) {
                            "theta at the end of the last session (blocks of theta_layout)", m.path);
 }
 
+void RunLog::write_theta_best(const BestTheta& best, bool theta_changed) {
+  detail::RunLogImpl& m = live(impl_);
+  detail::write_theta_best(m.run.get(), best, theta_changed, [this] { flush(); }, m.path);
+}
+
 void RunLog::add_session(const SessionInfo& session) {
   detail::RunLogImpl& m = live(impl_);
   std::vector<SessionInfo> all = read_sessions(m.run.get(), m.path);
@@ -789,6 +795,7 @@ RunContents read_run(const std::filesystem::path& path) {
   if (detail::has_link(r, "theta_final", path)) {
     out.theta_final = to_vector(detail::read_double_dataset(r, "theta_final", path));
   }
+  out.theta_best = detail::read_theta_best(r, path);
 
   out.rows = read_rows(r, path);
   out.sessions = read_sessions(r, path);
