@@ -132,7 +132,11 @@ std::vector<std::string> apply_resume(const ResumeSource& resume, bool force, io
 
 io::BestTheta resume_best(ResumeSource& resume, Eigen::Index dim) {
   const io::Checkpoint& c = resume.checkpoint;
-  if (!c.best) return io::BestTheta{.first_iteration = c.next_iteration, .next_iteration = c.next_iteration};
+  if (!c.best) {
+    io::BestTheta none;
+    none.first_iteration = none.next_iteration = c.next_iteration;
+    return none;
+  }
   io::BestTheta& b = *resume.checkpoint.best;
   const bool fits = b.first_iteration >= 0 && b.first_iteration <= b.next_iteration && b.next_iteration == c.next_iteration &&
                     b.iteration < b.next_iteration && (!b.found() || b.iteration >= b.first_iteration) &&

@@ -371,7 +371,8 @@ TEST_F(RunLogTest, ThetaBestIsRewrittenInPlaceAndReadBack) {
   EXPECT_EQ(c.theta_best->theta, Eigen::VectorXd::Constant(n, 9.5));
   // Back to none (a resume from a checkpoint that did not track θ_best) empties it.
   RunLog again = RunLog::open(p, info, OpenMode::kResume);
-  again.write_theta_best(BestTheta{.first_iteration = 20, .next_iteration = 20});
+  again.write_theta_best(BestTheta{.first_iteration = 20, .next_iteration = 20, .iteration = -1,
+                                   .eval_return = std::numeric_limits<double>::quiet_NaN(), .theta = {}});
   again.close();
   EXPECT_FALSE(read_run(p).theta_best->found());
   EXPECT_EQ(read_run(p).theta_best->first_iteration, 20);

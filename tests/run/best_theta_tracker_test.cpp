@@ -67,14 +67,14 @@ TEST(BestThetaTracker, CopiesIntoTheVectorAllocatedUpFront) {
   EXPECT_EQ(t.best().theta.data(), storage);
   EXPECT_EQ(t.best().iteration, 3);
   // A checkpoint borrows the vector itself and gives it back.
-  std::optional<io::BestTheta> slot;
+  io::Checkpoint c;
   {
-    const BestThetaTracker::Loan loan(t, slot);
-    ASSERT_TRUE(slot.has_value());
-    EXPECT_EQ(slot->theta.data(), storage);
-    EXPECT_EQ(slot->iteration, 3);
+    const BestThetaTracker::Loan loan(t, c.best);
+    ASSERT_TRUE(c.best.has_value());
+    EXPECT_EQ(c.best->theta.data(), storage);
+    EXPECT_EQ(c.best->iteration, 3);
   }
-  EXPECT_FALSE(slot.has_value());
+  EXPECT_FALSE(c.best.has_value());
   EXPECT_EQ(t.best().theta.data(), storage);
   feed(t, {5.0}, 4);
   EXPECT_EQ(t.best().theta.data(), storage);
