@@ -94,7 +94,8 @@ CLI::App* add_evaluate(CLI::App& app, spsarl::run::EvaluateOptions& o, bool& jso
   CLI::App* e = app.add_subcommand("evaluate", "Evaluate a trained policy from its run log on fresh episodes");
   e->add_option("--log", o.log, "Run log, or a directory of run logs (a sweep: one row per run)")->required();
   e->add_option("--run", o.run, "The run to evaluate (a log holds one run; in a directory: pick that run)");
-  e->add_option("--theta", o.theta, "final (default), initial, or best (the θ of the best eval_return)");
+  e->add_option("--theta", o.theta,
+                "final (default), initial, or best (the θ of the best eval_return)");
   e->add_option("--episodes", o.episodes, "Number of episodes K, 1 .. 1000000")->required();
   e->add_option("--seed", o.seed, "Evaluation seed S, 0 .. 2^63-1: episode i's seeds are keyed by (S, i)")
       ->required()

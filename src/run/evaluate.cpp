@@ -93,8 +93,8 @@ EvaluationPlan plan_for(const std::filesystem::path& path, io::RunContents log,
   const optim::BlockLayout esn_layout = policy::esn_layout(esn);
   io::EvaluatedRun& r = p.run;
   try {
-    baselines::esn_policy_theta(log.info.layout, detail::chosen_theta(log, o.theta, path, r), esn_layout,
-                                p.policy_theta);
+    baselines::esn_policy_theta(log.info.layout, detail::chosen_theta(log, o.theta, path, r),
+                                esn_layout, p.policy_theta);
   } catch (const std::invalid_argument& e) {
     bad(fmt::format("{}: cannot act with its θ: {}", path.string(), e.what()));
   }

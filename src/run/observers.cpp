@@ -32,7 +32,8 @@ void LogWriter::flush() {
   since_flush_ = 0;
 }
 
-BestThetaTracker::BestThetaTracker(io::BestTheta start, Eigen::Index dim) : best_(std::move(start)) {
+BestThetaTracker::BestThetaTracker(io::BestTheta start, Eigen::Index dim)
+    : best_(std::move(start)) {
   if (best_.found() && best_.theta.size() != dim)
     throw std::invalid_argument(
         fmt::format("θ_best has {} parameters, the run's θ {}", best_.theta.size(), dim));
@@ -48,7 +49,8 @@ void BestThetaTracker::on_iteration(const train::IterationStats& s, std::int64_t
   // NaN never counts; a tie keeps the earlier best.
   if (std::isnan(s.eval_return) || (best_.found() && !(s.eval_return > best_.eval_return))) return;
   if (theta_next.size() != best_.theta.size())
-    throw std::logic_error(fmt::format("θ has {} parameters, θ_best {}", theta_next.size(), best_.theta.size()));
+    throw std::logic_error(
+        fmt::format("θ has {} parameters, θ_best {}", theta_next.size(), best_.theta.size()));
   best_.theta = theta_next;  // the same size: copied into the storage allocated up front
   best_.iteration = s.iteration;
   best_.eval_return = s.eval_return;
@@ -71,8 +73,9 @@ void Checkpointer::on_iteration(const train::IterationStats& s, std::int64_t nex
 void Checkpointer::save(std::int64_t next_iteration) {
   if (next_iteration == last_saved_) return;  // e.g. the final one right after a periodic one
   if (best_ != nullptr && best_->best().next_iteration != next_iteration)
-    throw std::logic_error(fmt::format("θ_best has seen the iterations before {}, the checkpoint is of {}",
-                                       best_->best().next_iteration, next_iteration));
+    throw std::logic_error(
+        fmt::format("θ_best has seen the iterations before {}, the checkpoint is of {}",
+                    best_->best().next_iteration, next_iteration));
   log_.flush();
   if (best_ != nullptr) best_->write(log_.log());
   io::Checkpoint c;

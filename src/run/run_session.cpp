@@ -208,8 +208,8 @@ RunOutcome train_loaded(RunSession::State& s, train::TrainerObserver* extra) {
   std::optional<Checkpointer> checkpointer;
   if (s.root) {
     writer.emplace(*s.log, s.config.run.flush_every, s.wall_time_offset);
-    checkpointer.emplace(s.checkpoint_path, s.identity, algorithm, s.config.run.checkpoint_every, *writer,
-                         &*s.best, s.checkpoint_saved);
+    checkpointer.emplace(s.checkpoint_path, s.identity, algorithm, s.config.run.checkpoint_every,
+                         *writer, &*s.best, s.checkpoint_saved);
     observers.add(*writer);
     observers.add(*s.best);  // before the checkpointer, which saves what it has seen
     observers.add(*checkpointer);

@@ -138,15 +138,16 @@ io::BestTheta resume_best(ResumeSource& resume, Eigen::Index dim) {
     return none;
   }
   io::BestTheta& b = *resume.checkpoint.best;
-  const bool fits = b.first_iteration >= 0 && b.first_iteration <= b.next_iteration && b.next_iteration == c.next_iteration &&
-                    b.iteration < b.next_iteration && (!b.found() || b.iteration >= b.first_iteration) &&
+  const bool fits = b.first_iteration >= 0 && b.first_iteration <= b.next_iteration &&
+                    b.next_iteration == c.next_iteration && b.iteration < b.next_iteration &&
+                    (!b.found() || b.iteration >= b.first_iteration) &&
                     (!b.found() || b.theta.size() == dim);
   if (!fits)
-    throw std::runtime_error(fmt::format(
-        "checkpoint {} is inconsistent: θ_best of iteration {} among iterations {} .. {} with {} parameters, for a "
-        "checkpoint of iteration {} with {}",
-        resume.path.string(), b.iteration, b.first_iteration, b.next_iteration - 1, b.theta.size(), c.next_iteration,
-        dim));
+    throw std::runtime_error(
+        fmt::format("checkpoint {} is inconsistent: θ_best of iteration {} among iterations {} .. "
+                    "{} with {} parameters, for a checkpoint of iteration {} with {}",
+                    resume.path.string(), b.iteration, b.first_iteration, b.next_iteration - 1,
+                    b.theta.size(), c.next_iteration, dim));
   return std::move(b);
 }
 

@@ -29,10 +29,11 @@ double gib(std::size_t b) { return static_cast<double>(b) / (1024.0 * 1024.0 * 1
 }  // namespace
 
 std::string MemoryEstimate::describe() const {
-  return fmt::format("{:.2f} GiB (θ vectors {:.2f}, θ_best {:.2f}, ESN {:.2f}, SPSA pattern {:.2f}, "
-                     "initialisation {:.2f}, checkpoint {:.2f}, process {:.2f})",
-                     gib(total()), gib(theta_vectors), gib(theta_best), gib(esn), gib(spsa), gib(init_transient),
-                     gib(checkpoint), gib(baseline));
+  return fmt::format(
+      "{:.2f} GiB (θ vectors {:.2f}, θ_best {:.2f}, ESN {:.2f}, SPSA pattern {:.2f}, "
+      "initialisation {:.2f}, checkpoint {:.2f}, process {:.2f})",
+      gib(total()), gib(theta_vectors), gib(theta_best), gib(esn), gib(spsa), gib(init_transient),
+      gib(checkpoint), gib(baseline));
 }
 
 MemoryEstimate estimate_memory(const config::Config& c) {

@@ -82,9 +82,10 @@ class CheckpointTest : public ::testing::Test {
 std::string fmt_header(std::uint64_t payload_bytes, std::uint64_t checksum, std::uint64_t archive_bytes) {
   char buf[200];
   std::snprintf(buf, sizeof buf,
-                "spsarl-checkpoint\nformat_version %u\npayload_bytes %020ju\npayload_fnv1a64 %016jx\narchive_bytes %020ju\n\n",
-                kCheckpointFormatVersion, static_cast<std::uintmax_t>(payload_bytes), static_cast<std::uintmax_t>(checksum),
-                static_cast<std::uintmax_t>(archive_bytes));
+                "spsarl-checkpoint\nformat_version %u\npayload_bytes %020ju\npayload_fnv1a64 "
+                "%016jx\narchive_bytes %020ju\n\n",
+                kCheckpointFormatVersion, static_cast<std::uintmax_t>(payload_bytes),
+                static_cast<std::uintmax_t>(checksum), static_cast<std::uintmax_t>(archive_bytes));
   return buf;
 }
 
@@ -266,7 +267,10 @@ TEST_F(CheckpointTest, NewerFormatVersionIsRefused) {
 TEST_F(CheckpointTest, Format3StoresTheValuesRawAfterTheArchive) {
   Checkpoint c = sample();
   c.state["theta"] = Eigen::VectorXd::Random(1000);
-  c.best = BestTheta{.first_iteration = 0, .next_iteration = 17, .iteration = 5, .eval_return = -12.5,
+  c.best = BestTheta{.first_iteration = 0,
+                     .next_iteration = 17,
+                     .iteration = 5,
+                     .eval_return = -12.5,
                      .theta = Eigen::VectorXd::Random(1000)};
   save_checkpoint(dir_ / "c.ckpt", c);
   const std::string full = read(dir_ / "c.ckpt");
@@ -278,7 +282,8 @@ TEST_F(CheckpointTest, Format3StoresTheValuesRawAfterTheArchive) {
   // "empty" sorts before "theta": no bytes, then theta's 8000, then θ_best's 8000.
   ASSERT_EQ(full.size(), payload + archive + 2 * 8 * 1000);
   EXPECT_EQ(std::memcmp(full.data() + payload + archive, c.state["theta"].data(), 8 * 1000), 0);
-  EXPECT_EQ(std::memcmp(full.data() + payload + archive + 8 * 1000, c.best->theta.data(), 8 * 1000), 0);
+  EXPECT_EQ(std::memcmp(full.data() + payload + archive + 8 * 1000, c.best->theta.data(), 8 * 1000),
+            0);
   const Checkpoint r = load_checkpoint(dir_ / "c.ckpt");
   expect_bit_equal(r.state.at("theta"), c.state["theta"]);
   ASSERT_TRUE(r.best.has_value());
@@ -288,13 +293,21 @@ TEST_F(CheckpointTest, Format3StoresTheValuesRawAfterTheArchive) {
 // θ_best's record round-trips bit for bit (a NaN return of "none yet" and -0.0 included); a
 // checkpoint without one (as an older format loads) stays without.
 TEST_F(CheckpointTest, BestThetaRoundTripsBitExact) {
-  for (const BestTheta& b :
-       {BestTheta{.first_iteration = 3, .next_iteration = 17, .iteration = 16, .eval_return = -0.0,
-                  .theta = Eigen::VectorXd::LinSpaced(9, -1.0, 1.0)},
-        BestTheta{.first_iteration = 17, .next_iteration = 17, .iteration = -1,
-                  .eval_return = std::bit_cast<double>(0x7ff8dead0000beefULL), .theta = Eigen::VectorXd::Zero(9)},
-        BestTheta{.first_iteration = 0, .next_iteration = 17, .iteration = 0,
-                  .eval_return = -std::numeric_limits<double>::infinity(), .theta = Eigen::VectorXd(0)}}) {
+  for (const BestTheta& b : {BestTheta{.first_iteration = 3,
+                            .next_iteration = 17,
+                            .iteration = 16,
+                            .eval_return = -0.0,
+                            .theta = Eigen::VectorXd::LinSpaced(9, -1.0, 1.0)},
+                             BestTheta{.first_iteration = 17,
+                             .next_iteration = 17,
+                             .iteration = -1,
+                             .eval_return = std::bit_cast<double>(0x7ff8dead0000beefULL),
+                             .theta = Eigen::VectorXd::Zero(9)},
+                             BestTheta{.first_iteration = 0,
+                             .next_iteration = 17,
+                             .iteration = 0,
+                             .eval_return = -std::numeric_limits<double>::infinity(),
+                             .theta = Eigen::VectorXd(0)}}) {
     Checkpoint c = sample();
     c.best = b;
     save_checkpoint(dir_ / "c.ckpt", c);
@@ -303,7 +316,8 @@ TEST_F(CheckpointTest, BestThetaRoundTripsBitExact) {
     EXPECT_EQ(r.best->first_iteration, b.first_iteration);
     EXPECT_EQ(r.best->next_iteration, b.next_iteration);
     EXPECT_EQ(r.best->iteration, b.iteration);
-    EXPECT_EQ(std::bit_cast<std::uint64_t>(r.best->eval_return), std::bit_cast<std::uint64_t>(b.eval_return));
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(r.best->eval_return),
+              std::bit_cast<std::uint64_t>(b.eval_return));
     expect_bit_equal(r.best->theta, b.theta);
     expect_bit_equal(r.state.at("theta"), c.state.at("theta"));
   }
@@ -372,7 +386,9 @@ TEST_F(CheckpointTest, Format2FileStillLoadsWithoutBestTheta) {
   EXPECT_FALSE(c.best.has_value());
   const Eigen::VectorXd& theta = c.state.at("theta");
   EXPECT_EQ(theta.size(), 3 * 2 + 3 * 3 + 2 * 3);
-  EXPECT_EQ(Fnv1a64{}.add(std::as_bytes(std::span<const double>(theta.data(), static_cast<std::size_t>(theta.size()))))
+  EXPECT_EQ(Fnv1a64{}
+                .add(std::as_bytes(
+                    std::span<const double>(theta.data(), static_cast<std::size_t>(theta.size()))))
                 .value(),
             c.theta_hash);
   save_checkpoint(dir_ / "v3.ckpt", c);

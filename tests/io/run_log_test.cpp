@@ -339,8 +339,11 @@ TEST_F(RunLogTest, ThetaBestIsRewrittenInPlaceAndReadBack) {
   RunLog log = RunLog::open(p, info, OpenMode::kCreate);
   log.flush();
   EXPECT_FALSE(read_run(p).theta_best.has_value());  // a log before θ_best was tracked looks so
-  BestTheta b{.first_iteration = 0, .next_iteration = 0, .iteration = -1,
-              .eval_return = std::numeric_limits<double>::quiet_NaN(), .theta = Eigen::VectorXd::Zero(n)};
+  BestTheta b{.first_iteration = 0,
+              .next_iteration = 0,
+              .iteration = -1,
+              .eval_return = std::numeric_limits<double>::quiet_NaN(),
+              .theta = Eigen::VectorXd::Zero(n)};
   log.write_theta_best(b);
   {
     const RunContents c = read_run(p);
@@ -349,7 +352,8 @@ TEST_F(RunLogTest, ThetaBestIsRewrittenInPlaceAndReadBack) {
     EXPECT_EQ(c.theta_best->theta.size(), 0);  // the preallocated zeros are not written
     EXPECT_TRUE(c.vectors.empty());            // not taken for a write_vector extra
   }
-  b.iteration = 2, b.eval_return = -7.25, b.next_iteration = 3, b.theta = Eigen::VectorXd::LinSpaced(n, 0.0, 1.0);
+  b.iteration = 2, b.eval_return = -7.25, b.next_iteration = 3,
+  b.theta = Eigen::VectorXd::LinSpaced(n, 0.0, 1.0);
   log.write_theta_best(b);
   const auto size_after_first = fs::file_size(p);
   for (int i = 0; i < 10; ++i) {
@@ -371,8 +375,11 @@ TEST_F(RunLogTest, ThetaBestIsRewrittenInPlaceAndReadBack) {
   EXPECT_EQ(c.theta_best->theta, Eigen::VectorXd::Constant(n, 9.5));
   // Back to none (a resume from a checkpoint that did not track θ_best) empties it.
   RunLog again = RunLog::open(p, info, OpenMode::kResume);
-  again.write_theta_best(BestTheta{.first_iteration = 20, .next_iteration = 20, .iteration = -1,
-                                   .eval_return = std::numeric_limits<double>::quiet_NaN(), .theta = {}});
+  again.write_theta_best(BestTheta{.first_iteration = 20,
+                                   .next_iteration = 20,
+                                   .iteration = -1,
+                                   .eval_return = std::numeric_limits<double>::quiet_NaN(),
+                                   .theta = {}});
   again.close();
   EXPECT_FALSE(read_run(p).theta_best->found());
   EXPECT_EQ(read_run(p).theta_best->first_iteration, 20);

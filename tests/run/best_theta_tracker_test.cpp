@@ -26,7 +26,8 @@ train::IterationStats row(std::int64_t k, double eval_return) {
 void feed(BestThetaTracker& t, const std::vector<double>& returns, std::int64_t first = 0) {
   for (std::size_t i = 0; i < returns.size(); ++i) {
     const std::int64_t k = first + static_cast<std::int64_t>(i);
-    t.on_iteration(row(k, returns[i]), k + 1, Eigen::VectorXd::Constant(5, static_cast<double>(k + 1)));
+    t.on_iteration(row(k, returns[i]), k + 1,
+                   Eigen::VectorXd::Constant(5, static_cast<double>(k + 1)));
   }
 }
 

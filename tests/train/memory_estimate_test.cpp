@@ -25,8 +25,8 @@ TEST(MemoryEstimate, GrowsWithThetaAndCoversTheMeasuredPeak) {
   // The root's θ_best: one more θ, counted in the total.
   EXPECT_EQ(5 * big.theta_best, big.theta_vectors);  // θ_vectors: 5 θ-sized vectors
   EXPECT_EQ(5 * small.theta_best, small.theta_vectors);
-  EXPECT_EQ(big.total(), big.theta_vectors + big.theta_best + big.esn + big.spsa + big.init_transient +
-                             big.checkpoint + big.baseline);
+  EXPECT_EQ(big.total(), big.theta_vectors + big.theta_best + big.esn + big.spsa +
+                             big.init_transient + big.checkpoint + big.baseline);
   EXPECT_NE(big.describe().find("θ_best 0.19"), std::string::npos) << big.describe();
 }
 

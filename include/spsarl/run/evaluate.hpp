@@ -22,7 +22,7 @@ namespace spsarl::run {
 struct EvaluateOptions {
   std::filesystem::path log;       ///< --log: a run log, or a directory of run logs (a sweep)
   std::optional<std::string> run;  ///< --run NAME: the run to evaluate (checked against the log)
-  std::string theta = "final";     ///< --theta final | initial | best (the log's theta_best, see METHOD.md)
+  std::string theta = "final";     ///< --theta final | initial | best (theta_best, METHOD.md)
   std::int64_t episodes = 0;       ///< --episodes K
   std::uint64_t seed = 0;          ///< --seed S
   std::vector<std::string> sets;   ///< --set: only env.max_episode_steps=...

@@ -67,7 +67,8 @@ class BestThetaTracker final : public train::TrainerObserver {
   /// second θ in memory) for as long as the Loan lives, then moved back.
   class Loan {
    public:
-    Loan(BestThetaTracker& tracker, std::optional<io::BestTheta>& slot) : tracker_(tracker), slot_(slot) {
+    Loan(BestThetaTracker& tracker, std::optional<io::BestTheta>& slot)
+        : tracker_(tracker), slot_(slot) {
       slot_ = std::move(tracker_.best_);
     }
     ~Loan() {
@@ -95,10 +96,16 @@ class Checkpointer final : public train::TrainerObserver {
   /// `best`: the run's θ_best tracker, saved in every checkpoint (null: none is saved).
   /// `already_saved`: the iteration whose checkpoint is already at `path` (a resume from it), so
   /// stopping right away does not rewrite it and rotate the only good one into `.prev`.
-  Checkpointer(std::filesystem::path path, io::RunIdentity identity, const train::Algorithm& algorithm,
-               std::int64_t every, LogWriter& log, BestThetaTracker* best, std::int64_t already_saved = -1)
-      : path_(std::move(path)), identity_(std::move(identity)), algorithm_(algorithm), every_(every), log_(log),
-        best_(best), last_saved_(already_saved) {}
+  Checkpointer(std::filesystem::path path, io::RunIdentity identity,
+               const train::Algorithm& algorithm, std::int64_t every, LogWriter& log,
+               BestThetaTracker* best, std::int64_t already_saved = -1)
+      : path_(std::move(path)),
+        identity_(std::move(identity)),
+        algorithm_(algorithm),
+        every_(every),
+        log_(log),
+        best_(best),
+        last_saved_(already_saved) {}
   void on_iteration(const train::IterationStats& s, std::int64_t next_iteration,
                     const Eigen::VectorXd& theta_next) override;
   /// Writes the checkpoint of the algorithm's current state (which must be `next_iteration`'s);

@@ -46,14 +46,16 @@ std::string list(const std::vector<T>& v, F each) {
 std::string best_field(const io::EvaluatedRun& r) {
   if (!r.best) return "";
   const io::BestChoice& b = *r.best;
-  return fmt::format(",\"best\":{{\"iteration\":{},\"eval_return\":{},\"first_iteration\":{},\"next_iteration\":{}}}",
-                     b.iteration, number(b.eval_return), b.first_iteration, b.next_iteration);
+  return fmt::format(
+      ",\"best\":{{\"iteration\":{},\"eval_return\":{},\"first_iteration\":{},\"next_iteration\":{}"
+      "}}",
+      b.iteration, number(b.eval_return), b.first_iteration, b.next_iteration);
 }
 
 // One run's fields (without the braces), shared by the single-run and the sweep object.
 std::string run_fields(const io::EvaluatedRun& r) {
   const ReturnStats& s = r.stats;
-  return fmt::format(
+  const std::string fields = fmt::format(
       "\"log\":{},\"run\":{},\"method\":{},\"head\":{},\"env\":{},\"training_status\":{},\"theta_"
       "iteration\":{},"
       "\"max_episode_steps\":{},\"episodes\":{},\"steps\":{},\"mean\":{},\"std\":{},\"min\":{},"
@@ -63,8 +65,8 @@ std::string run_fields(const io::EvaluatedRun& r) {
       text(r.training_status), r.theta_iteration, r.max_episode_steps, s.episodes, s.steps,
       number(s.mean), number(s.std), number(s.min), number(s.max), number(s.iqm),
       number(s.mean_length), list(r.returns, number),
-      list(r.lengths, [](std::int64_t n) { return std::to_string(n); })) +
-      best_field(r);
+      list(r.lengths, [](std::int64_t n) { return std::to_string(n); }));
+  return fields + best_field(r);
 }
 
 std::string json(const run::EvaluationResult& res) {
@@ -93,9 +95,10 @@ void table(const run::EvaluationResult& res) {
   }
   for (const io::EvaluatedRun& r : res.runs)
     if (r.best)
-      console::out("{}: θ_best = θ_{} (eval_return {} at iteration {}, best of iterations {} .. {})\n", r.run,
-                   r.theta_iteration, r.best->eval_return, r.best->iteration, r.best->first_iteration,
-                   r.best->next_iteration - 1);
+      console::out(
+          "{}: θ_best = θ_{} (eval_return {} at iteration {}, best of iterations {} .. {})\n",
+          r.run, r.theta_iteration, r.best->eval_return, r.best->iteration, r.best->first_iteration,
+          r.best->next_iteration - 1);
 }
 
 }  // namespace

@@ -33,7 +33,8 @@ constexpr std::string_view kMagic = "spsarl-checkpoint";
 
 // Formats 2 and 3 write the values as the host's doubles; every platform spsarl builds on is
 // little-endian, and the format says so.
-static_assert(std::endian::native == std::endian::little, "checkpoint formats 2 and 3 store little-endian doubles");
+static_assert(std::endian::native == std::endian::little,
+              "checkpoint formats 2 and 3 store little-endian doubles");
 
 // Bytes hashed, written or read per system call: large enough to amortise the calls, small
 // enough that the hash reads them while they are still in the cache.
@@ -122,7 +123,8 @@ void write_checkpoint_file(const std::filesystem::path& path, const Checkpoint& 
   out.append(placeholder.data(), placeholder.size());
   out.append_hashed(archive.data(), archive.size());
   for (const Eigen::VectorXd* v : value_order(c))
-    out.append_hashed(reinterpret_cast<const char*>(v->data()), sizeof(double) * static_cast<std::size_t>(v->size()));
+    out.append_hashed(reinterpret_cast<const char*>(v->data()),
+                      sizeof(double) * static_cast<std::size_t>(v->size()));
   const std::string header = header_v2(out.payload_bytes(), out.checksum(), archive.size());
   out.put(header.data(), header.size(), 0);
   out.sync_and_close();
@@ -294,7 +296,8 @@ void verify_payload(const ByteSource& src, const Header& h, const std::filesyste
 Checkpoint decode(const ByteSource& src, const Header& h) {
   if (h.version == 1) return detail::decode_payload_v1(read_string(src, h.payload_offset, h.payload_bytes));
   const std::uint64_t value_bytes = h.payload_bytes - h.archive_bytes;
-  Checkpoint c = detail::decode_archive(read_string(src, h.payload_offset, h.archive_bytes), value_bytes);
+  Checkpoint c =
+      detail::decode_archive(read_string(src, h.payload_offset, h.archive_bytes), value_bytes);
   std::uint64_t at = h.payload_offset + h.archive_bytes, used = 0;
   for (Eigen::VectorXd* v : value_order(c)) {
     const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(v->size());

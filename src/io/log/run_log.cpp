@@ -92,8 +92,9 @@ const std::array<const char*, 19> kRunAttributes = {
     "spsarl_git_commit", "spsarl_git_describe", "build_type", "compiler", "command_line", "host",
     "start_time_utc", "ranks"};
 // Link names of /runs/<name> that the schema owns; write_vector may not replace them.
-const std::array<const char*, 7> kRunLinks = {"iterations", "config",      "theta_layout", "theta_initial",
-                                              "theta_final", "theta_best", "sessions"};
+const std::array<const char*, 7> kRunLinks = {"iterations",    "config",      "theta_layout",
+                                              "theta_initial", "theta_final", "theta_best",
+                                              "sessions"};
 
 // sessions/: one entry per session of the run (creation, then each resume), parallel datasets.
 struct SessionText {

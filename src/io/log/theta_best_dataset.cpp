@@ -27,25 +27,26 @@ void write_attributes(hid_t ds, const BestTheta& b, const std::filesystem::path&
 
 }  // namespace
 
-void write_theta_best(hid_t run, const BestTheta& b, bool theta_changed, const std::function<void()>& flush,
-                      const std::filesystem::path& path) {
+void write_theta_best(hid_t run, const BestTheta& b, bool theta_changed,
+                      const std::function<void()>& flush, const std::filesystem::path& path) {
   // Empty until an iteration had a non-NaN return: the preallocated values mean nothing yet.
   const auto n = b.found() ? static_cast<std::size_t>(b.theta.size()) : 0;
   if (stored_length(run, path) != static_cast<std::int64_t>(n)) {
     // New (or, after a resume from a checkpoint that did not track θ_best, emptied): nothing on
     // disk refers to the new dataset's storage before the flush below.
     write_fixed_dataset(run, kName, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, b.theta.data(), n, path);
-    describe_dataset(run, kName, "theta units",
-                     "theta_best: the theta_{k+1} of the highest eval_return (row k = best_iteration) among "
-                     "iterations first_iteration .. next_iteration-1; ties keep the earliest, NaN never counts; "
-                     "empty while best_iteration = -1",
-                     path);
+    describe_dataset(
+        run, kName, "theta units",
+        "theta_best: the theta_{k+1} of the highest eval_return (row k = best_iteration) among "
+        "iterations first_iteration .. next_iteration-1; ties keep the earliest, NaN never counts; "
+        "empty while best_iteration = -1",
+        path);
   } else if (theta_changed && n > 0) {
     Handle ds = checked(H5Dopen2(run, kName, H5P_DEFAULT), path, "cannot open dataset theta_best");
     write_int64_attribute(ds.get(), "best_iteration", -1, path);
     flush();
-    check(H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, b.theta.data()), path,
-          "cannot write dataset theta_best");
+    check(H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, b.theta.data()),
+          path, "cannot write dataset theta_best");
   }
   {
     Handle ds = checked(H5Dopen2(run, kName, H5P_DEFAULT), path, "cannot open dataset theta_best");
@@ -66,10 +67,12 @@ std::optional<BestTheta> read_theta_best(hid_t run, const std::filesystem::path&
   b.eval_return = read_double_attribute(ds.get(), "best_eval_return", path);
   b.first_iteration = read_int64_attribute(ds.get(), "first_iteration", path);
   b.next_iteration = read_int64_attribute(ds.get(), "next_iteration", path);
-  b.theta = Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
+  b.theta =
+      Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
   if (b.iteration < -1 || (b.found() && values.empty()))
-    throw RunLogFormatError(path, "dataset theta_best: best_iteration " + std::to_string(b.iteration) +
-                                      " with " + std::to_string(values.size()) + " values");
+    throw RunLogFormatError(path, "dataset theta_best: best_iteration " +
+                                      std::to_string(b.iteration) + " with " +
+                                      std::to_string(values.size()) + " values");
   return b;
 }
 

@@ -18,8 +18,8 @@ namespace spsarl::io::detail {
 /// but metadata only at a flush, so its best_iteration is first set to -1 and flushed, and a
 /// kill while the values are rewritten leaves a log that says "no θ_best", never new values
 /// under the old attributes. Ends with a flush.
-void write_theta_best(hid_t run, const BestTheta& best, bool theta_changed, const std::function<void()>& flush,
-                      const std::filesystem::path& path);
+void write_theta_best(hid_t run, const BestTheta& best, bool theta_changed,
+                      const std::function<void()>& flush, const std::filesystem::path& path);
 
 /// The `theta_best` of `run`; empty if the log has none (written before spsarl tracked it).
 std::optional<BestTheta> read_theta_best(hid_t run, const std::filesystem::path& path);
