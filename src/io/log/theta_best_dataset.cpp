@@ -32,8 +32,10 @@ void write_theta_best(hid_t run, const BestTheta& b, bool theta_changed,
   // Empty until an iteration had a non-NaN return: the preallocated values mean nothing yet.
   const auto n = b.found() ? static_cast<std::size_t>(b.theta.size()) : 0;
   if (stored_length(run, path) != static_cast<std::int64_t>(n)) {
-    // New (or, after a resume from a checkpoint that did not track θ_best, emptied): nothing on
-    // disk refers to the new dataset's storage before the flush below.
+    // New (or, after a resume from a checkpoint that did not track θ_best, emptied). The flush
+    // first: HDF5 may put the new values in space freed since the last flush (e.g. by the
+    // sessions/ rewrite of a resume), which the file on disk would still call another dataset's.
+    flush();
     write_fixed_dataset(run, kName, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, b.theta.data(), n, path);
     describe_dataset(
         run, kName, "theta units",

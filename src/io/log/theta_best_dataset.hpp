@@ -13,7 +13,9 @@
 namespace spsarl::io::detail {
 
 /// Writes `best` as dataset `theta_best` of `run` with its attributes; `flush` writes the file.
-/// The values are written only if `theta_changed` (or the dataset is new or of another length).
+/// The values are written only if `theta_changed` (or the dataset is new or of another length;
+/// then the file is flushed first, so the new values never land in space the file on disk still
+/// assigns to another dataset).
 /// An existing dataset of the same length is overwritten in place: HDF5 writes values at once
 /// but metadata only at a flush, so its best_iteration is first set to -1 and flushed, and a
 /// kill while the values are rewritten leaves a log that says "no θ_best", never new values
