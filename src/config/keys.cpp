@@ -29,6 +29,18 @@ Check<double> non_negative() {
     return fmt::format("must be non-negative and finite, got {}", v);
   };
 }
+Check<double> greater_than_one() {
+  return [](double v) -> std::optional<std::string> {
+    if (v > 1.0 && std::isfinite(v)) return std::nullopt;
+    return fmt::format("must be finite and greater than 1, got {}", v);
+  };
+}
+Check<double> at_least_one() {
+  return [](double v) -> std::optional<std::string> {
+    if (v >= 1.0 && std::isfinite(v)) return std::nullopt;
+    return fmt::format("must be finite and at least 1, got {}", v);
+  };
+}
 Check<double> unit_interval(bool zero_ok) {
   return [zero_ok](double v) -> std::optional<std::string> {
     if ((zero_ok ? v >= 0.0 : v > 0.0) && v <= 1.0) return std::nullopt;
@@ -200,6 +212,13 @@ void add_policy_and_spsa_keys(std::vector<Key>& k) {
                                                "alternating only: `cyclic` or `random`"),
       field("spsa", "evaluation_episodes", &C::spsa, &SpsaSection::evaluation_episodes, at_least<int>(1),
             "evaluation episodes of θ_{k+1} per iteration"),
+      field("spsa", "plateau_patience", &C::spsa, &SpsaSection::plateau_patience, at_least<int>(0),
+            "plateau escape: c_k grows after this many iterations in a row with every F⁺ − F⁻ exactly 0; "
+            "0 = off ([METHOD.md#plateau-escape](experiments/METHOD.md#plateau-escape))"),
+      field("spsa", "plateau_growth", &C::spsa, &SpsaSection::plateau_growth, greater_than_one(),
+            "plateau escape: factor on c_k per further flat iteration, > 1"),
+      field("spsa", "plateau_max_scale", &C::spsa, &SpsaSection::plateau_max_scale, at_least_one(),
+            "plateau escape: c_k is enlarged at most by this factor, >= 1"),
   });
 }
 

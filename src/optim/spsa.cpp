@@ -67,7 +67,7 @@ std::string_view to_string(BlockSchedule s) noexcept {
 }
 
 Spsa::Spsa(SpsaOptions options, BlockLayout layout, const Eigen::VectorXd& theta0)
-    : options_(std::move(options)), layout_(std::move(layout)) {
+    : options_(std::move(options)), escape_(options_.plateau), layout_(std::move(layout)) {
   const SpsaGains& g = options_.gains;
   auto gain_error = [](const char* name, double v, const char* need) {
     std::ostringstream os;
@@ -150,6 +150,12 @@ Ask Spsa::ask(std::int64_t k) const {
     }
   }
   return Ask{.k = k, .c_k = options_.gains.c_k(k), .l_k = options_.gains.l_k(k), .active_block = block};
+}
+
+Ask Spsa::ask(std::int64_t k, const PlateauState& plateau) const {
+  Ask a = ask(k);
+  a.c_k = escape_.perturbation(a.c_k, plateau);
+  return a;
 }
 
 bool Spsa::block_active(const Ask& a, int b) const noexcept {

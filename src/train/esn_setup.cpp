@@ -34,6 +34,9 @@ optim::SpsaOptions spsa_options(const config::Config& c) {
   o.keep_sparsity = c.spsa.keep_sparsity;
   o.schedule = c.spsa.schedule;
   o.seed = c.run.seed;
+  o.plateau = optim::PlateauEscapeOptions{.patience = c.spsa.plateau_patience,
+                                          .growth = c.spsa.plateau_growth,
+                                          .max_scale = c.spsa.plateau_max_scale};
   return o;
 }
 

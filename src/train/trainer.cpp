@@ -35,15 +35,17 @@ Trainer::Trainer(const config::Config& config, EsnSetup task)
       spsa_(spsa_options(config), layout_, theta0_),
       theta_(theta0_) {}
 
-void Trainer::restore(std::int64_t next_iteration, const Eigen::VectorXd& theta) {
+void Trainer::restore(std::int64_t next_iteration, const Eigen::VectorXd& theta, const optim::PlateauState& plateau) {
   if (theta.size() != theta_.size())
     throw std::invalid_argument(fmt::format("restore: θ has {} parameters, the config needs {}",
                                             theta.size(), theta_.size()));
   if (next_iteration < 0 || next_iteration > config_.run.iterations)
     throw std::invalid_argument(fmt::format("restore: iteration {} outside [0, {}]", next_iteration,
                                             config_.run.iterations));
+  spsa_.plateau_escape().check(plateau);
   theta_ = theta;
   next_k_ = next_iteration;
+  plateau_ = plateau;
 }
 
 TrainResult Trainer::run(Evaluator& evaluator, TrainerObserver& observer) {
@@ -77,7 +79,7 @@ TrainResult Trainer::run(Evaluator& evaluator, TrainerObserver& observer) {
   };
 
   for (std::int64_t k = next_k_; k < k_end; ++k) {
-    const optim::Ask ask = spsa.ask(k);
+    const optim::Ask ask = spsa.ask(k, plateau_);  // c_k enlarged only on a plateau
     const std::vector<WorkItem> items = make_batch(have_pending ? k - 1 : -1, n_eval, k, n_dirs, n_eps);
     out.assign(items.size(), EpisodeOutcome{});
     evaluator.evaluate(spsa, ask, items, theta_, out);
@@ -114,6 +116,7 @@ TrainResult Trainer::run(Evaluator& evaluator, TrainerObserver& observer) {
       return {RunStatus::kDiverged, fmt::format("iteration {}: {}", k, told.reason), k};
     }
     next_k_ = k + 1;
+    plateau_ = spsa.plateau_escape().next(plateau_, f_plus, f_minus);
     pending = s;
     have_pending = true;
   }

@@ -11,6 +11,14 @@ foreach(mode serial mpi sigterm mpi_sigterm)
   set_tests_properties(resume.${mode} PROPERTIES LABELS "resume" TIMEOUT 300 ENVIRONMENT "${SPSARL_MPI_ENV}")
 endforeach()
 set_tests_properties(resume.mpi resume.mpi_sigterm PROPERTIES LABELS "resume;mpi")
+# The same with the plateau-escape state in the checkpoint (experiments/METHOD.md#plateau-escape).
+foreach(mode serial mpi)
+  add_test(NAME resume.plateau_escape_${mode}
+           COMMAND ${app_dir}/resume.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE} ${app_work}/resume-plateau-${mode}
+                   ${app_dir}/configs/plateau.toml ${mode})
+  set_tests_properties(resume.plateau_escape_${mode} PROPERTIES LABELS "resume" TIMEOUT 300 ENVIRONMENT "${SPSARL_MPI_ENV}")
+endforeach()
+set_tests_properties(resume.plateau_escape_mpi PROPERTIES LABELS "resume;mpi")
 
 file(STRINGS ${app_dir}/bad_input.sh bad_input_lines REGEX "^  [a-z0-9_]+\\)")
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${app_dir}/bad_input.sh)

@@ -5,6 +5,11 @@ add_test(NAME mpi.rank_count_independence
          COMMAND ${dist_dir}/rank_independence.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE}
                  ${dist_work}/ranks ${dist_dir}/configs/cartpole_softmax.toml ${dist_dir}/configs/mcc_gaussian.toml
                  ${dist_dir}/configs/cartpole_q.toml)
+# The plateau-escape rule (experiments/METHOD.md#plateau-escape) keeps θ rank-count independent.
+add_test(NAME mpi.plateau_escape_rank_independence
+         COMMAND ${dist_dir}/plateau_escape.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE}
+                 ${dist_work}/plateau ${dist_dir}/configs/mountaincar_plateau.toml)
+set_tests_properties(mpi.plateau_escape_rank_independence PROPERTIES LABELS "mpi" ENVIRONMENT "${SPSARL_MPI_ENV}" TIMEOUT 300)
 add_test(NAME mpi.sweep_equivalence
          COMMAND ${dist_dir}/sweep_equivalence.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE}
                  ${dist_work}/sweep ${dist_dir}/configs/cartpole_softmax.toml ${dist_dir}/configs/mcc_gaussian.toml

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "spsarl/config/config.hpp"
+#include "spsarl/train/algorithm.hpp"
 
 namespace spsarl::train {
 namespace {
@@ -184,6 +185,122 @@ TEST(Trainer, OutputVariantChangesOnlyTheReadout) {
   ASSERT_EQ(wa.name, "W_a");
   EXPECT_EQ(t.theta().head(wa.offset), t.theta_initial().head(wa.offset));
   EXPECT_NE(t.theta().tail(wa.size()), t.theta_initial().tail(wa.size()));
+}
+
+
+// MountainCar from a near-zero readout: every episode returns -200, so every F⁺ − F⁻ is 0
+// (experiments/METHOD.md#plateau-escape).
+config::Config plateau_config(std::vector<std::string> sets = {}) {
+  const char* text = R"(
+[run]
+name = "p"
+iterations = 40
+seed = 3
+[env]
+id = "MountainCar-v0"
+[policy]
+head = "greedy"
+reservoir_size = 10
+input_connectivity = 1.0
+reservoir_connectivity = 0.5
+output_scaling = 1e-3
+[spsa]
+variant = "all"
+l = 1e-3
+c = 0.01
+L = 10
+directions = 2
+plateau_patience = 3
+plateau_growth = 4.0
+plateau_max_scale = 1e6
+)";
+  return config::parse_config(text, "plateau.toml", sets);
+}
+
+double plain_c_k(const config::Config& c, std::int64_t k) {
+  return c.spsa.c / std::pow(static_cast<double>(k) + 1.0, c.spsa.gamma);
+}
+
+TEST(TrainerPlateauEscape, GrowsCkOnlyAfterPatienceFlatIterations) {
+  const auto cfg = plateau_config();
+  Trainer t(cfg);
+  SerialEvaluator e(cfg);
+  Recorder r;
+  ASSERT_EQ(t.run(e, r).status, RunStatus::kCompleted);
+  ASSERT_EQ(r.rows.size(), 40u);
+  for (std::int64_t k = 0; k < 3; ++k) {  // iterations 0-2 are flat, but the level is still 0
+    EXPECT_EQ(r.rows[k].f_plus, r.rows[k].f_minus);
+    EXPECT_EQ(r.rows[k].c_k, plain_c_k(cfg, k)) << k;
+  }
+  EXPECT_EQ(r.rows[3].c_k, 4.0 * plain_c_k(cfg, 3));  // after the 3rd flat iteration: one level
+  bool moved = false;
+  for (const auto& row : r.rows) moved = moved || row.f_plus != row.f_minus;
+  EXPECT_TRUE(moved) << "the enlarged perturbation never found a difference";
+  EXPECT_NE(theta_hash(t.theta()), theta_hash(t.theta_initial()));
+
+  // The paper's SPSA (patience 0) on the same run never moves θ.
+  const auto off = plateau_config({"spsa.plateau_patience=0"});
+  Trainer t0(off);
+  SerialEvaluator e0(off);
+  Recorder r0;
+  t0.run(e0, r0);
+  EXPECT_EQ(theta_hash(t0.theta()), theta_hash(t0.theta_initial()));
+  for (std::size_t k = 0; k < r0.rows.size(); ++k) EXPECT_EQ(r0.rows[k].c_k, plain_c_k(off, static_cast<std::int64_t>(k)));
+}
+
+TEST(TrainerPlateauEscape, ResumeCarriesTheStateAndIsBitIdentical) {
+  const auto cfg = plateau_config();
+  Trainer full(cfg);
+  SerialEvaluator ef(cfg);
+  Recorder rf;
+  full.run(ef, rf);
+  bool state_mattered = false;
+  for (std::int64_t stop : {2, 5, 17, 33}) {
+    SCOPED_TRACE(stop);
+    SerialEvaluator e1(cfg);
+    SpsaAlgorithm first(cfg, e1);
+    Recorder r1;
+    r1.stop_after = stop;
+    ASSERT_EQ(first.run(r1).status, RunStatus::kStopped);
+    const StateVectors saved = first.state();  // what the checkpoint holds
+    ASSERT_TRUE(saved.contains(SpsaAlgorithm::kPlateauState));
+
+    SerialEvaluator e2(cfg);
+    SpsaAlgorithm second(cfg, e2);  // a fresh process
+    second.restore(first.next_iteration(), saved);
+    Recorder r2;
+    EXPECT_EQ(second.run(r2).status, RunStatus::kCompleted);
+    std::vector<IterationStats> joined = r1.rows;
+    joined.insert(joined.end(), r2.rows.begin(), r2.rows.end());
+    expect_same_rows(rf.rows, joined);
+    EXPECT_EQ(theta_hash(second.theta()), theta_hash(full.theta()));
+
+    // Without the state the resumed run would differ wherever the rule was active.
+    StateVectors theta_only{{"theta", saved.at("theta")}};
+    SerialEvaluator e3(cfg);
+    SpsaAlgorithm third(cfg, e3);
+    third.restore(first.next_iteration(), theta_only);
+    Recorder r3;
+    third.run(r3);
+    if (optim::plateau_state_from(saved.at(SpsaAlgorithm::kPlateauState)) != optim::PlateauState{})
+      state_mattered = state_mattered || r3.rows.front().c_k != r2.rows.front().c_k;
+  }
+  EXPECT_TRUE(state_mattered) << "no stop point had an active plateau state: the test proves nothing";
+}
+
+TEST(TrainerPlateauEscape, ARunThatNeverPlateausIsBitIdenticalWithTheRuleOn) {
+  const auto off = small_config();
+  const auto on = small_config({"spsa.plateau_patience=3"});
+  Trainer a(off), b(on);
+  SerialEvaluator ea(off), eb(on);
+  Recorder ra, rb;
+  a.run(ea, ra);
+  b.run(eb, rb);
+  expect_same_rows(ra.rows, rb.rows);
+  EXPECT_EQ(theta_hash(a.theta()), theta_hash(b.theta()));
+  // And its checkpoint is the one it always was when the rule is off.
+  SerialEvaluator ec(off);
+  EXPECT_EQ(SpsaAlgorithm(off, ec).state().size(), 1u);
 }
 
 }  // namespace

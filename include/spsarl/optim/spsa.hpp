@@ -14,6 +14,7 @@
 
 #include "spsarl/optim/blocks.hpp"
 #include "spsarl/optim/gains.hpp"
+#include "spsarl/optim/plateau_escape.hpp"
 #include "spsarl/rng/keyed.hpp"
 
 #include <Eigen/Core>
@@ -60,6 +61,8 @@ struct SpsaOptions {
   BlockSchedule schedule = BlockSchedule::kCyclic;  ///< alternating only
   std::uint64_t seed = 0;                           ///< run seed of the keyed streams
   std::string output_block = "W_a";                 ///< the block output_spsa trains
+  /// Enlarge c_k after P flat iterations (experiments/METHOD.md#plateau-escape); off at patience 0.
+  PlateauEscapeOptions plateau;
 };
 
 /// What iteration k needs. Build it with Spsa::ask; every rank can rebuild it from k alone.
@@ -89,11 +92,16 @@ class Spsa {
   /// used when keep_sparsity is on. Throws std::invalid_argument when directions < 1, a gain
   /// is non-finite (l, c must be > 0; L, alpha, gamma >= 0), the layout is empty, not
   /// contiguous from offset 0 or has duplicate names, theta0 has the wrong size or non-finite
-  /// entries, or (output variant) output_block names no block.
+  /// entries, (output variant) output_block names no block, or the plateau options are invalid.
   Spsa(SpsaOptions options, BlockLayout layout, const Eigen::VectorXd& theta0);
 
   /// The gains and active block of iteration k >= 0 (std::invalid_argument for k < 0).
   [[nodiscard]] Ask ask(std::int64_t k) const;
+  /// The same with c_k enlarged by the plateau-escape state (equal to ask(k) at level 0). The
+  /// state is the caller's: Spsa stays immutable, and every rank holds the same state.
+  [[nodiscard]] Ask ask(std::int64_t k, const PlateauState& plateau) const;
+  /// The plateau-escape rule of these options.
+  [[nodiscard]] const PlateauEscape& plateau_escape() const noexcept { return escape_; }
 
   /// delta_{k,j}: Rademacher ±1 on the active entries, 0 elsewhere. Keyed by
   /// (seed, Purpose::kDelta, k, j); entry i always takes bit i of that stream (drawn as packed
@@ -154,6 +162,7 @@ class Spsa {
                       F&& f) const;
 
   SpsaOptions options_;
+  PlateauEscape escape_;
   BlockLayout layout_;
   Eigen::Index dimension_ = 0;
   int output_block_ = -1;

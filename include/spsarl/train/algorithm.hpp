@@ -42,12 +42,24 @@ class SpsaAlgorithm final : public Algorithm {
   const optim::BlockLayout& layout() const override { return trainer_.layout(); }
   const Eigen::VectorXd& theta_initial() const override { return trainer_.theta_initial(); }
   const Eigen::VectorXd& theta() const override { return trainer_.theta(); }
-  StateVectors state() const override { return {{"theta", trainer_.theta()}}; }
+  /// θ, and with the plateau-escape rule on its state as "spsa_plateau" = [flat_streak, level]
+  /// (a run without the rule writes the checkpoint it always wrote).
+  StateVectors state() const override {
+    StateVectors s{{"theta", trainer_.theta()}};
+    if (trainer_.spsa().plateau_escape().enabled()) s.emplace(kPlateauState, optim::to_vector(trainer_.plateau_state()));
+    return s;
+  }
+  /// A checkpoint without "spsa_plateau" (the rule was off when it was written: a --force resume
+  /// that turns it on) starts the rule from the zero state.
   void restore(std::int64_t next_iteration, const StateVectors& state) override {
     const auto it = state.find("theta");
     if (it == state.end()) throw std::invalid_argument("SPSA state has no 'theta'");
-    trainer_.restore(next_iteration, it->second);
+    optim::PlateauState plateau;
+    if (const auto p = state.find(kPlateauState); p != state.end() && trainer_.spsa().plateau_escape().enabled())
+      plateau = optim::plateau_state_from(p->second);
+    trainer_.restore(next_iteration, it->second, plateau);
   }
+  static constexpr const char* kPlateauState = "spsa_plateau";
 
  private:
   Trainer trainer_;

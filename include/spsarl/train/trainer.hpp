@@ -50,8 +50,9 @@ class Trainer {
  public:
   explicit Trainer(const config::Config& config);
 
-  /// Continue from a saved state instead of θ_0 (resume).
-  void restore(std::int64_t next_iteration, const Eigen::VectorXd& theta);
+  /// Continue from a saved state instead of θ_0 (resume). `plateau` is the plateau-escape state
+  /// after iteration next_iteration − 1 (the zero state when the rule is off or k = 0).
+  void restore(std::int64_t next_iteration, const Eigen::VectorXd& theta, const optim::PlateauState& plateau = {});
 
   TrainResult run(Evaluator& evaluator, TrainerObserver& observer);
 
@@ -60,6 +61,8 @@ class Trainer {
   const optim::BlockLayout& layout() const noexcept { return layout_; }
   const optim::Spsa& spsa() const noexcept { return spsa_; }
   std::int64_t next_iteration() const noexcept { return next_k_; }
+  /// The plateau-escape state that iteration next_iteration() starts from.
+  const optim::PlateauState& plateau_state() const noexcept { return plateau_; }
   const config::Config& config() const noexcept { return config_; }
 
  private:
@@ -70,6 +73,7 @@ class Trainer {
   optim::Spsa spsa_;  // built from θ_0 (its non-zeros are keep_sparsity's pattern)
   Eigen::VectorXd theta_;
   std::int64_t next_k_ = 0;
+  optim::PlateauState plateau_;  // updated from each iteration's returns, identically on every rank
 };
 
 /// 64-bit hash of θ's bytes (FNV-1a), for the MPI replica check and tests.

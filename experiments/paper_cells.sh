@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# The three Fig. 3a cells that plain SPSA missed (issue 13), before and after the two changes:
+#   Acrobot stochastic all_spsa and alternating_spsa: Table 1's output scaling 1e-5
+#     (configs/acrobot_stochastic_table1.toml) against the authors' W_a ~ U[-0.5, 0.5], the default
+#     (configs/acrobot_stochastic.toml, METHOD.md#output-scaling);
+#   MountainCar alternating_spsa (and all_spsa, which the rule also touches): the paper's plain SPSA
+#     (spsa.plateau_patience = 0) against the default plateau escape (METHOD.md#plateau-escape).
+# Seeds 0..S-1, all counted. Logs in DIR/logs/<set>/ (one sweep each), the table in DIR/cells.md
+# (committed as experiments/results/paper/cells.md). Re-running skips completed runs.
+# usage: experiments/paper_cells.sh [--ranks N] [--seeds S] [--out DIR] [--build DIR]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ranks=$(nproc)
+seeds=10
+out=runs/paper_cells
+build=build/release
+while [ $# -gt 0 ]; do
+  case $1 in
+    --ranks) ranks=$2; shift 2 ;;
+    --seeds) seeds=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    --build) build=$2; shift 2 ;;
+    -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
+    *) echo "paper_cells: unknown option $1 (see --help)" >&2; exit 2 ;;
+  esac
+done
+bin=$build/spsarl
+[ -x "$bin" ] || { echo "paper_cells: $bin not found; build first: cmake --preset release && cmake --build --preset release" >&2; exit 1; }
+[ "$seeds" -ge 1 ] 2>/dev/null || { echo "paper_cells: --seeds must be a positive integer" >&2; exit 2; }
+[ "$ranks" -ge 1 ] 2>/dev/null || { echo "paper_cells: --ranks must be a positive integer" >&2; exit 2; }
+if [ "$(id -u)" -eq 0 ]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
+C=experiments/configs
+L=$out/logs
+# sweep SET CONFIG ARGS...: one sweep per set of logs (one manifest per directory).
+sweep() {
+  local set=$1 cfg=$2
+  shift 2
+  mkdir -p "$L/$set"
+  echo "== $set: $(basename "$cfg") $*, seeds 0-$((seeds - 1)), $ranks ranks"
+  mpirun --oversubscribe -np "$ranks" "$bin" sweep --resume --quiet --config "$cfg" "$@" \
+    --seeds "0-$((seeds - 1))" --out-dir "$L/$set"
+}
+sweep acrobot_table1 $C/acrobot_stochastic_table1.toml --variants all,alternating
+sweep acrobot_default $C/acrobot_stochastic.toml --variants all,alternating
+sweep mountaincar_plain $C/mountaincar_deterministic.toml --variants all,alternating --set spsa.plateau_patience=0
+sweep mountaincar_default $C/mountaincar_deterministic.toml --variants all,alternating
+
+table1="Table 1 scaling 1e-5 (acrobot_stochastic_table1.toml)"
+code="W_a ~ U[-0.5, 0.5], the authors' code (acrobot_stochastic.toml)"
+plain="plain SPSA (spsa.plateau_patience = 0)"
+escape="plateau escape, the default"
+/usr/bin/python3 experiments/analysis/cells_table.py --overwrite --out "$out/cells.md" \
+  --title "The paper cells SPSA missed, before and after (seeds 0-$((seeds - 1)), all counted)" \
+  --cell acrobot_stochastic all_spsa "$table1" "$L/acrobot_table1" "$code" "$L/acrobot_default" \
+  --cell acrobot_stochastic alternating_spsa "$table1" "$L/acrobot_table1" "$code" "$L/acrobot_default" \
+  --cell mountaincar_deterministic alternating_spsa "$plain" "$L/mountaincar_plain" "$escape" "$L/mountaincar_default" \
+  --cell mountaincar_deterministic all_spsa "$plain" "$L/mountaincar_plain" "$escape" "$L/mountaincar_default"
+echo "paper_cells: table in $out/cells.md"
