@@ -4,12 +4,37 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <map>
+#include <optional>
 #include <stdexcept>
+#include <string_view>
+#include <utility>
 
 #include "spsarl/io/run_log.hpp"
 
 namespace spsarl::run {
+namespace {
+
+// Keys added after logs were first written whose default is not what the older build did: a log
+// without such a key ran with the value here, so a re-created run must too (not the new default).
+constexpr std::pair<std::string_view, std::string_view> kBehaviourBeforeKey[] = {
+    {"spsa.plateau_patience", "0"},  // before the plateau escape (METHOD.md#plateau-escape), plain SPSA
+};
+
+// The log's resolved keys with the keys it predates added, or nothing when it has them all.
+std::optional<config::Resolved> with_older_behaviour(const config::Resolved& logged) {
+  config::Resolved out = logged;
+  for (const auto& [key, value] : kBehaviourBeforeKey) {
+    const bool has = std::any_of(logged.begin(), logged.end(), [&](const auto& kv) { return kv.first == key; });
+    if (!has) out.emplace_back(std::string(key), std::string(value));
+  }
+  if (out.size() == logged.size()) return std::nullopt;
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
 
 bool is_run_log(const std::filesystem::path& path) {
   std::error_code ec;
@@ -27,8 +52,10 @@ config::Config config_from_log(const std::filesystem::path& path,
                                          path.string(), info.name, *run_name));
   // Logs before config_resolved_toml hold the same values as key=value text in config/.
   const bool legacy = info.config_resolved_toml.empty();
-  const std::string text =
-      legacy ? config::resolved_toml(info.resolved) : info.config_resolved_toml;
+  const std::optional<config::Resolved> older = with_older_behaviour(info.resolved);
+  const std::string text = older    ? config::resolved_toml(*older)
+                           : legacy ? config::resolved_toml(info.resolved)
+                                    : info.config_resolved_toml;
   const std::string source = fmt::format("config of run '{}' in {}{}", info.name, path.string(),
                                          legacy ? " (its config/ group)" : "");
   config::Config c = config::parse_config(text, source);

@@ -119,6 +119,31 @@ TEST_F(ConfigFromLog, RefusesAResolvedTomlThatDisagreesWithTheConfigGroup) {
               ::testing::ThrowsMessage<std::runtime_error>(HasSubstr("spsa.directions: 3 -> 4")));
 }
 
+// A log written before the plateau escape existed ran plain SPSA: it is rebuilt with the rule off,
+// whatever the default is now; a log that records the key keeps its value.
+TEST_F(ConfigFromLog, ALogOlderThanThePlateauEscapeIsRebuiltWithoutIt) {
+  const config::Config c = config::parse_config(kFile, "quick.toml", {"spsa.plateau_patience=7"});
+  config::Resolved before_rule;
+  for (const auto& kv : c.resolved())
+    if (!kv.first.starts_with("spsa.plateau_")) before_rule.push_back(kv);
+  ASSERT_EQ(before_rule.size() + 3, c.resolved().size());
+  for (const bool legacy : {false, true}) {
+    SCOPED_TRACE(legacy);
+    const fs::path p = dir_ / (legacy ? "old-legacy.h5" : "old.h5");
+    io::RunInfo i;
+    i.name = "quick-all-seed0";
+    i.resolved = before_rule;
+    i.config_resolved_toml = legacy ? "" : config::resolved_toml(before_rule);
+    i.layout = {optim::Block{"W_a", 0, 1, 1}};
+    i.theta_initial = Eigen::VectorXd::Zero(1);
+    io::RunLog::open(p, i, io::OpenMode::kCreate).close();
+    const config::Config back = config_from_log(p);
+    EXPECT_EQ(back.spsa.plateau_patience, 0);
+    EXPECT_EQ(back.spsa.c, 0.25);
+  }
+  EXPECT_EQ(config_from_log(write_log(c)).spsa.plateau_patience, 7);
+}
+
 TEST_F(ConfigFromLog, DamagedOrForeignFilesAreRefused) {
   const fs::path good = write_log(original());
   const fs::path cut = dir_ / "cut.h5";

@@ -289,7 +289,7 @@ TEST(TrainerPlateauEscape, ResumeCarriesTheStateAndIsBitIdentical) {
 }
 
 TEST(TrainerPlateauEscape, ARunThatNeverPlateausIsBitIdenticalWithTheRuleOn) {
-  const auto off = small_config();
+  const auto off = small_config({"spsa.plateau_patience=0"});
   const auto on = small_config({"spsa.plateau_patience=3"});
   Trainer a(off), b(on);
   SerialEvaluator ea(off), eb(on);

@@ -88,10 +88,10 @@ struct SpsaSection {
   /// Plateau escape (experiments/METHOD.md#plateau-escape): after this many consecutive
   /// iterations with every F⁺ − F⁻ exactly 0, c_k grows by plateau_growth per further flat
   /// iteration (at most plateau_max_scale), and shrinks back one factor per iteration with a
-  /// difference. 0 turns it off (the paper's plain SPSA).
-  int plateau_patience = 0;
+  /// difference. 0 turns it off (the paper's plain SPSA). Defaults chosen on tuning seeds.
+  int plateau_patience = 50;
   double plateau_growth = 2.0;
-  double plateau_max_scale = 64.0;
+  double plateau_max_scale = 8.0;
 
   /// The learning rate in force for the selected variant.
   [[nodiscard]] double learning_rate() const {

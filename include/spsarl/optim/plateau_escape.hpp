@@ -22,10 +22,10 @@ namespace spsarl::optim {
 
 struct PlateauEscapeOptions {
   /// P: consecutive iterations with every direction's F⁺ − F⁻ exactly 0 before c_k grows;
-  /// 0 disables the rule.
+  /// 0 disables the rule (the optimiser's default; the config's spsa.plateau_patience is 50).
   int patience = 0;
-  double growth = 2.0;      ///< factor per level (> 1)
-  double max_scale = 64.0;  ///< c_k is enlarged at most by this factor (>= 1)
+  double growth = 2.0;     ///< factor per level (> 1)
+  double max_scale = 8.0;  ///< c_k is enlarged at most by this factor (>= 1)
 };
 
 /// What the rule remembers between iterations.
