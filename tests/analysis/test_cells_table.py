@@ -17,6 +17,7 @@ sys.path.insert(0, os.path.normpath(os.path.join(HERE, "..", "..", "experiments"
 
 import cells_table as CT  # noqa: E402
 import make_fake_logs as F  # noqa: E402
+import plateau_tuning as PT  # noqa: E402
 
 
 class CellsTableTest(unittest.TestCase):
@@ -66,6 +67,39 @@ class CellsTableTest(unittest.TestCase):
                      "output_spsa", "a", os.path.join(self.dir, "before"), "b", os.path.join(self.dir, "after")])
         self.assertIn("no output_spsa runs", str(e.exception))
         self.assertFalse(os.path.exists(os.path.join(self.dir, "x.md")))
+
+
+class PlateauTuningTest(unittest.TestCase):
+    def setUp(self):
+        self.dir = tempfile.mkdtemp(prefix="spsarl_tuning_")
+
+    def tearDown(self):
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+    def write(self, sub, patience, max_scale, seeds, score):
+        os.makedirs(os.path.join(self.dir, sub), exist_ok=True)
+        for seed in seeds:
+            extra = {"spsa.plateau_patience": str(patience), "spsa.plateau_max_scale": str(max_scale)}
+            config = F.resolved_config("mountaincar_deterministic", "spsa", "alternating", seed, 120, extra=extra)
+            F.write_log(os.path.join(self.dir, sub, f"s{seed}.h5"), "mountaincar_deterministic",
+                        np.full(120, score(seed)), variant="alternating", seed=seed, config=config)
+
+    def test_groups_by_the_logged_settings(self):
+        self.write("plain", 0, 64, [1, 2], lambda s: -200.0 if s == 2 else -120.0)
+        self.write("grid", 50, 8, [1, 2], lambda s: -125.0)
+        out = os.path.join(self.dir, "t.md")
+        with contextlib.redirect_stdout(io.StringIO()):
+            PT.main([os.path.join(self.dir, "plain"), os.path.join(self.dir, "grid"), "--out", out, "--watch", "2"])
+        text = open(out, encoding="utf-8").read()
+        self.assertIn("| alternating_spsa | 0 |  | -160.00 ± 56.57 | -200.0 (seed 2) | -200.0 |", text)
+        self.assertIn("| alternating_spsa | 50 | 8 | -125.00 ± 0.00 | -125.0 (seed 1) | -125.0 |", text)
+
+    def test_refuses_groups_with_different_seeds(self):
+        self.write("plain", 0, 64, [1, 2], lambda s: -120.0)
+        self.write("grid", 50, 8, [1], lambda s: -125.0)
+        with contextlib.redirect_stdout(io.StringIO()), self.assertRaises(SystemExit) as e:
+            PT.main([self.dir, "--out", os.path.join(self.dir, "t.md")])
+        self.assertIn("different seeds", str(e.exception))
 
 
 if __name__ == "__main__":

@@ -62,7 +62,7 @@ TEST(PlateauEscape, ADifferenceResetsTheStreakAndShrinksOneLevel) {
   s = feed(r, s, 2);
   EXPECT_EQ(s.level, 0);
   // Up to level 3, then every iteration with a difference takes one level back.
-  s = feed(r, s, 1 + 3);
+  s = feed(r, s, 3);  // the streak is at 2: flat iterations 3, 4, 5 give levels 1, 2, 3
   ASSERT_EQ(s.level, 3);
   for (int want : {2, 1, 0, 0}) {
     s = r.next(s, kFlat, kMoved);

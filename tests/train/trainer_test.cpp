@@ -188,8 +188,9 @@ TEST(Trainer, OutputVariantChangesOnlyTheReadout) {
 }
 
 
-// MountainCar from a near-zero readout: every episode returns -200, so every F⁺ − F⁻ is 0
-// (experiments/METHOD.md#plateau-escape).
+// MountainCar with a perturbation far below W_a's entries: no greedy action changes, every
+// episode returns -200 and every F⁺ − F⁻ is 0 (experiments/METHOD.md#plateau-escape) until the
+// rule has enlarged c_k 64-fold (iteration 6 of seed 3 is the first with a difference).
 config::Config plateau_config(std::vector<std::string> sets = {}) {
   const char* text = R"(
 [run]
@@ -200,19 +201,19 @@ seed = 3
 id = "MountainCar-v0"
 [policy]
 head = "greedy"
-reservoir_size = 10
-input_connectivity = 1.0
-reservoir_connectivity = 0.5
-output_scaling = 1e-3
+reservoir_size = 40
+input_connectivity = 0.3
+reservoir_connectivity = 0.3
+output_scaling = 0.1
 [spsa]
 variant = "all"
 l = 1e-3
-c = 0.01
+c = 1e-4
 L = 10
 directions = 2
 plateau_patience = 3
 plateau_growth = 4.0
-plateau_max_scale = 1e6
+plateau_max_scale = 1e4
 )";
   return config::parse_config(text, "plateau.toml", sets);
 }
