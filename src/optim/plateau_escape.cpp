@@ -17,7 +17,8 @@ PlateauEscape::PlateauEscape(PlateauEscapeOptions options) : options_(options) {
     throw std::invalid_argument(os.str());
   };
   if (options_.patience < 0) fail("patience", options_.patience, ">= 0 (0 disables the rule)");
-  if (!std::isfinite(options_.growth) || !(options_.growth > 1.0)) fail("growth", options_.growth, "finite and > 1");
+  if (!std::isfinite(options_.growth) || !(options_.growth > 1.0))
+    fail("growth", options_.growth, "finite and > 1");
   if (!std::isfinite(options_.max_scale) || !(options_.max_scale >= 1.0))
     fail("max_scale", options_.max_scale, "finite and >= 1");
   // The same repeated product as scale(), so the cap is exact: growth^max_level <= max_scale.
@@ -43,8 +44,8 @@ PlateauState PlateauEscape::next(const PlateauState& s, std::span<const double> 
                                  std::span<const double> f_minus) const {
   if (!enabled()) return PlateauState{};
   if (f_plus.size() != f_minus.size())
-    throw std::invalid_argument("SPSA plateau escape: " + std::to_string(f_plus.size()) + " plus and " +
-                                std::to_string(f_minus.size()) + " minus returns");
+    throw std::invalid_argument("SPSA plateau escape: " + std::to_string(f_plus.size()) +
+                                " plus and " + std::to_string(f_minus.size()) + " minus returns");
   bool flat = true;
   for (std::size_t j = 0; j < f_plus.size(); ++j) flat = flat && f_plus[j] == f_minus[j];
   PlateauState out = s;
@@ -62,8 +63,9 @@ PlateauState PlateauEscape::next(const PlateauState& s, std::span<const double> 
 
 void PlateauEscape::check(const PlateauState& s) const {
   if (s.flat_streak < 0 || s.level < 0 || s.level > max_level_)
-    throw std::invalid_argument("SPSA plateau escape state (flat streak " + std::to_string(s.flat_streak) +
-                                ", level " + std::to_string(s.level) + ") is outside [0, " +
+    throw std::invalid_argument("SPSA plateau escape state (flat streak " +
+                                std::to_string(s.flat_streak) + ", level " +
+                                std::to_string(s.level) + ") is outside [0, " +
                                 std::to_string(max_level_) + "] levels for this config");
 }
 
@@ -76,10 +78,15 @@ Eigen::VectorXd to_vector(const PlateauState& s) {
 PlateauState plateau_state_from(const Eigen::VectorXd& v) {
   // 2^53: every integer up to it is exact in a double, far beyond any iteration count.
   constexpr double kMaxExact = 9007199254740992.0;
-  const auto integral = [&](double x, double hi) { return std::isfinite(x) && x >= 0 && x <= hi && x == std::floor(x); };
-  if (v.size() != 2 || !integral(v[0], kMaxExact) || !integral(v[1], std::numeric_limits<int>::max()))
-    throw std::invalid_argument("SPSA plateau escape state must be 2 non-negative integers [flat_streak, level]");
-  return PlateauState{.flat_streak = static_cast<std::int64_t>(v[0]), .level = static_cast<int>(v[1])};
+  const auto integral = [&](double x, double hi) {
+    return std::isfinite(x) && x >= 0 && x <= hi && x == std::floor(x);
+  };
+  if (v.size() != 2 || !integral(v[0], kMaxExact) ||
+      !integral(v[1], std::numeric_limits<int>::max()))
+    throw std::invalid_argument(
+        "SPSA plateau escape state must be 2 non-negative integers [flat_streak, level]");
+  return PlateauState{.flat_streak = static_cast<std::int64_t>(v[0]),
+                      .level = static_cast<int>(v[1])};
 }
 
 }  // namespace spsarl::optim

@@ -61,7 +61,6 @@ TrainResult Trainer::run(Evaluator& evaluator, TrainerObserver& observer) {
   std::vector<EpisodeOutcome> out;
   bool have_pending = false;  // iteration k−1 is updated but its evaluation episodes are not run yet
   IterationStats pending;
-
   // Closes iteration `pending` with the evaluation outcomes at the front of `out`.
   auto close_pending = [&](std::int64_t next_k) {
     double sum = 0.0;

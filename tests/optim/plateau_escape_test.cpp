@@ -1,8 +1,6 @@
 // The plateau-escape rule: when it triggers, what it leaves alone, its state and its use by Spsa.
 #include "spsarl/optim/plateau_escape.hpp"
 
-#include "spsarl/optim/spsa.hpp"
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -11,6 +9,8 @@
 #include <limits>
 #include <stdexcept>
 #include <vector>
+
+#include "spsarl/optim/spsa.hpp"
 
 namespace spsarl::optim {
 namespace {
@@ -103,9 +103,11 @@ TEST(PlateauEscape, RejectsInvalidOptions) {
   EXPECT_THAT(message({.patience = -1}), HasSubstr("patience = -1"));
   EXPECT_THAT(message({.patience = 3, .growth = 1.0}), HasSubstr("growth = 1"));
   EXPECT_THAT(message({.patience = 3, .growth = std::nan("")}), HasSubstr("growth"));
-  EXPECT_THAT(message({.patience = 3, .growth = 2.0, .max_scale = 0.5}), HasSubstr("max_scale = 0.5"));
-  EXPECT_THAT(message({.patience = 3, .growth = 2.0, .max_scale = std::numeric_limits<double>::infinity()}),
-              HasSubstr("max_scale"));
+  EXPECT_THAT(message({.patience = 3, .growth = 2.0, .max_scale = 0.5}),
+              HasSubstr("max_scale = 0.5"));
+  EXPECT_THAT(
+      message({.patience = 3, .growth = 2.0, .max_scale = std::numeric_limits<double>::infinity()}),
+      HasSubstr("max_scale"));
 }
 
 TEST(PlateauEscape, StateRoundTripsThroughACheckpointVector) {
