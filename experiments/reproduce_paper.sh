@@ -4,6 +4,9 @@
 #   actor-critic on the two stochastic tasks; S seeds each, in two `mpirun ... spsarl sweep` calls
 #   (logs in DIR/logs/spsa and DIR/logs/baselines: one sweep, one manifest per directory);
 #   then Fig. 2 (DIR/fig2_<task>.png), Fig. 3a (DIR/fig3a.md, DIR/fig3a.csv) and Fig. 3b (DIR/fig3b.png).
+# Acrobot stochastic starts from W_a ~ U[-0.5, 0.5] as the authors' code did (Table 1's 1e-5 is
+# configs/acrobot_stochastic_table1.toml) and SPSA has the plateau escape on (METHOD.md#output-scaling,
+# #plateau-escape); experiments/paper_cells.sh compares both with the earlier settings.
 # Re-running it skips the runs that are already completed and resumes checkpointed ones.
 # usage: experiments/reproduce_paper.sh [--ranks N] [--seeds S] [--out DIR] [--build DIR]
 set -euo pipefail
@@ -18,7 +21,7 @@ while [ $# -gt 0 ]; do
     --seeds) seeds=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
     --build) build=$2; shift 2 ;;
-    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
     *) echo "reproduce_paper: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
 done
