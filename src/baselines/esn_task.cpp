@@ -1,8 +1,6 @@
 // The environment, reservoir and evaluation protocol the baselines share with SPSA.
 #include "spsarl/baselines/esn_task.hpp"
 
-#include <cmath>
-#include <limits>
 #include <stdexcept>
 
 #include "spsarl/env/registry.hpp"
@@ -21,7 +19,7 @@ EsnTask::EsnTask(const config::Config& c)
       reservoir_params_(task_.layout[0].size() + task_.layout[1].size()),
       esn_(task_.esn),
       x_(Eigen::VectorXd::Ones(n_features())),
-      y_(Eigen::VectorXd::Zero(task_.esn.n_outputs)) {
+      eval_readout_(Eigen::MatrixXd::Zero(task_.esn.n_outputs, n_features()), bias_) {
   const policy::HeadKind head = task_.head;
   if (head != policy::HeadKind::kGreedy && head != policy::HeadKind::kSoftmax &&
       head != policy::HeadKind::kGaussian)
@@ -47,45 +45,20 @@ Eigen::Map<const Eigen::VectorXd> EsnTask::advance() {
   return {x_.data(), x_.size()};
 }
 
-double EsnTask::episode(std::uint64_t env_seed, rng::Stream& actions,
-                        const Eigen::MatrixXd& readout, std::int64_t& steps) {
-  env::Env& env = *task_.env;
-  std::array<double, env::kMaxActionDim> a_buf{};
-  const std::span<double> action(a_buf.data(), static_cast<std::size_t>(env.action_dim()));
-  const std::span<const double> y(y_.data(), static_cast<std::size_t>(y_.size()));
-  double total = 0.0;
-  (void)begin_episode(env_seed);  // x_ holds the features of the current observation
-  for (;;) {
-    y_.noalias() = readout * x_;
-    if (!y_.allFinite()) return std::numeric_limits<double>::quiet_NaN();
-    env::StepResult r;
-    switch (task_.head) {
-      case policy::HeadKind::kGreedy:
-        r = env.step(policy::greedy_action(y));
-        break;
-      case policy::HeadKind::kSoftmax:
-        r = env.step(policy::softmax_action(y, actions));
-        break;
-      default:  // kGaussian (the constructor admits no other head)
-        policy::gaussian_action(y, env.action_low(), env.action_high(), actions, action);
-        r = env.step(std::span<const double>(action));
-    }
-    total += r.reward;
-    ++steps;
-    if (r.done()) return total;
-    (void)advance();
-  }
-}
-
 EsnTask::Evaluation EsnTask::evaluate(std::int64_t k, const Eigen::MatrixXd& readout) {
-  if (readout.rows() != y_.size() || readout.cols() != x_.size())
+  if (readout.rows() != task_.esn.n_outputs || readout.cols() != x_.size())
     throw std::logic_error("EsnTask::evaluate: readout shape does not match the head and features");
+  eval_readout_.set_weights(readout);
   Evaluation out;
   for (int e = 0; e < evaluation_episodes_; ++e) {
     const train::WorkItem item{.iteration = k, .direction = 0, .sign = train::Sign::kEvaluation, .episode = e};
     const std::uint64_t env_seed = rng::derive_seed(train::episode_key(seed_, item, crn_, rng::Purpose::kEnvReset));
     rng::Stream actions(train::episode_key(seed_, item, crn_, rng::Purpose::kAction));
-    out.mean_return += episode(env_seed, actions, readout, out.steps);
+    // The rollout `spsarl evaluate` runs on a baseline's θ: one code path for the actions.
+    const policy::EpisodeResult r = policy::run_loaded_episode(
+        *task_.env, *task_.filter, esn_, task_.head, env_seed, actions, {.readout = &eval_readout_});
+    out.mean_return += r.total_reward;
+    out.steps += r.steps;
   }
   out.mean_return /= evaluation_episodes_;
   return out;

@@ -58,9 +58,11 @@ constexpr Act act_of(HeadKind head, ActionMode mode) {
   throw std::invalid_argument("run_episode: unknown head kind");
 }
 
-template <Act kAct, bool kRecord>
+// kLinear: the head's input is the double readout of h_t (the baselines), not the ESN's y_t.
+template <Act kAct, bool kRecord, bool kLinear>
 EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, Esn& esn,
-                           std::uint64_t env_seed, rng::Stream& action_stream, StepRecorder* recorder) {
+                           std::uint64_t env_seed, rng::Stream& action_stream, StepRecorder* recorder,
+                           LinearReadout* readout) {
   std::array<double, env::kMaxObservationDim> s_buf{};
   std::array<double, env::kMaxActionDim> a_buf{};
   const std::span<const double> s(s_buf.data(), static_cast<std::size_t>(filter.output_dim()));
@@ -71,7 +73,8 @@ EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, 
   std::span<const double> obs = env.reset(env_seed);
   for (;;) {
     filter.apply(obs, s_buf);
-    const std::span<const double> y = esn.step(s);
+    std::span<const double> y = esn.step(s);
+    if constexpr (kLinear) y = readout->apply(esn.state());
     if (!all_finite(y)) {
       result.total_reward = std::numeric_limits<double>::quiet_NaN();
       return result;
@@ -107,17 +110,22 @@ EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, 
   }
 }
 
-template <bool kRecord>
+template <bool kRecord, bool kLinear>
 EpisodeResult dispatch(Act act, env::Env& env, const env::ObservationFilter& filter, Esn& esn,
-                       std::uint64_t env_seed, rng::Stream& actions, StepRecorder* recorder) {
+                       std::uint64_t env_seed, rng::Stream& actions, StepRecorder* recorder,
+                       LinearReadout* readout) {
   switch (act) {
-    case Act::kArgmax: return episode_loop<Act::kArgmax, kRecord>(env, filter, esn, env_seed, actions, recorder);
+    case Act::kArgmax:
+      return episode_loop<Act::kArgmax, kRecord, kLinear>(env, filter, esn, env_seed, actions, recorder, readout);
     case Act::kSoftmaxSample:
-      return episode_loop<Act::kSoftmaxSample, kRecord>(env, filter, esn, env_seed, actions, recorder);
+      return episode_loop<Act::kSoftmaxSample, kRecord, kLinear>(env, filter, esn, env_seed, actions, recorder,
+                                                                 readout);
     case Act::kGaussianSample:
-      return episode_loop<Act::kGaussianSample, kRecord>(env, filter, esn, env_seed, actions, recorder);
+      return episode_loop<Act::kGaussianSample, kRecord, kLinear>(env, filter, esn, env_seed, actions, recorder,
+                                                                  readout);
     case Act::kGaussianMean:
-      return episode_loop<Act::kGaussianMean, kRecord>(env, filter, esn, env_seed, actions, recorder);
+      return episode_loop<Act::kGaussianMean, kRecord, kLinear>(env, filter, esn, env_seed, actions, recorder,
+                                                                readout);
   }
   throw std::invalid_argument("run_episode: unknown action rule");
 }
@@ -135,11 +143,28 @@ EpisodeResult run_episode(env::Env& env, const env::ObservationFilter& filter, E
                           const RolloutOptions& options) {
   policy.check_compatible(env, filter);
   policy.set_theta(theta);
-  policy.reset();
-  const Act act = act_of(policy.head(), options.mode);
-  if (options.recorder != nullptr)
-    return dispatch<true>(act, env, filter, policy.esn(), env_seed, action_stream, options.recorder);
-  return dispatch<false>(act, env, filter, policy.esn(), env_seed, action_stream, nullptr);
+  return run_loaded_episode(env, filter, policy.esn(), policy.head(), env_seed, action_stream, options);
+}
+
+EpisodeResult run_loaded_episode(env::Env& env, const env::ObservationFilter& filter, Esn& esn, HeadKind head,
+                                 std::uint64_t env_seed, rng::Stream& action_stream,
+                                 const RolloutOptions& options) {
+  LinearReadout* readout = options.readout;
+  if (readout != nullptr && (readout->n_state() != esn.config().reservoir_size ||
+                             readout->n_outputs() != esn.config().n_outputs))
+    throw std::invalid_argument("run_episode: the readout takes " + std::to_string(readout->n_state()) +
+                                " states to " + std::to_string(readout->n_outputs()) + " outputs, the ESN has " +
+                                std::to_string(esn.config().reservoir_size) + " and " +
+                                std::to_string(esn.config().n_outputs));
+  esn.reset();
+  const Act act = act_of(head, options.mode);
+  StepRecorder* recorder = options.recorder;
+  if (readout != nullptr) {
+    if (recorder != nullptr) return dispatch<true, true>(act, env, filter, esn, env_seed, action_stream, recorder, readout);
+    return dispatch<false, true>(act, env, filter, esn, env_seed, action_stream, nullptr, readout);
+  }
+  if (recorder != nullptr) return dispatch<true, false>(act, env, filter, esn, env_seed, action_stream, recorder, nullptr);
+  return dispatch<false, false>(act, env, filter, esn, env_seed, action_stream, nullptr, nullptr);
 }
 
 void Trajectory::on_action(std::span<const double> agent_input, std::span<const double> observation,

@@ -98,7 +98,7 @@ EvaluationPlan plan_for(const std::filesystem::path& path, io::RunContents log,
   for (const std::string& s : o.sets) set_names.push_back("--set " + s);
   EvaluationPlan p{.path = path,
                    .config = config_from_log(path, {}, o.sets, set_names),
-                   .policy_theta = {},
+                   .policy = {},
                    .logged_reservoir = {},
                    .run = {}};
   const std::unique_ptr<env::Env> env =
@@ -106,8 +106,7 @@ EvaluationPlan plan_for(const std::filesystem::path& path, io::RunContents log,
   const policy::EsnConfig esn = train::esn_config(p.config, *env);
   const optim::BlockLayout esn_layout = policy::esn_layout(esn);
   try {
-    baselines::esn_policy_theta(log.info.layout, chosen_theta(log, o, path), esn_layout,
-                                p.policy_theta);
+    p.policy = baselines::acting_policy(log.info.layout, chosen_theta(log, o, path), esn_layout);
   } catch (const std::invalid_argument& e) {
     bad(fmt::format("{}: cannot act with its θ: {}", path.string(), e.what()));
   }

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "spsarl/baselines/policy_theta.hpp"
 #include "spsarl/config/config.hpp"
 #include "spsarl/io/run_log.hpp"
 #include "spsarl/policy/rollout.hpp"
@@ -18,7 +19,7 @@ namespace spsarl::run::detail {
 struct EvaluationPlan {
   std::filesystem::path path;
   config::Config config;
-  Eigen::VectorXd policy_theta;
+  baselines::ActingPolicy policy;  ///< the ESN θ, and a baseline's readout
   Eigen::VectorXd
       logged_reservoir;  ///< W_s, W_h of the log's theta_initial: the rebuilt θ_0 must match
   io::EvaluatedRun run;  ///< identity filled; results empty

@@ -15,16 +15,23 @@ rng::Key evaluation_key(std::uint64_t eval_seed, std::int64_t episode,
 }
 
 PolicyEvaluator::PolicyEvaluator(const config::Config& config, Eigen::VectorXd policy_theta,
-                                 policy::ActionMode mode, std::uint64_t eval_seed)
+                                 policy::ActionMode mode, std::uint64_t eval_seed,
+                                 std::optional<policy::LinearReadout> readout)
     : task_(make_esn_setup(config)),
       policy_(task_.esn, task_.head),
       theta_(std::move(policy_theta)),
+      readout_(std::move(readout)),
       mode_(mode),
       seed_(eval_seed) {
   if (theta_.size() != task_.theta_initial.size())
     throw std::invalid_argument(
         fmt::format("the policy θ has {} parameters, the config's ESN needs {}", theta_.size(),
                     task_.theta_initial.size()));
+  if (readout_ && (readout_->n_state() != task_.esn.reservoir_size ||
+                   readout_->n_outputs() != task_.esn.n_outputs))
+    throw std::invalid_argument(fmt::format(
+        "the readout maps {} states to {} outputs, the config's ESN has {} units and {} outputs",
+        readout_->n_state(), readout_->n_outputs(), task_.esn.reservoir_size, task_.esn.n_outputs));
   policy_.check_compatible(*task_.env, *task_.filter);
 }
 
@@ -34,7 +41,9 @@ EpisodeOutcome PolicyEvaluator::run(std::int64_t episode, policy::StepRecorder* 
   rng::Stream actions(evaluation_key(seed_, episode, rng::Purpose::kEvalAction));
   const policy::EpisodeResult r = policy::run_episode(
       *task_.env, *task_.filter, policy_, {theta_.data(), static_cast<std::size_t>(theta_.size())},
-      env_seed, actions, policy::RolloutOptions{.mode = mode_, .recorder = recorder});
+      env_seed, actions,
+      policy::RolloutOptions{
+          .mode = mode_, .recorder = recorder, .readout = readout_ ? &*readout_ : nullptr});
   return EpisodeOutcome{.total_reward = r.total_reward, .steps = r.steps};
 }
 

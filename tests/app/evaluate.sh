@@ -18,6 +18,33 @@ quickstart() { "$spsarl" train --quiet --config "$repo/experiments/configs/quick
 softmax() { "$spsarl" train --quiet --config "$repo/tests/dist/configs/cartpole_softmax.toml" --set spsa.directions=2 --out "${1:-soft.h5}" || fail "training the fixture"; }
 ev() { "$spsarl" evaluate "$@"; }
 
+# blocks LOG NAMES: the log's θ layout is exactly NAMES (comma-separated).
+blocks() {
+  py 'import h5py, sys
+with h5py.File(sys.argv[1]) as f:
+    (run,) = f["runs"].values()
+    names = ",".join(n.decode() for n in run["theta_layout/names"][...])
+assert names == sys.argv[2], names' "$1" "$2" || fail "$1: θ blocks are not $2"
+}
+# set_block LOG COPY BLOCK VALUES: COPY is LOG with block BLOCK of theta_final set to VALUES (a
+# comma-separated column-major list; one value fills the block).
+set_block() {
+  cp "$1" "$2" && py 'import h5py, sys, numpy as np
+with h5py.File(sys.argv[1], "r+") as f:
+    (run,) = f["runs"].values()
+    names = [n.decode() for n in run["theta_layout/names"][...]]
+    i = names.index(sys.argv[2])
+    off, n = int(run["theta_layout/offsets"][i]), int(run["theta_layout/rows"][i] * run["theta_layout/cols"][i])
+    t = run["theta_final"][...]
+    t[off:off + n] = np.array([float(v) for v in sys.argv[3].split(",")]) * np.ones(n)
+    run["theta_final"][...] = t' "$2" "$3" "$4" || fail "editing $3"
+}
+# short_episodes JSON MAXLEN: every episode at most MAXLEN steps (a constant action fails fast).
+short_episodes() {
+  py 'import json, sys; d = json.load(open(sys.argv[1])); assert max(d["lengths"]) <= int(sys.argv[2]), d["lengths"]' "$1" "$2" \
+    || fail "$1: the bias did not decide the actions"
+}
+
 # expect RC MESSAGE CMD...: the exit code, the message, and no file added or changed.
 expect() {
   local want_rc=$1 msg=$2 rc=0 before after
@@ -176,6 +203,68 @@ assert all(len(r["returns"]) == 4 for r in d["runs"]) and d["episodes"] == 4
       --set run.iterations=3 --out gauss.h5 || fail "train gaussian actor_critic"
     ev --log gauss.h5 --episodes 2 --seed 1 --json >g.json || fail "evaluate gaussian actor_critic"
     check_json g.json 2 ;;
+  baseline_bias_q)
+    # The default Q log (baseline.readout_bias = true) acts with y = [W_q | b_q] [h; 1].
+    "$spsarl" train --quiet --config "$repo/tests/dist/configs/cartpole_q.toml" --set run.iterations=5 --out q.h5 || fail "train q"
+    blocks q.h5 "W_s,W_h,W_q,b_q"
+    ev --log q.h5 --episodes 4 --seed 2 --json >q.json || fail "evaluate q"
+    check_json q.json 4
+    # A bias that dwarfs W_q h pushes the cart one way at every step: CartPole falls within ~12 steps.
+    for b in "1e6,-1e6" "-1e6,1e6"; do
+      set_block q.h5 qb.h5 b_q "$b"
+      ev --log qb.h5 --episodes 4 --seed 2 --json >qb.json || fail "evaluate the edited q log"
+      check_json qb.json 4
+      short_episodes qb.json 15
+    done
+    # Without the bias (the layout of older logs) θ_0 is the same policy: W_q = θ_0's W_a, b_q = 0.
+    "$spsarl" train --quiet --config "$repo/tests/dist/configs/cartpole_q.toml" --set run.iterations=5 \
+      --set baseline.readout_bias=false --out plain.h5 || fail "train q without the bias"
+    blocks plain.h5 "W_s,W_h,W_q"
+    ev --log plain.h5 --episodes 4 --seed 2 --json >p.json || fail "evaluate q without the bias"
+    check_json p.json 4
+    ev --log q.h5 --theta initial --episodes 6 --seed 5 --json >qi.json || fail "evaluate q θ_0"
+    ev --log plain.h5 --theta initial --episodes 6 --seed 5 --json >pi.json || fail "evaluate plain θ_0"
+    py 'import json; a, b = (json.load(open(f)) for f in ("qi.json", "pi.json")); assert a["returns"] == b["returns"] and a["lengths"] == b["lengths"], (a, b)' \
+      || fail "θ_0 with a zero bias acts differently from θ_0 without one" ;;
+  baseline_bias_actor_critic)
+    # Softmax actor-critic, bias on (default) and off: [W_logits | b_logits] acts, the critic not.
+    "$spsarl" train --quiet --config "$repo/tests/dist/configs/cartpole_softmax.toml" --method actor_critic \
+      --set run.iterations=5 --out ac.h5 || fail "train actor_critic"
+    blocks ac.h5 "W_s,W_h,W_logits,b_logits,W_v,b_v"
+    ev --log ac.h5 --episodes 3 --seed 1 --json >ac.json || fail "evaluate actor_critic"
+    check_json ac.json 3
+    set_block ac.h5 acb.h5 b_logits "1e3,-1e3"  # softmax ≈ (1, 0): sampling always pushes left
+    ev --log acb.h5 --episodes 3 --seed 1 --json >acb.json || fail "evaluate the edited log"
+    short_episodes acb.json 15
+    set_block ac.h5 acv.h5 b_v 1e3  # the critic is not part of the policy
+    ev --log acv.h5 --episodes 3 --seed 1 --json >acv.json || fail "evaluate the critic-edited log"
+    py 'import json; a, b = (json.load(open(f)) for f in ("ac.json", "acv.json")); assert a["returns"] == b["returns"], (a, b)' \
+      || fail "the critic's bias changed the policy"
+    "$spsarl" train --quiet --config "$repo/tests/dist/configs/cartpole_softmax.toml" --method actor_critic \
+      --set run.iterations=5 --set baseline.readout_bias=false --out acp.h5 || fail "train actor_critic without the bias"
+    blocks acp.h5 "W_s,W_h,W_logits,W_v"
+    ev --log acp.h5 --episodes 3 --seed 1 --json --mode mean >acp.json || fail "evaluate actor_critic without the bias"
+    check_json acp.json 3
+    # Gaussian: b_mu = 1e3 (clipped to the bound +1) and b_sd = -50 (σ ≈ 2e-22) is the constant
+    # action +1, which never reaches MountainCarContinuous' goal: every step costs 0.1 · 1².
+    "$spsarl" train --quiet --config "$repo/tests/dist/configs/mcc_gaussian.toml" --method actor_critic \
+      --set run.iterations=3 --out g.h5 || fail "train gaussian actor_critic"
+    blocks g.h5 "W_s,W_h,W_mu,b_mu,W_sd,b_sd,W_v,b_v"
+    ev --log g.h5 --episodes 2 --seed 1 --json >g.json || fail "evaluate gaussian actor_critic"
+    check_json g.json 2
+    set_block g.h5 g1.h5 b_mu 1e3 && set_block g1.h5 g2.h5 b_sd -50
+    ev --log g2.h5 --episodes 2 --seed 1 --json >g2.json || fail "evaluate the edited gaussian log"
+    check_json g2.json 2
+    py 'import json, functools, operator
+d = json.load(open("g2.json"))
+for r, n in zip(d["returns"], d["lengths"]):
+    assert n == d["max_episode_steps"] and r == functools.reduce(operator.add, [-0.1] * n, 0.0), (r, n)' \
+      || fail "the Gaussian bias did not decide the actions"
+    "$spsarl" train --quiet --config "$repo/tests/dist/configs/mcc_gaussian.toml" --method actor_critic \
+      --set run.iterations=3 --set baseline.readout_bias=false --out gp.h5 || fail "train gaussian without the bias"
+    blocks gp.h5 "W_s,W_h,W_mu,W_sd,W_v"
+    ev --log gp.h5 --episodes 2 --seed 1 --json --mode mean >gp.json || fail "evaluate gaussian without the bias"
+    check_json gp.json 2 ;;
   # --- bad input: clear message, exit 1 (2 for command-line syntax), no file written ----------
   bad_missing_log)
     expect 1 "no such file or directory" ev --log nope.h5 --episodes 3 --seed 0 --out e.h5 ;;

@@ -65,8 +65,9 @@ class EsnTask {
 
   /// Mean return and total steps of iteration k's evaluation episodes of the policy whose head
   /// input is y = readout · x (n_outputs × n_features: [W | b] with a bias), with the config's
-  /// head, keyed as SPSA keys its kEvaluation items. A non-finite y ends the episode with a NaN
-  /// return, as policy::run_episode does.
+  /// head, keyed as SPSA keys its kEvaluation items, rolled out by policy::run_loaded_episode
+  /// with that readout (as `spsarl evaluate` acts on a baseline's θ). A non-finite y ends the
+  /// episode with a NaN return.
   struct Evaluation {
     double mean_return = 0.0;
     std::int64_t steps = 0;
@@ -74,9 +75,6 @@ class EsnTask {
   Evaluation evaluate(std::int64_t k, const Eigen::MatrixXd& readout);
 
  private:
-  double episode(std::uint64_t env_seed, rng::Stream& actions, const Eigen::MatrixXd& readout,
-                 std::int64_t& steps);
-
   std::uint64_t seed_;
   bool crn_;
   bool bias_;
@@ -85,7 +83,7 @@ class EsnTask {
   Eigen::Index reservoir_params_;
   policy::Esn esn_;    // the reservoir: its readout (θ_0's W_a) is computed but never used
   Eigen::VectorXd x_;  // features [h; 1] (the 1 only with a bias)
-  Eigen::VectorXd y_;  // the head's input in evaluation
+  policy::LinearReadout eval_readout_;  // the evaluated readout, copied in by evaluate
   std::array<double, env::kMaxObservationDim> s_{};
 };
 

@@ -6,6 +6,7 @@
 #include "spsarl/env/observation_filter.hpp"
 #include "spsarl/policy/esn.hpp"
 #include "spsarl/policy/head.hpp"
+#include "spsarl/policy/linear_readout.hpp"
 #include "spsarl/rng/keyed.hpp"
 
 #include <cstdint>
@@ -95,6 +96,10 @@ struct Trajectory final : StepRecorder {
 struct RolloutOptions {
   ActionMode mode = ActionMode::kSample;
   StepRecorder* recorder = nullptr;  ///< null: nothing recorded (the training path)
+  /// Null: the head acts on the ESN's own float readout y_t = W_a h_t (SPSA). Otherwise on
+  /// readout->apply(h_t), the double readout of the baselines (W_a is then computed but unused).
+  /// Its n_state() and n_outputs() must be the ESN's n_h and n_outputs.
+  LinearReadout* readout = nullptr;
 };
 
 /// run_episode with an action mode and an optional recorder. The recording loop is a separate
@@ -102,5 +107,13 @@ struct RolloutOptions {
 EpisodeResult run_episode(env::Env& env, const env::ObservationFilter& filter, EsnPolicy& policy,
                           std::span<const double> theta, std::uint64_t env_seed,
                           rng::Stream& action_stream, const RolloutOptions& options);
+
+/// The episode of run_episode on the θ `esn` already holds (no set_theta: the baselines' fixed
+/// reservoir, loaded once), acted on by `head`. Zeroes the reservoir first. The caller checks
+/// once that `esn` and `head` fit `env` and `filter` (EsnPolicy::check_compatible); the shape
+/// of options.readout is checked here (std::invalid_argument).
+EpisodeResult run_loaded_episode(env::Env& env, const env::ObservationFilter& filter, Esn& esn,
+                                 HeadKind head, std::uint64_t env_seed, rng::Stream& action_stream,
+                                 const RolloutOptions& options);
 
 }  // namespace spsarl::policy

@@ -7,8 +7,10 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 
 #include "spsarl/config/config.hpp"
+#include "spsarl/policy/linear_readout.hpp"
 #include "spsarl/policy/rollout.hpp"
 #include "spsarl/rng/keyed.hpp"
 #include "spsarl/train/esn_setup.hpp"
@@ -25,9 +27,13 @@ namespace spsarl::train {
 class PolicyEvaluator {
  public:
   /// `policy_theta` is an ESN θ ([W_s, W_h, W_a]) of the config's shape, acted on by the config's
-  /// head in `mode`. Throws std::invalid_argument on a θ of the wrong size.
+  /// head in `mode`. With `readout` (a baseline's, baselines::acting_policy) the head acts on
+  /// that double readout of the reservoir state instead of θ's W_a, as the baseline's own
+  /// evaluation does (baselines::EsnTask::evaluate). Throws std::invalid_argument on a θ or a
+  /// readout of the wrong size.
   PolicyEvaluator(const config::Config& config, Eigen::VectorXd policy_theta,
-                  policy::ActionMode mode, std::uint64_t eval_seed);
+                  policy::ActionMode mode, std::uint64_t eval_seed,
+                  std::optional<policy::LinearReadout> readout = std::nullopt);
 
   /// Episode `episode` (0-based), recording its steps into `recorder` if given.
   EpisodeOutcome run(std::int64_t episode, policy::StepRecorder* recorder = nullptr);
@@ -39,6 +45,7 @@ class PolicyEvaluator {
   EsnSetup task_;
   policy::EsnPolicy policy_;
   Eigen::VectorXd theta_;
+  std::optional<policy::LinearReadout> readout_;
   policy::ActionMode mode_;
   std::uint64_t seed_;
 };
