@@ -152,8 +152,10 @@ case "$case" in
     fixture && head -c 4096 /dev/urandom >run.h5.ckpt
     expect 1 "not an spsarl checkpoint" run --config "$small" --out run.h5 --resume ;;
   resume_newer_format)
-    fixture && sed -i '2s/^format_version 1$/format_version 7/' run.h5.ckpt
-    expect 1 "written by a newer spsarl: format 7 > 1" run --config "$small" --out run.h5 --resume ;;
+    # Whatever the current format is, 99 is newer (the sed must have changed the file).
+    fixture && sed -i '2s/^format_version [0-9]*$/format_version 99/' run.h5.ckpt
+    grep -qx "format_version 99" run.h5.ckpt || { echo "FAIL: the checkpoint's format line was not found"; exit 1; }
+    expect 1 "written by a newer spsarl: format 99 > " run --config "$small" --out run.h5 --resume ;;
   resume_checkpoint_of_other_run)
     fixture && fixture other.h5 --seed 6
     expect 1 "belongs to another run" run --config "$small" --out run.h5 --resume other.h5.ckpt ;;

@@ -42,7 +42,7 @@ TEST(ActingPolicy, QActsWithItsDoubleReadoutWithAndWithoutTheBias) {
   EXPECT_FALSE(plain.readout->bias());
   EXPECT_EQ(plain.readout->weights(), Eigen::Map<const Eigen::MatrixXd>(iota(12).data() + 6, 3, 2));
   // W_q = [6 9; 7 10; 8 11], b_q = (12, 13, 14): the readout is [W_q | b_q].
-  const ActingPolicy biased = acting_policy(layout({{"W_q", 3}, {"b_q", 3}}), iota(15), esn);
+  ActingPolicy biased = acting_policy(layout({{"W_q", 3}, {"b_q", 3}}), iota(15), esn);
   EXPECT_EQ(biased.esn_theta, iota(12));
   ASSERT_TRUE(biased.readout.has_value());
   EXPECT_TRUE(biased.readout->bias());
