@@ -50,7 +50,8 @@ Readouts readout_blocks(const optim::BlockLayout& l) {
   }
   using V = std::vector<std::string>;
   const bool spsa = names == V{"a"};
-  if (!spsa && names != V{"q"} && names != V{"logits", "v"} && names != V{"mu", "sd", "v"}) throw unknown();
+  if (!spsa && names != V{"q"} && names != V{"logits", "v"} && names != V{"mu", "sd", "v"})
+    throw unknown();
   if ((spsa && biases != 0) || (biases != 0 && biases != names.size())) throw unknown();
   r.baseline = !spsa;
   return r;
@@ -76,7 +77,8 @@ ActingPolicy acting_policy(const optim::BlockLayout& layout, const Eigen::Vector
   ActingPolicy p;
   p.esn_theta.resize(optim::layout_size(esn));
   for (std::size_t i = 0; i < 2; ++i)
-    p.esn_theta.segment(esn[i].offset, esn[i].size()) = theta.segment(layout[i].offset, layout[i].size());
+    p.esn_theta.segment(esn[i].offset, esn[i].size()) =
+        theta.segment(layout[i].offset, layout[i].size());
   const bool bias = readout.b.front() != nullptr;
   // [W | b], the rows of each acting readout stacked in layout order (as the baselines' actor).
   Eigen::MatrixXd wb(w_a.rows, w_a.cols + (bias ? 1 : 0));
@@ -87,7 +89,8 @@ ActingPolicy acting_policy(const optim::BlockLayout& layout, const Eigen::Vector
     if (bias) wb.block(row, w_a.cols, n, 1) = view(*readout.b[i], theta);
     row += n;
   }
-  Eigen::Map<Eigen::MatrixXd>(p.esn_theta.data() + w_a.offset, w_a.rows, w_a.cols) = wb.leftCols(w_a.cols);
+  Eigen::Map<Eigen::MatrixXd>(p.esn_theta.data() + w_a.offset, w_a.rows, w_a.cols) =
+      wb.leftCols(w_a.cols);
   if (readout.baseline) p.readout.emplace(std::move(wb), bias);
   return p;
 }

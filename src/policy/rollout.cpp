@@ -53,7 +53,8 @@ constexpr Act act_of(HeadKind head, ActionMode mode) {
   switch (head) {
     case HeadKind::kGreedy: return Act::kArgmax;
     case HeadKind::kSoftmax: return mode == ActionMode::kMean ? Act::kArgmax : Act::kSoftmaxSample;
-    case HeadKind::kGaussian: return mode == ActionMode::kMean ? Act::kGaussianMean : Act::kGaussianSample;
+    case HeadKind::kGaussian:
+      return mode == ActionMode::kMean ? Act::kGaussianMean : Act::kGaussianSample;
   }
   throw std::invalid_argument("run_episode: unknown head kind");
 }
@@ -61,8 +62,8 @@ constexpr Act act_of(HeadKind head, ActionMode mode) {
 // kLinear: the head's input is the double readout of h_t (the baselines), not the ESN's y_t.
 template <Act kAct, bool kRecord, bool kLinear>
 EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, Esn& esn,
-                           std::uint64_t env_seed, rng::Stream& action_stream, StepRecorder* recorder,
-                           LinearReadout* readout) {
+                           std::uint64_t env_seed, rng::Stream& action_stream,
+                           StepRecorder* recorder, LinearReadout* readout) {
   std::array<double, env::kMaxObservationDim> s_buf{};
   std::array<double, env::kMaxActionDim> a_buf{};
   const std::span<const double> s(s_buf.data(), static_cast<std::size_t>(filter.output_dim()));
@@ -91,8 +92,9 @@ EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, 
     }
     // The recorder sees the step before the environment moves on (o_t and its state), then r_{t+1}.
     if constexpr (kRecord)
-      recorder->on_action(s, obs, env.state(),
-                          std::span<const double>(a_buf.data(), std::max<std::size_t>(1, action.size())));
+      recorder->on_action(
+          s, obs, env.state(),
+          std::span<const double>(a_buf.data(), std::max<std::size_t>(1, action.size())));
     if constexpr (kAct == Act::kArgmax || kAct == Act::kSoftmaxSample) {
       r = env.step(discrete);
     } else {
@@ -116,16 +118,17 @@ EpisodeResult dispatch(Act act, env::Env& env, const env::ObservationFilter& fil
                        LinearReadout* readout) {
   switch (act) {
     case Act::kArgmax:
-      return episode_loop<Act::kArgmax, kRecord, kLinear>(env, filter, esn, env_seed, actions, recorder, readout);
+      return episode_loop<Act::kArgmax, kRecord, kLinear>(env, filter, esn, env_seed, actions,
+                                                          recorder, readout);
     case Act::kSoftmaxSample:
-      return episode_loop<Act::kSoftmaxSample, kRecord, kLinear>(env, filter, esn, env_seed, actions, recorder,
-                                                                 readout);
+      return episode_loop<Act::kSoftmaxSample, kRecord, kLinear>(env, filter, esn, env_seed,
+                                                                 actions, recorder, readout);
     case Act::kGaussianSample:
-      return episode_loop<Act::kGaussianSample, kRecord, kLinear>(env, filter, esn, env_seed, actions, recorder,
-                                                                  readout);
+      return episode_loop<Act::kGaussianSample, kRecord, kLinear>(env, filter, esn, env_seed,
+                                                                  actions, recorder, readout);
     case Act::kGaussianMean:
-      return episode_loop<Act::kGaussianMean, kRecord, kLinear>(env, filter, esn, env_seed, actions, recorder,
-                                                                readout);
+      return episode_loop<Act::kGaussianMean, kRecord, kLinear>(env, filter, esn, env_seed, actions,
+                                                                recorder, readout);
   }
   throw std::invalid_argument("run_episode: unknown action rule");
 }
@@ -143,27 +146,32 @@ EpisodeResult run_episode(env::Env& env, const env::ObservationFilter& filter, E
                           const RolloutOptions& options) {
   policy.check_compatible(env, filter);
   policy.set_theta(theta);
-  return run_loaded_episode(env, filter, policy.esn(), policy.head(), env_seed, action_stream, options);
+  return run_loaded_episode(env, filter, policy.esn(), policy.head(), env_seed, action_stream,
+                            options);
 }
 
-EpisodeResult run_loaded_episode(env::Env& env, const env::ObservationFilter& filter, Esn& esn, HeadKind head,
-                                 std::uint64_t env_seed, rng::Stream& action_stream,
+EpisodeResult run_loaded_episode(env::Env& env, const env::ObservationFilter& filter, Esn& esn,
+                                 HeadKind head, std::uint64_t env_seed, rng::Stream& action_stream,
                                  const RolloutOptions& options) {
   LinearReadout* readout = options.readout;
   if (readout != nullptr && (readout->n_state() != esn.config().reservoir_size ||
                              readout->n_outputs() != esn.config().n_outputs))
-    throw std::invalid_argument("run_episode: the readout takes " + std::to_string(readout->n_state()) +
-                                " states to " + std::to_string(readout->n_outputs()) + " outputs, the ESN has " +
+    throw std::invalid_argument("run_episode: the readout takes " +
+                                std::to_string(readout->n_state()) + " states to " +
+                                std::to_string(readout->n_outputs()) + " outputs, the ESN has " +
                                 std::to_string(esn.config().reservoir_size) + " and " +
                                 std::to_string(esn.config().n_outputs));
   esn.reset();
   const Act act = act_of(head, options.mode);
   StepRecorder* recorder = options.recorder;
   if (readout != nullptr) {
-    if (recorder != nullptr) return dispatch<true, true>(act, env, filter, esn, env_seed, action_stream, recorder, readout);
+    if (recorder != nullptr)
+      return dispatch<true, true>(act, env, filter, esn, env_seed, action_stream, recorder,
+                                  readout);
     return dispatch<false, true>(act, env, filter, esn, env_seed, action_stream, nullptr, readout);
   }
-  if (recorder != nullptr) return dispatch<true, false>(act, env, filter, esn, env_seed, action_stream, recorder, nullptr);
+  if (recorder != nullptr)
+    return dispatch<true, false>(act, env, filter, esn, env_seed, action_stream, recorder, nullptr);
   return dispatch<false, false>(act, env, filter, esn, env_seed, action_stream, nullptr, nullptr);
 }
 

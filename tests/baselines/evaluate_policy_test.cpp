@@ -20,7 +20,8 @@ namespace {
 struct Logged final : train::TrainerObserver {
   std::vector<train::IterationStats> stats;
   std::vector<Eigen::VectorXd> thetas;
-  void on_iteration(const train::IterationStats& s, std::int64_t, const Eigen::VectorXd& theta) override {
+  void on_iteration(const train::IterationStats& s, std::int64_t,
+                    const Eigen::VectorXd& theta) override {
     stats.push_back(s);
     thetas.push_back(theta);
   }
@@ -40,7 +41,8 @@ TEST_P(EvaluateBaselinePolicy, ReproducesTheLoggedEvaluation) {
   const Case p = GetParam();
   config::Config c = config::parse_config(
       "[run]\nname = \"t\"\niterations = 5\nseed = 7\nmethod = \"" + std::string(p.method) +
-          "\"\n[env]\nid = \"" + p.env + "\"\nmax_episode_steps = 150\n[policy]\nhead = \"" + p.head +
+          "\"\n[env]\nid = \"" + p.env + "\"\nmax_episode_steps = 150\n[policy]\nhead = \"" +
+          p.head +
           "\"\n[spsa]\nevaluation_episodes = 2\n[baseline]\nepsilon_decay_iterations = 3\n",
       "test.toml");
   c.baseline.readout_bias = p.bias;
@@ -60,32 +62,36 @@ TEST_P(EvaluateBaselinePolicy, ReproducesTheLoggedEvaluation) {
     double mean = 0.0;
     std::int64_t steps = 0;
     for (int e = 0; e < c.spsa.evaluation_episodes; ++e) {
-      const train::WorkItem item{.iteration = k, .direction = 0, .sign = train::Sign::kEvaluation, .episode = e};
+      const train::WorkItem item{
+          .iteration = k, .direction = 0, .sign = train::Sign::kEvaluation, .episode = e};
       const bool crn = c.spsa.common_random_numbers;
       rng::Stream actions(train::episode_key(c.run.seed, item, crn, rng::Purpose::kAction));
-      const std::uint64_t env_seed = rng::derive_seed(train::episode_key(c.run.seed, item, crn, rng::Purpose::kEnvReset));
+      const std::uint64_t env_seed =
+          rng::derive_seed(train::episode_key(c.run.seed, item, crn, rng::Purpose::kEnvReset));
       const policy::EpisodeResult r = policy::run_episode(
           *setup.env, *setup.filter, policy,
-          {acting.esn_theta.data(), static_cast<std::size_t>(acting.esn_theta.size())}, env_seed, actions,
-          policy::RolloutOptions{.readout = &*acting.readout});
+          {acting.esn_theta.data(), static_cast<std::size_t>(acting.esn_theta.size())}, env_seed,
+          actions, policy::RolloutOptions{.readout = &*acting.readout});
       mean += r.total_reward;
       steps += r.steps;
     }
     mean /= c.spsa.evaluation_episodes;
     const double want = logged.stats[i].eval_return;
-    EXPECT_EQ(std::memcmp(&mean, &want, sizeof mean), 0) << "k = " << k << ": " << mean << " vs " << want;
+    EXPECT_EQ(std::memcmp(&mean, &want, sizeof mean), 0)
+        << "k = " << k << ": " << mean << " vs " << want;
     EXPECT_EQ(steps, logged.stats[i].eval_steps) << "k = " << k;
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Methods, EvaluateBaselinePolicy,
-                         ::testing::Values(Case{"q", "CartPole-v1", "greedy", true},
-                                           Case{"q", "CartPole-v1", "greedy", false},
-                                           Case{"sarsa", "Acrobot-v1", "greedy", true},
-                                           Case{"actor_critic", "CartPole-v1", "softmax", true},
-                                           Case{"actor_critic", "CartPole-v1", "softmax", false},
-                                           Case{"actor_critic", "MountainCarContinuous-v0", "gaussian", true},
-                                           Case{"actor_critic", "MountainCarContinuous-v0", "gaussian", false}));
+INSTANTIATE_TEST_SUITE_P(
+    Methods, EvaluateBaselinePolicy,
+    ::testing::Values(Case{"q", "CartPole-v1", "greedy", true},
+                      Case{"q", "CartPole-v1", "greedy", false},
+                      Case{"sarsa", "Acrobot-v1", "greedy", true},
+                      Case{"actor_critic", "CartPole-v1", "softmax", true},
+                      Case{"actor_critic", "CartPole-v1", "softmax", false},
+                      Case{"actor_critic", "MountainCarContinuous-v0", "gaussian", true},
+                      Case{"actor_critic", "MountainCarContinuous-v0", "gaussian", false}));
 
 }  // namespace
 }  // namespace spsarl::baselines

@@ -74,7 +74,8 @@ TEST(ActingPolicy, ActorCriticDropsTheCriticAndStacksTheGaussianReadouts) {
   p = acting_policy(soft, theta, esn);
   EXPECT_EQ(p.esn_theta, theta.head(10));
   EXPECT_FALSE(p.readout->bias());
-  const optim::BlockLayout soft_b = layout({{"W_logits", 2}, {"b_logits", 2}, {"W_v", 1}, {"b_v", 1}});
+  const optim::BlockLayout soft_b =
+      layout({{"W_logits", 2}, {"b_logits", 2}, {"W_v", 1}, {"b_v", 1}});
   p = acting_policy(soft_b, iota(15), esn);
   EXPECT_EQ(p.readout->weights(), (Eigen::MatrixXd(2, 3) << 6, 8, 10, 7, 9, 11).finished());
 }
@@ -85,11 +86,14 @@ TEST(ActingPolicy, RefusesUnknownLayoutsAndShapes) {
   EXPECT_THROW((void)acting_policy(layout({{"W_a", 2}}), iota(10), esn), std::invalid_argument);
   EXPECT_THROW((void)acting_policy(layout({{"W_a", 3}}), iota(11), esn), std::invalid_argument);
   // SPSA has no bias; a baseline's biases are all there or none.
-  EXPECT_THROW((void)acting_policy(layout({{"W_a", 3}, {"b_a", 3}}), iota(15), esn), std::invalid_argument);
-  const optim::BlockLayout esn2 = layout({{"W_a", 2}});
-  EXPECT_THROW((void)acting_policy(layout({{"W_logits", 2}, {"b_logits", 2}, {"W_v", 1}}), iota(12), esn2),
+  EXPECT_THROW((void)acting_policy(layout({{"W_a", 3}, {"b_a", 3}}), iota(15), esn),
                std::invalid_argument);
-  EXPECT_THROW((void)acting_policy(layout({{"W_q", 3}, {"b_x", 3}}), iota(15), esn), std::invalid_argument);
+  const optim::BlockLayout esn2 = layout({{"W_a", 2}});
+  EXPECT_THROW(
+      (void)acting_policy(layout({{"W_logits", 2}, {"b_logits", 2}, {"W_v", 1}}), iota(12), esn2),
+      std::invalid_argument);
+  EXPECT_THROW((void)acting_policy(layout({{"W_q", 3}, {"b_x", 3}}), iota(15), esn),
+               std::invalid_argument);
 }
 
 }  // namespace

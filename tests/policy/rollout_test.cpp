@@ -2,11 +2,6 @@
 // NaN, mismatch errors; on the fake environment and on the registered classic-control ones.
 #include "spsarl/policy/rollout.hpp"
 
-#include "spsarl/env/registry.hpp"
-
-#include "fake_env.hpp"
-#include "spsarl/optim/spsa.hpp"
-
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -16,6 +11,10 @@
 #include <new>
 #include <stdexcept>
 #include <vector>
+
+#include "fake_env.hpp"
+#include "spsarl/env/registry.hpp"
+#include "spsarl/optim/spsa.hpp"
 
 // Global allocation counter: every operator new of the test binary goes through here.
 namespace {
@@ -59,7 +58,8 @@ struct Rig {
 
 TEST(Rollout, SameSeedsSameResult) {
   for (const HeadKind head : {HeadKind::kGreedy, HeadKind::kSoftmax, HeadKind::kGaussian}) {
-    const auto type = head == HeadKind::kGaussian ? env::ActionType::kContinuous : env::ActionType::kDiscrete;
+    const auto type =
+        head == HeadKind::kGaussian ? env::ActionType::kContinuous : env::ActionType::kDiscrete;
     Rig a(std::make_unique<FakeEnv>(type), head, 3), b(std::make_unique<FakeEnv>(type), head, 3);
     rng::Stream sa = action_stream(0), sb = action_stream(0);
     const EpisodeResult ra = run_episode(*a.env, a.filter, a.policy, as_span(a.theta), 17, sa);
@@ -99,7 +99,8 @@ TEST(Rollout, AllocationCounterCounts) {
 
 TEST(Rollout, NoAllocationPerStep) {
   for (const HeadKind head : {HeadKind::kGreedy, HeadKind::kSoftmax, HeadKind::kGaussian}) {
-    const auto type = head == HeadKind::kGaussian ? env::ActionType::kContinuous : env::ActionType::kDiscrete;
+    const auto type =
+        head == HeadKind::kGaussian ? env::ActionType::kContinuous : env::ActionType::kDiscrete;
     Rig s(std::make_unique<FakeEnv>(type, 500), head, 5, 1e-3);
     rng::Stream st = action_stream(0);
     (void)run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 1, st);  // warm up
@@ -115,31 +116,37 @@ TEST(Rollout, NoAllocationPerStep) {
 // allocation per episode, and the readout's shape is checked against the ESN.
 TEST(Rollout, LinearReadoutActsOnTheStateAndAllocatesNothing) {
   for (const HeadKind head : {HeadKind::kGreedy, HeadKind::kSoftmax, HeadKind::kGaussian}) {
-    const auto type = head == HeadKind::kGaussian ? env::ActionType::kContinuous : env::ActionType::kDiscrete;
+    const auto type =
+        head == HeadKind::kGaussian ? env::ActionType::kContinuous : env::ActionType::kDiscrete;
     Rig s(std::make_unique<FakeEnv>(type, 500), head, 5, 1e-3);
     const int n_h = s.policy.config().reservoir_size, n_out = s.policy.config().n_outputs;
     // The readout's state part is θ's W_a rounded to float, as the ESN stores it, and its bias 0:
     // the same y up to the float accumulation of the ESN's readout (~1e-7 relative).
     const optim::Block w_a = esn_layout(s.policy.config())[2];
     Eigen::MatrixXd w(n_out, n_h + 1);
-    w.leftCols(n_h) =
-        Eigen::Map<const Eigen::MatrixXd>(s.theta.data() + w_a.offset, n_out, n_h).cast<float>().cast<double>();
+    w.leftCols(n_h) = Eigen::Map<const Eigen::MatrixXd>(s.theta.data() + w_a.offset, n_out, n_h)
+                          .cast<float>()
+                          .cast<double>();
     w.col(n_h).setZero();
     LinearReadout readout(w, true);
     struct Ys final : StepRecorder {
       std::vector<double> actions;
       void on_action(std::span<const double>, std::span<const double>, std::span<const double>,
-                     std::span<const double> a) override { actions.insert(actions.end(), a.begin(), a.end()); }
+                     std::span<const double> a) override {
+        actions.insert(actions.end(), a.begin(), a.end());
+      }
       void on_reward(double) override {}
     } plain, linear;
     rng::Stream sa = action_stream(4), sb = action_stream(4), sc = action_stream(4);
     (void)run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 3, sa, {.recorder = &plain});
-    (void)run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 3, sb, {.recorder = &linear, .readout = &readout});
+    (void)run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 3, sb,
+                      {.recorder = &linear, .readout = &readout});
     ASSERT_EQ(plain.actions.size(), linear.actions.size()) << to_string(head);
     for (std::size_t i = 0; i < plain.actions.size(); ++i)
       EXPECT_NEAR(plain.actions[i], linear.actions[i], 1e-5) << to_string(head) << " step " << i;
     const long before = g_allocations.load();
-    const EpisodeResult r = run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 2, sc, {.readout = &readout});
+    const EpisodeResult r =
+        run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 2, sc, {.readout = &readout});
     EXPECT_EQ(g_allocations.load() - before, 0) << to_string(head);
     EXPECT_GT(r.steps, 10);
     // A dominant bias decides every action: the first output (greedy and softmax: action 0).
@@ -147,16 +154,19 @@ TEST(Rollout, LinearReadoutActsOnTheStateAndAllocatesNothing) {
     w(0, n_h) = 1e6;
     readout.set_weights(w);
     Ys biased;
-    (void)run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 3, sb, {.recorder = &biased, .readout = &readout});
+    (void)run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 3, sb,
+                      {.recorder = &biased, .readout = &readout});
     if (head != HeadKind::kGaussian)
       for (const double a : biased.actions) EXPECT_EQ(a, 0.0) << to_string(head);
     EXPECT_NE(biased.actions, plain.actions) << to_string(head);
   }
   Rig s(std::make_unique<FakeEnv>(env::ActionType::kDiscrete), HeadKind::kGreedy, 5);
-  LinearReadout wrong(Eigen::MatrixXd::Zero(s.policy.config().n_outputs, s.policy.config().reservoir_size), true);
+  LinearReadout wrong(
+      Eigen::MatrixXd::Zero(s.policy.config().n_outputs, s.policy.config().reservoir_size), true);
   rng::Stream st = action_stream(0);
-  EXPECT_THROW((void)run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 1, st, {.readout = &wrong}),
-               std::invalid_argument);
+  EXPECT_THROW(
+      (void)run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 1, st, {.readout = &wrong}),
+      std::invalid_argument);
 }
 
 TEST(Rollout, DivergedThetaGivesNaN) {
@@ -190,9 +200,10 @@ TEST(Rollout, ClassicControlEnvironments) {
     HeadKind head;
     int n_inputs;
   };
-  for (const Case c : {Case{"Acrobot-v1", HeadKind::kGreedy, 4}, Case{"Acrobot-v1", HeadKind::kSoftmax, 4},
-                       Case{"MountainCar-v0", HeadKind::kGreedy, 1},
-                       Case{"MountainCarContinuous-v0", HeadKind::kGaussian, 1}}) {
+  for (const Case c :
+       {Case{"Acrobot-v1", HeadKind::kGreedy, 4}, Case{"Acrobot-v1", HeadKind::kSoftmax, 4},
+        Case{"MountainCar-v0", HeadKind::kGreedy, 1},
+        Case{"MountainCarContinuous-v0", HeadKind::kGaussian, 1}}) {
     Rig a(env::make(c.id), c.head, 8, 0.1), b(env::make(c.id), c.head, 8, 0.1);
     EXPECT_EQ(a.policy.config().n_inputs, c.n_inputs) << c.id;
     rng::Stream sa = action_stream(3), sb = action_stream(3);

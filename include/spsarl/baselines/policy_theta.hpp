@@ -27,7 +27,8 @@ struct ActingPolicy {
 /// The policy of `theta` (laid out by `layout`, one of the layouts above) on the ESN that `esn`
 /// (policy::esn_layout of the run's ESN) lays out. Throws std::invalid_argument naming the
 /// blocks when the layout is none of those or its shapes do not match `esn`.
-[[nodiscard]] ActingPolicy acting_policy(const optim::BlockLayout& layout, const Eigen::VectorXd& theta,
+[[nodiscard]] ActingPolicy acting_policy(const optim::BlockLayout& layout,
+                                         const Eigen::VectorXd& theta,
                                          const optim::BlockLayout& esn);
 
 }  // namespace spsarl::baselines

@@ -5,7 +5,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <span>
 
 namespace spsarl::policy {
@@ -23,7 +22,9 @@ class LinearReadout {
   [[nodiscard]] const Eigen::MatrixXd& weights() const noexcept { return w_; }
   [[nodiscard]] int n_outputs() const noexcept { return static_cast<int>(w_.rows()); }
   /// n_h, the size of the state the readout takes.
-  [[nodiscard]] int n_state() const noexcept { return static_cast<int>(w_.cols()) - (bias_ ? 1 : 0); }
+  [[nodiscard]] int n_state() const noexcept {
+    return static_cast<int>(w_.cols()) - (bias_ ? 1 : 0);
+  }
 
   /// y = W [h; 1] (or W h), valid until the next call. `h` must have n_state() entries.
   std::span<const double> apply(std::span<const double> h) noexcept;
