@@ -156,8 +156,11 @@ TEST(Rollout, LinearReadoutActsOnTheStateAndAllocatesNothing) {
     Ys biased;
     (void)run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 3, sb,
                       {.recorder = &biased, .readout = &readout});
-    if (head != HeadKind::kGaussian)
-      for (const double a : biased.actions) EXPECT_EQ(a, 0.0) << to_string(head);
+    if (head != HeadKind::kGaussian) {
+      for (const double a : biased.actions) {
+        EXPECT_EQ(a, 0.0) << to_string(head);
+      }
+    }
     EXPECT_NE(biased.actions, plain.actions) << to_string(head);
   }
   Rig s(std::make_unique<FakeEnv>(env::ActionType::kDiscrete), HeadKind::kGreedy, 5);
