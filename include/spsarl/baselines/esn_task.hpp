@@ -19,6 +19,7 @@
 #include "spsarl/env/observation_filter.hpp"
 #include "spsarl/optim/blocks.hpp"
 #include "spsarl/policy/esn.hpp"
+#include "spsarl/policy/linear_readout.hpp"
 #include "spsarl/policy/rollout.hpp"
 #include "spsarl/rng/keyed.hpp"
 #include "spsarl/train/esn_setup.hpp"
@@ -64,8 +65,9 @@ class EsnTask {
 
   /// Mean return and total steps of iteration k's evaluation episodes of the policy whose head
   /// input is y = readout · x (n_outputs × n_features: [W | b] with a bias), with the config's
-  /// head, keyed as SPSA keys its kEvaluation items. A non-finite y ends the episode with a NaN
-  /// return, as policy::run_episode does.
+  /// head, keyed as SPSA keys its kEvaluation items, rolled out by policy::run_loaded_episode
+  /// with that readout (as `spsarl evaluate` acts on a baseline's θ). A non-finite y ends the
+  /// episode with a NaN return.
   struct Evaluation {
     double mean_return = 0.0;
     std::int64_t steps = 0;
@@ -73,20 +75,17 @@ class EsnTask {
   Evaluation evaluate(std::int64_t k, const Eigen::MatrixXd& readout);
 
  private:
-  double episode(std::uint64_t env_seed, rng::Stream& actions, const Eigen::MatrixXd& readout,
-                 std::int64_t& steps);
-
   std::uint64_t seed_;
   bool crn_;
   bool bias_;
   int evaluation_episodes_;
   train::EsnSetup task_;  // built exactly as SPSA's episode runners build theirs
   Eigen::Index reservoir_params_;
-  policy::Esn esn_;    // the reservoir: its readout (θ_0's W_a) is computed but never used
+  // The reservoir with the config's head and the step buffers, sized once (the evaluation rollout
+  // and advance() share them); its float readout (θ_0's W_a) is computed but never used.
+  policy::EsnPolicy policy_;
   Eigen::VectorXd x_;  // features [h; 1] (the 1 only with a bias)
-  Eigen::VectorXd y_;  // the head's input in evaluation
-  Eigen::VectorXd s_;  // the filtered observation, sized once to filter().output_dim()
-  Eigen::VectorXd a_;  // a continuous action in evaluation, sized once to the env's action_dim()
+  policy::LinearReadout eval_readout_;  // the evaluated readout, copied in by evaluate
 };
 
 /// Writes matrix `m` into block `block` of θ (column-major, as optim/blocks.hpp lays it out).
