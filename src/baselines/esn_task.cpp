@@ -57,9 +57,8 @@ EsnTask::Evaluation EsnTask::evaluate(std::int64_t k, const Eigen::MatrixXd& rea
     const std::uint64_t env_seed = rng::derive_seed(train::episode_key(seed_, item, crn_, rng::Purpose::kEnvReset));
     rng::Stream actions(train::episode_key(seed_, item, crn_, rng::Purpose::kAction));
     // The rollout `spsarl evaluate` runs on a baseline's θ: one code path for the actions.
-    const policy::EpisodeResult r =
-        policy::run_loaded_episode(*task_.env, *task_.filter, policy_, env_seed, actions,
-                                   {.readout = &eval_readout_});
+    const policy::EpisodeResult r = policy::run_loaded_episode(
+        *task_.env, *task_.filter, policy_, env_seed, actions, {.readout = &eval_readout_});
     out.mean_return += r.total_reward;
     out.steps += r.steps;
   }

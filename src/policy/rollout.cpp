@@ -132,14 +132,14 @@ EpisodeResult dispatch(Act act, env::Env& env, const env::ObservationFilter& fil
       return episode_loop<Act::kArgmax, kRecord, kLinear>(env, filter, policy, env_seed, actions,
                                                           recorder, readout);
     case Act::kSoftmaxSample:
-      return episode_loop<Act::kSoftmaxSample, kRecord, kLinear>(env, filter, policy, env_seed, actions,
-                                                                 recorder, readout);
+      return episode_loop<Act::kSoftmaxSample, kRecord, kLinear>(env, filter, policy, env_seed,
+                                                                 actions, recorder, readout);
     case Act::kGaussianSample:
-      return episode_loop<Act::kGaussianSample, kRecord, kLinear>(env, filter, policy, env_seed, actions,
-                                                                  recorder, readout);
+      return episode_loop<Act::kGaussianSample, kRecord, kLinear>(env, filter, policy, env_seed,
+                                                                  actions, recorder, readout);
     case Act::kGaussianMean:
-      return episode_loop<Act::kGaussianMean, kRecord, kLinear>(env, filter, policy, env_seed, actions,
-                                                                recorder, readout);
+      return episode_loop<Act::kGaussianMean, kRecord, kLinear>(env, filter, policy, env_seed,
+                                                                actions, recorder, readout);
     case Act::kClipped:
       return episode_loop<Act::kClipped, kRecord, kLinear>(env, filter, policy, env_seed, actions,
                                                            recorder, readout);
@@ -155,11 +155,10 @@ EpisodeResult run_checked(env::Env& env, const env::ObservationFilter& filter, E
   const EsnConfig& c = policy.config();
   if (readout != nullptr &&
       (readout->n_state() != c.reservoir_size || readout->n_outputs() != c.n_outputs))
-    throw std::invalid_argument("run_episode: the readout takes " +
-                                std::to_string(readout->n_state()) + " states to " +
-                                std::to_string(readout->n_outputs()) + " outputs, the ESN has " +
-                                std::to_string(c.reservoir_size) + " and " +
-                                std::to_string(c.n_outputs));
+    throw std::invalid_argument(
+        "run_episode: the readout takes " + std::to_string(readout->n_state()) + " states to " +
+        std::to_string(readout->n_outputs()) + " outputs, the ESN has " +
+        std::to_string(c.reservoir_size) + " and " + std::to_string(c.n_outputs));
   policy.reset();
   const Act act = act_of(policy.head(), options.mode);
   StepRecorder* recorder = options.recorder;

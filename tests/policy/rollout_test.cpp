@@ -216,7 +216,8 @@ TEST(Rollout, LoadedEpisodeIsTheEpisodeOfTheHeldThetaAndAllocatesNothing) {
       const EpisodeResult want =
           run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 9, sa, {.readout = r});
       const long before = g_allocations.load();
-      const EpisodeResult got = run_loaded_episode(*s.env, s.filter, s.policy, 9, sb, {.readout = r});
+      const EpisodeResult got =
+          run_loaded_episode(*s.env, s.filter, s.policy, 9, sb, {.readout = r});
       EXPECT_EQ(g_allocations.load() - before, 0) << to_string(head);
       EXPECT_EQ(got.total_reward, want.total_reward) << to_string(head);
       EXPECT_EQ(got.steps, want.steps) << to_string(head);
