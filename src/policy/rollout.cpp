@@ -68,7 +68,7 @@ template <Act kAct, bool kRecord, bool kLinear>
 EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, EsnPolicy& policy,
                            std::uint64_t env_seed, rng::Stream& action_stream,
                            StepRecorder* recorder, LinearReadout* readout) {
-  // Sizes were checked by check_compatible and check_readout: s_t has filter.output_dim() values,
+  // Sizes were checked by check_compatible and run_checked: s_t has filter.output_dim() values,
   // a continuous action env.action_dim(), the readout's input n_h.
   Esn& esn = policy.esn();
   const std::span<double> s_buf = policy.input_buffer();
