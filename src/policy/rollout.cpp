@@ -56,17 +56,20 @@ constexpr Act act_of(HeadKind head, ActionMode mode) {
   switch (head) {
     case HeadKind::kGreedy: return Act::kArgmax;
     case HeadKind::kSoftmax: return mode == ActionMode::kMean ? Act::kArgmax : Act::kSoftmaxSample;
-    case HeadKind::kGaussian: return mode == ActionMode::kMean ? Act::kGaussianMean : Act::kGaussianSample;
+    case HeadKind::kGaussian:
+      return mode == ActionMode::kMean ? Act::kGaussianMean : Act::kGaussianSample;
     case HeadKind::kDeterministic: return Act::kClipped;  // it has no sample to replace
   }
   throw std::invalid_argument("run_episode: unknown head kind");
 }
 
-template <Act kAct, bool kRecord>
+// kLinear: the head's input is the double readout of h_t (the baselines), not the ESN's y_t.
+template <Act kAct, bool kRecord, bool kLinear>
 EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, EsnPolicy& policy,
-                           std::uint64_t env_seed, rng::Stream& action_stream, StepRecorder* recorder) {
-  // Sizes were checked by check_compatible: s_t has filter.output_dim() values, the Gaussian
-  // action env.action_dim().
+                           std::uint64_t env_seed, rng::Stream& action_stream,
+                           StepRecorder* recorder, LinearReadout* readout) {
+  // Sizes were checked by check_compatible and run_checked: s_t has filter.output_dim() values,
+  // a continuous action env.action_dim(), the readout's input n_h.
   Esn& esn = policy.esn();
   const std::span<double> s_buf = policy.input_buffer();
   const std::span<const double> s = s_buf;
@@ -77,7 +80,8 @@ EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, 
   std::span<const double> obs = env.reset(env_seed);
   for (;;) {
     filter.apply(obs, s_buf);
-    const std::span<const double> y = esn.step(s);
+    std::span<const double> y = esn.step(s);
+    if constexpr (kLinear) y = readout->apply(esn.state());
     if (!all_finite(y)) {
       result.total_reward = std::numeric_limits<double>::quiet_NaN();
       return result;
@@ -119,20 +123,57 @@ EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, 
   }
 }
 
-template <bool kRecord>
-EpisodeResult dispatch(Act act, env::Env& env, const env::ObservationFilter& filter, EsnPolicy& policy,
-                       std::uint64_t env_seed, rng::Stream& actions, StepRecorder* recorder) {
+template <bool kRecord, bool kLinear>
+EpisodeResult dispatch(Act act, env::Env& env, const env::ObservationFilter& filter,
+                       EsnPolicy& policy, std::uint64_t env_seed, rng::Stream& actions,
+                       StepRecorder* recorder, LinearReadout* readout) {
   switch (act) {
-    case Act::kArgmax: return episode_loop<Act::kArgmax, kRecord>(env, filter, policy, env_seed, actions, recorder);
+    case Act::kArgmax:
+      return episode_loop<Act::kArgmax, kRecord, kLinear>(env, filter, policy, env_seed, actions,
+                                                          recorder, readout);
     case Act::kSoftmaxSample:
-      return episode_loop<Act::kSoftmaxSample, kRecord>(env, filter, policy, env_seed, actions, recorder);
+      return episode_loop<Act::kSoftmaxSample, kRecord, kLinear>(env, filter, policy, env_seed,
+                                                                 actions, recorder, readout);
     case Act::kGaussianSample:
-      return episode_loop<Act::kGaussianSample, kRecord>(env, filter, policy, env_seed, actions, recorder);
+      return episode_loop<Act::kGaussianSample, kRecord, kLinear>(env, filter, policy, env_seed,
+                                                                  actions, recorder, readout);
     case Act::kGaussianMean:
-      return episode_loop<Act::kGaussianMean, kRecord>(env, filter, policy, env_seed, actions, recorder);
-    case Act::kClipped: return episode_loop<Act::kClipped, kRecord>(env, filter, policy, env_seed, actions, recorder);
+      return episode_loop<Act::kGaussianMean, kRecord, kLinear>(env, filter, policy, env_seed,
+                                                                actions, recorder, readout);
+    case Act::kClipped:
+      return episode_loop<Act::kClipped, kRecord, kLinear>(env, filter, policy, env_seed, actions,
+                                                           recorder, readout);
   }
   throw std::invalid_argument("run_episode: unknown action rule");
+}
+
+// The episode on the θ `policy` holds, once env and filter are checked against it.
+EpisodeResult run_checked(env::Env& env, const env::ObservationFilter& filter, EsnPolicy& policy,
+                          std::uint64_t env_seed, rng::Stream& action_stream,
+                          const RolloutOptions& options) {
+  LinearReadout* readout = options.readout;
+  const EsnConfig& c = policy.config();
+  if (readout != nullptr &&
+      (readout->n_state() != c.reservoir_size || readout->n_outputs() != c.n_outputs))
+    throw std::invalid_argument(
+        "run_episode: the readout takes " + std::to_string(readout->n_state()) + " states to " +
+        std::to_string(readout->n_outputs()) + " outputs, the ESN has " +
+        std::to_string(c.reservoir_size) + " and " + std::to_string(c.n_outputs));
+  policy.reset();
+  const Act act = act_of(policy.head(), options.mode);
+  StepRecorder* recorder = options.recorder;
+  if (readout != nullptr) {
+    if (recorder != nullptr)
+      return dispatch<true, true>(act, env, filter, policy, env_seed, action_stream, recorder,
+                                  readout);
+    return dispatch<false, true>(act, env, filter, policy, env_seed, action_stream, nullptr,
+                                 readout);
+  }
+  if (recorder != nullptr)
+    return dispatch<true, false>(act, env, filter, policy, env_seed, action_stream, recorder,
+                                 nullptr);
+  return dispatch<false, false>(act, env, filter, policy, env_seed, action_stream, nullptr,
+                                nullptr);
 }
 
 }  // namespace
@@ -148,11 +189,14 @@ EpisodeResult run_episode(env::Env& env, const env::ObservationFilter& filter, E
                           const RolloutOptions& options) {
   policy.check_compatible(env, filter);
   policy.set_theta(theta);
-  policy.reset();
-  const Act act = act_of(policy.head(), options.mode);
-  if (options.recorder != nullptr)
-    return dispatch<true>(act, env, filter, policy, env_seed, action_stream, options.recorder);
-  return dispatch<false>(act, env, filter, policy, env_seed, action_stream, nullptr);
+  return run_checked(env, filter, policy, env_seed, action_stream, options);
+}
+
+EpisodeResult run_loaded_episode(env::Env& env, const env::ObservationFilter& filter,
+                                 EsnPolicy& policy, std::uint64_t env_seed,
+                                 rng::Stream& action_stream, const RolloutOptions& options) {
+  policy.check_compatible(env, filter);
+  return run_checked(env, filter, policy, env_seed, action_stream, options);
 }
 
 void Trajectory::on_action(std::span<const double> agent_input, std::span<const double> observation,

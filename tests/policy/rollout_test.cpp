@@ -2,12 +2,6 @@
 // NaN, mismatch errors; on the fake environment and on the registered classic-control ones.
 #include "spsarl/policy/rollout.hpp"
 
-#include "spsarl/env/registry.hpp"
-
-#include "fake_env.hpp"
-#include "../env/wide_env.hpp"
-#include "spsarl/optim/spsa.hpp"
-
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -16,6 +10,12 @@
 #include <limits>
 #include <new>
 #include <stdexcept>
+#include <vector>
+
+#include "../env/wide_env.hpp"
+#include "fake_env.hpp"
+#include "spsarl/env/registry.hpp"
+#include "spsarl/optim/spsa.hpp"
 
 // Global allocation counter: every operator new of the test binary goes through here.
 namespace {
@@ -136,6 +136,105 @@ TEST(Rollout, WideUserEnvironmentAllocatesNothingPerStep) {
     EXPECT_EQ(r.total_reward, again.total_reward);
     EXPECT_EQ(r.steps, again.steps);
   }
+}
+
+// The baselines' double readout (RolloutOptions::readout): the head acts on W [h; 1], with no
+// allocation per episode, and the readout's shape is checked against the ESN.
+TEST(Rollout, LinearReadoutActsOnTheStateAndAllocatesNothing) {
+  for (const HeadKind head :
+       {HeadKind::kGreedy, HeadKind::kSoftmax, HeadKind::kGaussian, HeadKind::kDeterministic}) {
+    const auto type =
+        is_continuous(head) ? env::ActionType::kContinuous : env::ActionType::kDiscrete;
+    Rig s(std::make_unique<FakeEnv>(type, 500), head, 5, 1e-3);
+    const int n_h = s.policy.config().reservoir_size, n_out = s.policy.config().n_outputs;
+    // The readout's state part is θ's W_a rounded to float, as the ESN stores it, and its bias 0:
+    // the same y up to the float accumulation of the ESN's readout (~1e-7 relative).
+    const optim::Block w_a = esn_layout(s.policy.config())[2];
+    Eigen::MatrixXd w(n_out, n_h + 1);
+    w.leftCols(n_h) = Eigen::Map<const Eigen::MatrixXd>(s.theta.data() + w_a.offset, n_out, n_h)
+                          .cast<float>()
+                          .cast<double>();
+    w.col(n_h).setZero();
+    LinearReadout readout(w, true);
+    struct Ys final : StepRecorder {
+      std::vector<double> actions;
+      void on_action(std::span<const double>, std::span<const double>, std::span<const double>,
+                     std::span<const double> a) override {
+        actions.insert(actions.end(), a.begin(), a.end());
+      }
+      void on_reward(double) override {}
+    } plain, linear;
+    rng::Stream sa = action_stream(4), sb = action_stream(4), sc = action_stream(4);
+    (void)run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 3, sa, {.recorder = &plain});
+    (void)run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 3, sb,
+                      {.recorder = &linear, .readout = &readout});
+    ASSERT_EQ(plain.actions.size(), linear.actions.size()) << to_string(head);
+    for (std::size_t i = 0; i < plain.actions.size(); ++i)
+      EXPECT_NEAR(plain.actions[i], linear.actions[i], 1e-5) << to_string(head) << " step " << i;
+    const long before = g_allocations.load();
+    const EpisodeResult r =
+        run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 2, sc, {.readout = &readout});
+    EXPECT_EQ(g_allocations.load() - before, 0) << to_string(head);
+    EXPECT_GT(r.steps, 10);
+    // A dominant bias decides every action: the first output (greedy and softmax: action 0).
+    w.col(n_h).setConstant(-1e6);
+    w(0, n_h) = 1e6;
+    readout.set_weights(w);
+    Ys biased;
+    (void)run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 3, sb,
+                      {.recorder = &biased, .readout = &readout});
+    if (!is_continuous(head)) {
+      for (const double a : biased.actions) {
+        EXPECT_EQ(a, 0.0) << to_string(head);
+      }
+    }
+    EXPECT_NE(biased.actions, plain.actions) << to_string(head);
+  }
+  Rig s(std::make_unique<FakeEnv>(env::ActionType::kDiscrete), HeadKind::kGreedy, 5);
+  LinearReadout wrong(
+      Eigen::MatrixXd::Zero(s.policy.config().n_outputs, s.policy.config().reservoir_size), true);
+  rng::Stream st = action_stream(0);
+  EXPECT_THROW(
+      (void)run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 1, st, {.readout = &wrong}),
+      std::invalid_argument);
+}
+
+// run_loaded_episode acts on the θ the policy already holds (the baselines' fixed reservoir) on the
+// policy's buffers: on a 30-value user environment it is run_episode's episode, allocation-free.
+TEST(Rollout, LoadedEpisodeIsTheEpisodeOfTheHeldThetaAndAllocatesNothing) {
+  for (const HeadKind head :
+       {HeadKind::kGreedy, HeadKind::kSoftmax, HeadKind::kGaussian, HeadKind::kDeterministic}) {
+    const env::EnvSpec spec = env::testing::WideEnv::spec(is_continuous(head));
+    Rig s(std::make_unique<env::testing::WideEnv>(spec, env::Options{}), head, 5, 0.5);
+    const int n_out = s.policy.config().n_outputs, n_x = s.policy.config().reservoir_size + 1;
+    Eigen::MatrixXd w(n_out, n_x);
+    for (int i = 0; i < n_out; ++i)
+      for (int j = 0; j < n_x; ++j) w(i, j) = 0.3 * std::sin(7.0 * i + j);
+    LinearReadout readout(w, true);
+    for (LinearReadout* r : {static_cast<LinearReadout*>(nullptr), &readout}) {
+      rng::Stream sa = action_stream(2), sb = action_stream(2);
+      const EpisodeResult want =
+          run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 9, sa, {.readout = r});
+      const long before = g_allocations.load();
+      const EpisodeResult got =
+          run_loaded_episode(*s.env, s.filter, s.policy, 9, sb, {.readout = r});
+      EXPECT_EQ(g_allocations.load() - before, 0) << to_string(head);
+      EXPECT_EQ(got.total_reward, want.total_reward) << to_string(head);
+      EXPECT_EQ(got.steps, want.steps) << to_string(head);
+      EXPECT_GT(got.steps, 5) << to_string(head);
+    }
+  }
+  // The loaded episode checks the environment and the readout as run_episode does.
+  Rig s(std::make_unique<FakeEnv>(env::ActionType::kDiscrete), HeadKind::kGreedy, 5);
+  FakeEnv continuous(env::ActionType::kContinuous);
+  rng::Stream st = action_stream(0);
+  EXPECT_THROW((void)run_loaded_episode(continuous, s.filter, s.policy, 1, st, {}),
+               std::invalid_argument);
+  LinearReadout wrong(
+      Eigen::MatrixXd::Zero(s.policy.config().n_outputs + 1, s.policy.config().reservoir_size),
+      false);
+  EXPECT_THROW((void)run_loaded_episode(*s.env, s.filter, s.policy, 1, st, {.readout = &wrong}),
+               std::invalid_argument);
 }
 
 TEST(Rollout, DivergedThetaGivesNaN) {

@@ -6,6 +6,7 @@
 #include "spsarl/env/observation_filter.hpp"
 #include "spsarl/policy/esn.hpp"
 #include "spsarl/policy/head.hpp"
+#include "spsarl/policy/linear_readout.hpp"
 #include "spsarl/rng/keyed.hpp"
 
 #include <cstdint>
@@ -108,6 +109,10 @@ struct Trajectory final : StepRecorder {
 struct RolloutOptions {
   ActionMode mode = ActionMode::kSample;
   StepRecorder* recorder = nullptr;  ///< null: nothing recorded (the training path)
+  /// Null: the head acts on the ESN's own float readout y_t = W_a h_t (SPSA). Otherwise on
+  /// readout->apply(h_t), the double readout of the baselines (W_a is then computed but unused).
+  /// Its n_state() and n_outputs() must be the ESN's n_h and n_outputs.
+  LinearReadout* readout = nullptr;
 };
 
 /// run_episode with an action mode and an optional recorder. The recording loop is a separate
@@ -115,5 +120,13 @@ struct RolloutOptions {
 EpisodeResult run_episode(env::Env& env, const env::ObservationFilter& filter, EsnPolicy& policy,
                           std::span<const double> theta, std::uint64_t env_seed,
                           rng::Stream& action_stream, const RolloutOptions& options);
+
+/// The episode of run_episode on the θ `policy` already holds (no set_theta: the baselines'
+/// fixed reservoir, loaded once), on the policy's own buffers. Zeroes the reservoir first.
+/// Throws std::invalid_argument if `policy` does not fit `env` and `filter`
+/// (EsnPolicy::check_compatible) or options.readout does not fit the ESN.
+EpisodeResult run_loaded_episode(env::Env& env, const env::ObservationFilter& filter,
+                                 EsnPolicy& policy, std::uint64_t env_seed,
+                                 rng::Stream& action_stream, const RolloutOptions& options);
 
 }  // namespace spsarl::policy
