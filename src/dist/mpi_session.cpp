@@ -1,6 +1,8 @@
 // MPI start-up, counted collectives and the abort path.
 #include "spsarl/dist/mpi_session.hpp"
 
+#include "communicator_impl.hpp"
+
 #include <fmt/format.h>
 #include <mpi.h>
 
@@ -12,21 +14,6 @@
 
 namespace spsarl::dist {
 
-struct Communicator::Impl {
-  MPI_Comm comm = MPI_COMM_NULL;
-  bool owned = false;
-  int rank = 0;
-  int size = 1;
-  WireStats stats;
-  ~Impl() {
-    int finalized = 0;
-    MPI_Finalized(&finalized);
-    if (owned && !finalized) MPI_Comm_free(&comm);
-  }
-};
-
-namespace {
-
 void check(int rc, const char* what) {
   if (rc != MPI_SUCCESS) {
     char msg[MPI_MAX_ERROR_STRING];
@@ -35,6 +22,8 @@ void check(int rc, const char* what) {
     throw std::runtime_error(fmt::format("{} failed: {}", what, std::string(msg, static_cast<std::size_t>(len))));
   }
 }
+
+namespace {
 
 std::shared_ptr<Communicator::Impl> wrap(MPI_Comm comm, bool owned) {
   auto impl = std::make_shared<Communicator::Impl>();
@@ -138,80 +127,6 @@ void Communicator::allreduce_bor(std::span<std::uint64_t> words) {
 }
 
 void Communicator::barrier() { check(MPI_Barrier(impl_->comm), "MPI_Barrier"); }
-
-struct RunDispenser::Window {
-  MPI_Win win = MPI_WIN_NULL;
-  std::int64_t* base = nullptr;
-};
-
-RunDispenser::RunDispenser(Communicator& world) : window_(std::make_unique<Window>()), world_(world) {
-  const MPI_Aint bytes = world.rank() == 0 ? static_cast<MPI_Aint>(sizeof(std::int64_t)) : 0;
-  check(MPI_Win_allocate(bytes, sizeof(std::int64_t), MPI_INFO_NULL, world.impl().comm, &window_->base,
-                         &window_->win),
-        "MPI_Win_allocate");
-  if (world.rank() == 0) *window_->base = 0;
-  world.barrier();  // the counter is initialised before anyone reads it
-}
-
-RunDispenser::~RunDispenser() {
-  int finalized = 0;
-  MPI_Finalized(&finalized);
-  if (!finalized && window_->win != MPI_WIN_NULL) MPI_Win_free(&window_->win);
-}
-
-std::int64_t RunDispenser::next() {
-  const std::int64_t one = 1;
-  std::int64_t index = 0;
-  check(MPI_Win_lock(MPI_LOCK_EXCLUSIVE, 0, 0, window_->win), "MPI_Win_lock");
-  check(MPI_Fetch_and_op(&one, &index, MPI_INT64_T, 0, 0, MPI_SUM, window_->win), "MPI_Fetch_and_op");
-  check(MPI_Win_unlock(0, window_->win), "MPI_Win_unlock");
-  world_.impl().stats.bytes_sent += sizeof one;
-  world_.impl().stats.bytes_received += sizeof index;
-  ++world_.impl().stats.messages;
-  return index;
-}
-
-struct ItemDispenser::Window {
-  MPI_Win win = MPI_WIN_NULL;
-  std::int64_t* base = nullptr;
-};
-
-ItemDispenser::ItemDispenser(Communicator& comm) : window_(std::make_unique<Window>()), comm_(comm) {
-  const MPI_Aint bytes = comm.rank() == 0 ? static_cast<MPI_Aint>(sizeof(std::int64_t)) : 0;
-  check(MPI_Win_allocate(bytes, sizeof(std::int64_t), MPI_INFO_NULL, comm.impl().comm, &window_->base,
-                         &window_->win),
-        "MPI_Win_allocate (the dynamic schedule's item counter; on a TCP-only OpenMPI 4 cluster add "
-        "--mca osc pt2pt, or set run.mpi_schedule = \"static\")");
-  if (comm.rank() == 0) *window_->base = 0;
-  comm.barrier();  // the counter is initialised before anyone draws
-  // NOCHECK: nobody ever takes an exclusive lock, so no lock messages are needed (with osc
-  // pt2pt they would wait for the target's progress like any other request).
-  check(MPI_Win_lock_all(MPI_MODE_NOCHECK, window_->win), "MPI_Win_lock_all");
-}
-
-ItemDispenser::~ItemDispenser() {
-  int finalized = 0;
-  MPI_Finalized(&finalized);
-  if (finalized || window_->win == MPI_WIN_NULL) return;
-  MPI_Win_unlock_all(window_->win);
-  MPI_Win_free(&window_->win);
-}
-
-std::int64_t ItemDispenser::next() {
-  const std::int64_t one = 1;
-  std::int64_t ticket = 0;
-  check(MPI_Fetch_and_op(&one, &ticket, MPI_INT64_T, 0, 0, MPI_SUM, window_->win), "MPI_Fetch_and_op");
-  check(MPI_Win_flush(0, window_->win), "MPI_Win_flush");
-  return ticket;
-}
-
-void ItemDispenser::account(std::int64_t tickets) {
-  if (comm_.rank() != 0 || comm_.size() == 1) return;
-  const auto t = static_cast<std::uint64_t>(tickets);
-  comm_.impl().stats.bytes_received += t * sizeof(std::int64_t);
-  comm_.impl().stats.bytes_sent += t * sizeof(std::int64_t);
-  comm_.impl().stats.messages += t;
-}
 
 Session::Session(int& argc, char**& argv) {
   int provided = 0;

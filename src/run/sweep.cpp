@@ -5,6 +5,7 @@
 #include <optional>
 #include <utility>
 
+#include "spsarl/dist/counters.hpp"
 #include "spsarl/dist/mpi_session.hpp"
 #include "spsarl/run/sweep.hpp"
 #include "sweep_internal.hpp"
@@ -172,6 +173,7 @@ int sweep(const SweepOptions& o, dist::Communicator* world, SweepReporter& outer
     world->barrier();  // the output directory exists before any group writes to it
     group_comm.emplace(world->split_groups(std::min(o.group_size, world->size())));
     dispenser.emplace(*world);
+    dispenser->lend_item_counter(*group_comm);  // no window is ever made over a group (counters.hpp)
   }
   const bool group_root = !group_comm || group_comm->rank() == 0;
   int worst = kExitOk;

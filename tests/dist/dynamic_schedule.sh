@@ -9,7 +9,7 @@
 #   3. a run started under the static split on 3 ranks, killed (kill -9) mid-run and resumed under
 #      the dynamic schedule on 2 ranks (no --force: the schedule may change on resume) ends
 #      bit-identical to the uninterrupted serial run;
-#   4. a sweep in groups of 2 of 4 ranks under the dynamic schedule equals the serial sweep, and the
+#   4. a sweep in 4 groups of 2 ranks under the dynamic schedule equals the serial sweep, and the
 #      same sweep under the static split afterwards finds every run completed (the schedule is not
 #      part of the config hash).
 # usage: dynamic_schedule.sh SPSARL MPIEXEC WORKDIR CONFIG...
@@ -95,13 +95,19 @@ ranks = [int(x) for x in r["sessions"]["ranks"][()]]
 assert ranks == [3, 2], f"sessions ran on {ranks} ranks, expected [3, 2] (a kill, then the resume)"
 print("sessions on", ranks, "ranks")
 PY
-# A sweep: groups of 2 under the dynamic schedule, then the same sweep under static skips them all.
-"$spsarl" sweep --config "$cfg" --seeds 0-2 --out-dir "$work/sweep-serial" --quiet
-"$mpiexec" --oversubscribe -np 4 "$spsarl" sweep --config "$cfg" --seeds 0-2 --group-size 2 "${dyn[@]}" \
+# A sweep: 4 groups of 2 under the dynamic schedule, then the same sweep under static skips them
+# all. Four groups on one node is the case where per-group windows collided in OpenMPI 4.1 (the
+# groups' counters shared one shared-memory file; see include/spsarl/dist/counters.hpp): before
+# the counters moved to the world window, about half of these sweeps failed.
+"$spsarl" sweep --config "$cfg" --seeds 0-7 --out-dir "$work/sweep-serial" --quiet
+"$mpiexec" --oversubscribe -np 8 "$spsarl" sweep --config "$cfg" --seeds 0-7 --group-size 2 "${dyn[@]}" \
   --out-dir "$work/sweep-dyn" --quiet
 for a in "$work"/sweep-serial/*.h5; do compare "$a" "$work/sweep-dyn/$(basename "$a")"; done
-"$spsarl" sweep --config "$cfg" --seeds 0-2 --set run.mpi_schedule=static --out-dir "$work/sweep-dyn" \
+# A group's lent counter is accounted like a counter of its own (each run's root bytes as the
+# protocol says, although the group ran other runs on the same counter before).
+for a in "$work"/sweep-dyn/*.h5; do check_wire "$a" 2; done
+"$spsarl" sweep --config "$cfg" --seeds 0-7 --set run.mpi_schedule=static --out-dir "$work/sweep-dyn" \
   >"$work/again.txt" 2>&1
 cat "$work/again.txt"
-[ "$(grep -c -- "-> already completed" "$work/again.txt")" = 3 ] || { echo "FAIL: the static sweep did not skip the dynamic runs"; exit 1; }
+[ "$(grep -c -- "-> already completed" "$work/again.txt")" = 8 ] || { echo "FAIL: the static sweep did not skip the dynamic runs"; exit 1; }
 echo "ok: the dynamic schedule is bit-identical to serial at 1, 2, 3 and 16 ranks and across a resume, and in a sweep"

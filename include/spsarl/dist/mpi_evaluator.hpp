@@ -16,6 +16,7 @@
 
 #include "spsarl/config/config.hpp"
 #include "spsarl/dist/item_schedule.hpp"
+#include "spsarl/dist/counters.hpp"
 #include "spsarl/dist/mpi_session.hpp"
 #include "spsarl/train/evaluator.hpp"
 #include "spsarl/train/fault_plan.hpp"

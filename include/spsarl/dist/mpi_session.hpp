@@ -54,49 +54,6 @@ class Communicator {
   std::shared_ptr<Impl> impl_;
 };
 
-/// A shared run counter for sweeps (an MPI window on rank 0 of `world`, read with an atomic
-/// fetch-and-add), so each rank group takes the next run the moment it is free. Collective:
-/// every rank of `world` constructs and destroys it.
-class RunDispenser {
- public:
-  explicit RunDispenser(Communicator& world);
-  ~RunDispenser();
-  RunDispenser(const RunDispenser&) = delete;
-  RunDispenser& operator=(const RunDispenser&) = delete;
-  /// The next run index (0, 1, 2, ...); call from one rank per group and broadcast the answer.
-  std::int64_t next();
-
- private:
-  struct Window;
-  std::unique_ptr<Window> window_;
-  Communicator& world_;
-};
-
-/// The item counter of the dynamic schedule (`run.mpi_schedule = "dynamic"`): one 64-bit
-/// counter in an MPI window on rank 0 of `comm`, never reset, read with MPI_Fetch_and_op inside
-/// one passive-target epoch (MPI_Win_lock_all) that lasts as long as the dispenser, so a draw is
-/// one atomic and one flush, without a lock round trip. Collective: every rank of `comm`
-/// constructs and destroys it, at the same point of the protocol (never during set-up, where a
-/// rank that failed early would leave the others waiting in MPI_Win_allocate).
-class ItemDispenser {
- public:
-  explicit ItemDispenser(Communicator& comm);
-  ~ItemDispenser();
-  ItemDispenser(const ItemDispenser&) = delete;
-  ItemDispenser& operator=(const ItemDispenser&) = delete;
-  /// The next ticket (0, 1, 2, ... over the dispenser's life, shared by all ranks).
-  std::int64_t next();
-  /// Counts a batch's `tickets` on the counter's rank only, as 8 bytes in and 8 out each: the
-  /// total per batch is fixed (dist::TicketBook), while which rank drew how many depends on
-  /// timing, so the wire figures stay reproducible.
-  void account(std::int64_t tickets);
-
- private:
-  struct Window;
-  std::unique_ptr<Window> window_;
-  Communicator& comm_;
-};
-
 /// MPI_Init in the constructor, MPI_Finalize in the destructor.
 class Session {
  public:
