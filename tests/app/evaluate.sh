@@ -456,7 +456,25 @@ print("theta best: iteration", k)
     quickstart
     rc=0; ev --log qs.h5 --episodes 3 --seed 0 --json >/dev/full 2>err.txt || rc=$?
     cat err.txt; [ "$rc" = 1 ] || fail "exit code $rc, expected 1"
-    grep -qF "could not write the JSON result" err.txt || fail "message lacks 'could not write the JSON result'" ;;
+    grep -qF "could not write the JSON result" err.txt || fail "message lacks 'could not write the JSON result'"
+    # So is the table; and a closed stdout (which spsarl points at /dev/null, so that no file it
+    # opens becomes descriptor 1) loses the result just the same.
+    rc=0; ev --log qs.h5 --episodes 3 --seed 0 >/dev/full 2>err.txt || rc=$?
+    cat err.txt; [ "$rc" = 1 ] || fail "table to a full stdout: exit code $rc, expected 1"
+    grep -qF "could not write the result table to stdout" err.txt || fail "message lacks 'could not write the result table'"
+    for j in "" --json; do
+      rc=0; ev --log qs.h5 --episodes 3 --seed 0 $j --out "closed$j.h5" >&- 2>err.txt || rc=$?
+      cat err.txt; [ "$rc" = 1 ] || fail "closed stdout ($j): exit code $rc, expected 1"
+      grep -qF "(the evaluation file closed$j.h5 is written)" err.txt || fail "message does not say the file is written"
+      py 'import h5py, sys; (r,) = h5py.File(sys.argv[1])["evaluations"].values(); assert len(r["returns"]) == 3' "closed$j.h5" || fail "closed$j.h5 lacks its 3 returns"
+    done
+    rc=0; "$spsarl" config-keys >/dev/full 2>err.txt || rc=$?
+    cat err.txt; [ "$rc" = 1 ] || fail "config-keys to a full stdout: exit code $rc, expected 1"
+    grep -qF "could not write the reference" err.txt || fail "config-keys message lacks 'could not write the reference'"
+    # A stdout that takes the result still passes when stderr is closed or full.
+    ev --log qs.h5 --episodes 3 --seed 0 --json 2>&- >ok.json || fail "closed stderr failed the command"
+    ev --log qs.h5 --episodes 3 --seed 0 2>/dev/full >ok.txt || fail "full stderr failed the command"
+    grep -q "quickstart-all-seed1" ok.txt || fail "the table lacks the run" ;;
   bad_episodes)
     quickstart
     expect 1 "--episodes 0: must be 1 .. 1000000" ev --log qs.h5 --episodes 0 --seed 0 --out e.h5

@@ -11,14 +11,16 @@
 namespace spsarl::app::console {
 
 /// Reopens any of the descriptors 0, 1, 2 that is closed onto /dev/null, so that no file the
-/// command opens later (a run log!) can become descriptor 2 and receive its messages.
+/// command opens later (a run log!) can become descriptor 2 and receive its messages, and
+/// remembers which were closed (write_result fails on them).
 void make_standard_fds_safe() noexcept;
 
 /// Writes `text` to `stream` and flushes; errors (EPIPE, ENOSPC, EBADF) are ignored.
 void write(std::FILE* stream, std::string_view text) noexcept;
 
-/// Like write, for output that is itself the command's result (`evaluate --json`): false if
-/// any of `text` did not reach the stream, so the command can fail instead of losing it.
+/// Like write, for output that is itself the command's result (`evaluate`, `config-keys`): false
+/// if any of `text` did not reach the stream, or the stream's descriptor was closed when the
+/// command started, so the command can fail instead of losing it.
 [[nodiscard]] bool write_result(std::FILE* stream, std::string_view text) noexcept;
 
 template <class... Args>

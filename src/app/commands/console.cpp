@@ -4,13 +4,21 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <array>
 #include <cerrno>
 
 namespace spsarl::app::console {
+namespace {
+
+// Which of 0, 1, 2 were closed when the command started (and now point at /dev/null).
+std::array<bool, 3> closed_at_start{};
+
+}  // namespace
 
 void make_standard_fds_safe() noexcept {
   for (int fd = 0; fd <= 2; ++fd) {
     if (::fcntl(fd, F_GETFD) != -1 || errno != EBADF) continue;
+    closed_at_start[static_cast<std::size_t>(fd)] = true;
     // open() returns the lowest free descriptor, which is `fd` here because 0..fd-1 are open.
     const int got = ::open("/dev/null", fd == 0 ? O_RDONLY : O_WRONLY);
     if (got >= 0 && got != fd) {
@@ -24,6 +32,9 @@ void write(std::FILE* stream, std::string_view text) noexcept { (void)write_resu
 
 bool write_result(std::FILE* stream, std::string_view text) noexcept {
   if (stream == nullptr) return false;
+  // A result written to the /dev/null that stands in for a closed descriptor is lost.
+  const int fd = ::fileno(stream);
+  if (fd >= 0 && fd <= 2 && closed_at_start[static_cast<std::size_t>(fd)]) return false;
   const bool ok = std::fwrite(text.data(), 1, text.size(), stream) == text.size() &&
                   std::fflush(stream) == 0 && std::ferror(stream) == 0;
   std::clearerr(stream);  // a later line may succeed (e.g. the disk has room again)

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 
 #include "spsarl/app/console.hpp"
@@ -80,25 +81,27 @@ std::string json(const run::EvaluationResult& res) {
                      }));
 }
 
-void table(const run::EvaluationResult& res) {
+std::string table(const run::EvaluationResult& res, const std::filesystem::path& out) {
   const io::EvaluationInfo& i = res.info;
   std::string sets;
   for (const std::string& s : i.sets) sets += ", --set " + s;
-  console::out("spsarl evaluate: {} episodes per run, θ {}, mode {}, seed {}{}\n", i.episodes,
-               i.theta, i.mode, i.seed, sets);
-  console::out("{:<40} {:>12} {:>10} {:>12} {:>12} {:>12} {:>10}\n", "run", "mean", "sd", "min",
-               "max", "IQM", "mean len");
+  std::string t = fmt::format("spsarl evaluate: {} episodes per run, θ {}, mode {}, seed {}{}\n",
+                              i.episodes, i.theta, i.mode, i.seed, sets);
+  t += fmt::format("{:<40} {:>12} {:>10} {:>12} {:>12} {:>12} {:>10}\n", "run", "mean", "sd",
+                   "min", "max", "IQM", "mean len");
   for (const io::EvaluatedRun& r : res.runs) {
     const ReturnStats& s = r.stats;
-    console::out("{:<40} {:>12.4f} {:>10.4f} {:>12.4f} {:>12.4f} {:>12.4f} {:>10.2f}\n", r.run,
-                 s.mean, s.std, s.min, s.max, s.iqm, s.mean_length);
+    t += fmt::format("{:<40} {:>12.4f} {:>10.4f} {:>12.4f} {:>12.4f} {:>12.4f} {:>10.2f}\n", r.run,
+                     s.mean, s.std, s.min, s.max, s.iqm, s.mean_length);
   }
   for (const io::EvaluatedRun& r : res.runs)
     if (r.best)
-      console::out(
+      t += fmt::format(
           "{}: θ_best = θ_{} (eval_return {} at iteration {}, best of iterations {} .. {})\n",
-          r.run, r.theta_iteration, r.best->eval_return, r.best->iteration, r.best->first_iteration,
-          r.best->next_iteration - 1);
+          r.run, r.theta_iteration, r.best->eval_return, r.best->iteration,
+          r.best->first_iteration, r.best->next_iteration - 1);
+  if (!out.empty()) t += fmt::format("spsarl evaluate: wrote {}\n", out.string());
+  return t;
 }
 
 }  // namespace
@@ -113,17 +116,20 @@ int run_evaluate(const run::EvaluateOptions& options, bool as_json, dist::Commun
     return run::kExitError;
   }
   if (!root) return run::kExitOk;
-  if (as_json) {
-    // The JSON object is the result: if stdout cannot take it (closed, full, a broken pipe),
-    // fail rather than exit 0 with nothing delivered.
-    if (!console::write_result(stdout, json(res))) {
-      console::err("spsarl evaluate: error: could not write the JSON result to stdout{}\n",
-                   options.out.empty() ? "" : fmt::format(" (the evaluation file {} is written)", options.out.string()));
-      return run::kExitError;
-    }
-  } else {
-    table(res);
-    if (!options.out.empty()) console::out("spsarl evaluate: wrote {}\n", options.out.string());
+  // The printed table or JSON object is the result: if stdout cannot take it (closed, full, a
+  // broken pipe), fail rather than exit 0 with nothing delivered.
+  std::string result;
+  try {
+    result = as_json ? json(res) : table(res, options.out);
+  } catch (const std::exception& e) {  // formatting fails only for lack of memory
+    console::err("spsarl evaluate: error: {}\n", e.what());
+    return run::kExitError;
+  }
+  if (!console::write_result(stdout, result)) {
+    console::err("spsarl evaluate: error: could not write the {} to stdout{}\n",
+                 as_json ? "JSON result" : "result table",
+                 options.out.empty() ? "" : fmt::format(" (the evaluation file {} is written)", options.out.string()));
+    return run::kExitError;
   }
   return run::kExitOk;
 }
