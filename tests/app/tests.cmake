@@ -36,6 +36,11 @@ add_test(NAME app.config_reference_in_readme
          COMMAND ${app_dir}/config_reference.sh $<TARGET_FILE:spsarl> ${PROJECT_SOURCE_DIR}/README.md)
 set_tests_properties(app.config_reference_in_readme PROPERTIES LABELS "app")
 
+# A disk that fills up at any point of a run (needs root for a tmpfs; skipped otherwise).
+add_test(NAME mishap.disk_full_at_any_point
+         COMMAND ${app_dir}/disk_full.sh $<TARGET_FILE:spsarl> ${app_work}/disk_full ${app_dir}/configs/long.toml)
+set_tests_properties(mishap.disk_full_at_any_point PROPERTIES LABELS "mishap" TIMEOUT 900 SKIP_RETURN_CODE 77)
+
 # Mishaps (closed or full streams, logs open elsewhere, signals, resumes of finished runs): one
 # CTest entry per `case` label of mishaps.sh.
 file(STRINGS ${app_dir}/mishaps.sh mishap_lines REGEX "^  [a-z0-9_]+\\)")

@@ -170,13 +170,13 @@ void write_evaluation_file(const std::filesystem::path& path, const EvaluationIn
     std::filesystem::remove(tmp, ec);
     throw;
   }
-  // Without --overwrite, link() fails on a file that appeared since the check: never clobbered.
-  const int rc =
-      overwrite ? ::rename(tmp.c_str(), path.c_str()) : ::link(tmp.c_str(), path.c_str());
-  const int e = errno;
-  if (!overwrite || rc != 0) std::filesystem::remove(tmp, ec);
-  if (rc != 0)
+  // Without --overwrite, a file that appeared since the check is never clobbered.
+  const int e = overwrite ? (::rename(tmp.c_str(), path.c_str()) == 0 ? 0 : errno)
+                          : detail::move_no_clobber(tmp, path);
+  if (e != 0) {
+    std::filesystem::remove(tmp, ec);
     refuse(path, std::string("cannot move the finished file into place: ") + std::strerror(e));
+  }
   detail::sync_parent_directory(path);
 }
 

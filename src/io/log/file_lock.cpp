@@ -2,6 +2,7 @@
 #include "file_lock.hpp"
 
 #include <fcntl.h>
+#include <stdio.h>  // renameat2, RENAME_NOREPLACE (glibc 2.28+)
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -35,6 +36,15 @@ ExclusiveFileLock::~ExclusiveFileLock() {
 }
 
 void require_not_open_elsewhere(const std::filesystem::path& path) { ExclusiveFileLock probe(path); }
+
+int move_no_clobber(const std::filesystem::path& tmp, const std::filesystem::path& path) noexcept {
+  if (::renameat2(AT_FDCWD, tmp.c_str(), AT_FDCWD, path.c_str(), RENAME_NOREPLACE) == 0) return 0;
+  if (errno != EINVAL && errno != ENOSYS && errno != ENOTSUP) return errno;
+  // No RENAME_NOREPLACE here (NFS, for one): link() fails on an existing name just the same.
+  if (::link(tmp.c_str(), path.c_str()) != 0) return errno;
+  (void)::unlink(tmp.c_str());
+  return 0;
+}
 
 void sync_parent_directory(const std::filesystem::path& path) noexcept {
   const std::filesystem::path dir = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();

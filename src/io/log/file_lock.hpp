@@ -24,6 +24,12 @@ class ExclusiveFileLock {
 /// Throws RunLogBusyError if another process has `path` open through HDF5 (probe only).
 void require_not_open_elsewhere(const std::filesystem::path& path);
 
+/// Moves the finished file `tmp` to `path` unless `path` exists (never clobbering a file that
+/// appeared since the caller's check): renameat2(RENAME_NOREPLACE), or link + unlink where the
+/// file system has no such rename. Returns 0, or the errno (EEXIST: `path` exists; `tmp` is
+/// then left for the caller to remove).
+int move_no_clobber(const std::filesystem::path& tmp, const std::filesystem::path& path) noexcept;
+
 /// fsync of the directory holding `path`, so a rename in it survives a power loss (best effort).
 void sync_parent_directory(const std::filesystem::path& path) noexcept;
 

@@ -311,6 +311,21 @@ void describe_dataset(hid_t loc, const std::string& name, std::string_view units
 
 std::size_t dataset_length(hid_t dataset, const std::string& name,
                            const std::filesystem::path& path) {
+  const DatasetLength n = dataset_length_and_stored(dataset, name, path);
+  // Every reader allocates the length it is told, and a damaged or hand-made file can claim
+  // 2^64 elements (a chunked dataset extended without writing is even valid HDF5). The run
+  // log's datasets are unfiltered and written as they grow, so a real one stores at least
+  // length x element size bytes: refuse a longer claim before anything is allocated.
+  if (n.stored < n.claimed) {
+    throw RunLogFormatError(path, "dataset '" + name + "' claims " + std::to_string(n.claimed) +
+                                      " elements but stores " + std::to_string(n.stored_bytes) +
+                                      " bytes (damaged file?)");
+  }
+  return n.claimed;
+}
+
+DatasetLength dataset_length_and_stored(hid_t dataset, const std::string& name,
+                                        const std::filesystem::path& path) {
   Handle space = checked(H5Dget_space(dataset), path, "cannot read shape of '" + name + "'");
   if (H5Sget_simple_extent_ndims(space.get()) != 1) {
     throw RunLogFormatError(path, "dataset '" + name + "' is not one-dimensional");
@@ -318,21 +333,15 @@ std::size_t dataset_length(hid_t dataset, const std::string& name,
   hsize_t dims[1] = {0};
   check(H5Sget_simple_extent_dims(space.get(), dims, nullptr), path,
         "cannot read shape of '" + name + "'");
-  // Every reader allocates the length it is told, and a damaged or hand-made file can claim
-  // 2^64 elements (a chunked dataset extended without writing is even valid HDF5). The run
-  // log's datasets are unfiltered and written as they grow, so a real one stores at least
-  // length x element size bytes: refuse a longer claim before anything is allocated.
+  DatasetLength n;
+  n.claimed = static_cast<std::size_t>(dims[0]);
   if (dims[0] > 0) {
     Handle type = checked(H5Dget_type(dataset), path, "cannot read type of '" + name + "'");
     const std::size_t element = H5Tget_size(type.get());
-    const hsize_t stored = H5Dget_storage_size(dataset);
-    if (element == 0 || dims[0] > stored / element) {
-      throw RunLogFormatError(path, "dataset '" + name + "' claims " + std::to_string(dims[0]) +
-                                        " elements but stores " + std::to_string(stored) +
-                                        " bytes (damaged file?)");
-    }
+    n.stored_bytes = H5Dget_storage_size(dataset);
+    n.stored = element == 0 ? 0 : static_cast<std::size_t>(n.stored_bytes / element);
   }
-  return static_cast<std::size_t>(dims[0]);
+  return n;
 }
 
 std::vector<double> read_double_dataset(hid_t loc, const std::string& name,

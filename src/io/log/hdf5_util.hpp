@@ -100,6 +100,16 @@ void write_string_dataset(hid_t loc, const std::string& name, const std::vector<
 void describe_dataset(hid_t loc, const std::string& name, std::string_view units, std::string_view description,
                       const std::filesystem::path& path);
 /// Length of a 1-D dataset (throws RunLogFormatError if it is not 1-D).
+/// A 1-D dataset's length as its dataspace claims it, and the elements its allocated storage
+/// can hold (fewer in a damaged file, or after a write that failed half-way).
+struct DatasetLength {
+  std::size_t claimed = 0;
+  std::size_t stored = 0;
+  unsigned long long stored_bytes = 0;
+};
+DatasetLength dataset_length_and_stored(hid_t dataset, const std::string& name,
+                                        const std::filesystem::path& path);
+
 std::size_t dataset_length(hid_t dataset, const std::string& name,
                            const std::filesystem::path& path);
 std::vector<double> read_double_dataset(hid_t loc, const std::string& name,

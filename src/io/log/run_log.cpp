@@ -377,8 +377,12 @@ void detail::RunLogImpl::open_datasets() {
     }
     datasets[i] = checked(H5Dopen2(iterations.get(), name.c_str(), H5P_DEFAULT), path,
                           "cannot open dataset iterations/" + name);
-    auto len = static_cast<std::int64_t>(detail::dataset_length(datasets[i].get(), name, path));
-    if (n >= 0 && len != n) uneven = true;
+    // A write that failed half-way (a full disk) can leave a dataset extended past the chunks
+    // it stores: resume keeps what is stored (and then only the checkpoint's rows), rather than
+    // refusing a run whose checkpoint and earlier rows are intact.
+    const detail::DatasetLength d = detail::dataset_length_and_stored(datasets[i].get(), name, path);
+    const auto len = static_cast<std::int64_t>(std::min(d.claimed, d.stored));
+    if (len != static_cast<std::int64_t>(d.claimed) || (n >= 0 && len != n)) uneven = true;
     n = n < 0 ? len : std::min(n, len);
   }
   rows = n;
@@ -424,7 +428,21 @@ RunLog RunLog::open(const std::filesystem::path& path, const RunInfo& info, Open
 
   if (mode == OpenMode::kOverwrite) return create_replacing(path, info);
   if (std::filesystem::exists(path, ec)) throw RunLogExistsError(path, "file exists; pass --overwrite to replace it");
-  return create_new(path, path, info);
+  // Made beside `path` and moved there once complete, so a creation that fails half-way (a full
+  // disk while HDF5 writes the superblock) leaves nothing at `path`, and a file that appeared
+  // there since the check above is never clobbered.
+  std::filesystem::path tmp = path;
+  tmp += ".new." + std::to_string(::getpid());
+  std::filesystem::remove(tmp, ec);  // a leftover of a killed earlier attempt of this pid
+  RunLog log = create_new(path, tmp, info);
+  if (const int e = detail::move_no_clobber(tmp, path); e != 0) {
+    log.impl_.reset();
+    std::filesystem::remove(tmp, ec);
+    if (e == EEXIST) throw RunLogExistsError(path, "file exists; pass --overwrite to replace it");
+    throw RunLogError(path, std::string("cannot move the new log into place: ") + std::strerror(e));
+  }
+  detail::sync_parent_directory(path);
+  return log;
 }
 
 // A new log at `create_at`, complete (layout written and flushed) when this returns; its
@@ -438,10 +456,9 @@ RunLog RunLog::create_new(const std::filesystem::path& path, const std::filesyst
   // H5F_ACC_EXCL: never truncate an existing file, even one that appeared after a check.
   hid_t id = H5Fcreate(create_at.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl.get());
   if (id < 0) {
-    if (std::filesystem::exists(create_at, ec)) {
-      H5Eclear2(H5E_DEFAULT);
-      throw RunLogExistsError(path, "file exists; pass --overwrite to replace it");
-    }
+    // `create_at` is this process's own temporary name (removed before): if it exists, this
+    // call made it and failed after (e.g. ENOSPC writing the superblock).
+    std::filesystem::remove(create_at, ec);
     fail(path, "cannot create file");
   }
   impl->file = Handle(id);
@@ -723,9 +740,19 @@ std::vector<IterationStats> read_rows(hid_t r, const std::filesystem::path& path
           }
           Handle ds = checked(H5Dopen2(iterations.get(), fname.c_str(), H5P_DEFAULT), path,
                               "cannot open dataset iterations/" + fname);
-          std::vector<T> col(detail::dataset_length(ds.get(), fname, path));
+          // The stored prefix only: a write that failed half-way (a full disk) can leave a
+          // dataset extended past the chunks it stores, and a damaged file can claim 2^64 rows;
+          // neither may cost the rows before it (a resume keeps the checkpoint's).
+          const detail::DatasetLength d = detail::dataset_length_and_stored(ds.get(), fname, path);
+          std::vector<T> col(std::min(d.claimed, d.stored));
           if (!col.empty()) {
-            check(H5Dread(ds.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, col.data()),
+            hsize_t count[1] = {static_cast<hsize_t>(col.size())};
+            Handle mem = checked(H5Screate_simple(1, count, nullptr), path, "cannot create dataspace");
+            Handle file = checked(H5Dget_space(ds.get()), path, "cannot get dataspace");
+            hsize_t start[1] = {0};
+            check(H5Sselect_hyperslab(file.get(), H5S_SELECT_SET, start, nullptr, count, nullptr),
+                  path, "cannot select rows");
+            check(H5Dread(ds.get(), native_type<T>(), mem.get(), file.get(), H5P_DEFAULT, col.data()),
                   path, "cannot read dataset iterations/" + fname);
           }
           n = first ? col.size() : std::min(n, col.size());
