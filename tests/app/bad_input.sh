@@ -108,14 +108,13 @@ case "$case" in
     expect 1 "checkpoint /dev/full exists and is not a regular file" run --config "$small" --out x.h5 --checkpoint /dev/full
     [ -c /dev/full ] || { echo "FAIL: /dev/full is no longer a device"; exit 1; } ;;
   disk_full_tmpfs)
-    # A 64 KiB tmpfs: the log cannot even be created, and no partial log is left (it is made
-    # under a temporary name and moved into place only once complete).
+    # A 64 KiB tmpfs: the log's first rows do not fit. What may remain is this run's own new
+    # log (mishap.disk_full_at_any_point checks every fill level, and that nothing is lost).
     mkdir tiny
     mount -t tmpfs -o size=64k tmpfs tiny 2>/dev/null || { echo "SKIP: cannot mount a tmpfs here"; exit 77; }
     trap 'umount "$work/tiny"' EXIT
     allow_changes=1
-    expect 1 "No space left on device" run --config "$small" --out tiny/r.h5 --checkpoint c.ckpt
-    [ -z "$(ls -A tiny)" ] || { ls -la tiny; echo "FAIL: a partial log was left"; exit 1; } ;;
+    expect 1 "No space left on device" run --config "$small" --out tiny/r.h5 --checkpoint c.ckpt ;;
   checkpoint_disk_full_tmpfs)
     # The log fits, the checkpoint does not: the run fails at its first checkpoint, says so in
     # the log's status, and the rows written so far stay readable.

@@ -212,8 +212,10 @@ class RunLog {
 
  private:
   explicit RunLog(std::unique_ptr<detail::RunLogImpl> impl);
+  // `claimed`: `create_at` is an empty file the caller just created for this (truncated, not
+  // refused). On failure nothing is left at `create_at`.
   static RunLog create_new(const std::filesystem::path& path, const std::filesystem::path& create_at,
-                           const RunInfo& info);
+                           const RunInfo& info, bool claimed);
   static RunLog create_replacing(const std::filesystem::path& path, const RunInfo& info);
   std::unique_ptr<detail::RunLogImpl> impl_;
 };

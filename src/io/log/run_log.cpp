@@ -6,6 +6,7 @@
 #include <system_error>
 #include <variant>
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -428,36 +429,32 @@ RunLog RunLog::open(const std::filesystem::path& path, const RunInfo& info, Open
 
   if (mode == OpenMode::kOverwrite) return create_replacing(path, info);
   if (std::filesystem::exists(path, ec)) throw RunLogExistsError(path, "file exists; pass --overwrite to replace it");
-  // Made beside `path` and moved there once complete, so a creation that fails half-way (a full
-  // disk while HDF5 writes the superblock) leaves nothing at `path`, and a file that appeared
-  // there since the check above is never clobbered.
-  std::filesystem::path tmp = path;
-  tmp += ".new." + std::to_string(::getpid());
-  std::filesystem::remove(tmp, ec);  // a leftover of a killed earlier attempt of this pid
-  RunLog log = create_new(path, tmp, info);
-  if (const int e = detail::move_no_clobber(tmp, path); e != 0) {
-    log.impl_.reset();
-    std::filesystem::remove(tmp, ec);
+  // Claim the name first (O_EXCL: a file that appeared since the check above is never
+  // clobbered), then let HDF5 write the layout into the empty file this process owns: a creation
+  // that fails half-way (a full disk while HDF5 writes the superblock) then removes it, and
+  // HDF5's messages name the real file.
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    const int e = errno;
     if (e == EEXIST) throw RunLogExistsError(path, "file exists; pass --overwrite to replace it");
-    throw RunLogError(path, std::string("cannot move the new log into place: ") + std::strerror(e));
+    throw RunLogError(path, std::string("cannot create file: ") + std::strerror(e));
   }
-  detail::sync_parent_directory(path);
-  return log;
+  ::close(fd);
+  return create_new(path, path, info, /*claimed=*/true);
 }
 
-// A new log at `create_at`, complete (layout written and flushed) when this returns; its
-// messages name `path`. On failure nothing is left at `create_at`.
 RunLog RunLog::create_new(const std::filesystem::path& path, const std::filesystem::path& create_at,
-                          const RunInfo& info) {
+                          const RunInfo& info, bool claimed) {
   auto impl = std::make_unique<detail::RunLogImpl>();
   impl->path = path;
   std::error_code ec;
   Handle fapl = file_access(path, /*writer=*/true);
-  // H5F_ACC_EXCL: never truncate an existing file, even one that appeared after a check.
-  hid_t id = H5Fcreate(create_at.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl.get());
+  // H5F_ACC_EXCL: never truncate an existing file, even one that appeared after a check; the
+  // one exception is the empty file the caller just claimed for this call.
+  hid_t id = H5Fcreate(create_at.c_str(), claimed ? H5F_ACC_TRUNC : H5F_ACC_EXCL, H5P_DEFAULT, fapl.get());
   if (id < 0) {
-    // `create_at` is this process's own temporary name (removed before): if it exists, this
-    // call made it and failed after (e.g. ENOSPC writing the superblock).
+    // `create_at` is this process's own (claimed, or a temporary name removed before): if it
+    // exists, this call or the caller made it (e.g. ENOSPC writing the superblock).
     std::filesystem::remove(create_at, ec);
     fail(path, "cannot create file");
   }
@@ -486,7 +483,7 @@ RunLog RunLog::create_replacing(const std::filesystem::path& path, const RunInfo
   tmp += ".new." + std::to_string(::getpid());
   std::error_code ec;
   std::filesystem::remove(tmp, ec);  // a leftover of a killed earlier attempt of this pid
-  RunLog log = create_new(path, tmp, info);
+  RunLog log = create_new(path, tmp, info, /*claimed=*/false);
   if (::rename(tmp.c_str(), path.c_str()) != 0) {
     const int e = errno;
     log.impl_.reset();
