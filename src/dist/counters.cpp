@@ -15,8 +15,7 @@ struct CounterWindow::Window {
 CounterWindow::CounterWindow(Communicator& comm, int slots, const char* purpose)
     : window_(std::make_unique<Window>()), slots_(slots) {
   const auto bytes = static_cast<MPI_Aint>(sizeof(std::int64_t)) * slots;
-  check(MPI_Win_allocate(bytes, sizeof(std::int64_t), MPI_INFO_NULL, comm.impl().comm, &window_->base,
-                         &window_->win),
+  check(MPI_Win_allocate(bytes, sizeof(std::int64_t), MPI_INFO_NULL, comm.impl().comm, &window_->base, &window_->win),
         purpose);
   for (int s = 0; s < slots; ++s) window_->base[s] = 0;
   comm.barrier();  // every counter is zero before anyone draws
@@ -42,8 +41,7 @@ std::int64_t CounterWindow::fetch_add(int rank, int slot, std::int64_t delta) {
 
 void CounterWindow::store(int rank, int slot, std::int64_t value) {
   std::int64_t before = 0;
-  check(MPI_Fetch_and_op(&value, &before, MPI_INT64_T, rank, slot, MPI_REPLACE, window_->win),
-        "MPI_Fetch_and_op");
+  check(MPI_Fetch_and_op(&value, &before, MPI_INT64_T, rank, slot, MPI_REPLACE, window_->win), "MPI_Fetch_and_op");
   check(MPI_Win_flush(rank, window_->win), "MPI_Win_flush");
 }
 

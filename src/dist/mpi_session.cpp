@@ -1,16 +1,16 @@
 // MPI start-up, counted collectives and the abort path.
 #include "spsarl/dist/mpi_session.hpp"
 
-#include "communicator_impl.hpp"
-
 #include <fmt/format.h>
 #include <mpi.h>
 
 #include <chrono>
 #include <cstdio>
-#include <thread>
 #include <cstdlib>
 #include <stdexcept>
+#include <thread>
+
+#include "communicator_impl.hpp"
 
 namespace spsarl::dist {
 

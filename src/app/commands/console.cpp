@@ -35,8 +35,8 @@ bool write_result(std::FILE* stream, std::string_view text) noexcept {
   // A result written to the /dev/null that stands in for a closed descriptor is lost.
   const int fd = ::fileno(stream);
   if (fd >= 0 && fd <= 2 && closed_at_start[static_cast<std::size_t>(fd)]) return false;
-  const bool ok = std::fwrite(text.data(), 1, text.size(), stream) == text.size() &&
-                  std::fflush(stream) == 0 && std::ferror(stream) == 0;
+  const bool ok = std::fwrite(text.data(), 1, text.size(), stream) == text.size() && std::fflush(stream) == 0 &&
+                  std::ferror(stream) == 0;
   std::clearerr(stream);  // a later line may succeed (e.g. the disk has room again)
   return ok;
 }
