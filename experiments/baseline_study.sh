@@ -16,19 +16,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ranks=2 runs=runs/baselines out=experiments/results/baselines build=build/release
-while [ $# -gt 0 ]; do
-  case $1 in
-    --ranks) ranks=$2; shift 2 ;;
-    --runs) runs=$2; shift 2 ;;
-    --out) out=$2; shift 2 ;;
-    --build) build=$2; shift 2 ;;
-    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
-    *) echo "baseline_study: unknown option $1 (see --help)" >&2; exit 2 ;;
-  esac
-done
+source experiments/lib/script.sh
+parse_options baseline_study ranks runs out build -- "$@"
+positive --ranks "$ranks"
 bin=$build/spsarl
-[ -x "$bin" ] || { echo "baseline_study: $bin not found; build first" >&2; exit 1; }
-if [ "$(id -u)" -eq 0 ]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
+need_binary "$bin"
+allow_mpi_as_root
 C=experiments/configs py=/usr/bin/python3 table=experiments/analysis/baseline_table.py
 mkdir -p "$out" "$runs"
 start=$(date +%s)

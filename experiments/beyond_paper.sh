@@ -9,20 +9,14 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ranks=$(nproc) seeds=10 paper=runs/paper out=runs/beyond build=build/release
-while [ $# -gt 0 ]; do
-  case $1 in
-    --ranks) ranks=$2; shift 2 ;;
-    --seeds) seeds=$2; shift 2 ;;
-    --paper) paper=$2; shift 2 ;;
-    --out) out=$2; shift 2 ;;
-    --build) build=$2; shift 2 ;;
-    *) echo "beyond_paper: unknown option $1" >&2; exit 2 ;;
-  esac
-done
+source experiments/lib/script.sh
+parse_options beyond_paper ranks seeds paper out build -- "$@"
+positive --seeds "$seeds"
+positive --ranks "$ranks"
 bin=$build/spsarl
-[ -x "$bin" ] || { echo "beyond_paper: $bin not found" >&2; exit 1; }
+need_binary "$bin"
 [ -d "$paper/logs/spsa" ] || { echo "beyond_paper: $paper/logs/spsa not found; run experiments/reproduce_paper.sh first" >&2; exit 1; }
-if [ "$(id -u)" -eq 0 ]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
+allow_mpi_as_root
 C=experiments/configs py=/usr/bin/python3 s="0-$((seeds - 1))"
 start=$(date +%s)
 

@@ -10,19 +10,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ranks=2 runs=runs/mcc_checks out=experiments/results/beyond build=build/release
-while [ $# -gt 0 ]; do
-  case $1 in
-    --ranks) ranks=$2; shift 2 ;;
-    --runs) runs=$2; shift 2 ;;
-    --out) out=$2; shift 2 ;;
-    --build) build=$2; shift 2 ;;
-    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
-    *) echo "mcc_checks: unknown option $1 (see --help)" >&2; exit 2 ;;
-  esac
-done
+source experiments/lib/script.sh
+parse_options mcc_checks ranks runs out build -- "$@"
+positive --ranks "$ranks"
 bin=$build/spsarl
-[ -x "$bin" ] || { echo "mcc_checks: $bin not found; build first" >&2; exit 1; }
-if [ "$(id -u)" -eq 0 ]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
+need_binary "$bin"
+allow_mpi_as_root
 py=/usr/bin/python3 cfg=experiments/configs/parallel/mountaincar_continuous_n16.toml
 mkdir -p "$out"
 start=$(date +%s)

@@ -19,18 +19,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 all_tasks=cartpole_novel,pendulum_novel,mountaincar_continuous_novel,acrobot_positions
 seeds="" episodes="" ranks=$(nproc) out="" build=build/release quick=0 tasks=$all_tasks
-while [ $# -gt 0 ]; do
-  case $1 in
-    --seeds) seeds=$2; shift 2 ;;
-    --tasks) tasks=$2; shift 2 ;;
-    --episodes) episodes=$2; shift 2 ;;
-    --ranks) ranks=$2; shift 2 ;;
-    --out) out=$2; shift 2 ;;
-    --build) build=$2; shift 2 ;;
-    --quick) quick=1; shift ;;
-    *) echo "memory_tasks: unknown option $1" >&2; exit 2 ;;
-  esac
-done
+source experiments/lib/script.sh
+parse_options memory_tasks seeds tasks episodes ranks out build quick! -- "$@"
 sets=()
 if [ "$quick" -eq 1 ]; then
   : "${seeds:=2}" "${episodes:=5}" "${out:=runs/memory_quick}"
@@ -39,7 +29,6 @@ else
   : "${seeds:=10}" "${episodes:=100}" "${out:=experiments/results/memory}"
 fi
 # Validate everything before the first run starts.
-positive() { [[ $2 =~ ^[1-9][0-9]*$ ]] || { echo "memory_tasks: $1 must be a positive integer, got '$2'" >&2; exit 2; }; }
 positive --seeds "$seeds"; positive --episodes "$episodes"; positive --ranks "$ranks"
 C=experiments/configs/memory
 IFS=, read -r -a task_list <<< "$tasks"
@@ -47,9 +36,9 @@ for t in "${task_list[@]}"; do
   [ -f "$C/$t.toml" ] || { echo "memory_tasks: unknown task '$t' (no $C/$t.toml; tasks: $all_tasks)" >&2; exit 2; }
 done
 bin=$build/spsarl py=/usr/bin/python3
-[ -x "$bin" ] || { echo "memory_tasks: $bin not found (build first, or pass --build DIR)" >&2; exit 1; }
+need_binary "$bin"
 "$bin" evaluate --help > /dev/null 2>&1 || { echo "memory_tasks: $bin has no 'evaluate' command" >&2; exit 1; }
-if [ "$(id -u)" -eq 0 ]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
+allow_mpi_as_root
 launch=()
 [ "$ranks" -gt 1 ] && launch=(mpirun --oversubscribe -np "$ranks")
 # Evaluation seed: `evaluate` keys its episodes by it, apart from every training seed.

@@ -15,21 +15,13 @@ ranks=$(nproc)
 seeds=10
 out=runs/paper_cells
 build=build/release
-while [ $# -gt 0 ]; do
-  case $1 in
-    --ranks) ranks=$2; shift 2 ;;
-    --seeds) seeds=$2; shift 2 ;;
-    --out) out=$2; shift 2 ;;
-    --build) build=$2; shift 2 ;;
-    -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
-    *) echo "paper_cells: unknown option $1 (see --help)" >&2; exit 2 ;;
-  esac
-done
+source experiments/lib/script.sh
+parse_options paper_cells ranks seeds out build -- "$@"
+positive --seeds "$seeds"
+positive --ranks "$ranks"
 bin=$build/spsarl
-[ -x "$bin" ] || { echo "paper_cells: $bin not found; build first: cmake --preset release && cmake --build --preset release" >&2; exit 1; }
-[ "$seeds" -ge 1 ] 2>/dev/null || { echo "paper_cells: --seeds must be a positive integer" >&2; exit 2; }
-[ "$ranks" -ge 1 ] 2>/dev/null || { echo "paper_cells: --ranks must be a positive integer" >&2; exit 2; }
-if [ "$(id -u)" -eq 0 ]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
+need_binary "$bin"
+allow_mpi_as_root
 C=experiments/configs
 L=$out/logs
 # sweep SET CONFIG ARGS...: one sweep per set of logs (one manifest per directory).

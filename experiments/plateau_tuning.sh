@@ -8,19 +8,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ranks=$(nproc) out=runs/plateau_tuning build=build/release
-while [ $# -gt 0 ]; do
-  case $1 in
-    --ranks) ranks=$2; shift 2 ;;
-    --out) out=$2; shift 2 ;;
-    --build) build=$2; shift 2 ;;
-    -h|--help) sed -n '2,7p' "$0"; exit 0 ;;
-    *) echo "plateau_tuning: unknown option $1 (see --help)" >&2; exit 2 ;;
-  esac
-done
+source experiments/lib/script.sh
+parse_options plateau_tuning ranks out build -- "$@"
+positive --ranks "$ranks"
 bin=$build/spsarl
-[ -x "$bin" ] || { echo "plateau_tuning: $bin not found; build first" >&2; exit 1; }
-[ "$ranks" -ge 1 ] 2>/dev/null || { echo "plateau_tuning: --ranks must be a positive integer" >&2; exit 2; }
-if [ "$(id -u)" -eq 0 ]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
+need_binary "$bin"
+allow_mpi_as_root
 cfg=experiments/configs/mountaincar_deterministic.toml
 # sweep DIR VARIANTS ARGS...: one sweep per directory, one rank per run (runs are short).
 sweep() {

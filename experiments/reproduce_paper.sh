@@ -15,20 +15,13 @@ ranks=$(nproc)
 seeds=10
 out=runs/paper
 build=build/release
-while [ $# -gt 0 ]; do
-  case $1 in
-    --ranks) ranks=$2; shift 2 ;;
-    --seeds) seeds=$2; shift 2 ;;
-    --out) out=$2; shift 2 ;;
-    --build) build=$2; shift 2 ;;
-    -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
-    *) echo "reproduce_paper: unknown option $1 (see --help)" >&2; exit 2 ;;
-  esac
-done
+source experiments/lib/script.sh
+parse_options reproduce_paper ranks seeds out build -- "$@"
+positive --seeds "$seeds"
+positive --ranks "$ranks"
 bin=$build/spsarl
-[ -x "$bin" ] || { echo "reproduce_paper: $bin not found; build first: cmake --preset release && cmake --build --preset release" >&2; exit 1; }
-[ "$seeds" -ge 1 ] || { echo "reproduce_paper: --seeds must be at least 1" >&2; exit 2; }
-if [ "$(id -u)" -eq 0 ]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
+need_binary "$bin"
+allow_mpi_as_root
 C=experiments/configs
 mkdir -p "$out/logs/spsa" "$out/logs/baselines"
 # Before each sweep had its own directory (and its manifest), both wrote to DIR/logs: move those

@@ -9,15 +9,10 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 build=build/release
 reproduce=0
-while [ $# -gt 0 ]; do
-  case $1 in
-    --build) build=$2; shift 2 ;;
-    --reproduce) reproduce=1; shift ;;
-    *) echo "usage: $0 [--build DIR] [--reproduce]" >&2; exit 2 ;;
-  esac
-done
-[ -x "$build/spsarl" ] || { echo "run_all: $build/spsarl not built" >&2; exit 1; }
-if [ "$(id -u)" -eq 0 ]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
+source experiments/lib/script.sh
+parse_options run_all build reproduce! -- "$@"
+need_binary "$build/spsarl"
+allow_mpi_as_root
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 py=/usr/bin/python3

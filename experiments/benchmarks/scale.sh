@@ -13,16 +13,10 @@ cd "$(dirname "$0")/../.."
 build=build/release
 out=experiments/results/scale
 sizes="40 200 1000 2000 5000"
-while [ $# -gt 0 ]; do
-  case $1 in
-    --build) build=$2; shift 2 ;;
-    --out) out=$2; shift 2 ;;
-    --sizes) sizes=$2; shift 2 ;;
-    *) echo "usage: $0 [--build DIR] [--out OUT_DIR] [--sizes LIST]" >&2; exit 2 ;;
-  esac
-done
-[ -x "$build/bench/scale_probe" ] || { echo "scale.sh: $build/bench/scale_probe not built" >&2; exit 1; }
-if [ "$(id -u)" -eq 0 ]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
+source experiments/lib/script.sh
+parse_options scale build out sizes -- "$@"
+need_binary "$build/bench/scale_probe"
+allow_mpi_as_root
 mkdir -p "$out"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT

@@ -9,16 +9,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 build=build/release reps=8 iterations=500 mca=""
-while [ $# -gt 0 ]; do
-  case $1 in
-    --build) build=$2; shift 2 ;;
-    --reps) reps=$2; shift 2 ;;
-    --iterations) iterations=$2; shift 2 ;;
-    --mca) mca=$2; shift 2 ;;
-    *) echo "usage: $0 [--build DIR] [--reps N] [--iterations K] [--mca \"ARGS\"]" >&2; exit 2 ;;
-  esac
-done
-if [ "$(id -u)" -eq 0 ]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
+source experiments/lib/script.sh
+parse_options schedule_pairs build reps iterations mca -- "$@"
+positive --reps "$reps"
+positive --iterations "$iterations"
+need_binary "$build/spsarl"
+allow_mpi_as_root
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 args=(train --config experiments/configs/acrobot_deterministic.toml --set spsa.directions=16

@@ -79,6 +79,11 @@ foreach(line IN LISTS evaluate_lines)
 endforeach()
 set_tests_properties(evaluate.rank_count_independence evaluate.theta_best_mpi PROPERTIES LABELS "evaluate;mpi")
 
+# The experiment scripts' shared option parsing and checks (experiments/lib/script.sh).
+add_test(NAME app.experiment_script_options
+         COMMAND ${app_dir}/experiment_scripts.sh ${PROJECT_SOURCE_DIR} ${app_work}/experiment-scripts)
+set_tests_properties(app.experiment_script_options PROPERTIES LABELS "app" TIMEOUT 120)
+
 # experiments/memory_tasks.sh on a tiny setting (label "quick": about 3 s of CPU; the timeout
 # allows for a loaded machine).
 add_test(NAME app.memory_tasks_smoke
