@@ -1,13 +1,11 @@
-// step, reset and ObservationFilter::apply must not allocate: counted by replacing the global
-// operator new for this test executable.
+// step, reset and ObservationFilter::apply must not allocate: counted by the replacement
+// operator new of tests/support/counting_new.cpp.
 #include <gtest/gtest.h>
 
 #include <array>
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <vector>
 
+#include "../support/counting_new.hpp"
 #include "spsarl/env/acrobot.hpp"
 #include "spsarl/env/cartpole.hpp"
 #include "spsarl/env/mountain_car.hpp"
@@ -15,21 +13,6 @@
 #include "spsarl/env/observation_filter.hpp"
 #include "spsarl/env/pendulum.hpp"
 #include "spsarl/env/registry.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace spsarl::env {
 namespace {
@@ -40,7 +23,7 @@ TEST(Allocation, StepResetAndFilterAllocateNothing) {
     auto env = make(id);  // allocates, before counting
     const ObservationFilter filter(*env, ObservationMode::kPositions);
     std::vector<double> out(static_cast<std::size_t>(filter.output_dim()));
-    const long before = g_allocations.load();
+    const long before = spsarl::testing::allocation_count();
     std::uint64_t seed = 0;
     env->reset(seed);
     for (int i = 0; i < 3000; ++i) {
@@ -54,14 +37,14 @@ TEST(Allocation, StepResetAndFilterAllocateNothing) {
       filter.apply(env->observation(), out);
       if (r.done()) env->reset(++seed);
     }
-    EXPECT_EQ(g_allocations.load() - before, 0);
+    EXPECT_EQ(spsarl::testing::allocation_count() - before, 0);
   }
 }
 
 TEST(Allocation, CounterWorks) {
-  const long before = g_allocations.load();
+  const long before = spsarl::testing::allocation_count();
   auto env = make("CartPole-v1");
-  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_GT(spsarl::testing::allocation_count() - before, 0);
 }
 
 }  // namespace

@@ -4,33 +4,17 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <new>
 #include <stdexcept>
 #include <vector>
 
 #include "../env/wide_env.hpp"
+#include "../support/counting_new.hpp"
 #include "fake_env.hpp"
 #include "spsarl/env/registry.hpp"
 #include "spsarl/optim/spsa.hpp"
-
-// Global allocation counter: every operator new of the test binary goes through here.
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return ::operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace spsarl::policy {
 namespace {
@@ -93,9 +77,9 @@ TEST(Rollout, StepsWithinLimit) {
 }
 
 TEST(Rollout, AllocationCounterCounts) {
-  const long before = g_allocations.load();
+  const long before = spsarl::testing::allocation_count();
   const Esn esn(EsnConfig{.n_inputs = 2, .n_outputs = 3});  // allocates its matrices
-  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_GT(spsarl::testing::allocation_count() - before, 0);
   EXPECT_EQ(esn.theta_size(), 40 * 2 + 40 * 40 + 3 * 40);
 }
 
@@ -107,9 +91,9 @@ TEST(Rollout, NoAllocationPerStep) {
     Rig s(std::make_unique<FakeEnv>(type, 500), head, 5, 1e-3);
     rng::Stream st = action_stream(0);
     (void)run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 1, st);  // warm up
-    const long before = g_allocations.load();
+    const long before = spsarl::testing::allocation_count();
     const EpisodeResult r = run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 2, st);
-    const long after = g_allocations.load();
+    const long after = spsarl::testing::allocation_count();
     EXPECT_GT(r.steps, 10);
     EXPECT_EQ(after - before, 0) << "head " << to_string(head) << ", " << r.steps << " steps";
   }
@@ -127,9 +111,9 @@ TEST(Rollout, WideUserEnvironmentAllocatesNothingPerStep) {
     EXPECT_EQ(s.policy.config().n_outputs, continuous ? 6 : 3);
     rng::Stream st = action_stream(0), tt = action_stream(0);
     (void)run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 1, st);  // warm up
-    const long before = g_allocations.load();
+    const long before = spsarl::testing::allocation_count();
     const EpisodeResult r = run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 2, st);
-    EXPECT_EQ(g_allocations.load() - before, 0) << "head " << to_string(head) << ", " << r.steps << " steps";
+    EXPECT_EQ(spsarl::testing::allocation_count() - before, 0) << "head " << to_string(head) << ", " << r.steps << " steps";
     EXPECT_GT(r.steps, 5);
     (void)run_episode(*t.env, t.filter, t.policy, as_span(t.theta), 1, tt);
     const EpisodeResult again = run_episode(*t.env, t.filter, t.policy, as_span(t.theta), 2, tt);
@@ -171,10 +155,10 @@ TEST(Rollout, LinearReadoutActsOnTheStateAndAllocatesNothing) {
     ASSERT_EQ(plain.actions.size(), linear.actions.size()) << to_string(head);
     for (std::size_t i = 0; i < plain.actions.size(); ++i)
       EXPECT_NEAR(plain.actions[i], linear.actions[i], 1e-5) << to_string(head) << " step " << i;
-    const long before = g_allocations.load();
+    const long before = spsarl::testing::allocation_count();
     const EpisodeResult r =
         run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 2, sc, {.readout = &readout});
-    EXPECT_EQ(g_allocations.load() - before, 0) << to_string(head);
+    EXPECT_EQ(spsarl::testing::allocation_count() - before, 0) << to_string(head);
     EXPECT_GT(r.steps, 10);
     // A dominant bias decides every action: the first output (greedy and softmax: action 0).
     w.col(n_h).setConstant(-1e6);
@@ -215,10 +199,10 @@ TEST(Rollout, LoadedEpisodeIsTheEpisodeOfTheHeldThetaAndAllocatesNothing) {
       rng::Stream sa = action_stream(2), sb = action_stream(2);
       const EpisodeResult want =
           run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 9, sa, {.readout = r});
-      const long before = g_allocations.load();
+      const long before = spsarl::testing::allocation_count();
       const EpisodeResult got =
           run_loaded_episode(*s.env, s.filter, s.policy, 9, sb, {.readout = r});
-      EXPECT_EQ(g_allocations.load() - before, 0) << to_string(head);
+      EXPECT_EQ(spsarl::testing::allocation_count() - before, 0) << to_string(head);
       EXPECT_EQ(got.total_reward, want.total_reward) << to_string(head);
       EXPECT_EQ(got.steps, want.steps) << to_string(head);
       EXPECT_GT(got.steps, 5) << to_string(head);
@@ -295,9 +279,9 @@ TEST(Rollout, ClassicControlEnvironments) {
     EXPECT_EQ(a.policy.config().n_inputs, c.n_inputs) << c.id;
     rng::Stream sa = action_stream(3), sb = action_stream(3);
     const EpisodeResult ra = run_episode(*a.env, a.filter, a.policy, as_span(a.theta), 99, sa);
-    const long before = g_allocations.load();
+    const long before = spsarl::testing::allocation_count();
     const EpisodeResult rb = run_episode(*b.env, b.filter, b.policy, as_span(b.theta), 99, sb);
-    EXPECT_EQ(g_allocations.load() - before, 0) << c.id;
+    EXPECT_EQ(spsarl::testing::allocation_count() - before, 0) << c.id;
     EXPECT_EQ(ra.total_reward, rb.total_reward) << c.id;
     EXPECT_EQ(ra.steps, rb.steps) << c.id;
     EXPECT_GT(ra.steps, 0) << c.id;
@@ -321,7 +305,7 @@ TEST(Rollout, LargeReservoirHotPathsAllocateNothing) {
   Eigen::VectorXd theta = theta0, plus(theta0.size());
   Esn esn(c);
   const std::vector<double> fp{1, 2, 3, 4}, fm{0, 1, 5, 2}, s{0.3, -0.2};
-  const long before = g_allocations.load();
+  const long before = spsarl::testing::allocation_count();
   for (std::int64_t k = 0; k < 3; ++k) {
     const optim::Ask a = spsa.ask(k);
     spsa.perturbed(a, 1, -1, theta, plus);
@@ -330,7 +314,7 @@ TEST(Rollout, LargeReservoirHotPathsAllocateNothing) {
     for (int t = 0; t < 50; ++t) (void)esn.step(s);
     (void)spsa.tell(a, fp, fm, theta);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(spsarl::testing::allocation_count() - before, 0);
   EXPECT_TRUE(esn.using_sparse());
 }
 
