@@ -41,7 +41,7 @@ optim::SpsaOptions spsa_options(const config::Config& c) {
 }
 
 EsnSetup make_esn_setup(const config::Config& c) {
-  check_memory_fits(c, available_memory_bytes());  // refuse before θ_0 is built
+  check_memory_fits(c, available_memory_bytes(), ranks_on_this_host());  // refuse before θ_0 is built
   EsnSetup s;
   s.env = env::make(c.env.id, env::Options{.max_episode_steps = c.env.max_episode_steps});
   s.filter = std::make_unique<env::ObservationFilter>(*s.env, c.env.observation);

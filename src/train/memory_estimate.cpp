@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -77,14 +78,28 @@ std::size_t available_memory_bytes() {
   return avail;
 }
 
-void check_memory_fits(const config::Config& c, std::size_t available) {
+int ranks_on_this_host() noexcept {
+  for (const char* name : {"OMPI_COMM_WORLD_LOCAL_SIZE", "MPI_LOCALNRANKS", "SLURM_NTASKS_PER_NODE"}) {
+    const char* v = std::getenv(name);
+    if (v == nullptr) continue;
+    char* end = nullptr;
+    const long n = std::strtol(v, &end, 10);
+    if (end != v && *end == '\0' && n >= 1 && n <= 1'000'000) return static_cast<int>(n);
+  }
+  return 1;
+}
+
+void check_memory_fits(const config::Config& c, std::size_t available, int ranks_on_host) {
   if (available == 0 || c.run.method != config::Method::kSpsa) return;
   const MemoryEstimate m = estimate_memory(c);
-  if (m.total() <= available) return;
+  const std::size_t need = m.host_total(ranks_on_host);
+  if (need <= available) return;
+  const std::string together =
+      ranks_on_host > 1 ? fmt::format(", {:.2f} GiB for the {} ranks on this host,", gib(need), ranks_on_host) : "";
   throw std::runtime_error(fmt::format(
-      "the run needs about {} per process but only {:.2f} GiB is available; lower "
+      "the run needs about {} per process{} but only {:.2f} GiB is available; lower "
       "policy.reservoir_size ({}) or run fewer ranks per host",
-      m.describe(), gib(available), c.policy.reservoir_size));
+      m.describe(), together, gib(available), c.policy.reservoir_size));
 }
 
 }  // namespace spsarl::train

@@ -5,6 +5,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <string>
+#include <utility>
+#include <vector>
+
 namespace spsarl::train {
 namespace {
 
@@ -40,6 +45,42 @@ TEST(MemoryEstimate, RefusesWithAClearMessage) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("GiB"));
     EXPECT_THAT(e.what(), ::testing::HasSubstr("policy.reservoir_size (5000)"));
   }
+}
+
+// P ranks on one host all check MemAvailable before any has allocated: the check counts them all
+// (one root with θ_best and the checkpoint buffer, P − 1 workers without).
+TEST(MemoryEstimate, CountsEveryRankOnTheHost) {
+  const config::Config c = with_units(2000);
+  const MemoryEstimate m = estimate_memory(c);
+  EXPECT_EQ(m.host_total(1), m.total());
+  EXPECT_EQ(m.host_total(3), m.total() + 2 * (m.total() - m.theta_best - m.checkpoint));
+  const std::size_t room = m.host_total(2) - 1;  // one rank fits, two do not
+  EXPECT_NO_THROW(check_memory_fits(c, room, 1));
+  try {
+    check_memory_fits(c, room, 2);
+    FAIL() << "expected a refusal";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("for the 2 ranks on this host"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("run fewer ranks per host"));
+  }
+}
+
+TEST(MemoryEstimate, ReadsTheRanksOnThisHostFromTheLauncher) {
+  const char* names[] = {"OMPI_COMM_WORLD_LOCAL_SIZE", "MPI_LOCALNRANKS", "SLURM_NTASKS_PER_NODE"};
+  std::vector<std::pair<std::string, std::string>> saved;
+  for (const char* n : names) {
+    if (const char* v = std::getenv(n)) saved.emplace_back(n, v);
+    ::unsetenv(n);
+  }
+  EXPECT_EQ(ranks_on_this_host(), 1);
+  ::setenv("SLURM_NTASKS_PER_NODE", "4", 1);
+  EXPECT_EQ(ranks_on_this_host(), 4);
+  ::setenv("OMPI_COMM_WORLD_LOCAL_SIZE", "3", 1);  // the MPI launcher's own figure comes first
+  EXPECT_EQ(ranks_on_this_host(), 3);
+  ::setenv("OMPI_COMM_WORLD_LOCAL_SIZE", "3(x2)", 1);  // not a count: the next one is used
+  EXPECT_EQ(ranks_on_this_host(), 4);
+  for (const char* n : names) ::unsetenv(n);
+  for (const auto& [n, v] : saved) ::setenv(n.c_str(), v.c_str(), 1);
 }
 
 }  // namespace

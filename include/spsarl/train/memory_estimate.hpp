@@ -21,6 +21,12 @@ struct MemoryEstimate {
   [[nodiscard]] std::size_t total() const noexcept {
     return theta_vectors + theta_best + esn + spsa + init_transient + checkpoint + baseline;
   }
+  /// What `ranks` processes of the run on one host need together: one root (θ_best, the
+  /// checkpoint buffer) and ranks − 1 workers without them.
+  [[nodiscard]] std::size_t host_total(int ranks) const noexcept {
+    const std::size_t worker = total() - theta_best - checkpoint;
+    return total() + static_cast<std::size_t>(ranks > 1 ? ranks - 1 : 0) * worker;
+  }
   /// "2.1 GiB (θ vectors 1.0 GiB, ESN 0.2 GiB, ...)".
   [[nodiscard]] std::string describe() const;
 };
@@ -34,8 +40,15 @@ struct MemoryEstimate {
 /// neither can be read (then nothing is refused).
 [[nodiscard]] std::size_t available_memory_bytes();
 
-/// Throws std::runtime_error naming the sizes and the keys to change when the estimate exceeds
+/// How many ranks of this job share this host, from the launcher's environment (OpenMPI's
+/// OMPI_COMM_WORLD_LOCAL_SIZE, MPICH's MPI_LOCALNRANKS, SLURM_NTASKS_PER_NODE); 1 outside MPI or
+/// when none is set. Every rank checks the same MemAvailable at start-up, before any of them has
+/// allocated, so the check must count them all.
+[[nodiscard]] int ranks_on_this_host() noexcept;
+
+/// Throws std::runtime_error naming the sizes and the keys to change when what
+/// `ranks_on_host` processes of the run need together (MemoryEstimate::host_total) exceeds
 /// `available` (0 = unknown: no check).
-void check_memory_fits(const config::Config& config, std::size_t available);
+void check_memory_fits(const config::Config& config, std::size_t available, int ranks_on_host = 1);
 
 }  // namespace spsarl::train
