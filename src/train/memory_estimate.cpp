@@ -79,7 +79,9 @@ std::size_t available_memory_bytes() {
 }
 
 int ranks_on_this_host() noexcept {
-  for (const char* name : {"OMPI_COMM_WORLD_LOCAL_SIZE", "MPI_LOCALNRANKS", "SLURM_NTASKS_PER_NODE"}) {
+  // Only what the MPI library sets for this job's ranks: a batch
+  // script's SLURM_NTASKS_PER_NODE also reaches a serial run inside it, which is one process.
+  for (const char* name : {"OMPI_COMM_WORLD_LOCAL_SIZE", "MPI_LOCALNRANKS"}) {
     const char* v = std::getenv(name);
     if (v == nullptr) continue;
     char* end = nullptr;

@@ -73,9 +73,12 @@ TEST(MemoryEstimate, ReadsTheRanksOnThisHostFromTheLauncher) {
     ::unsetenv(n);
   }
   EXPECT_EQ(ranks_on_this_host(), 1);
-  ::setenv("SLURM_NTASKS_PER_NODE", "4", 1);
+  // A batch script's task count reaches a serial run inside it too: not a count of ranks.
+  ::setenv("SLURM_NTASKS_PER_NODE", "32", 1);
+  EXPECT_EQ(ranks_on_this_host(), 1);
+  ::setenv("MPI_LOCALNRANKS", "4", 1);
   EXPECT_EQ(ranks_on_this_host(), 4);
-  ::setenv("OMPI_COMM_WORLD_LOCAL_SIZE", "3", 1);  // the MPI launcher's own figure comes first
+  ::setenv("OMPI_COMM_WORLD_LOCAL_SIZE", "3", 1);  // OpenMPI's own figure comes first
   EXPECT_EQ(ranks_on_this_host(), 3);
   ::setenv("OMPI_COMM_WORLD_LOCAL_SIZE", "3(x2)", 1);  // not a count: the next one is used
   EXPECT_EQ(ranks_on_this_host(), 4);

@@ -41,7 +41,7 @@ struct MemoryEstimate {
 [[nodiscard]] std::size_t available_memory_bytes();
 
 /// How many ranks of this job share this host, from the launcher's environment (OpenMPI's
-/// OMPI_COMM_WORLD_LOCAL_SIZE, MPICH's MPI_LOCALNRANKS, SLURM_NTASKS_PER_NODE); 1 outside MPI or
+/// OMPI_COMM_WORLD_LOCAL_SIZE, MPICH's MPI_LOCALNRANKS); 1 outside MPI or
 /// when none is set. Every rank checks the same MemAvailable at start-up, before any of them has
 /// allocated, so the check must count them all.
 [[nodiscard]] int ranks_on_this_host() noexcept;
