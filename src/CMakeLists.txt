@@ -59,15 +59,23 @@ add_custom_target(spsarl_build_info
   COMMENT "Looking up the git commit" VERBATIM)
 target_sources(spsarl_core PRIVATE ${SPSARL_BUILD_INFO_CPP})
 add_dependencies(spsarl_core spsarl_build_info)
-# GCC 12 at -O2 drops float32 rounding of adjacent (double)(float) stores in its SLP vectorizer
-# (measured with the Gymnasium reference data, see ../tests/data/README.md); the environments
-# must round observations exactly as Gymnasium does.
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/env/*.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)
+# GCC 12 reports -Wuse-after-free inside Spectra's UpperHessenbergEigen (an Eigen temporary freed
+# and re-sized in one expression, inlined into esn.cpp): a false positive in a system header that
+# the inliner moves into our file, where the system-header exemption no longer applies.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/policy/esn.cpp PROPERTIES COMPILE_OPTIONS -Wno-use-after-free)
+endif()
+# The environments are header code, compiled into every translation unit that steps them (the
+# rollout, the baselines, gym-check), all with the same flags, so `spsarl gym-check` (CTest
+# env.gym_check.*) checks the float32 rounding as training compiles it; numerics::round_f32 keeps
+# the vectorizer from dropping it (../tests/data/README.md). (An earlier
+# -fno-tree-slp-vectorize here never applied: set_source_files_properties takes no globs, and
+# only gym-check's own file had it, so it checked a differently compiled env than training ran.
+# GCC 12.2 at -O3 with the SLP vectorizer on is bit-exact against every reference trajectory.)
 
 # Gymnasium parity checking (`spsarl gym-check`): CSV tooling, kept out of the numeric core.
 if(SPSARL_HAVE_check)
   spsarl_add_library(check DIRS check PUBLIC spsarl::core PRIVATE fmt::fmt)
-  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/check/reference_check.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)
 endif()
 if(SPSARL_HAVE_config)
   spsarl_add_library(config DIRS config PUBLIC spsarl::core PRIVATE tomlplusplus::tomlplusplus fmt::fmt)

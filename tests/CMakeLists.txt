@@ -38,6 +38,7 @@ target_sources(test_policy PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support/counting_
 spsarl_add_test_dir(optim spsarl::core)
 spsarl_add_test_dir(config spsarl::config)
 spsarl_add_test_dir(train spsarl::train)
+target_sources(test_train PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support/counting_new.cpp)
 spsarl_add_test_dir(baselines spsarl::run)
 spsarl_add_test_dir(io spsarl::runlog spsarl::checkpoint)
 spsarl_add_test_dir(dist spsarl::dist)

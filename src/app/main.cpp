@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <sstream>
 
 #include "spsarl/app/cli.hpp"
 #include "spsarl/app/console.hpp"
@@ -149,7 +150,18 @@ int spsarl::app::run_cli(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : spsarl::run::kExitUsage;
+    // --help and --version (code 0) print their text as the command's result: if it cannot reach
+    // stdout (closed, full, a broken pipe) the command fails, as config-keys and evaluate do.
+    std::ostringstream text, error;
+    const int code = app.exit(e, text, error);
+    spsarl::app::console::write(stderr, error.str());
+    if (code != 0) return spsarl::run::kExitUsage;
+    if (!spsarl::app::console::write_result(stdout, text.str())) {
+      spsarl::app::console::err("spsarl: error: could not write the {} text to stdout\n",
+                                dynamic_cast<const CLI::CallForVersion*>(&e) != nullptr ? "version" : "help");
+      return 1;
+    }
+    return 0;
   }
 
   // SIGINT/SIGTERM from here on stop a run cleanly between iterations (status `interrupted`).

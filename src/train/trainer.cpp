@@ -58,6 +58,8 @@ TrainResult Trainer::run(Evaluator& evaluator, TrainerObserver& observer) {
   auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
 
   std::vector<double> f_plus(static_cast<std::size_t>(n_dirs)), f_minus(static_cast<std::size_t>(n_dirs));
+  // Reused every iteration, so a steady-state iteration allocates nothing (Trainer.SteadyStateIterationAllocatesNothing).
+  std::vector<WorkItem> items;
   std::vector<EpisodeOutcome> out;
   bool have_pending = false;  // iteration k−1 is updated but its evaluation episodes are not run yet
   IterationStats pending;
@@ -79,7 +81,7 @@ TrainResult Trainer::run(Evaluator& evaluator, TrainerObserver& observer) {
 
   for (std::int64_t k = next_k_; k < k_end; ++k) {
     const optim::Ask ask = spsa.ask(k, plateau_);  // c_k enlarged only on a plateau
-    const std::vector<WorkItem> items = make_batch(have_pending ? k - 1 : -1, n_eval, k, n_dirs, n_eps);
+    make_batch(items, have_pending ? k - 1 : -1, n_eval, k, n_dirs, n_eps);
     out.assign(items.size(), EpisodeOutcome{});
     evaluator.evaluate(spsa, ask, items, theta_, out);
 
@@ -121,7 +123,7 @@ TrainResult Trainer::run(Evaluator& evaluator, TrainerObserver& observer) {
   }
 
   if (have_pending) {
-    const std::vector<WorkItem> items = make_batch(k_end - 1, n_eval, -1, 0, 0);
+    make_batch(items, k_end - 1, n_eval, -1, 0, 0);
     out.assign(items.size(), EpisodeOutcome{});
     evaluator.evaluate(spsa, spsa.ask(k_end - 1), items, theta_, out);
     close_pending(k_end);

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The build's identity: `spsarl --version` (version, commit, build type, compiler; exit 0), and
+# The build's identity: `spsarl --version` (version, commit, build type, compiler; exit 0; exit 1
+# when stdout cannot take it), and
 # cmake/SpsarlBuildInfoScript.cmake's commit lookup: the commit of a git checkout, "-dirty"
 # after an edit, "unknown" without .git (a source tarball) or for a directory that is only
 # inside some other checkout, SPSARL_GIT_COMMIT when given, and no rewrite when nothing changed.
@@ -17,6 +18,18 @@ echo "$out" | sed -n 2p | grep -Eq '^commit ([0-9a-f]{7,}(-dirty)?|unknown) \(([
 [ "$(echo "$out" | sed -n 3p)" = "build type $build_type" ] || fail "build type is not $build_type"
 echo "$out" | sed -n 4p | grep -Eq '^compiler [A-Za-z]+ [0-9]' || fail "bad compiler line"
 [ "$(echo "$out" | wc -l)" = 4 ] || fail "expected 4 lines"
+# The version and help texts are the command's result: a stdout that cannot take them (full,
+# closed) fails the command with a message instead of exiting 0 with nothing printed.
+for flag in --version --help; do
+  if [ -w /dev/full ]; then
+    set +e; msg=$("$spsarl" "$flag" 2>&1 >/dev/full); rc=$?; set -e
+    [ "$rc" = 1 ] || fail "$flag >/dev/full exited $rc, want 1"
+    echo "$msg" | grep -q "could not write the ${flag#--} text to stdout" || fail "$flag >/dev/full: message '$msg'"
+  fi
+  set +e; msg=$("$spsarl" "$flag" 2>&1 >&-); rc=$?; set -e
+  [ "$rc" = 1 ] || fail "$flag with stdout closed exited $rc, want 1"
+  echo "$msg" | grep -q "could not write the ${flag#--} text to stdout" || fail "$flag >&-: message '$msg'"
+done
 
 script=$src/cmake/SpsarlBuildInfoScript.cmake
 template=$src/cmake/build_info.cpp.in

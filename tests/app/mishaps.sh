@@ -113,6 +113,14 @@ print(r.stderr, end=""); sys.exit(0 if r.returncode == 1 and "open in another pr
     "$spsarl" train --config "$long" --set run.iterations=$n --resume --force --out p.h5 --quiet || fail "resume failed"
     "$spsarl" train --config "$long" --set run.iterations=$n --out ref.h5 --quiet || fail "reference run failed"
     /usr/bin/python3 "$compare" p.h5 ref.h5 || fail "resumed p.h5 differs from an uninterrupted run" ;;
+  signal_sweep_console)  # a sweep's console calls a stopped run interrupted (resumable), not FAILED
+    "$spsarl" sweep --config "$long" --seeds 0-1 --out-dir sw >out.txt 2>err.txt & pid=$!
+    for _ in $(seq 100); do compgen -G "sw/*.ckpt" >/dev/null && break; sleep 0.1; done
+    kill -TERM "$pid"; wait "$pid"; rc=$?
+    cat out.txt err.txt; [ "$rc" = 130 ] || fail "exit code $rc after SIGTERM, expected 130"
+    grep -q -- "-> interrupted (resume with --resume) (exit 130)" out.txt || fail "no 'interrupted' line for the stopped run"
+    ! grep -q "FAILED" out.txt || fail "an interrupted run is reported FAILED"
+    "$spsarl" sweep --config "$long" --seeds 0-1 --out-dir sw --resume --quiet || fail "resume of the sweep failed" ;;
   signal_during_setup)  # before anything is written a signal ends the process at once
     "$spsarl" train --config "$small" --set policy.reservoir_size=3000 --out z.h5 --quiet 2>err.txt & pid=$!
     # A background job of a non-interactive shell starts with SIGINT ignored, so a SIGINT sent

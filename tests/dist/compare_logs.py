@@ -65,7 +65,8 @@ def main(a_path, b_path):
         for p in problems:
             print("  " + p)
         return 1
-    print(f"identical: {a_path} {b_path} ({len(a['iterations']['iteration'])} iterations)")
+    n = len(a["iterations"]["iteration"])
+    print(f"identical: {a_path} {b_path} ({n} iteration{'' if n == 1 else 's'})")
     return 0
 
 

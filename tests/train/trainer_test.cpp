@@ -10,6 +10,7 @@
 
 #include "spsarl/config/config.hpp"
 #include "spsarl/train/algorithm.hpp"
+#include "../support/counting_new.hpp"
 
 namespace spsarl::train {
 namespace {
@@ -105,6 +106,31 @@ TEST(Trainer, SameConfigSameBits) {
   expect_same_rows(ra.rows, rb.rows);
   EXPECT_EQ(theta_hash(a.theta()), theta_hash(b.theta()));
   EXPECT_NE(theta_hash(a.theta()), theta_hash(a.theta_initial()));  // it learned something
+}
+
+// The loop between two iterations' rows (tell, the plateau rule, ask, the batch, every episode of
+// the serial evaluator) reuses its buffers: after the first two iterations, whose batches grow to
+// the steady size (iteration 0 has no evaluation episodes to batch), nothing is allocated.
+TEST(Trainer, SteadyStateIterationAllocatesNothing) {
+  struct AllocationRecorder final : TrainerObserver {
+    std::vector<long> counts;
+    void on_iteration(const IterationStats&, std::int64_t, const Eigen::VectorXd&) override {
+      counts.push_back(spsarl::testing::allocation_count());
+    }
+    bool should_stop() override { return false; }
+  };
+  for (const char* variant : {"spsa.variant=\"all\"", "spsa.variant=\"alternating\"", "spsa.variant=\"output\""}) {
+    SCOPED_TRACE(variant);
+    const auto cfg = small_config({variant, "run.iterations=40", "spsa.plateau_patience=3"});
+    Trainer trainer(cfg);
+    SerialEvaluator evaluator(cfg);
+    AllocationRecorder recorder;
+    recorder.counts.reserve(64);  // the recorder itself must not allocate while counting
+    ASSERT_EQ(trainer.run(evaluator, recorder).status, RunStatus::kCompleted);
+    ASSERT_EQ(recorder.counts.size(), 40u);
+    for (std::size_t i = 2; i < recorder.counts.size(); ++i)
+      EXPECT_EQ(recorder.counts[i] - recorder.counts[i - 1], 0) << "allocations between rows " << i - 1 << " and " << i;
+  }
 }
 
 TEST(Trainer, DifferentSeedsDiffer) {

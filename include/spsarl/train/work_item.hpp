@@ -25,9 +25,13 @@ struct EpisodeOutcome {
   std::int64_t steps = 0;
 };
 
-/// The items of one evaluator call, in the order results are accumulated: the evaluation
+/// Fills `items` (cleared first, its capacity reused) with the items of one evaluator call, in the order results are accumulated: the evaluation
 /// episodes of θ_k that close iteration k−1 (if `eval_of` ≥ 0), then for each direction j and
 /// episode e the pair (+, −). Order is fixed so results never depend on who ran what.
+void make_batch(std::vector<WorkItem>& items, std::int64_t eval_of, int evaluation_episodes,
+                std::int64_t perturb_k, int directions, int episodes);
+
+/// The same batch as a new vector (for one-off callers; a loop should reuse one vector).
 std::vector<WorkItem> make_batch(std::int64_t eval_of, int evaluation_episodes,
                                  std::int64_t perturb_k, int directions, int episodes);
 

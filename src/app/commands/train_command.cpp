@@ -15,6 +15,17 @@
 namespace spsarl::app {
 namespace {
 
+// What a run's exit code means, as the sweep console says it (an interrupted run is resumable,
+// not failed; a diverged one is finished and its log says where).
+const char* outcome(int rc) noexcept {
+  switch (rc) {
+    case run::kExitOk: return "done";
+    case run::kExitInterrupted: return "interrupted (resume with --resume)";
+    case run::kExitDiverged: return "diverged (see its log)";
+    default: return "FAILED";
+  }
+}
+
 void print_wire(const run::WireReport& w) {
   console::out("wire: {} ranks; root sent {} B and received {} B ({:.0f} B per iteration)\n", w.ranks, w.sent[0],
              w.received[0], w.root_bytes_per_iteration);
@@ -103,8 +114,7 @@ class ConsoleReporter : public run::SweepReporter {
 
   void trained(std::int64_t i, std::size_t n, const run::SweepRun& r, int rc) override {
     if (!sweep_quiet_)
-      console::out("sweep: run {}/{} {} -> {} (exit {})\n", i + 1, n, r.out.filename().string(),
-                 rc == run::kExitOk ? "done" : "FAILED", rc);
+      console::out("sweep: run {}/{} {} -> {} (exit {})\n", i + 1, n, r.out.filename().string(), outcome(rc), rc);
   }
 
  private:
