@@ -9,7 +9,7 @@
 // -72 to -76 for the best rules of the position alone (push towards the origin, with or without
 // a dead zone), -5 for a rule that also brakes, push = -sign(x + 0.5 v).
 //
-// Observation (12 values): [0] x plus N(0, 0.01^2) sensor noise; [1] v; [2..11] distractors
+// Observation (12 values): [0] x plus N(0, 0.001^2) sensor noise; [1] v; [2..11] distractors
 // sin(w_i t + phi_i) with w_i = 0.1 (i + 1) and phases phi_i ~ U(0, 2 pi) drawn at reset.
 // The partially observable view (`env.observation = "positions"`, the default) keeps 0 and
 // 2..11: the velocity is hidden. A force that depends on the position only is conservative,
