@@ -24,6 +24,9 @@ if [ "$mode" = mpi_dynamic ]; then
   mode=mpi sets=(--set run.mpi_schedule=dynamic)
 fi
 rm -rf "$work" && mkdir -p "$work"
+# A rank killed by SIGKILL cannot unlink its shared-memory segment: keep OpenMPI's segments in
+# $work (removed with it) instead of leaving them in /dev/shm.
+export OMPI_MCA_btl_vader_backing_directory=$work
 "$spsarl" train --config "$cfg" ${sets[@]+"${sets[@]}"} --out "$work/ref.h5" --quiet
 
 pid=

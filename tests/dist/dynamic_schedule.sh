@@ -20,6 +20,9 @@ here=$(cd "$(dirname "$0")" && pwd)
 compare() { /usr/bin/python3 "$here/compare_logs.py" "$@"; }
 dyn=(--set run.mpi_schedule=dynamic)
 rm -rf "$work" && mkdir -p "$work"
+# A rank killed by SIGKILL cannot unlink its shared-memory segment: keep OpenMPI's segments in
+# $work (removed with it) instead of leaving them in /dev/shm.
+export OMPI_MCA_btl_vader_backing_directory=$work
 
 # The root's bytes under the dynamic schedule, from the config alone (python reads the log's
 # resolved config): per batch, the 24-byte key to P-1 ranks, the 8-byte hash (every

@@ -8,6 +8,9 @@ set -uo pipefail
 spsarl=$1 mpiexec=$2 work=$3 cfg=$4 mode=$5 rank=${6:-1}
 shift $(($# < 6 ? $# : 6))
 rm -rf "$work" && mkdir -p "$work"
+# A rank killed by SIGKILL cannot unlink its shared-memory segment: keep OpenMPI's segments in
+# $work (removed with it) instead of leaving them in /dev/shm.
+export OMPI_MCA_btl_vader_backing_directory=$work
 start=$(date +%s%N)
 SPSARL_TEST_FAIL_RANK=$rank SPSARL_TEST_FAIL_AT=3 SPSARL_TEST_FAIL_MODE=$mode \
   timeout 10 "$mpiexec" --oversubscribe -np 3 -x SPSARL_TEST_FAIL_RANK -x SPSARL_TEST_FAIL_AT \

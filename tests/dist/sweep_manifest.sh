@@ -8,6 +8,9 @@
 set -uo pipefail
 spsarl=$1 mpiexec=$2 work=$3 cfg=$4
 rm -rf "$work" && mkdir -p "$work"
+# A rank killed by SIGKILL cannot unlink its shared-memory segment: keep OpenMPI's segments in
+# $work (removed with it) instead of leaving them in /dev/shm.
+export OMPI_MCA_btl_vader_backing_directory=$work
 fail() { echo "FAIL: $*"; exit 1; }
 d=$work/m
 cmd=("$mpiexec" --oversubscribe -np 2 "$spsarl" sweep --config "$cfg" --seeds 0-3 --out-dir "$d" --quiet)
