@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <exception>
 #include <stdexcept>
 
 #include "evaluate_internal.hpp"
@@ -154,6 +156,28 @@ void check_output(const EvaluateOptions& o, const std::vector<EvaluationPlan>& p
         o.episodes, plans.front().run.max_episode_steps, bytes >> 20, kMaxTrajectoryBytes >> 20));
 }
 
+// Rank 0 writes --out; every rank then learns whether it did, so all of them exit alike (under
+// srun each task's exit code is the job's, and a rank that exits 0 hides the failure).
+void write_out(const EvaluateOptions& o, const EvaluationResult& result, dist::Communicator* comm) {
+  if (comm == nullptr) {
+    io::write_evaluation_file(o.out, result.info, result.runs, o.overwrite);
+    return;
+  }
+  std::uint8_t written = 1;
+  std::exception_ptr failure;
+  if (comm->rank() == 0) {
+    try {
+      io::write_evaluation_file(o.out, result.info, result.runs, o.overwrite);
+    } catch (...) {
+      written = 0;
+      failure = std::current_exception();
+    }
+  }
+  comm->broadcast(&written, sizeof written, 0);
+  if (failure) std::rethrow_exception(failure);
+  if (written == 0) throw std::runtime_error(fmt::format("rank 0 could not write {}", o.out.string()));
+}
+
 }  // namespace
 
 EvaluationResult evaluate(const EvaluateOptions& o, dist::Communicator* comm) {
@@ -175,8 +199,7 @@ EvaluationResult evaluate(const EvaluateOptions& o, dist::Communicator* comm) {
     detail::run_episodes(p, o, mode, comm);
     result.runs.push_back(std::move(p.run));
   }
-  if (!o.out.empty() && (comm == nullptr || comm->rank() == 0))
-    io::write_evaluation_file(o.out, result.info, result.runs, o.overwrite);
+  if (!o.out.empty()) write_out(o, result, comm);
   return result;
 }
 

@@ -166,6 +166,12 @@ void write_evaluation_file(const std::filesystem::path& path, const EvaluationIn
     write_contents(f.get(), info, runs, path);
     check(H5Fflush(f.get(), H5F_SCOPE_LOCAL), path, "cannot flush file");
     if (!f.reset()) refuse(path, "cannot close file");
+  } catch (const RunLogError& e) {
+    // The HDF5 helpers name their file a run log; this one is an evaluation file.
+    std::filesystem::remove(tmp, ec);
+    const std::string prefix = "run log " + e.path().string() + ": ";
+    const std::string what = e.what();
+    refuse(path, what.starts_with(prefix) ? what.substr(prefix.size()) : what);
   } catch (...) {
     std::filesystem::remove(tmp, ec);
     throw;
