@@ -7,18 +7,27 @@
 # Acrobot stochastic starts from W_a ~ U[-0.5, 0.5] as the authors' code did (Table 1's 1e-5 is
 # configs/acrobot_stochastic_table1.toml) and SPSA has the plateau escape on (METHOD.md#output-scaling,
 # #plateau-escape); experiments/paper_cells.sh compares both with the earlier settings.
+# --baseline-bias off trains the baselines without their readout bias (baseline.readout_bias =
+# false), as the README's Fig. 3a table and experiments/results/paper/ were made; the default, on,
+# is the config default (the bias-on cells: README, second table).
 # Re-running it skips the runs that are already completed and resumes checkpointed ones.
-# usage: experiments/reproduce_paper.sh [--ranks N] [--seeds S] [--out DIR] [--build DIR]
+# usage: experiments/reproduce_paper.sh [--ranks N] [--seeds S] [--baseline-bias on|off] [--out DIR] [--build DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ranks=$(nproc)
 seeds=10
 out=runs/paper
 build=build/release
+baseline_bias=on
 source experiments/lib/script.sh
-parse_options reproduce_paper ranks seeds out build -- "$@"
+parse_options reproduce_paper ranks seeds baseline_bias out build -- "$@"
 positive --seeds "$seeds"
 positive --ranks "$ranks"
+case $baseline_bias in
+  on) bias_set=() ;;
+  off) bias_set=(--set baseline.readout_bias=false) ;;
+  *) die_usage "--baseline-bias must be on or off, got '$baseline_bias'" ;;
+esac
 bin=$build/spsarl
 need_binary "$bin"
 allow_mpi_as_root
@@ -42,7 +51,7 @@ mpirun --oversubscribe -np "$ranks" "$bin" sweep --resume --quiet \
   --config $C/acrobot_stochastic.toml --config $C/mountaincar_continuous.toml \
   --variants all,alternating,output --seeds "0-$((seeds - 1))" --out-dir "$out/logs/spsa"
 
-echo "== baselines: Q and SARSA (deterministic tasks), actor-critic (stochastic tasks)"
+echo "== baselines: Q and SARSA (deterministic tasks), actor-critic (stochastic tasks), readout bias $baseline_bias"
 # Exit 3: a baseline diverged (its readout passed baseline.max_readout_norm, METHOD.md#readout-divergence).
 # That is a result to report (the run is logged as diverged and scored on its completed iterations).
 rc=0
@@ -50,7 +59,7 @@ mpirun --oversubscribe -np "$ranks" "$bin" sweep --resume --quiet \
   --config $C/acrobot_deterministic_q.toml --config $C/acrobot_deterministic_sarsa.toml \
   --config $C/mountaincar_deterministic_q.toml --config $C/mountaincar_deterministic_sarsa.toml \
   --config $C/acrobot_stochastic_ac.toml --config $C/mountaincar_continuous_ac.toml \
-  --seeds "0-$((seeds - 1))" --out-dir "$out/logs/baselines" || rc=$?
+  --seeds "0-$((seeds - 1))" --out-dir "$out/logs/baselines" "${bias_set[@]}" || rc=$?
 [ "$rc" = 0 ] || [ "$rc" = 3 ] || exit "$rc"
 [ "$rc" = 0 ] || echo "reproduce_paper: some baseline runs diverged (see their logs' status_message)"
 
