@@ -19,11 +19,14 @@ cmake --install "$build" --prefix "$prefix" >/dev/null
 cmake -S experiments/custom_env -B "$example" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$example" >/dev/null
 pm=$example/point_mass cfg=experiments/custom_env/point_mass.toml
+done_before=$(compgen -G "$runs/seeds0-9/*.h5" | wc -l || true)
 start=$(date +%s)
 mpirun --oversubscribe -np "$ranks" "$pm" sweep --config "$cfg" --seeds 0-9 --out-dir "$runs/seeds0-9" --resume --quiet
 seconds=$(( $(date +%s) - start ))
 "$pm" evaluate --log "$runs/seeds0-9" --episodes 100 --seed 0 --json >"$runs/evaluate.json"
-/usr/bin/python3 - "$runs/evaluate.json" "$seconds" "$ranks" >"$out/seeds.md" <<'PY'
+timing="$seconds s"
+[ "$done_before" -eq 0 ] || timing="$seconds s; $done_before runs were already in $runs and only resumed or skipped"
+/usr/bin/python3 - "$runs/evaluate.json" "$timing" "$ranks" >"$out/seeds.md" <<'PY'
 import json, sys
 import numpy as np
 runs = json.load(open(sys.argv[1]))["runs"]
@@ -31,7 +34,7 @@ means = np.array([r["mean"] for r in runs])
 print("# PointMassNoVel-v0 (experiments/custom_env), seeds 0-9")
 print()
 print("Made by `experiments/custom_env_seeds.sh`: `point_mass sweep` of `point_mass.toml` on seeds 0-9")
-print(f"under `mpirun -np {sys.argv[3]}` ({sys.argv[2]} s), each final θ scored by `point_mass evaluate")
+print(f"under `mpirun -np {sys.argv[3]}` ({sys.argv[2]}), each final θ scored by `point_mass evaluate")
 print("--episodes 100 --seed 0`. For scale: doing nothing -279, the best position-only rules -72 to")
 print("-76, a braking rule that sees the velocity -5 (point_mass.hpp).")
 print()

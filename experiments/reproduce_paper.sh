@@ -9,7 +9,8 @@
 # #plateau-escape); experiments/paper_cells.sh compares both with the earlier settings.
 # --baseline-bias off trains the baselines without their readout bias (baseline.readout_bias =
 # false), as the README's Fig. 3a table and experiments/results/paper/ were made; the default, on,
-# is the config default (the bias-on cells: README, second table).
+# is the config default (the bias-on cells: README, second table). A directory holds one plan:
+# switching the option over an existing --out is refused (give another --out).
 # Re-running it skips the runs that are already completed and resumes checkpointed ones.
 # usage: experiments/reproduce_paper.sh [--ranks N] [--seeds S] [--baseline-bias on|off] [--out DIR] [--build DIR]
 set -euo pipefail
@@ -59,7 +60,7 @@ mpirun --oversubscribe -np "$ranks" "$bin" sweep --resume --quiet \
   --config $C/acrobot_deterministic_q.toml --config $C/acrobot_deterministic_sarsa.toml \
   --config $C/mountaincar_deterministic_q.toml --config $C/mountaincar_deterministic_sarsa.toml \
   --config $C/acrobot_stochastic_ac.toml --config $C/mountaincar_continuous_ac.toml \
-  --seeds "0-$((seeds - 1))" --out-dir "$out/logs/baselines" "${bias_set[@]}" || rc=$?
+  --seeds "0-$((seeds - 1))" --out-dir "$out/logs/baselines" ${bias_set[@]+"${bias_set[@]}"} || rc=$?
 [ "$rc" = 0 ] || [ "$rc" = 3 ] || exit "$rc"
 [ "$rc" = 0 ] || echo "reproduce_paper: some baseline runs diverged (see their logs' status_message)"
 

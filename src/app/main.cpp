@@ -151,7 +151,8 @@ int spsarl::app::run_cli(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // --help and --version (code 0) print their text as the command's result: if it cannot reach
-    // stdout (closed, full, a broken pipe) the command fails, as config-keys and evaluate do.
+    // stdout (closed or full) the command fails, as config-keys and evaluate do. (A closed pipe
+    // ends it with SIGPIPE, as it does any Unix tool: the stop handlers come after parsing.)
     std::ostringstream text, error;
     const int code = app.exit(e, text, error);
     spsarl::app::console::write(stderr, error.str());

@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <cstdint>
 #include <exception>
+#include <functional>
+#include <span>
+#include <string_view>
 #include <stdexcept>
 
 #include "evaluate_internal.hpp"
@@ -156,35 +159,37 @@ void check_output(const EvaluateOptions& o, const std::vector<EvaluationPlan>& p
         o.episodes, plans.front().run.max_episode_steps, bytes >> 20, kMaxTrajectoryBytes >> 20));
 }
 
-// Rank 0 writes --out; every rank then learns whether it did, so all of them exit alike (under
-// srun each task's exit code is the job's, and a rank that exits 0 hides the failure).
-void write_out(const EvaluateOptions& o, const EvaluationResult& result, dist::Communicator* comm) {
+// Runs `step` on every rank, then tells every rank whether any of them failed, so that no rank
+// goes on into a collective that the others never reach (a hang), and all of them exit alike.
+// A rank's own error is rethrown; the others name the step. (Ranks read their files themselves:
+// a directory listed while a sweep writes into it, or a log busy for a moment, can differ.)
+void on_every_rank(dist::Communicator* comm, std::string_view what, const std::function<void()>& step) {
   if (comm == nullptr) {
-    io::write_evaluation_file(o.out, result.info, result.runs, o.overwrite);
+    step();
     return;
   }
-  std::uint8_t written = 1;
   std::exception_ptr failure;
-  if (comm->rank() == 0) {
-    try {
-      io::write_evaluation_file(o.out, result.info, result.runs, o.overwrite);
-    } catch (...) {
-      written = 0;
-      failure = std::current_exception();
-    }
+  try {
+    step();
+  } catch (...) {
+    failure = std::current_exception();
   }
-  comm->broadcast(&written, sizeof written, 0);
+  std::uint64_t failed = failure ? 1 : 0;
+  comm->allreduce_bor(std::span<std::uint64_t>(&failed, 1));
   if (failure) std::rethrow_exception(failure);
-  if (written == 0) throw std::runtime_error(fmt::format("rank 0 could not write {}", o.out.string()));
+  if (failed != 0)
+    throw std::runtime_error(fmt::format("another rank could not {} (do all ranks see the same files?)", what));
 }
 
 }  // namespace
 
 EvaluationResult evaluate(const EvaluateOptions& o, dist::Communicator* comm) {
   check_options(o);
-  const std::vector<std::filesystem::path> logs = list_logs(o);
-  std::vector<EvaluationPlan> plans = load_plans(o, logs);
-  check_output(o, plans);
+  std::vector<EvaluationPlan> plans;
+  on_every_rank(comm, "read the logs and check --out", [&] {
+    plans = load_plans(o, list_logs(o));
+    check_output(o, plans);
+  });
   const policy::ActionMode mode =
       o.mode == "mean" ? policy::ActionMode::kMean : policy::ActionMode::kSample;
   EvaluationResult result;
@@ -199,7 +204,11 @@ EvaluationResult evaluate(const EvaluateOptions& o, dist::Communicator* comm) {
     detail::run_episodes(p, o, mode, comm);
     result.runs.push_back(std::move(p.run));
   }
-  if (!o.out.empty()) write_out(o, result, comm);
+  // Rank 0 writes --out; every rank learns whether it could.
+  if (!o.out.empty())
+    on_every_rank(comm, "write --out", [&] {
+      if (comm == nullptr || comm->rank() == 0) io::write_evaluation_file(o.out, result.info, result.runs, o.overwrite);
+    });
   return result;
 }
 

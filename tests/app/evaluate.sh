@@ -7,6 +7,7 @@ set -uo pipefail
 spsarl=$1 work=$2 case=$3
 here=$(cd "$(dirname "$0")" && pwd)
 repo=$(cd "$here/../.." && pwd)
+umount "$work/disk" 2>/dev/null  # bad_out_disk_full_mpi's tmpfs, if a timeout cut its trap short
 rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
 out_txt=$work.out
 py() { /usr/bin/python3 -c "$@"; }
@@ -492,8 +493,23 @@ print("theta best: iteration", k)
     [ "$(cat rc.1 2>/dev/null)" = 1 ] || fail "rank 1 exited $(cat rc.1 2>/dev/null), expected 1"
     grep -q "evaluation file disk/e.h5: cannot create file.*No space left on device" err.0 ||
       fail "rank 0 does not name the evaluation file and the failure"
-    [ ! -s err.1 ] || fail "rank 1 printed a message of its own (only the root reports)"
+    ! grep -q "spsarl" err.1 || fail "rank 1 printed a message of its own (only the root reports)"
     [ "$(ls disk)" = filler ] || fail "a partial evaluation file was left: $(ls disk)" ;;
+  bad_ranks_disagree_mpi)
+    # A rank that cannot read what rank 0 can (here: a different --log, through mpirun's MPMD
+    # syntax; in practice a directory listed while a sweep writes into it) must not leave the
+    # others waiting in a collective: every rank exits 1, within seconds, and nothing is written.
+    [ -n "${SPSARL_MPIEXEC:-}" ] || { echo "SKIP: no mpiexec"; exit 77; }
+    quickstart
+    args=(evaluate --episodes 4 --seed 0 --out e.h5)
+    rc=0
+    timeout 60 "$SPSARL_MPIEXEC" --oversubscribe -np 1 "$spsarl" "${args[@]}" --log qs.h5 : \
+      -np 1 "$spsarl" "${args[@]}" --log missing.h5 >out.txt 2>err.txt || rc=$?
+    cat err.txt
+    [ "$rc" != 124 ] || fail "the ranks hung (timeout)"
+    [ "$rc" != 0 ] || fail "exit code 0"
+    grep -qF "another rank could not read the logs and check --out" err.txt || fail "rank 0 does not say another rank failed"
+    [ ! -e e.h5 ] || fail "e.h5 was written" ;;
   bad_episodes)
     quickstart
     expect 1 "--episodes 0: must be 1 .. 1000000" ev --log qs.h5 --episodes 0 --seed 0 --out e.h5

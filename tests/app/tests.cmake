@@ -77,7 +77,8 @@ foreach(line IN LISTS evaluate_lines)
   set_tests_properties(evaluate.${case} PROPERTIES LABELS "evaluate" TIMEOUT 180 SKIP_RETURN_CODE 77
                        ENVIRONMENT "${SPSARL_MPI_ENV};SPSARL_MPIEXEC=${MPIEXEC_EXECUTABLE}")
 endforeach()
-set_tests_properties(evaluate.rank_count_independence evaluate.theta_best_mpi PROPERTIES LABELS "evaluate;mpi")
+set_tests_properties(evaluate.rank_count_independence evaluate.theta_best_mpi evaluate.bad_out_disk_full_mpi
+                     evaluate.bad_ranks_disagree_mpi PROPERTIES LABELS "evaluate;mpi")
 
 # The experiment scripts' shared option parsing and checks (experiments/lib/script.sh).
 add_test(NAME app.experiment_script_options

@@ -6,7 +6,11 @@
 
 namespace spsarl::testing {
 
-/// Allocations through any operator new so far in this process.
+/// Allocations so far in this process: every operator new, and every malloc, calloc, realloc
+/// and aligned allocation where counts_malloc() (so Eigen's dynamic-size temporaries too).
 long allocation_count() noexcept;
+
+/// False under a sanitizer, whose runtime owns malloc: then only operator new is counted.
+bool counts_malloc() noexcept;
 
 }  // namespace spsarl::testing

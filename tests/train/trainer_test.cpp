@@ -133,6 +133,17 @@ TEST(Trainer, SteadyStateIterationAllocatesNothing) {
   }
 }
 
+// The counter above sees Eigen's own allocations (aligned_malloc calls std::malloc), not only
+// operator new: otherwise the test above could not see a VectorXd temporary.
+TEST(Trainer, AllocationCounterSeesEigenTemporaries) {
+  if (!spsarl::testing::counts_malloc()) GTEST_SKIP() << "a sanitizer owns malloc: only operator new is counted";
+  const Eigen::VectorXd a = Eigen::VectorXd::Ones(64);
+  const long before = spsarl::testing::allocation_count();
+  const Eigen::VectorXd b = 2.0 * a;  // one heap block
+  EXPECT_GT(spsarl::testing::allocation_count(), before);
+  EXPECT_EQ(b.sum(), 128.0);
+}
+
 TEST(Trainer, DifferentSeedsDiffer) {
   Trainer a(small_config()), b(small_config({"run.seed=6"}));
   SerialEvaluator ea(a.config()), eb(b.config());

@@ -115,23 +115,27 @@ int run_evaluate(const run::EvaluateOptions& options, bool as_json, dist::Commun
     if (root) console::err("spsarl evaluate: error: {}\n", e.what());
     return run::kExitError;
   }
-  if (!root) return run::kExitOk;
-  // The printed table or JSON object is the result: if stdout cannot take it (closed, full, a
-  // broken pipe), fail rather than exit 0 with nothing delivered.
-  std::string result;
-  try {
-    result = as_json ? json(res) : table(res, options.out);
-  } catch (const std::exception& e) {  // formatting fails only for lack of memory
-    console::err("spsarl evaluate: error: {}\n", e.what());
-    return run::kExitError;
-  }
-  if (!console::write_result(stdout, result)) {
-    console::err("spsarl evaluate: error: could not write the {} to stdout{}\n",
-                 as_json ? "JSON result" : "result table",
-                 options.out.empty() ? "" : fmt::format(" (the evaluation file {} is written)", options.out.string()));
-    return run::kExitError;
-  }
-  return run::kExitOk;
+  // The printed table or JSON object is the result: if stdout cannot take it (closed or full),
+  // fail rather than exit 0 with nothing delivered. Rank 0 prints; every rank exits with its code.
+  const auto print = [&]() -> int {
+    std::string result;
+    try {
+      result = as_json ? json(res) : table(res, options.out);
+    } catch (const std::exception& e) {  // formatting fails only for lack of memory
+      console::err("spsarl evaluate: error: {}\n", e.what());
+      return run::kExitError;
+    }
+    if (!console::write_result(stdout, result)) {
+      console::err("spsarl evaluate: error: could not write the {} to stdout{}\n",
+                   as_json ? "JSON result" : "result table",
+                   options.out.empty() ? "" : fmt::format(" (the evaluation file {} is written)", options.out.string()));
+      return run::kExitError;
+    }
+    return run::kExitOk;
+  };
+  std::int32_t code = root ? print() : run::kExitOk;
+  if (comm != nullptr) comm->broadcast(&code, sizeof code, 0);
+  return code;
 }
 
 }  // namespace spsarl::app

@@ -28,6 +28,13 @@ constexpr const char* kSchemaAttribute = "spsarl_eval_schema_version";
   throw std::runtime_error("evaluation file " + path.string() + ": " + why);
 }
 
+// The HDF5 and lock helpers name their file a run log; this one is an evaluation file.
+[[noreturn]] void refuse_as_evaluation_file(const std::filesystem::path& path, const RunLogError& e) {
+  const std::string prefix = "run log " + e.path().string() + ": ";
+  const std::string what = e.what();
+  refuse(path, what.starts_with(prefix) ? what.substr(prefix.size()) : what);
+}
+
 
 // A rows × cols float64 (or int64) dataset from row-major data.
 template <class T>
@@ -150,7 +157,11 @@ void check_evaluation_output(const std::filesystem::path& path, bool overwrite) 
     refuse(path,
            "exists and is not an spsarl evaluation file (a run log?); --overwrite replaces only "
            "those");
-  detail::require_not_open_elsewhere(path);
+  try {
+    detail::require_not_open_elsewhere(path);
+  } catch (const RunLogError& e) {
+    refuse_as_evaluation_file(path, e);
+  }
 }
 
 void write_evaluation_file(const std::filesystem::path& path, const EvaluationInfo& info,
@@ -167,11 +178,8 @@ void write_evaluation_file(const std::filesystem::path& path, const EvaluationIn
     check(H5Fflush(f.get(), H5F_SCOPE_LOCAL), path, "cannot flush file");
     if (!f.reset()) refuse(path, "cannot close file");
   } catch (const RunLogError& e) {
-    // The HDF5 helpers name their file a run log; this one is an evaluation file.
     std::filesystem::remove(tmp, ec);
-    const std::string prefix = "run log " + e.path().string() + ": ";
-    const std::string what = e.what();
-    refuse(path, what.starts_with(prefix) ? what.substr(prefix.size()) : what);
+    refuse_as_evaluation_file(path, e);
   } catch (...) {
     std::filesystem::remove(tmp, ec);
     throw;
