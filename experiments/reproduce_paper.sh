@@ -62,7 +62,25 @@ mpirun --oversubscribe -np "$ranks" "$bin" sweep --resume --quiet \
   --config $C/acrobot_stochastic_ac.toml --config $C/mountaincar_continuous_ac.toml \
   --seeds "0-$((seeds - 1))" --out-dir "$out/logs/baselines" ${bias_set[@]+"${bias_set[@]}"} || rc=$?
 [ "$rc" = 0 ] || [ "$rc" = 3 ] || exit "$rc"
-[ "$rc" = 0 ] || echo "reproduce_paper: some baseline runs diverged (see their logs' status_message)"
+if [ "$rc" = 3 ]; then
+  # The sweep's code is its runs' largest, so 3 could hide a run that failed (1): every baseline
+  # log must say completed or diverged.
+  /usr/bin/python3 - "$out/logs/baselines" <<'PY' || exit 1
+import glob, sys
+import h5py
+bad = []
+for p in sorted(glob.glob(sys.argv[1] + "/*.h5")):
+    with h5py.File(p, "r") as f:
+        for name, run in f["runs"].items():
+            status = run.attrs["status"]
+            status = status.decode() if isinstance(status, bytes) else str(status)
+            if status not in ("completed", "diverged"):
+                bad.append(f"{p} ({name}): {status}")
+if bad:
+    sys.exit("reproduce_paper: baseline runs neither completed nor diverged:\n  " + "\n  ".join(bad))
+PY
+  echo "reproduce_paper: some baseline runs diverged (see their logs' status_message)"
+fi
 
 echo "== analysis (the scripts search DIR/logs recursively)"
 py=/usr/bin/python3
