@@ -478,23 +478,32 @@ print("theta best: iteration", k)
     grep -q "quickstart-all-seed1" ok.txt || fail "the table lacks the run" ;;
   bad_out_disk_full_mpi)
     # Rank 0 writes --out; when the disk is full at that moment every rank fails (exit 1), not
-    # only rank 0 (under srun each task's code is the job's), and no partial file is left.
+    # only rank 0 (under srun each task's code is the job's), and no partial file is left. With
+    # 0 KiB free the file cannot even start; with 16 KiB it fills during the write, where HDF5
+    # 1.10, writing to disk itself, used to crash at exit (rank 0: 139).
     [ -n "${SPSARL_MPIEXEC:-}" ] || { echo "SKIP: no mpiexec"; exit 77; }
     [ "$(id -u)" = 0 ] || { echo "SKIP: needs root to mount a tmpfs"; exit 77; }
     quickstart
     mkdir disk && mount -t tmpfs -o size=256k tmpfs disk 2>/dev/null || { echo "SKIP: cannot mount a tmpfs here"; exit 77; }
     trap 'umount "$work/disk" 2>/dev/null' EXIT
-    dd if=/dev/zero of=disk/filler bs=4k 2>/dev/null  # until ENOSPC
-    "$SPSARL_MPIEXEC" --oversubscribe -np 2 sh -c \
-      '"$0" evaluate --log qs.h5 --episodes 4 --seed 0 --out disk/e.h5 2>>err.$OMPI_COMM_WORLD_RANK; echo $? >rc.$OMPI_COMM_WORLD_RANK' \
-      "$spsarl" >/dev/null 2>&1
-    cat err.0 err.1 2>/dev/null
-    [ "$(cat rc.0 2>/dev/null)" = 1 ] || fail "rank 0 exited $(cat rc.0 2>/dev/null), expected 1"
-    [ "$(cat rc.1 2>/dev/null)" = 1 ] || fail "rank 1 exited $(cat rc.1 2>/dev/null), expected 1"
-    grep -q "evaluation file disk/e.h5: cannot create file.*No space left on device" err.0 ||
-      fail "rank 0 does not name the evaluation file and the failure"
-    ! grep -q "spsarl" err.1 || fail "rank 1 printed a message of its own (only the root reports)"
-    [ "$(ls disk)" = filler ] || fail "a partial evaluation file was left: $(ls disk)" ;;
+    for free in 0 16; do
+      rm -f disk/* err.* rc.*
+      if [ "$free" = 0 ]; then
+        dd if=/dev/zero of=disk/filler bs=4k 2>/dev/null  # until ENOSPC
+      else
+        dd if=/dev/zero of=disk/filler bs=1k count=$((256 - free)) 2>/dev/null
+      fi
+      "$SPSARL_MPIEXEC" --oversubscribe -np 2 sh -c \
+        '"$0" evaluate --log qs.h5 --episodes 20 --seed 0 --out disk/e.h5 --trajectories 2>>err.$OMPI_COMM_WORLD_RANK; echo $? >rc.$OMPI_COMM_WORLD_RANK' \
+        "$spsarl" >/dev/null 2>&1
+      cat err.0 err.1 2>/dev/null
+      [ "$(cat rc.0 2>/dev/null)" = 1 ] || fail "$free KiB free: rank 0 exited $(cat rc.0 2>/dev/null), expected 1"
+      [ "$(cat rc.1 2>/dev/null)" = 1 ] || fail "$free KiB free: rank 1 exited $(cat rc.1 2>/dev/null), expected 1"
+      grep -q "evaluation file disk/e.h5: cannot write file: No space left on device" err.0 ||
+        fail "$free KiB free: rank 0 does not name the evaluation file and the failure"
+      ! grep -q "spsarl" err.1 || fail "rank 1 printed a message of its own (only the root reports)"
+      [ "$(ls disk)" = filler ] || fail "$free KiB free: a partial evaluation file was left: $(ls disk)"
+    done ;;
   bad_ranks_disagree_mpi)
     # A rank that cannot read what rank 0 can (here: a different --log, through mpirun's MPMD
     # syntax; in practice a directory listed while a sweep writes into it) must not leave the

@@ -1,6 +1,7 @@
 // The evaluation file of `spsarl evaluate --out` (schema: experiments/analysis/LOG_SCHEMA.md).
 #include "spsarl/io/evaluation_file.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -9,6 +10,7 @@
 #include <stdexcept>
 #include <system_error>
 #include <type_traits>
+#include <vector>
 
 #include "file_lock.hpp"
 #include "hdf5_util.hpp"
@@ -19,6 +21,7 @@ namespace {
 
 using detail::check;
 using detail::checked;
+using detail::fail;
 using detail::Handle;
 
 constexpr std::int64_t kEvalSchemaVersion = 1;
@@ -164,26 +167,62 @@ void check_evaluation_output(const std::filesystem::path& path, bool overwrite) 
   }
 }
 
+namespace {
+
+// The finished file's bytes: HDF5 builds it in memory (the core driver, no backing store), so a
+// full disk or an I/O error meets our own write() below, never HDF5's: HDF5 1.10 crashes at exit
+// (H5F__close_cb) after a file it wrote to disk failed to flush or close.
+std::vector<unsigned char> file_image(const std::filesystem::path& path, const EvaluationInfo& info,
+                                      const std::vector<EvaluatedRun>& runs) {
+  Handle fapl = checked(H5Pcreate(H5P_FILE_ACCESS), path, "cannot create file access properties");
+  check(H5Pset_fapl_core(fapl.get(), std::size_t{1} << 20, 0), path, "cannot select the in-memory driver");
+  Handle f = checked(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), path, "cannot create file");
+  write_contents(f.get(), info, runs, path);
+  check(H5Fflush(f.get(), H5F_SCOPE_LOCAL), path, "cannot flush file");
+  const ssize_t size = H5Fget_file_image(f.get(), nullptr, 0);
+  if (size < 0) fail(path, "cannot size the file image");
+  std::vector<unsigned char> image(static_cast<std::size_t>(size));
+  if (H5Fget_file_image(f.get(), image.data(), image.size()) != size) fail(path, "cannot copy the file image");
+  if (!f.reset()) refuse(path, "cannot close file");
+  return image;
+}
+
+// Writes `image` to a new file `tmp` and fsyncs it; errno on failure (the file is then removed).
+int write_new_file(const std::filesystem::path& tmp, const std::vector<unsigned char>& image) noexcept {
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) return errno;
+  int e = 0;
+  for (std::size_t done = 0; done < image.size() && e == 0;) {
+    const ssize_t n = ::write(fd, image.data() + done, image.size() - done);
+    if (n > 0)
+      done += static_cast<std::size_t>(n);
+    else if (n < 0 && errno != EINTR)
+      e = errno;
+    else if (n == 0)
+      e = EIO;
+  }
+  if (e == 0 && ::fsync(fd) != 0) e = errno;  // ENOSPC and EIO surface here, not after the move
+  if (::close(fd) != 0 && e == 0) e = errno;
+  if (e != 0) ::unlink(tmp.c_str());
+  return e;
+}
+
+}  // namespace
+
 void write_evaluation_file(const std::filesystem::path& path, const EvaluationInfo& info,
                            const std::vector<EvaluatedRun>& runs, bool overwrite) {
   check_evaluation_output(path, overwrite);
+  std::vector<unsigned char> image;
+  try {
+    image = file_image(path, info, runs);
+  } catch (const RunLogError& e) {
+    refuse_as_evaluation_file(path, e);
+  }
   std::filesystem::path tmp = path;
   tmp += ".new." + std::to_string(::getpid());
   std::error_code ec;
   std::filesystem::remove(tmp, ec);  // a leftover of a killed earlier attempt of this pid
-  try {
-    Handle f = checked(H5Fcreate(tmp.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), path,
-                       "cannot create file");
-    write_contents(f.get(), info, runs, path);
-    check(H5Fflush(f.get(), H5F_SCOPE_LOCAL), path, "cannot flush file");
-    if (!f.reset()) refuse(path, "cannot close file");
-  } catch (const RunLogError& e) {
-    std::filesystem::remove(tmp, ec);
-    refuse_as_evaluation_file(path, e);
-  } catch (...) {
-    std::filesystem::remove(tmp, ec);
-    throw;
-  }
+  if (const int e = write_new_file(tmp, image); e != 0) refuse(path, std::string("cannot write file: ") + std::strerror(e));
   // Without --overwrite, a file that appeared since the check is never clobbered.
   const int e = overwrite ? (::rename(tmp.c_str(), path.c_str()) == 0 ? 0 : errno)
                           : detail::move_no_clobber(tmp, path);
