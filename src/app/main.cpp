@@ -171,19 +171,24 @@ int spsarl::app::run_cli(int argc, char** argv) {
   const std::string command = spsarl::run::command_line(argc, argv);
   train.command_line = command;
   sweep.command_line = command;
-  if (t->parsed()) {
-    train.resume = resume->count() > 0;
-    const int rc = with_mpi(argc, argv, [&](spsarl::dist::Communicator* c) { return spsarl::app::run_train(train, c); });
-    // HDF5 1.10 crashes in its atexit handler (H5F__close_cb) when a file's close failed earlier,
-    // e.g. on a full disk, turning exit code 1 into a SIGSEGV. Every RunLog is closed by now, so
-    // an error exit may skip the library's exit handlers. (Workaround until RunLog handles it.)
-    if (rc != spsarl::run::kExitOk && !spsarl::dist::launched_under_mpi()) {
+  // HDF5 1.10 crashes in its atexit handler (H5F__close_cb) when a file's flush or close failed
+  // earlier, e.g. on a full disk, turning exit code 1 into a SIGSEGV (measured: serial, and rank
+  // 0 under mpirun). By the time with_mpi returns, every RunLog is closed and MPI is finalised
+  // (the session ends inside it), so an error exit may skip the libraries' exit handlers.
+  // (Workaround until RunLog handles it; evaluation files avoid it by writing themselves.)
+  const auto finish = [](int rc) {
+    if (rc != spsarl::run::kExitOk) {
       std::fflush(nullptr);
       std::_Exit(rc);
     }
     return rc;
+  };
+  if (t->parsed()) {
+    train.resume = resume->count() > 0;
+    return finish(with_mpi(argc, argv, [&](spsarl::dist::Communicator* c) { return spsarl::app::run_train(train, c); }));
   }
-  if (s->parsed()) return with_mpi(argc, argv, [&](spsarl::dist::Communicator* c) { return spsarl::app::run_sweep(sweep, c); });
+  if (s->parsed())
+    return finish(with_mpi(argc, argv, [&](spsarl::dist::Communicator* c) { return spsarl::app::run_sweep(sweep, c); }));
   if (ev->parsed())
     return with_mpi(argc, argv,
                     [&](spsarl::dist::Communicator* c) { return spsarl::app::run_evaluate(evaluate, evaluate_json, c); });

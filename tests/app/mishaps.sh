@@ -10,6 +10,7 @@ spsarl=$1 mpiexec=$2 work=$3 case=$4
 here=$(cd "$(dirname "$0")" && pwd)
 small=$here/configs/small.toml long=$here/configs/long.toml
 compare=$here/../dist/compare_logs.py
+umount "$work/disk" 2>/dev/null  # mpi_disk_full's tmpfs, if a timeout cut its trap short
 rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
 # long.toml cut to 300 iterations: a few seconds, long enough to be interrupted mid-run.
 long_full=$long
@@ -139,6 +140,22 @@ print(r.stderr, end=""); sys.exit(0 if r.returncode == 1 and "open in another pr
     else
       grep -qF "before anything was written" err.txt || fail "message lacks 'before anything was written'"
     fi ;;
+  mpi_disk_full)  # under mpirun a full disk ends every rank with exit 1, not a crash (139) at exit
+    [ "$(id -u)" = 0 ] || { echo "SKIP: needs root to mount a tmpfs"; exit 77; }
+    mkdir disk && mount -t tmpfs -o size=512k tmpfs disk 2>/dev/null || { echo "SKIP: cannot mount a tmpfs here"; exit 77; }
+    trap 'umount "$work/disk" 2>/dev/null' EXIT
+    dd if=/dev/zero of=disk/filler bs=1k count=496 2>/dev/null  # 16 KiB free: the log's first flush fails
+    "$mpiexec" --oversubscribe -np 2 sh -c \
+      '"$0" train --config "$1" --out disk/r.h5 --quiet 2>>err.$OMPI_COMM_WORLD_RANK; echo $? >rc.$OMPI_COMM_WORLD_RANK' \
+      "$spsarl" "$long" >/dev/null 2>&1
+    cat err.0 err.1 2>/dev/null
+    [ "$(cat rc.0 2>/dev/null)" = 1 ] || fail "rank 0 exited $(cat rc.0 2>/dev/null), expected 1"
+    [ "$(cat rc.1 2>/dev/null)" = 1 ] || fail "rank 1 exited $(cat rc.1 2>/dev/null), expected 1"
+    grep -q "No space left on device" err.0 || fail "rank 0 does not say the disk is full"
+    [ "$(ls disk)" = filler ] || fail "files left on the full disk: $(ls disk)"
+    rm disk/filler
+    "$mpiexec" --oversubscribe -np 2 "$spsarl" train --config "$long" --out disk/r.h5 --quiet || fail "the run failed with the space back"
+    expect_status disk/r.h5 "completed 300 1" ;;
   mpi_statistics_across_resume)  # wire and load figures describe the whole run, not the last segment
     run=("$mpiexec" --oversubscribe -np 2 "$spsarl" train --config "$long" --set run.iterations=60 --quiet)
     "${run[@]}" --out m.h5 --set run.iterations=60 & pid=$!
