@@ -382,6 +382,12 @@ void detail::RunLogImpl::open_datasets() {
     // it stores: resume keeps what is stored (and then only the checkpoint's rows), rather than
     // refusing a run whose checkpoint and earlier rows are intact.
     const detail::DatasetLength d = detail::dataset_length_and_stored(datasets[i].get(), name, path);
+    // Appends grow a dataset one row at a time, so a failed one leaves it at most a chunk past
+    // what it stores. A longer claim is damage (a hand-made file can claim 2^40 rows, and
+    // shrinking that back would walk every chunk it claims): refuse it, as readers do.
+    if (d.claimed > d.stored + kChunkRows)
+      throw RunLogFormatError(path, "dataset iterations/" + name + " claims " + std::to_string(d.claimed) +
+                                        " rows but stores " + std::to_string(d.stored_bytes) + " bytes (damaged file?)");
     const auto len = static_cast<std::int64_t>(std::min(d.claimed, d.stored));
     if (len != static_cast<std::int64_t>(d.claimed) || (n >= 0 && len != n)) uneven = true;
     n = n < 0 ? len : std::min(n, len);
