@@ -58,8 +58,7 @@ TrainResult Trainer::run(Evaluator& evaluator, TrainerObserver& observer) {
   auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
 
   std::vector<double> f_plus(static_cast<std::size_t>(n_dirs)), f_minus(static_cast<std::size_t>(n_dirs));
-  // Reused every iteration, so a steady-state iteration allocates nothing (Trainer.SteadyStateIterationAllocatesNothing).
-  std::vector<WorkItem> items;
+  std::vector<WorkItem> items;  // items and out are reused: a steady-state iteration allocates nothing
   std::vector<EpisodeOutcome> out;
   bool have_pending = false;  // iteration k−1 is updated but its evaluation episodes are not run yet
   IterationStats pending;
