@@ -48,3 +48,15 @@ add_test(NAME analysis_scripts
 set_tests_properties(analysis_scripts PROPERTIES LABELS "analysis" TIMEOUT 300)
 spsarl_add_test_dir(app spsarl::app)
 spsarl_add_test_dir(package)
+
+# `ctest -j2` (the test presets) runs two cases at once. A case that starts MPI ranks claims both
+# slots, so it never shares the 2-core machine with another case: its ranks already fill it, and
+# the timing-sensitive ones (a rank killed mid-run, a signal at a given iteration) keep the pace
+# they were written for.
+get_directory_property(spsarl_script_tests TESTS)
+foreach(t IN LISTS spsarl_script_tests)
+  get_test_property(${t} LABELS t_labels)
+  if("mpi" IN_LIST t_labels)
+    set_tests_properties(${t} PROPERTIES PROCESSORS 2)
+  endif()
+endforeach()

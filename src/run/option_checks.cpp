@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "run_setup.hpp"
+#include "same_file.hpp"
 #include "spsarl/io/checkpoint.hpp"
 
 namespace spsarl::run {
@@ -34,15 +35,6 @@ std::string assigned_key(const std::string& assignment) {
   std::string key = assignment.substr(0, assignment.find('='));
   const auto first = key.find_first_not_of(" \t"), last = key.find_last_not_of(" \t");
   return first == std::string::npos ? std::string() : key.substr(first, last - first + 1);
-}
-
-bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
-  std::error_code ec;
-  if (std::filesystem::equivalent(a, b, ec)) return true;
-  const auto ca = std::filesystem::weakly_canonical(a, ec);
-  if (ec) return false;
-  const auto cb = std::filesystem::weakly_canonical(b, ec);
-  return !ec && ca == cb;
 }
 
 std::string shortened(const std::string& s) { return s.size() <= 48 ? s : s.substr(0, 40) + "..." + s.substr(s.size() - 8); }
@@ -74,10 +66,10 @@ void check_train_options(const TrainOptions& o) {
   if (o.config.empty()) return;
   // With --overwrite the config would be replaced by the log it describes; without, the
   // message would only say the file exists.
-  if (!o.out.empty() && same_file(o.out, o.config))
+  if (!o.out.empty() && detail::same_file(o.out, o.config))
     throw std::invalid_argument(fmt::format("--out {} is the config file --config {}: choose another output path",
                                             o.out.string(), o.config.string()));
-  if (!o.checkpoint.empty() && same_file(o.checkpoint, o.config))
+  if (!o.checkpoint.empty() && detail::same_file(o.checkpoint, o.config))
     throw std::invalid_argument(fmt::format("--checkpoint {} is the config file --config {}: choose another path",
                                             o.checkpoint.string(), o.config.string()));
 }

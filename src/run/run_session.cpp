@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "run_setup.hpp"
+#include "same_file.hpp"
 #include "spsarl/dist/mpi_evaluator.hpp"
 #include "spsarl/dist/mpi_session.hpp"
 #include "spsarl/run/make_algorithm.hpp"
@@ -62,11 +63,6 @@ struct RunSession::State {
 
 namespace {
 
-bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
-  std::error_code ec;
-  return std::filesystem::weakly_canonical(a, ec) == std::filesystem::weakly_canonical(b, ec);
-}
-
 // The root's last set-up step: the log is created, or checked and reopened. A resume of a run
 // that is complete touches nothing.
 void open_log(RunSession::State& s, const std::optional<detail::ResumeSource>& resume) {
@@ -120,7 +116,7 @@ void prepare(RunSession::State& s) {
   s.identity = detail::make_identity(s.config, o.tag);
   s.start.run_name = s.identity.name;
   if (resume) s.start.forced_changes = detail::apply_resume(*resume, o.force, s.identity, *s.algo.algorithm);
-  if (resume && same_file(resume->path, s.checkpoint_path)) s.checkpoint_saved = resume->checkpoint.next_iteration;
+  if (resume && detail::same_file(resume->path, s.checkpoint_path)) s.checkpoint_saved = resume->checkpoint.next_iteration;
   if (s.root) {
     const Eigen::Index dim = s.algo.algorithm->theta().size();
     s.best.emplace(resume ? detail::resume_best(*resume, dim) : io::BestTheta{}, dim);
