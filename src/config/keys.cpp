@@ -166,16 +166,16 @@ void add_run_and_env_keys(std::vector<Key>& k) {
       field<RunSection, MpiSchedule>("run", "mpi_schedule", &C::run, &RunSection::mpi_schedule, {},
                                      "how MPI ranks share an iteration's episodes: `static` (episode i on rank i mod P) "
                                      "or `dynamic` (a free rank takes the next one from a shared counter); never "
-                                     "changes a result (\"Scheduling\")"),
+                                     "changes a result ([Scheduling](internals.md#scheduling))"),
       field<EnvSection, std::string>("env", "id", &C::env, &EnvSection::id, {},
                                      "Gymnasium id: `Acrobot-v1`, `MountainCar-v0`, `MountainCarContinuous-v0`, "
                                      "`CartPole-v1`, `Pendulum-v1`, or an id your program registered "
-                                     "(\"Your own environment\")"),
+                                     "([Your own environment](guide.md#your-own-environment))"),
       max_steps_key(),
       field<EnvSection, env::ObservationMode>(
           "env", "observation", &C::env, &EnvSection::observation, {},
           "`positions` (velocities hidden, [METHOD.md#partially-observable-views]"
-          "(experiments/METHOD.md#partially-observable-views)) or `full`; each kept value is standardised by "
+          "(../experiments/METHOD.md#partially-observable-views)) or `full`; each kept value is standardised by "
           "the uniform distribution over its bounds"),
   });
 }
@@ -184,7 +184,8 @@ void add_policy_and_spsa_keys(std::vector<Key>& k) {
   k.insert(k.end(), {
       field<PolicySection, policy::HeadKind>("policy", "head", &C::policy, &PolicySection::head, {},
                                              "`greedy` or `softmax` (discrete), `gaussian` or `deterministic` (continuous, "
-                                             "[METHOD.md#deterministic-head](experiments/METHOD.md#deterministic-head))"),
+                                             "[METHOD.md#deterministic-head]"
+                                             "(../experiments/METHOD.md#deterministic-head))"),
       field("policy", "reservoir_size", &C::policy, &PolicySection::reservoir_size, at_least<int>(1),
             "reservoir units"),
       field("policy", "input_connectivity", &C::policy, &PolicySection::input_connectivity, unit_interval(false),
@@ -192,7 +193,8 @@ void add_policy_and_spsa_keys(std::vector<Key>& k) {
       field("policy", "reservoir_connectivity", &C::policy, &PolicySection::reservoir_connectivity,
             unit_interval(false), "fraction of non-zeros per row of W_h, in (0, 1]"),
       field("policy", "spectral_radius", &C::policy, &PolicySection::spectral_radius, positive(),
-            "W_h is rescaled to this largest \\|eigenvalue\\| (full decomposition up to 200 units, Arnoldi above: \"Scale\")"),
+            "W_h is rescaled to this largest \\|eigenvalue\\| (full decomposition up to 200 units, Arnoldi above: "
+            "[Scale](performance.md#scale))"),
       field("policy", "leaking_rate", &C::policy, &PolicySection::leaking_rate, unit_interval(false),
             "β of eq. (3), in (0, 1]"),
       field("policy", "output_scaling", &C::policy, &PolicySection::output_scaling, positive(),
@@ -218,7 +220,7 @@ void add_policy_and_spsa_keys(std::vector<Key>& k) {
             "evaluation episodes of θ_{k+1} per iteration"),
       field("spsa", "plateau_patience", &C::spsa, &SpsaSection::plateau_patience, at_least<int>(0),
             "plateau escape: c_k grows after this many iterations in a row with every F⁺ − F⁻ exactly 0; "
-            "0 = off ([METHOD.md#plateau-escape](experiments/METHOD.md#plateau-escape))"),
+            "0 = off ([METHOD.md#plateau-escape](../experiments/METHOD.md#plateau-escape))"),
       field("spsa", "plateau_growth", &C::spsa, &SpsaSection::plateau_growth, greater_than_one(),
             "plateau escape: factor on c_k per further flat iteration, > 1"),
       field("spsa", "plateau_max_scale", &C::spsa, &SpsaSection::plateau_max_scale, at_least_one(),
@@ -258,12 +260,12 @@ void add_baseline_keys(std::vector<Key>& k) {
                                    "true reproduces the authors' code, which bootstrapped through terminal states"),
       field<BaselineSection, bool>("baseline", "readout_bias", &C::baseline, &BaselineSection::readout_bias, {},
                                    "a bias on the Q, actor and critic readouts (y = W h + b), as the authors "
-                                   "([METHOD.md#readout-bias](experiments/METHOD.md#readout-bias))"),
+                                   "([METHOD.md#readout-bias](../experiments/METHOD.md#readout-bias))"),
       field<BaselineSection, bool>("baseline", "normalized_step", &C::baseline, &BaselineSection::normalized_step,
                                    {}, "Q/SARSA: SGD step lr / (1 + ‖x‖²) (normalised LMS) instead of lr"),
       field("baseline", "max_readout_norm", &C::baseline, &BaselineSection::max_readout_norm, positive(),
             "a learnt readout whose norm exceeds this stops the run as `diverged` "
-            "([METHOD.md#readout-divergence](experiments/METHOD.md#readout-divergence))"),
+            "([METHOD.md#readout-divergence](../experiments/METHOD.md#readout-divergence))"),
   });
 }
 

@@ -32,9 +32,10 @@ foreach(line IN LISTS bad_input_lines)
                        ENVIRONMENT "${SPSARL_MPI_ENV};SPSARL_MPIEXEC=${MPIEXEC_EXECUTABLE}")
 endforeach()
 
-add_test(NAME app.config_reference_in_readme
-         COMMAND ${app_dir}/config_reference.sh $<TARGET_FILE:spsarl> ${PROJECT_SOURCE_DIR}/README.md)
-set_tests_properties(app.config_reference_in_readme PROPERTIES LABELS "app")
+# The key table of docs/configuration.md is `spsarl config-keys`, verbatim.
+add_test(NAME app.config_reference_in_docs
+         COMMAND ${app_dir}/config_reference.sh $<TARGET_FILE:spsarl> ${PROJECT_SOURCE_DIR}/docs/configuration.md)
+set_tests_properties(app.config_reference_in_docs PROPERTIES LABELS "app")
 
 # A disk that fills up at any point of a run (needs root for a tmpfs; skipped otherwise).
 add_test(NAME mishap.disk_full_at_any_point
