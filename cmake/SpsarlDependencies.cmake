@@ -1,5 +1,5 @@
 # Finds the dependencies. The numeric core (spsarl::core) needs only Eigen, Random123 and
-# Spectra; every other layer needs more (README "Layers"):
+# Spectra; every other layer needs more (docs/internals.md, "Layers"):
 #   check      fmt                     runlog      HDF5, fmt
 #   config     toml++, fmt             checkpoint  Boost.Serialization, fmt
 #   train, baselines  (config)         dist        MPI (train)

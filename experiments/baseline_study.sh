@@ -3,7 +3,7 @@
 #  1. every baseline config of the paper with and without the readout bias, on the reported seeds
 #     0-9 (actor-critic on Acrobot stochastic and MountainCarContinuous, Q and SARSA on the two
 #     deterministic tasks), plus MountainCarContinuous actor-critic without the entropy bonus, on
-#     seeds 0-9 and on the held-out seeds 100-109 the README's earlier figure came from;
+#     seeds 0-9 and on the held-out seeds 100-109 (the held-out figure of docs/results.md);
 #  2. a small study for MountainCar Q-learning and SARSA on the tuning seeds 100-102 (never the
 #     reported ones): the readout bias, gamma = 0.99, a normalised step lr / (1 + |x|^2), optimistic
 #     (zero) initial values, two epsilon schedules and combinations, 1000 episodes each as in the
@@ -69,7 +69,7 @@ done
     $py $table --paper "$(paper_of $cfg)" --group "bias on=$runs/bias/$cfg/on" --group "bias off=$runs/bias/$cfg/off"
   done
   echo
-  echo "## mountaincar_continuous_ac_beta0, held-out seeds 100-109, bias off (the README's earlier figure)"
+  echo "## mountaincar_continuous_ac_beta0, held-out seeds 100-109, bias off (the held-out figure of docs/results.md)"
   echo
   $py $table --paper 72.6 --group "bias off=$runs/bias/mountaincar_continuous_ac_beta0_heldout/off"
   echo
@@ -78,7 +78,7 @@ done
   $py $table --group "q=$runs/no_limit/mountaincar_deterministic_q" \
     --group "sarsa=$runs/no_limit/mountaincar_deterministic_sarsa"
 } >"$out/readout_bias.md"
-# The README's Results rows of the baselines, scored as Fig. 3a (with the authors' scoring too),
+# The baseline rows of docs/results.md, scored as Fig. 3a (with the authors' scoring too),
 # and MountainCarContinuous actor-critic without the entropy bonus (seeds 0-9 and 100-109).
 for b in on off; do
   mkdir -p "$out/fig3a_bias_$b" "$out/fig3a_mcc_ac_beta0_bias_$b"

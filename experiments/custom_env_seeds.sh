@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The README's "Your own environment" figures, recomputed: installs the release build into a
+# The figures of docs/results.md, "Your own environment: PointMassNoVel", recomputed: installs the release build into a
 # prefix under RUNS, builds experiments/custom_env against it, trains PointMassNoVel-v0 with
 # experiments/custom_env/point_mass.toml on seeds 0-9 (`point_mass sweep`, MPI) and scores each
 # final θ with `point_mass evaluate` on 100 fresh episodes (seed 0). Writes OUT/seeds.md

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The README's MountainCarContinuous figures of "Beyond the paper", recomputed:
+# The MountainCarContinuous figures of docs/results.md, "Beyond the paper", recomputed:
 #  1. configs/parallel/mountaincar_continuous_n16.toml (output_spsa, N = 16, M = 4) on the reported
 #     seeds 0-9, the seeds its settings were chosen on (100-111) and fresh seeds (200-211);
 #  2. the median sigma of the Gaussian policy along re-simulated episodes of the seeds 0-9 final

@@ -46,7 +46,7 @@ eval_seed=20260
 mkdir -p "$out/logs" "$out/evals"
 start=$(date +%s)
 # One sweep directory per task: a directory holds one sweep plan (its manifest.json), and a log's
-# file name is its run name, <run.name>-<variant>-seed<k>.h5 (README, "Log names").
+# file name is its run name, <run.name>-<variant>-seed<k>.h5 (docs/guide.md, "Log names").
 log_of() {  # TASK SEED: the one log of that seed in the task's directory
   local f=("$out/logs/$1"/*-seed"$2".h5)
   [ -f "${f[0]}" ] && [ ${#f[@]} -eq 1 ] || { echo "memory_tasks: no single log of seed $2 in $out/logs/$1" >&2; exit 1; }

@@ -8,8 +8,9 @@
 # configs/acrobot_stochastic_table1.toml) and SPSA has the plateau escape on (METHOD.md#output-scaling,
 # #plateau-escape); experiments/paper_cells.sh compares both with the earlier settings.
 # --baseline-bias off trains the baselines without their readout bias (baseline.readout_bias =
-# false), as the README's Fig. 3a table and experiments/results/paper/ were made; the default, on,
-# is the config default (the bias-on cells: README, second table). A directory holds one plan:
+# false), as the Fig. 3a table of docs/results.md and experiments/results/paper/ were made; the
+# default, on, is the config default (the bias-on cells: docs/results.md, "The baselines with the
+# readout bias"). A directory holds one plan:
 # switching the option over an existing --out is refused (give another --out).
 # Re-running it skips the runs that are already completed and resumes checkpointed ones.
 # usage: experiments/reproduce_paper.sh [--ranks N] [--seeds S] [--baseline-bias on|off] [--out DIR] [--build DIR]

@@ -8,7 +8,7 @@ Used by experiments/baseline_study.sh. A group is LABEL=DIR (every *.h5 under DI
 
 Per run:
   - score: the mean evaluation return of its last 100 iterations with a finite return (a diverged
-    run's last row has none: LOG_SCHEMA.md), as in the README's "all seeds counted";
+    run's last row has none: LOG_SCHEMA.md), as in docs/results.md's "all seeds counted";
   - goal episodes: training episodes (f_plus) whose return beats the task's time-out return
     (MountainCar-v0: > -200, i.e. the goal was reached); blank for other tasks;
   - readout norm: the Frobenius norm of theta_final's learnt blocks (every block after W_s, W_h).

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Two MountainCarContinuous figures of the README ("Beyond the paper"), recomputed:
+"""Two MountainCarContinuous figures of docs/results.md ("Beyond the paper"), recomputed:
 
   * sd: the Gaussian policy's standard deviation along re-simulated episodes of each run's final
     policy (numpy ESN and Gymnasium's dynamics from gaussian_policy.py, sampled actions): the

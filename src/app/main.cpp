@@ -194,7 +194,7 @@ int spsarl::app::run_cli(int argc, char** argv) {
                     [&](spsarl::dist::Communicator* c) { return spsarl::app::run_evaluate(evaluate, evaluate_json, c); });
   if (g->parsed()) return spsarl::app::run_gym_check(gym_dir, std::cout, std::cerr);
   if (k->parsed()) {
-    // The reference is the result (the README's block is checked against it).
+    // The reference is the result (docs/configuration.md's block is checked against it).
     if (!spsarl::app::console::write_result(stdout, spsarl::config::key_reference_markdown())) {
       spsarl::app::console::err("spsarl config-keys: error: could not write the reference to stdout\n");
       return 1;

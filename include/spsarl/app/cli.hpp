@@ -9,13 +9,13 @@
 //     return spsarl::app::run_cli(argc, argv);
 //   }
 //
-// See experiments/custom_env/ for a complete project and README "Your own environment".
+// See experiments/custom_env/ for a complete project and docs/guide.md, "Your own environment".
 #pragma once
 
 namespace spsarl::app {
 
 /// Runs the command line `argv` (argv[0] is the program) exactly as the `spsarl` executable does
-/// and returns its exit code (README "Using it": 0 done, 1 bad input or I/O, 2 usage, 3 diverged,
+/// and returns its exit code (docs/guide.md, "Exit codes": 0 done, 1 bad input or I/O, 2 usage, 3 diverged,
 /// 130 interrupted). Under mpirun/srun it initialises and finalises MPI itself. Call it once per
 /// process, after every register_env, and return its value from main. A failed command may end
 /// the process from inside (std::_Exit after a failed run, MPI_Abort on a failing rank).

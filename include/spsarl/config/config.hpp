@@ -6,7 +6,7 @@
 // one per experiment of the paper. Every key is declared once, in the key table of
 // src/config/keys.cpp (name, member, validator, formatter, meaning); the defaults are the member
 // initialisers below. The table drives parsing, the schema, resolved() and the generated
-// reference (`spsarl config-keys`, pasted into README.md "Config reference" and checked by CTest).
+// reference (`spsarl config-keys`, pasted into docs/configuration.md and checked by CTest).
 // Loading rejects unknown keys, wrong types and out-of-range values with the file, the key and
 // the reason, so a typo can never silently fall back to a default. Names with a fixed set of
 // values (variant, head, method, ...) are parsed into enums at load.
@@ -189,7 +189,7 @@ struct KeyDoc {
 };
 /// Every key, in table order (sections in file order: run, env, policy, spsa, baseline).
 std::vector<KeyDoc> key_reference();
-/// key_reference() as the Markdown table of README.md's "Config reference".
+/// key_reference() as the Markdown table of docs/configuration.md ("Keys").
 std::string key_reference_markdown();
 
 /// The largest config file load_config reads.

@@ -53,7 +53,7 @@ struct SweepOptions {
   std::string command_line;  ///< as TrainOptions::command_line, given to every run
 };
 
-/// Exit codes, documented in the README.
+/// Exit codes, documented in docs/guide.md ("Exit codes").
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitError = 1;      ///< bad input, I/O failure
 inline constexpr int kExitUsage = 2;      ///< command-line syntax (CLI11)

@@ -50,8 +50,8 @@ inline constexpr std::uint64_t kMaxSweepRuns = 100000;
 /// check_sweep's job (the key table of src/config/keys.cpp, as for --set).
 std::vector<GridAxis> parse_grids(const SweepOptions& options);
 /// The run-name part of one grid point: encode_grid_item("key=value") of each axis, joined with
-/// '-'. Injective, and only letters, digits, '.' and '_' appear in an item (see README, "Grid
-/// sweeps").
+/// '-'. Injective, and only letters, digits, '.' and '_' appear in an item (see docs/guide.md,
+/// "Log names").
 std::string grid_tag(const GridPoint& point);
 /// "key=value" with '_' -> "__", '=' -> "_e", '-' -> "_m", '+' -> "_p", and any other byte
 /// outside [A-Za-z0-9.] -> "_xHH" (lower-case hex).

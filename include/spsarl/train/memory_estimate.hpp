@@ -33,7 +33,7 @@ struct MemoryEstimate {
 
 /// The estimate for an SPSA run of `config` (two episode runners: the trainer's and the
 /// evaluator's, as `spsarl train` builds them). Calibrated against peak RSS by
-/// experiments/benchmarks/scale.sh (README, "Scale").
+/// experiments/benchmarks/scale.sh (docs/performance.md, "Scale").
 [[nodiscard]] MemoryEstimate estimate_memory(const config::Config& config);
 
 /// MemAvailable of /proc/meminfo, lowered to the cgroup's memory.max when that is set; 0 when
