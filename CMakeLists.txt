@@ -18,6 +18,11 @@ option(SPSARL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_I
 option(SPSARL_INSTALL "Generate the install rules and the CMake package (cmake/SpsarlInstall.cmake)" ${PROJECT_IS_TOP_LEVEL})
 option(SPSARL_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(SPSARL_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; the fuzz preset)" OFF)
+# Unity build of the libraries (src/ only): each layer's files are compiled in batches, so Eigen,
+# toml++, CLI11 and fmt are parsed once per batch instead of once per file. It takes the spsarl
+# binary's compile time down by about 40 % (docs/performance.md#build-time). The release preset
+# turns it on; dev, asan and fuzz compile every file alone, which keeps each file's includes honest.
+option(SPSARL_UNITY_BUILD "Compile the libraries in unity batches" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)

@@ -29,7 +29,7 @@ function(spsarl_add_library name)
   # link interface names only real dependencies.
   target_link_libraries(spsarl_${name} PUBLIC ${ARG_PUBLIC} PRIVATE $<BUILD_INTERFACE:spsarl_flags> ${ARG_PRIVATE})
   set_target_properties(spsarl_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${name}
-                                                  OUTPUT_NAME spsarl_${name})
+                                                  OUTPUT_NAME spsarl_${name} UNITY_BUILD ${SPSARL_UNITY_BUILD})
   add_library(spsarl::${name} ALIAS spsarl_${name})
   set_property(GLOBAL APPEND PROPERTY SPSARL_LAYERS ${name})
 endfunction()

@@ -6,6 +6,11 @@ add_executable(esn_digest_baseline_isa ${CMAKE_CURRENT_SOURCE_DIR}/policy/esn_di
 target_include_directories(esn_digest_baseline_isa PRIVATE ${PROJECT_SOURCE_DIR}/include)
 target_compile_definitions(esn_digest_baseline_isa PRIVATE SPSARL_NO_KERNEL_CLONES)
 target_link_libraries(esn_digest_baseline_isa PRIVATE Eigen3::Eigen Random123::Random123 spsarl_spectra spsarl_flags)
+# The same GCC 12 -Wuse-after-free false positive from Spectra that src/CMakeLists.txt silences
+# for esn.cpp: a source property is per directory, so this second compile of the file needs its own.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12)
+  target_compile_options(esn_digest_baseline_isa PRIVATE -Wno-use-after-free)
+endif()
 add_test(NAME policy.kernel_clones_agree
          COMMAND sh -c "a=$($<TARGET_FILE:esn_digest>) && b=$($<TARGET_FILE:esn_digest_baseline_isa>) && echo \"clones $a baseline $b\" && [ \"$a\" = \"$b\" ]")
 set_tests_properties(policy.kernel_clones_agree PROPERTIES LABELS policy)
