@@ -109,7 +109,7 @@ def build(runs: list, window: int, x_mode: str = "iterations", stat: str = "mean
     _, m_raw, _ = _on_grid(xs, raw, x_mode)
     centre, lo, hi = _centre_band(m, stat, resamples, seed)
     if value_range == "auto":
-        value_range = R.union_range([r.config for r in runs])
+        value_range = R.union_run_range(runs)
         if value_range is not None and floor is not None:
             value_range = (max(value_range[0], floor), value_range[1])
     if value_range is not None:

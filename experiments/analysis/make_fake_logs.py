@@ -93,11 +93,14 @@ def write_log(path: str, task: str, eval_return, *, method_kind: str = "spsa", v
               seed: int = 0, status: str = "completed", config: dict | None = None,
               layout: list | None = None, theta_initial=None, theta_final=None,
               n_h: int | None = None, rng: np.random.Generator | None = None,
-              episode_steps=None, wall_time=None, theta_best=None) -> str:
+              episode_steps=None, wall_time=None, theta_best=None, tag: str = "",
+              env_return_range=None) -> str:
     """Writes one run log. eval_return: one value per iteration. The layout defaults to the
     task's ESN shape; theta_initial/theta_final default to random values of that size;
     episode_steps (per iteration) and wall_time (cumulative seconds) to made-up values.
-    theta_best (a θ) is written as theta_best with the attributes of eval_return's argmax."""
+    theta_best (a θ) is written as theta_best with the attributes of eval_return's argmax.
+    tag: a grid tag, put in the run name before the seed as `spsarl sweep --grid` does.
+    env_return_range (lo, hi): the env_return_min/max run attributes of a declaring env."""
     rng = rng or np.random.default_rng(seed)
     spec = TASK_SPECS.get(task, TASK_SPECS["mountaincar_continuous"])
     eval_return = np.asarray(eval_return, dtype=np.float64)
@@ -113,7 +116,8 @@ def write_log(path: str, task: str, eval_return, *, method_kind: str = "spsa", v
     if theta_final is None:
         theta_final = rng.uniform(-0.5, 0.5, size)
     # spsarl's run name: <run.name>-<variant>-seed<k>, or <run.name>-<method>-seed<k> for a baseline.
-    name = f"{config.get('run.name', task)}-{variant if method_kind == 'spsa' else method_kind}-seed{seed}"
+    kind = variant if method_kind == "spsa" else method_kind
+    name = f"{config.get('run.name', task)}-{kind}-{tag + '-' if tag else ''}seed{seed}"
     toml = f'[run]\nname = "{task}"\nseed = {seed}\n'
     with h5py.File(path, "w", libver="earliest") as f:
         f.attrs.create("spsarl_schema_version", np.int64(1))
@@ -124,6 +128,9 @@ def write_log(path: str, task: str, eval_return, *, method_kind: str = "spsa", v
                      ("variant", variant)):
             g.attrs.create(k, v, dtype=_STR)
         g.attrs.create("seed", np.uint64(seed))
+        if env_return_range is not None:
+            g.attrs.create("env_return_min", np.float64(env_return_range[0]))
+            g.attrs.create("env_return_max", np.float64(env_return_range[1]))
         g.attrs.create("status", status, dtype=_STR)
         g.attrs.create("status_message", "", dtype=_STR)
         g.attrs.create("status_iteration", np.int64(n - 1 if status != "running" else -1))
@@ -167,6 +174,52 @@ def write_log(path: str, task: str, eval_return, *, method_kind: str = "spsa", v
         for fname, data in fields.items():
             it.create_dataset(fname, data=data, maxshape=(None,), chunks=(256,))
     return path
+
+
+def encode_grid_item(key: str, value: str) -> str:
+    """One item of a grid tag, as spsarl encodes it (src/run/sweep_grid.cpp)."""
+    out = []
+    for b in f"{key}={value}".encode():
+        ch = chr(b)
+        if ch.isascii() and (ch.isalnum() or ch == "."):
+            out.append(ch)
+        else:
+            out.append({"_": "__", "=": "_e", "-": "_m", "+": "_p"}.get(ch, f"_x{b:02x}"))
+    return "".join(out)
+
+
+def write_grid_sweep(out: str, task: str, grid: dict, variants=("all",), seeds=(0, 1),
+                     iterations: int = 30, manifest: bool = True, curve=None) -> list:
+    """A sweep directory as `spsarl sweep --grid K=v1,v2 ...` writes it: one log per variant x
+    grid point x seed named <run.name>-<variant>-<tag>-seed<k>.h5, the grid values in each
+    config, and (manifest=True) manifest.json listing every log with its grid. grid is
+    {key: [value text, ...]} in --grid order; curve(variant, point, seed) gives eval_return
+    (default: a level that depends on the point). Returns the log paths in plan order."""
+    import itertools
+    import json
+    os.makedirs(out, exist_ok=True)
+    keys = list(grid)
+    entries, paths = [], []
+    for variant in variants:
+        for values in itertools.product(*(grid[k] for k in keys)):
+            point = dict(zip(keys, values))
+            tag = "-".join(encode_grid_item(k, v) for k, v in point.items())
+            for seed in seeds:
+                y = curve(variant, point, seed) if curve else np.full(iterations, -100.0 + 10 * len(entries) // len(seeds))
+                extra = {k: v for k, v in point.items()}
+                config = resolved_config(task, "spsa", variant, seed, len(y), extra=extra)
+                name = f"{config['run.name']}-{variant}-{tag}-seed{seed}"
+                p = write_log(os.path.join(out, name + ".h5"), task, y, variant=variant, seed=seed,
+                              config=config, tag=tag)
+                entries.append({"index": len(entries), "name": name, "log": name + ".h5", "variant": variant,
+                                "grid": dict(sorted(point.items())), "seed": seed, "status": "completed",
+                                "config_hash": "%016x" % (seed + 1), "exit_code": 0, "message": ""})
+                paths.append(p)
+    if manifest:
+        with open(os.path.join(out, "manifest.json"), "w") as f:
+            json.dump({"format": "spsarl-sweep-manifest", "format_version": 1, "run_count": len(entries),
+                       "runs": entries}, f, indent=1)
+    return paths
 
 
 _METHOD_QUALITY = {"all_spsa": 1.0, "alternating_spsa": 0.95, "output_spsa": 0.9,

@@ -15,9 +15,11 @@ The bounds follow from each environment's reward per step and its time limit T
 
 The bounds are those of the reward, not always reachable (MountainCar cannot score 0): a band
 clipped to them never hides a possible return. An env id not listed here (users can register
-their own) gets no clipping unless the log states a range: config keys `env.return_min` and
-`env.return_max` (not written by spsarl itself; a custom writer may add them), or the caller's
---return-range.
+their own) gets no clipping unless its range is known from the log: the run attributes
+`env_return_min`/`env_return_max`, which spsarl writes when the environment's EnvSpec declares
+`return_range` (`Run.env_return_range`; LOG_SCHEMA.md), or config keys `env.return_min` and
+`env.return_max` (not written by spsarl itself; a custom writer may add them; they win over the
+attributes), or the caller's --return-range.
 """
 from __future__ import annotations
 
@@ -77,11 +79,14 @@ def _stated(config: dict):
     return (lo, hi) if lo < hi else None
 
 
-def return_range(config: dict):
-    """(low, high) of a run's episode return, or None when it is not known."""
+def return_range(config: dict, declared=None):
+    """(low, high) of a run's episode return, or None when it is not known. `declared` is the
+    range the log's environment declares (Run.env_return_range), used when the config states none."""
     stated = _stated(config)
     if stated is not None:
         return stated
+    if declared is not None:
+        return tuple(declared)
     t = max_episode_steps(config)
     if t is None:
         return None
@@ -94,6 +99,17 @@ def union_range(configs):
     lo, hi = math.inf, -math.inf
     for c in configs:
         r = return_range(c)
+        if r is None:
+            return None
+        lo, hi = min(lo, r[0]), max(hi, r[1])
+    return (lo, hi) if lo < hi else None
+
+
+def union_run_range(runs):
+    """union_range over spsarl_logs.Run objects, each with its declared range."""
+    lo, hi = math.inf, -math.inf
+    for run in runs:
+        r = return_range(run.config, getattr(run, "env_return_range", None))
         if r is None:
             return None
         lo, hi = min(lo, r[0]), max(hi, r[1])

@@ -20,6 +20,9 @@ from typing import Callable, Iterable, Optional
 
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import grid_points  # noqa: E402
+
 # Read-only access: do not take HDF5's file lock, so logs of runs still being written (the
 # trainer holds a lock while it has the file open) can be read; an explicit setting wins.
 os.environ.setdefault("HDF5_USE_FILE_LOCKING", "FALSE")
@@ -113,6 +116,16 @@ class Run:
     provenance: dict = dataclasses.field(default_factory=dict)  # PROVENANCE_KEYS present (v2)
     sessions: list = dataclasses.field(default_factory=list)    # one dict per session (v2)
     best: Optional["BestTheta"] = None  # theta_best and its attributes (None: a log before it)
+    # The return range the environment declares (run attributes env_return_min/max; None when
+    # it declares none, and in logs before them): return_range.py clips bands to it.
+    env_return_range: Optional[tuple] = None
+    # The run's grid point, {key: value text} (grid_points.py; set by load_runs, {} otherwise).
+    grid: dict = dataclasses.field(default_factory=dict)
+
+    @property
+    def grid_label(self) -> str:
+        """The grid point as a legend reads it (`a=0.1 c=0.05`), empty without one."""
+        return grid_points.label(self.grid)
 
     @property
     def n_iterations(self) -> int:
@@ -284,7 +297,16 @@ def _read(path: str, f) -> Run:
         provenance=provenance,
         sessions=_sessions(g),
         best=_best(g),
+        env_return_range=_declared_range(a),
     )
+
+
+def _declared_range(a):
+    """(low, high) of the run attributes env_return_min/env_return_max, if both are there."""
+    if "env_return_min" not in a or "env_return_max" not in a:
+        return None
+    lo, hi = (float(np.asarray(a[k]).reshape(-1)[0]) for k in ("env_return_min", "env_return_max"))
+    return (lo, hi) if np.isfinite(lo) and np.isfinite(hi) and lo < hi else None
 
 
 def _sessions(g) -> list:
@@ -316,8 +338,9 @@ def _warn(msg: str) -> None:
 def load_runs(paths: Iterable[str], strict: bool = False,
               warn: Callable[[str], None] = _warn, dedupe: bool = True) -> list:
     """Loads every log under `paths`. A bad file is skipped with a warning, or raises LogError
-    when strict. With dedupe, two logs of the same (task, method, seed) keep the one with more
-    iterations (the other is reported), so no seed is counted twice."""
+    when strict. Every run's grid point is set (grid_points.py). With dedupe, two logs of the
+    same (task, method, grid point, seed) keep the one with more iterations (the other is
+    reported), so no seed is counted twice; runs of different grid points are all kept."""
     runs = []
     files = expand_paths(paths)
     if not files:
@@ -332,22 +355,25 @@ def load_runs(paths: Iterable[str], strict: bool = False,
             if strict:
                 raise
             warn(f"skipped: {e}")
+    grid_points.assign(runs)
     if dedupe:
         best = {}
         for r in runs:
-            key = (r.task, r.method, r.seed)
+            key = (r.task, r.method, grid_points.key(r), r.seed)
             if key in best:
                 keep, drop = (r, best[key]) if r.n_iterations > best[key].n_iterations else (best[key], r)
-                warn(f"duplicate run {key}: using {keep.path}, ignoring {drop.path}")
+                point = f", {r.grid_label}" if r.grid else ""
+                warn(f"duplicate run {(r.task, r.method, r.seed)}{point}: using {keep.path}, ignoring {drop.path}")
                 best[key] = keep
             else:
                 best[key] = r
-        runs = [r for r in runs if best[(r.task, r.method, r.seed)] is r]
+        runs = [r for r in runs if best[(r.task, r.method, grid_points.key(r), r.seed)] is r]
     return runs
 
 
 def group_runs(runs: Iterable[Run]) -> dict:
-    """{task: {method: [runs sorted by seed]}}"""
+    """{task: {method: [runs sorted by seed]}} (every grid point of a method together; see
+    group_series to keep them apart)."""
     out = {}
     for r in runs:
         out.setdefault(r.task, {}).setdefault(r.method, []).append(r)
@@ -355,6 +381,44 @@ def group_runs(runs: Iterable[Run]) -> dict:
         for m in t:
             t[m].sort(key=lambda r: r.seed)
     return out
+
+
+@dataclasses.dataclass
+class Series:
+    """The runs of one task, method and grid point: one curve, one table row."""
+    task: str
+    method: str
+    grid: dict          # the point's {key: value text} ({} without a grid)
+    runs: list          # sorted by seed
+
+    @property
+    def grid_label(self) -> str:
+        return grid_points.label(self.grid)
+
+    @property
+    def label(self) -> str:
+        """`all_spsa`, or `all_spsa a=0.1 c=0.05` for a grid point."""
+        return f"{self.method} {self.grid_label}" if self.grid else self.method
+
+
+def group_series(runs: Iterable[Run]) -> dict:
+    """{task: [Series]}: methods in the paper's order, then sorted; within a method the grid
+    points by their values (numbers numerically, in --grid key order)."""
+    out = {}
+    for r in runs:
+        by_key = out.setdefault(r.task, {})
+        k = (r.method, grid_points.key(r))
+        if k not in by_key:
+            by_key[k] = Series(task=r.task, method=r.method, grid=dict(r.grid), runs=[])
+        by_key[k].runs.append(r)
+    result = {}
+    for task, by_key in out.items():
+        methods = ordered({m for m, _ in by_key}, METHODS)
+        series = sorted(by_key.values(), key=lambda s: (methods.index(s.method), grid_points.sort_key(s.grid)))
+        for s in series:
+            s.runs.sort(key=lambda r: r.seed)
+        result[task] = series
+    return result
 
 
 def ordered(keys: Iterable[str], preferred: Iterable[str]) -> list:
