@@ -15,4 +15,4 @@ if [ "$(id -u)" -eq 0 ]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_
 
 mpirun --oversubscribe -np 2 "$bin" train --config experiments/configs/quickstart.toml --out "$out/quickstart.h5"
 /usr/bin/python3 experiments/analysis/learning_curves.py "$out/quickstart.h5" --out "$out"
-echo "quickstart: log $out/quickstart.h5, plot $(ls "$out"/fig2_*.png)"
+echo "quickstart: log $out/quickstart.h5, plot $(ls "$out"/learning_curves_*.png)"

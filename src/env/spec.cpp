@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "spsarl/env/custom_env.hpp"
+
 namespace spsarl::env {
 namespace {
 
@@ -62,6 +64,9 @@ void validate(const EnvSpec& spec) {
   check_box(spec, "action", spec.action_low, spec.action_high, true);
   if (spec.state_dim < 1) fail(spec, "state_dim must be at least 1");
   if (spec.max_episode_steps < 1) fail(spec, "max_episode_steps must be at least 1");
+  if (const auto& r = spec.return_range; r && !(std::isfinite(r->low) && std::isfinite(r->high) && r->low < r->high))
+    fail(spec, "return_range must be finite with low < high, got [" + std::to_string(r->low) + ", " +
+                   std::to_string(r->high) + "]");
 }
 
 EnvSpec spec_of(const Env& env) {
@@ -76,7 +81,13 @@ EnvSpec spec_of(const Env& env) {
   s.action_high = vec(env.action_high());
   s.state_dim = static_cast<int>(env.state().size());
   s.max_episode_steps = env.max_episode_steps();
+  s.return_range = declared_return_range(env);
   return s;
+}
+
+std::optional<ReturnRange> declared_return_range(const Env& env) {
+  const auto* custom = dynamic_cast<const CustomEnv*>(&env);
+  return custom != nullptr ? custom->spec().return_range : std::nullopt;
 }
 
 }  // namespace spsarl::env

@@ -200,10 +200,12 @@ EvaluationResult evaluate(const EvaluateOptions& o, dist::Communicator* comm) {
                                    .seed = o.seed,
                                    .episodes = o.episodes,
                                    .sets = o.sets};
+  if (result.directory) result.groups = detail::group_plans(o.log, plans);
   for (EvaluationPlan& p : plans) {
     detail::run_episodes(p, o, mode, comm);
     result.runs.push_back(std::move(p.run));
   }
+  detail::summarise_groups(result.groups, result.runs);
   // Rank 0 writes --out; every rank learns whether it could.
   if (!o.out.empty())
     on_every_rank(comm, "write --out", [&] {

@@ -34,6 +34,13 @@ struct EvaluationPlan {
 const Eigen::VectorXd& chosen_theta(const io::RunContents& log, const std::string& theta,
                                     const std::filesystem::path& path, io::EvaluatedRun& r);
 
+/// The groups (task, method, variant, grid point) of a directory's plans, statistics not yet
+/// filled; `dir` is the directory, whose manifest.json (if any) gives the grid points.
+std::vector<EvaluationGroup> group_plans(const std::filesystem::path& dir, const std::vector<EvaluationPlan>& plans);
+
+/// Fills each group's statistics from the evaluated runs.
+void summarise_groups(std::vector<EvaluationGroup>& groups, const std::vector<io::EvaluatedRun>& runs);
+
 /// Runs the plan's K episodes (split over `comm`'s ranks if given) and fills its results.
 void run_episodes(EvaluationPlan& plan, const EvaluateOptions& o, policy::ActionMode mode,
                   dist::Communicator* comm);

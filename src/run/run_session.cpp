@@ -10,6 +10,7 @@
 #include "run_setup.hpp"
 #include "spsarl/dist/mpi_evaluator.hpp"
 #include "spsarl/dist/mpi_session.hpp"
+#include "spsarl/env/registry.hpp"
 #include "spsarl/run/make_algorithm.hpp"
 #include "spsarl/run/observers.hpp"
 #include "spsarl/run/provenance.hpp"
@@ -67,6 +68,17 @@ bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
   return std::filesystem::weakly_canonical(a, ec) == std::filesystem::weakly_canonical(b, ec);
 }
 
+// The return range a custom environment's spec declares, as the run attributes env_return_min
+// and env_return_max that the analysis scripts clip bands to (LOG_SCHEMA.md). Built-in
+// environments declare none: the scripts know their ranges.
+void write_declared_return_range(io::RunLog& log, const config::Config& c) {
+  const auto e = env::make(c.env.id, env::Options{.max_episode_steps = c.env.max_episode_steps});
+  if (const std::optional<env::ReturnRange> r = env::declared_return_range(*e)) {
+    log.set_attribute("env_return_min", r->low);
+    log.set_attribute("env_return_max", r->high);
+  }
+}
+
 // The root's last set-up step: the log is created, or checked and reopened. A resume of a run
 // that is complete touches nothing.
 void open_log(RunSession::State& s, const std::optional<detail::ResumeSource>& resume) {
@@ -83,6 +95,7 @@ void open_log(RunSession::State& s, const std::optional<detail::ResumeSource>& r
   if (!resume) {
     defer_stop_signals();  // files are about to change: a signal now means a clean stop
     s.log.emplace(detail::create_run_log(o, s.checkpoint_path, info));
+    write_declared_return_range(*s.log, s.config);
     s.best->write(*s.log);  // an empty theta_best marks a log that tracks it (and flushes)
     return;
   }

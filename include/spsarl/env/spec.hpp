@@ -6,12 +6,19 @@
 // once, and to env::CustomEnv (custom_env.hpp), which implements the Env interface from it.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "spsarl/env/env.hpp"
 
 namespace spsarl::env {
+
+/// The interval every episode's undiscounted return lies in.
+struct ReturnRange {
+  double low = 0.0;
+  double high = 0.0;
+};
 
 struct EnvSpec {
   /// The id `env.id` names, for example "PointMassNoVel-v0": no whitespace, not a built-in's.
@@ -36,6 +43,11 @@ struct EnvSpec {
   int state_dim = 0;
   /// The TimeLimit when `env.max_episode_steps` is "default"; at least 1.
   int max_episode_steps = 0;
+  /// Optional: the range of an episode's return (finite, low < high), for every TimeLimit the
+  /// environment is run with. Runs record it in their log (run attributes env_return_min and
+  /// env_return_max), and the analysis scripts clip confidence bands to it, as they do with the
+  /// ranges they know for the built-in environments. Unset: no clipping.
+  std::optional<ReturnRange> return_range;
 
   [[nodiscard]] int observation_dim() const noexcept { return static_cast<int>(observation_low.size()); }
   [[nodiscard]] ActionType action_type() const noexcept {
@@ -49,7 +61,12 @@ struct EnvSpec {
 /// space with action bounds, a continuous one without, non-finite or empty action bounds, ...).
 void validate(const EnvSpec& spec);
 
-/// The spec an environment instance describes (its id, spaces, state size and current TimeLimit).
+/// The spec an environment instance describes (its id, spaces, state size and current TimeLimit;
+/// the return range of a CustomEnv's spec).
 [[nodiscard]] EnvSpec spec_of(const Env& env);
+
+/// The return range `env` declares: its spec's, for an environment derived from CustomEnv;
+/// nothing for the built-in ones (the analysis scripts know theirs) and for other classes.
+[[nodiscard]] std::optional<ReturnRange> declared_return_range(const Env& env);
 
 }  // namespace spsarl::env

@@ -39,10 +39,27 @@ inline constexpr std::uint64_t kMaxTrajectoryBytes = std::uint64_t{1} << 30;
 /// The only keys --set may change: they change the episodes, never the policy.
 inline constexpr const char* kEvaluateSetKeys[] = {"env.max_episode_steps"};
 
+/// The runs of a directory that share their task (run.name), method, variant and grid point: the
+/// seeds of one setting. The grid point is the one the directory's manifest.json lists for the
+/// log (a `spsarl sweep --grid`), plus every config key whose value differs between runs of the
+/// same task, method and variant (except the seed, the run's name and length, and the keys a
+/// resume may change), so that no two settings are ever summarised as one.
+struct EvaluationGroup {
+  std::string task;     ///< run.name
+  std::string method;   ///< "spsa", "q", "sarsa" or "actor_critic"
+  std::string variant;  ///< the SPSA variant; empty for a baseline
+  std::vector<std::pair<std::string, std::string>> grid;  ///< (key, value) of the grid point
+  std::string label;    ///< "all l=1e-3 c=0.05": variant (or method) and the point, short keys
+  std::vector<std::size_t> runs;  ///< indices into EvaluationResult::runs, in file-name order
+  /// Over the runs' mean returns: their mean, sample sd (0 for one run), min and max.
+  double mean = 0.0, std = 0.0, min = 0.0, max = 0.0;
+};
+
 struct EvaluationResult {
   io::EvaluationInfo info;
   std::vector<io::EvaluatedRun> runs;  ///< one per log, in file-name order
   bool directory = false;              ///< --log named a directory (and no --run picked one run)
+  std::vector<EvaluationGroup> groups;  ///< with `directory`: in order of each group's first run
 };
 
 /// Checks everything (options, every log, θ, the output path) before running any episode, then

@@ -70,15 +70,30 @@ std::string run_fields(const io::EvaluatedRun& r) {
   return fields + best_field(r);
 }
 
+// A directory's groups (run::EvaluationGroup): each setting's runs and the statistics over them.
+std::string group_fields(const run::EvaluationGroup& g, const std::vector<io::EvaluatedRun>& runs) {
+  std::string grid = "{";
+  for (std::size_t i = 0; i < g.grid.size(); ++i)
+    grid += fmt::format("{}{}:{}", i > 0 ? "," : "", text(g.grid[i].first), text(g.grid[i].second));
+  grid += "}";
+  return fmt::format(
+      "{{\"task\":{},\"method\":{},\"variant\":{},\"grid\":{},\"label\":{},\"runs\":{},\"n\":{},\"mean\":{},"
+      "\"std\":{},\"min\":{},\"max\":{}}}",
+      text(g.task), text(g.method), text(g.variant), grid, text(g.label),
+      list(g.runs, [&](std::size_t i) { return text(runs[i].run); }), g.runs.size(), number(g.mean),
+      number(g.std), number(g.min), number(g.max));
+}
+
 std::string json(const run::EvaluationResult& res) {
   const io::EvaluationInfo& i = res.info;
   const std::string common = fmt::format("\"theta\":{},\"mode\":{},\"seed\":{},\"sets\":{}",
                                          text(i.theta), text(i.mode), i.seed, list(i.sets, text));
   if (!res.directory) return fmt::format("{{{},{}}}\n", run_fields(res.runs.front()), common);
-  return fmt::format("{{\"log\":{},\"episodes\":{},{},\"runs\":{}}}\n", text(i.source), i.episodes,
-                     common, list(res.runs, [](const io::EvaluatedRun& r) {
+  return fmt::format("{{\"log\":{},\"episodes\":{},{},\"runs\":{},\"groups\":{}}}\n", text(i.source),
+                     i.episodes, common, list(res.runs, [](const io::EvaluatedRun& r) {
                        return fmt::format("{{{}}}", run_fields(r));
-                     }));
+                     }),
+                     list(res.groups, [&](const run::EvaluationGroup& g) { return group_fields(g, res.runs); }));
 }
 
 std::string table(const run::EvaluationResult& res, const std::filesystem::path& out) {
@@ -93,6 +108,14 @@ std::string table(const run::EvaluationResult& res, const std::filesystem::path&
     const ReturnStats& s = r.stats;
     t += fmt::format("{:<40} {:>12.4f} {:>10.4f} {:>12.4f} {:>12.4f} {:>12.4f} {:>10.2f}\n", r.run,
                      s.mean, s.std, s.min, s.max, s.iqm, s.mean_length);
+  }
+  if (!res.groups.empty()) {
+    t += fmt::format("groups (runs of one variant or method and grid point): mean, sd, min and max of the runs' means\n");
+    t += fmt::format("{:<24} {:<40} {:>4} {:>12} {:>10} {:>12} {:>12}\n", "task", "group", "runs", "mean", "sd", "min",
+                     "max");
+    for (const run::EvaluationGroup& g : res.groups)
+      t += fmt::format("{:<24} {:<40} {:>4} {:>12.4f} {:>10.4f} {:>12.4f} {:>12.4f}\n", g.task, g.label, g.runs.size(),
+                       g.mean, g.std, g.min, g.max);
   }
   for (const io::EvaluatedRun& r : res.runs)
     if (r.best)
