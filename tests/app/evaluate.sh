@@ -235,6 +235,49 @@ assert all(len(r["returns"]) == 4 for r in d["runs"]) and d["episodes"] == 4
     ev --log sw --episodes 2 --seed 0 --out sw/eval.h5 >/dev/null || fail "--out into the directory"
     ev --log sw --episodes 4 --seed 0 --json >j2.json || fail "evaluate dir with an evaluation file in it"
     cmp j.json j2.json || fail "the evaluation file changed the directory's result" ;;
+  sweep_grid_groups)
+    # A --grid sweep (2 variants x 2 grid points x 2 seeds): evaluate DIR groups the runs by variant
+    # and grid point, from the manifest or (logs copied without it) from the configs; the analysis
+    # scripts keep every grid point too (no run dropped as a duplicate seed).
+    "$spsarl" sweep --quiet --config "$repo/tests/app/configs/small.toml" --set env.id=CartPole-v1 \
+      --set env.max_episode_steps=60 --set run.iterations=4 --grid spsa.c=0.05,0.2 --variants all,output \
+      --seeds 0-1 --out-dir sw || fail "sweep"
+    ev --log sw --episodes 3 --seed 0 >"$out_txt" || fail "evaluate dir"
+    cat "$out_txt"
+    [ "$(grep -cE '^app_small +(all|output) c=0\.(05|2) +2 ' "$out_txt")" = 4 ] || fail "not one group line per variant and grid point"
+    ev --log sw --episodes 3 --seed 0 --json >j.json || fail "evaluate dir --json"
+    mkdir plain && cp sw/*.h5 plain/ && ev --log plain --episodes 3 --seed 0 --json >p.json || fail "evaluate a copy without the manifest"
+    py '
+import json, math, statistics
+for path in ("j.json", "p.json"):
+    d = json.load(open(path))
+    runs = {r["run"]: r for r in d["runs"]}
+    groups = d["groups"]
+    assert [g["label"] for g in groups] == ["all c=0.05", "all c=0.2", "output c=0.05", "output c=0.2"], groups
+    for g in groups:
+        assert g["task"] == "app_small" and g["method"] == "spsa" and g["n"] == 2 and len(g["runs"]) == 2, g
+        tag = "spsa.c_e" + g["grid"]["spsa.c"]
+        assert g["grid"] == {"spsa.c": g["label"].split("=")[1]}, g
+        variant = g["variant"]
+        assert g["runs"] == [f"app_small-{variant}-{tag}-seed{k}" for k in (0, 1)], g["runs"]
+        means = [runs[n]["mean"] for n in g["runs"]]
+        assert g["mean"] == (means[0] + means[1]) / 2 and g["min"] == min(means) and g["max"] == max(means), g
+        assert math.isclose(g["std"], statistics.stdev(means), rel_tol=1e-12, abs_tol=1e-12), g
+print("groups ok:", [(g["label"], g["mean"]) for g in groups])
+' || fail "groups"
+    # The analysis scripts on the same sweep: a curve and a row per variant and grid point.
+    /usr/bin/python3 "$repo/experiments/analysis/learning_curves.py" sw --out fig 2>lc.err || { cat lc.err; fail "learning_curves"; }
+    /usr/bin/python3 "$repo/experiments/analysis/summary_table.py" sw --out tab --bootstrap-resamples 50 2>st.err || { cat st.err; fail "summary_table"; }
+    ! grep -q duplicate lc.err st.err || { cat lc.err st.err; fail "grid runs taken for duplicates"; }
+    [ -s fig/learning_curves_app_small.png ] && [ ! -e fig/fig2_app_small.png ] || fail "figure name"
+    py '
+import csv
+rows = list(csv.DictReader(open("tab/summary.csv")))
+assert [(r["method"], r["grid"], r["n_seeds"]) for r in rows] == [
+    ("all_spsa", "spsa.c=0.05", "2"), ("all_spsa", "spsa.c=0.2", "2"),
+    ("output_spsa", "spsa.c=0.05", "2"), ("output_spsa", "spsa.c=0.2", "2")], rows
+print("summary rows ok")
+' || fail "summary table" ;;
   baselines)
     # Every baseline with the default readout bias (b_* blocks) is acted with: the greedy head on
     # [W_q | b_q] [h; 1] (Q, SARSA), the actor's [W | b] (actor-critic; the critic is dropped).
