@@ -4,7 +4,8 @@
 #     (experiments/configs/parallel/), against the paper's single-direction runs;
 #  2. the alternating variant with a random block schedule (spsa.schedule = "random") against the
 #     paper's cyclic one, on all four tasks.
-# Writes DIR/parallel_<task>.png, DIR/schedule_<task>.png and DIR/random_schedule/fig3a.md.
+# Writes DIR/parallel_<task>.png, DIR/schedule_<task>.png, DIR/random_schedule/fig3a.md and
+# DIR/parallel/summary.md (the _n16 tasks are not the paper's: a neutral table, no paper column).
 # usage: experiments/beyond_paper.sh [--ranks N] [--seeds S] [--paper DIR] [--out DIR] [--build DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
