@@ -20,9 +20,10 @@ namespace {
 using Point = std::vector<std::pair<std::string, std::string>>;
 
 // Keys whose differences never make two runs different settings.
-constexpr std::string_view kIgnoredKeys[] = {"run.seed",       "run.name",        "run.method",
-                                             "spsa.variant",   "run.iterations",  "run.flush_every",
-                                             "run.checkpoint_every", "run.hash_check_every", "run.mpi_schedule"};
+constexpr std::string_view kIgnoredKeys[] = {
+    "run.seed",        "run.name",        "run.method",           "spsa.variant",
+    "run.iterations",  "run.flush_every", "run.checkpoint_every", "run.hash_check_every",
+    "run.mpi_schedule"};
 
 bool ignored(const std::string& key) {
   return std::find(std::begin(kIgnoredKeys), std::end(kIgnoredKeys), key) != std::end(kIgnoredKeys);
@@ -138,7 +139,12 @@ void summarise_groups(std::vector<EvaluationGroup>& groups, const std::vector<io
     for (const std::size_t i : g.runs) {
       const double m = runs[i].stats.mean;
       sum += m;
-      g.min = std::fmin(g.min, m), g.max = std::fmax(g.max, m);
+      // A NaN mean (a run whose returns are NaN) makes every figure of its group NaN, never hidden.
+      if (std::isnan(m) || std::isnan(g.min)) {
+        g.min = g.max = std::nan("");
+      } else {
+        g.min = std::min(g.min, m), g.max = std::max(g.max, m);
+      }
     }
     g.mean = sum / n;
     double squares = 0.0;

@@ -236,7 +236,7 @@ assert all(len(r["returns"]) == 4 for r in d["runs"]) and d["episodes"] == 4
     ev --log sw --episodes 4 --seed 0 --json >j2.json || fail "evaluate dir with an evaluation file in it"
     cmp j.json j2.json || fail "the evaluation file changed the directory's result" ;;
   sweep_grid_groups)
-    # A --grid sweep (2 variants x 2 grid points x 2 seeds): evaluate DIR groups the runs by variant
+    # A --grid sweep (2 variants x 2 grid points x 2 seeds = 8 runs): evaluate DIR groups the runs by variant
     # and grid point, from the manifest or (logs copied without it) from the configs; the analysis
     # scripts keep every grid point too (no run dropped as a duplicate seed).
     "$spsarl" sweep --quiet --config "$repo/tests/app/configs/small.toml" --set env.id=CartPole-v1 \

@@ -79,6 +79,8 @@ foreach(line IN LISTS evaluate_lines)
 endforeach()
 set_tests_properties(evaluate.rank_count_independence evaluate.theta_best_mpi evaluate.bad_out_disk_full_mpi
                      evaluate.bad_ranks_disagree_mpi PROPERTIES LABELS "evaluate;mpi")
+# An 8-run grid sweep, its evaluation and both analysis scripts: 8-18 s on a shared machine.
+set_tests_properties(evaluate.sweep_grid_groups PROPERTIES LABELS "evaluate;long")
 
 # The experiment scripts' shared option parsing and checks (experiments/lib/script.sh).
 add_test(NAME app.experiment_script_options

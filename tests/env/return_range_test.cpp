@@ -29,7 +29,8 @@ TEST(ReturnRange, IsOptionalAndMustBeAFiniteInterval) {
   EXPECT_NO_THROW(validate(WideEnv::spec(false)));  // none declared
   EXPECT_NO_THROW(validate(ranged(-200.0, 0.0)));
   const double inf = std::numeric_limits<double>::infinity();
-  const std::initializer_list<std::pair<double, double>> bad = {{0.0, 0.0}, {1.0, -1.0}, {-inf, 0.0}, {0.0, std::nan("")}};
+  const std::initializer_list<std::pair<double, double>> bad = {
+      {0.0, 0.0}, {1.0, -1.0}, {-inf, 0.0}, {0.0, std::nan("")}};
   for (const auto& [low, high] : bad) {
     try {
       validate(ranged(low, high));
