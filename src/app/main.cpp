@@ -93,7 +93,9 @@ CLI::App* add_sweep(CLI::App& app, spsarl::run::SweepOptions& sweep) {
 
 CLI::App* add_evaluate(CLI::App& app, spsarl::run::EvaluateOptions& o, bool& json) {
   CLI::App* e = app.add_subcommand("evaluate", "Evaluate a trained policy from its run log on fresh episodes");
-  e->add_option("--log", o.log, "Run log, or a directory of run logs (a sweep: one row per run)")->required();
+  e->add_option("--log", o.log,
+                 "Run log, or a directory of run logs (a sweep: one row per run, then per variant and grid point)")
+      ->required();
   e->add_option("--run", o.run, "The run to evaluate (a log holds one run; in a directory: pick that run)");
   e->add_option("--theta", o.theta,
                 "final (default), initial, or best (the θ of the best eval_return)");
