@@ -11,6 +11,8 @@ curves are made up: a saturating learning curve per method plus noise, with a fe
 from __future__ import annotations
 
 import argparse
+import itertools
+import json
 import math
 import os
 import sys
@@ -195,8 +197,6 @@ def write_grid_sweep(out: str, task: str, grid: dict, variants=("all",), seeds=(
     config, and (manifest=True) manifest.json listing every log with its grid. grid is
     {key: [value text, ...]} in --grid order; curve(variant, point, seed) gives eval_return
     (default: a level that depends on the point). Returns the log paths in plan order."""
-    import itertools
-    import json
     os.makedirs(out, exist_ok=True)
     keys = list(grid)
     entries, paths = [], []
@@ -205,7 +205,8 @@ def write_grid_sweep(out: str, task: str, grid: dict, variants=("all",), seeds=(
             point = dict(zip(keys, values))
             tag = "-".join(encode_grid_item(k, v) for k, v in point.items())
             for seed in seeds:
-                y = curve(variant, point, seed) if curve else np.full(iterations, -100.0 + 10 * len(entries) // len(seeds))
+                level = -100.0 + 10.0 * (len(entries) // len(seeds))  # one level per variant and point
+                y = curve(variant, point, seed) if curve else np.full(iterations, level)
                 extra = {k: v for k, v in point.items()}
                 config = resolved_config(task, "spsa", variant, seed, len(y), extra=extra)
                 name = f"{config['run.name']}-{variant}-{tag}-seed{seed}"
