@@ -18,6 +18,7 @@ option(SPSARL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_I
 option(SPSARL_INSTALL "Generate the install rules and the CMake package (cmake/SpsarlInstall.cmake)" ${PROJECT_IS_TOP_LEVEL})
 option(SPSARL_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(SPSARL_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; the fuzz preset)" OFF)
+option(SPSARL_PYTHON "Build the Python package spsarl when pybind11 is found (src/python)" ${PROJECT_IS_TOP_LEVEL})
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)

@@ -9,7 +9,8 @@ packages=(
   libtomlplusplus-dev libcli11-dev libfmt-dev librandom123-dev libspectra-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libfuzzer-14-dev libclang-rt-14-dev
-  python3-h5py python3-numpy python3-matplotlib
+  python3-h5py python3-numpy python3-matplotlib python3-pandas
+  python3-dev pybind11-dev python3-pybind11
   iproute2
 )
 

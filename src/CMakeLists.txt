@@ -104,3 +104,9 @@ if(SPSARL_HAVE_app)
   target_link_libraries(spsarl PRIVATE spsarl::cli spsarl_flags)
   set_target_properties(spsarl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()
+
+# The Python package `spsarl` (src/python/CMakeLists.txt): built when pybind11 is found (Debian's
+# pybind11-dev and python3-pybind11), skipped with a message otherwise.
+if(SPSARL_PYTHON AND SPSARL_HAVE_app)
+  add_subdirectory(python)
+endif()

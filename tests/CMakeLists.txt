@@ -48,3 +48,4 @@ add_test(NAME analysis_scripts
 set_tests_properties(analysis_scripts PROPERTIES LABELS "analysis" TIMEOUT 300)
 spsarl_add_test_dir(app spsarl::app)
 spsarl_add_test_dir(package)
+spsarl_add_test_dir(python)
