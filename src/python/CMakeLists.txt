@@ -31,7 +31,7 @@ set(SPSARL_PYTHON_INSTALL_DIR "lib/python${Python_VERSION_MAJOR}.${Python_VERSIO
     CACHE STRING "Where `cmake --install --component python` puts the spsarl package, relative to the prefix")
 
 set(package_dir ${PROJECT_BINARY_DIR}/python/spsarl)
-pybind11_add_module(spsarl_python MODULE module.cpp env_bindings.cpp policy_bindings.cpp python_env.cpp
+pybind11_add_module(spsarl_python MODULE NO_EXTRAS module.cpp env_bindings.cpp policy_bindings.cpp python_env.cpp
                     train_bindings.cpp)
 # spsarl::cli for the train command and the MPI session; the run layer for evaluate's θ checks.
 target_link_libraries(spsarl_python PRIVATE spsarl::app spsarl::run fmt::fmt spsarl_flags)

@@ -39,12 +39,13 @@ class Policy {
     io::RunContents log = io::read_run(path);
     const optim::BlockLayout esn_layout = policy::esn_layout(setup_.esn);
     io::EvaluatedRun r;
-    baselines::ActingPolicy acting;
-    try {
-      acting = baselines::acting_policy(log.info.layout, run::detail::chosen_theta(log, theta, path, r), esn_layout);
-    } catch (const std::invalid_argument& e) {
-      throw std::runtime_error(fmt::format("{}: cannot act with its θ: {}", path, e.what()));
-    }
+    baselines::ActingPolicy acting = [&] {
+      try {
+        return baselines::acting_policy(log.info.layout, run::detail::chosen_theta(log, theta, path, r), esn_layout);
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(fmt::format("{}: cannot act with its θ: {}", path, e.what()));
+      }
+    }();
     // As `spsarl evaluate`: the reservoir is rebuilt from the config, and must be the log's.
     const Eigen::VectorXd& logged = log.info.theta_initial;
     const Eigen::Index n = std::min<Eigen::Index>(logged.size(), esn_layout[0].size() + esn_layout[1].size());

@@ -16,7 +16,8 @@ class MountainCarPy:
     min_position, max_position, max_speed = -1.2, 0.6, 0.07
     goal_position, goal_velocity, force, gravity = 0.5, 0.0, 0.001, 0.0025
 
-    def __init__(self, env_id="MountainCarPy-v0"):
+    def __init__(self, env_id="MountainCarPy-v0", timed=True):
+        self.timed = timed
         low = np.array([self.min_position, -self.max_speed], dtype=np.float32)
         high = np.array([self.max_position, self.max_speed], dtype=np.float32)
         self.observation_space = spsarl.Box(low, high)
@@ -34,7 +35,7 @@ class MountainCarPy:
         return np.array(self.state, dtype=np.float32), {}
 
     def step(self, action):
-        t0 = time.perf_counter()
+        t0 = time.perf_counter() if self.timed else 0.0
         position, velocity = self.state
         velocity += (action - 1) * self.force + math.cos(3 * position) * (-self.gravity)
         velocity = float(np.clip(velocity, -self.max_speed, self.max_speed))
@@ -45,6 +46,7 @@ class MountainCarPy:
         terminated = bool(position >= self.goal_position and velocity >= self.goal_velocity)
         self.state = (position, velocity)
         obs = np.array(self.state, dtype=np.float32)
-        self.step_seconds += time.perf_counter() - t0
+        if self.timed:
+            self.step_seconds += time.perf_counter() - t0
         self.steps += 1
         return obs, -1.0, terminated, False, {}

@@ -8,7 +8,7 @@ import sys
 import unittest
 
 import spsarl
-from support import SOURCE, TempDirTest, run
+from support import SOURCE, TempDirTest, config, run, spsarl as spsarl_cli
 
 ANALYSIS = os.path.join(SOURCE, "experiments", "analysis")
 
@@ -24,7 +24,7 @@ class PlotTest(TempDirTest):
 
     def test_plot_entry_point(self):
         logs, out = self.path("logs"), self.path("figures")
-        run([sys.executable, os.path.join(ANALYSIS, "make_fake_logs.py"), "--out", logs, "--seeds", "2"])
+        spsarl_cli("sweep", "--config", config("mc_greedy.toml"), "--seeds", "0-1", "--out-dir", logs, "--quiet")
         p = run([sys.executable, "-m", "spsarl.plot", logs, "--out", out], cwd=self.tmp)
         figures = sorted(os.listdir(out))
         self.assertTrue(any(f.startswith("fig2_") and f.endswith(".png") for f in figures), (figures, p.stderr))
