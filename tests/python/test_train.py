@@ -5,6 +5,7 @@ import os
 import subprocess
 import sys
 import unittest
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -54,6 +55,32 @@ class PythonEnvTest(TempDirTest):
         again = self.path("again.h5")
         spsarl.train(cfg, env=MountainCarPy("MountainCarPyTrain-v0"), out=again, position_indices=[0], quiet=True)
         run([sys.executable, COMPARE, cpp_log, again])
+
+    def test_continuous_actions(self):
+        # A Python object around the C++ MountainCarContinuous-v0: continuous actions go through
+        # the bridge as float64 arrays, and the training is the C++ env's.
+        class Delegate:
+            def __init__(self, inner, env_id):
+                self._env = spsarl.make(inner)
+                self.observation_space, self.action_space = self._env.observation_space, self._env.action_space
+                self.spec = SimpleNamespace(id=env_id, max_episode_steps=self._env.max_episode_steps)
+                self.actions = []
+
+            def reset(self, seed=None, options=None):
+                return self._env.reset(seed=seed)
+
+            def step(self, action):
+                self.actions.append(action)
+                return self._env.step(action)
+
+        cpp_log, py_log = self.path("mcc-cpp.h5"), self.path("mcc-py.h5")
+        spsarl_cli("train", "--config", config("mcc_gaussian.toml"), "--out", cpp_log, "--quiet")
+        env = Delegate("MountainCarContinuous-v0", "MccDelegate-v0")
+        spsarl.train(config("mcc_gaussian.toml"), env=env, out=py_log, position_indices=env._env.position_indices,
+                     quiet=True)
+        self.assertIsInstance(env.actions[0], np.ndarray)
+        self.assertEqual((env.actions[0].dtype, env.actions[0].shape), (np.float64, (1,)))
+        run([sys.executable, COMPARE, cpp_log, py_log])
 
     def test_bad_environments(self):
         with self.assertRaisesRegex(ValueError, "built-in"):
