@@ -76,19 +76,21 @@ class Policy {
     if (!started_) throw std::logic_error("Policy.act before Policy.reset: call reset(seed) at each episode start");
     const env::Env& e = *setup_.env;
     if (obs.ndim() != 1 || obs.size() != e.observation_dim())
-      throw std::invalid_argument(fmt::format("act: the observation has {} values; {} has {}", obs.size(), e.id(),
-                                              e.observation_dim()));
+      throw std::invalid_argument(
+          fmt::format("act: the observation has {} values; {} has {}", obs.size(), e.id(), e.observation_dim()));
     const std::span<double> s = policy_.input_buffer();
     setup_.filter->apply({obs.data(), static_cast<std::size_t>(obs.size())}, s);
     std::span<const double> y = policy_.esn().step(std::span<const double>(s));
     if (readout_) y = readout_->apply(policy_.esn().state());
     for (const double v : y)
-      if (!std::isfinite(v)) throw PolicyDiverged("the ESN output is not finite: the policy diverged (evaluate scores the episode NaN)");
+      if (!std::isfinite(v))
+        throw PolicyDiverged("the ESN output is not finite: the policy diverged (evaluate scores the episode NaN)");
     const std::span<double> a = policy_.action_buffer();
     using policy::HeadKind;
     const bool mean = mode_ == policy::ActionMode::kMean;
     switch (policy_.head()) {
-      case HeadKind::kGreedy: return py::int_(policy::greedy_action(y));
+      case HeadKind::kGreedy:
+        return py::int_(policy::greedy_action(y));
       case HeadKind::kSoftmax:
         return py::int_(mean ? policy::greedy_action(y) : policy::softmax_action(y, actions_));
       case HeadKind::kGaussian:
@@ -97,7 +99,9 @@ class Policy {
         else
           policy::gaussian_action(y, e.action_low(), e.action_high(), actions_, a);
         break;
-      case HeadKind::kDeterministic: policy::deterministic_action(y, e.action_low(), e.action_high(), a); break;
+      case HeadKind::kDeterministic:
+        policy::deterministic_action(y, e.action_low(), e.action_high(), a);
+        break;
     }
     return py::array_t<double>(static_cast<py::ssize_t>(a.size()), a.data());
   }

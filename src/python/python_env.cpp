@@ -20,9 +20,8 @@ namespace {
 
 bool same_spec(const env::EnvSpec& a, const env::EnvSpec& b) {
   return a.id == b.id && a.observation_low == b.observation_low && a.observation_high == b.observation_high &&
-         a.position_indices == b.position_indices && a.num_actions == b.num_actions &&
-         a.action_low == b.action_low && a.action_high == b.action_high && a.state_dim == b.state_dim &&
-         a.max_episode_steps == b.max_episode_steps;
+         a.position_indices == b.position_indices && a.num_actions == b.num_actions && a.action_low == b.action_low &&
+         a.action_high == b.action_high && a.state_dim == b.state_dim && a.max_episode_steps == b.max_episode_steps;
 }
 
 // The ids this process registered. Never freed: the registry's factories (static, destroyed after
@@ -38,10 +37,10 @@ void register_python_env(env::EnvSpec spec, py::object env) {
   auto& all = sources();
   if (const auto it = all.find(spec.id); it != all.end()) {
     if (!same_spec(it->second->spec, spec))
-      throw std::invalid_argument(fmt::format(
-          "environment id '{}' was registered in this process with other spaces or time limit; use another "
-          "env_id for a different environment",
-          spec.id));
+      throw std::invalid_argument(
+          fmt::format("environment id '{}' was registered in this process with other spaces or time limit; use another "
+                      "env_id for a different environment",
+                      spec.id));
     it->second->env = std::move(env);
     return;
   }
@@ -60,7 +59,9 @@ PythonEnv::PythonEnv(std::shared_ptr<PythonEnvSource> source, const env::Options
 
 void PythonEnv::read_observation(const py::handle& obs, const char* where) {
   const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obs);
-  if (!a) throw std::invalid_argument(fmt::format("{}: {} returned an observation that is not an array of numbers", spec().id, where));
+  if (!a)
+    throw std::invalid_argument(
+        fmt::format("{}: {} returned an observation that is not an array of numbers", spec().id, where));
   if (static_cast<std::size_t>(a.size()) != obs_.size())
     throw std::invalid_argument(fmt::format("{}: {} returned an observation of {} values; observation_space has {}",
                                             spec().id, where, a.size(), obs_.size()));

@@ -46,7 +46,7 @@ class PythonEnv final : public env::Env {
   [[nodiscard]] int max_episode_steps() const noexcept override { return max_steps_; }
   [[nodiscard]] int elapsed_steps() const noexcept override { return elapsed_; }
 
-  /// env.reset(seed=seed); the observation must have observation_dim() finite-or-not numbers.
+  /// env.reset(seed=seed); the observation must have observation_dim() numbers.
   std::span<const double> reset(std::uint64_t seed) override;
   /// env.step(action) with a Python int; the time limit is applied on top of the env's own.
   env::StepResult step(int action) override;

@@ -1,7 +1,8 @@
 """spsarl.Policy against `spsarl evaluate --out --trajectories`: each episode driven from Python
 (the built-in env reset with the episode's evaluation seed, the policy reset with (S, i)) gives
 the evaluation's actions, observations, return and length bit for bit, for a greedy, a sampled
-softmax and a sampled Gaussian head, with theta final and best, and --mode mean."""
+softmax and a sampled Gaussian head, with theta final, best and initial, --mode mean, and a
+Q-learning baseline (its own readout)."""
 import os
 import unittest
 
@@ -20,7 +21,7 @@ class PolicyMatchesEvaluateTest(TempDirTest):
     def setUpClass(cls):
         super().setUpClass()
         cls.logs = {}
-        for name in ("mc_greedy", "acrobot_softmax", "mcc_gaussian"):
+        for name in ("mc_greedy", "acrobot_softmax", "mcc_gaussian", "cartpole_q"):
             log = os.path.join(cls.tmp, f"{name}.h5")
             spsarl_cli("train", "--config", config(f"{name}.toml"), "--out", log, "--quiet")
             cls.logs[name] = log
@@ -75,6 +76,9 @@ class PolicyMatchesEvaluateTest(TempDirTest):
 
     def test_gaussian_mean(self):
         self.check("mcc_gaussian", mode="mean")
+
+    def test_q_baseline_readout(self):
+        self.check("cartpole_q")
 
     def test_theta_initial(self):
         self.check("mc_greedy", theta="initial")
