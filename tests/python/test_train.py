@@ -2,8 +2,10 @@
 (numpy_mountain_car.py) steps exactly as the C++ MountainCar-v0; training on it gives the C++
 env's training, bit for bit; and under mpirun its log is the same at 1 and 2 ranks."""
 import os
+import signal
 import subprocess
 import sys
+import time
 import unittest
 from types import SimpleNamespace
 
@@ -81,6 +83,18 @@ class PythonEnvTest(TempDirTest):
         self.assertIsInstance(env.actions[0], np.ndarray)
         self.assertEqual((env.actions[0].dtype, env.actions[0].shape), (np.float64, (1,)))
         run([sys.executable, COMPARE, cpp_log, py_log])
+
+    def test_interrupt(self):
+        out = self.path("interrupted.h5")
+        p = subprocess.Popen([sys.executable, os.path.join(HERE, "interrupt_train.py"), out],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        deadline = time.monotonic() + 120
+        while not os.path.exists(out + ".ckpt") and time.monotonic() < deadline and p.poll() is None:
+            time.sleep(0.1)  # the first checkpoint: the run is under way
+        p.send_signal(signal.SIGINT)
+        stdout, stderr = p.communicate(timeout=120)
+        self.assertEqual(p.returncode, 0, stderr)
+        self.assertEqual(stdout.split(), ["KeyboardInterrupt", "interrupted", "True"], stderr)
 
     def test_bad_environments(self):
         with self.assertRaisesRegex(ValueError, "built-in"):

@@ -3,7 +3,8 @@
 # PYTHONPATH, as /usr/bin/python3 with Debian's numpy, h5py, matplotlib and pandas.
 #   python.logs       spsarl.load_run / load_runs: arrays, typed config, provenance, pandas, bad files
 #   python.policy     spsarl.Policy acts as `spsarl evaluate --trajectories`, bit for bit
-#   python.train      spsarl.train on a Python (numpy) MountainCar equals training on the C++ one
+#   python.train      spsarl.train on a Python (numpy) MountainCar equals training on the C++ one;
+#                     continuous actions; bad environments; Ctrl-C (KeyboardInterrupt, log interrupted)
 #   python.train_mpi  the same under mpirun: the log is identical at 1 and 2 ranks (and serially)
 #   python.plot       `python3 -m spsarl.plot` is experiments/analysis/learning_curves.py
 #   python.install    `cmake --install --component python` into a prefix, imported from there
@@ -18,7 +19,7 @@ foreach(case logs policy plot)
   set_tests_properties(python.${case} PROPERTIES LABELS python TIMEOUT 300 ENVIRONMENT "${python_env}")
 endforeach()
 add_test(NAME python.train COMMAND /usr/bin/python3 ${python_dir}/test_train.py PythonEnvTest)
-set_tests_properties(python.train PROPERTIES LABELS python TIMEOUT 300 ENVIRONMENT "${python_env}")
+set_tests_properties(python.train PROPERTIES LABELS "python;long" TIMEOUT 300 ENVIRONMENT "${python_env}")
 add_test(NAME python.train_mpi COMMAND /usr/bin/python3 ${python_dir}/test_train.py MpiTrainTest)
 set_tests_properties(python.train_mpi PROPERTIES LABELS "python;mpi;long" TIMEOUT 600 ENVIRONMENT "${python_env}")
 add_test(NAME python.install
