@@ -15,7 +15,10 @@ from typing import Iterable, Optional, Union
 
 import numpy as np
 
-from .analysis import spsarl_logs as _logs
+try:
+    from .analysis import spsarl_logs as _logs
+except SystemExit as e:  # the script's way of saying h5py is missing; a package raises ImportError
+    raise ImportError(str(e)) from None
 
 # One module object whichever way it is imported (the analysis scripts say `import spsarl_logs`),
 # so that spsarl.LogError is the class the scripts raise too.
