@@ -12,6 +12,8 @@ def main(argv=None) -> int:
     from . import logs  # noqa: F401  (one spsarl_logs module for the package and the scripts)
     import learning_curves
 
+    if argv is None:
+        sys.argv[0] = "python3 -m spsarl.plot"  # argparse's usage line
     return learning_curves.main(argv)
 
 
