@@ -6,7 +6,8 @@ own Python cost, on the Python MountainCar (numpy_mountain_car.py):
   env      its reset/step called from a Python loop (what any Python driver pays anyway)
   bridge   (training on it − training on the C++ MountainCar-v0) / steps − env: the calls from
            C++ into Python and the conversions of observations, rewards and flags
-and the same for a null environment (step returns one prepared tuple: almost no cost of its
+Times are CPU times of this process (time.process_time), so that other work on the machine
+counts less; and the same for a null environment (step returns one prepared tuple: almost no cost of its
 own), which shows the bridge alone.
 """
 import os
@@ -44,28 +45,28 @@ def env_loop_seconds_per_step(steps: int, make) -> float:
     env, rng = make(), np.random.default_rng(0)
     actions = rng.integers(3, size=steps).tolist()
     seed = 0
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     env.reset(seed=seed)
     for i, a in enumerate(actions):
         _, _, terminated, truncated, _ = env.step(a)
         if terminated or truncated or i % 120 == 119:  # the config's time limit
             seed += 1
             env.reset(seed=seed)
-    return (time.perf_counter() - t0) / steps
+    return (time.process_time() - t0) / steps
 
 
 def train_seconds(env, out: str, iterations: int) -> float:
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     spsarl.train(CONFIG, env=env, out=out, position_indices=[0], quiet=True, overwrite=True,
                  sets=[f"run.iterations={iterations}"])
-    return time.perf_counter() - t0
+    return time.process_time() - t0
 
 
 def measure(name, env, make, iterations) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         train_seconds(env, os.path.join(tmp, "warm.h5"), 2)
         best = {}
-        for _ in range(3):  # the best of three: the machine is shared
+        for _ in range(5):  # the best of five: the machine may be shared
             env.steps = 0
             t_py = train_seconds(env, os.path.join(tmp, "py.h5"), iterations)
             steps = env.steps
@@ -75,7 +76,7 @@ def measure(name, env, make, iterations) -> None:
                 best[k] = min(best.get(k, v), v)
     per_step = 1e6 * (best["py"] - best["cpp"]) / steps
     env_us = 1e6 * best["env"]
-    print(f"{name}: {steps} steps ({iterations} iterations of {os.path.basename(CONFIG)}), best of 3")
+    print(f"{name}: {steps} steps ({iterations} iterations of {os.path.basename(CONFIG)}), best of 5")
     print(f"train on the C++ env   {best['cpp']:.3f} s")
     print(f"train on the Python env {best['py']:.3f} s  -> +{per_step:.2f} us/step")
     print(f"env's own Python cost   {env_us:.2f} us/step (reset/step from a Python loop)")
