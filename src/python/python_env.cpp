@@ -58,14 +58,26 @@ PythonEnv::PythonEnv(std::shared_ptr<PythonEnvSource> source, const env::Options
       action_(static_cast<std::size_t>(source_->spec.action_dim()), 0.0) {}
 
 void PythonEnv::read_observation(const py::handle& obs, const char* where) {
+  // Gymnasium's observations are float32 arrays: read them in place (exact: float to double),
+  // without the temporary float64 array a conversion would make every step.
+  if (py::isinstance<py::array_t<float, py::array::c_style>>(obs)) {
+    const auto a = py::reinterpret_borrow<py::array_t<float, py::array::c_style>>(obs);
+    check_observation_size(static_cast<std::size_t>(a.size()), where);
+    std::copy_n(a.data(), obs_.size(), obs_.begin());
+    return;
+  }
   const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obs);
   if (!a)
     throw std::invalid_argument(
         fmt::format("{}: {} returned an observation that is not an array of numbers", spec().id, where));
-  if (static_cast<std::size_t>(a.size()) != obs_.size())
-    throw std::invalid_argument(fmt::format("{}: {} returned an observation of {} values; observation_space has {}",
-                                            spec().id, where, a.size(), obs_.size()));
+  check_observation_size(static_cast<std::size_t>(a.size()), where);
   std::copy_n(a.data(), obs_.size(), obs_.begin());
+}
+
+void PythonEnv::check_observation_size(std::size_t size, const char* where) const {
+  if (size != obs_.size())
+    throw std::invalid_argument(fmt::format("{}: {} returned an observation of {} values; observation_space has {}",
+                                            spec().id, where, size, obs_.size()));
 }
 
 std::span<const double> PythonEnv::reset(std::uint64_t seed) {

@@ -63,6 +63,7 @@ class PythonEnv final : public env::Env {
   [[nodiscard]] const env::EnvSpec& spec() const noexcept { return source_->spec; }
   env::StepResult finish(const pybind11::handle& result);
   void read_observation(const pybind11::handle& obs, const char* where);
+  void check_observation_size(std::size_t size, const char* where) const;
   void check_steppable() const;
 
   std::shared_ptr<PythonEnvSource> source_;
