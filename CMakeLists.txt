@@ -18,6 +18,7 @@ option(SPSARL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_I
 option(SPSARL_INSTALL "Generate the install rules and the CMake package (cmake/SpsarlInstall.cmake)" ${PROJECT_IS_TOP_LEVEL})
 option(SPSARL_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(SPSARL_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; the fuzz preset)" OFF)
+option(SPSARL_PYTHON "Build the Python package spsarl when pybind11 is found (src/python)" ${PROJECT_IS_TOP_LEVEL})
 # Unity build of the libraries (src/ only): each layer's files are compiled in batches, so Eigen,
 # toml++, CLI11 and fmt are parsed once per batch instead of once per file. It takes the spsarl
 # binary's compile time down by about 40 % (docs/performance.md#build-time). The release preset

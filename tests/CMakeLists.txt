@@ -48,6 +48,7 @@ add_test(NAME analysis_scripts
 set_tests_properties(analysis_scripts PROPERTIES LABELS "analysis" TIMEOUT 300)
 spsarl_add_test_dir(app spsarl::app)
 spsarl_add_test_dir(package)
+spsarl_add_test_dir(python)
 
 # `ctest -j2` (the test presets) runs two cases at once. A case that starts MPI ranks claims both
 # slots, so it never shares the 2-core machine with another case: its ranks already fill it, and
