@@ -102,7 +102,8 @@ void bind_train(py::module_& m) {
                           .action_low = std::move(action_low),
                           .action_high = std::move(action_high),
                           .state_dim = 0,
-                          .max_episode_steps = max_episode_steps};
+                          .max_episode_steps = max_episode_steps,
+                          .return_range = std::nullopt};  // a Python env declares none (yet)
         spec.state_dim = spec.observation_dim();  // PythonEnv::state() is the observation
         register_python_env(std::move(spec), std::move(env));
       },

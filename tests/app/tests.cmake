@@ -93,3 +93,11 @@ set_tests_properties(app.experiment_script_options PROPERTIES LABELS "app" TIMEO
 add_test(NAME app.memory_tasks_smoke
          COMMAND ${app_dir}/memory_tasks_smoke.sh $<TARGET_FILE:spsarl> ${app_work}/memory-tasks)
 set_tests_properties(app.memory_tasks_smoke PROPERTIES LABELS "app;quick" TIMEOUT 300 ENVIRONMENT "${SPSARL_MPI_ENV}")
+
+# Cases over about 15 s: label `long`, left out of the README's test command and run by CI's
+# long stage (.ci/run). Fast cases of the same properties stay in the README's command: exact
+# resume after a signal (mishap.signal_*), resume under MPI (mishap.mpi_statistics_across_resume).
+set_property(TEST resume.serial resume.mpi resume.mpi_dynamic resume.sigterm resume.mpi_sigterm
+                  resume.plateau_escape_serial resume.plateau_escape_mpi mishap.disk_full_at_any_point
+                  app.memory_tasks_smoke evaluate.theta_best_interrupted evaluate.theta_best_killed
+             APPEND PROPERTY LABELS long)

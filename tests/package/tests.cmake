@@ -20,3 +20,6 @@ foreach(case custom_env core_consumer subdirectory)
   set_tests_properties(package.${case} PROPERTIES LABELS package TIMEOUT 900
                        ENVIRONMENT "${spsarl_package_env}")
 endforeach()
+
+# Each case configures and builds a project of its own: label `long` (tests/app/tests.cmake).
+set_property(TEST package.core_consumer package.subdirectory package.custom_env APPEND PROPERTY LABELS long)
