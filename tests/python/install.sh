@@ -25,5 +25,5 @@ assert policy.act(obs) in (0, 1, 2)
 print("installed spsarl", spsarl.__version__, "from", os.path.dirname(spsarl.__file__))
 PY
 env -i PATH=/usr/bin:/bin HOME="$work" PYTHONPATH="$site" /usr/bin/python3 -m spsarl.plot "$work/run.h5" --out "$work/fig" >/dev/null
-ls "$work"/fig/fig2_*.png >/dev/null || { echo "FAIL: python3 -m spsarl.plot wrote no figure"; exit 1; }
+ls "$work"/fig/learning_curves_*.png >/dev/null || { echo "FAIL: python3 -m spsarl.plot wrote no figure"; exit 1; }
 echo "PASS: installed package imported and used from $site"

@@ -27,7 +27,7 @@ class PlotTest(TempDirTest):
         spsarl_cli("sweep", "--config", config("mc_greedy.toml"), "--seeds", "0-1", "--out-dir", logs, "--quiet")
         p = run([sys.executable, "-m", "spsarl.plot", logs, "--out", out], cwd=self.tmp)
         figures = sorted(os.listdir(out))
-        self.assertTrue(any(f.startswith("fig2_") and f.endswith(".png") for f in figures), (figures, p.stderr))
+        self.assertTrue(any(f.startswith("learning_curves_") and f.endswith(".png") for f in figures), (figures, p.stderr))
         # The same as the script itself writes.
         ref = self.path("ref")
         run([sys.executable, os.path.join(ANALYSIS, "learning_curves.py"), logs, "--out", ref])
