@@ -9,9 +9,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <iostream>
 #include <sstream>
 
+#include "spsarl/app/check_env.hpp"
 #include "spsarl/app/cli.hpp"
 #include "spsarl/app/console.hpp"
 #include "spsarl/app/evaluate_command.hpp"
@@ -120,9 +122,56 @@ int with_mpi(int& argc, char**& argv, Command command) {
   return command(&world);
 }
 
+// The message of the exception in flight (inside a catch or a terminate handler).
+std::string current_exception_text() {
+  try {
+    throw;
+  } catch (const std::exception& e) {
+    return e.what();
+  } catch (...) {
+    return "an exception that is not a std::exception";
+  }
+}
+
+// A program that registers environments in main before run_cli (the older form of cli.hpp) and
+// gets an exception there (a bad spec, an id registered twice) would end in `terminate called`
+// and a core dump, even for --help. Until run_cli starts, an uncaught exception is reported as an
+// error and exit code 1 instead; run_cli puts the previous handler back, so crashes inside the
+// commands keep their usual behaviour.
+std::terminate_handler g_previous_terminate = nullptr;
+
+[[noreturn]] void uncaught_before_cli() {
+  if (std::current_exception() != nullptr) {
+    const std::string text = current_exception_text();
+    std::fprintf(stderr, "spsarl: error: %s\n", text.c_str());
+    std::fflush(nullptr);
+    std::_Exit(spsarl::run::kExitError);
+  }
+  std::abort();
+}
+
+const bool g_terminate_installed = [] {
+  g_previous_terminate = std::set_terminate(uncaught_before_cli);
+  return true;
+}();
+
 }  // namespace
 
+int spsarl::app::run_cli(int argc, char** argv, const std::function<void()>& register_environments) {
+  try {
+    if (register_environments) register_environments();
+  } catch (...) {
+    spsarl::app::console::make_standard_fds_safe();
+    const std::string text = current_exception_text();
+    spsarl::app::console::err("spsarl: error: {}\n", text);
+    return spsarl::run::kExitError;
+  }
+  return run_cli(argc, argv);
+}
+
 int spsarl::app::run_cli(int argc, char** argv) {
+  // Exceptions from here on are the commands' business (see uncaught_before_cli).
+  if (g_terminate_installed) std::set_terminate(g_previous_terminate);
   // First of all: a closed stdin/stdout/stderr must not let a log file become fd 0-2.
   spsarl::app::console::make_standard_fds_safe();
   CLI::App app{"spsarl: SPSA training of echo-state-network policies (Ramamurthy et al., 2018)"};
@@ -142,6 +191,13 @@ int spsarl::app::run_cli(int argc, char** argv) {
   spsarl::run::EvaluateOptions evaluate;
   bool evaluate_json = false;
   CLI::App* ev = add_evaluate(app, evaluate, evaluate_json);
+  spsarl::app::CheckEnvOptions check_env;
+  CLI::App* ce = app.add_subcommand("check-env", "Check an environment (built-in or registered) as Gymnasium's check_env does");
+  ce->add_option("ID", check_env.id, "Environment id (or take env.id from --config)");
+  ce->add_option("--config", check_env.config, "A training config: check its [env] (id, TimeLimit, params)");
+  ce->add_option("--set", check_env.sets, "env.params.NAME=VALUE or env.max_episode_steps=N (repeatable)");
+  ce->add_option("--seed", check_env.seed, "Reset seed of the first episode, 0 .. 2^64-1 (default 0): the next ones count up");
+  ce->add_option("--episodes", check_env.episodes, "Episodes with random actions (default 10)");
   CLI::App* k = app.add_subcommand("config-keys", "Print every config key with its default and meaning (Markdown)");
 
   // CLI11_PARSE would exit with CLI11's own codes (104, 106, 109, ...); the documented code for
@@ -193,6 +249,7 @@ int spsarl::app::run_cli(int argc, char** argv) {
     return with_mpi(argc, argv,
                     [&](spsarl::dist::Communicator* c) { return spsarl::app::run_evaluate(evaluate, evaluate_json, c); });
   if (g->parsed()) return spsarl::app::run_gym_check(gym_dir, std::cout, std::cerr);
+  if (ce->parsed()) return spsarl::app::run_check_env(check_env);
   if (k->parsed()) {
     // The reference is the result (the README's block is checked against it).
     if (!spsarl::app::console::write_result(stdout, spsarl::config::key_reference_markdown())) {

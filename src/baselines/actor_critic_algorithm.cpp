@@ -168,9 +168,9 @@ TrainingEpisode ActorCriticAlgorithm::train_episode(std::int64_t k) {
     env::StepResult r;
     if (gaussian_) {
       ac_.act(h, env.action_low(), env.action_high(), actions, action);
-      r = env.step(std::span<const double>(action));
+      r = task_.step(std::span<const double>(action));
     } else {
-      r = env.step(ac_.act(h, actions));
+      r = task_.step(ac_.act(h, actions));
     }
     ep.total_reward += r.reward;
     ++ep.steps;

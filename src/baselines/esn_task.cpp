@@ -1,7 +1,9 @@
 // The environment, reservoir and evaluation protocol the baselines share with SPSA.
 #include "spsarl/baselines/esn_task.hpp"
 
+#include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "spsarl/env/registry.hpp"
 #include "spsarl/policy/head.hpp"
@@ -17,6 +19,7 @@ EsnTask::EsnTask(const config::Config& c)
       evaluation_episodes_(c.spsa.evaluation_episodes),
       task_(train::make_esn_setup(c)),
       reservoir_params_(task_.layout[0].size() + task_.layout[1].size()),
+      check_(*task_.env),
       policy_(task_.esn, task_.head),
       x_(Eigen::VectorXd::Ones(n_features())),
       eval_readout_(Eigen::MatrixXd::Zero(task_.esn.n_outputs, n_features()), bias_) {
@@ -31,8 +34,43 @@ EsnTask::EsnTask(const config::Config& c)
 
 Eigen::Map<const Eigen::VectorXd> EsnTask::begin_episode(std::uint64_t env_seed) {
   policy_.reset();
-  task_.env->reset(env_seed);
+  episode_seed_ = env_seed;
+  episode_steps_ = 0;
+  try {
+    task_.env->reset(env_seed);
+  } catch (...) {
+    env::rethrow_as_env_error(*task_.env, 0, env_seed);
+  }
+  check_(task_.env->observation(), 0, env_seed);
   return advance();
+}
+
+namespace {
+
+template <class Action>
+env::StepResult checked_step(env::Env& e, const env::ObservationCheck& check, Action action, std::uint64_t seed,
+                             int& steps) {
+  env::StepResult r;
+  try {
+    r = e.step(action);
+  } catch (...) {
+    env::rethrow_as_env_error(e, steps + 1, seed);
+  }
+  ++steps;
+  check(e.observation(), steps, seed);
+  if (!std::isfinite(r.reward)) [[unlikely]]
+    throw env::EnvError(e.id(), steps, seed, "the reward is " + std::to_string(r.reward));
+  return r;
+}
+
+}  // namespace
+
+env::StepResult EsnTask::step(int action) {
+  return checked_step(*task_.env, check_, action, episode_seed_, episode_steps_);
+}
+
+env::StepResult EsnTask::step(std::span<const double> action) {
+  return checked_step(*task_.env, check_, action, episode_seed_, episode_steps_);
 }
 
 Eigen::Map<const Eigen::VectorXd> EsnTask::advance() {

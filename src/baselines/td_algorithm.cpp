@@ -83,14 +83,13 @@ TrainingEpisode TdAlgorithm::train_episode(std::int64_t k) {
   const double eps = epsilon_at(k, b.epsilon_start, b.epsilon_end, b.epsilon_decay_iterations);
   const std::uint64_t seed = config_.run.seed;
   rng::Stream explore(training_key(seed, k, rng::Purpose::kExplore));
-  env::Env& env = task_.environment();
 
   TrainingEpisode ep;
   double sq = 0.0;
   int a = td_.start(task_.begin_episode(rng::derive_seed(training_key(seed, k, rng::Purpose::kEnvReset))), eps,
                     explore);
   for (;;) {
-    const env::StepResult r = env.step(a);
+    const env::StepResult r = task_.step(a);
     ep.total_reward += r.reward;
     ++ep.steps;
     if (r.terminated) {

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <cctype>
+#include <cmath>
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -47,6 +48,10 @@ namespace {
 
 using detail::Key;
 using detail::keys;
+
+// `[env.params]` is read apart from the key table: its names are the environment's (EnvSpec::params).
+constexpr std::string_view kParamsPrefix = "params.";
+constexpr std::string_view kParamsKey = "env.params.";
 
 // section -> its keys, sorted (for the unknown-key messages).
 const std::map<std::string, std::set<std::string>>& schema() {
@@ -105,6 +110,17 @@ void apply_override(toml::table& root, const std::string& assignment, const std:
   if (!root.contains(section)) root.insert(section, toml::table{});
   toml::node* s = root.get(section);
   if (!s->is_table()) fail(origin, section, "is not a table");
+  // env.params.NAME sets NAME in the [env.params] table (the only nested table of a config).
+  if (section == "env" && key.rfind(kParamsPrefix, 0) == 0) {
+    const std::string name = key.substr(kParamsPrefix.size());
+    if (name.empty()) throw ConfigError(fmt::format("--set {}: expected env.params.NAME=value", assignment));
+    toml::table* env = s->as_table();
+    if (!env->contains("params")) env->insert("params", toml::table{});
+    toml::node* p = env->get("params");
+    if (!p->is_table()) fail(origin, "env.params", "is not a table");
+    p->as_table()->insert_or_assign(name, *parsed.get("v"));
+    return;
+  }
   s->as_table()->insert_or_assign(key, *parsed.get("v"));
 }
 
@@ -163,6 +179,7 @@ void check_known_keys(const toml::table& root, const toml::table& file, const Or
     if (!node.is_table()) fail(src, section, "must be a table ([" + section + "])");
     for (const auto& [kk, v] : *node.as_table()) {
       const std::string full = section + "." + std::string(kk.str());
+      if (full == "env.params") continue;  // read_env_params
       if (!it->second.contains(std::string(kk.str())))
         fail(origins.of(full), full,
              fmt::format("unknown key ({}known in [{}]: {})", suggestion(full, all_keys), section,
@@ -174,6 +191,33 @@ void check_known_keys(const toml::table& root, const toml::table& file, const Or
 const toml::node* find(const toml::table& root, const Key& k) {
   const toml::node* s = root.get(k.section);
   return s != nullptr && s->is_table() ? s->as_table()->get(k.name) : nullptr;
+}
+
+// [env.params]: a table of numbers, each finite. Whether the environment declares the names is
+// checked with the other rules (detail::check_rules), once env.id is known.
+void read_env_params(const toml::table& root, Config& c, const Origins& origins) {
+  const toml::node* env = root.get("env");
+  const toml::node* params = env != nullptr && env->is_table() ? env->as_table()->get("params") : nullptr;
+  if (params == nullptr) return;
+  if (!params->is_table())
+    fail(origins.of("env.params"), "env.params",
+         fmt::format("must be a table of numbers ([env.params]), got {}", detail::type_name(*params)));
+  for (const auto& [k, v] : *params->as_table()) {
+    const std::string name(k.str());
+    const std::string full = std::string(kParamsKey) + name;
+    double value = 0.0;
+    if (const auto* i = v.as_integer()) {
+      value = static_cast<double>(i->get());
+      if (static_cast<std::int64_t>(value) != i->get() || std::abs(i->get()) > (std::int64_t{1} << 53))
+        fail(origins.of(full), full, fmt::format("{} is too large to be a number exactly (at most 2^53)", i->get()));
+    } else if (const auto* f = v.as_floating_point()) {
+      value = f->get();
+    } else {
+      fail(origins.of(full), full, fmt::format("must be a number, got {}", detail::type_name(v)));
+    }
+    if (!std::isfinite(value)) fail(origins.of(full), full, fmt::format("must be finite, got {}", value));
+    c.env.params[name] = value;
+  }
 }
 
 }  // namespace
@@ -203,6 +247,7 @@ Config parse_config(const std::string& text, const std::string& source_name,
   c.overrides = overrides;
   for (const Key& k : keys())
     if (const toml::node* n = find(root, k)) k.read(*n, c, origins.of(k.full_name()));
+  read_env_params(root, c, origins);
   for (const Key& k : keys())
     if (k.check) k.check(c, origins.of(k.full_name()));
   detail::check_rules(c, [&](const std::string& key) -> const std::string& { return origins.of(key); });
@@ -306,6 +351,7 @@ std::optional<std::string> closest_name(std::string_view word, const std::vector
 Resolved Config::resolved() const {
   Resolved out;
   for (const Key& k : keys()) out.emplace_back(k.full_name(), k.format(*this));
+  for (const auto& [name, value] : env.params) out.emplace_back(std::string(kParamsKey) + name, fmt::format("{}", value));
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -329,6 +375,11 @@ std::string resolved_toml(const Resolved& r) {
   for (const Key& k : keys())
     if (std::find(sections.begin(), sections.end(), k.section) == sections.end()) sections.push_back(k.section);
   for (const auto& [name, value] : r) {
+    if (name.rfind(kParamsKey, 0) == 0 && name.size() > kParamsKey.size()) {
+      // A dotted key inside [env]: `params.length = 3` is env.params.length.
+      body["env"] += fmt::format("params.{} = {}\n", name.substr(kParamsKey.size()), value);
+      continue;
+    }
     const auto it = by_name.find(name);
     if (it == by_name.end())
       throw ConfigError(fmt::format("resolved config: unknown key '{}' (not a key of spsarl {})", name, kVersion));

@@ -2,6 +2,7 @@
 // member initialisers of config.hpp; everything else about a key is here, once.
 #include "keys.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <optional>
@@ -322,12 +323,33 @@ void check_gains(const Config& c, const SourceOf& source_of) {
   }
 }
 
+// env.params against the parameters the environment declares (none for a built-in).
+void check_env_params(const Config& c, const SourceOf& source_of) {
+  if (c.env.params.empty()) return;
+  const std::optional<env::EnvSpec> spec = env::registered_spec(c.env.id);
+  std::vector<std::string> declared;
+  if (spec)
+    for (const auto& [name, value] : spec->params) declared.push_back(name);
+  for (const auto& [name, value] : c.env.params) {
+    if (std::find(declared.begin(), declared.end(), name) != declared.end()) continue;
+    const std::string key = "env.params." + name;
+    if (declared.empty())
+      Where{source_of(key), key}.fail(fmt::format("{} takes no parameters", c.env.id));
+    const auto best = closest_name(name, declared);
+    std::string list;
+    for (const auto& d : declared) list += (list.empty() ? "" : ", ") + d;
+    Where{source_of(key), key}.fail(fmt::format("unknown parameter of {} ({}its parameters: {})", c.env.id,
+                                                best ? fmt::format("did you mean {}? ", *best) : "", list));
+  }
+}
+
 }  // namespace
 
 void check_rules(const Config& c, const SourceOf& source_of) {
+  check_env_params(c, source_of);
   std::unique_ptr<env::Env> e;
   try {
-    e = env::make(c.env.id, env::Options{.max_episode_steps = c.env.max_episode_steps});
+    e = env::make(c.env.id, c.env.options());
   } catch (const std::invalid_argument& ex) {
     Where{source_of("env.id"), "env.id"}.fail(ex.what());
   }

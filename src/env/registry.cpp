@@ -59,7 +59,43 @@ std::string mismatch(const EnvSpec& spec, const EnvSpec& made) {
   return {};
 }
 
+std::string param_names(const EnvSpec& spec) {
+  std::string out;
+  for (const auto& [name, value] : spec.params) out += (out.empty() ? "" : ", ") + name;
+  return out;
+}
+
+// options.params checked against the spec's declared parameters and completed with its defaults.
+Options with_params(const EnvSpec& spec, const Options& options) {
+  Options out = options;
+  for (const auto& [name, value] : options.params) {
+    if (!spec.params.contains(name))
+      throw std::invalid_argument("environment '" + spec.id + "' has no parameter '" + name + "' (" +
+                                  (spec.params.empty() ? std::string("it declares none")
+                                                       : "its parameters: " + param_names(spec)) +
+                                  ")");
+  }
+  for (const auto& [name, value] : spec.params) out.params.emplace(name, value);  // keeps a given value
+  return out;
+}
+
 }  // namespace
+
+double Options::param(std::string_view name) const {
+  const auto it = params.find(name);
+  if (it == params.end())
+    throw std::invalid_argument("environment option: no parameter '" + std::string(name) +
+                                "' (declare it in the EnvSpec's params)");
+  return it->second;
+}
+
+std::optional<EnvSpec> registered_spec(std::string_view id) {
+  Table& t = table();
+  const std::lock_guard lock(t.mutex);
+  for (const Registered& r : t.entries)
+    if (r.spec.id == id) return r.spec;
+  return std::nullopt;
+}
 
 std::span<const std::string_view> builtin_ids() noexcept { return kIds; }
 
@@ -85,6 +121,9 @@ void register_env(EnvSpec spec, EnvFactory factory) {
 }
 
 std::unique_ptr<Env> make(std::string_view id, const Options& options) {
+  if (std::find(kIds.begin(), kIds.end(), id) != kIds.end() && !options.params.empty())
+    throw std::invalid_argument("environment '" + std::string(id) + "' has no parameter '" +
+                                options.params.begin()->first + "' (a built-in environment declares none)");
   if (std::unique_ptr<Env> e = make_builtin(id, options)) return e;
   Registered found;
   {
@@ -97,7 +136,7 @@ std::unique_ptr<Env> make(std::string_view id, const Options& options) {
     if (options.max_episode_steps && *options.max_episode_steps <= 0)
       throw std::invalid_argument(found.spec.id + ": max_episode_steps must be > 0, got " +
                                   std::to_string(*options.max_episode_steps));
-    std::unique_ptr<Env> e = found.factory(found.spec, options);
+    std::unique_ptr<Env> e = found.factory(found.spec, with_params(found.spec, options));
     if (!e) throw std::invalid_argument(found.spec.id + ": its factory returned no environment");
     std::string bad = mismatch(found.spec, spec_of(*e));
     const int limit = options.max_episode_steps.value_or(found.spec.max_episode_steps);

@@ -51,6 +51,13 @@ void validate(const EnvSpec& spec) {
     if (std::isspace(static_cast<unsigned char>(ch)) || std::iscntrl(static_cast<unsigned char>(ch)))
       fail(spec, "the id contains whitespace or a control character");
   }
+  for (const auto& [name, value] : spec.params) {
+    const bool word = !name.empty() && std::all_of(name.begin(), name.end(), [](char ch) {
+      return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
+    });
+    if (!word) fail(spec, "parameter name '" + name + "' must be letters, digits and '_'");
+    if (!std::isfinite(value)) fail(spec, "parameter '" + name + "' has a default that is not finite");
+  }
   if (spec.observation_low.empty()) fail(spec, "the observation space is empty");
   check_box(spec, "observation", spec.observation_low, spec.observation_high, false);
   check_positions(spec);

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "spsarl/env/env_error.hpp"
+
 namespace spsarl::policy {
 
 EsnConfig esn_config_for(const env::Env& env, const env::ObservationFilter& filter, HeadKind head,
@@ -76,8 +78,17 @@ EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, 
   const std::span<double> action = policy.action_buffer();
   const std::span<const double> low = env.action_low(), high = env.action_high();
 
+  // The environment's own failures (a throw, a NaN observation) are EnvErrors with the
+  // episode's context; try blocks cost nothing until something throws.
+  const env::ObservationCheck check(env);
   EpisodeResult result;
-  std::span<const double> obs = env.reset(env_seed);
+  std::span<const double> obs;
+  try {
+    obs = env.reset(env_seed);
+  } catch (...) {
+    env::rethrow_as_env_error(env, 0, env_seed);
+  }
+  check(obs, 0, env_seed);
   for (;;) {
     filter.apply(obs, s_buf);
     std::span<const double> y = esn.step(s);
@@ -106,20 +117,27 @@ EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, 
         recorder->on_action(s, obs, env.state(), std::span<const double>(action));
       }
     }
-    if constexpr (kAct == Act::kArgmax || kAct == Act::kSoftmaxSample) {
-      r = env.step(discrete);
-    } else {
-      r = env.step(std::span<const double>(action));
+    try {
+      if constexpr (kAct == Act::kArgmax || kAct == Act::kSoftmaxSample) {
+        r = env.step(discrete);
+      } else {
+        r = env.step(std::span<const double>(action));
+      }
+    } catch (...) {
+      env::rethrow_as_env_error(env, result.steps + 1, env_seed);
     }
     if constexpr (kRecord) recorder->on_reward(r.reward);
     result.total_reward += r.reward;
     ++result.steps;
+    obs = env.observation();
+    check(obs, result.steps, env_seed);
+    if (!std::isfinite(r.reward)) [[unlikely]]
+      throw env::EnvError(env.id(), result.steps, env_seed, "the reward is " + std::to_string(r.reward));
     if (r.done()) {
       result.terminated = r.terminated;
       result.truncated = r.truncated;
       return result;
     }
-    obs = env.observation();
   }
 }
 

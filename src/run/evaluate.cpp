@@ -91,7 +91,7 @@ EvaluationPlan plan_for(const std::filesystem::path& path, io::RunContents log,
                    .logged_reservoir = {},
                    .run = {}};
   const std::unique_ptr<env::Env> env =
-      env::make(p.config.env.id, env::Options{.max_episode_steps = p.config.env.max_episode_steps});
+      env::make(p.config.env.id, p.config.env.options());
   p.step_values = static_cast<std::uint64_t>(2 * env->observation_dim()) + env->state().size() +
                   static_cast<std::uint64_t>(std::max(1, env->action_dim())) + 1;
   const policy::EsnConfig esn = train::esn_config(p.config, *env);

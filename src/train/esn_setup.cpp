@@ -43,7 +43,7 @@ optim::SpsaOptions spsa_options(const config::Config& c) {
 EsnSetup make_esn_setup(const config::Config& c) {
   check_memory_fits(c, available_memory_bytes(), ranks_on_this_host());  // refuse before θ_0 is built
   EsnSetup s;
-  s.env = env::make(c.env.id, env::Options{.max_episode_steps = c.env.max_episode_steps});
+  s.env = env::make(c.env.id, c.env.options());
   s.filter = std::make_unique<env::ObservationFilter>(*s.env, c.env.observation);
   s.esn = esn_config(c, *s.env);
   s.head = c.policy.head;

@@ -38,7 +38,7 @@ std::string MemoryEstimate::describe() const {
 }
 
 MemoryEstimate estimate_memory(const config::Config& c) {
-  const auto environment = env::make(c.env.id, env::Options{.max_episode_steps = c.env.max_episode_steps});
+  const auto environment = env::make(c.env.id, c.env.options());
   const policy::EsnConfig esn = esn_config(c, *environment);
   const auto d = static_cast<std::size_t>(optim::layout_size(policy::esn_layout(esn)));
   const auto n = static_cast<std::size_t>(esn.reservoir_size);

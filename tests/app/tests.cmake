@@ -90,3 +90,24 @@ set_tests_properties(app.experiment_script_options PROPERTIES LABELS "app" TIMEO
 add_test(NAME app.memory_tasks_smoke
          COMMAND ${app_dir}/memory_tasks_smoke.sh $<TARGET_FILE:spsarl> ${app_work}/memory-tasks)
 set_tests_properties(app.memory_tasks_smoke PROPERTIES LABELS "app;quick" TIMEOUT 300 ENVIRONMENT "${SPSARL_MPI_ENV}")
+
+# Errors from a user's environment code, through a user's executable built here (faster than
+# tests/package/custom_env.sh, which builds against an installed package): Corridor-v0 with
+# deliberate faults (tests/support/faulty_env.hpp), and experiments/custom_env's PointMassNoVel.
+add_executable(test_corridor_cli ${app_dir}/faulty_env_main.cpp)
+target_link_libraries(test_corridor_cli PRIVATE spsarl::cli spsarl_flags)
+add_executable(test_point_mass_cli ${PROJECT_SOURCE_DIR}/experiments/custom_env/main.cpp)
+target_link_libraries(test_point_mass_cli PRIVATE spsarl::cli spsarl_flags)
+file(STRINGS ${app_dir}/env_errors.sh env_error_lines REGEX "^  [a-z0-9_]+\\)")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${app_dir}/env_errors.sh)
+foreach(line IN LISTS env_error_lines)
+  string(REGEX REPLACE "^  ([a-z0-9_]+)\\).*" "\\1" case "${line}")
+  set(exe test_corridor_cli)
+  if(case STREQUAL "point_mass_example")
+    set(exe test_point_mass_cli)
+  endif()
+  add_test(NAME env_errors.${case}
+           COMMAND ${app_dir}/env_errors.sh $<TARGET_FILE:${exe}> $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE}
+                   ${app_work}/env-errors/${case} ${case})
+  set_tests_properties(env_errors.${case} PROPERTIES LABELS "app;env_errors" TIMEOUT 300 ENVIRONMENT "${SPSARL_MPI_ENV}")
+endforeach()

@@ -16,6 +16,7 @@
 
 #include "spsarl/config/config.hpp"
 #include "spsarl/env/env.hpp"
+#include "spsarl/env/env_error.hpp"
 #include "spsarl/env/observation_filter.hpp"
 #include "spsarl/optim/blocks.hpp"
 #include "spsarl/policy/esn.hpp"
@@ -62,6 +63,11 @@ class EsnTask {
   Eigen::Map<const Eigen::VectorXd> begin_episode(std::uint64_t env_seed);
   /// Feeds the environment's current observation to the reservoir; returns x_t = h_t (or [h_t; 1]).
   Eigen::Map<const Eigen::VectorXd> advance();
+  /// One step of the episode begun by begin_episode. What the environment throws, a NaN or
+  /// infinite observation or reward, is an env::EnvError naming the step and the episode's
+  /// seed; an observation outside the bounds is warned about once (env_error.hpp).
+  env::StepResult step(int action);
+  env::StepResult step(std::span<const double> action);
 
   /// Mean return and total steps of iteration k's evaluation episodes of the policy whose head
   /// input is y = readout · x (n_outputs × n_features: [W | b] with a bias), with the config's
@@ -81,6 +87,9 @@ class EsnTask {
   int evaluation_episodes_;
   train::EsnSetup task_;  // built exactly as SPSA's episode runners build theirs
   Eigen::Index reservoir_params_;
+  env::ObservationCheck check_;  // of task_.env
+  std::uint64_t episode_seed_ = 0;
+  int episode_steps_ = 0;
   // The reservoir with the config's head and the step buffers, sized once (the evaluation rollout
   // and advance() share them); its float readout (θ_0's W_a) is computed but never used.
   policy::EsnPolicy policy_;

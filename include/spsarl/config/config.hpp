@@ -62,6 +62,15 @@ struct EnvSection {
   std::string id = "Acrobot-v1";            ///< Gymnasium id
   std::optional<int> max_episode_steps;     ///< TimeLimit override
   env::ObservationMode observation = env::ObservationMode::kPositions;  ///< velocities hidden, or full
+  /// `[env.params]`: parameters of a registered environment (env::EnvSpec::params), by name.
+  /// Only the ones a config sets: resolved() lists them as `env.params.NAME`, so a config without
+  /// any resolves (and hashes) as before they existed.
+  std::map<std::string, double> params;
+
+  /// What env::make needs: the TimeLimit and the parameters.
+  [[nodiscard]] env::Options options() const {
+    return env::Options{.max_episode_steps = max_episode_steps, .params = {params.begin(), params.end()}};
+  }
 };
 
 struct PolicySection {

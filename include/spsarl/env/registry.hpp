@@ -14,6 +14,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -26,13 +27,18 @@ namespace spsarl::env {
 
 /// Makes the environment registered as `id`, for example
 /// `make("Acrobot-v1", {.max_episode_steps = 2000})`. Throws std::invalid_argument for an
-/// unknown id (the message lists the known ones) or a max_episode_steps <= 0, and for a
-/// registered environment whose instance does not match its registered spec.
+/// unknown id (the message lists the known ones) or a max_episode_steps <= 0, for a parameter
+/// (options.params) the environment does not declare (the built-ins declare none), and for a
+/// registered environment whose instance does not match its registered spec. The factory of a
+/// registered environment gets options.params completed with the spec's defaults.
 [[nodiscard]] std::unique_ptr<Env> make(std::string_view id, const Options& options = {});
 
 /// The ids `make` accepts: the built-in ones in a fixed order, then the registered ones in
 /// registration order.
 [[nodiscard]] std::vector<std::string> registered_ids();
+
+/// The spec `id` was registered with (register_env), or nothing for a built-in or unknown id.
+[[nodiscard]] std::optional<EnvSpec> registered_spec(std::string_view id);
 
 /// The five Gymnasium environments spsarl ships (Acrobot-v1, MountainCar-v0,
 /// MountainCarContinuous-v0, CartPole-v1, Pendulum-v1), in that order.

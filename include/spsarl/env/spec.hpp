@@ -6,6 +6,7 @@
 // once, and to env::CustomEnv (custom_env.hpp), which implements the Env interface from it.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,10 @@ namespace spsarl::env {
 struct EnvSpec {
   /// The id `env.id` names, for example "PointMassNoVel-v0": no whitespace, not a built-in's.
   std::string id;
+  /// The parameters a config may set under `[env.params]` (for example a corridor's length),
+  /// with their defaults; names of letters, digits and '_'. The factory reads them from
+  /// Options::params. A name a config sets but the spec does not declare is refused.
+  std::map<std::string, double> params;
 
   /// Observation Box, one bound per component (any number of components). Infinite bounds are
   /// allowed; such a component is passed to the ESN unscaled (ObservationFilter).

@@ -1,0 +1,89 @@
+// EnvError messages and the once-per-process observation warnings (see env_error.hpp).
+#include "spsarl/env/env_error.hpp"
+
+#include <array>
+#include <atomic>
+#include <cstdio>
+#include <exception>
+#include <sstream>
+
+namespace spsarl::env {
+namespace {
+
+std::string context(std::string_view id, int step, std::uint64_t seed) {
+  return "environment '" + std::string(id) + "', " + episode_point(step) + " of the episode with reset seed " +
+         std::to_string(seed);
+}
+
+// Shortest round-trip text of a value ("nan", "inf", "1.5").
+std::string number(double v) {
+  std::ostringstream out;
+  out.precision(17);
+  out << v;
+  return out.str();
+}
+
+void default_handler(const std::string& message) {
+  const std::string line = "spsarl: warning: " + message + "\n";
+  std::fputs(line.c_str(), stderr);
+}
+
+std::atomic<WarningHandler> g_handler{nullptr};
+std::array<std::atomic<bool>, 1> g_warned{};  // one flag per EnvWarning
+
+void warn_once(EnvWarning kind, const std::string& message) {
+  if (g_warned[static_cast<std::size_t>(kind)].exchange(true)) return;
+  const WarningHandler h = g_handler.load();
+  (h != nullptr ? h : default_handler)(message);
+}
+
+}  // namespace
+
+EnvError::EnvError(std::string_view id, int step, std::uint64_t seed, std::string_view what)
+    : std::runtime_error(context(id, step, seed) + ": " + std::string(what)), id_(id), step_(step), seed_(seed) {}
+
+std::string episode_point(int step) { return step == 0 ? std::string("reset") : "step " + std::to_string(step); }
+
+void rethrow_as_env_error(const Env& env, int step, std::uint64_t seed) {
+  try {
+    throw;
+  } catch (const EnvError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw EnvError(env.id(), step, seed, std::string(step == 0 ? "reset" : "step") + " threw: " + e.what());
+  } catch (...) {
+    throw EnvError(env.id(), step, seed,
+                   std::string(step == 0 ? "reset" : "step") + " threw an exception that is not a std::exception");
+  }
+}
+
+WarningHandler set_warning_handler(WarningHandler handler) noexcept { return g_handler.exchange(handler); }
+
+void reset_warnings() noexcept {
+  for (auto& w : g_warned) w.store(false);
+}
+
+void ObservationCheck::report(std::span<const double> obs, int step, std::uint64_t seed) const {
+  if (obs.size() != low_.size())
+    throw EnvError(env_->id(), step, seed,
+                   "the observation has " + std::to_string(obs.size()) + " values, its space " +
+                       std::to_string(low_.size()));
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    if (!std::isfinite(obs[i]))
+      throw EnvError(env_->id(), step, seed,
+                     "observation component " + std::to_string(i) + " is " + number(obs[i]) +
+                         " (a bug in the environment, not a diverged policy)");
+  }
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    if (obs[i] < low_[i] || obs[i] > high_[i]) {
+      warn_once(EnvWarning::kObservationOutOfBounds,
+                context(env_->id(), step, seed) + ": observation component " + std::to_string(i) + " = " +
+                    number(obs[i]) + " is outside its declared bounds [" + number(low_[i]) + ", " +
+                    number(high_[i]) + "] (reported once; the run goes on unchanged, but the ESN input scaling " +
+                    "assumes the bounds)");
+      return;
+    }
+  }
+}
+
+}  // namespace spsarl::env
