@@ -24,31 +24,32 @@ expect() {
 says() { grep -qF -- "$1" "$out" || fail "the output lacks '$1'"; }
 never_says() { if grep -qF -- "$1" "$out"; then fail "the output has '$1'"; fi; }
 attr() { /usr/bin/python3 -c 'import h5py, sys; r = h5py.File(sys.argv[1], "r")["runs/corridor-all-seed3"]; v = r.attrs[sys.argv[2]] if len(sys.argv) < 4 else r[sys.argv[2]].attrs[sys.argv[3]]; print(v.decode() if isinstance(v, bytes) else v)' "$@"; }
-train() { "$exe" train --config "$cfg" --quiet "$@"; }
+train=("$exe" train --config "$cfg" --quiet)
 
 case "$case" in
   nan_observation)
-    expect 1 train --set env.params.fault=1 --out r.h5
+    expect 1 "${train[@]}" --set env.params.fault=1 --out r.h5
     says "environment 'Corridor-v0', step 3 of the episode with reset seed "
     says "observation component 1 is nan (a bug in the environment, not a diverged policy)"
-    never_says "diverged"
+    never_says "run diverged"
     [ "$(attr r.h5 status)" = failed ] || fail "log status $(attr r.h5 status), expected failed"
-    attr r.h5 status_message | grep -qF "observation component 1 is nan" || fail "the log's status message lacks it" ;;
+    attr r.h5 status_message >msg.txt
+    grep -qF "observation component 1 is nan" msg.txt || fail "the log's status message lacks it" ;;
   step_throws)
-    expect 1 train --set env.params.fault=2 --out r.h5
+    expect 1 "${train[@]}" --set env.params.fault=2 --out r.h5
     says "environment 'Corridor-v0', step 3 of the episode with reset seed "
     says "step threw: corridor: step failed on purpose" ;;
   reset_throws)
-    expect 1 train --set env.params.fault=3 --out r.h5
+    expect 1 "${train[@]}" --set env.params.fault=3 --out r.h5
     says "environment 'Corridor-v0', reset of the episode with reset seed "
     says "reset threw: corridor: reset failed on purpose" ;;
   nan_reward)
-    expect 1 train --set env.params.fault=5 --out r.h5
+    expect 1 "${train[@]}" --set env.params.fault=5 --out r.h5
     says "step 3 of the episode with reset seed "
     says "the reward is nan"
-    never_says "diverged" ;;
+    never_says "run diverged" ;;
   baseline_step_throws)
-    expect 1 train --set run.method=q --set env.params.fault=2 --out r.h5
+    expect 1 "${train[@]}" --set run.method=q --set env.params.fault=2 --out r.h5
     says "environment 'Corridor-v0', step 3 of the episode with reset seed "
     says "step threw: corridor: step failed on purpose" ;;
   mpi_worker_throws)
@@ -67,7 +68,7 @@ case "$case" in
       --set env.params.fault=2 --set env.params.fault_rank=1 --out-dir sweep2
     says "rank 1 failed: environment 'Corridor-v0', step 3 of the episode with reset seed " ;;
   out_of_bounds_warns_once)
-    expect 0 train --set env.params.fault=4 --out r.h5
+    expect 0 "${train[@]}" --set env.params.fault=4 --out r.h5
     [ "$(grep -c "outside its declared bounds" "$out")" = 1 ] || fail "expected exactly one warning"
     says "spsarl: warning: environment 'Corridor-v0', step 3 of the episode with reset seed "
     # Under MPI: at most one per rank.
@@ -113,24 +114,25 @@ case "$case" in
     expect 1 "$spsarl" check-env Acrobot-v1 --set run.seed=3
     says "check-env takes env.params.NAME=VALUE and env.max_episode_steps=N" ;;
   params)
-    expect 0 train --set env.params.length=3 --out three.h5
+    expect 0 "${train[@]}" --set env.params.length=3 --out three.h5
     [ "$(attr three.h5 config env.params.length)" = 3 ] || fail "config/env.params.length is not 3"
-    attr three.h5 config_resolved_toml | grep -qx "params.length = 3" || fail "config_resolved_toml lacks params.length"
+    attr three.h5 config_resolved_toml >resolved.toml
+    grep -qx "params.length = 3" resolved.toml || fail "config_resolved_toml lacks params.length"
     # A run re-created from its log gets the parameter, and is the same run.
     expect 0 "$exe" train --config three.h5 --out again.h5 --quiet
     $compare --full three.h5 again.h5 || fail "the re-created run differs"
     # The parameter is real: the default length gives another run.
-    expect 0 train --out five.h5
+    expect 0 "${train[@]}" --out five.h5
     if $compare three.h5 five.h5 >/dev/null 2>&1; then fail "length=3 and length=5 gave the same run"; fi
     # In a config file too.
     printf '[run]\niterations = 2\n[env]\nid = "Corridor-v0"\n[env.params]\nlength = 3\n' >p.toml
     expect 0 "$exe" train --config p.toml --out file.h5 --quiet ;;
   params_refused)
-    expect 1 train --set env.params.lenght=3 --out r.h5
+    expect 1 "${train[@]}" --set env.params.lenght=3 --out r.h5
     says "--set env.params.lenght=3: env.params.lenght: unknown parameter of Corridor-v0 (did you mean length? its parameters: fault, fault_rank, fault_step, length)"
-    expect 1 train --set env.params.length=abc --out r.h5
+    expect 1 "${train[@]}" --set env.params.length=abc --out r.h5
     says "env.params.length: must be a number, got a string"
-    expect 1 train --set env.params.length=0.1 --out r.h5
+    expect 1 "${train[@]}" --set env.params.length=0.1 --out r.h5
     says "length must be > 0.5"
     expect 1 "$spsarl" train --config "$small" --set env.params.length=3 --out r.h5 --quiet
     says "env.params.length: MountainCar-v0 takes no parameters"

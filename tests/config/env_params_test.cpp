@@ -41,7 +41,7 @@ std::string error_of(const std::string& text, const std::vector<std::string>& se
   return "";
 }
 
-TEST(EnvParams, FromTableAndSetReachTheOptions) {
+TEST(ConfigEnvParams, FromTableAndSetReachTheOptions) {
   register_corridor();
   const Config table = parse_config(std::string(kCorridor) + "[env.params]\nlength = 3\nfault_step = 2.5\n", "cfg.toml");
   EXPECT_EQ(table.env.params, (std::map<std::string, double>{{"fault_step", 2.5}, {"length", 3.0}}));
@@ -55,7 +55,7 @@ TEST(EnvParams, FromTableAndSetReachTheOptions) {
   EXPECT_EQ(both.env.params.at("length"), 4.0);
 }
 
-TEST(EnvParams, ResolvedHashedAndRoundTripped) {
+TEST(ConfigEnvParams, ResolvedHashedAndRoundTripped) {
   register_corridor();
   const Config none = parse_config(kCorridor, "cfg.toml");
   for (const auto& [key, value] : none.resolved()) EXPECT_EQ(key.find("env.params"), std::string::npos) << key;
@@ -70,7 +70,7 @@ TEST(EnvParams, ResolvedHashedAndRoundTripped) {
   EXPECT_THAT(diff_resolved(none.resolved(), r), ::testing::ElementsAre(HasSubstr("env.params.length")));
 }
 
-TEST(EnvParams, RefusedWithAMessage) {
+TEST(ConfigEnvParams, RefusedWithAMessage) {
   register_corridor();
   EXPECT_THAT(error_of(kCorridor, {"env.params.lenght=3"}),
               AllOf(HasSubstr("--set env.params.lenght=3: env.params.lenght: unknown parameter of Corridor-v0"),

@@ -32,11 +32,11 @@ struct StepResult {
 
 /// Options of the registry's `make`; unset fields keep Gymnasium's defaults.
 struct Options {
-  std::optional<int> max_episode_steps;  ///< overrides the TimeLimit (the paper's Acrobot uses 2000)
+  std::optional<int> max_episode_steps{};  ///< overrides the TimeLimit (the paper's Acrobot uses 2000)
   /// Values of the parameters a registered environment declares (EnvSpec::params; a config's
   /// `[env.params]`). `make` refuses a name the spec does not declare and fills in the default
   /// of every declared one not given, so a factory finds all of its parameters here.
-  std::map<std::string, double, std::less<>> params;
+  std::map<std::string, double, std::less<>> params{};
 
   /// The value of parameter `name`; throws std::invalid_argument if it is not there.
   [[nodiscard]] double param(std::string_view name) const;
