@@ -1,6 +1,7 @@
 // EnvError messages and the once-per-process observation warnings (see env_error.hpp).
 #include "spsarl/env/env_error.hpp"
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cstdio>
@@ -10,7 +11,7 @@
 namespace spsarl::env {
 namespace {
 
-std::string context(std::string_view id, int step, std::uint64_t seed) {
+std::string context(std::string_view id, int step, std::uint64_t seed) {  // for EnvError
   return "environment '" + std::string(id) + "', " + episode_point(step) + " of the episode with reset seed " +
          std::to_string(seed);
 }
@@ -23,16 +24,17 @@ std::string number(double v) {
   return out.str();
 }
 
-void default_handler(const std::string& message) {
-  const std::string line = "spsarl: warning: " + message + "\n";
-  std::fputs(line.c_str(), stderr);
+void default_handler(std::string_view message) {
+  std::fprintf(stderr, "spsarl: warning: %.*s\n", static_cast<int>(message.size()), message.data());
 }
 
 std::atomic<WarningHandler> g_handler{nullptr};
 std::array<std::atomic<bool>, 1> g_warned{};  // one flag per EnvWarning
 
-void warn_once(EnvWarning kind, const std::string& message) {
-  if (g_warned[static_cast<std::size_t>(kind)].exchange(true)) return;
+// Only the first caller per kind gets true, so one buffer per kind is never shared.
+bool first_time(EnvWarning kind) { return !g_warned[static_cast<std::size_t>(kind)].exchange(true); }
+
+void emit(std::string_view message) {
   const WarningHandler h = g_handler.load();
   (h != nullptr ? h : default_handler)(message);
 }
@@ -76,11 +78,23 @@ void ObservationCheck::report(std::span<const double> obs, int step, std::uint64
   }
   for (std::size_t i = 0; i < obs.size(); ++i) {
     if (obs[i] < low_[i] || obs[i] > high_[i]) {
-      warn_once(EnvWarning::kObservationOutOfBounds,
-                context(env_->id(), step, seed) + ": observation component " + std::to_string(i) + " = " +
-                    number(obs[i]) + " is outside its declared bounds [" + number(low_[i]) + ", " +
-                    number(high_[i]) + "] (reported once; the run goes on unchanged, but the ESN input scaling " +
-                    "assumes the bounds)");
+      if (!first_time(EnvWarning::kObservationOutOfBounds)) return;
+      // snprintf into a fixed buffer: the warning allocates nothing (the rollout's guarantee).
+      static char buffer[1024];
+      char where[32];
+      if (step == 0)
+        std::snprintf(where, sizeof where, "reset");
+      else
+        std::snprintf(where, sizeof where, "step %d", step);
+      const std::string_view id = env_->id();
+      const int n = std::snprintf(
+          buffer, sizeof buffer,
+          "environment '%.*s', %s of the episode with reset seed %llu: observation component %zu = %.17g is outside "
+          "its declared bounds [%.17g, %.17g] (reported once; the run goes on unchanged, but the ESN input scaling "
+          "assumes the bounds)",
+          static_cast<int>(std::min<std::size_t>(id.size(), 200)), id.data(), where,
+          static_cast<unsigned long long>(seed), i, obs[i], low_[i], high_[i]);
+      emit(std::string_view(buffer, static_cast<std::size_t>(std::clamp(n, 0, static_cast<int>(sizeof buffer) - 1))));
       return;
     }
   }

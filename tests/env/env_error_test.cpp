@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/counting_new.hpp"
 #include "../support/faulty_env.hpp"
 #include "spsarl/env/env_check.hpp"
 #include "spsarl/env/env_error.hpp"
@@ -36,7 +37,7 @@ std::vector<std::string>& warnings() {
   static std::vector<std::string> w;
   return w;
 }
-void capture(const std::string& message) { warnings().push_back(message); }
+void capture(std::string_view message) { warnings().emplace_back(message); }
 
 // Installs the capturing handler and re-arms the warnings for one test.
 struct CaptureWarnings {
@@ -110,6 +111,27 @@ TEST(EnvError, OutOfBoundsObservationWarnsOnceAndChangesNothing) {
   EXPECT_EQ(again.total_reward, first.total_reward);
   EXPECT_EQ(again.steps, first.steps);
   EXPECT_EQ(warnings().size(), 1U);
+}
+
+int g_warnings_seen = 0;
+void count_only(std::string_view /*message*/) { ++g_warnings_seen; }
+
+// The check and its one warning allocate nothing: the rollout's no-allocation guarantee holds
+// on the step that warns too.
+TEST(EnvError, WarningAllocatesNothing) {
+  register_corridor();
+  const std::unique_ptr<Env> e = make("Corridor-v0");
+  const ObservationCheck check(*e);
+  const std::vector<double> inside{0.5, 0.0}, outside{1.5, 0.0};
+  reset_warnings();
+  const WarningHandler previous = set_warning_handler(count_only);
+  g_warnings_seen = 0;
+  const long before = spsarl::testing::allocation_count();
+  for (int t = 1; t <= 100; ++t) check(t % 2 == 0 ? outside : inside, t, 42);
+  EXPECT_EQ(spsarl::testing::allocation_count() - before, 0);
+  EXPECT_EQ(g_warnings_seen, 1);
+  set_warning_handler(previous);
+  reset_warnings();
 }
 
 TEST(EnvError, ObservationCheckAcceptsInfiniteBoundsButNotInfiniteValues) {

@@ -48,8 +48,9 @@ class EnvError : public std::runtime_error {
 enum class EnvWarning { kObservationOutOfBounds };
 
 /// Where warnings go (default: a line on stderr, "spsarl: warning: ..."). Returns the previous
-/// handler; nullptr restores the default. Set it before any run starts (not synchronised).
-using WarningHandler = void (*)(const std::string& message);
+/// handler; nullptr restores the default. A warning allocates nothing (the message is formatted
+/// into a fixed buffer), so it cannot break the rollout's no-allocation guarantee.
+using WarningHandler = void (*)(std::string_view message);
 WarningHandler set_warning_handler(WarningHandler handler) noexcept;
 /// Re-arms the once-per-process warnings (tests).
 void reset_warnings() noexcept;
