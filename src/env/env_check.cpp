@@ -44,7 +44,7 @@ std::string at(int step, std::uint64_t seed) {
 
 // The problem kinds, in report order; the first problem of each kind is kept.
 enum Kind { kReset, kObservations, kStep, kTimeLimit, kAfterEnd, kDeterminism, kSeeds, kKinds };
-constexpr std::array<const char*, kKinds> kNames = {"reset",          "observations", "step", "time limit",
+constexpr std::array<const char*, kKinds> kNames = {"reset",         "observations", "step", "time limit",
                                                     "after the end", "determinism",  "seeds"};
 
 // One episode as bits: per step the observation, the state, the reward and the flags.
@@ -137,8 +137,9 @@ class Checker {
     } catch (...) {
       return;  // refused, as Gymnasium's order checker does
     }
-    note(kAfterEnd, at(t, seed) + " ended the episode, and a further step was accepted (spsarl never steps "
-                                  "an ended episode, but CustomEnv refuses it with std::logic_error)");
+    note(kAfterEnd, at(t, seed) +
+                        " ended the episode, and a further step was accepted (spsarl never steps "
+                        "an ended episode, but CustomEnv refuses it with std::logic_error)");
   }
 
   // The observation after `step`: its size, finite values, bounds; appended with the state.
@@ -187,7 +188,8 @@ std::string describe(const Env& e, const Options& options) {
 }  // namespace
 
 int EnvCheckReport::count(EnvCheckItem::Status s) const noexcept {
-  return static_cast<int>(std::count_if(items.begin(), items.end(), [s](const EnvCheckItem& i) { return i.status == s; }));
+  return static_cast<int>(
+      std::count_if(items.begin(), items.end(), [s](const EnvCheckItem& i) { return i.status == s; }));
 }
 
 EnvCheckReport check_env(std::string_view id, const Options& options, std::uint64_t seed, int episodes) {
@@ -217,6 +219,7 @@ EnvCheckReport check_env(std::string_view id, const Options& options, std::uint6
   }
 
   Checker c;
+  bool clone_checked = false;
   std::vector<Episode> played;
   long steps = 0;
   try {
@@ -235,7 +238,8 @@ EnvCheckReport check_env(std::string_view id, const Options& options, std::uint6
       c.note(kDeterminism, "reset seed " + std::to_string(seed) +
                                " gave another trajectory when replayed on the same instance after other episodes "
                                "(state kept between episodes?)");
-    if (want.complete && want.steps >= 2) {
+    clone_checked = want.complete && want.steps >= 2;
+    if (clone_checked) {
       Episode original;
       rng::Stream actions(seed, rng::Purpose::kAction);
       if (c.reset(*e, seed, original)) {
@@ -255,8 +259,9 @@ EnvCheckReport check_env(std::string_view id, const Options& options, std::uint6
       const std::size_t n = static_cast<std::size_t>(e->observation_dim()) + e->state().size();
       bool all_same = true;
       for (const Episode& ep : played)
-        all_same &= ep.bits.size() >= n && played.front().bits.size() >= n &&
-                    std::equal(ep.bits.begin(), ep.bits.begin() + static_cast<std::ptrdiff_t>(n), played.front().bits.begin());
+        all_same &=
+            ep.bits.size() >= n && played.front().bits.size() >= n &&
+            std::equal(ep.bits.begin(), ep.bits.begin() + static_cast<std::ptrdiff_t>(n), played.front().bits.begin());
       if (all_same)
         c.note(kSeeds, "all " + std::to_string(episodes) +
                            " reset seeds gave the same initial observation and state (does reset draw from its rng?)");
@@ -265,17 +270,19 @@ EnvCheckReport check_env(std::string_view id, const Options& options, std::uint6
     report.items.push_back({Status::kFail, "clone", "make or clone threw: " + what_of_current()});
   }
 
-  const std::string played_text = std::to_string(episodes) + " episodes (reset seeds " + std::to_string(seed) +
-                                  (episodes > 1 ? " .. " + std::to_string(seed + static_cast<std::uint64_t>(episodes) - 1) : "") +
-                                  "), " + std::to_string(steps) + " steps with random actions";
+  const std::string played_text =
+      std::to_string(episodes) + " episodes (reset seeds " + std::to_string(seed) +
+      (episodes > 1 ? " .. " + std::to_string(seed + static_cast<std::uint64_t>(episodes) - 1) : "") + "), " +
+      std::to_string(steps) + " steps with random actions";
   const std::array<std::string, kKinds> ok_text = {
       "every reset returned an observation of the declared size, elapsed_steps() 0",
       "every observation finite and inside the declared bounds",
       played_text + ": no step threw, every reward finite",
       "elapsed_steps() counts the steps; truncated exactly at the TimeLimit",
       "a step after the end of an episode is refused",
-      "the same reset seed gives the same trajectory, bit for bit (a new instance, the same one after other "
-      "episodes, a clone() mid-episode)",
+      std::string("the same reset seed gives the same trajectory, bit for bit (a new instance, the same one after "
+                  "other episodes") +
+          (clone_checked ? ", a clone() mid-episode)" : "; clone() not checked: the first episode had < 2 steps)"),
       episodes >= 2 ? "different reset seeds give different starts" : "one episode only: not checked"};
   for (int k = 0; k < kKinds; ++k) {
     const bool warn_only = k == kAfterEnd || k == kSeeds;

@@ -67,9 +67,9 @@ void reset_warnings() noexcept {
 
 void ObservationCheck::report(std::span<const double> obs, int step, std::uint64_t seed) const {
   if (obs.size() != low_.size())
-    throw EnvError(env_->id(), step, seed,
-                   "the observation has " + std::to_string(obs.size()) + " values, its space " +
-                       std::to_string(low_.size()));
+    throw EnvError(
+        env_->id(), step, seed,
+        "the observation has " + std::to_string(obs.size()) + " values, its space " + std::to_string(low_.size()));
   for (std::size_t i = 0; i < obs.size(); ++i) {
     if (!std::isfinite(obs[i]))
       throw EnvError(env_->id(), step, seed,

@@ -43,7 +43,8 @@ std::string error_of(const std::string& text, const std::vector<std::string>& se
 
 TEST(ConfigEnvParams, FromTableAndSetReachTheOptions) {
   register_corridor();
-  const Config table = parse_config(std::string(kCorridor) + "[env.params]\nlength = 3\nfault_step = 2.5\n", "cfg.toml");
+  const Config table =
+      parse_config(std::string(kCorridor) + "[env.params]\nlength = 3\nfault_step = 2.5\n", "cfg.toml");
   EXPECT_EQ(table.env.params, (std::map<std::string, double>{{"fault_step", 2.5}, {"length", 3.0}}));
   const Config set = parse_config(kCorridor, "cfg.toml", {"env.params.length=3", "env.params.fault_step=2.5"});
   EXPECT_EQ(set.env.params, table.env.params);
@@ -51,7 +52,8 @@ TEST(ConfigEnvParams, FromTableAndSetReachTheOptions) {
   const env::Options o = set.env.options();
   EXPECT_EQ(o.params.at("length"), 3.0);
   // A --set on top of the table replaces the value.
-  const Config both = parse_config(std::string(kCorridor) + "[env.params]\nlength = 3\n", "cfg.toml", {"env.params.length=4"});
+  const Config both =
+      parse_config(std::string(kCorridor) + "[env.params]\nlength = 3\n", "cfg.toml", {"env.params.length=4"});
   EXPECT_EQ(both.env.params.at("length"), 4.0);
 }
 
@@ -72,12 +74,14 @@ TEST(ConfigEnvParams, ResolvedHashedAndRoundTripped) {
 
 TEST(ConfigEnvParams, RefusedWithAMessage) {
   register_corridor();
-  EXPECT_THAT(error_of(kCorridor, {"env.params.lenght=3"}),
-              AllOf(HasSubstr("--set env.params.lenght=3: env.params.lenght: unknown parameter of Corridor-v0"),
-                    HasSubstr("did you mean length?"), HasSubstr("its parameters: fault, fault_rank, fault_step, length")));
+  EXPECT_THAT(
+      error_of(kCorridor, {"env.params.lenght=3"}),
+      AllOf(HasSubstr("--set env.params.lenght=3: env.params.lenght: unknown parameter of Corridor-v0"),
+            HasSubstr("did you mean length?"), HasSubstr("its parameters: fault, fault_rank, fault_step, length")));
   EXPECT_THAT(error_of(std::string(kCorridor) + "[env.params]\nwidth = 1\n"),
               AllOf(HasSubstr("cfg.toml: env.params.width: unknown parameter")));
-  EXPECT_THAT(error_of(kCorridor, {"env.params.length=abc"}), HasSubstr("env.params.length: must be a number, got a string"));
+  EXPECT_THAT(error_of(kCorridor, {"env.params.length=abc"}),
+              HasSubstr("env.params.length: must be a number, got a string"));
   EXPECT_THAT(error_of(kCorridor, {"env.params.length=true"}), HasSubstr("must be a number, got a boolean"));
   EXPECT_THAT(error_of(kCorridor, {"env.params.length=nan"}), HasSubstr("must be finite"));
   EXPECT_THAT(error_of(std::string(kCorridor) + "params = 3\n"), HasSubstr("env.params: must be a table"));

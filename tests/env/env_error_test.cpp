@@ -1,5 +1,7 @@
 // Errors from an environment's own code (env_error.hpp): EnvError context from the rollout, the
 // once-per-process out-of-bounds warning, env::check_env, and [env.params] in env::make.
+#include "spsarl/env/env_error.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -12,7 +14,6 @@
 #include "../support/counting_new.hpp"
 #include "../support/faulty_env.hpp"
 #include "spsarl/env/env_check.hpp"
-#include "spsarl/env/env_error.hpp"
 #include "spsarl/env/observation_filter.hpp"
 #include "spsarl/env/registry.hpp"
 #include "spsarl/policy/esn.hpp"
@@ -21,9 +22,9 @@
 namespace spsarl::env {
 namespace {
 
+using spsarl::testing::Corridor;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
-using spsarl::testing::Corridor;
 
 void register_corridor() {
   static const bool once = [] {
@@ -81,10 +82,10 @@ std::string episode_error(int fault, std::uint64_t seed) {
 }
 
 TEST(EnvError, NanObservationNamesIdComponentStepAndSeed) {
-  EXPECT_THAT(episode_error(1, 12345678901234567890ULL),
-              AllOf(HasSubstr("environment 'Corridor-v0'"), HasSubstr("step 3 "),
-                    HasSubstr("reset seed 12345678901234567890"), HasSubstr("observation component 1 is nan"),
-                    HasSubstr("not a diverged policy")));
+  EXPECT_THAT(
+      episode_error(1, 12345678901234567890ULL),
+      AllOf(HasSubstr("environment 'Corridor-v0'"), HasSubstr("step 3 "), HasSubstr("reset seed 12345678901234567890"),
+            HasSubstr("observation component 1 is nan"), HasSubstr("not a diverged policy")));
 }
 
 TEST(EnvError, ExceptionsInStepAndResetGetTheContext) {
@@ -92,7 +93,8 @@ TEST(EnvError, ExceptionsInStepAndResetGetTheContext) {
                                          HasSubstr("step threw: corridor: step failed on purpose")));
   EXPECT_THAT(episode_error(3, 8), AllOf(HasSubstr("'Corridor-v0', reset of the episode with reset seed 8"),
                                          HasSubstr("reset threw: corridor: reset failed on purpose")));
-  EXPECT_THAT(episode_error(5, 9), AllOf(HasSubstr("step 3 of the episode with reset seed 9"), HasSubstr("reward is nan")));
+  EXPECT_THAT(episode_error(5, 9),
+              AllOf(HasSubstr("step 3 of the episode with reset seed 9"), HasSubstr("reward is nan")));
 }
 
 TEST(EnvError, OutOfBoundsObservationWarnsOnceAndChangesNothing) {
@@ -139,8 +141,11 @@ TEST(EnvError, ObservationCheckAcceptsInfiniteBoundsButNotInfiniteValues) {
   const ObservationCheck check(*cartpole);
   const CaptureWarnings capture;
   EXPECT_NO_THROW(check(std::vector<double>{0.0, 1e300, 0.0, -1e300}, 1, 0));
-  EXPECT_THAT([&] { check(std::vector<double>{0.0, std::numeric_limits<double>::infinity(), 0.0, 0.0}, 4, 2); },
-              ::testing::ThrowsMessage<EnvError>(HasSubstr("component 1 is inf")));
+  EXPECT_THAT(
+      [&] {
+        check(std::vector<double>{0.0, std::numeric_limits<double>::infinity(), 0.0, 0.0}, 4, 2);
+      },
+      ::testing::ThrowsMessage<EnvError>(HasSubstr("component 1 is inf")));
   EXPECT_THROW(check(std::vector<double>{0.0, 0.0}, 1, 0), EnvError);  // wrong size
   EXPECT_TRUE(warnings().empty());
 }
@@ -151,11 +156,17 @@ TEST(EnvParams, DefaultsFilledUnknownNamesRefused) {
   EXPECT_EQ(dynamic_cast<const Corridor&>(*def).length(), 5.0);
   const std::unique_ptr<Env> three = make("Corridor-v0", {.params = {{"length", 3.0}}});
   EXPECT_EQ(dynamic_cast<const Corridor&>(*three).length(), 3.0);
-  EXPECT_THAT([] { (void)make("Corridor-v0", {.params = {{"lenght", 3.0}}}); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
-                  AllOf(HasSubstr("no parameter 'lenght'"), HasSubstr("fault, fault_rank, fault_step, length"))));
-  EXPECT_THAT([] { (void)make("Acrobot-v1", {.params = {{"length", 3.0}}}); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("built-in environment declares none")));
+  EXPECT_THAT(
+      [] {
+        (void)make("Corridor-v0", {.params = {{"lenght", 3.0}}});
+      },
+      ::testing::ThrowsMessage<std::invalid_argument>(
+          AllOf(HasSubstr("no parameter 'lenght'"), HasSubstr("fault, fault_rank, fault_step, length"))));
+  EXPECT_THAT(
+      [] {
+        (void)make("Acrobot-v1", {.params = {{"length", 3.0}}});
+      },
+      ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("built-in environment declares none")));
   ASSERT_TRUE(registered_spec("Corridor-v0").has_value());
   EXPECT_EQ(registered_spec("Corridor-v0")->params.at("length"), 5.0);
   EXPECT_FALSE(registered_spec("Acrobot-v1").has_value());
@@ -176,7 +187,8 @@ TEST(CheckEnv, BuiltinsPass) {
     const EnvCheckReport r = check_env(id, {}, 0, 3);
     EXPECT_TRUE(r.passed()) << id;
     EXPECT_EQ(r.count(EnvCheckItem::Status::kWarn), 0) << id;
-    for (const EnvCheckItem& i : r.items) EXPECT_EQ(i.status, EnvCheckItem::Status::kOk) << id << ": " << i.name << ": " << i.detail;
+    for (const EnvCheckItem& i : r.items)
+      EXPECT_EQ(i.status, EnvCheckItem::Status::kOk) << id << ": " << i.name << ": " << i.detail;
   }
 }
 

@@ -60,7 +60,8 @@ class Corridor final : public env::CustomEnv {
   }
   env::Transition transition(std::span<double> state, int action, rng::Stream& /*rng*/) override {
     state[1] += 1.0;
-    if (fault_ == 2 && static_cast<int>(state[1]) == fault_step_) throw std::runtime_error("corridor: step failed on purpose");
+    if (fault_ == 2 && static_cast<int>(state[1]) == fault_step_)
+      throw std::runtime_error("corridor: step failed on purpose");
     state[0] = std::max(0.0, state[0] + (action == 1 ? 0.5 : -0.5));
     const double reward =
         fault_ == 5 && static_cast<int>(state[1]) == fault_step_ ? std::numeric_limits<double>::quiet_NaN() : -1.0;

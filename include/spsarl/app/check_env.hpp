@@ -11,10 +11,10 @@
 namespace spsarl::app {
 
 struct CheckEnvOptions {
-  std::string id;                              ///< the env id (or take it from `config`)
-  std::optional<std::filesystem::path> config; ///< a training config: its [env] section
-  std::vector<std::string> sets;               ///< env.params.NAME=V, env.max_episode_steps=N
-  std::string seed = "0";                      ///< first reset seed, 0 .. 2^64-1
+  std::string id;                               ///< the env id (or take it from `config`)
+  std::optional<std::filesystem::path> config;  ///< a training config: its [env] section
+  std::vector<std::string> sets;                ///< env.params.NAME=V, env.max_episode_steps=N
+  std::string seed = "0";                       ///< first reset seed, 0 .. 2^64-1
   int episodes = 10;
 };
 

@@ -40,7 +40,6 @@ struct EnvCheckReport {
 /// Runs the checks on env::make(id, options): `episodes` episodes (at least 1) with reset seeds
 /// seed, seed + 1, ... and random actions. Never throws for a faulty environment (that is a
 /// failed check); a make that fails is the one failed item "make".
-[[nodiscard]] EnvCheckReport check_env(std::string_view id, const Options& options, std::uint64_t seed,
-                                       int episodes);
+[[nodiscard]] EnvCheckReport check_env(std::string_view id, const Options& options, std::uint64_t seed, int episodes);
 
 }  // namespace spsarl::env

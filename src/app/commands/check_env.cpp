@@ -55,9 +55,12 @@ env::Options options_from_sets(const std::vector<std::string>& sets) {
 
 const char* label(env::EnvCheckItem::Status s) {
   switch (s) {
-    case env::EnvCheckItem::Status::kOk: return "ok  ";
-    case env::EnvCheckItem::Status::kWarn: return "warn";
-    case env::EnvCheckItem::Status::kFail: return "FAIL";
+    case env::EnvCheckItem::Status::kOk:
+      return "ok  ";
+    case env::EnvCheckItem::Status::kWarn:
+      return "warn";
+    case env::EnvCheckItem::Status::kFail:
+      return "FAIL";
   }
   return "?";
 }
@@ -75,8 +78,8 @@ int run_check_env(const CheckEnvOptions& options) {
     if (options.config) {
       const config::Config c = config::load_config(*options.config, options.sets);
       if (!id.empty() && id != c.env.id)
-        throw std::invalid_argument(fmt::format("ID {} differs from env.id {} of {}: give one of them", id,
-                                                c.env.id, options.config->string()));
+        throw std::invalid_argument(fmt::format("ID {} differs from env.id {} of {}: give one of them", id, c.env.id,
+                                                options.config->string()));
       id = c.env.id;
       env_options = c.env.options();
     } else {
@@ -89,7 +92,8 @@ int run_check_env(const CheckEnvOptions& options) {
   }
   const env::EnvCheckReport r = env::check_env(id, env_options, seed, options.episodes);
   std::string text = fmt::format("check-env {}{}\n", r.id, r.description.empty() ? "" : " (" + r.description + ")");
-  for (const env::EnvCheckItem& item : r.items) text += fmt::format("  {}  {}: {}\n", label(item.status), item.name, item.detail);
+  for (const env::EnvCheckItem& item : r.items)
+    text += fmt::format("  {}  {}: {}\n", label(item.status), item.name, item.detail);
   const int failures = r.count(env::EnvCheckItem::Status::kFail), warnings = r.count(env::EnvCheckItem::Status::kWarn);
   text += fmt::format("check-env {}: {} ({} failed, {} warning{})\n", r.id, r.passed() ? "passed" : "FAILED", failures,
                       warnings, warnings == 1 ? "" : "s");
