@@ -43,9 +43,15 @@ spsarl_add_test_dir(baselines spsarl::run)
 spsarl_add_test_dir(io spsarl::runlog spsarl::checkpoint)
 spsarl_add_test_dir(dist spsarl::dist)
 spsarl_add_test_dir(run spsarl::run)
-add_test(NAME analysis_scripts
-         COMMAND /usr/bin/python3 -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/analysis)
-set_tests_properties(analysis_scripts PROPERTIES LABELS "analysis" TIMEOUT 300)
+# The analysis scripts' unittest files, one CTest case each (analysis.test_grid, ...), so that
+# `ctest -j2` runs them side by side and a failure names its file.
+file(GLOB analysis_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/analysis/test_*.py")
+foreach(file IN LISTS analysis_tests)
+  get_filename_component(stem ${file} NAME_WE)
+  add_test(NAME analysis.${stem}
+           COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/analysis -p ${stem}.py)
+  set_tests_properties(analysis.${stem} PROPERTIES LABELS "analysis" TIMEOUT 300)
+endforeach()
 spsarl_add_test_dir(app spsarl::app)
 spsarl_add_test_dir(package)
 spsarl_add_test_dir(python)

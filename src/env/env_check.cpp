@@ -21,13 +21,6 @@ namespace {
 
 using Status = EnvCheckItem::Status;
 
-std::string number(double v) {
-  std::ostringstream out;
-  out.precision(17);
-  out << v;
-  return out.str();
-}
-
 std::string what_of_current() {
   try {
     throw;
@@ -99,7 +92,7 @@ class Checker {
         return;
       }
       ep.steps = t;
-      if (!std::isfinite(r.reward)) note(kStep, at(t, seed) + ": the reward is " + number(r.reward));
+      if (!std::isfinite(r.reward)) note(kStep, at(t, seed) + ": the reward is " + round_trip_text(r.reward));
       if (e.elapsed_steps() != t)
         note(kTimeLimit, at(t, seed) + ": elapsed_steps() is " + std::to_string(e.elapsed_steps()));
       if (r.truncated != (t >= limit))
@@ -153,10 +146,10 @@ class Checker {
     }
     for (std::size_t i = 0; i < obs.size(); ++i) {
       if (!std::isfinite(obs[i]))
-        note(kObservations, at(step, seed) + ": observation component " + std::to_string(i) + " is " + number(obs[i]));
+        note(kObservations, at(step, seed) + ": observation component " + std::to_string(i) + " is " + round_trip_text(obs[i]));
       else if (obs[i] < low[i] || obs[i] > high[i])
-        note(kObservations, at(step, seed) + ": observation component " + std::to_string(i) + " = " + number(obs[i]) +
-                                " is outside its bounds [" + number(low[i]) + ", " + number(high[i]) + "]");
+        note(kObservations, at(step, seed) + ": observation component " + std::to_string(i) + " = " + round_trip_text(obs[i]) +
+                                " is outside its bounds [" + round_trip_text(low[i]) + ", " + round_trip_text(high[i]) + "]");
       ep.bits.push_back(std::bit_cast<std::uint64_t>(obs[i]));
     }
     for (const double s : e.state()) ep.bits.push_back(std::bit_cast<std::uint64_t>(s));
@@ -176,7 +169,7 @@ std::string describe(const Env& e, const Options& options) {
     std::string params;
     for (const auto& [name, value] : spec->params) {
       const auto it = options.params.find(name);
-      params += (params.empty() ? "" : ", ") + name + "=" + number(it != options.params.end() ? it->second : value);
+      params += (params.empty() ? "" : ", ") + name + "=" + round_trip_text(it != options.params.end() ? it->second : value);
     }
     if (!params.empty()) d += ", params " + params;
   } else {

@@ -16,14 +16,6 @@ std::string context(std::string_view id, int step, std::uint64_t seed) {  // for
          std::to_string(seed);
 }
 
-// Shortest round-trip text of a value ("nan", "inf", "1.5").
-std::string number(double v) {
-  std::ostringstream out;
-  out.precision(17);
-  out << v;
-  return out.str();
-}
-
 void default_handler(std::string_view message) {
   std::fprintf(stderr, "spsarl: warning: %.*s\n", static_cast<int>(message.size()), message.data());
 }
@@ -73,7 +65,7 @@ void ObservationCheck::report(std::span<const double> obs, int step, std::uint64
   for (std::size_t i = 0; i < obs.size(); ++i) {
     if (!std::isfinite(obs[i]))
       throw EnvError(env_->id(), step, seed,
-                     "observation component " + std::to_string(i) + " is " + number(obs[i]) +
+                     "observation component " + std::to_string(i) + " is " + round_trip_text(obs[i]) +
                          " (a bug in the environment, not a diverged policy)");
   }
   for (std::size_t i = 0; i < obs.size(); ++i) {
@@ -98,6 +90,13 @@ void ObservationCheck::report(std::span<const double> obs, int step, std::uint64
       return;
     }
   }
+}
+
+std::string round_trip_text(double v) {
+  std::ostringstream out;
+  out.precision(17);
+  out << v;
+  return out.str();
 }
 
 }  // namespace spsarl::env

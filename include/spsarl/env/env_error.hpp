@@ -86,4 +86,7 @@ class ObservationCheck {
   std::span<const double> high_;
 };
 
+/// The shortest text that reads back as `v` ("nan", "inf", "1.5"): values in env messages.
+[[nodiscard]] std::string round_trip_text(double v);
+
 }  // namespace spsarl::env
