@@ -18,6 +18,7 @@
 
 #include "json.hpp"
 #include "spsarl/core/hash.hpp"
+#include "spsarl/core/temp_file.hpp"
 #include "spsarl/version.hpp"  // generated: kVersion
 
 namespace spsarl::run::detail {
@@ -68,8 +69,8 @@ json::Value read_manifest(const std::filesystem::path& p) {
 void replace_manifest(const std::filesystem::path& p, const json::Value& v) {
   const std::string text = json::write(v);
   const std::filesystem::path tmp = p.string() + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) fail(tmp, std::strerror(errno));
+  const int fd = create_temp_file(tmp);  // never through a symbolic link left at the name
+  if (fd < 0) fail(tmp, std::strerror(-fd));
   std::size_t done = 0;
   while (done < text.size()) {
     const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
@@ -92,7 +93,7 @@ class ManifestLock {
  public:
   explicit ManifestLock(const std::filesystem::path& manifest)
       : path_(manifest.string() + ".lock") {
-    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
     if (fd_ < 0) fail(path_, std::strerror(errno));
     struct flock l {};
     l.l_type = F_WRLCK;

@@ -170,6 +170,21 @@ assert a.attrs["wire_iterations"] == b.attrs["wire_iterations"] == 60
 # Totals, not the last segment: within one batch (the segment boundary) of the uninterrupted run.
 assert abs(a.attrs["wire_root_bytes_per_iteration"] - b.attrs["wire_root_bytes_per_iteration"]) < 20
 assert abs(a["wire_bytes_sent_per_rank"][0] - b["wire_bytes_sent_per_rank"][0]) < 1200' || fail "figures not accumulated" ;;
+  temp_file_symlinks)  # a symbolic link at a temporary file's name is replaced, never written through
+    echo precious >victim.txt; before=$(sha256sum victim.txt)
+    ln -s victim.txt t.h5.ckpt.tmp  # the checkpoint's temporary
+    "$spsarl" train --config "$small" --out t.h5 --quiet || fail "train exit code $?"
+    expect_status t.h5 "completed 12 1"
+    # `exec` keeps the PID, so the link is at the name this process will use for its .new file.
+    sh -c 'ln -s victim.txt t.h5.new.$$ && exec "$0" train --config "$1" --out t.h5 --overwrite --quiet' "$spsarl" "$small" \
+      || fail "train --overwrite exit code $?"
+    sh -c 'ln -s victim.txt ev.h5.new.$$ && exec "$0" evaluate --log t.h5 --episodes 2 --seed 0 --out ev.h5' "$spsarl" \
+      >/dev/null || fail "evaluate exit code $?"
+    mkdir sw && ln -s ../victim.txt sw/manifest.json.tmp
+    "$spsarl" sweep --config "$small" --seeds 0-1 --out-dir sw --quiet || fail "sweep exit code $?"
+    [ "$before" = "$(sha256sum victim.txt)" ] || fail "the file behind a link was overwritten: $(head -c 80 victim.txt | tr -dc '[:print:]')"
+    ls -la . sw | grep -- '->' && fail "links left behind"
+    py 'import h5py; h5py.File("ev.h5", "r")' || fail "ev.h5 unreadable" ;;
   *) echo "unknown case $case"; exit 2 ;;
 esac
 echo "[$case] ok"

@@ -21,6 +21,7 @@
 
 #include "payload.hpp"
 #include "spsarl/core/hash.hpp"
+#include "spsarl/core/temp_file.hpp"
 
 namespace spsarl::io {
 
@@ -53,8 +54,9 @@ std::string header_v2(std::uint64_t payload_bytes, std::uint64_t checksum, std::
 class FileWriter {
  public:
   explicit FileWriter(const std::filesystem::path& path) : path_(path) {
-    fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw CheckpointError(path, "cannot create file: " + errno_text(errno));
+    // Never through a symbolic link at the temporary name (create_temp_file).
+    fd_ = create_temp_file(path);
+    if (fd_ < 0) throw CheckpointError(path, "cannot create file: " + errno_text(-fd_));
   }
   FileWriter(const FileWriter&) = delete;
   FileWriter& operator=(const FileWriter&) = delete;

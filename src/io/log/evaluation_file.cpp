@@ -14,6 +14,7 @@
 
 #include "file_lock.hpp"
 #include "hdf5_util.hpp"
+#include "spsarl/core/temp_file.hpp"
 #include "spsarl/version.hpp"
 
 namespace spsarl::io {
@@ -189,8 +190,8 @@ std::vector<unsigned char> file_image(const std::filesystem::path& path, const E
 
 // Writes `image` to a new file `tmp` and fsyncs it; errno on failure (the file is then removed).
 int write_new_file(const std::filesystem::path& tmp, const std::vector<unsigned char>& image) noexcept {
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) return errno;
+  const int fd = create_temp_file(tmp);
+  if (fd < 0) return -fd;
   int e = 0;
   for (std::size_t done = 0; done < image.size() && e == 0;) {
     const ssize_t n = ::write(fd, image.data() + done, image.size() - done);
@@ -218,10 +219,10 @@ void write_evaluation_file(const std::filesystem::path& path, const EvaluationIn
   } catch (const RunLogError& e) {
     refuse_as_evaluation_file(path, e);
   }
-  std::filesystem::path tmp = path;
-  tmp += ".new." + std::to_string(::getpid());
+  // The `.new.<pid>` files of earlier runs into this name killed before their clean-up (kill -9).
+  (void)remove_stale_pid_temps(path, ".new.");
+  const std::filesystem::path tmp = pid_temp_path(path, ".new.");
   std::error_code ec;
-  std::filesystem::remove(tmp, ec);  // a leftover of a killed earlier attempt of this pid
   if (const int e = write_new_file(tmp, image); e != 0) refuse(path, std::string("cannot write file: ") + std::strerror(e));
   // Without --overwrite, a file that appeared since the check is never clobbered.
   const int e = overwrite ? (::rename(tmp.c_str(), path.c_str()) == 0 ? 0 : errno)

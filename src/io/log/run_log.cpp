@@ -15,6 +15,7 @@
 
 #include "file_lock.hpp"
 #include "hdf5_util.hpp"
+#include "spsarl/core/temp_file.hpp"
 #include "spsarl/version.hpp"
 #include "theta_best_dataset.hpp"
 
@@ -485,11 +486,16 @@ RunLog RunLog::create_replacing(const std::filesystem::path& path, const RunInfo
   if (type != std::filesystem::file_type::not_found && type != std::filesystem::file_type::regular)
     throw RunLogError(path, "exists and is not a regular file; refusing to replace it");
   const detail::ExclusiveFileLock old(path);  // held until the old file is replaced
-  std::filesystem::path tmp = path;
-  tmp += ".new." + std::to_string(::getpid());
+  // The `.new.<pid>` files of earlier --overwrite runs killed before their clean-up (kill -9).
+  (void)remove_stale_pid_temps(path, ".new.");
+  const std::filesystem::path tmp = pid_temp_path(path, ".new.");
+  // Claimed with create_temp_file (never through a symbolic link at the name), then filled by HDF5.
+  if (const int fd = create_temp_file(tmp, 0666); fd >= 0)
+    ::close(fd);
+  else
+    throw RunLogError(path, "cannot create the temporary file " + tmp.string() + ": " + std::strerror(-fd));
   std::error_code ec;
-  std::filesystem::remove(tmp, ec);  // a leftover of a killed earlier attempt of this pid
-  RunLog log = create_new(path, tmp, info, /*claimed=*/false);
+  RunLog log = create_new(path, tmp, info, /*claimed=*/true);
   if (::rename(tmp.c_str(), path.c_str()) != 0) {
     const int e = errno;
     log.impl_.reset();
