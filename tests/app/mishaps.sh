@@ -185,6 +185,27 @@ assert abs(a["wire_bytes_sent_per_rank"][0] - b["wire_bytes_sent_per_rank"][0]) 
     [ "$before" = "$(sha256sum victim.txt)" ] || fail "the file behind a link was overwritten: $(head -c 80 victim.txt | tr -dc '[:print:]')"
     ls -la . sw | grep -- '->' && fail "links left behind"
     py 'import h5py; h5py.File("ev.h5", "r")' || fail "ev.h5 unreadable" ;;
+  stale_new_files)  # `.new.PID` left by a killed process: removed on the next run into the name, unless PID is a live spsarl
+    "$spsarl" train --config "$small" --out t.h5 --quiet || fail "fixture"
+    sh -c 'exit 0' & dead=$!; wait "$dead"           # a PID that is no longer alive
+    sleep 60 & other=$!                               # alive, but not spsarl (a reused PID)
+    "$spsarl" train --config "$long" --out busy.h5 --quiet & live=$!   # a live spsarl
+    trap 'kill "$other" "$live" 2>/dev/null' EXIT
+    for _ in $(seq 100); do [ -f busy.h5 ] && break; sleep 0.1; done
+    echo keep >victim.txt
+    for name in ev.h5 t.h5; do
+      echo old >"$name.new.$dead"; ln -s victim.txt "$name.new.$other"; echo live >"$name.new.$live"
+    done
+    "$spsarl" evaluate --log t.h5 --episodes 2 --seed 0 --out ev.h5 >/dev/null || fail "evaluate exit code $?"
+    "$spsarl" train --config "$small" --out t.h5 --overwrite --quiet || fail "train --overwrite exit code $?"
+    ls
+    for name in ev.h5 t.h5; do
+      [ -e "$name.new.$dead" ] && fail "$name.new.$dead (dead PID) was left"
+      [ -L "$name.new.$other" ] && fail "$name.new.$other (a PID that is not spsarl) was left"
+      [ "$(cat "$name.new.$live" 2>/dev/null)" = live ] || fail "$name.new.$live of a live spsarl was touched"
+    done
+    [ "$(cat victim.txt)" = keep ] || fail "the target of a removed link changed"
+    kill "$live"; wait "$live" ;;
   *) echo "unknown case $case"; exit 2 ;;
 esac
 echo "[$case] ok"
