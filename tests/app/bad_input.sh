@@ -424,6 +424,26 @@ case "$case" in
   gym_check_index_absurd_seed)
     cp -r "$here/../data/gym-reference" g && sed -i '3s/^Acrobot-v1,acrobot.csv,1,1,/Acrobot-v1,acrobot.csv,1,-7,/' g/episodes.csv
     expect 1 "episodes.csv:3, column 4 (reset_seed): '-7' is not a seed" "$spsarl" gym-check g ;;
+  overwrite_not_a_run_log)  # --overwrite replaces a run log only: anything else is refused, named, unchanged
+    fixture run.h5
+    "$spsarl" evaluate --log run.h5 --episodes 2 --seed 0 --out ev.h5 >/dev/null || { echo "FAIL: evaluate fixture"; exit 1; }
+    echo "my notes" >notes.txt; cp "$small" c.toml
+    py 'import h5py; h5py.File("data.h5", "w")["x"] = [1, 2]'
+    expect 1 "notes.txt: exists and is a text file, not an spsarl run log" run --config "$small" --out notes.txt --overwrite
+    expect 1 "c.toml: exists and is a TOML file" run --config "$small" --out c.toml --overwrite
+    expect 1 "ev.h5: exists and is an spsarl evaluation file" run --config "$small" --out ev.h5 --overwrite
+    expect 1 "run.h5.ckpt: exists and is an spsarl checkpoint" run --config "$small" --out run.h5.ckpt --overwrite --checkpoint o.ckpt
+    expect 1 "data.h5: exists and is an HDF5 file of another kind, not an spsarl run log" run --config "$small" --out data.h5 --overwrite
+    # A sweep's --overwrite goes the same way: its run is refused, the file at the log's name kept
+    # (the sweep writes its manifest).
+    allow_changes=1
+    mkdir sw && echo "not a log" >sw/app_small-all-seed0.h5
+    expect 1 "sw/app_small-all-seed0.h5: exists and is a text file" \
+      "$spsarl" sweep --quiet --config "$small" --seeds 0 --out-dir sw --overwrite
+    [ "$(cat sw/app_small-all-seed0.h5)" = "not a log" ] || { echo "FAIL: the sweep replaced a text file"; exit 1; }
+    # A run log (and an empty file: nothing to lose) is still replaced.
+    run --config "$small" --out run.h5 --overwrite || { echo "FAIL: a run log was not replaced"; exit 1; }
+    : >empty.h5; run --config "$small" --out empty.h5 --overwrite || { echo "FAIL: an empty file was not replaced"; exit 1; } ;;
   *)
     echo "unknown case '$case'"
     exit 2 ;;

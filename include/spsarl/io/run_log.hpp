@@ -155,6 +155,12 @@ class RunLogMismatchError : public RunLogError {
   using RunLogError::RunLogError;
 };
 
+/// What the existing file `path` is if it is not something `--overwrite` may replace with a run
+/// log: "" for an spsarl run log (readable or not by this build) and for an empty file (a run
+/// killed before writing its first byte); otherwise a phrase such as "an spsarl evaluation file",
+/// "an spsarl checkpoint" or "a text file". Throws RunLogBusyError if another process has it open.
+[[nodiscard]] std::string describe_non_run_log(const std::filesystem::path& path);
+
 /// The writer of one run's log. Move-only; the destructor closes the file (and swallows errors:
 /// call close() to see them).
 class RunLog {
@@ -164,7 +170,9 @@ class RunLog {
   /// kOverwrite and kResume refuse (RunLogBusyError) a file that another process has open.
   /// kOverwrite builds the new log as `<path>.new.<pid>` while it holds the old file's lock and
   /// renames it over `path` only once it is complete: until then the old log is untouched, and
-  /// a process still reading the old file keeps its own copy.
+  /// a process still reading the old file keeps its own copy. kOverwrite replaces only an
+  /// spsarl run log (or an empty file): anything else is refused, naming what it is
+  /// (describe_non_run_log).
   static RunLog open(const std::filesystem::path& path, const RunInfo& info, OpenMode mode);
 
   RunLog(RunLog&&) noexcept;

@@ -477,6 +477,41 @@ RunLog RunLog::create_new(const std::filesystem::path& path, const std::filesyst
   return RunLog(std::move(impl));
 }
 
+std::string describe_non_run_log(const std::filesystem::path& path) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec || size == 0) return "";  // absent (nothing to replace) or empty (nothing to lose)
+  detail::silence_hdf5_errors();
+  detail::require_not_open_elsewhere(path);  // "open in another process", not "damaged"
+  if (H5Fis_hdf5(path.c_str()) > 0) {
+    Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+    H5Eclear2(H5E_DEFAULT);
+    if (!f.valid()) return "a damaged or unreadable HDF5 file (it cannot be told to be a run log)";
+    const auto has = [&](const char* attribute) {
+      const htri_t r = H5Aexists(f.get(), attribute);
+      H5Eclear2(H5E_DEFAULT);
+      return r > 0;
+    };
+    if (has("spsarl_schema_version")) return "";
+    if (has("spsarl_eval_schema_version")) return "an spsarl evaluation file (spsarl evaluate --out)";
+    return "an HDF5 file of another kind";
+  }
+  H5Eclear2(H5E_DEFAULT);
+  char head[256] = {};
+  std::FILE* in = std::fopen(path.c_str(), "rb");
+  const std::size_t n = in ? std::fread(head, 1, sizeof head, in) : 0;
+  if (in) std::fclose(in);
+  const std::string_view start(head, n);
+  if (start.starts_with("spsarl-checkpoint")) return "an spsarl checkpoint";
+  if (start.find("spsarl-sweep-manifest") != std::string_view::npos) return "an spsarl sweep manifest";
+  const bool text = std::all_of(start.begin(), start.end(), [](char c) {
+    const auto u = static_cast<unsigned char>(c);
+    return u >= 0x20 || c == '\n' || c == '\r' || c == '\t' || u >= 0x80;
+  });
+  if (path.extension() == ".toml") return text ? "a TOML file (a config?)" : "a file named .toml";
+  return text ? "a text file" : "a file that is not HDF5";
+}
+
 RunLog RunLog::create_replacing(const std::filesystem::path& path, const RunInfo& info) {
   // Only a regular file is ever replaced: renaming over /dev/full or a FIFO would destroy it.
   std::error_code st_ec;
@@ -485,6 +520,11 @@ RunLog RunLog::create_replacing(const std::filesystem::path& path, const RunInfo
     throw RunLogError(path, "is a symbolic link; --overwrite needs the path of the file itself");
   if (type != std::filesystem::file_type::not_found && type != std::filesystem::file_type::regular)
     throw RunLogError(path, "exists and is not a regular file; refusing to replace it");
+  // A run log only: `--out notes.txt --overwrite` must not replace the notes. Checked before the
+  // lock is taken (HDF5's own lock of the probe would conflict with it).
+  if (const std::string what = describe_non_run_log(path); !what.empty())
+    throw RunLogError(path, "exists and is " + what + ", not an spsarl run log; --overwrite replaces only run "
+                            "logs: choose another --out (or remove the file yourself); nothing was changed");
   const detail::ExclusiveFileLock old(path);  // held until the old file is replaced
   // The `.new.<pid>` files of earlier --overwrite runs killed before their clean-up (kill -9).
   (void)remove_stale_pid_temps(path, ".new.");
