@@ -125,6 +125,9 @@ int with_mpi(int& argc, char**& argv, Command command) {
 int spsarl::app::run_cli(int argc, char** argv) {
   // First of all: a closed stdin/stdout/stderr must not let a log file become fd 0-2.
   spsarl::app::console::make_standard_fds_safe();
+  // Before parsing: a reader that closed the pipe (`spsarl --help | true`) must make the write
+  // fail with EPIPE (reported, exit 1), not kill the process with SIGPIPE (141).
+  spsarl::run::install_stop_handlers();
   CLI::App app{"spsarl: SPSA training of echo-state-network policies (Ramamurthy et al., 2018)"};
   // Version, commit, build type and compiler (CLI11 adds the final newline).
   std::string version = spsarl::version_text();
@@ -151,15 +154,16 @@ int spsarl::app::run_cli(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // --help and --version (code 0) print their text as the command's result: if it cannot reach
-    // stdout (closed or full) the command fails, as config-keys and evaluate do. (A closed pipe
-    // ends it with SIGPIPE, as it does any Unix tool: the stop handlers come after parsing.)
+    // stdout (closed, full, or a pipe its reader closed) the command fails, as config-keys and
+    // evaluate do.
     std::ostringstream text, error;
     const int code = app.exit(e, text, error);
     spsarl::app::console::write(stderr, error.str());
     if (code != 0) return spsarl::run::kExitUsage;
     if (!spsarl::app::console::write_result(stdout, text.str())) {
-      spsarl::app::console::err("spsarl: error: could not write the {} text to stdout\n",
-                                dynamic_cast<const CLI::CallForVersion*>(&e) != nullptr ? "version" : "help");
+      spsarl::app::console::err("spsarl: error: could not write the {} text to stdout{}\n",
+                                dynamic_cast<const CLI::CallForVersion*>(&e) != nullptr ? "version" : "help",
+                                spsarl::app::console::undelivered_reason());
       return 1;
     }
     return 0;
@@ -196,7 +200,8 @@ int spsarl::app::run_cli(int argc, char** argv) {
   if (k->parsed()) {
     // The reference is the result (docs/configuration.md's block is checked against it).
     if (!spsarl::app::console::write_result(stdout, spsarl::config::key_reference_markdown())) {
-      spsarl::app::console::err("spsarl config-keys: error: could not write the reference to stdout\n");
+      spsarl::app::console::err("spsarl config-keys: error: could not write the reference to stdout{}\n",
+                                spsarl::app::console::undelivered_reason());
       return 1;
     }
     return 0;

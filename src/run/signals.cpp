@@ -15,7 +15,7 @@ std::atomic<bool> g_deferred{false};
 static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free,
               "written from a signal handler");
 
-constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGQUIT, SIGUSR1, SIGUSR2, SIGXCPU, SIGALRM};
+constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGXCPU, SIGALRM};
 
 extern "C" void on_stop_signal(int sig) {
   if (!g_deferred.load()) {
@@ -28,17 +28,36 @@ extern "C" void on_stop_signal(int sig) {
   g_stop.store(true);
 }
 
-}  // namespace
-
-void install_stop_handlers() noexcept {
+struct sigaction stop_action() noexcept {
   struct sigaction sa {};
   sa.sa_handler = on_stop_signal;
   sigemptyset(&sa.sa_mask);
   sa.sa_flags = SA_RESTART;  // a signal must not make a blocking write of the log fail (EINTR)
-  for (const int sig : kStopSignals) ::sigaction(sig, &sa, nullptr);
+  return sa;
 }
 
-void defer_stop_signals() noexcept { g_deferred.store(true); }
+// SIGPIPE (the reader of stdout or stderr went away) is no interrupt: until a run writes files it
+// is ignored, so the write fails with EPIPE and the command reports that its output could not
+// be delivered (exit 1; `spsarl evaluate | true`, `spsarl --help | true`). A run writing files
+// (`spsarl train ... | head`) then stops cleanly at its next iteration, as for SIGTERM.
+void set_sigpipe(bool stop) noexcept {
+  struct sigaction sa = stop_action();
+  if (!stop) sa.sa_handler = SIG_IGN;
+  ::sigaction(SIGPIPE, &sa, nullptr);
+}
+
+}  // namespace
+
+void install_stop_handlers() noexcept {
+  const struct sigaction sa = stop_action();
+  for (const int sig : kStopSignals) ::sigaction(sig, &sa, nullptr);
+  set_sigpipe(g_deferred.load());
+}
+
+void defer_stop_signals() noexcept {
+  g_deferred.store(true);
+  set_sigpipe(true);
+}
 
 bool stop_requested() noexcept { return g_stop.load(); }
 

@@ -206,6 +206,24 @@ assert abs(a["wire_bytes_sent_per_rank"][0] - b["wire_bytes_sent_per_rank"][0]) 
     done
     [ "$(cat victim.txt)" = keep ] || fail "the target of a removed link changed"
     kill "$live"; wait "$live" ;;
+  broken_pipe)  # stdout's reader went away (`| true`): exit 1 saying the output was not delivered, never 130/141
+    "$spsarl" train --config "$small" --out t.h5 --quiet || fail "fixture"
+    # The pipe's read end is closed before the command starts: every write to stdout meets EPIPE.
+    closed_pipe() {
+      py 'import os, subprocess, sys
+r, w = os.pipe(); os.close(r)
+p = subprocess.run(sys.argv[3:], stdout=w, stderr=subprocess.PIPE, text=True); os.close(w)
+print(p.stderr, end=""); print("exit", p.returncode)
+sys.exit(0 if p.returncode == 1 and all(m in p.stderr for m in sys.argv[1:3]) else 1)' "$@"
+    }
+    closed_pipe "closed by its reader (broken pipe)" "(the evaluation file ev.h5 is written)" \
+      "$spsarl" evaluate --log t.h5 --episodes 2 --seed 0 --out ev.h5 || fail "evaluate --out"
+    py 'import h5py; h5py.File("ev.h5", "r")["evaluations"]' || fail "ev.h5 was not written whole"
+    closed_pipe "closed by its reader (broken pipe)" "no --out file was written" \
+      "$spsarl" evaluate --log t.h5 --episodes 2 --seed 0 --json || fail "evaluate --json"
+    closed_pipe "could not write the help text" "closed by its reader" "$spsarl" --help || fail "--help"
+    closed_pipe "could not write the version text" "closed by its reader" "$spsarl" --version || fail "--version"
+    closed_pipe "could not write the reference" "closed by its reader" "$spsarl" config-keys || fail "config-keys" ;;
   *) echo "unknown case $case"; exit 2 ;;
 esac
 echo "[$case] ok"

@@ -23,6 +23,11 @@ void write(std::FILE* stream, std::string_view text) noexcept;
 /// command started, so the command can fail instead of losing it.
 [[nodiscard]] bool write_result(std::FILE* stream, std::string_view text) noexcept;
 
+/// Why the last failed write_result did not deliver its text, as a clause for the error message:
+/// ": stdout was closed by its reader (broken pipe)" (EPIPE: `| head`, `| true`), or "" (a full
+/// disk, a closed descriptor: the message already says it could not be written).
+[[nodiscard]] std::string_view undelivered_reason() noexcept;
+
 template <class... Args>
 void out(fmt::format_string<Args...> format, Args&&... args) noexcept {
   try {

@@ -1,9 +1,11 @@
-// The one place spsarl handles termination signals: SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGQUIT,
-// SIGUSR1, SIGUSR2, SIGXCPU and SIGALRM (what terminals, supervisors, cron, `| head`, `timeout`
-// and batch schedulers send). Before a run has touched any file, a signal ends the process at
-// once (exit 130): nothing is half-written, and a slow set-up stays interruptible. Once files
-// are being written, a signal only sets a flag that the run layer reads between iterations: a
-// clean stop with status `interrupted`, a checkpoint, and exit 130.
+// The one place spsarl handles termination signals: SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1,
+// SIGUSR2, SIGXCPU and SIGALRM (what terminals, supervisors, cron, `timeout` and batch schedulers
+// send), and SIGPIPE (`| head`). Before a run has touched any file, a signal ends the process at
+// once (exit 130): nothing is half-written, and a slow set-up stays interruptible; SIGPIPE is
+// ignored then instead, so a write to a closed pipe fails with EPIPE and the command reports the
+// undelivered output (exit 1): a broken pipe is not an interrupt. Once files are being written, a
+// signal (SIGPIPE included) only sets a flag that the run layer reads between iterations: a clean
+// stop with status `interrupted`, a checkpoint, and exit 130.
 #pragma once
 
 namespace spsarl::run {

@@ -126,9 +126,11 @@ int run_evaluate(const run::EvaluateOptions& options, bool as_json, dist::Commun
       return run::kExitError;
     }
     if (!console::write_result(stdout, result)) {
-      console::err("spsarl evaluate: error: could not write the {} to stdout{}\n",
-                   as_json ? "JSON result" : "result table",
-                   options.out.empty() ? "" : fmt::format(" (the evaluation file {} is written)", options.out.string()));
+      // Say whether --out holds the result: a broken pipe is not an interrupt (exit 1, not 130).
+      console::err("spsarl evaluate: error: could not write the {} to stdout{}{}\n",
+                   as_json ? "JSON result" : "result table", console::undelivered_reason(),
+                   options.out.empty() ? "; no --out file was written"
+                                       : fmt::format(" (the evaluation file {} is written)", options.out.string()));
       return run::kExitError;
     }
     return run::kExitOk;
