@@ -11,6 +11,7 @@
 #include "same_file.hpp"
 #include "spsarl/dist/mpi_evaluator.hpp"
 #include "spsarl/dist/mpi_session.hpp"
+#include "spsarl/run/file_size_guard.hpp"
 #include "spsarl/run/make_algorithm.hpp"
 #include "spsarl/run/observers.hpp"
 #include "spsarl/run/provenance.hpp"
@@ -200,7 +201,14 @@ RunOutcome train_loaded(RunSession::State& s, train::TrainerObserver* extra) {
   dist::MpiEvaluator* mpi = s.algo.mpi;
   const std::int64_t first_iteration = algorithm.next_iteration();  // > 0 after a resume
   // Under MPI the root's decision arrives with the iteration key, so every rank stops together.
-  StopCondition stop([mpi] { return mpi != nullptr ? mpi->stop_requested() : stop_requested(); });
+  // The root also stops before its files reach `ulimit -f` (request_stop: under MPI the decision
+  // travels with the next iteration key, as a signal's does).
+  FileSizeGuard size_guard(s.options.out, s.checkpoint_path, algorithm.theta().size());
+  const bool root = s.root;
+  StopCondition stop([mpi, root, &size_guard] {
+    if (root && size_guard.near_limit()) request_stop();
+    return mpi != nullptr ? mpi->stop_requested() : stop_requested();
+  });
   ObserverList observers;
   std::optional<LogWriter> writer;
   std::optional<Checkpointer> checkpointer;
@@ -219,6 +227,7 @@ RunOutcome train_loaded(RunSession::State& s, train::TrainerObserver* extra) {
                  .exit_code = exit_code(r.status), .wire = std::nullopt};
   if (r.status == train::RunStatus::kStopped && stop_signal() != 0)
     if (const char* name = sigabbrev_np(stop_signal())) out.message += fmt::format(" by SIG{}", name);
+  if (r.status == train::RunStatus::kStopped && size_guard.reason()) out.message += ": " + *size_guard.reason();
   if (s.root) {
     // Rows first, then the checkpoint that refers to them, then the final status: if the
     // checkpoint cannot be written the log says "failed", not "completed".

@@ -52,6 +52,14 @@ void install_stop_handlers() noexcept {
   const struct sigaction sa = stop_action();
   for (const int sig : kStopSignals) ::sigaction(sig, &sa, nullptr);
   set_sigpipe(g_deferred.load());
+  // SIGXFSZ (a write past `ulimit -f`) would kill the process mid-write (exit 153, no message,
+  // a log cut short). Ignored, the write fails with EFBIG instead and takes the path of a full
+  // disk: the log keeps its last flushed state, the error is reported, and --resume continues
+  // once the limit is raised.
+  struct sigaction ignore {};
+  ignore.sa_handler = SIG_IGN;
+  sigemptyset(&ignore.sa_mask);
+  ::sigaction(SIGXFSZ, &ignore, nullptr);
 }
 
 void defer_stop_signals() noexcept {

@@ -224,6 +224,37 @@ sys.exit(0 if p.returncode == 1 and all(m in p.stderr for m in sys.argv[1:3]) el
     closed_pipe "could not write the help text" "closed by its reader" "$spsarl" --help || fail "--help"
     closed_pipe "could not write the version text" "closed by its reader" "$spsarl" --version || fail "--version"
     closed_pipe "could not write the reference" "closed by its reader" "$spsarl" config-keys || fail "config-keys" ;;
+  file_size_limit)  # `ulimit -f`: a clean stop before the limit (was SIGXFSZ: exit 153, log cut short), resumed exactly
+    # 170 KiB: below the 1500-iteration log (~190 KiB, so the run meets the limit), above its first
+    # rows plus the room a clean stop keeps (so it stops part-way).
+    sed -e 's/^iterations = .*/iterations = 1500/' -e 's/^reservoir_size = .*/reservoir_size = 10/' "$long_full" >fs.toml
+    ( ulimit -f 170; exec "$spsarl" train --config fs.toml --out s.h5 --quiet 2>err.txt ); rc=$?
+    cat err.txt; [ "$rc" = 130 ] || fail "exit code $rc, expected 130"
+    grep -qF "the file size limit (ulimit -f: 174080 bytes) is near" err.txt || fail "message lacks the file size limit"
+    got=$(status s.h5); echo "$got"; [ "${got%% *}" = interrupted ] || fail "status is not interrupted"
+    resumes_exactly s.h5 fs.toml ;;
+  resume_read_only)  # a log on a read-only mount (or without write permission): the cause is named, nothing changes
+    resume=(--config "$small" --set run.iterations=20 --force --resume --quiet)
+    if [ "$(id -u)" = 0 ]; then  # root writes through chmod 444: a read-only tmpfs instead
+      mkdir ro && mount -t tmpfs -o size=4m tmpfs ro 2>/dev/null || { echo "SKIP: cannot mount a tmpfs here"; exit 77; }
+      trap 'umount "$work/ro" 2>/dev/null' EXIT
+      "$spsarl" train --config "$small" --out ro/r.h5 --quiet || fail "fixture"
+      mount -o remount,ro ro || { echo "SKIP: cannot remount read-only"; exit 77; }
+      before=$(snapshot)
+      out=$("$spsarl" train "${resume[@]}" --out ro/r.h5 2>&1); rc=$?
+      echo "$out"; [ "$rc" = 1 ] || fail "exit code $rc, expected 1"
+      grep -qF "read-only file system (EROFS)" <<<"$out" || fail "message lacks 'read-only file system (EROFS)'"
+      [ "$before" = "$(snapshot)" ] || fail "files changed"
+      umount ro; trap - EXIT
+    fi
+    "$spsarl" train --config "$small" --out w.h5 --quiet || fail "fixture"
+    chmod 444 w.h5
+    if [ "$(id -u)" != 0 ]; then
+      out=$("$spsarl" train "${resume[@]}" --out w.h5 2>&1); rc=$?
+      echo "$out"; [ "$rc" = 1 ] || fail "chmod 444: exit code $rc, expected 1"
+      grep -qF "permission denied (EACCES" <<<"$out" || fail "message lacks 'permission denied (EACCES'"
+    fi
+    ! grep -qF "damaged or truncated" <<<"$out" || fail "blames damage" ;;
   *) echo "unknown case $case"; exit 2 ;;
 esac
 echo "[$case] ok"

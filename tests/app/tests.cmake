@@ -53,6 +53,8 @@ foreach(line IN LISTS mishap_lines)
   set_tests_properties(mishap.${case} PROPERTIES LABELS "mishap" TIMEOUT 180 SKIP_RETURN_CODE 77)
 endforeach()
 set_tests_properties(mishap.mpi_statistics_across_resume mishap.mpi_disk_full PROPERTIES LABELS "mishap;mpi")
+# Three runs of 1500 iterations (~10 s on a loaded machine).
+set_property(TEST mishap.file_size_limit APPEND PROPERTY LABELS long)
 
 # A run re-created from its log (`spsarl train --config RUN.h5`) is bit-identical to the original
 # (except wall_time and the session's provenance): serially, under MPI, and for a sweep's log.

@@ -156,8 +156,8 @@ class RunLogMismatchError : public RunLogError {
 };
 
 /// What the existing file `path` is if it is not something `--overwrite` may replace with a run
-/// log: "" for an spsarl run log (readable or not by this build) and for an empty file (a run
-/// killed before writing its first byte); otherwise a phrase such as "an spsarl evaluation file",
+/// log: "" for an spsarl run log (readable or not by this build, or damaged: cut short by a full
+/// disk) and for an empty file (a run killed before writing its first byte); otherwise a phrase such as "an spsarl evaluation file",
 /// "an spsarl checkpoint" or "a text file". Throws RunLogBusyError if another process has it open.
 [[nodiscard]] std::string describe_non_run_log(const std::filesystem::path& path);
 

@@ -156,6 +156,18 @@ Handle file_access(const std::filesystem::path& path, bool writer) {
 Handle open_file(const std::filesystem::path& path, bool writer) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw RunLogError(path, "file does not exist");
+  // A read-only mount or a file without write permission makes H5Fopen fail as if the file were
+  // damaged; ask the kernel first and name the real cause (nothing has been changed yet).
+  if (::access(path.c_str(), writer ? (R_OK | W_OK) : R_OK) != 0) {
+    const int e = errno;
+    if (e == EROFS)
+      throw RunLogError(path, "cannot be written: it is on a read-only file system (EROFS); remount it read-write "
+                              "or copy the log and its checkpoint elsewhere; nothing was changed");
+    if (e == EACCES)
+      throw RunLogError(path, std::string("cannot be ") + (writer ? "opened for writing" : "read") +
+                                  ": permission denied (EACCES; see its mode and owner, e.g. chmod u+w); nothing "
+                                  "was changed");
+  }
   Handle fapl = file_access(path, writer);
   htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
   if (is_hdf5 == 0) {
@@ -486,7 +498,18 @@ std::string describe_non_run_log(const std::filesystem::path& path) {
   if (H5Fis_hdf5(path.c_str()) > 0) {
     Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
     H5Eclear2(H5E_DEFAULT);
-    if (!f.valid()) return "a damaged or unreadable HDF5 file (it cannot be told to be a run log)";
+    if (!f.valid()) {
+      // A log cut short (a full disk, `ulimit -f` during its first flush) no longer opens, but the
+      // root group's attribute names are still among its first bytes.
+      std::string bytes(std::size_t{1} << 20, '\0');
+      std::FILE* in = std::fopen(path.c_str(), "rb");
+      bytes.resize(in ? std::fread(bytes.data(), 1, bytes.size(), in) : 0);
+      if (in) std::fclose(in);
+      if (bytes.find("spsarl_schema_version") != std::string::npos) return "";
+      if (bytes.find("spsarl_eval_schema_version") != std::string::npos)
+        return "a damaged spsarl evaluation file (spsarl evaluate --out)";
+      return "a damaged or unreadable HDF5 file (not recognisable as a run log)";
+    }
     const auto has = [&](const char* attribute) {
       const htri_t r = H5Aexists(f.get(), attribute);
       H5Eclear2(H5E_DEFAULT);
