@@ -12,6 +12,7 @@
 #include "spsarl/env/registry.hpp"
 #include "spsarl/policy/esn.hpp"
 #include "spsarl/train/episode_runner.hpp"
+#include "spsarl/train/work_item.hpp"
 
 namespace spsarl::train {
 namespace {
@@ -25,6 +26,12 @@ constexpr std::size_t kKrylovVectors = 300;  // Spectra's largest subspace (poli
 // serial (scale.sh), more under MPI.
 constexpr std::size_t kProcessBaseline = 48u << 20;
 
+// Per work item of one iteration: the item (the trainer's batch, on every rank), its outcome, and
+// under MPI the exchange of outcomes (the static gather's own and gathered copies, or the dynamic
+// schedule's two words an item): 2 × 16 bytes. Per direction: F⁺ and F⁻.
+constexpr std::size_t kBytesPerItem = sizeof(WorkItem) + sizeof(EpisodeOutcome) + 2 * 16;
+constexpr std::size_t kBytesPerDirection = 2 * sizeof(double);
+
 double gib(std::size_t b) { return static_cast<double>(b) / (1024.0 * 1024.0 * 1024.0); }
 
 }  // namespace
@@ -32,9 +39,9 @@ double gib(std::size_t b) { return static_cast<double>(b) / (1024.0 * 1024.0 * 1
 std::string MemoryEstimate::describe() const {
   return fmt::format(
       "{:.2f} GiB (θ vectors {:.2f}, θ_best {:.2f}, ESN {:.2f}, SPSA pattern {:.2f}, "
-      "initialisation {:.2f}, checkpoint {:.2f}, process {:.2f})",
+      "initialisation {:.2f}, checkpoint {:.2f}, work items {:.2f}, process {:.2f})",
       gib(total()), gib(theta_vectors), gib(theta_best), gib(esn), gib(spsa), gib(init_transient),
-      gib(checkpoint), gib(baseline));
+      gib(checkpoint), gib(per_item), gib(baseline));
 }
 
 MemoryEstimate estimate_memory(const config::Config& c) {
@@ -53,6 +60,12 @@ MemoryEstimate estimate_memory(const config::Config& c) {
   const std::size_t nnz = n * static_cast<std::size_t>(policy::nonzeros_per_row(esn.reservoir_connectivity, esn.reservoir_size));
   m.init_transient = sizeof(double) * (d + (64 + kKrylovVectors) * n) + (3 * nnz < 2 * n * n ? 12 * nnz : 0);
   m.checkpoint = kCheckpointBytesPerEntry * d;
+  // An iteration's batch: the evaluation episodes of θ_k, then a (+, −) pair per direction and
+  // episode (train/work_item.cpp), all held at once.
+  const auto dirs = static_cast<std::size_t>(std::max(c.spsa.directions, 0));
+  const std::size_t items = static_cast<std::size_t>(std::max(c.spsa.evaluation_episodes, 0)) +
+                            2 * dirs * static_cast<std::size_t>(std::max(c.spsa.episodes_per_evaluation, 0));
+  m.per_item = kBytesPerItem * items + kBytesPerDirection * dirs;
   m.baseline = kProcessBaseline;
   return m;
 }
@@ -100,8 +113,11 @@ void check_memory_fits(const config::Config& c, std::size_t available, int ranks
       ranks_on_host > 1 ? fmt::format(", {:.2f} GiB for the {} ranks on this host,", gib(need), ranks_on_host) : "";
   throw std::runtime_error(fmt::format(
       "the run needs about {} per process{} but only {:.2f} GiB is available; lower "
-      "policy.reservoir_size ({}) or run fewer ranks per host",
-      m.describe(), together, gib(available), c.policy.reservoir_size));
+      "policy.reservoir_size ({}){} or run fewer ranks per host",
+      m.describe(), together, gib(available), c.policy.reservoir_size,
+      m.per_item > m.total() / 2 ? fmt::format(", spsa.directions ({}) or spsa.episodes_per_evaluation ({})",
+                                               c.spsa.directions, c.spsa.episodes_per_evaluation)
+                                 : ""));
 }
 
 }  // namespace spsarl::train

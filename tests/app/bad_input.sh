@@ -444,6 +444,10 @@ case "$case" in
     # A run log (and an empty file: nothing to lose) is still replaced.
     run --config "$small" --out run.h5 --overwrite || { echo "FAIL: a run log was not replaced"; exit 1; }
     : >empty.h5; run --config "$small" --out empty.h5 --overwrite || { echo "FAIL: an empty file was not replaced"; exit 1; } ;;
+  memory_directions_huge)  # 10^9 directions: refused by the memory estimate before any file, not OOM-killed
+    expect 1 "work items" run --config "$small" --set spsa.directions=1000000000 --out d.h5
+    grep -qF "spsa.directions (1000000000)" "$out_txt" || { echo "FAIL: the message does not name spsa.directions"; exit 1; }
+    [ ! -e d.h5 ] || { echo "FAIL: a log was written"; exit 1; } ;;
   *)
     echo "unknown case '$case'"
     exit 2 ;;

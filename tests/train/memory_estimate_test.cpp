@@ -31,8 +31,31 @@ TEST(MemoryEstimate, GrowsWithThetaAndCoversTheMeasuredPeak) {
   EXPECT_EQ(5 * big.theta_best, big.theta_vectors);  // θ_vectors: 5 θ-sized vectors
   EXPECT_EQ(5 * small.theta_best, small.theta_vectors);
   EXPECT_EQ(big.total(), big.theta_vectors + big.theta_best + big.esn + big.spsa +
-                             big.init_transient + big.checkpoint + big.baseline);
+                             big.init_transient + big.checkpoint + big.per_item + big.baseline);
   EXPECT_NE(big.describe().find("θ_best 0.19"), std::string::npos) << big.describe();
+}
+
+// Every per-item buffer of an iteration is counted: 10^9 directions (2·10^9 work items, tens of GB)
+// must be refused up front, not found by the OOM killer.
+TEST(MemoryEstimate, CountsEveryWorkItem) {
+  auto with_directions = [](long long n) {
+    return config::parse_config("[env]\nid = \"MountainCar-v0\"\n[policy]\nreservoir_size = 40\n[spsa]\ndirections = " +
+                                    std::to_string(n) + "\n",
+                                "test.toml");
+  };
+  const MemoryEstimate one = estimate_memory(with_directions(1));
+  const MemoryEstimate huge = estimate_memory(with_directions(1'000'000'000));
+  EXPECT_LT(one.per_item, std::size_t{1} << 10);
+  // 2·10^9 items of a WorkItem and an EpisodeOutcome each (40 bytes) at the least.
+  EXPECT_GT(huge.per_item, std::size_t{80'000'000'000});
+  EXPECT_EQ(huge.total() - one.total(), huge.per_item - one.per_item);
+  try {
+    check_memory_fits(with_directions(1'000'000'000), std::size_t{16} << 30);
+    ADD_FAILURE() << "10^9 directions fit in 16 GiB";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), testing::HasSubstr("work items"));
+    EXPECT_THAT(e.what(), testing::HasSubstr("spsa.directions (1000000000)"));
+  }
 }
 
 TEST(MemoryEstimate, RefusesWithAClearMessage) {

@@ -17,9 +17,10 @@ struct MemoryEstimate {
   std::size_t spsa = 0;            ///< SPSA's sparsity pattern (one byte per entry, per runner)
   std::size_t init_transient = 0;  ///< the double W_h and eigensolver workspace while θ_0 is built
   std::size_t checkpoint = 0;      ///< the text archive of θ while a checkpoint is written
+  std::size_t per_item = 0;        ///< an iteration's work items, their outcomes and F± (grow with spsa.directions)
   std::size_t baseline = 0;        ///< code, libraries and small buffers of any run
   [[nodiscard]] std::size_t total() const noexcept {
-    return theta_vectors + theta_best + esn + spsa + init_transient + checkpoint + baseline;
+    return theta_vectors + theta_best + esn + spsa + init_transient + checkpoint + per_item + baseline;
   }
   /// What `ranks` processes of the run on one host need together: one root (θ_best, the
   /// checkpoint buffer) and ranks − 1 workers without them.
