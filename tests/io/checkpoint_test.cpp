@@ -177,18 +177,23 @@ TEST_F(CheckpointTest, MissingDirectoryIsAnError) {
   }
 }
 
-TEST_F(CheckpointTest, FullDiskIsAnError) {
-  // /dev/full accepts open() and fails every write with ENOSPC: exercise the write path through
-  // a symlinked temporary, so the message of a full disk is checked without filling a disk.
+TEST_F(CheckpointTest, SymlinkedTemporaryIsReplacedNotFollowed) {
+  // A symbolic link at `c.ckpt.tmp` (here to /dev/full, which fails every write with ENOSPC) is
+  // removed and the temporary created new: the file it points to is never written. (The message of
+  // a full disk is checked on a real full tmpfs: CTest mishap.disk_full_at_any_point.)
   if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
   fs::create_symlink("/dev/full", dir_ / "c.ckpt.tmp");
-  try {
-    save_checkpoint(dir_ / "c.ckpt", sample());
-    ADD_FAILURE();
-  } catch (const CheckpointError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("No space left on device"));
-  }
-  EXPECT_FALSE(fs::exists(dir_ / "c.ckpt"));
+  const fs::path victim = dir_ / "victim";
+  { std::ofstream(victim) << "precious"; }
+  fs::create_symlink(victim, dir_ / "d.ckpt.tmp");
+  save_checkpoint(dir_ / "c.ckpt", sample());
+  save_checkpoint(dir_ / "d.ckpt", sample());
+  EXPECT_EQ(load_checkpoint(dir_ / "c.ckpt").next_iteration, sample().next_iteration);
+  EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(dir_ / "d.ckpt")));
+  std::ifstream in(victim);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "precious");
+  EXPECT_FALSE(fs::exists(fs::symlink_status(dir_ / "c.ckpt.tmp")));
 }
 
 TEST_F(CheckpointTest, MissingFile) { expect_error(dir_ / "absent.ckpt", "no such file"); }

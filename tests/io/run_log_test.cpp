@@ -209,7 +209,16 @@ TEST_F(RunLogTest, CreateRefusesExistingFileAndLeavesItUntouched) {
 
 TEST_F(RunLogTest, OverwriteReplacesExistingFile) {
   const fs::path p = dir_ / "run.h5";
+  // Only a run log (or an empty file) is replaced: other contents are refused, named, unchanged.
   write_bytes(p, "old contents, not HDF5");
+  try {
+    RunLog::open(p, make_info(), OpenMode::kOverwrite);
+    ADD_FAILURE() << "replaced a text file";
+  } catch (const RunLogError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a text file, not an spsarl run log"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(read_bytes(p), "old contents, not HDF5");
+  write_bytes(p, "");
   {
     RunLog log = RunLog::open(p, make_info(), OpenMode::kOverwrite);
     log.append(make_record(1));

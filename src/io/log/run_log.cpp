@@ -556,7 +556,7 @@ RunLog RunLog::create_replacing(const std::filesystem::path& path, const RunInfo
   if (const int fd = create_temp_file(tmp, 0666); fd >= 0)
     ::close(fd);
   else
-    throw RunLogError(path, "cannot create the temporary file " + tmp.string() + ": " + std::strerror(-fd));
+    throw RunLogError(path, "cannot create file (its temporary " + tmp.string() + "): " + std::strerror(-fd));
   std::error_code ec;
   RunLog log = create_new(path, tmp, info, /*claimed=*/true);
   if (::rename(tmp.c_str(), path.c_str()) != 0) {
