@@ -170,6 +170,91 @@ assert a.attrs["wire_iterations"] == b.attrs["wire_iterations"] == 60
 # Totals, not the last segment: within one batch (the segment boundary) of the uninterrupted run.
 assert abs(a.attrs["wire_root_bytes_per_iteration"] - b.attrs["wire_root_bytes_per_iteration"]) < 20
 assert abs(a["wire_bytes_sent_per_rank"][0] - b["wire_bytes_sent_per_rank"][0]) < 1200' || fail "figures not accumulated" ;;
+  temp_file_symlinks)  # a symbolic link at a temporary file's name is replaced, never written through
+    echo precious >victim.txt; before=$(sha256sum victim.txt)
+    ln -s victim.txt t.h5.ckpt.tmp  # the checkpoint's temporary
+    "$spsarl" train --config "$small" --out t.h5 --quiet || fail "train exit code $?"
+    expect_status t.h5 "completed 12 1"
+    # `exec` keeps the PID, so the link is at the name this process will use for its .new file.
+    sh -c 'ln -s victim.txt t.h5.new.$$ && exec "$0" train --config "$1" --out t.h5 --overwrite --quiet' "$spsarl" "$small" \
+      || fail "train --overwrite exit code $?"
+    sh -c 'ln -s victim.txt ev.h5.new.$$ && exec "$0" evaluate --log t.h5 --episodes 2 --seed 0 --out ev.h5' "$spsarl" \
+      >/dev/null || fail "evaluate exit code $?"
+    mkdir sw && ln -s ../victim.txt sw/manifest.json.tmp
+    "$spsarl" sweep --config "$small" --seeds 0-1 --out-dir sw --quiet || fail "sweep exit code $?"
+    [ "$before" = "$(sha256sum victim.txt)" ] || fail "the file behind a link was overwritten: $(head -c 80 victim.txt | tr -dc '[:print:]')"
+    ls -la . sw | grep -- '->' && fail "links left behind"
+    py 'import h5py; h5py.File("ev.h5", "r")' || fail "ev.h5 unreadable" ;;
+  stale_new_files)  # `.new.PID` left by a killed process: removed on the next run into the name, unless PID is a live spsarl
+    "$spsarl" train --config "$small" --out t.h5 --quiet || fail "fixture"
+    sh -c 'exit 0' & dead=$!; wait "$dead"           # a PID that is no longer alive
+    sleep 60 & other=$!                               # alive, but not spsarl (a reused PID)
+    "$spsarl" train --config "$long" --out busy.h5 --quiet & live=$!   # a live spsarl
+    trap 'kill "$other" "$live" 2>/dev/null' EXIT
+    for _ in $(seq 100); do [ -f busy.h5 ] && break; sleep 0.1; done
+    echo keep >victim.txt
+    for name in ev.h5 t.h5; do
+      echo old >"$name.new.$dead"; ln -s victim.txt "$name.new.$other"; echo live >"$name.new.$live"
+    done
+    "$spsarl" evaluate --log t.h5 --episodes 2 --seed 0 --out ev.h5 >/dev/null || fail "evaluate exit code $?"
+    "$spsarl" train --config "$small" --out t.h5 --overwrite --quiet || fail "train --overwrite exit code $?"
+    ls
+    for name in ev.h5 t.h5; do
+      [ -e "$name.new.$dead" ] && fail "$name.new.$dead (dead PID) was left"
+      [ -L "$name.new.$other" ] && fail "$name.new.$other (a PID that is not spsarl) was left"
+      [ "$(cat "$name.new.$live" 2>/dev/null)" = live ] || fail "$name.new.$live of a live spsarl was touched"
+    done
+    [ "$(cat victim.txt)" = keep ] || fail "the target of a removed link changed"
+    kill "$live"; wait "$live" ;;
+  broken_pipe)  # stdout's reader went away (`| true`): exit 1 saying the output was not delivered, never 130/141
+    "$spsarl" train --config "$small" --out t.h5 --quiet || fail "fixture"
+    # The pipe's read end is closed before the command starts: every write to stdout meets EPIPE.
+    closed_pipe() {
+      py 'import os, subprocess, sys
+r, w = os.pipe(); os.close(r)
+p = subprocess.run(sys.argv[3:], stdout=w, stderr=subprocess.PIPE, text=True); os.close(w)
+print(p.stderr, end=""); print("exit", p.returncode)
+sys.exit(0 if p.returncode == 1 and all(m in p.stderr for m in sys.argv[1:3]) else 1)' "$@"
+    }
+    closed_pipe "closed by its reader (broken pipe)" "(the evaluation file ev.h5 is written)" \
+      "$spsarl" evaluate --log t.h5 --episodes 2 --seed 0 --out ev.h5 || fail "evaluate --out"
+    py 'import h5py; h5py.File("ev.h5", "r")["evaluations"]' || fail "ev.h5 was not written whole"
+    closed_pipe "closed by its reader (broken pipe)" "no --out file was written" \
+      "$spsarl" evaluate --log t.h5 --episodes 2 --seed 0 --json || fail "evaluate --json"
+    closed_pipe "could not write the help text" "closed by its reader" "$spsarl" --help || fail "--help"
+    closed_pipe "could not write the version text" "closed by its reader" "$spsarl" --version || fail "--version"
+    closed_pipe "could not write the reference" "closed by its reader" "$spsarl" config-keys || fail "config-keys" ;;
+  file_size_limit)  # `ulimit -f`: a clean stop before the limit (was SIGXFSZ: exit 153, log cut short), resumed exactly
+    # 170 KiB: below the 1500-iteration log (~190 KiB, so the run meets the limit), above its first
+    # rows plus the room a clean stop keeps (so it stops part-way).
+    sed -e 's/^iterations = .*/iterations = 1500/' -e 's/^reservoir_size = .*/reservoir_size = 10/' "$long_full" >fs.toml
+    ( ulimit -f 170; exec "$spsarl" train --config fs.toml --out s.h5 --quiet 2>err.txt ); rc=$?
+    cat err.txt; [ "$rc" = 130 ] || fail "exit code $rc, expected 130"
+    grep -qF "the file size limit (ulimit -f: 174080 bytes) is near" err.txt || fail "message lacks the file size limit"
+    got=$(status s.h5); echo "$got"; [ "${got%% *}" = interrupted ] || fail "status is not interrupted"
+    resumes_exactly s.h5 fs.toml ;;
+  resume_read_only)  # a log on a read-only mount (or without write permission): the cause is named, nothing changes
+    resume=(--config "$small" --set run.iterations=20 --force --resume --quiet)
+    if [ "$(id -u)" = 0 ]; then  # root writes through chmod 444: a read-only tmpfs instead
+      mkdir ro && mount -t tmpfs -o size=4m tmpfs ro 2>/dev/null || { echo "SKIP: cannot mount a tmpfs here"; exit 77; }
+      trap 'umount "$work/ro" 2>/dev/null' EXIT
+      "$spsarl" train --config "$small" --out ro/r.h5 --quiet || fail "fixture"
+      mount -o remount,ro ro || { echo "SKIP: cannot remount read-only"; exit 77; }
+      before=$(snapshot)
+      out=$("$spsarl" train "${resume[@]}" --out ro/r.h5 2>&1); rc=$?
+      echo "$out"; [ "$rc" = 1 ] || fail "exit code $rc, expected 1"
+      grep -qF "read-only file system (EROFS)" <<<"$out" || fail "message lacks 'read-only file system (EROFS)'"
+      [ "$before" = "$(snapshot)" ] || fail "files changed"
+      umount ro; trap - EXIT
+    fi
+    "$spsarl" train --config "$small" --out w.h5 --quiet || fail "fixture"
+    chmod 444 w.h5
+    if [ "$(id -u)" != 0 ]; then
+      out=$("$spsarl" train "${resume[@]}" --out w.h5 2>&1); rc=$?
+      echo "$out"; [ "$rc" = 1 ] || fail "chmod 444: exit code $rc, expected 1"
+      grep -qF "permission denied (EACCES" <<<"$out" || fail "message lacks 'permission denied (EACCES'"
+    fi
+    ! grep -qF "damaged or truncated" <<<"$out" || fail "blames damage" ;;
   *) echo "unknown case $case"; exit 2 ;;
 esac
 echo "[$case] ok"

@@ -15,6 +15,7 @@
 
 #include "file_lock.hpp"
 #include "hdf5_util.hpp"
+#include "spsarl/core/temp_file.hpp"
 #include "spsarl/version.hpp"
 #include "theta_best_dataset.hpp"
 
@@ -155,6 +156,18 @@ Handle file_access(const std::filesystem::path& path, bool writer) {
 Handle open_file(const std::filesystem::path& path, bool writer) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw RunLogError(path, "file does not exist");
+  // A read-only mount or a file without write permission makes H5Fopen fail as if the file were
+  // damaged; ask the kernel first and name the real cause (nothing has been changed yet).
+  if (::access(path.c_str(), writer ? (R_OK | W_OK) : R_OK) != 0) {
+    const int e = errno;
+    if (e == EROFS)
+      throw RunLogError(path, "cannot be written: it is on a read-only file system (EROFS); remount it read-write "
+                              "or copy the log and its checkpoint elsewhere; nothing was changed");
+    if (e == EACCES)
+      throw RunLogError(path, std::string("cannot be ") + (writer ? "opened for writing" : "read") +
+                                  ": permission denied (EACCES; see its mode and owner, e.g. chmod u+w); nothing "
+                                  "was changed");
+  }
   Handle fapl = file_access(path, writer);
   htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
   if (is_hdf5 == 0) {
@@ -476,6 +489,52 @@ RunLog RunLog::create_new(const std::filesystem::path& path, const std::filesyst
   return RunLog(std::move(impl));
 }
 
+std::string describe_non_run_log(const std::filesystem::path& path) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec || size == 0) return "";  // absent (nothing to replace) or empty (nothing to lose)
+  detail::silence_hdf5_errors();
+  detail::require_not_open_elsewhere(path);  // "open in another process", not "damaged"
+  if (H5Fis_hdf5(path.c_str()) > 0) {
+    Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+    H5Eclear2(H5E_DEFAULT);
+    if (!f.valid()) {
+      // A log cut short (a full disk, `ulimit -f` during its first flush) no longer opens, but the
+      // root group's attribute names are still among its first bytes.
+      std::string bytes(std::size_t{1} << 20, '\0');
+      std::FILE* in = std::fopen(path.c_str(), "rb");
+      bytes.resize(in ? std::fread(bytes.data(), 1, bytes.size(), in) : 0);
+      if (in) std::fclose(in);
+      if (bytes.find("spsarl_schema_version") != std::string::npos) return "";
+      if (bytes.find("spsarl_eval_schema_version") != std::string::npos)
+        return "a damaged spsarl evaluation file (spsarl evaluate --out)";
+      return "a damaged or unreadable HDF5 file (not recognisable as a run log)";
+    }
+    const auto has = [&](const char* attribute) {
+      const htri_t r = H5Aexists(f.get(), attribute);
+      H5Eclear2(H5E_DEFAULT);
+      return r > 0;
+    };
+    if (has("spsarl_schema_version")) return "";
+    if (has("spsarl_eval_schema_version")) return "an spsarl evaluation file (spsarl evaluate --out)";
+    return "an HDF5 file of another kind";
+  }
+  H5Eclear2(H5E_DEFAULT);
+  char head[256] = {};
+  std::FILE* in = std::fopen(path.c_str(), "rb");
+  const std::size_t n = in ? std::fread(head, 1, sizeof head, in) : 0;
+  if (in) std::fclose(in);
+  const std::string_view start(head, n);
+  if (start.starts_with("spsarl-checkpoint")) return "an spsarl checkpoint";
+  if (start.find("spsarl-sweep-manifest") != std::string_view::npos) return "an spsarl sweep manifest";
+  const bool text = std::all_of(start.begin(), start.end(), [](char c) {
+    const auto u = static_cast<unsigned char>(c);
+    return u >= 0x20 || c == '\n' || c == '\r' || c == '\t' || u >= 0x80;
+  });
+  if (path.extension() == ".toml") return text ? "a TOML file (a config?)" : "a file named .toml";
+  return text ? "a text file" : "a file that is not HDF5";
+}
+
 RunLog RunLog::create_replacing(const std::filesystem::path& path, const RunInfo& info) {
   // Only a regular file is ever replaced: renaming over /dev/full or a FIFO would destroy it.
   std::error_code st_ec;
@@ -484,12 +543,22 @@ RunLog RunLog::create_replacing(const std::filesystem::path& path, const RunInfo
     throw RunLogError(path, "is a symbolic link; --overwrite needs the path of the file itself");
   if (type != std::filesystem::file_type::not_found && type != std::filesystem::file_type::regular)
     throw RunLogError(path, "exists and is not a regular file; refusing to replace it");
+  // A run log only: `--out notes.txt --overwrite` must not replace the notes. Checked before the
+  // lock is taken (HDF5's own lock of the probe would conflict with it).
+  if (const std::string what = describe_non_run_log(path); !what.empty())
+    throw RunLogError(path, "exists and is " + what + ", not an spsarl run log; --overwrite replaces only run "
+                            "logs: choose another --out (or remove the file yourself); nothing was changed");
   const detail::ExclusiveFileLock old(path);  // held until the old file is replaced
-  std::filesystem::path tmp = path;
-  tmp += ".new." + std::to_string(::getpid());
+  // The `.new.<pid>` files of earlier --overwrite runs killed before their clean-up (kill -9).
+  (void)remove_stale_pid_temps(path, ".new.");
+  const std::filesystem::path tmp = pid_temp_path(path, ".new.");
+  // Claimed with create_temp_file (never through a symbolic link at the name), then filled by HDF5.
+  if (const int fd = create_temp_file(tmp, 0666); fd >= 0)
+    ::close(fd);
+  else
+    throw RunLogError(path, "cannot create file (its temporary " + tmp.string() + "): " + std::strerror(-fd));
   std::error_code ec;
-  std::filesystem::remove(tmp, ec);  // a leftover of a killed earlier attempt of this pid
-  RunLog log = create_new(path, tmp, info, /*claimed=*/false);
+  RunLog log = create_new(path, tmp, info, /*claimed=*/true);
   if (::rename(tmp.c_str(), path.c_str()) != 0) {
     const int e = errno;
     log.impl_.reset();
