@@ -3,7 +3,7 @@
 #   check      fmt                     runlog      HDF5, fmt
 #   config     toml++, fmt             checkpoint  Boost.Serialization, fmt
 #   train, baselines  (config)         dist        MPI (train)
-#   run        all of the above        app, cli, the `spsarl` executable  CLI11 (run, check)
+#   run        all of the above        app, cli, the `spsarl` executable  CLI11, nlohmann-json (run, check)
 #
 # As the top-level project (SPSARL_REQUIRE_ALL, default ON there) a missing dependency stops
 # configuration with the Debian package that provides it, because that is the only thing a
@@ -36,6 +36,7 @@ spsarl_find(HDF5 libhdf5-dev FALSE COMPONENTS C CXX)
 spsarl_find(tomlplusplus libtomlplusplus-dev FALSE)
 spsarl_find(CLI11 libcli11-dev FALSE)
 spsarl_find(fmt libfmt-dev FALSE)
+spsarl_find(nlohmann_json nlohmann-json3-dev FALSE)
 
 # Spectra (the iterative eigensolver of large reservoirs) is header-only on top of Eigen, ships
 # no CMake package on Debian 12, and is used by the core's sources only (never its headers).
@@ -72,7 +73,7 @@ if(SPSARL_HAVE_dist AND SPSARL_HAVE_runlog AND SPSARL_HAVE_checkpoint)
   set(SPSARL_HAVE_run ON)
 endif()
 set(SPSARL_HAVE_app OFF)
-if(SPSARL_HAVE_run AND SPSARL_HAVE_check AND SPSARL_HAVE_CLI11)
+if(SPSARL_HAVE_run AND SPSARL_HAVE_check AND SPSARL_HAVE_CLI11 AND SPSARL_HAVE_nlohmann_json)
   set(SPSARL_HAVE_app ON)
 endif()
 

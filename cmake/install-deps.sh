@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake git
   libeigen3-dev libopenmpi-dev openmpi-bin libboost-serialization-dev libhdf5-dev hdf5-tools
-  libtomlplusplus-dev libcli11-dev libfmt-dev librandom123-dev libspectra-dev
+  libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev librandom123-dev libspectra-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libfuzzer-14-dev libclang-rt-14-dev
   python3-h5py python3-numpy python3-matplotlib

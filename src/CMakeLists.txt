@@ -98,7 +98,8 @@ if(SPSARL_HAVE_run)
 endif()
 if(SPSARL_HAVE_app)
   # app/console.hpp includes <fmt/format.h>: fmt is part of app's interface.
-  spsarl_add_library(app DIRS app/commands PUBLIC spsarl::run spsarl::check fmt::fmt PRIVATE CLI11::CLI11)
+  spsarl_add_library(app DIRS app/commands PUBLIC spsarl::run spsarl::check fmt::fmt PRIVATE CLI11::CLI11
+                    nlohmann_json::nlohmann_json)
   spsarl_add_library(cli SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cpp PUBLIC spsarl::app PRIVATE CLI11::CLI11 fmt::fmt)
   add_executable(spsarl app/spsarl.cpp)
   target_link_libraries(spsarl PRIVATE spsarl::cli spsarl_flags)

@@ -13,12 +13,15 @@
 #include <sstream>
 
 #include "spsarl/app/cli.hpp"
+#include "spsarl/app/cli_errors.hpp"
 #include "spsarl/app/console.hpp"
 #include "spsarl/app/evaluate_command.hpp"
+#include "spsarl/app/export_command.hpp"
 #include "spsarl/app/gym_check.hpp"
 #include "spsarl/app/train_command.hpp"
 #include "spsarl/config/config.hpp"
 #include "spsarl/dist/mpi_session.hpp"
+#include "spsarl/run/evaluate.hpp"
 #include "spsarl/run/provenance.hpp"
 #include "spsarl/run/signals.hpp"
 #include "spsarl/build_info.hpp"
@@ -87,6 +90,8 @@ CLI::App* add_sweep(CLI::App& app, spsarl::run::SweepOptions& sweep) {
   s->add_option("--group-size", sweep.group_size, "Ranks per run under MPI (default 1); best a divisor of the rank count");
   s->add_flag("--overwrite", sweep.overwrite, "Replace existing logs");
   s->add_flag("--resume", sweep.resume, "Continue interrupted runs from their checkpoints");
+  s->add_flag("--extend", sweep.extend,
+              "Add runs (more --seeds) to the sweep already in --out-dir; its runs are kept as they are");
   s->add_flag("--quiet", sweep.quiet, "No per-run lines");
   return s;
 }
@@ -97,9 +102,9 @@ CLI::App* add_evaluate(CLI::App& app, spsarl::run::EvaluateOptions& o, bool& jso
   e->add_option("--run", o.run, "The run to evaluate (a log holds one run; in a directory: pick that run)");
   e->add_option("--theta", o.theta,
                 "final (default), initial, or best (the θ of the best eval_return)");
-  e->add_option("--episodes", o.episodes, "Number of episodes K, 1 .. 1000000")->required();
-  e->add_option("--seed", o.seed, "Evaluation seed S, 0 .. 2^63-1: episode i's seeds are keyed by (S, i)")
-      ->required()
+  e->add_option("--episodes", o.episodes, fmt::format("Number of episodes K, 1 .. 1000000 (default {})", o.episodes));
+  e->add_option("--seed", o.seed,
+                fmt::format("Evaluation seed S, 0 .. 2^63-1: episode i's seeds are keyed by (S, i) (default {})", o.seed))
       ->check(seed_check());
   e->add_option("--set", o.sets, "Override env.max_episode_steps=N (the only key that leaves the policy as trained)");
   e->add_option("--mode", o.mode, "sample (default: stochastic heads sample) or mean (their mean/argmax action)");
@@ -108,6 +113,37 @@ CLI::App* add_evaluate(CLI::App& app, spsarl::run::EvaluateOptions& o, bool& jso
   e->add_flag("--trajectories", o.trajectories, "With --out: also every step's observations, actions and rewards");
   e->add_flag("--overwrite", o.overwrite, "Replace an existing evaluation file --out");
   return e;
+}
+
+CLI::App* add_export(CLI::App& app, spsarl::app::ExportOptions& o) {
+  CLI::App* x = app.add_subcommand("export", "Write a run log's datasets as CSV files, for spreadsheets");
+  x->add_option("--log", o.log, "Run log (.h5) to read")->required();
+  x->add_option("--csv", o.csv_dir,
+                "Directory for one CSV file per dataset and metadata.json (created if absent; no file is replaced)")
+      ->required();
+  return x;
+}
+
+// CLI11's message in the voice of the command it is about, with a hint (cli_errors.hpp).
+std::string usage_error(const CLI::App& app, const std::string& message, int argc, char** argv) {
+  spsarl::app::CommandLineError e;
+  e.message = message;
+  const CLI::App* sub = nullptr;
+  if (argc > 1)
+    for (const CLI::App* s : app.get_subcommands([](const CLI::App*) { return true; }))
+      if (s->get_name() == argv[1]) sub = s;
+  const CLI::App& scope = sub != nullptr ? *sub : app;
+  if (sub != nullptr) e.command = sub->get_name();
+  for (const CLI::Option* opt : scope.get_options()) {
+    for (const auto& l : opt->get_lnames()) e.options.push_back("--" + l);
+    for (const auto& n : opt->get_snames()) e.options.push_back("-" + n);
+  }
+  if (e.command == "train" || e.command == "sweep")
+    for (const auto& k : spsarl::config::key_reference()) e.set_keys.push_back(k.key);
+  if (e.command == "evaluate")
+    for (const char* k : spsarl::run::kEvaluateSetKeys) e.set_keys.emplace_back(k);
+  for (int i = sub != nullptr ? 2 : 1; i < argc; ++i) e.args.emplace_back(argv[i]);
+  return spsarl::app::explain(e);
 }
 
 // Under mpirun/srun every rank runs the command; without a launcher, MPI is never initialised.
@@ -143,6 +179,8 @@ int spsarl::app::run_cli(int argc, char** argv) {
   bool evaluate_json = false;
   CLI::App* ev = add_evaluate(app, evaluate, evaluate_json);
   CLI::App* k = app.add_subcommand("config-keys", "Print every config key with its default and meaning (Markdown)");
+  spsarl::app::ExportOptions export_options;
+  CLI::App* x = add_export(app, export_options);
 
   // CLI11_PARSE would exit with CLI11's own codes (104, 106, 109, ...); the documented code for
   // any command-line syntax error is kExitUsage. --help and --version still exit 0.
@@ -155,8 +193,11 @@ int spsarl::app::run_cli(int argc, char** argv) {
     // ends it with SIGPIPE, as it does any Unix tool: the stop handlers come after parsing.)
     std::ostringstream text, error;
     const int code = app.exit(e, text, error);
+    if (code != 0) {
+      spsarl::app::console::write(stderr, usage_error(app, e.what(), argc, argv));
+      return spsarl::run::kExitUsage;
+    }
     spsarl::app::console::write(stderr, error.str());
-    if (code != 0) return spsarl::run::kExitUsage;
     if (!spsarl::app::console::write_result(stdout, text.str())) {
       spsarl::app::console::err("spsarl: error: could not write the {} text to stdout\n",
                                 dynamic_cast<const CLI::CallForVersion*>(&e) != nullptr ? "version" : "help");
@@ -193,6 +234,7 @@ int spsarl::app::run_cli(int argc, char** argv) {
     return with_mpi(argc, argv,
                     [&](spsarl::dist::Communicator* c) { return spsarl::app::run_evaluate(evaluate, evaluate_json, c); });
   if (g->parsed()) return spsarl::app::run_gym_check(gym_dir, std::cout, std::cerr);
+  if (x->parsed()) return spsarl::app::run_export(export_options);
   if (k->parsed()) {
     // The reference is the result (the README's block is checked against it).
     if (!spsarl::app::console::write_result(stdout, spsarl::config::key_reference_markdown())) {

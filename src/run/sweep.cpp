@@ -2,7 +2,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <optional>
+#include <thread>
 #include <utility>
 
 #include "spsarl/dist/counters.hpp"
@@ -10,6 +12,7 @@
 #include "spsarl/run/sweep.hpp"
 #include "sweep_internal.hpp"
 #include "sweep_manifest.hpp"
+#include "sweep_progress.hpp"
 
 namespace spsarl::run {
 namespace {
@@ -67,6 +70,8 @@ bool prepare_on_root(const SweepOptions& o, std::vector<SweepRun>& runs, int ran
   if (!problems.empty()) return false;
   try {
     std::filesystem::create_directories(o.out_dir);
+    if (o.extend && !std::filesystem::exists(o.out_dir / detail::kManifestName))
+      reporter.sweep_warning(fmt::format("--extend: {} holds no sweep yet; starting one", o.out_dir.string()));
     for (const auto& r : detail::migrate_legacy_logs(o, runs))
       reporter.sweep_warning(fmt::format("renamed {} (a log's file name is now its run name)", r));
     if (const std::size_t n = detail::open_manifest(o, runs, ranks); n > 0)
@@ -102,15 +107,49 @@ std::optional<std::vector<SweepRun>> plan_on_all_ranks(const SweepOptions& o, di
   return runs;
 }
 
-// Passes everything on and keeps the last error and outcome of the current run for the manifest.
+// Publishes the group's iteration on the board, lets the sweep root redraw its display, and
+// passes each iteration on to the console's own observer (if any).
+class BoardObserver final : public train::TrainerObserver {
+ public:
+  BoardObserver(train::TrainerObserver* inner, detail::ProgressBoard& board, SweepReporter* root)
+      : inner_(inner), board_(board), root_(root) {}
+  void on_iteration(const train::IterationStats& s, std::int64_t next, const Eigen::VectorXd& theta) override {
+    board_.iteration(next);
+    if (inner_ != nullptr) inner_->on_iteration(s, next, theta);
+    if (root_ != nullptr) root_->sweep_tick(board_);
+  }
+  bool should_stop() override { return inner_ != nullptr && inner_->should_stop(); }
+
+ private:
+  train::TrainerObserver* inner_;
+  detail::ProgressBoard& board_;
+  SweepReporter* root_;
+};
+
+// Passes everything on, keeps the last error and outcome of the current run for the manifest,
+// and (on group roots) tells the board where the run is.
 class RecordingReporter : public SweepReporter {
  public:
   explicit RecordingReporter(SweepReporter& inner) : inner_(inner) {}
+  // Once the sweep is planned: group roots publish their runs, the sweep root also redraws.
+  void attach(detail::ProgressBoard* board, std::int64_t current, bool group_root, bool sweep_root) {
+    board_ = group_root ? board : nullptr;
+    current_ = current;
+    sweep_root_ = sweep_root;
+  }
   void error(const std::string& m) override { last_ = m, inner_.error(m); }
   void started(const RunSession& s, const TrainOptions& t) override { inner_.started(s, t); }
-  train::TrainerObserver* progress(const RunSession& s, const TrainOptions& t) override { return inner_.progress(s, t); }
+  train::TrainerObserver* progress(const RunSession& s, const TrainOptions& t) override {
+    train::TrainerObserver* inner = inner_.progress(s, t);
+    started_at_ = s.start().resumed_at;
+    if (board_ == nullptr) return inner;
+    board_->start_run(static_cast<std::size_t>(current_), started_at_);
+    observer_.emplace(inner, *board_, sweep_root_ ? &inner_ : nullptr);
+    return &*observer_;
+  }
   void finished(const RunSession& s, const TrainOptions& t, const RunOutcome& r) override {
     last_ = r.message;
+    trained_ = r.already_complete ? 0 : std::max<std::int64_t>(0, r.next_iteration - started_at_);
     inner_.finished(s, t, r);
   }
   void sweep_error(const std::string& m) override { inner_.sweep_error(m); }
@@ -119,11 +158,23 @@ class RecordingReporter : public SweepReporter {
     inner_.planned(i, n, r, p, why);
   }
   void trained(std::int64_t i, std::size_t n, const SweepRun& r, int rc) override { inner_.trained(i, n, r, rc); }
+  void sweep_started(const std::vector<SweepRun>& runs) override { inner_.sweep_started(runs); }
+  void sweep_tick(SweepProgressSource& source) override { inner_.sweep_tick(source); }
+  void sweep_finished(const std::vector<SweepRun>& runs) override { inner_.sweep_finished(runs); }
   std::string take() { return std::exchange(last_, {}); }
+  // The iterations the last run trained in this sweep (0 if it never started).
+  std::int64_t take_trained() {
+    observer_.reset();
+    return std::exchange(trained_, 0);
+  }
 
  private:
   SweepReporter& inner_;
   std::string last_;
+  detail::ProgressBoard* board_ = nullptr;
+  std::int64_t current_ = 0, started_at_ = 0, trained_ = 0;
+  bool sweep_root_ = false;
+  std::optional<BoardObserver> observer_;
 };
 
 const char* status_of_exit(int rc) {
@@ -176,6 +227,10 @@ int sweep(const SweepOptions& o, dist::Communicator* world, SweepReporter& outer
     dispenser->lend_item_counter(*group_comm);  // no window is ever made over a group (counters.hpp)
   }
   const bool group_root = !group_comm || group_comm->rank() == 0;
+  const bool sweep_root = world == nullptr || world->rank() == 0;
+  // Collective: made after the groups exist, destroyed (by every rank) when the sweep returns.
+  const std::unique_ptr<detail::ProgressBoard> board = detail::ProgressBoard::make(world, o.group_size);
+  if (sweep_root) reporter.sweep_started(runs);
   int worst = kExitOk;
   for (std::int64_t next = 0;;) {
     // Dynamic assignment: a group that finishes takes the next run. Each run's result does not
@@ -195,22 +250,39 @@ int sweep(const SweepOptions& o, dist::Communicator* world, SweepReporter& outer
         record(o, i, s->first, s->second, std::nullopt, reporter, worst);
     }
     if (static_cast<RunPlan>(plan) == RunPlan::kStop) break;
-    if (!apply_plan(static_cast<RunPlan>(plan), t, worst)) continue;
+    if (!apply_plan(static_cast<RunPlan>(plan), t, worst)) {
+      if (group_root) board->end_run(0);
+      if (sweep_root) reporter.sweep_tick(*board);
+      continue;
+    }
     // Every rank hears its own run's errors (a set-up error names the rank that found it).
     (void)reporter.take();
+    reporter.attach(board.get(), i, group_root, sweep_root);
     const int rc = train(t, group_comm ? &*group_comm : nullptr, reporter);
+    const std::int64_t trained = reporter.take_trained();
     if (group_root) {
       reporter.trained(i, runs.size(), r, rc);
       record(o, i, status_of_exit(rc), reporter.take(), rc, reporter, worst);
+      board->end_run(trained);
     }
+    if (sweep_root) reporter.sweep_tick(*board);
     worst = std::max(worst, rc);
     if (rc == kExitInterrupted) break;  // SIGINT/SIGTERM stops the sweep, not just one run
   }
+  if (group_root) board->group_done();
+  // The sweep root keeps its display going until the last group is done (the collective below
+  // would block it without a word).
+  if (world != nullptr && sweep_root)
+    while (!board->all_done()) {
+      reporter.sweep_tick(*board);
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
   if (world != nullptr) {
     // One exit code for the whole job: the worst of any run on any rank.
     const auto all = world->allgather(static_cast<std::uint64_t>(worst));
     for (auto v : all) worst = std::max(worst, static_cast<int>(v));
   }
+  if (sweep_root) reporter.sweep_finished(runs);
   return worst;
 }
 

@@ -36,6 +36,9 @@ void check_sweep_options(const SweepOptions& o, Problems& p) {
   if (o.resume && o.overwrite)
     p.add("--resume and --overwrite contradict each other: --resume continues the logs in --out-dir, --overwrite "
           "replaces them; pass one of them");
+  if (o.extend && o.overwrite)
+    p.add("--extend and --overwrite contradict each other: --extend adds runs to the sweep in --out-dir and keeps its "
+          "logs, --overwrite replaces them; pass one of them");
   for (const std::string& s : o.sets) {
     if (key_of(s) == "run.seed") p.add(fmt::format("--set {}: a sweep sets run.seed from --seeds; use --seeds", s));
     if (key_of(s) == "spsa.variant" && !o.variants.empty())
@@ -131,6 +134,7 @@ void check_configs(const SweepOptions& o, std::vector<SweepRun>& runs, Problems&
     r.name = detail::run_name(*loaded, grid_tag(r.grid));
     r.config_hash = loaded->hash();
     r.out = o.out_dir / (r.name + ".h5");
+    r.iterations = loaded->run.iterations;
   }
 }
 

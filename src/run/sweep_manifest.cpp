@@ -13,6 +13,8 @@
 #include <cstring>
 #include <ctime>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -152,6 +154,96 @@ std::string text_of(const json::Object& o, const char* key) {
   return it != o.end() && it->second.string() ? *it->second.string() : std::string();
 }
 
+
+// The part of a run that says which sweep it belongs to, apart from its seed: an extension may
+// add seeds, never another config, variant or grid point.
+std::string family_of(const std::string& config, const std::string& variant, const json::Object* grid) {
+  std::string f = config + "\n" + variant;
+  if (grid != nullptr)
+    for (const auto& [key, value] : *grid) f += "\n" + key + "=" + (value.string() ? *value.string() : "?");
+  return f;
+}
+
+std::string family_of(const SweepRun& r) {
+  json::Object grid;
+  for (const auto& [key, value] : r.grid) grid[key] = value;
+  return family_of(r.config.string(), r.variant, &grid);
+}
+
+const json::Object* grid_of(const json::Object& entry) {
+  const auto it = entry.find("grid");
+  return it == entry.end() ? nullptr : it->second.object();
+}
+
+// Why `runs` is not the manifest's sweep with more seeds (empty: it is). Every old run must be
+// planned again exactly (name, log, config hash, seed), and every new run must be another seed
+// of one of the old runs' configs.
+std::string extension_problem(const json::Array& old_runs, const std::vector<SweepRun>& runs) {
+  std::map<std::string, const SweepRun*> by_name;
+  std::set<std::string> families;
+  for (const SweepRun& r : runs) by_name.emplace(r.name, &r);
+  std::size_t missing = 0;
+  std::string first_missing, changed;
+  for (const json::Value& e : old_runs) {
+    const json::Object* r = e.object();
+    if (r == nullptr) return "its run list is damaged";
+    const std::string name = text_of(*r, "name");
+    families.insert(family_of(text_of(*r, "config"), text_of(*r, "variant"), grid_of(*r)));
+    const auto it = by_name.find(name);
+    if (it == by_name.end()) {
+      if (missing++ == 0) first_missing = name;
+      continue;
+    }
+    const auto seed = r->find("seed");
+    const bool same_seed = seed != r->end() && seed->second.number() != nullptr &&
+                           seed->second.number()->text == std::to_string(it->second->seed);
+    if (changed.empty() && (text_of(*r, "config_hash") != it->second->config_hash ||
+                            text_of(*r, "log") != it->second->out.filename().string() || !same_seed))
+      changed = name;
+  }
+  if (missing > 0)
+    return fmt::format("{} of its runs (e.g. {}) are not in this plan; list every seed of that sweep again, plus the "
+                       "new ones",
+                       missing, first_missing);
+  if (!changed.empty())
+    return fmt::format("its run {} has another config now (a changed config file or --set)", changed);
+  for (const SweepRun& r : runs)
+    if (!families.count(family_of(r)))
+      return fmt::format("run {} is not another seed of its configs (another --config, --variants or --grid value)",
+                         r.name);
+  return {};
+}
+
+// --extend: the manifest of the new plan, in its order, where every run of the old one keeps its
+// entry (status, message, exit code, time) under its new index, and the extension is appended
+// to "extensions" (a manifest without that list is one that was never extended).
+json::Value extended_manifest(const SweepOptions& o, const std::vector<SweepRun>& runs, int ranks,
+                              const json::Object& old) {
+  std::map<std::string, const json::Object*> by_name;
+  for (const json::Value& e : *old.at("runs").array())
+    if (const json::Object* r = e.object()) by_name.emplace(text_of(*r, "name"), r);
+  json::Value v = fresh_manifest(o, runs, ranks);
+  json::Object& m = *v.object();
+  for (json::Value& e : *m.at("runs").array()) {
+    json::Object& r = *e.object();
+    const auto it = by_name.find(text_of(r, "name"));
+    if (it == by_name.end()) continue;
+    for (const char* key : {"status", "message", "exit_code", "updated"})
+      if (const auto f = it->second->find(key); f != it->second->end()) r[key] = f->second;
+  }
+  if (const auto created = old.find("created"); created != old.end()) m["created"] = created->second;
+  json::Array extensions;
+  if (const auto e = old.find("extensions"); e != old.end() && e->second.array()) extensions = *e->second.array();
+  extensions.push_back(json::Object{{"time", utc_now()},
+                                    {"plan_hash_before", text_of(old, "plan_hash")},
+                                    {"run_count_before", static_cast<std::uint64_t>(by_name.size())},
+                                    {"seeds_before", text_of(old, "seeds")},
+                                    {"seeds", o.seeds},
+                                    {"runs_added", static_cast<std::uint64_t>(runs.size() - by_name.size())},
+                                    {"command_line", o.command_line}});
+  m["extensions"] = std::move(extensions);
+  return v;
+}
 }  // namespace
 
 std::string plan_hash(const std::vector<SweepRun>& runs) {
@@ -178,10 +270,23 @@ std::optional<std::string> manifest_problem(const SweepOptions& o,
     const json::Object& m = *v.object();
     const std::string theirs = text_of(m, "plan_hash"), ours = plan_hash(runs);
     if (theirs == ours) return std::nullopt;
-    return fmt::format(
-        "{} plans another sweep ({} runs, plan hash {}; this one: {} runs, plan hash {}): its logs "
-        "and manifest are kept; use another --out-dir, or repeat that sweep's options to resume it",
-        p.string(), m.at("runs").array()->size(), theirs, runs.size(), ours);
+    const std::string why = extension_problem(*m.at("runs").array(), runs);
+    if (o.extend && why.empty()) return std::nullopt;
+    const std::string base = fmt::format("{} plans another sweep ({} runs, plan hash {}; this one: {} runs, plan hash {})",
+                                         p.string(), m.at("runs").array()->size(), theirs, runs.size(), ours);
+    if (o.extend)
+      return fmt::format("{}, and --extend cannot add this one to it: {}; its logs and manifest are kept", base, why);
+    if (why.empty() && runs.size() == m.at("runs").array()->size())
+      return fmt::format("{}: the same runs in another order (--seeds); give them in that sweep's order, or pass "
+                         "--extend to accept this one",
+                         base);
+    if (why.empty())
+      return fmt::format("{}: this one has all of its runs and {} more (more seeds); pass --extend to add them, its "
+                         "runs are kept as they are",
+                         base, runs.size() - m.at("runs").array()->size());
+    return fmt::format("{}: its logs and manifest are kept; use another --out-dir, or repeat that sweep's options to "
+                       "resume it",
+                       base);
   } catch (const std::exception& e) {
     return fmt::format("{}; it is left as it is: move it away or use another --out-dir", e.what());
   }
@@ -195,7 +300,8 @@ std::size_t open_manifest(const SweepOptions& o, const std::vector<SweepRun>& ru
     replace_manifest(p, fresh_manifest(o, runs, ranks));
     return 0;
   }
-  json::Value v = read_manifest(p);  // manifest_problem checked it is this plan
+  json::Value v = read_manifest(p);  // manifest_problem checked it is this plan, or one it extends
+  if (text_of(*v.object(), "plan_hash") != plan_hash(runs)) v = extended_manifest(o, runs, ranks, *v.object());
   json::Object& m = *v.object();
   std::size_t orphans = 0;
   for (json::Value& run : *m.at("runs").array()) {

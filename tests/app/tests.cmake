@@ -90,3 +90,16 @@ set_tests_properties(app.experiment_script_options PROPERTIES LABELS "app" TIMEO
 add_test(NAME app.memory_tasks_smoke
          COMMAND ${app_dir}/memory_tasks_smoke.sh $<TARGET_FILE:spsarl> ${app_work}/memory-tasks)
 set_tests_properties(app.memory_tasks_smoke PROPERTIES LABELS "app;quick" TIMEOUT 300 ENVIRONMENT "${SPSARL_MPI_ENV}")
+
+# Workflow: the sweep's progress and final table, extending a sweep, evaluate's defaults, CSV
+# export, command-line errors: one CTest entry per `case` label of workflow.sh.
+file(STRINGS ${app_dir}/workflow.sh workflow_lines REGEX "^  [a-z0-9_]+\\)")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${app_dir}/workflow.sh)
+foreach(line IN LISTS workflow_lines)
+  string(REGEX REPLACE "^  ([a-z0-9_]+)\\).*" "\\1" case "${line}")
+  add_test(NAME workflow.${case}
+           COMMAND ${app_dir}/workflow.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE} ${app_work}/workflow/${case} ${case})
+  set_tests_properties(workflow.${case} PROPERTIES LABELS "app" TIMEOUT 180 SKIP_RETURN_CODE 77)
+endforeach()
+set_tests_properties(workflow.sweep_progress_mpi workflow.sweep_extend_mpi PROPERTIES LABELS "app;mpi"
+                     ENVIRONMENT "${SPSARL_MPI_ENV}")

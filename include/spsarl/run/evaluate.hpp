@@ -23,8 +23,8 @@ struct EvaluateOptions {
   std::filesystem::path log;       ///< --log: a run log, or a directory of run logs (a sweep)
   std::optional<std::string> run;  ///< --run NAME: the run to evaluate (checked against the log)
   std::string theta = "final";     ///< --theta final | initial | best (theta_best, METHOD.md)
-  std::int64_t episodes = 0;       ///< --episodes K
-  std::uint64_t seed = 0;          ///< --seed S
+  std::int64_t episodes = 100;     ///< --episodes K (default 100)
+  std::uint64_t seed = 0;          ///< --seed S (default 0)
   std::vector<std::string> sets;   ///< --set: only env.max_episode_steps=...
   std::string mode = "sample";     ///< --mode sample | mean
   std::filesystem::path out;       ///< --out EVAL.h5 (empty: none)

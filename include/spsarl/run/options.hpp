@@ -49,6 +49,9 @@ struct SweepOptions {
   int group_size = 1;
   bool overwrite = false;
   bool resume = false;  ///< continue runs that have a checkpoint (completed runs are always skipped)
+  /// --extend: add runs (more seeds) to the finished or interrupted sweep in out_dir, whose runs
+  /// must all be in this plan; they are left as they are (a completed run is never run again).
+  bool extend = false;
   bool quiet = false;
   std::string command_line;  ///< as TrainOptions::command_line, given to every run
 };

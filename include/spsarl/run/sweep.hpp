@@ -31,6 +31,7 @@ struct SweepRun {
   std::string name;         ///< the run name, `<run.name>-<variant|method>[-<grid tag>]-seed<k>`
   std::string config_hash;  ///< of the config with every override of this run
   std::filesystem::path out;  ///< `<out-dir>/<name>.h5`: the log's file stem is the run name
+  std::int64_t iterations = 0;  ///< run.iterations of its config (for the progress display)
 };
 
 /// One --grid axis: a config key and its values, in the order given.
@@ -82,6 +83,41 @@ enum class RunPlan : std::uint64_t {
   kDiverged = 6,  ///< its log is a diverged run of exactly this config: reported, not run again
 };
 
+/// One run a rank group is training, as the sweep root sees it.
+struct RunningRun {
+  std::size_t index = 0;         ///< in sweep order
+  std::int64_t iteration = 0;    ///< iterations done (the run's next iteration)
+  std::int64_t started_at = 0;   ///< the iteration this session started it at (a resume: > 0)
+};
+
+/// The whole sweep at one moment, on the sweep root. Runs are handed out in sweep order, so the
+/// runs not yet started are exactly the indices from `finished + running.size()` on.
+struct SweepProgress {
+  std::size_t finished = 0;              ///< runs done: trained, skipped, refused or failed
+  std::int64_t trained_iterations = 0;   ///< iterations this sweep trained in its finished runs
+  std::vector<RunningRun> running;       ///< in group order
+};
+
+/// Where the sweep root reads SweepProgress (under MPI: every group's slots of an MPI window).
+class SweepProgressSource {
+ public:
+  virtual ~SweepProgressSource() = default;
+  [[nodiscard]] virtual SweepProgress read() = 0;
+};
+
+/// One row of the table a sweep ends with: what its log says now.
+struct SweepSummaryRow {
+  std::string name;
+  std::string status;              ///< the log's status; "no log" if there is none, "unreadable"
+  std::int64_t iterations = 0;     ///< iterations logged
+  std::int64_t planned_iterations = 0;
+  double final_eval = 0;           ///< eval_return of the last iteration (NaN: none)
+  double mean_last_100 = 0;        ///< mean finite eval_return of the last 100 iterations (NaN: none)
+};
+
+/// Reads every run's log (read only) for the final table, in sweep order.
+std::vector<SweepSummaryRow> summarize_sweep(const std::vector<SweepRun>& runs);
+
 /// What a sweep has to say (on group roots), for the command to print; each run's own
 /// messages arrive through the TrainReporter part.
 class SweepReporter : public TrainReporter {
@@ -99,6 +135,14 @@ class SweepReporter : public TrainReporter {
   virtual void trained(std::int64_t index, std::size_t total, const SweepRun& run, int exit_code) {
     (void)index, (void)total, (void)run, (void)exit_code;
   }
+  /// Sweep root only: the plan is accepted and the runs are about to start.
+  virtual void sweep_started(const std::vector<SweepRun>& runs) { (void)runs; }
+  /// Sweep root only, often (each iteration of its own group's run, between runs, and about ten
+  /// times a second while it waits for the other groups): `source` reads every group's
+  /// progress, so call it only when about to print.
+  virtual void sweep_tick(SweepProgressSource& source) { (void)source; }
+  /// Sweep root only, once every group has finished: the runs of the sweep, in order.
+  virtual void sweep_finished(const std::vector<SweepRun>& runs) { (void)runs; }
 };
 
 /// Runs the sweep; returns the worst exit code of any run on any rank. `reporter` hears from

@@ -9,6 +9,7 @@
 
 #include "spsarl/app/console.hpp"
 #include "spsarl/app/progress.hpp"
+#include "spsarl/app/sweep_display.hpp"
 #include "spsarl/run/run_session.hpp"
 #include "spsarl/run/sweep.hpp"
 
@@ -43,7 +44,10 @@ class ConsoleReporter : public run::SweepReporter {
   ConsoleReporter(bool sweep, bool sweep_quiet) : prefix_(sweep ? "spsarl sweep" : "spsarl train"), sweep_quiet_(sweep_quiet) {}
 
   // In a sweep a run's error is the sweep's: one voice for everything `spsarl sweep` says.
-  void error(const std::string& message) override { console::err("{}: error: {}\n", prefix_, message); }
+  void error(const std::string& message) override {
+    display_.clear();
+    console::err("{}: error: {}\n", prefix_, message);
+  }
 
   void started(const run::RunSession& session, const run::TrainOptions& o) override {
     const run::StartInfo& st = session.start();
@@ -62,6 +66,7 @@ class ConsoleReporter : public run::SweepReporter {
   void finished(const run::RunSession& session, const run::TrainOptions& o, const run::RunOutcome& r) override {
     if (progress_) progress_->finish();
     progress_.reset();
+    display_.clear();
     if (r.wire && !o.quiet) print_wire(*r.wire);
     if (!session.root()) return;
     if (r.already_complete) {
@@ -88,12 +93,19 @@ class ConsoleReporter : public run::SweepReporter {
     }
   }
 
-  void sweep_error(const std::string& message) override { console::err("spsarl sweep: error: {}\n", message); }
-  void sweep_warning(const std::string& message) override { console::err("spsarl sweep: warning: {}\n", message); }
+  void sweep_error(const std::string& message) override {
+    display_.clear();
+    console::err("spsarl sweep: error: {}\n", message);
+  }
+  void sweep_warning(const std::string& message) override {
+    display_.clear();
+    console::err("spsarl sweep: warning: {}\n", message);
+  }
 
   void planned(std::int64_t i, std::size_t n, const run::SweepRun& r, run::RunPlan plan,
                const std::string& why) override {
     const std::string name = r.out.filename().string();
+    if (plan != run::RunPlan::kRun && plan != run::RunPlan::kResume && plan != run::RunPlan::kStop) display_.clear();
     switch (plan) {
       case run::RunPlan::kSkip:
         if (!sweep_quiet_) console::out("sweep: run {}/{} {} -> already completed\n", i + 1, n, name);
@@ -113,14 +125,27 @@ class ConsoleReporter : public run::SweepReporter {
   }
 
   void trained(std::int64_t i, std::size_t n, const run::SweepRun& r, int rc) override {
+    display_.clear();
     if (!sweep_quiet_)
       console::out("sweep: run {}/{} {} -> {} (exit {})\n", i + 1, n, r.out.filename().string(), outcome(rc), rc);
+  }
+
+  // The live display and the final table are the sweep root's, and --quiet has neither.
+  void sweep_started(const std::vector<run::SweepRun>& runs) override {
+    if (!sweep_quiet_) display_.start(runs);
+  }
+  void sweep_tick(run::SweepProgressSource& source) override {
+    if (!sweep_quiet_) display_.tick(source);
+  }
+  void sweep_finished(const std::vector<run::SweepRun>& runs) override {
+    if (!sweep_quiet_) display_.summary(run::summarize_sweep(runs));
   }
 
  private:
   const char* prefix_ = "spsarl train";
   bool sweep_quiet_ = false;
   std::optional<Progress> progress_;
+  SweepDisplay display_;
 };
 
 }  // namespace

@@ -1,0 +1,136 @@
+// The live progress and final table of `spsarl sweep` (see sweep_display.hpp).
+#include "spsarl/app/sweep_display.hpp"
+
+#include <fmt/format.h>
+#include <sys/ioctl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "spsarl/app/console.hpp"
+
+namespace spsarl::app {
+namespace {
+
+constexpr auto kTerminalEvery = std::chrono::milliseconds(200);
+constexpr auto kPlainEvery = std::chrono::seconds(10);
+constexpr std::size_t kTerminalRunLines = 8;   // running runs listed one per line on a terminal
+constexpr std::size_t kPlainRunsListed = 16;   // and on one plain line
+
+std::size_t terminal_width(std::FILE* out) {
+  winsize w{};
+  if (::ioctl(::fileno(out), TIOCGWINSZ, &w) == 0 && w.ws_col > 10) return w.ws_col;
+  return 80;
+}
+
+// Cut to the terminal's width, so that no line wraps and the block's height stays known.
+std::string fit(std::string line, std::size_t width) {
+  if (line.size() >= width) line.resize(width - 1);
+  return line;
+}
+
+std::string number(double x) { return std::isfinite(x) ? fmt::format("{:.2f}", x) : std::string("-"); }
+
+}  // namespace
+
+SweepDisplay::SweepDisplay(std::FILE* out) : SweepDisplay(out, ::isatty(::fileno(out)) != 0) {}
+SweepDisplay::SweepDisplay(std::FILE* out, bool tty) : out_(out), tty_(tty) {}
+
+void SweepDisplay::start(const std::vector<run::SweepRun>& runs) {
+  names_.clear();
+  iterations_.clear();
+  for (const auto& r : runs) names_.push_back(r.name), iterations_.push_back(r.iterations);
+  remaining_from_.assign(runs.size() + 1, 0);
+  for (std::size_t i = runs.size(); i-- > 0;) remaining_from_[i] = remaining_from_[i + 1] + iterations_[i];
+  start_ = std::chrono::steady_clock::now();
+}
+
+std::string SweepDisplay::duration(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  const auto t = static_cast<std::int64_t>(std::llround(s));
+  if (t < 60) return fmt::format("{}s", t);
+  if (t < 3600) return fmt::format("{}m{:02}s", t / 60, t % 60);
+  return fmt::format("{}h{:02}m", t / 3600, t % 3600 / 60);
+}
+
+std::vector<std::string> SweepDisplay::lines(const run::SweepProgress& p, double elapsed) const {
+  const std::size_t total = names_.size();
+  const std::size_t taken = std::min(total, p.finished + p.running.size());
+  // Runs are handed out in order: the ones not started are exactly taken .. total-1.
+  std::int64_t remaining = remaining_from_.empty() ? 0 : remaining_from_[taken];
+  std::int64_t trained = p.trained_iterations;
+  for (const auto& r : p.running) {
+    const std::int64_t planned = r.index < total ? iterations_[r.index] : 0;
+    remaining += std::max<std::int64_t>(0, planned - r.iteration);
+    trained += std::max<std::int64_t>(0, r.iteration - r.started_at);
+  }
+  const std::string eta = trained > 0 && elapsed > 0
+                              ? duration(static_cast<double>(remaining) * elapsed / static_cast<double>(trained))
+                              : std::string("?");
+  std::vector<std::string> out{fmt::format("sweep: {}/{} runs done, {} running, {} left; ETA {} (elapsed {})",
+                                           std::min(p.finished, total), total, p.running.size(), total - taken, eta,
+                                           duration(elapsed))};
+  for (const auto& r : p.running) {
+    const bool known = r.index < total;
+    out.push_back(fmt::format("  run {}/{} {}: iteration {}/{}", r.index + 1, total, known ? names_[r.index] : "?",
+                              r.iteration, known ? iterations_[r.index] : 0));
+  }
+  return out;
+}
+
+void SweepDisplay::clear() {
+  if (!tty_ || drawn_ == 0) return;
+  console::write(out_, fmt::format("\x1b[{}F\x1b[J", drawn_));
+  drawn_ = 0;
+}
+
+void SweepDisplay::tick(run::SweepProgressSource& source) {
+  const auto now = std::chrono::steady_clock::now();
+  if (printed_ && now - last_ < (tty_ ? std::chrono::duration_cast<std::chrono::steady_clock::duration>(kTerminalEvery)
+                                      : std::chrono::duration_cast<std::chrono::steady_clock::duration>(kPlainEvery)))
+    return;
+  const run::SweepProgress p = source.read();
+  // A log's first plain line waits for the first iteration, so that it says something.
+  const bool moving = p.finished > 0 || std::any_of(p.running.begin(), p.running.end(),
+                                                    [](const run::RunningRun& r) { return r.iteration > r.started_at; });
+  if (!tty_ && !printed_ && !moving) return;
+  last_ = now;
+  printed_ = true;
+  std::vector<std::string> text = lines(p, std::chrono::duration<double>(now - start_).count());
+  if (tty_) {
+    const std::size_t width = terminal_width(out_);
+    if (text.size() > kTerminalRunLines + 1) {
+      const std::size_t more = text.size() - kTerminalRunLines - 1;
+      text.resize(kTerminalRunLines + 1);
+      text.push_back(fmt::format("  ... and {} more running", more));
+    }
+    std::string block = drawn_ > 0 ? fmt::format("\x1b[{}F\x1b[J", drawn_) : std::string();
+    for (const auto& l : text) block += fit(l, width) + "\n";
+    console::write(out_, block);
+    drawn_ = text.size();
+    return;
+  }
+  std::string line = text.front();
+  for (std::size_t i = 1; i < text.size() && i <= kPlainRunsListed; ++i)
+    line += (i == 1 ? "; running:" : ",") + text[i].substr(1);
+  if (text.size() > kPlainRunsListed + 1) line += fmt::format(", and {} more", text.size() - kPlainRunsListed - 1);
+  console::write(out_, line + "\n");
+}
+
+void SweepDisplay::summary(const std::vector<run::SweepSummaryRow>& rows) {
+  clear();
+  std::size_t width = 3;
+  for (const auto& r : rows) width = std::max(width, r.name.size());
+  std::string table = fmt::format(
+      "sweep: final scores ({} runs; score: mean eval_return of the last 100 iterations)\n"
+      "{:<{}}  {:<11}  {:>21}  {:>12}  {:>12}\n",
+      rows.size(), "run", width, "status", "iterations", "final eval", "score");
+  for (const auto& r : rows)
+    table += fmt::format("{:<{}}  {:<11}  {:>21}  {:>12}  {:>12}\n", r.name, width, r.status,
+                         fmt::format("{}/{}", r.iterations, r.planned_iterations), number(r.final_eval),
+                         number(r.mean_last_100));
+  console::write(out_, table);
+}
+
+}  // namespace spsarl::app
