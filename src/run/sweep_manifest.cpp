@@ -234,13 +234,16 @@ json::Value extended_manifest(const SweepOptions& o, const std::vector<SweepRun>
   if (const auto created = old.find("created"); created != old.end()) m["created"] = created->second;
   json::Array extensions;
   if (const auto e = old.find("extensions"); e != old.end() && e->second.array()) extensions = *e->second.array();
-  extensions.push_back(json::Object{{"time", utc_now()},
-                                    {"plan_hash_before", text_of(old, "plan_hash")},
-                                    {"run_count_before", static_cast<std::uint64_t>(by_name.size())},
-                                    {"seeds_before", text_of(old, "seeds")},
-                                    {"seeds", o.seeds},
-                                    {"runs_added", static_cast<std::uint64_t>(runs.size() - by_name.size())},
-                                    {"command_line", o.command_line}});
+  // Built in place: a temporary Value moved into the list trips GCC 12's -Wmaybe-uninitialized
+  // (a false alarm about std::variant's move).
+  json::Object& record = *extensions.emplace_back(json::Object{}).object();
+  record["time"] = utc_now();
+  record["plan_hash_before"] = text_of(old, "plan_hash");
+  record["run_count_before"] = static_cast<std::uint64_t>(by_name.size());
+  record["seeds_before"] = text_of(old, "seeds");
+  record["seeds"] = o.seeds;
+  record["runs_added"] = static_cast<std::uint64_t>(runs.size() - by_name.size());
+  record["command_line"] = o.command_line;
   m["extensions"] = std::move(extensions);
   return v;
 }

@@ -101,5 +101,5 @@ foreach(line IN LISTS workflow_lines)
            COMMAND ${app_dir}/workflow.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE} ${app_work}/workflow/${case} ${case})
   set_tests_properties(workflow.${case} PROPERTIES LABELS "app" TIMEOUT 180 SKIP_RETURN_CODE 77)
 endforeach()
-set_tests_properties(workflow.sweep_progress_mpi workflow.sweep_extend_mpi PROPERTIES LABELS "app;mpi"
-                     ENVIRONMENT "${SPSARL_MPI_ENV}")
+set_tests_properties(workflow.sweep_extend_mpi PROPERTIES LABELS "app;mpi" ENVIRONMENT "${SPSARL_MPI_ENV}")
+set_tests_properties(workflow.sweep_progress_mpi PROPERTIES LABELS "app;mpi;long" ENVIRONMENT "${SPSARL_MPI_ENV}")

@@ -72,19 +72,20 @@ assert t.count(b"final scores") == 1' || fail "terminal output"
     "$spsarl" sweep --config "$long" --seeds 0-1 --out-dir quiet --quiet || fail "quiet sweep"
     same_logs closed quiet
     same_logs full quiet ;;
-  sweep_progress_mpi)  # under mpirun only the sweep root shows progress and the table
+  sweep_progress_mpi)  # under mpirun only the sweep root shows progress and the table, in plain lines
     [ -x "$mpiexec" ] || { echo "SKIP: no mpiexec"; exit 77; }
-    "$mpiexec" --oversubscribe -np 2 "$spsarl" sweep --config "$long" --seeds 0-3 --out-dir sw >out.txt 2>err.txt ||
+    # Two runs of 2000 iterations (10-30 s each here), one per group: the line after 10 s shows both.
+    long_full=$here/configs/long.toml
+    "$mpiexec" --oversubscribe -np 2 "$spsarl" sweep --config "$long_full" --seeds 0-1 --out-dir sw >out.txt 2>err.txt ||
       fail "sweep failed: $(cat err.txt)"
     cat out.txt
-    no_escapes out.txt
-    [ "$(grep -c '^sweep: final scores (4 runs' out.txt)" = 1 ] || fail "not exactly one final table"
-    [ "$(grep -cE '^app_long-alternating-seed[0-3] +completed +150/150 ' out.txt)" = 4 ] || fail "table rows"
-    [ "$(grep -cE '^sweep: [0-9]/4 runs done' out.txt)" -ge 1 ] || fail "no progress line"
-    # Both groups' runs are seen from the root: a line with two running runs.
-    grep -qE '2 running, .*running: run [0-9]/4 [^,]*: iteration [0-9]+/150, run [0-9]/4 ' out.txt ||
-      fail "the root does not show the other group's run"
-    "$spsarl" sweep --config "$long" --seeds 0-3 --out-dir serial --quiet || fail "serial sweep"
+    no_escapes out.txt  # the root's stdout is OpenMPI's pseudo-terminal even into a file
+    [ "$(grep -c '^sweep: final scores (2 runs' out.txt)" = 1 ] || fail "not exactly one final table"
+    [ "$(grep -cE '^app_long-alternating-seed[01] +completed +2000/2000 ' out.txt)" = 2 ] || fail "table rows"
+    # The root sees the other group's run too.
+    grep -qE '^sweep: 0/2 runs done, 2 running, 0 left; .*running: run [12]/2 [^,]*: iteration [0-9]+/2000, run [12]/2 ' \
+      out.txt || fail "the root does not show the other group's run"
+    "$spsarl" sweep --config "$long_full" --seeds 0-1 --out-dir serial --quiet || fail "serial sweep"
     same_logs sw serial ;;
   # --- extending a sweep ----------------------------------------------------------------------
   sweep_extend)

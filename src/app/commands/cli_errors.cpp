@@ -40,11 +40,12 @@ std::string hint(const CommandLineError& e, const std::string& prefix) {
   if (!unknown) return help;
   const auto& [name, value] = *unknown;
   // --iterations or --max-episode-steps: the leaf of a config key, which --set sets.
-  std::string leaf = name.substr(name.find_first_not_of('-'));
+  const std::size_t start = name.find_first_not_of('-');
+  std::string leaf = start == std::string::npos ? std::string() : name.substr(start);
   std::replace(leaf.begin(), leaf.end(), '-', '_');
   std::vector<std::string> sets;
   for (const std::string& key : e.set_keys)
-    if (key.substr(key.rfind('.') + 1) == leaf) sets.push_back(fmt::format("--set {}={}", key, value.empty() ? "VALUE" : value));
+    if (!leaf.empty() && key.substr(key.rfind('.') + 1) == leaf) sets.push_back(fmt::format("--set {}={}", key, value.empty() ? "VALUE" : value));
   if (sets.size() == 1) return fmt::format("{} is not an option; for the config key, use {}", name, sets.front());
   if (!sets.empty()) {
     std::string list;

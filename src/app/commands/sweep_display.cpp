@@ -54,20 +54,27 @@ std::string SweepDisplay::duration(double s) {
   return fmt::format("{}h{:02}m", t / 3600, t % 3600 / 60);
 }
 
-std::vector<std::string> SweepDisplay::lines(const run::SweepProgress& p, double elapsed) const {
+std::vector<std::string> SweepDisplay::lines(const run::SweepProgress& p, double elapsed) {
   const std::size_t total = names_.size();
   const std::size_t taken = std::min(total, p.finished + p.running.size());
+  parallel_ = std::max(parallel_, p.running.size());
   // Runs are handed out in order: the ones not started are exactly taken .. total-1.
   std::int64_t remaining = remaining_from_.empty() ? 0 : remaining_from_[taken];
-  std::int64_t trained = p.trained_iterations;
+  std::int64_t trained = p.trained_iterations, longest = 0;
   for (const auto& r : p.running) {
-    const std::int64_t planned = r.index < total ? iterations_[r.index] : 0;
-    remaining += std::max<std::int64_t>(0, planned - r.iteration);
+    const std::int64_t left = std::max<std::int64_t>(0, (r.index < total ? iterations_[r.index] : 0) - r.iteration);
+    remaining += left;
+    longest = std::max(longest, left);
     trained += std::max<std::int64_t>(0, r.iteration - r.started_at);
   }
-  const std::string eta = trained > 0 && elapsed > 0
-                              ? duration(static_cast<double>(remaining) * elapsed / static_cast<double>(trained))
-                              : std::string("?");
+  // All groups together train `rate` iterations a second, one group a share of it; the sweep
+  // ends no sooner than its longest running run does.
+  std::string eta = "?";
+  if (trained > 0 && elapsed > 0) {
+    const double rate = static_cast<double>(trained) / elapsed;
+    eta = duration(std::max(static_cast<double>(remaining) / rate,
+                            static_cast<double>(longest) * static_cast<double>(parallel_) / rate));
+  }
   std::vector<std::string> out{fmt::format("sweep: {}/{} runs done, {} running, {} left; ETA {} (elapsed {})",
                                            std::min(p.finished, total), total, p.running.size(), total - taken, eta,
                                            duration(elapsed))};
@@ -87,9 +94,9 @@ void SweepDisplay::clear() {
 
 void SweepDisplay::tick(run::SweepProgressSource& source) {
   const auto now = std::chrono::steady_clock::now();
-  if (printed_ && now - last_ < (tty_ ? std::chrono::duration_cast<std::chrono::steady_clock::duration>(kTerminalEvery)
-                                      : std::chrono::duration_cast<std::chrono::steady_clock::duration>(kPlainEvery)))
-    return;
+  const std::chrono::steady_clock::duration every = tty_ ? std::chrono::steady_clock::duration(kTerminalEvery)
+                                                         : std::chrono::steady_clock::duration(kPlainEvery);
+  if (printed_ && now - last_ < every) return;
   const run::SweepProgress p = source.read();
   // A log's first plain line waits for the first iteration, so that it says something.
   const bool moving = p.finished > 0 || std::any_of(p.running.begin(), p.running.end(),
@@ -124,10 +131,10 @@ void SweepDisplay::summary(const std::vector<run::SweepSummaryRow>& rows) {
   for (const auto& r : rows) width = std::max(width, r.name.size());
   std::string table = fmt::format(
       "sweep: final scores ({} runs; score: mean eval_return of the last 100 iterations)\n"
-      "{:<{}}  {:<11}  {:>21}  {:>12}  {:>12}\n",
+      "{:<{}}  {:<11}  {:>15}  {:>12}  {:>12}\n",
       rows.size(), "run", width, "status", "iterations", "final eval", "score");
   for (const auto& r : rows)
-    table += fmt::format("{:<{}}  {:<11}  {:>21}  {:>12}  {:>12}\n", r.name, width, r.status,
+    table += fmt::format("{:<{}}  {:<11}  {:>15}  {:>12}  {:>12}\n", r.name, width, r.status,
                          fmt::format("{}/{}", r.iterations, r.planned_iterations), number(r.final_eval),
                          number(r.mean_last_100));
   console::write(out_, table);

@@ -41,7 +41,12 @@ void print_wire(const run::WireReport& w) {
 class ConsoleReporter : public run::SweepReporter {
  public:
   ConsoleReporter() = default;
-  ConsoleReporter(bool sweep, bool sweep_quiet) : prefix_(sweep ? "spsarl sweep" : "spsarl train"), sweep_quiet_(sweep_quiet) {}
+  // Under mpirun the root's stdout is OpenMPI's pseudo-terminal even when mpirun's own stdout is
+  // a file (measured), so a sweep under MPI always prints plain lines.
+  ConsoleReporter(bool sweep, bool sweep_quiet, bool under_mpi)
+      : prefix_(sweep ? "spsarl sweep" : "spsarl train"),
+        sweep_quiet_(sweep_quiet),
+        display_(under_mpi ? SweepDisplay(stdout, false) : SweepDisplay(stdout)) {}
 
   // In a sweep a run's error is the sweep's: one voice for everything `spsarl sweep` says.
   void error(const std::string& message) override {
@@ -156,7 +161,7 @@ int run_train(const run::TrainOptions& options, dist::Communicator* comm) {
 }
 
 int run_sweep(const run::SweepOptions& options, dist::Communicator* world) {
-  ConsoleReporter reporter(true, options.quiet);
+  ConsoleReporter reporter(true, options.quiet, world != nullptr);
   return run::sweep(options, world, reporter);
 }
 
