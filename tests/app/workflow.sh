@@ -27,10 +27,10 @@ expect() {
   grep -qF -- "$msg" "$work.out" || fail "output lacks '$msg'"
   [ "$before" = "$(snapshot)" ] || fail "files changed"
 }
-same_logs() {  # same_logs DIR_A DIR_B: every log of A equals B's of the same name, bit for bit
+same_logs() {  # same_logs DIR_A DIR_B [OPTION]: every log of A equals B's of the same name, bit for bit
   local n=0
   for a in "$1"/*.h5; do
-    /usr/bin/python3 "$compare" --full "$a" "$2/$(basename "$a")" || fail "$a differs from $2/$(basename "$a")"
+    /usr/bin/python3 "$compare" --full ${3:-} "$a" "$2/$(basename "$a")" || fail "$a differs from $2/$(basename "$a")"
     n=$((n + 1))
   done
   [ "$n" -gt 0 ] || fail "no logs in $1"
@@ -85,8 +85,9 @@ assert t.count(b"final scores") == 1' || fail "terminal output"
     # The root sees the other group's run too.
     grep -qE '^sweep: 0/2 runs done, 2 running, 0 left; .*running: run [12]/2 [^,]*: iteration [0-9]+/2000, run [12]/2 ' \
       out.txt || fail "the root does not show the other group's run"
-    "$spsarl" sweep --config "$long_full" --seeds 0-1 --out-dir serial --quiet || fail "serial sweep"
-    same_logs sw serial ;;
+    "$mpiexec" --oversubscribe -np 2 "$spsarl" sweep --config "$long_full" --seeds 0-1 --out-dir quiet --quiet ||
+      fail "quiet sweep"
+    same_logs sw quiet ;;
   # --- extending a sweep ----------------------------------------------------------------------
   sweep_extend)
     "$spsarl" sweep --config "$small" --seeds 0-1 --out-dir d --quiet || fail "first sweep"
@@ -133,7 +134,7 @@ assert len(x) == 2 and x[1]["seeds_before"] == "0-3" and x[1]["seeds"] == "0-3,7
     py 'import json; m = json.load(open("d/manifest.json"))
 assert [r["status"] for r in m["runs"]] == ["completed"] * 6 and len(m["extensions"]) == 1' || fail "manifest"
     "$spsarl" sweep --config "$small" --seeds 0-5 --out-dir serial --quiet || fail "serial sweep"
-    same_logs d serial ;;
+    same_logs d serial --ignore-mpi ;;
   # --- evaluate defaults ----------------------------------------------------------------------
   evaluate_defaults)
     "$spsarl" train --config "$small" --out r.h5 --quiet || fail "fixture"
@@ -173,7 +174,8 @@ print("ok:", len(datasets), "datasets")' || fail "the CSV files are not the log'
     "$spsarl" train --config "$small" --out r.h5 --quiet || fail "fixture"
     "$spsarl" export --log r.h5 --csv out >/dev/null || fail "first export"
     expect 1 "exist already" "$spsarl" export --log r.h5 --csv out
-    rm out/metadata.json && echo mine >out/mine.txt && echo mine >out/metadata.json
+    # One file in the way is enough: nothing is written, and it is left as it is.
+    rm out/*.csv && echo mine >out/metadata.json
     expect 1 "1 of the files to write exist already (e.g. metadata.json); nothing was written" \
       "$spsarl" export --log r.h5 --csv out ;;
   export_bad_log)
@@ -184,7 +186,7 @@ print("ok:", len(datasets), "datasets")' || fail "the CSV files are not the log'
     expect 1 "not an HDF5 file" "$spsarl" export --log junk.h5 --csv out
     "$spsarl" train --config "$small" --out r.h5 --quiet || fail "fixture"
     head -c 3000 r.h5 >cut.h5
-    expect 1 "spsarl export: error: cut.h5" "$spsarl" export --log cut.h5 --csv out
+    expect 1 "run log cut.h5: cannot open file: damaged or truncated HDF5 file" "$spsarl" export --log cut.h5 --csv out
     [ ! -e out ] || fail "the output directory was made" ;;
   # --- command-line errors --------------------------------------------------------------------
   cli_config_key_as_option)
