@@ -11,12 +11,12 @@ namespace {
 
 // Slots of every group root's rank (the others' stay zero), and two sums on world rank 0.
 enum Slot : int {
-  kRun = 0,         // 1 + index of the run the group trains; 0: none
-  kIteration = 1,   // iterations done of that run
-  kStartedAt = 2,   // where this session started it
-  kDone = 3,        // 1: the group takes no more runs
-  kFinished = 4,    // rank 0: runs finished
-  kTrained = 5,     // rank 0: iterations trained in finished runs
+  kRun = 0,        // 1 + index of the run the group trains; 0: none
+  kIteration = 1,  // iterations done of that run
+  kStartedAt = 2,  // where this session started it
+  kDone = 3,       // 1: the group takes no more runs
+  kFinished = 4,   // rank 0: runs finished
+  kTrained = 5,    // rank 0: iterations trained in finished runs
   kSlots = 6
 };
 

@@ -44,7 +44,7 @@ class SweepDisplay {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point last_{};
   bool printed_ = false;
-  std::size_t drawn_ = 0;  // lines of the block on the terminal now
+  std::size_t drawn_ = 0;     // lines of the block on the terminal now
   std::size_t parallel_ = 1;  // the most runs seen running at once: how many groups train
 };
 

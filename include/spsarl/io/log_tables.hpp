@@ -27,10 +27,10 @@ struct LogObject {
 };
 
 struct LogTables {
-  std::string run;                    ///< the run's name (/runs/<name>)
-  std::vector<LogDataset> datasets;   ///< in name order
-  std::vector<LogObject> objects;     ///< "/" first, then in name order
-  std::vector<std::string> skipped;   ///< datasets not exported (not 1-D, or of another type), with why
+  std::string run;                   ///< the run's name (/runs/<name>)
+  std::vector<LogDataset> datasets;  ///< in name order
+  std::vector<LogObject> objects;    ///< "/" first, then in name order
+  std::vector<std::string> skipped;  ///< datasets not exported (not 1-D, or of another type), with why
 };
 
 /// Reads the log at `path` (read only). The log is first read as read_run does, so a missing,

@@ -45,7 +45,8 @@ std::string hint(const CommandLineError& e, const std::string& prefix) {
   std::replace(leaf.begin(), leaf.end(), '-', '_');
   std::vector<std::string> sets;
   for (const std::string& key : e.set_keys)
-    if (!leaf.empty() && key.substr(key.rfind('.') + 1) == leaf) sets.push_back(fmt::format("--set {}={}", key, value.empty() ? "VALUE" : value));
+    if (!leaf.empty() && key.substr(key.rfind('.') + 1) == leaf)
+      sets.push_back(fmt::format("--set {}={}", key, value.empty() ? "VALUE" : value));
   if (sets.size() == 1) return fmt::format("{} is not an option; for the config key, use {}", name, sets.front());
   if (!sets.empty()) {
     std::string list;

@@ -159,9 +159,10 @@ int run_export(const ExportOptions& o) {
     if (std::filesystem::exists(o.csv_dir / f.name, ec) || std::filesystem::is_symlink(o.csv_dir / f.name, ec))
       existing.push_back(f.name);
   if (!existing.empty())
-    return error(fmt::format("--csv {}: {} of the files to write exist already (e.g. {}); nothing was written: use "
-                             "another directory, or move them away",
-                             o.csv_dir.string(), existing.size(), existing.front()));
+    return error(
+        fmt::format("--csv {}: {} of the files to write exist already (e.g. {}); nothing was written: use "
+                    "another directory, or move them away",
+                    o.csv_dir.string(), existing.size(), existing.front()));
   std::filesystem::create_directories(o.csv_dir, ec);
   if (ec) return error(fmt::format("--csv {}: cannot create the directory: {}", o.csv_dir.string(), ec.message()));
   std::vector<std::filesystem::path> made;

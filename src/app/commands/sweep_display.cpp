@@ -15,8 +15,8 @@ namespace {
 
 constexpr auto kTerminalEvery = std::chrono::milliseconds(200);
 constexpr auto kPlainEvery = std::chrono::seconds(10);
-constexpr std::size_t kTerminalRunLines = 8;   // running runs listed one per line on a terminal
-constexpr std::size_t kPlainRunsListed = 16;   // and on one plain line
+constexpr std::size_t kTerminalRunLines = 8;  // running runs listed one per line on a terminal
+constexpr std::size_t kPlainRunsListed = 16;  // and on one plain line
 
 std::size_t terminal_width(std::FILE* out) {
   winsize w{};
@@ -94,13 +94,14 @@ void SweepDisplay::clear() {
 
 void SweepDisplay::tick(run::SweepProgressSource& source) {
   const auto now = std::chrono::steady_clock::now();
-  const std::chrono::steady_clock::duration every = tty_ ? std::chrono::steady_clock::duration(kTerminalEvery)
-                                                         : std::chrono::steady_clock::duration(kPlainEvery);
+  const std::chrono::steady_clock::duration every =
+      tty_ ? std::chrono::steady_clock::duration(kTerminalEvery) : std::chrono::steady_clock::duration(kPlainEvery);
   if (printed_ && now - last_ < every) return;
   const run::SweepProgress p = source.read();
   // A log's first plain line waits for the first iteration, so that it says something.
-  const bool moving = p.finished > 0 || std::any_of(p.running.begin(), p.running.end(),
-                                                    [](const run::RunningRun& r) { return r.iteration > r.started_at; });
+  const bool moving = p.finished > 0 || std::any_of(p.running.begin(), p.running.end(), [](const run::RunningRun& r) {
+                        return r.iteration > r.started_at;
+                      });
   if (!tty_ && !printed_ && !moving) return;
   last_ = now;
   printed_ = true;

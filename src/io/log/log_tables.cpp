@@ -23,14 +23,17 @@ LogAttribute read_attribute(hid_t obj, const std::string& name, const std::files
   Handle space = checked(H5Aget_space(attr.get()), path, "cannot read attribute '" + name + "'");
   if (H5Sget_simple_extent_type(space.get()) != H5S_SCALAR) return std::string("(not a scalar: not exported)");
   switch (detail::attribute_class(obj, name, path)) {
-    case H5T_STRING: return detail::read_string_attribute(obj, name, path);
-    case H5T_FLOAT: return detail::read_double_attribute(obj, name, path);
+    case H5T_STRING:
+      return detail::read_string_attribute(obj, name, path);
+    case H5T_FLOAT:
+      return detail::read_double_attribute(obj, name, path);
     case H5T_INTEGER: {
       Handle t = checked(H5Aget_type(attr.get()), path, "cannot read type of attribute '" + name + "'");
       if (H5Tget_sign(t.get()) == H5T_SGN_NONE) return detail::read_uint64_attribute(obj, name, path);
       return detail::read_int64_attribute(obj, name, path);
     }
-    default: return std::string("(another HDF5 type: not exported)");
+    default:
+      return std::string("(another HDF5 type: not exported)");
   }
 }
 
@@ -63,8 +66,12 @@ LogTables read_log_tables(const std::filesystem::path& path) {
     Handle type = checked(H5Dget_type(obj.get()), path, "cannot read type of '" + link + "'");
     LogDataset d{full, {}};
     switch (H5Tget_class(type.get())) {
-      case H5T_FLOAT: d.values = detail::read_double_dataset(file.get(), link, path); break;
-      case H5T_INTEGER: d.values = detail::read_int64_dataset(file.get(), link, path); break;
+      case H5T_FLOAT:
+        d.values = detail::read_double_dataset(file.get(), link, path);
+        break;
+      case H5T_INTEGER:
+        d.values = detail::read_int64_dataset(file.get(), link, path);
+        break;
       case H5T_STRING:
         if (H5Tis_variable_str(type.get()) > 0) {
           d.values = detail::read_string_dataset(file.get(), link, path);
