@@ -103,8 +103,9 @@ CLI::App* add_evaluate(CLI::App& app, spsarl::run::EvaluateOptions& o, bool& jso
   e->add_option("--theta", o.theta,
                 "final (default), initial, or best (the θ of the best eval_return)");
   e->add_option("--episodes", o.episodes, fmt::format("Number of episodes K, 1 .. 1000000 (default {})", o.episodes));
-  e->add_option("--seed", o.seed,
-                fmt::format("Evaluation seed S, 0 .. 2^63-1: episode i's seeds are keyed by (S, i) (default {})", o.seed))
+  e->add_option(
+       "--seed", o.seed,
+       fmt::format("Evaluation seed S, 0 .. 2^63-1: episode i's seeds are keyed by (S, i) (default {})", o.seed))
       ->check(seed_check());
   e->add_option("--set", o.sets, "Override env.max_episode_steps=N (the only key that leaves the policy as trained)");
   e->add_option("--mode", o.mode, "sample (default: stochastic heads sample) or mean (their mean/argmax action)");

@@ -37,8 +37,9 @@ void check_sweep_options(const SweepOptions& o, Problems& p) {
     p.add("--resume and --overwrite contradict each other: --resume continues the logs in --out-dir, --overwrite "
           "replaces them; pass one of them");
   if (o.extend && o.overwrite)
-    p.add("--extend and --overwrite contradict each other: --extend adds runs to the sweep in --out-dir and keeps its "
-          "logs, --overwrite replaces them; pass one of them");
+    p.add(
+        "--extend and --overwrite contradict each other: --extend adds runs to the sweep in --out-dir and keeps its "
+        "logs, --overwrite replaces them; pass one of them");
   for (const std::string& s : o.sets) {
     if (key_of(s) == "run.seed") p.add(fmt::format("--set {}: a sweep sets run.seed from --seeds; use --seeds", s));
     if (key_of(s) == "spsa.variant" && !o.variants.empty())

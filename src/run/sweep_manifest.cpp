@@ -154,7 +154,6 @@ std::string text_of(const json::Object& o, const char* key) {
   return it != o.end() && it->second.string() ? *it->second.string() : std::string();
 }
 
-
 // The part of a run that says which sweep it belongs to, apart from its seed: an extension may
 // add seeds, never another config, variant or grid point.
 std::string family_of(const std::string& config, const std::string& variant, const json::Object* grid) {
@@ -202,9 +201,10 @@ std::string extension_problem(const json::Array& old_runs, const std::vector<Swe
       changed = name;
   }
   if (missing > 0)
-    return fmt::format("{} of its runs (e.g. {}) are not in this plan; list every seed of that sweep again, plus the "
-                       "new ones",
-                       missing, first_missing);
+    return fmt::format(
+        "{} of its runs (e.g. {}) are not in this plan; list every seed of that sweep again, plus the "
+        "new ones",
+        missing, first_missing);
   if (!changed.empty())
     return fmt::format("its run {} has another config now (a changed config file or --set)", changed);
   for (const SweepRun& r : runs)
@@ -275,21 +275,25 @@ std::optional<std::string> manifest_problem(const SweepOptions& o,
     if (theirs == ours) return std::nullopt;
     const std::string why = extension_problem(*m.at("runs").array(), runs);
     if (o.extend && why.empty()) return std::nullopt;
-    const std::string base = fmt::format("{} plans another sweep ({} runs, plan hash {}; this one: {} runs, plan hash {})",
-                                         p.string(), m.at("runs").array()->size(), theirs, runs.size(), ours);
+    const std::string base =
+        fmt::format("{} plans another sweep ({} runs, plan hash {}; this one: {} runs, plan hash {})", p.string(),
+                    m.at("runs").array()->size(), theirs, runs.size(), ours);
     if (o.extend)
       return fmt::format("{}, and --extend cannot add this one to it: {}; its logs and manifest are kept", base, why);
     if (why.empty() && runs.size() == m.at("runs").array()->size())
-      return fmt::format("{}: the same runs in another order (--seeds); give them in that sweep's order, or pass "
-                         "--extend to accept this one",
-                         base);
+      return fmt::format(
+          "{}: the same runs in another order (--seeds); give them in that sweep's order, or pass "
+          "--extend to accept this one",
+          base);
     if (why.empty())
-      return fmt::format("{}: this one has all of its runs and {} more (more seeds); pass --extend to add them, its "
-                         "runs are kept as they are",
-                         base, runs.size() - m.at("runs").array()->size());
-    return fmt::format("{}: its logs and manifest are kept; use another --out-dir, or repeat that sweep's options to "
-                       "resume it",
-                       base);
+      return fmt::format(
+          "{}: this one has all of its runs and {} more (more seeds); pass --extend to add them, its "
+          "runs are kept as they are",
+          base, runs.size() - m.at("runs").array()->size());
+    return fmt::format(
+        "{}: its logs and manifest are kept; use another --out-dir, or repeat that sweep's options to "
+        "resume it",
+        base);
   } catch (const std::exception& e) {
     return fmt::format("{}; it is left as it is: move it away or use another --out-dir", e.what());
   }

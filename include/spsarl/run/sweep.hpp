@@ -85,17 +85,17 @@ enum class RunPlan : std::uint64_t {
 
 /// One run a rank group is training, as the sweep root sees it.
 struct RunningRun {
-  std::size_t index = 0;         ///< in sweep order
-  std::int64_t iteration = 0;    ///< iterations done (the run's next iteration)
-  std::int64_t started_at = 0;   ///< the iteration this session started it at (a resume: > 0)
+  std::size_t index = 0;        ///< in sweep order
+  std::int64_t iteration = 0;   ///< iterations done (the run's next iteration)
+  std::int64_t started_at = 0;  ///< the iteration this session started it at (a resume: > 0)
 };
 
 /// The whole sweep at one moment, on the sweep root. Runs are handed out in sweep order, so the
 /// runs not yet started are exactly the indices from `finished + running.size()` on.
 struct SweepProgress {
-  std::size_t finished = 0;              ///< runs done: trained, skipped, refused or failed
-  std::int64_t trained_iterations = 0;   ///< iterations this sweep trained in its finished runs
-  std::vector<RunningRun> running;       ///< in group order
+  std::size_t finished = 0;             ///< runs done: trained, skipped, refused or failed
+  std::int64_t trained_iterations = 0;  ///< iterations this sweep trained in its finished runs
+  std::vector<RunningRun> running;      ///< in group order
 };
 
 /// Where the sweep root reads SweepProgress (under MPI: every group's slots of an MPI window).
@@ -108,11 +108,11 @@ class SweepProgressSource {
 /// One row of the table a sweep ends with: what its log says now.
 struct SweepSummaryRow {
   std::string name;
-  std::string status;              ///< the log's status; "no log" if there is none, "unreadable"
-  std::int64_t iterations = 0;     ///< iterations logged
+  std::string status;           ///< the log's status; "no log" if there is none, "unreadable"
+  std::int64_t iterations = 0;  ///< iterations logged
   std::int64_t planned_iterations = 0;
-  double final_eval = 0;           ///< eval_return of the last iteration (NaN: none)
-  double mean_last_100 = 0;        ///< mean finite eval_return of the last 100 iterations (NaN: none)
+  double final_eval = 0;     ///< eval_return of the last iteration (NaN: none)
+  double mean_last_100 = 0;  ///< mean finite eval_return of the last 100 iterations (NaN: none)
 };
 
 /// Reads every run's log (read only) for the final table, in sweep order.
