@@ -80,6 +80,7 @@ class WindowBoard final : public ProgressBoard {
       p.running.push_back(RunningRun{static_cast<std::size_t>(run - 1), window_.fetch_add(r, kIteration, 0),
                                      window_.fetch_add(r, kStartedAt, 0)});
     }
+    p.groups = static_cast<std::size_t>((ranks_ + group_size_ - 1) / group_size_);
     p.trained_iterations = window_.fetch_add(0, kTrained, 0);
     p.finished = static_cast<std::size_t>(window_.fetch_add(0, kFinished, 0));
     return p;

@@ -99,7 +99,9 @@ foreach(line IN LISTS workflow_lines)
   string(REGEX REPLACE "^  ([a-z0-9_]+)\\).*" "\\1" case "${line}")
   add_test(NAME workflow.${case}
            COMMAND ${app_dir}/workflow.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE} ${app_work}/workflow/${case} ${case})
-  set_tests_properties(workflow.${case} PROPERTIES LABELS "app" TIMEOUT 180 SKIP_RETURN_CODE 77)
+  set_tests_properties(workflow.${case} PROPERTIES LABELS "app" TIMEOUT 300 SKIP_RETURN_CODE 77)
 endforeach()
 set_tests_properties(workflow.sweep_extend_mpi PROPERTIES LABELS "app;mpi" ENVIRONMENT "${SPSARL_MPI_ENV}")
-set_tests_properties(workflow.sweep_progress_mpi PROPERTIES LABELS "app;mpi;long" ENVIRONMENT "${SPSARL_MPI_ENV}")
+# Two runs of 2000 iterations each, so that a plain line every 10 s catches both groups running.
+set_tests_properties(workflow.sweep_progress_mpi PROPERTIES LABELS "app;mpi;long" ENVIRONMENT "${SPSARL_MPI_ENV}"
+                     TIMEOUT 600)

@@ -96,6 +96,7 @@ struct SweepProgress {
   std::size_t finished = 0;             ///< runs done: trained, skipped, refused or failed
   std::int64_t trained_iterations = 0;  ///< iterations this sweep trained in its finished runs
   std::vector<RunningRun> running;      ///< in group order
+  std::size_t groups = 1;               ///< rank groups training runs (1: serial)
 };
 
 /// Where the sweep root reads SweepProgress (under MPI: every group's slots of an MPI window).

@@ -15,8 +15,9 @@ namespace {
 
 constexpr auto kTerminalEvery = std::chrono::milliseconds(200);
 constexpr auto kPlainEvery = std::chrono::seconds(10);
-constexpr std::size_t kTerminalRunLines = 8;  // running runs listed one per line on a terminal
-constexpr std::size_t kPlainRunsListed = 16;  // and on one plain line
+constexpr auto kFirstLineWait = std::chrono::seconds(3);  // for every group to start its first run
+constexpr std::size_t kTerminalRunLines = 8;              // running runs listed one per line on a terminal
+constexpr std::size_t kPlainRunsListed = 16;              // and on one plain line
 
 std::size_t terminal_width(std::FILE* out) {
   winsize w{};
@@ -98,11 +99,14 @@ void SweepDisplay::tick(run::SweepProgressSource& source) {
       tty_ ? std::chrono::steady_clock::duration(kTerminalEvery) : std::chrono::steady_clock::duration(kPlainEvery);
   if (printed_ && now - last_ < every) return;
   const run::SweepProgress p = source.read();
-  // A log's first plain line waits for the first iteration, so that it says something.
+  // A log's first plain line waits for the first iteration and for every group to have its run
+  // (or a few seconds), so that it says something.
   const bool moving = p.finished > 0 || std::any_of(p.running.begin(), p.running.end(), [](const run::RunningRun& r) {
                         return r.iteration > r.started_at;
                       });
-  if (!tty_ && !printed_ && !moving) return;
+  const std::size_t unfinished = names_.size() - std::min(names_.size(), p.finished);
+  const bool all_busy = p.running.size() >= std::min(p.groups, unfinished);
+  if (!tty_ && !printed_ && !(moving && (all_busy || now - start_ >= kFirstLineWait))) return;
   last_ = now;
   printed_ = true;
   std::vector<std::string> text = lines(p, std::chrono::duration<double>(now - start_).count());
