@@ -2,12 +2,18 @@
 #include "sweep_progress.hpp"
 
 #include <algorithm>
+#include <chrono>
 
 #include "spsarl/dist/counters.hpp"
 #include "spsarl/dist/mpi_session.hpp"
 
 namespace spsarl::run::detail {
 namespace {
+
+std::int64_t now_ms() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
 
 // Slots of every group root's rank (the others' stay zero), and two sums on world rank 0.
 enum Slot : int {
@@ -17,13 +23,14 @@ enum Slot : int {
   kDone = 3,       // 1: the group takes no more runs
   kFinished = 4,   // rank 0: runs finished
   kTrained = 5,    // rank 0: iterations trained in finished runs
-  kSlots = 6
+  kStartedMs = 6,  // when the group started its run (system clock, ms: comparable across nodes)
+  kSlots = 7
 };
 
 class LocalBoard final : public ProgressBoard {
  public:
   void start_run(std::size_t index, std::int64_t at) override {
-    current_ = RunningRun{index, at, at};
+    current_ = RunningRun{index, at, at, now_ms()};
     running_ = true;
   }
   void iteration(std::int64_t done) override { current_.iteration = done; }
@@ -57,6 +64,7 @@ class WindowBoard final : public ProgressBoard {
   void start_run(std::size_t index, std::int64_t at) override {
     window_.store(rank_, kIteration, at);
     window_.store(rank_, kStartedAt, at);
+    window_.store(rank_, kStartedMs, now_ms());
     window_.store(rank_, kRun, static_cast<std::int64_t>(index) + 1);
   }
   void iteration(std::int64_t done) override { window_.store(rank_, kIteration, done); }
@@ -78,7 +86,7 @@ class WindowBoard final : public ProgressBoard {
       const std::int64_t run = window_.fetch_add(r, kRun, 0);
       if (run == 0) continue;
       p.running.push_back(RunningRun{static_cast<std::size_t>(run - 1), window_.fetch_add(r, kIteration, 0),
-                                     window_.fetch_add(r, kStartedAt, 0)});
+                                     window_.fetch_add(r, kStartedAt, 0), window_.fetch_add(r, kStartedMs, 0)});
     }
     p.groups = static_cast<std::size_t>((ranks_ + group_size_ - 1) / group_size_);
     p.trained_iterations = window_.fetch_add(0, kTrained, 0);

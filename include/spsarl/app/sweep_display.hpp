@@ -31,7 +31,7 @@ class SweepDisplay {
 
   /// The progress as text lines (the first: counts and ETA; then one per running run), at
   /// `elapsed` seconds since start.
-  [[nodiscard]] std::vector<std::string> lines(const run::SweepProgress& p, double elapsed);
+  [[nodiscard]] std::vector<std::string> lines(const run::SweepProgress& p, double elapsed) const;
   /// "42s", "12m05s", "3h07m".
   [[nodiscard]] static std::string duration(double seconds);
 
@@ -45,7 +45,6 @@ class SweepDisplay {
   std::chrono::steady_clock::time_point last_{};
   bool printed_ = false;
   std::size_t drawn_ = 0;     // lines of the block on the terminal now
-  std::size_t parallel_ = 1;  // the most runs seen running at once: how many groups train
 };
 
 }  // namespace spsarl::app

@@ -88,6 +88,7 @@ struct RunningRun {
   std::size_t index = 0;        ///< in sweep order
   std::int64_t iteration = 0;   ///< iterations done (the run's next iteration)
   std::int64_t started_at = 0;  ///< the iteration this session started it at (a resume: > 0)
+  std::int64_t started_ms = 0;  ///< when it started (system clock, ms since the epoch: ranks may be on other nodes)
 };
 
 /// The whole sweep at one moment, on the sweep root. Runs are handed out in sweep order, so the

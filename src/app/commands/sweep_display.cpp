@@ -55,27 +55,30 @@ std::string SweepDisplay::duration(double s) {
   return fmt::format("{}h{:02}m", t / 3600, t % 3600 / 60);
 }
 
-std::vector<std::string> SweepDisplay::lines(const run::SweepProgress& p, double elapsed) {
+std::vector<std::string> SweepDisplay::lines(const run::SweepProgress& p, double elapsed) const {
   const std::size_t total = names_.size();
   const std::size_t taken = std::min(total, p.finished + p.running.size());
-  parallel_ = std::max(parallel_, p.running.size());
   // Runs are handed out in order: the ones not started are exactly taken .. total-1.
   std::int64_t remaining = remaining_from_.empty() ? 0 : remaining_from_[taken];
-  std::int64_t trained = p.trained_iterations, longest = 0;
+  std::int64_t trained = p.trained_iterations;
+  const auto now_ms =
+      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count();
+  double slowest = 0;  // seconds the slowest running run still needs at its own pace
   for (const auto& r : p.running) {
     const std::int64_t left = std::max<std::int64_t>(0, (r.index < total ? iterations_[r.index] : 0) - r.iteration);
+    const std::int64_t done = std::max<std::int64_t>(0, r.iteration - r.started_at);
     remaining += left;
-    longest = std::max(longest, left);
-    trained += std::max<std::int64_t>(0, r.iteration - r.started_at);
+    trained += done;
+    const double seconds = static_cast<double>(now_ms - r.started_ms) / 1000.0;
+    if (done > 0 && seconds > 0)
+      slowest = std::max(slowest, static_cast<double>(left) * seconds / static_cast<double>(done));
   }
-  // All groups together train `rate` iterations a second, one group a share of it; the sweep
-  // ends no sooner than its longest running run does.
+  // All groups together train `rate` iterations a second; the sweep ends no sooner than its
+  // slowest running run does.
   std::string eta = "?";
-  if (trained > 0 && elapsed > 0) {
-    const double rate = static_cast<double>(trained) / elapsed;
-    eta = duration(std::max(static_cast<double>(remaining) / rate,
-                            static_cast<double>(longest) * static_cast<double>(parallel_) / rate));
-  }
+  if (trained > 0 && elapsed > 0)
+    eta = duration(std::max(static_cast<double>(remaining) * elapsed / static_cast<double>(trained), slowest));
   std::vector<std::string> out{fmt::format("sweep: {}/{} runs done, {} running, {} left; ETA {} (elapsed {})",
                                            std::min(p.finished, total), total, p.running.size(), total - taken, eta,
                                            duration(elapsed))};
