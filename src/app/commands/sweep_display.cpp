@@ -76,8 +76,8 @@ std::vector<std::string> SweepDisplay::lines(const run::SweepProgress& p, double
   }
   // All groups together train `rate` iterations a second; the sweep ends no sooner than its
   // slowest running run does.
-  std::string eta = "?";
-  if (trained > 0 && elapsed > 0)
+  std::string eta = "?";  // until a second of training says how fast it goes
+  if (trained > 0 && elapsed >= 1.0)
     eta = duration(std::max(static_cast<double>(remaining) * elapsed / static_cast<double>(trained), slowest));
   std::vector<std::string> out{fmt::format("sweep: {}/{} runs done, {} running, {} left; ETA {} (elapsed {})",
                                            std::min(p.finished, total), total, p.running.size(), total - taken, eta,
