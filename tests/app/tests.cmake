@@ -124,3 +124,18 @@ set_property(TEST resume.serial resume.mpi resume.mpi_dynamic resume.sigterm res
                   resume.plateau_escape_serial resume.plateau_escape_mpi mishap.disk_full_at_any_point
                   app.memory_tasks_smoke evaluate.theta_best_interrupted evaluate.theta_best_killed
              APPEND PROPERTY LABELS long)
+
+# Workflow: the sweep's progress and final table, extending a sweep, evaluate's defaults, CSV
+# export, command-line errors: one CTest entry per `case` label of workflow.sh.
+file(STRINGS ${app_dir}/workflow.sh workflow_lines REGEX "^  [a-z0-9_]+\\)")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${app_dir}/workflow.sh)
+foreach(line IN LISTS workflow_lines)
+  string(REGEX REPLACE "^  ([a-z0-9_]+)\\).*" "\\1" case "${line}")
+  add_test(NAME workflow.${case}
+           COMMAND ${app_dir}/workflow.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE} ${app_work}/workflow/${case} ${case})
+  set_tests_properties(workflow.${case} PROPERTIES LABELS "app" TIMEOUT 300 SKIP_RETURN_CODE 77)
+endforeach()
+set_tests_properties(workflow.sweep_extend_mpi PROPERTIES LABELS "app;mpi" ENVIRONMENT "${SPSARL_MPI_ENV}")
+# Two runs of 2000 iterations each, so that a plain line every 10 s catches both groups running.
+set_tests_properties(workflow.sweep_progress_mpi PROPERTIES LABELS "app;mpi;long" ENVIRONMENT "${SPSARL_MPI_ENV}"
+                     TIMEOUT 600)
