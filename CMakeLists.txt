@@ -21,7 +21,7 @@ option(SPSARL_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; the fuzz p
 option(SPSARL_PYTHON "Build the Python package spsarl when pybind11 is found (src/python)" ${PROJECT_IS_TOP_LEVEL})
 # Unity build of the libraries (src/ only): each layer's files are compiled in batches, so Eigen,
 # toml++, CLI11 and fmt are parsed once per batch instead of once per file. It takes the spsarl
-# binary's compile time down by about 40 % (docs/performance.md#build-time). The release preset
+# binary's compile time down by about 40 % (docs/testing.md#build-time). The release preset
 # turns it on; dev, asan and fuzz compile every file alone, which keeps each file's includes honest.
 option(SPSARL_UNITY_BUILD "Compile the libraries in unity batches" OFF)
 

@@ -122,7 +122,7 @@ endforeach()
 # resume after a signal (mishap.signal_*), resume under MPI (mishap.mpi_statistics_across_resume).
 set_property(TEST resume.serial resume.mpi resume.mpi_dynamic resume.sigterm resume.mpi_sigterm
                   resume.plateau_escape_serial resume.plateau_escape_mpi mishap.disk_full_at_any_point
-                  app.memory_tasks_smoke evaluate.theta_best_interrupted evaluate.theta_best_killed
+                  evaluate.theta_best_interrupted evaluate.theta_best_killed
              APPEND PROPERTY LABELS long)
 
 # Workflow: the sweep's progress and final table, extending a sweep, evaluate's defaults, CSV
