@@ -26,7 +26,8 @@ std::uint64_t size_of(const std::filesystem::path& p) {
 FileSizeGuard::FileSizeGuard(std::filesystem::path log, std::filesystem::path checkpoint, std::int64_t theta_size)
     : log_(std::move(log)), checkpoint_(std::move(checkpoint)) {
   struct rlimit l {};
-  if (::getrlimit(RLIMIT_FSIZE, &l) == 0 && l.rlim_cur != RLIM_INFINITY) limit_ = static_cast<std::uint64_t>(l.rlim_cur);
+  if (::getrlimit(RLIMIT_FSIZE, &l) == 0 && l.rlim_cur != RLIM_INFINITY)
+    limit_ = static_cast<std::uint64_t>(l.rlim_cur);
   room_ = kChunkRound + 2 * 8 * static_cast<std::uint64_t>(theta_size > 0 ? theta_size : 0) + kMetadata;
 }
 
@@ -37,9 +38,10 @@ bool FileSizeGuard::near_limit() {
   for (const auto* p : {&log_, &checkpoint_}) {
     const std::uint64_t size = size_of(*p);
     if (size + room_ <= limit_) continue;
-    reason_ = fmt::format("the file size limit (ulimit -f: {} bytes) is near: {} is {} bytes and a clean stop "
-                          "needs up to {} more; raise the limit and continue with --resume",
-                          limit_, p->string(), size, room_);
+    reason_ = fmt::format(
+        "the file size limit (ulimit -f: {} bytes) is near: {} is {} bytes and a clean stop "
+        "needs up to {} more; raise the limit and continue with --resume",
+        limit_, p->string(), size, room_);
     return true;
   }
   return false;
