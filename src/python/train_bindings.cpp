@@ -95,6 +95,7 @@ void bind_train(py::module_& m) {
          std::vector<int> position_indices, int num_actions, std::vector<double> action_low,
          std::vector<double> action_high, int max_episode_steps, py::object env) {
         env::EnvSpec spec{.id = std::move(id),
+                          .params = {},  // a Python env takes its parameters in Python
                           .observation_low = std::move(observation_low),
                           .observation_high = std::move(observation_high),
                           .position_indices = std::move(position_indices),

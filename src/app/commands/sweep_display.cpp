@@ -31,7 +31,7 @@ std::string fit(std::string line, std::size_t width) {
   return line;
 }
 
-std::string number(double x) { return std::isfinite(x) ? fmt::format("{:.2f}", x) : std::string("-"); }
+std::string score_text(double x) { return std::isfinite(x) ? fmt::format("{:.2f}", x) : std::string("-"); }
 
 }  // namespace
 
@@ -143,8 +143,8 @@ void SweepDisplay::summary(const std::vector<run::SweepSummaryRow>& rows) {
       rows.size(), "run", width, "status", "iterations", "final eval", "score");
   for (const auto& r : rows)
     table += fmt::format("{:<{}}  {:<11}  {:>15}  {:>12}  {:>12}\n", r.name, width, r.status,
-                         fmt::format("{}/{}", r.iterations, r.planned_iterations), number(r.final_eval),
-                         number(r.mean_last_100));
+                         fmt::format("{}/{}", r.iterations, r.planned_iterations), score_text(r.final_eval),
+                         score_text(r.mean_last_100));
   console::write(out_, table);
 }
 
