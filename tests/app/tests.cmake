@@ -53,8 +53,6 @@ foreach(line IN LISTS mishap_lines)
   set_tests_properties(mishap.${case} PROPERTIES LABELS "mishap" TIMEOUT 180 SKIP_RETURN_CODE 77)
 endforeach()
 set_tests_properties(mishap.mpi_statistics_across_resume mishap.mpi_disk_full PROPERTIES LABELS "mishap;mpi")
-# Three runs of 1500 iterations (~10 s on a loaded machine).
-set_property(TEST mishap.file_size_limit APPEND PROPERTY LABELS long)
 
 # A run re-created from its log (`spsarl train --config RUN.h5`) is bit-identical to the original
 # (except wall_time and the session's provenance): serially, under MPI, and for a sweep's log.
@@ -82,8 +80,8 @@ foreach(line IN LISTS evaluate_lines)
 endforeach()
 set_tests_properties(evaluate.rank_count_independence evaluate.theta_best_mpi evaluate.bad_out_disk_full_mpi
                      evaluate.bad_ranks_disagree_mpi PROPERTIES LABELS "evaluate;mpi")
-# An 8-run grid sweep, its evaluation and both analysis scripts: 8-18 s on a shared machine.
-set_tests_properties(evaluate.sweep_grid_groups PROPERTIES LABELS "evaluate;long")
+# An 8-run grid sweep, its evaluation and both analysis scripts.
+set_tests_properties(evaluate.sweep_grid_groups PROPERTIES LABELS "evaluate")
 
 # The experiment scripts' shared option parsing and checks (experiments/lib/script.sh).
 add_test(NAME app.experiment_script_options
@@ -117,12 +115,12 @@ foreach(line IN LISTS env_error_lines)
   set_tests_properties(env_errors.${case} PROPERTIES LABELS "app;env_errors" TIMEOUT 300 ENVIRONMENT "${SPSARL_MPI_ENV}")
 endforeach()
 
-# Cases over about 15 s: label `long`, left out of the README's test command and run by CI's
-# long stage (.ci/run). Fast cases of the same properties stay in the README's command: exact
-# resume after a signal (mishap.signal_*), resume under MPI (mishap.mpi_statistics_across_resume).
+# Cases over about 5 s on an idle 2-core machine: label `long`, left out of the README's test
+# command and run by CI's long stage (.ci/run; docs/testing.md#labels). Fast cases of the same
+# properties stay in the README's command: exact resume after a signal (mishap.signal_*), resume
+# under MPI (mishap.mpi_statistics_across_resume, resume.plateau_escape_mpi).
 set_property(TEST resume.serial resume.mpi resume.mpi_dynamic resume.sigterm resume.mpi_sigterm
-                  resume.plateau_escape_serial resume.plateau_escape_mpi mishap.disk_full_at_any_point
-                  evaluate.theta_best_interrupted evaluate.theta_best_killed
+                  resume.plateau_escape_serial mishap.disk_full_at_any_point
              APPEND PROPERTY LABELS long)
 
 # Workflow: the sweep's progress and final table, extending a sweep, evaluate's defaults, CSV

@@ -79,13 +79,13 @@ add_test(NAME sweep.naming_rule_and_old_logs
                  ${dist_dir}/configs/cartpole_softmax.toml ${dist_dir}/configs/cartpole_q.toml)
 set_tests_properties(sweep.naming_rule_and_old_logs PROPERTIES LABELS "sweep" TIMEOUT 300)
 
-# Cases over about 15 s: label `long` (tests/app/tests.cmake says why). Rank-count independence
+# Cases over about 5 s: label `long` (tests/app/tests.cmake says why). Rank-count independence
 # keeps a fast case in the README's test command: mpi.rank_count_independence_quick.
 add_test(NAME mpi.rank_count_independence_quick
          COMMAND ${dist_dir}/rank_independence.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE}
                  ${dist_work}/ranks-quick ${dist_dir}/configs/cartpole_softmax.toml)
 set_tests_properties(mpi.rank_count_independence_quick PROPERTIES LABELS "mpi" ENVIRONMENT "${SPSARL_MPI_ENV}" TIMEOUT 300)
-set_property(TEST mpi.rank_count_independence mpi.plateau_escape_rank_independence mpi.sweep_equivalence
+set_property(TEST mpi.rank_count_independence
                   mpi.dynamic_schedule mpi.sweep_interrupt_and_resume mpi.sixteen_ranks_and_large_reservoirs
                   mpi.two_hosts mpi.sweep_manifest mpi.slurm_sbatch_resume
              APPEND PROPERTY LABELS long)

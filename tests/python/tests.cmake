@@ -19,9 +19,9 @@ foreach(case logs policy plot)
   set_tests_properties(python.${case} PROPERTIES LABELS python TIMEOUT 300 ENVIRONMENT "${python_env}")
 endforeach()
 add_test(NAME python.train COMMAND /usr/bin/python3 ${python_dir}/test_train.py PythonEnvTest)
-set_tests_properties(python.train PROPERTIES LABELS "python;long" TIMEOUT 300 ENVIRONMENT "${python_env}")
+set_tests_properties(python.train PROPERTIES LABELS "python" TIMEOUT 300 ENVIRONMENT "${python_env}")
 add_test(NAME python.train_mpi COMMAND /usr/bin/python3 ${python_dir}/test_train.py MpiTrainTest)
-set_tests_properties(python.train_mpi PROPERTIES LABELS "python;mpi;long" TIMEOUT 600 ENVIRONMENT "${python_env}")
+set_tests_properties(python.train_mpi PROPERTIES LABELS "python;mpi" TIMEOUT 600 ENVIRONMENT "${python_env}")
 add_test(NAME python.install
          COMMAND bash ${python_dir}/install.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/python_install
                  $<TARGET_FILE:spsarl> ${PROJECT_SOURCE_DIR})
