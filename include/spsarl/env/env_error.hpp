@@ -71,7 +71,9 @@ class ObservationCheck {
       constexpr double kMax = std::numeric_limits<double>::max();
       for (std::size_t i = 0; i < obs.size(); ++i) {
         const double v = obs[i];
-        ok &= (v >= low_[i]) & (v <= high_[i]) & (std::abs(v) <= kMax);
+        // Bitwise on purpose: one branch-free pass over the vector, the slow path taken once after it.
+        ok &= static_cast<bool>(static_cast<int>(v >= low_[i]) & static_cast<int>(v <= high_[i]) &
+                                static_cast<int>(std::abs(v) <= kMax));
       }
     }
     if (!ok) [[unlikely]]
