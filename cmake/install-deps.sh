@@ -1,18 +1,36 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package that spsarl's build, tests, benchmarks and analysis scripts
-# need. Idempotent: when everything is present it installs nothing and touches no network.
+# Installs the Debian 12 packages spsarl needs. Idempotent: when everything is present it installs
+# nothing and touches no network.
+#   install-deps.sh         everything: the build, the tests, benchmarks, fuzzing (clang), the
+#                           Python module and the analysis scripts (the README's test command)
+#   install-deps.sh --main  only what the README's main job needs: configuring the release preset,
+#                           building `spsarl`, a two-rank run and its plot
 set -euo pipefail
 
-packages=(
+# What `cmake --preset release` needs to configure (GoogleTest and Google Benchmark included,
+# because the release preset configures the test and benchmark targets, even when only `spsarl`
+# is then built), plus mpirun and what the plot script imports.
+main_packages=(
   build-essential cmake git
-  libeigen3-dev libopenmpi-dev openmpi-bin libboost-serialization-dev libhdf5-dev hdf5-tools
+  libeigen3-dev libopenmpi-dev openmpi-bin libboost-serialization-dev libhdf5-dev
   libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev librandom123-dev libspectra-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  python3-h5py python3-numpy python3-matplotlib
+)
+# The rest of the test command: clang and libFuzzer (the fuzz stage), the Python module's build,
+# pandas (to_pandas and the summary tables), h5dump, and `ip` for the two-host MPI case.
+test_packages=(
+  hdf5-tools
   clang-14 libfuzzer-14-dev libclang-rt-14-dev
-  python3-h5py python3-numpy python3-matplotlib python3-pandas
-  python3-dev pybind11-dev python3-pybind11
+  python3-pandas python3-dev pybind11-dev python3-pybind11
   iproute2
 )
+
+case "${1:-}" in
+  "") packages=("${main_packages[@]}" "${test_packages[@]}") ;;
+  --main) packages=("${main_packages[@]}") ;;
+  *) echo "usage: install-deps.sh [--main]" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do
