@@ -34,7 +34,7 @@ MANIFEST_FORMAT = "spsarl-sweep-manifest"
 # Keys whose differences never make two runs different experiments (config-difference rule).
 IGNORED_KEYS = frozenset({"run.seed", "run.name", "run.method", "spsa.variant", "run.iterations",
                           "run.flush_every", "run.checkpoint_every", "run.hash_check_every",
-                          "run.mpi_schedule"})
+                          "run.mpi_schedule", "run.rank_timeout_s"})
 _DECODE = {"_": "_", "e": "=", "m": "-", "p": "+"}
 
 

@@ -168,6 +168,9 @@ void add_run_and_env_keys(std::vector<Key>& k) {
                                      "how MPI ranks share an iteration's episodes: `static` (episode i on rank i mod P) "
                                      "or `dynamic` (a free rank takes the next one from a shared counter); never "
                                      "changes a result ([Scheduling](internals.md#scheduling))"),
+      field("run", "rank_timeout_s", &C::run, &RunSection::rank_timeout_s, non_negative(),
+            "MPI: seconds a rank may stay silent in a collective before the root names it and stops the run as "
+            "`interrupted` (resumable); `0` waits forever ([Stuck ranks](reliability.md#stuck-ranks))"),
       field<EnvSection, std::string>("env", "id", &C::env, &EnvSection::id, {},
                                      "Gymnasium id: `Acrobot-v1`, `MountainCar-v0`, `MountainCarContinuous-v0`, "
                                      "`CartPole-v1`, `Pendulum-v1`, or an id your program registered "

@@ -42,9 +42,9 @@ std::string comm_of(const std::string& pid) {
   return name;
 }
 
-// Whether PID is a live spsarl (this program under whatever name it was installed, or "spsarl").
-// Without /proc the process cannot be identified, so any live PID counts as one.
-bool live_spsarl(long pid) {
+}  // namespace
+
+bool is_live_spsarl(long pid) noexcept try {
   if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) return false;
   std::error_code ec;
   if (!std::filesystem::is_directory("/proc/self", ec)) return true;
@@ -52,9 +52,9 @@ bool live_spsarl(long pid) {
   // An unreadable comm of a PID that still exists: assume the worst (keep its file).
   if (comm.empty()) return std::filesystem::exists("/proc/" + std::to_string(pid), ec);
   return comm == "spsarl" || comm == comm_of("self");
+} catch (...) {
+  return true;  // cannot tell: assume the worst (keep what it may own)
 }
-
-}  // namespace
 
 int remove_stale_pid_temps(const std::filesystem::path& target, std::string_view tag) noexcept {
   try {
@@ -70,7 +70,7 @@ int remove_stale_pid_temps(const std::filesystem::path& target, std::string_view
       long pid = 0;
       const auto [end, err] = std::from_chars(digits.data(), digits.data() + digits.size(), pid);
       if (err != std::errc{} || end != digits.data() + digits.size() || pid <= 0) continue;
-      if (pid == self || live_spsarl(pid)) continue;
+      if (pid == self || is_live_spsarl(pid)) continue;
       const auto type = entry.symlink_status(ec).type();
       if (ec || (type != std::filesystem::file_type::regular && type != std::filesystem::file_type::symlink)) continue;
       if (std::filesystem::remove(entry.path(), ec)) ++removed;

@@ -23,6 +23,7 @@ struct Communicator::Impl {
   std::weak_ptr<CounterWindow> item_window;
   int item_target = 0;  // the counter's rank in the window's communicator
   int item_slot = 0;
+  double deadline_s = 0.0;  // the collectives' deadline (set_deadline; 0: none)
   ~Impl() {
     int finalized = 0;
     MPI_Finalized(&finalized);
@@ -32,5 +33,9 @@ struct Communicator::Impl {
 
 /// Throws std::runtime_error naming `what` and MPI's message when rc is not MPI_SUCCESS.
 void check(int rc, const char* what);
+
+/// Completes the non-blocking collective `req` within the communicator's deadline (or waits
+/// for it without one); throws RankTimeout on expiry (deadline.cpp).
+void wait_collective(Communicator::Impl& c, MPI_Request& req, const char* what);
 
 }  // namespace spsarl::dist

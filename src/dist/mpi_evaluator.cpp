@@ -42,7 +42,9 @@ MpiEvaluator::MpiEvaluator(const config::Config& config, Communicator comm, std:
       run_seed_(config.run.seed),
       hash_every_(config.run.hash_check_every),
       schedule_(config.run.mpi_schedule),
-      tickets_(comm_.size(), comm_.rank()) {}
+      tickets_(comm_.size(), comm_.rank()) {
+  comm_.set_deadline(config.run.rank_timeout_s);  // the run's collectives from here on (shared with the session)
+}
 
 // Frees the counter's window (collective): every rank destroys its evaluator at the same point
 // of the run, and a rank that fails mid-run aborts the job before unwinding to here.
@@ -61,6 +63,7 @@ void MpiEvaluator::evaluate(const optim::Spsa& spsa, const optim::Ask& ask, std:
     throw std::runtime_error(fmt::format("rank {} is at iteration {} but the root sent the key of iteration {}",
                                          me, ask.k, key.k));
   stop_ = (key.flags & 1) != 0;
+  stop_rank_ = stop_ ? 0 : -1;
 
   if (batches_ % hash_every_ == 0) replica_check(ask.k, theta);
   maybe_inject_fault(ask.k);
@@ -71,6 +74,16 @@ void MpiEvaluator::evaluate(const optim::Spsa& spsa, const optim::Ask& ask, std:
   else
     run_static(spsa, ask, items, theta, out);
   ++batches_;
+}
+
+// A signal sent to one worker only (some schedulers do that) sets that rank's flag. It rides on
+// the outcomes the rank sends anyway, so every rank sees the same requests after the exchange and
+// all stop after this batch, as for the root's own decision in the key.
+bool MpiEvaluator::own_stop_request() const { return stop_source_ && stop_source_(); }
+
+void MpiEvaluator::note_stop_request(int rank) noexcept {
+  if (!stop_) stop_rank_ = rank;
+  stop_ = true;
 }
 
 // Item i on rank i mod P; every rank knows the split, hence every rank's byte count, so one
@@ -85,20 +98,26 @@ void MpiEvaluator::run_static(const optim::Spsa& spsa, const optim::Ask& ask, st
     const auto* bytes = reinterpret_cast<const unsigned char*>(&w);
     mine_.insert(mine_.end(), bytes, bytes + sizeof w);
   }
+  const std::uint64_t request = own_stop_request() ? 1 : 0;  // after the episodes: a signal during them counts
+  const auto* flag_bytes = reinterpret_cast<const unsigned char*>(&request);
+  mine_.insert(mine_.end(), flag_bytes, flag_bytes + sizeof request);
   counts_.assign(p, 0);
   for (std::size_t r = 0; r < p; ++r)
-    counts_[r] = (items.size() > r ? (items.size() - r + p - 1) / p : 0) * sizeof(WireOutcome);
+    counts_[r] = (items.size() > r ? (items.size() - r + p - 1) / p : 0) * sizeof(WireOutcome) + sizeof request;
   comm_.allgatherv_known(mine_.data(), counts_, all_);
   per_rank_.assign(p, 0.0);
   std::size_t offset = 0;
   for (std::size_t r = 0; r < p; ++r) {
-    const std::size_t n = counts_[r] / sizeof(WireOutcome);
+    const std::size_t n = (counts_[r] - sizeof request) / sizeof(WireOutcome);
     for (std::size_t q = 0; q < n; ++q) {
       WireOutcome w;
       std::memcpy(&w, all_.data() + offset + q * sizeof w, sizeof w);
       out[r + q * p] = {w.total_reward, w.steps};
       per_rank_[r] += static_cast<double>(w.steps);
     }
+    std::uint64_t theirs = 0;
+    std::memcpy(&theirs, all_.data() + offset + n * sizeof(WireOutcome), sizeof theirs);
+    if (theirs != 0) note_stop_request(static_cast<int>(r));
     offset += counts_[r];
   }
   balance_.add(out, per_rank_);
@@ -123,11 +142,15 @@ void MpiEvaluator::run_dynamic(const optim::Spsa& spsa, const optim::Ask& ask, s
   if (tickets_.draws())
     while (const auto i = tickets_.item_of(dispenser_->next())) run_item(*i);
   dispenser_->account(tickets_.end());
-  words_[2 * n + static_cast<std::size_t>(comm_.rank())] = my_steps;
+  words_[2 * n + static_cast<std::size_t>(comm_.rank())] = my_steps | (own_stop_request() ? kStopMark : 0);
   comm_.allreduce_bor(words_);
   take_outcomes(words_, out);
   per_rank_.assign(p, 0.0);
-  for (std::size_t r = 0; r < p; ++r) per_rank_[r] = static_cast<double>(words_[2 * n + r]);
+  for (std::size_t r = 0; r < p; ++r) {
+    const std::uint64_t w = words_[2 * n + r];
+    if ((w & kStopMark) != 0) note_stop_request(static_cast<int>(r));
+    per_rank_[r] = static_cast<double>(w & ~kStopMark);
+  }
   balance_.add(out, per_rank_);
 }
 

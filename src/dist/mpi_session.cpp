@@ -34,6 +34,19 @@ std::shared_ptr<Communicator::Impl> wrap(MPI_Comm comm, bool owned) {
   return impl;
 }
 
+// One collective: blocking without a deadline (MPI's tuned algorithms, as always), else its
+// non-blocking form completed within the deadline (deadline.cpp). The same bytes either way.
+template <class Blocking, class NonBlocking>
+void collective(Communicator::Impl& c, const char* what, Blocking blocking, NonBlocking non_blocking) {
+  if (c.deadline_s <= 0 || c.size == 1) {
+    check(blocking(), what);
+    return;
+  }
+  MPI_Request req = MPI_REQUEST_NULL;
+  check(non_blocking(&req), what);
+  wait_collective(c, req, what);
+}
+
 }  // namespace
 
 bool launched_under_mpi() noexcept {
@@ -56,7 +69,9 @@ Communicator Communicator::split_groups(int group_size) const {
 
 std::vector<std::uint64_t> Communicator::allgather(std::uint64_t value) {
   std::vector<std::uint64_t> all(static_cast<std::size_t>(impl_->size));
-  check(MPI_Allgather(&value, 1, MPI_UINT64_T, all.data(), 1, MPI_UINT64_T, impl_->comm), "MPI_Allgather");
+  collective(*impl_, "MPI_Allgather",
+             [&] { return MPI_Allgather(&value, 1, MPI_UINT64_T, all.data(), 1, MPI_UINT64_T, impl_->comm); },
+             [&](MPI_Request* r) { return MPI_Iallgather(&value, 1, MPI_UINT64_T, all.data(), 1, MPI_UINT64_T, impl_->comm, r); });
   impl_->stats.bytes_sent += sizeof value;
   impl_->stats.bytes_received += sizeof value * static_cast<std::uint64_t>(impl_->size - 1);
   ++impl_->stats.messages;
@@ -65,7 +80,9 @@ std::vector<std::uint64_t> Communicator::allgather(std::uint64_t value) {
 
 std::vector<double> Communicator::allgather(double value) {
   std::vector<double> all(static_cast<std::size_t>(impl_->size));
-  check(MPI_Allgather(&value, 1, MPI_DOUBLE, all.data(), 1, MPI_DOUBLE, impl_->comm), "MPI_Allgather");
+  collective(*impl_, "MPI_Allgather",
+             [&] { return MPI_Allgather(&value, 1, MPI_DOUBLE, all.data(), 1, MPI_DOUBLE, impl_->comm); },
+             [&](MPI_Request* r) { return MPI_Iallgather(&value, 1, MPI_DOUBLE, all.data(), 1, MPI_DOUBLE, impl_->comm, r); });
   impl_->stats.bytes_sent += sizeof value;
   impl_->stats.bytes_received += sizeof value * static_cast<std::uint64_t>(impl_->size - 1);
   ++impl_->stats.messages;
@@ -73,7 +90,8 @@ std::vector<double> Communicator::allgather(double value) {
 }
 
 void Communicator::broadcast(void* data, std::size_t n, int root) {
-  check(MPI_Bcast(data, static_cast<int>(n), MPI_BYTE, root, impl_->comm), "MPI_Bcast");
+  collective(*impl_, "MPI_Bcast", [&] { return MPI_Bcast(data, static_cast<int>(n), MPI_BYTE, root, impl_->comm); },
+             [&](MPI_Request* r) { return MPI_Ibcast(data, static_cast<int>(n), MPI_BYTE, root, impl_->comm, r); });
   // Logical payload: the root sends n bytes to each other rank; the others receive n.
   if (impl_->rank == root)
     impl_->stats.bytes_sent += n * static_cast<std::uint64_t>(impl_->size - 1);
@@ -108,8 +126,12 @@ void Communicator::allgatherv_known(const void* mine, std::span<const std::size_
   }
   all.resize(static_cast<std::size_t>(total));
   const int my = cnt[static_cast<std::size_t>(impl_->rank)];
-  check(MPI_Allgatherv(mine, my, MPI_BYTE, all.data(), cnt.data(), displ.data(), MPI_BYTE, impl_->comm),
-        "MPI_Allgatherv");
+  collective(
+      *impl_, "MPI_Allgatherv",
+      [&] { return MPI_Allgatherv(mine, my, MPI_BYTE, all.data(), cnt.data(), displ.data(), MPI_BYTE, impl_->comm); },
+      [&](MPI_Request* r) {
+        return MPI_Iallgatherv(mine, my, MPI_BYTE, all.data(), cnt.data(), displ.data(), MPI_BYTE, impl_->comm, r);
+      });
   const auto n = static_cast<std::uint64_t>(my);
   impl_->stats.bytes_sent += n * static_cast<std::uint64_t>(p - 1);
   impl_->stats.bytes_received += static_cast<std::uint64_t>(total) - n;
@@ -117,8 +139,11 @@ void Communicator::allgatherv_known(const void* mine, std::span<const std::size_
 }
 
 void Communicator::allreduce_bor(std::span<std::uint64_t> words) {
-  check(MPI_Allreduce(MPI_IN_PLACE, words.data(), static_cast<int>(words.size()), MPI_UINT64_T, MPI_BOR, impl_->comm),
-        "MPI_Allreduce");
+  const int n = static_cast<int>(words.size());
+  collective(
+      *impl_, "MPI_Allreduce",
+      [&] { return MPI_Allreduce(MPI_IN_PLACE, words.data(), n, MPI_UINT64_T, MPI_BOR, impl_->comm); },
+      [&](MPI_Request* r) { return MPI_Iallreduce(MPI_IN_PLACE, words.data(), n, MPI_UINT64_T, MPI_BOR, impl_->comm, r); });
   if (impl_->size > 1) {
     impl_->stats.bytes_sent += words.size_bytes();
     impl_->stats.bytes_received += words.size_bytes();
@@ -126,7 +151,10 @@ void Communicator::allreduce_bor(std::span<std::uint64_t> words) {
   ++impl_->stats.messages;
 }
 
-void Communicator::barrier() { check(MPI_Barrier(impl_->comm), "MPI_Barrier"); }
+void Communicator::barrier() {
+  collective(*impl_, "MPI_Barrier", [&] { return MPI_Barrier(impl_->comm); },
+             [&](MPI_Request* r) { return MPI_Ibarrier(impl_->comm, r); });
+}
 
 Session::Session(int& argc, char**& argv) {
   int provided = 0;

@@ -23,7 +23,7 @@ using Point = std::vector<std::pair<std::string, std::string>>;
 constexpr std::string_view kIgnoredKeys[] = {
     "run.seed",        "run.name",        "run.method",           "spsa.variant",
     "run.iterations",  "run.flush_every", "run.checkpoint_every", "run.hash_check_every",
-    "run.mpi_schedule"};
+    "run.mpi_schedule", "run.rank_timeout_s"};
 
 bool ignored(const std::string& key) {
   return std::find(std::begin(kIgnoredKeys), std::end(kIgnoredKeys), key) != std::end(kIgnoredKeys);

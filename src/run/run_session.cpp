@@ -9,6 +9,7 @@
 
 #include "run_setup.hpp"
 #include "same_file.hpp"
+#include "spsarl/core/owner_lock.hpp"
 #include "spsarl/dist/mpi_evaluator.hpp"
 #include "spsarl/dist/mpi_session.hpp"
 #include "spsarl/env/registry.hpp"
@@ -52,6 +53,7 @@ struct RunSession::State {
   bool root = true;
   config::Config config;
   AlgorithmBundle algo;
+  std::optional<OwnerLock> lock;  // (root) declared before the log: released after it is closed
   std::optional<io::RunLog> log;
   std::optional<BestThetaTracker> best;  // (root) θ_best, written to the log and every checkpoint
   std::filesystem::path checkpoint_path;
@@ -80,6 +82,9 @@ void write_declared_return_range(io::RunLog& log, const config::Config& c) {
 // that is complete touches nothing.
 void open_log(RunSession::State& s, const std::optional<detail::ResumeSource>& resume) {
   const TrainOptions& o = s.options;
+  // spsarl's own lock before the log is read or written: HDF5's flock is gone where
+  // HDF5_USE_FILE_LOCKING=FALSE (Lustre, NFS), and a second writer must be refused all the same.
+  s.lock.emplace(OwnerLock::acquire(o.out, "run log", &s.start.lock_note));
   io::RunInfo info;
   static_cast<io::RunIdentity&>(info) = s.identity;
   info.config_hash = s.config.hash();  // a resume keeps the log's own (kResume ignores it)
@@ -182,6 +187,16 @@ std::optional<WireReport> gather_wire(dist::MpiEvaluator& mpi, detail::WireTotal
   return w;
 }
 
+// Before MPI_Abort, which runs no destructor: the log is closed and the lock file removed, so
+// the next --resume finds neither a held file nor a lock to take over.
+void release_files(RunSession::State& s) noexcept {
+  try {
+    s.log.reset();
+  } catch (...) {
+  }
+  s.lock.reset();
+}
+
 }  // namespace
 
 RunSession::RunSession(std::unique_ptr<State> state) : s_(std::move(state)) {}
@@ -198,7 +213,11 @@ std::unique_ptr<RunSession> RunSession::open(const TrainOptions& options, dist::
   } catch (const std::exception& e) {
     error = e.what();
   }
-  agree(*s, error);
+  try {
+    agree(*s, error);
+  } catch (const dist::RankTimeout& e) {
+    dist::abort_job(e.what());  // a rank never reached the set-up's end: no rank may wait for it
+  }
   return std::unique_ptr<RunSession>(new RunSession(std::move(s)));
 }
 
@@ -238,8 +257,11 @@ RunOutcome train_loaded(RunSession::State& s, train::TrainerObserver* extra) {
   const train::TrainResult r = algorithm.run(observers);
   RunOutcome out{.status = r.status, .message = r.message, .next_iteration = r.next_iteration,
                  .exit_code = exit_code(r.status), .wire = std::nullopt};
-  if (r.status == train::RunStatus::kStopped && stop_signal() != 0)
+  if (r.status == train::RunStatus::kStopped && stop_signal() != 0) {
     if (const char* name = sigabbrev_np(stop_signal())) out.message += fmt::format(" by SIG{}", name);
+  } else if (r.status == train::RunStatus::kStopped && mpi != nullptr && mpi->stop_requested_by() > 0) {
+    out.message += fmt::format(" at the request of rank {} (a signal sent to that rank)", mpi->stop_requested_by());
+  }
   if (r.status == train::RunStatus::kStopped && size_guard.reason()) out.message += ": " + *size_guard.reason();
   if (s.root) {
     // Rows first, then the checkpoint that refers to them, then the final status: if the
@@ -278,6 +300,19 @@ RunOutcome RunSession::run(train::TrainerObserver* extra) {
   RunOutcome out;
   try {
     out = train_loaded(s, extra);
+  } catch (const dist::RankTimeout& e) {
+    // A silent rank: the job cannot go on, but nothing is wrong with the run. The log says
+    // interrupted, and --resume continues from the last checkpoint exactly.
+    const std::string message = std::string(e.what()) + "; resume with --resume";
+    if (s.log) {
+      try {
+        s.log->set_status("interrupted", message, s.algo.algorithm->next_iteration());
+        s.log->flush();
+      } catch (...) {
+      }
+    }
+    release_files(s);
+    dist::abort_job(message, kExitInterrupted);  // ends the silent rank too
   } catch (const std::exception& e) {
     if (s.log) {
       try {
@@ -286,7 +321,10 @@ RunOutcome RunSession::run(train::TrainerObserver* extra) {
       } catch (...) {
       }
     }
-    if (s.comm != nullptr && s.comm->size() > 1) dist::abort_job(e.what());
+    if (s.comm != nullptr && s.comm->size() > 1) {
+      release_files(s);
+      dist::abort_job(e.what());
+    }
     throw;
   }
   if (idle_ranks) {

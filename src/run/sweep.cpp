@@ -8,6 +8,7 @@
 #include <thread>
 #include <utility>
 
+#include "spsarl/core/owner_lock.hpp"
 #include "spsarl/dist/counters.hpp"
 #include "spsarl/dist/mpi_session.hpp"
 #include "spsarl/run/sweep.hpp"
@@ -63,7 +64,10 @@ void warn_about_groups(const SweepOptions& o, dist::Communicator* world, SweepRe
 
 // The root's checks before anything is written, then its writes: the output directory, the
 // renames of old-rule logs and the manifest. Returns false if the sweep must not start.
-bool prepare_on_root(const SweepOptions& o, std::vector<SweepRun>& runs, int ranks, SweepReporter& reporter) {
+// `lock` is held until the sweep ends: a second sweep into the directory is refused instead of
+// marking this one's live runs "interrupted".
+bool prepare_on_root(const SweepOptions& o, std::vector<SweepRun>& runs, int ranks, SweepReporter& reporter,
+                     std::optional<OwnerLock>& lock) {
   std::vector<std::string> problems = check_sweep(o, runs);
   if (problems.empty())
     if (auto m = detail::manifest_problem(o, runs)) problems.push_back(*m);
@@ -71,6 +75,9 @@ bool prepare_on_root(const SweepOptions& o, std::vector<SweepRun>& runs, int ran
   if (!problems.empty()) return false;
   try {
     std::filesystem::create_directories(o.out_dir);
+    std::string note;
+    lock.emplace(OwnerLock::acquire(o.out_dir / detail::kManifestName, "the sweep manifest", &note));
+    if (!note.empty()) reporter.sweep_warning(note);
     if (o.extend && !std::filesystem::exists(o.out_dir / detail::kManifestName))
       reporter.sweep_warning(fmt::format("--extend: {} holds no sweep yet; starting one", o.out_dir.string()));
     for (const auto& r : detail::migrate_legacy_logs(o, runs))
@@ -90,7 +97,7 @@ bool prepare_on_root(const SweepOptions& o, std::vector<SweepRun>& runs, int ran
 // go on, so none waits for a root that gave up. Every rank names the runs itself (the same
 // config files on a shared filesystem), so no plan has to be sent.
 std::optional<std::vector<SweepRun>> plan_on_all_ranks(const SweepOptions& o, dist::Communicator* world,
-                                                       SweepReporter& reporter) {
+                                                       SweepReporter& reporter, std::optional<OwnerLock>& lock) {
   const bool root = world == nullptr || world->rank() == 0;
   std::vector<SweepRun> runs;
   std::uint64_t ok = 1;
@@ -100,7 +107,7 @@ std::optional<std::vector<SweepRun>> plan_on_all_ranks(const SweepOptions& o, di
     if (root) reporter.sweep_error(e.what());
     ok = 0;
   }
-  if (ok == 1 && root && !prepare_on_root(o, runs, world == nullptr ? 1 : world->size(), reporter)) ok = 0;
+  if (ok == 1 && root && !prepare_on_root(o, runs, world == nullptr ? 1 : world->size(), reporter, lock)) ok = 0;
   if (ok == 1 && !root) (void)check_sweep(o, runs);
   if (world != nullptr) world->broadcast(&ok, sizeof ok, 0);
   if (ok == 0) return std::nullopt;
@@ -216,7 +223,8 @@ void record(const SweepOptions& o, std::int64_t i, const char* status, const std
 
 int sweep(const SweepOptions& o, dist::Communicator* world, SweepReporter& outer) {
   RecordingReporter reporter(outer);
-  const std::optional<std::vector<SweepRun>> planned = plan_on_all_ranks(o, world, reporter);
+  std::optional<OwnerLock> lock;  // (sweep root) the directory's, for the whole sweep
+  const std::optional<std::vector<SweepRun>> planned = plan_on_all_ranks(o, world, reporter, lock);
   if (!planned) return kExitError;
   const std::vector<SweepRun>& runs = *planned;
   std::optional<dist::Communicator> group_comm;

@@ -79,7 +79,7 @@ print(r.stderr, end=""); sys.exit(0 if r.returncode == 1 and "open in another pr
     out=$("$spsarl" train --config "$small" --out e.h5 --overwrite --quiet 2>&1); rc=$?
     echo "$out"
     [ "$rc" = 1 ] || fail "exit code $rc, expected 1"
-    grep -qF "open in another process" <<<"$out" || fail "message lacks 'open in another process'"
+    grep -qF "is being written by another spsarl (pid $pid on this host" <<<"$out" || fail "message does not name the writer"
     kill -TERM "$pid"; wait "$pid"
     py 'import h5py; r = h5py.File("e.h5", "r")["runs"]; assert list(r) == ["app_long-alternating-seed11"], list(r)' \
       || fail "the running run's log was replaced"
@@ -255,6 +255,116 @@ sys.exit(0 if p.returncode == 1 and all(m in p.stderr for m in sys.argv[1:3]) el
       grep -qF "permission denied (EACCES" <<<"$out" || fail "message lacks 'permission denied (EACCES'"
     fi
     ! grep -qF "damaged or truncated" <<<"$out" || fail "blames damage" ;;
+  unlocked_file_system)  # HDF5_USE_FILE_LOCKING=FALSE (Lustre, NFS): spsarl's own lock still refuses a second writer
+    export HDF5_USE_FILE_LOCKING=FALSE
+    "$spsarl" train --config "$long" --out e.h5 --quiet & pid=$!
+    trap 'kill "$pid" 2>/dev/null' EXIT
+    for _ in $(seq 100); do [ -f e.h5.ckpt ] && break; sleep 0.1; done
+    for args in "--config $small --overwrite" "--config $long --resume"; do
+      # shellcheck disable=SC2086
+      out=$("$spsarl" train $args --out e.h5 --quiet 2>&1); rc=$?
+      echo "$out"; [ "$rc" = 1 ] || fail "train $args: exit code $rc, expected 1 (the running run's log was at stake)"
+      grep -qF "is being written by another spsarl (pid $pid on this host" <<<"$out" || fail "train $args: the writer is not named"
+    done
+    kill -TERM "$pid"; wait "$pid"; trap - EXIT
+    [ -e e.h5.lock ] && fail "the lock file outlived its run"
+    py 'import h5py; r = h5py.File("e.h5", "r")["runs"]; assert list(r) == ["app_long-alternating-seed11"], list(r)' \
+      || fail "the running run's log was replaced"
+    resumes_exactly e.h5 "$long" ;;
+  stale_locks)  # a lock whose owner is gone is taken over with a warning; one from another host is refused
+    sh -c 'exit 0' & dead=$!; wait "$dead"
+    sleep 60 & reused=$!; trap 'kill "$reused" 2>/dev/null' EXIT
+    lock() { printf 'spsarl-lock 1\nhost=%s\npid=%s\nstart_ticks=%s\nslurm_job=%s\nslurm_restart=%s\nsince=2000-01-01T00:00:00Z\n' "$@"; }
+    lock "$(hostname)" "$dead" 1 "" "" >a.h5.lock                 # its pid is dead
+    lock "$(hostname)" "$reused" 1 "" "" >b.h5.lock               # its pid now belongs to a later process
+    lock other-node 4242 1 77 0 >c.h5.lock                        # an earlier launch of this SLURM job
+    : >d.h5.lock                                                  # killed between creating and filling it
+    for n in a b; do
+      out=$("$spsarl" train --config "$small" --out $n.h5 2>&1 >/dev/null) || fail "$n.h5: exit code $?"
+      echo "$out"; grep -qF "warning: removed the stale lock of pid" <<<"$out" || fail "$n.h5: no warning"
+      expect_status $n.h5 "completed 12 1"
+    done
+    SLURM_JOB_ID=77 SLURM_RESTART_COUNT=1 "$spsarl" train --config "$small" --out c.h5 --quiet || fail "c.h5 (requeued job) refused"
+    "$spsarl" train --config "$small" --out d.h5 --quiet || fail "d.h5 (empty lock) refused"
+    lock other-node 4242 1 "" "" >e.h5.lock
+    before=$(snapshot)
+    out=$("$spsarl" train --config "$small" --out e.h5 --quiet 2>&1); rc=$?
+    echo "$out"; [ "$rc" = 1 ] || fail "another host's lock: exit code $rc, expected 1"
+    grep -qF "pid 4242 on host other-node" <<<"$out" && grep -qF "remove e.h5.lock" <<<"$out" || fail "message lacks the owner or the remedy"
+    [ "$before" = "$(snapshot)" ] || fail "files changed"
+    ls ./*.lock | grep -qv '^./e.h5.lock$' && fail "lock files left: $(ls ./*.lock)"
+    true ;;
+  two_sweeps_one_directory)  # a second sweep into a live sweep's --out-dir is refused; the first runs on intact
+    "$spsarl" sweep --config "$long" --seeds 0-1 --out-dir sw --quiet & pid=$!
+    trap 'kill "$pid" 2>/dev/null' EXIT
+    for _ in $(seq 100); do compgen -G "sw/*.ckpt" >/dev/null && break; sleep 0.1; done
+    out=$("$spsarl" sweep --config "$long" --seeds 0-1 --resume --out-dir sw --quiet 2>&1); rc=$?
+    echo "$out"; [ "$rc" = 1 ] || fail "exit code $rc, expected 1"
+    grep -qF "is being written by another spsarl (pid $pid on this host" <<<"$out" || fail "the live sweep is not named"
+    grep -q '"status": "interrupted"' sw/manifest.json && fail "the live sweep's runs were marked interrupted"
+    kill -TERM "$pid"; wait "$pid"; trap - EXIT
+    "$spsarl" sweep --config "$long" --seeds 0-1 --resume --out-dir sw --quiet || fail "resume of the sweep failed"
+    [ "$(grep -c '"status": "completed"' sw/manifest.json)" = 2 ] || fail "the sweep did not complete"
+    [ -e sw/manifest.json.lock ] && fail "the sweep's lock file outlived it"
+    true ;;
+  worker_signal)  # SIGTERM/SIGUSR1 to one worker rank only (as some schedulers do) stops the whole run cleanly
+    for sig in TERM USR1; do
+      rm -f w.h5* rank.*
+      "$mpiexec" --oversubscribe -np 3 sh -c 'echo $$ >rank.$OMPI_COMM_WORLD_RANK; exec "$0" "$@"' \
+        "$spsarl" train --config "$long" --out w.h5 --quiet & pid=$!
+      for _ in $(seq 100); do [ -f w.h5.ckpt ] && [ -f rank.2 ] && break; sleep 0.1; done
+      kill -"$sig" "$(cat rank.2)"; wait "$pid"; rc=$?
+      [ "$rc" = 130 ] || fail "SIG$sig to rank 2: exit code $rc, expected 130"
+      py 'import sys, h5py; r = h5py.File("w.h5", "r")["runs"]; r = r[list(r)[0]]
+m = r.attrs["status_message"]; print(r.attrs["status"], m)
+sys.exit(0 if r.attrs["status"] == "interrupted" and "at the request of rank 2" in m else 1)' || fail "status after SIG$sig to rank 2"
+    done
+    for sched in static dynamic; do
+      rm -f w.h5* rank.*
+      "$mpiexec" --oversubscribe -np 2 sh -c 'echo $$ >rank.$OMPI_COMM_WORLD_RANK; exec "$0" "$@"' \
+        "$spsarl" train --config "$long" --set run.mpi_schedule=\"$sched\" --out w.h5 --quiet & pid=$!
+      for _ in $(seq 100); do [ -f w.h5.ckpt ] && [ -f rank.1 ] && break; sleep 0.1; done
+      kill -TERM "$(cat rank.1)"; wait "$pid"; echo "$sched: exit $?"
+      got=$(status w.h5); [ "${got%% *}" = interrupted ] || fail "$sched: status $got"
+      "$mpiexec" --oversubscribe -np 2 "$spsarl" train --config "$long" --set run.mpi_schedule=\"$sched\" --resume --out w.h5 --quiet \
+        || fail "$sched: resume failed"
+      "$spsarl" train --config "$long" --set run.mpi_schedule=\"$sched\" --out ref.h5 --overwrite --quiet || fail "reference"
+      /usr/bin/python3 "$compare" w.h5 ref.h5 || fail "$sched: the resumed run differs from an uninterrupted one"
+    done ;;
+  flipped_bytes_in_rows)  # damaged rows fail their Fletcher-32 checksum on read, instead of being resumed as data
+    "$spsarl" train --config "$long" --out f.h5 --quiet & pid=$!
+    for _ in $(seq 100); do [ -f f.h5.ckpt ] && break; sleep 0.1; done
+    sleep 0.5; kill -TERM "$pid"; wait "$pid"
+    py 'import h5py, sys
+with h5py.File("f.h5", "r") as f:
+    r = f["runs"][list(f["runs"])[0]]; ds = r["iterations/episode_steps"]
+    assert ds.fletcher32, "iterations/episode_steps has no Fletcher-32 filter"
+    off = ds.id.get_chunk_info(0).byte_offset
+with open("f.h5", "r+b") as g:
+    g.seek(off + 3); b = g.read(1); g.seek(off + 3); g.write(bytes([b[0] ^ 0x5A]))' || fail "could not flip a byte"
+    before=$(snapshot)
+    out=$("$spsarl" train --config "$long" --resume --out f.h5 --quiet 2>&1); rc=$?
+    echo "$out"; [ "$rc" = 1 ] || fail "exit code $rc, expected 1"
+    grep -qF "fail their Fletcher-32 checksum" <<<"$out" || fail "the damage is not named"
+    [ "$before" = "$(snapshot)" ] || fail "files changed" ;;
+  stuck_rank)  # kill -STOP on one rank: the root names it after run.rank_timeout_s, the run stops interrupted, resumes exactly
+    "$mpiexec" --oversubscribe -np 3 sh -c 'echo $$ >rank.$OMPI_COMM_WORLD_RANK; exec "$0" "$@"' \
+      "$spsarl" train --config "$long" --set run.rank_timeout_s=2 --out h.h5 --quiet 2>err.txt & pid=$!
+    trap 'kill -KILL "$(cat rank.2 2>/dev/null)" "$pid" 2>/dev/null' EXIT
+    for _ in $(seq 100); do [ -f h.h5.ckpt ] && [ -f rank.2 ] && break; sleep 0.1; done
+    kill -STOP "$(cat rank.2)"
+    for _ in $(seq 300); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+    kill -0 "$pid" 2>/dev/null && fail "the job still hangs 30 s after a rank was stopped"
+    wait "$pid"; rc=$?; cat err.txt
+    [ "$rc" = 130 ] || fail "exit code $rc, expected 130"
+    grep -qF "no word from rank(s) 2" err.txt || fail "the silent rank is not named"
+    py 'import sys, h5py; r = h5py.File("h.h5", "r")["runs"]; r = r[list(r)[0]]
+print(r.attrs["status"], r.attrs["status_message"]); sys.exit(0 if r.attrs["status"] == "interrupted" else 1)' \
+      || fail "status is not interrupted"
+    kill -KILL "$(cat rank.2)" 2>/dev/null; trap - EXIT
+    "$mpiexec" --oversubscribe -np 3 "$spsarl" train --config "$long" --resume --out h.h5 --quiet || fail "resume failed"
+    "$spsarl" train --config "$long" --out ref.h5 --quiet || fail "reference run failed"
+    /usr/bin/python3 "$compare" h.h5 ref.h5 || fail "the resumed run differs from an uninterrupted one" ;;
   *) echo "unknown case $case"; exit 2 ;;
 esac
 echo "[$case] ok"

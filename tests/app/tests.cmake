@@ -52,7 +52,9 @@ foreach(line IN LISTS mishap_lines)
            COMMAND ${app_dir}/mishaps.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE} ${app_work}/mishap/${case} ${case})
   set_tests_properties(mishap.${case} PROPERTIES LABELS "mishap" TIMEOUT 180 SKIP_RETURN_CODE 77)
 endforeach()
-set_tests_properties(mishap.mpi_statistics_across_resume mishap.mpi_disk_full PROPERTIES LABELS "mishap;mpi")
+set_tests_properties(mishap.mpi_statistics_across_resume mishap.mpi_disk_full mishap.worker_signal
+                     mishap.stuck_rank
+                     PROPERTIES LABELS "mishap;mpi")
 
 # A run re-created from its log (`spsarl train --config RUN.h5`) is bit-identical to the original
 # (except wall_time and the session's provenance): serially, under MPI, and for a sweep's log.

@@ -56,6 +56,7 @@ struct RunSection {
   std::int64_t checkpoint_every = 50;
   std::int64_t hash_check_every = 10;  ///< MPI replica check of θ (iterations)
   MpiSchedule mpi_schedule = MpiSchedule::kStatic;  ///< who runs which episode under MPI; never changes a result
+  double rank_timeout_s = 600.0;  ///< MPI: a rank silent this long in a collective stops the run (0: wait forever)
 };
 
 struct EnvSection {
@@ -224,11 +225,12 @@ std::vector<std::string> diff_resolved(const Resolved& before, const Resolved& a
 /// Config keys that change how a run is written, never what it computes: a resume may change
 /// them without --force.
 inline constexpr std::string_view kResumeFreeKeys[] = {"run.flush_every", "run.checkpoint_every",
-                                                       "run.hash_check_every", "run.mpi_schedule"};
+                                                       "run.hash_check_every", "run.mpi_schedule",
+                                                       "run.rank_timeout_s"};
 
 /// Keys left out of Config::hash(): they decide only who computes what, never a bit of the
 /// result, so a run (or a sweep's finished log) keeps its hash under either value, and the
 /// hashes of configs written before the key existed are unchanged.
-inline constexpr std::string_view kHashFreeKeys[] = {"run.mpi_schedule"};
+inline constexpr std::string_view kHashFreeKeys[] = {"run.mpi_schedule", "run.rank_timeout_s"};
 
 }  // namespace spsarl::config

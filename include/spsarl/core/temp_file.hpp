@@ -30,4 +30,9 @@ namespace spsarl {
 /// a symbolic link. Best effort: errors are ignored. Returns how many were removed.
 int remove_stale_pid_temps(const std::filesystem::path& target, std::string_view tag) noexcept;
 
+/// Whether PID is a live spsarl process on this host: it exists, and its /proc/PID/comm is
+/// "spsarl" or this program's own name (else the PID was reused by another program). Without
+/// /proc, any live PID counts as one.
+[[nodiscard]] bool is_live_spsarl(long pid) noexcept;
+
 }  // namespace spsarl

@@ -52,7 +52,9 @@ class TicketBook {
 
 /// The words one batch's exchange carries: two per item (the return's bit pattern; the step
 /// count with bit 63 set, the mark that some rank ran it), then one per rank (the environment
-/// steps that rank ran in this batch, for the measured load balance).
+/// steps that rank ran in this batch, for the measured load balance, with bit 63 (kStopMark)
+/// set if that rank asks the run to stop).
+inline constexpr std::uint64_t kStopMark = std::uint64_t{1} << 63;
 [[nodiscard]] constexpr std::size_t exchange_words(std::size_t items, std::size_t ranks) noexcept {
   return 2 * items + ranks;
 }

@@ -42,7 +42,9 @@ struct BalanceStats {
 
 class MpiEvaluator final : public train::Evaluator {
  public:
-  /// `stop_source` is asked on the root only; its answer reaches every rank with the key.
+  /// `stop_source` is asked on every rank: the root's answer reaches every rank with the key, a
+  /// worker's with its outcomes (a flag word per rank, static schedule; bit 63 of its step count,
+  /// dynamic). Either way every rank stops after the same batch.
   MpiEvaluator(const config::Config& config, Communicator comm, std::function<bool()> stop_source,
                const train::FaultPlan& faults = train::FaultPlan::from_environment());
   ~MpiEvaluator() override;
@@ -50,8 +52,10 @@ class MpiEvaluator final : public train::Evaluator {
   void evaluate(const optim::Spsa& spsa, const optim::Ask& ask, std::span<const train::WorkItem> items,
                 const Eigen::VectorXd& theta, std::span<train::EpisodeOutcome> out) override;
 
-  /// The root's stop decision of the last batch (the same on every rank).
+  /// Whether some rank asked to stop in the last batch (the same on every rank).
   [[nodiscard]] bool stop_requested() const noexcept { return stop_; }
+  /// The rank whose request stopped the run (the root's first), or -1.
+  [[nodiscard]] int stop_requested_by() const noexcept { return stop_rank_; }
   [[nodiscard]] Communicator& comm() noexcept { return comm_; }
   [[nodiscard]] const BalanceStats& balance() const noexcept { return balance_; }
   /// run.mpi_schedule as the config writes it: "static" or "dynamic".
@@ -61,6 +65,8 @@ class MpiEvaluator final : public train::Evaluator {
 
  private:
   void replica_check(std::int64_t k, const Eigen::VectorXd& theta);
+  [[nodiscard]] bool own_stop_request() const;
+  void note_stop_request(int rank) noexcept;
   void maybe_inject_fault(std::int64_t k) const;
   void run_static(const optim::Spsa& spsa, const optim::Ask& ask, std::span<const train::WorkItem> items,
                   const Eigen::VectorXd& theta, std::span<train::EpisodeOutcome> out);
@@ -78,6 +84,7 @@ class MpiEvaluator final : public train::Evaluator {
   TicketBook tickets_;
   std::int64_t batches_ = 0;
   bool stop_ = false;
+  int stop_rank_ = -1;
   BalanceStats balance_;
   std::vector<unsigned char> mine_, all_;
   std::vector<std::size_t> counts_;

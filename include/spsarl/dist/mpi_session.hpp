@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,14 @@ struct WireStats {
   std::uint64_t bytes_sent = 0;
   std::uint64_t bytes_received = 0;
   std::uint64_t messages = 0;
+};
+
+/// A collective outlived its deadline (Communicator::set_deadline): some rank is stopped
+/// (SIGSTOP), hung, or on a node that was lost. On the root the message names the ranks that did
+/// not answer a ping.
+class RankTimeout : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 /// An MPI communicator plus this rank's wire counters.
@@ -45,6 +54,11 @@ class Communicator {
   /// words sent and received once (what any reduction algorithm must at least move).
   void allreduce_bor(std::span<std::uint64_t> words);
   void barrier();
+  /// From now on every collective above waits at most `seconds` on the root (0: forever, the
+  /// default) and twice that on the other ranks, so that the root, which writes the log, is the
+  /// first to notice. On expiry the root pings every rank, waits a moment for the answers and
+  /// throws RankTimeout naming the silent ones; a worker throws RankTimeout too.
+  void set_deadline(double seconds) noexcept;
   /// Like broadcast, but a waiting rank sleeps between polls instead of spinning, for ranks
   /// that have nothing to do until the root finishes (baselines are sequential).
   void broadcast_idle(void* data, std::size_t n, int root);

@@ -28,6 +28,7 @@ struct StartInfo {
   std::int64_t log_rows_found = 0;  ///< rows the log had before it was cut back to resumed_at
   std::vector<std::string> forced_changes;  ///< config keys --force accepted ("key: old -> new")
   bool already_complete = false;  ///< (root) a resume of a completed run: nothing will be touched
+  std::string lock_note;          ///< (root) a stale lock of a dead process that was taken over
 };
 
 /// Wire figures of an MPI SPSA run (root only).

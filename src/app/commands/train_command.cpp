@@ -56,6 +56,7 @@ class ConsoleReporter : public run::SweepReporter {
 
   void started(const run::RunSession& session, const run::TrainOptions& o) override {
     const run::StartInfo& st = session.start();
+    if (session.root() && !st.lock_note.empty()) console::err("{}: warning: {}\n", prefix_, st.lock_note);
     if (!session.root() || !st.resumed || st.already_complete) return;
     if (!o.quiet)
       console::out("spsarl train: resuming {} at iteration {} (log had {} rows, kept {})\n", st.run_name, st.resumed_at,

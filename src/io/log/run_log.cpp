@@ -364,6 +364,9 @@ void detail::RunLogImpl::create_layout(const RunInfo& info) {
   Handle dcpl = checked(H5Pcreate(H5P_DATASET_CREATE), path, "cannot create property list");
   hsize_t chunk[1] = {kChunkRows};
   check(H5Pset_chunk(dcpl.get(), 1, chunk), path, "cannot set chunking");
+  // A checksum per chunk: flipped bytes in the rows are found on read (HDF5 checks it by default)
+  // instead of being resumed as data. It costs 4 bytes a chunk and one pass over it per write.
+  check(H5Pset_fletcher32(dcpl.get()), path, "cannot enable the Fletcher-32 checksum");
   hsize_t dims[1] = {0};
   hsize_t maxdims[1] = {H5S_UNLIMITED};
   Handle space = checked(H5Screate_simple(1, dims, maxdims), path, "cannot create dataspace");
@@ -824,8 +827,13 @@ std::vector<IterationStats> read_rows(hid_t r, const std::filesystem::path& path
             hsize_t start[1] = {0};
             check(H5Sselect_hyperslab(file.get(), H5S_SELECT_SET, start, nullptr, count, nullptr),
                   path, "cannot select rows");
-            check(H5Dread(ds.get(), native_type<T>(), mem.get(), file.get(), H5P_DEFAULT, col.data()),
-                  path, "cannot read dataset iterations/" + fname);
+            if (H5Dread(ds.get(), native_type<T>(), mem.get(), file.get(), H5P_DEFAULT, col.data()) < 0) {
+              const std::string why = detail::hdf5_error_text();
+              if (why.find("Fletcher32") != std::string::npos)
+                throw RunLogFormatError(path, "the rows of iterations/" + fname + " fail their Fletcher-32 "
+                                              "checksum: the file's bytes were damaged on disk or in transfer");
+              throw RunLogError(path, "cannot read dataset iterations/" + fname + (why.empty() ? "" : ": " + why));
+            }
           }
           n = first ? col.size() : std::min(n, col.size());
           first = false;
