@@ -120,6 +120,16 @@ std::string busy_message(std::string_view what, const std::filesystem::path& tar
          lock.string() + ". Nothing was changed";
 }
 
+// The lock is the first file a run creates, so its failure speaks for the target's directory.
+std::string cannot_create(std::string_view what, const std::filesystem::path& target, const std::filesystem::path& lock,
+                          int e) {
+  std::string why = std::strerror(e);
+  if (e == EROFS) why = "it is on a read-only file system (EROFS); remount it read-write or work elsewhere";
+  if (e == EACCES) why = "permission denied (EACCES; see the directory's mode and owner)";
+  return std::string(what) + " " + target.string() + ": cannot create file (its lock file " + lock.string() +
+         "): " + why + "; nothing was changed";
+}
+
 }  // namespace
 
 std::optional<LockOwner> parse_lock(std::string_view text) {
@@ -178,10 +188,9 @@ OwnerLock OwnerLock::acquire(const std::filesystem::path& target, std::string_vi
       ::close(fd);
       if (e == 0) return OwnerLock(lock, mine);
       (void)::unlink(lock.c_str());
-      throw std::runtime_error("cannot write the lock file " + lock.string() + ": " + std::strerror(e));
+      throw std::runtime_error(cannot_create(what, target, lock, e));
     }
-    if (errno != EEXIST)
-      throw std::runtime_error("cannot create the lock file " + lock.string() + ": " + std::strerror(errno));
+    if (errno != EEXIST) throw std::runtime_error(cannot_create(what, target, lock, errno));
     const std::optional<std::string> seen = read_text(lock);
     if (!seen) continue;  // its owner just removed it
     const std::optional<LockOwner> owner = parse_lock(*seen);
