@@ -13,6 +13,19 @@ if(SPSARL_UID STREQUAL "0")
 endif()
 set(SPSARL_MPIEXEC ${MPIEXEC_EXECUTABLE} --oversubscribe)
 
+# The cases of a script that dispatches on `case "$case" in`: its labels `  name)`, in order,
+# into OUT. Editing the script re-runs the configuration, so a new case becomes a CTest entry.
+function(spsarl_script_cases script out)
+  file(STRINGS ${script} lines REGEX "^  [a-z0-9_]+\\)")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${script})
+  set(cases "")
+  foreach(line IN LISTS lines)
+    string(REGEX REPLACE "^  ([a-z0-9_]+)\\).*" "\\1" case "${line}")
+    list(APPEND cases ${case})
+  endforeach()
+  set(${out} ${cases} PARENT_SCOPE)
+endfunction()
+
 function(spsarl_add_test_dir dir)
   file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp")
   if(sources)

@@ -22,6 +22,7 @@
 #include "spsarl/app/gym_check.hpp"
 #include "spsarl/app/train_command.hpp"
 #include "spsarl/config/config.hpp"
+#include "spsarl/core/exception_text.hpp"
 #include "spsarl/dist/mpi_session.hpp"
 #include "spsarl/run/evaluate.hpp"
 #include "spsarl/run/provenance.hpp"
@@ -162,16 +163,6 @@ int with_mpi(int& argc, char**& argv, Command command) {
 }
 
 // The message of the exception in flight (inside a catch or a terminate handler).
-std::string current_exception_text() {
-  try {
-    throw;
-  } catch (const std::exception& e) {
-    return e.what();
-  } catch (...) {
-    return "an exception that is not a std::exception";
-  }
-}
-
 // A program that registers environments in main before run_cli (the older form of cli.hpp) and
 // gets an exception there (a bad spec, an id registered twice) would end in `terminate called`
 // and a core dump, even for --help. Until run_cli starts, an uncaught exception is reported as an
@@ -181,7 +172,7 @@ std::terminate_handler g_previous_terminate = nullptr;
 
 [[noreturn]] void uncaught_before_cli() {
   if (std::current_exception() != nullptr) {
-    const std::string text = current_exception_text();
+    const std::string text = spsarl::current_exception_text();
     std::fprintf(stderr, "spsarl: error: %s\n", text.c_str());
     std::fflush(nullptr);
     std::_Exit(spsarl::run::kExitError);
@@ -201,7 +192,7 @@ int spsarl::app::run_cli(int argc, char** argv, const std::function<void()>& reg
     if (register_environments) register_environments();
   } catch (...) {
     spsarl::app::console::make_standard_fds_safe();
-    const std::string text = current_exception_text();
+    const std::string text = spsarl::current_exception_text();
     spsarl::app::console::err("spsarl: error: {}\n", text);
     return spsarl::run::kExitError;
   }

@@ -11,6 +11,7 @@
 #include <optional>
 #include <sstream>
 
+#include "spsarl/core/exception_text.hpp"
 #include "spsarl/env/env_error.hpp"
 #include "spsarl/env/registry.hpp"
 #include "spsarl/env/spec.hpp"
@@ -20,16 +21,6 @@ namespace spsarl::env {
 namespace {
 
 using Status = EnvCheckItem::Status;
-
-std::string what_of_current() {
-  try {
-    throw;
-  } catch (const std::exception& e) {
-    return e.what();
-  } catch (...) {
-    return "an exception that is not a std::exception";
-  }
-}
 
 std::string at(int step, std::uint64_t seed) {
   return episode_point(step) + " of the episode with reset seed " + std::to_string(seed);
@@ -68,7 +59,7 @@ class Checker {
     try {
       obs = e.reset(seed);
     } catch (...) {
-      note(kReset, at(0, seed) + ": reset threw: " + what_of_current());
+      note(kReset, at(0, seed) + ": reset threw: " + current_exception_text());
       return false;
     }
     if (e.elapsed_steps() != 0)
@@ -88,7 +79,7 @@ class Checker {
       try {
         r = step(e, actions, action);
       } catch (...) {
-        note(kStep, at(t, seed) + ": step threw: " + what_of_current());
+        note(kStep, at(t, seed) + ": step threw: " + current_exception_text());
         return;
       }
       ep.steps = t;
@@ -185,84 +176,70 @@ int EnvCheckReport::count(EnvCheckItem::Status s) const noexcept {
       std::count_if(items.begin(), items.end(), [s](const EnvCheckItem& i) { return i.status == s; }));
 }
 
-EnvCheckReport check_env(std::string_view id, const Options& options, std::uint64_t seed, int episodes) {
-  EnvCheckReport report;
-  report.id = std::string(id);
-  episodes = std::max(episodes, 1);
-  std::unique_ptr<Env> e;
-  try {
-    e = make(id, options);
-  } catch (...) {
-    report.items.push_back({Status::kFail, "make", what_of_current()});
-    return report;
-  }
-  report.description = describe(*e, options);
+namespace {
+
+// The spec the instance describes (and the registered one's params) must be consistent.
+void check_declared_spec(EnvCheckReport& report, const Env& e, std::string_view id) {
   const std::optional<EnvSpec> registered = registered_spec(id);
-  {
-    EnvSpec described = spec_of(*e);
-    if (registered) described.params = registered->params;
-    try {
-      validate(described);
-      report.items.push_back({Status::kOk, "spec",
-                              registered ? "the instance matches its registered spec, which is consistent"
-                                         : "the spaces the instance describes are consistent"});
-    } catch (const std::exception& ex) {
-      report.items.push_back({Status::kFail, "spec", ex.what()});
-    }
-  }
-
-  Checker c;
-  bool clone_checked = false;
-  std::vector<Episode> played;
-  long steps = 0;
+  EnvSpec described = spec_of(e);
+  if (registered) described.params = registered->params;
   try {
-    for (int i = 0; i < episodes; ++i) {
-      played.push_back(c.play(*e, seed + static_cast<std::uint64_t>(i), true));
-      steps += played.back().steps;
-    }
-    // Replays: a new instance, the same instance after the other episodes, and a clone.
-    const Episode& want = played.front();
-    std::unique_ptr<Env> fresh = make(id, options);
-    const Episode again_new = c.play(*fresh, seed, false);
-    const Episode again_same = c.play(*e, seed, false);
-    if (again_new.bits != want.bits)
-      c.note(kDeterminism, "reset seed " + std::to_string(seed) + " gave another trajectory on a new instance");
-    else if (again_same.bits != want.bits)
-      c.note(kDeterminism, "reset seed " + std::to_string(seed) +
-                               " gave another trajectory when replayed on the same instance after other episodes "
-                               "(state kept between episodes?)");
-    clone_checked = want.complete && want.steps >= 2;
-    if (clone_checked) {
-      Episode original;
-      rng::Stream actions(seed, rng::Purpose::kAction);
-      if (c.reset(*e, seed, original)) {
-        c.play_on(*e, actions, seed, original, want.steps / 2, false);
-        std::unique_ptr<Env> copy = e->clone();
-        Episode cloned = original;
-        rng::Stream clone_actions = actions;
-        c.play_on(*e, actions, seed, original, 0, false);
-        c.play_on(*copy, clone_actions, seed, cloned, 0, false);
-        if (cloned.bits != original.bits)
-          c.note(kDeterminism, "a clone() taken at step " + std::to_string(want.steps / 2) + " of reset seed " +
-                                   std::to_string(seed) + " went on differently from the original");
-      }
-    }
-    if (episodes >= 2) {
-      // The reset part of each episode: observation and state (the first record).
-      const std::size_t n = static_cast<std::size_t>(e->observation_dim()) + e->state().size();
-      bool all_same = true;
-      for (const Episode& ep : played)
-        all_same &=
-            ep.bits.size() >= n && played.front().bits.size() >= n &&
-            std::equal(ep.bits.begin(), ep.bits.begin() + static_cast<std::ptrdiff_t>(n), played.front().bits.begin());
-      if (all_same)
-        c.note(kSeeds, "all " + std::to_string(episodes) +
-                           " reset seeds gave the same initial observation and state (does reset draw from its rng?)");
-    }
-  } catch (...) {
-    report.items.push_back({Status::kFail, "clone", "make or clone threw: " + what_of_current()});
+    validate(described);
+    report.items.push_back({Status::kOk, "spec",
+                            registered ? "the instance matches its registered spec, which is consistent"
+                                       : "the spaces the instance describes are consistent"});
+  } catch (const std::exception& ex) {
+    report.items.push_back({Status::kFail, "spec", ex.what()});
   }
+}
 
+// Replays of the first episode: on a new instance, on the same instance after the other
+// episodes, and (from its middle) on a clone. Returns whether the clone could be checked.
+bool check_replays(Checker& c, Env& e, std::string_view id, const Options& options, std::uint64_t seed,
+                   const Episode& want) {
+  std::unique_ptr<Env> fresh = make(id, options);
+  const Episode again_new = c.play(*fresh, seed, false);
+  const Episode again_same = c.play(e, seed, false);
+  if (again_new.bits != want.bits)
+    c.note(kDeterminism, "reset seed " + std::to_string(seed) + " gave another trajectory on a new instance");
+  else if (again_same.bits != want.bits)
+    c.note(kDeterminism, "reset seed " + std::to_string(seed) +
+                             " gave another trajectory when replayed on the same instance after other episodes "
+                             "(state kept between episodes?)");
+  if (!want.complete || want.steps < 2) return false;
+  Episode original;
+  rng::Stream actions(seed, rng::Purpose::kAction);
+  if (c.reset(e, seed, original)) {
+    c.play_on(e, actions, seed, original, want.steps / 2, false);
+    std::unique_ptr<Env> copy = e.clone();
+    Episode cloned = original;
+    rng::Stream clone_actions = actions;
+    c.play_on(e, actions, seed, original, 0, false);
+    c.play_on(*copy, clone_actions, seed, cloned, 0, false);
+    if (cloned.bits != original.bits)
+      c.note(kDeterminism, "a clone() taken at step " + std::to_string(want.steps / 2) + " of reset seed " +
+                               std::to_string(seed) + " went on differently from the original");
+  }
+  return true;
+}
+
+// Different reset seeds must give different starts (the first record: observation and state).
+void check_seed_spread(Checker& c, const Env& e, const std::vector<Episode>& played) {
+  if (played.size() < 2) return;
+  const std::size_t n = static_cast<std::size_t>(e.observation_dim()) + e.state().size();
+  const std::vector<std::uint64_t>& first = played.front().bits;
+  bool all_same = true;
+  for (const Episode& ep : played)
+    all_same &= ep.bits.size() >= n && first.size() >= n &&
+                std::equal(ep.bits.begin(), ep.bits.begin() + static_cast<std::ptrdiff_t>(n), first.begin());
+  if (all_same)
+    c.note(kSeeds, "all " + std::to_string(played.size()) +
+                       " reset seeds gave the same initial observation and state (does reset draw from its rng?)");
+}
+
+// One line per kind of check: its first problem, or what passed.
+void summarise_checks(EnvCheckReport& report, const Checker& c, int episodes, std::uint64_t seed, long steps,
+                      bool clone_checked) {
   const std::string played_text =
       std::to_string(episodes) + " episodes (reset seeds " + std::to_string(seed) +
       (episodes > 1 ? " .. " + std::to_string(seed + static_cast<std::uint64_t>(episodes) - 1) : "") + "), " +
@@ -284,6 +261,39 @@ EnvCheckReport check_env(std::string_view id, const Options& options, std::uint6
     else
       report.items.push_back({Status::kOk, kNames[k], ok_text[k]});
   }
+}
+
+}  // namespace
+
+EnvCheckReport check_env(std::string_view id, const Options& options, std::uint64_t seed, int episodes) {
+  EnvCheckReport report;
+  report.id = std::string(id);
+  episodes = std::max(episodes, 1);
+  std::unique_ptr<Env> e;
+  try {
+    e = make(id, options);
+  } catch (...) {
+    report.items.push_back({Status::kFail, "make", current_exception_text()});
+    return report;
+  }
+  report.description = describe(*e, options);
+  check_declared_spec(report, *e, id);
+
+  Checker c;
+  bool clone_checked = false;
+  std::vector<Episode> played;
+  long steps = 0;
+  try {
+    for (int i = 0; i < episodes; ++i) {
+      played.push_back(c.play(*e, seed + static_cast<std::uint64_t>(i), true));
+      steps += played.back().steps;
+    }
+    clone_checked = check_replays(c, *e, id, options, seed, played.front());
+    check_seed_spread(c, *e, played);
+  } catch (...) {
+    report.items.push_back({Status::kFail, "clone", "make or clone threw: " + current_exception_text()});
+  }
+  summarise_checks(report, c, episodes, seed, steps, clone_checked);
   return report;
 }
 

@@ -20,10 +20,8 @@ foreach(mode serial mpi)
 endforeach()
 set_tests_properties(resume.plateau_escape_mpi PROPERTIES LABELS "resume;mpi")
 
-file(STRINGS ${app_dir}/bad_input.sh bad_input_lines REGEX "^  [a-z0-9_]+\\)")
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${app_dir}/bad_input.sh)
-foreach(line IN LISTS bad_input_lines)
-  string(REGEX REPLACE "^  ([a-z0-9_]+)\\).*" "\\1" case "${line}")
+spsarl_script_cases(${app_dir}/bad_input.sh bad_input_cases)
+foreach(case IN LISTS bad_input_cases)
   add_test(NAME bad_input.${case}
            COMMAND ${app_dir}/bad_input.sh $<TARGET_FILE:spsarl> ${app_work}/bad-input/${case} ${case})
   # 77: the case needs something this machine does not allow (mounting a tmpfs as non-root).
@@ -44,10 +42,8 @@ set_tests_properties(mishap.disk_full_at_any_point PROPERTIES LABELS "mishap" TI
 
 # Mishaps (closed or full streams, logs open elsewhere, signals, resumes of finished runs): one
 # CTest entry per `case` label of mishaps.sh.
-file(STRINGS ${app_dir}/mishaps.sh mishap_lines REGEX "^  [a-z0-9_]+\\)")
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${app_dir}/mishaps.sh)
-foreach(line IN LISTS mishap_lines)
-  string(REGEX REPLACE "^  ([a-z0-9_]+)\\).*" "\\1" case "${line}")
+spsarl_script_cases(${app_dir}/mishaps.sh mishap_cases)
+foreach(case IN LISTS mishap_cases)
   add_test(NAME mishap.${case}
            COMMAND ${app_dir}/mishaps.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE} ${app_work}/mishap/${case} ${case})
   set_tests_properties(mishap.${case} PROPERTIES LABELS "mishap" TIMEOUT 180 SKIP_RETURN_CODE 77)
@@ -71,10 +67,8 @@ add_test(NAME app.version_and_build_info
 set_tests_properties(app.version_and_build_info PROPERTIES LABELS "app")
 
 # `spsarl evaluate` (tests/app/evaluate.sh): one CTest entry per `case` label.
-file(STRINGS ${app_dir}/evaluate.sh evaluate_lines REGEX "^  [a-z0-9_]+\\)")
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${app_dir}/evaluate.sh)
-foreach(line IN LISTS evaluate_lines)
-  string(REGEX REPLACE "^  ([a-z0-9_]+)\\).*" "\\1" case "${line}")
+spsarl_script_cases(${app_dir}/evaluate.sh evaluate_cases)
+foreach(case IN LISTS evaluate_cases)
   add_test(NAME evaluate.${case}
            COMMAND ${app_dir}/evaluate.sh $<TARGET_FILE:spsarl> ${app_work}/evaluate/${case} ${case})
   set_tests_properties(evaluate.${case} PROPERTIES LABELS "evaluate" TIMEOUT 180 SKIP_RETURN_CODE 77
@@ -103,10 +97,8 @@ add_executable(test_corridor_cli ${app_dir}/faulty_env_main.cpp)
 target_link_libraries(test_corridor_cli PRIVATE spsarl::cli spsarl_flags)
 add_executable(test_point_mass_cli ${PROJECT_SOURCE_DIR}/experiments/custom_env/main.cpp)
 target_link_libraries(test_point_mass_cli PRIVATE spsarl::cli spsarl_flags)
-file(STRINGS ${app_dir}/env_errors.sh env_error_lines REGEX "^  [a-z0-9_]+\\)")
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${app_dir}/env_errors.sh)
-foreach(line IN LISTS env_error_lines)
-  string(REGEX REPLACE "^  ([a-z0-9_]+)\\).*" "\\1" case "${line}")
+spsarl_script_cases(${app_dir}/env_errors.sh env_error_cases)
+foreach(case IN LISTS env_error_cases)
   set(exe test_corridor_cli)
   if(case STREQUAL "point_mass_example")
     set(exe test_point_mass_cli)
@@ -127,10 +119,8 @@ set_property(TEST resume.serial resume.mpi resume.mpi_dynamic resume.sigterm res
 
 # Workflow: the sweep's progress and final table, extending a sweep, evaluate's defaults, CSV
 # export, command-line errors: one CTest entry per `case` label of workflow.sh.
-file(STRINGS ${app_dir}/workflow.sh workflow_lines REGEX "^  [a-z0-9_]+\\)")
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${app_dir}/workflow.sh)
-foreach(line IN LISTS workflow_lines)
-  string(REGEX REPLACE "^  ([a-z0-9_]+)\\).*" "\\1" case "${line}")
+spsarl_script_cases(${app_dir}/workflow.sh workflow_cases)
+foreach(case IN LISTS workflow_cases)
   add_test(NAME workflow.${case}
            COMMAND ${app_dir}/workflow.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE} ${app_work}/workflow/${case} ${case})
   set_tests_properties(workflow.${case} PROPERTIES LABELS "app" TIMEOUT 300 SKIP_RETURN_CODE 77)
