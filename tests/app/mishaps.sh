@@ -47,6 +47,14 @@ m = r.attrs["status_message"]; print(m); sys.exit(0 if r.attrs["status"] == "int
   resumes_exactly s.h5 "$long"
 }
 
+# interrupted LOG: a long run stopped by SIGTERM after its first checkpoint (exit 130).
+interrupted() {
+  "$spsarl" train --config "$long" --out "$1" --quiet & local pid=$!
+  for _ in $(seq 100); do [ -f "$1.ckpt" ] && break; sleep 0.1; done
+  kill -TERM "$pid"; wait "$pid"; local rc=$?
+  [ "$rc" = 130 ] || fail "fixture: exit code $rc after SIGTERM, expected 130"
+}
+
 case "$case" in
   closed_stderr)  # the log must never become fd 2 and receive the progress lines
     "$spsarl" train --config "$small" --set run.iterations=300 --out k.h5 2>&- || fail "exit code $?"
@@ -365,6 +373,66 @@ print(r.attrs["status"], r.attrs["status_message"]); sys.exit(0 if r.attrs["stat
     "$mpiexec" --oversubscribe -np 3 "$spsarl" train --config "$long" --resume --out h.h5 --quiet || fail "resume failed"
     "$spsarl" train --config "$long" --out ref.h5 --quiet || fail "reference run failed"
     /usr/bin/python3 "$compare" h.h5 ref.h5 || fail "the resumed run differs from an uninterrupted one" ;;
+  resume_disk_full)  # a resume that meets a full disk changes nothing; with the space back it resumes exactly
+    [ "$(id -u)" = 0 ] || { echo "SKIP: needs root to mount a tmpfs"; exit 77; }
+    mkdir disk && mount -t tmpfs -o size=4m tmpfs disk 2>/dev/null || { echo "SKIP: cannot mount a tmpfs here"; exit 77; }
+    trap 'umount "$work/disk" 2>/dev/null' EXIT
+    interrupted disk/s.h5
+    mkdir saved && cp -a disk/. saved/
+    "$spsarl" train --config "$long" --out ref.h5 --quiet || fail "reference run failed"
+    # K KiB free besides the page the lock file takes. 0-2: refused before the copy. The log's own
+    # size (in tmpfs pages) and a little more: the copy fits, and the resume's changes to it meet
+    # the full disk.
+    log_kb=$(( ($(stat -c %s disk/s.h5) + 4095) / 4096 * 4 ))
+    after_copy=0
+    for kb in 0 1 2 $(seq "$log_kb" 4 $((log_kb + 32))); do
+      rm -rf disk/* && cp -a saved/. disk/
+      avail=$(df --output=avail -B1 disk | tail -1)
+      fallocate -l $((avail - 4096 - kb * 1024)) disk/filler || fail "fallocate"
+      before=$(snapshot)
+      out=$("$spsarl" train --config "$long" --resume --out disk/s.h5 --quiet 2>&1); rc=$?
+      echo "[$case] $kb KiB free: exit $rc: $out"
+      [ "$rc" = 0 ] && continue  # it fit (the run then trained on what was left)
+      [ "$rc" = 1 ] || fail "$kb KiB free: exit code $rc, expected 0 or 1"
+      grep -qF "No space left on device" <<<"$out" || fail "$kb KiB free: message lacks 'No space left on device'"
+      if [ "$before" = "$(snapshot)" ]; then
+        grep -qF "is unchanged" <<<"$out" || fail "$kb KiB free: the message does not say the log is unchanged"
+        grep -qF "for the resume's copy" <<<"$out" || after_copy=1
+      else  # a failure after the resume took the log over must cost nothing either: it resumes exactly
+        [ "$kb" -gt 2 ] || fail "$kb KiB free: the failed resume changed files"
+        rm disk/filler
+        "$spsarl" train --config "$long" --resume --out disk/s.h5 --quiet || fail "$kb KiB free: the resume after the failure failed"
+        /usr/bin/python3 "$compare" disk/s.h5 ref.h5 || fail "$kb KiB free: the log differs from an uninterrupted run's"
+      fi
+    done
+    [ "$after_copy" = 1 ] || fail "no free space tried let the copy succeed and the changes to it fail"
+    rm -rf disk/* && cp -a saved/. disk/
+    resumes_exactly disk/s.h5 "$long" ;;
+  resume_out_of_memory)  # a resume that runs out of memory (ulimit -v) changes nothing; then it resumes exactly
+    interrupted s.h5
+    mkdir saved && cp -a s.h5* saved/
+    "$spsarl" train --config "$long" --out ref.h5 --quiet || fail "reference run failed"
+    # Below about 32 MiB the program does not load; a few MiB above, set-up fails at points that
+    # move with the build and the libraries: 256 KiB steps, until a resume gets through.
+    in_log=0 rc=1
+    for kib in $(seq 30720 256 65536); do
+      rm -f s.h5* && cp -a saved/. .
+      before=$(snapshot)
+      out=$( (ulimit -v "$kib"; exec "$spsarl" train --config "$long" --resume --out s.h5 --quiet) 2>&1); rc=$?
+      [ "$rc" = 0 ] && { echo "[$case] ulimit -v $kib: the resume ran"; break; }
+      echo "[$case] ulimit -v $kib: exit $rc: $(tail -c 300 <<<"$out")"
+      [ "$rc" = 127 ] && continue  # the program did not load
+      if [ "$before" = "$(snapshot)" ]; then
+        grep -qF "is unchanged" <<<"$out" && in_log=1
+      else  # failed after the resume took the log over (a training failure): it resumes exactly
+        "$spsarl" train --config "$long" --resume --out s.h5 --quiet || fail "ulimit -v $kib: the resume after the failure failed"
+        /usr/bin/python3 "$compare" s.h5 ref.h5 || fail "ulimit -v $kib: the log differs from an uninterrupted run's"
+      fi
+    done
+    [ "$rc" = 0 ] || fail "no limit up to 64 MiB let the resume run"
+    [ "$in_log" = 1 ] || fail "no limit made the resume fail while it was changing the log's copy"
+    rm -f s.h5* && cp -a saved/. .
+    resumes_exactly s.h5 "$long" ;;
   *) echo "unknown case $case"; exit 2 ;;
 esac
 echo "[$case] ok"
