@@ -37,8 +37,8 @@ ResumeLogState check_resume_log(const std::filesystem::path& out, const ResumeSo
 io::RunLog reopen_run_log(const std::filesystem::path& out, const io::RunInfo& info, const ResumeSource& resume,
                           const std::vector<std::string>& forced_changes) {
   const io::Checkpoint& c = resume.checkpoint;
-  io::RunLog log = io::RunLog::open(out, info, io::OpenMode::kResume);
-  // All checks passed: from here on the log is modified.
+  // All checks passed: from here on the copy is modified, and the log only when it is published.
+  io::RunLog log = io::RunLog::open_resume_copy(out, info);
   log.truncate(c.next_iteration);
   if (!forced_changes.empty()) log.set_attribute("resume_forced_config_changes", join(forced_changes, "; "));
   log.set_status("running", fmt::format("resumed at iteration {} from {}", c.next_iteration, resume.path.string()),

@@ -112,9 +112,18 @@ void open_log(RunSession::State& s, const std::optional<detail::ResumeSource>& r
   s.wall_time_offset = st.wall_time_offset;
   s.wire = st.prior_wire;
   defer_stop_signals();
-  s.log.emplace(detail::reopen_run_log(o.out, info, *resume, s.start.forced_changes));
-  s.log->add_session(info.session);  // the run attributes keep the creating session's provenance
-  s.best->write(*s.log);  // the checkpoint's θ_best: the log may hold a later one (and flushes)
+  // Every change of the resume goes to a copy of the log, renamed over it once complete: a full
+  // disk, a failed allocation or an HDF5 error on the way leaves the log as it was.
+  try {
+    io::RunLog log = detail::reopen_run_log(o.out, info, *resume, s.start.forced_changes);
+    log.add_session(info.session);  // the run attributes keep the creating session's provenance
+    s.best->write(log);  // the checkpoint's θ_best: the log may hold a later one (and flushes)
+    log.publish();
+    s.log.emplace(std::move(log));
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format("{}; the resume stopped before it replaced {}, which is unchanged", e.what(),
+                                         o.out.string()));
+  }
 }
 
 // Every check, then (root) the log. Nothing on disk changes before the last step.

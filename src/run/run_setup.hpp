@@ -62,7 +62,8 @@ struct ResumeLogState {
 };
 ResumeLogState check_resume_log(const std::filesystem::path& out, const ResumeSource& resume,
                                 std::int64_t total_iterations);
-/// Opens the checked log of a resumed run and cuts it back to the checkpoint.
+/// Opens a copy of the checked log of a resumed run (io::RunLog::open_resume_copy) and cuts it
+/// back to the checkpoint; the caller makes the resume's other changes and publishes it.
 io::RunLog reopen_run_log(const std::filesystem::path& out, const io::RunInfo& info, const ResumeSource& resume,
                           const std::vector<std::string>& forced_changes);
 /// The log of a new run (and, with --overwrite, the old run's checkpoints removed).

@@ -379,7 +379,7 @@ print(r.attrs["status"], r.attrs["status_message"]); sys.exit(0 if r.attrs["stat
     trap 'umount "$work/disk" 2>/dev/null' EXIT
     interrupted disk/s.h5
     mkdir saved && cp -a disk/. saved/
-    "$spsarl" train --config "$long" --out ref.h5 --quiet || fail "reference run failed"
+    "$spsarl" train --config "$long" --out full.h5 --quiet || fail "reference run failed"
     # K KiB free besides the page the lock file takes. 0-2: refused before the copy. The log's own
     # size (in tmpfs pages) and a little more: the copy fits, and the resume's changes to it meet
     # the full disk.
@@ -402,16 +402,17 @@ print(r.attrs["status"], r.attrs["status_message"]); sys.exit(0 if r.attrs["stat
         [ "$kb" -gt 2 ] || fail "$kb KiB free: the failed resume changed files"
         rm disk/filler
         "$spsarl" train --config "$long" --resume --out disk/s.h5 --quiet || fail "$kb KiB free: the resume after the failure failed"
-        /usr/bin/python3 "$compare" disk/s.h5 ref.h5 || fail "$kb KiB free: the log differs from an uninterrupted run's"
+        /usr/bin/python3 "$compare" disk/s.h5 full.h5 || fail "$kb KiB free: the log differs from an uninterrupted run's"
       fi
     done
     [ "$after_copy" = 1 ] || fail "no free space tried let the copy succeed and the changes to it fail"
     rm -rf disk/* && cp -a saved/. disk/
-    resumes_exactly disk/s.h5 "$long" ;;
+    "$spsarl" train --config "$long" --resume --out disk/s.h5 --quiet || fail "the resume with the space back failed"
+    /usr/bin/python3 "$compare" disk/s.h5 full.h5 || fail "the resumed log differs from an uninterrupted run's" ;;
   resume_out_of_memory)  # a resume that runs out of memory (ulimit -v) changes nothing; then it resumes exactly
     interrupted s.h5
     mkdir saved && cp -a s.h5* saved/
-    "$spsarl" train --config "$long" --out ref.h5 --quiet || fail "reference run failed"
+    "$spsarl" train --config "$long" --out full.h5 --quiet || fail "reference run failed"
     # Below about 32 MiB the program does not load; a few MiB above, set-up fails at points that
     # move with the build and the libraries: 256 KiB steps, until a resume gets through.
     in_log=0 rc=1
@@ -426,13 +427,14 @@ print(r.attrs["status"], r.attrs["status_message"]); sys.exit(0 if r.attrs["stat
         grep -qF "is unchanged" <<<"$out" && in_log=1
       else  # failed after the resume took the log over (a training failure): it resumes exactly
         "$spsarl" train --config "$long" --resume --out s.h5 --quiet || fail "ulimit -v $kib: the resume after the failure failed"
-        /usr/bin/python3 "$compare" s.h5 ref.h5 || fail "ulimit -v $kib: the log differs from an uninterrupted run's"
+        /usr/bin/python3 "$compare" s.h5 full.h5 || fail "ulimit -v $kib: the log differs from an uninterrupted run's"
       fi
     done
     [ "$rc" = 0 ] || fail "no limit up to 64 MiB let the resume run"
     [ "$in_log" = 1 ] || fail "no limit made the resume fail while it was changing the log's copy"
     rm -f s.h5* && cp -a saved/. .
-    resumes_exactly s.h5 "$long" ;;
+    "$spsarl" train --config "$long" --resume --out s.h5 --quiet || fail "the resume without a limit failed"
+    /usr/bin/python3 "$compare" s.h5 full.h5 || fail "the resumed log differs from an uninterrupted run's" ;;
   *) echo "unknown case $case"; exit 2 ;;
 esac
 echo "[$case] ok"

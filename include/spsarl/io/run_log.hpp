@@ -174,6 +174,14 @@ class RunLog {
   /// spsarl run log (or an empty file): anything else is refused, naming what it is
   /// (describe_non_run_log).
   static RunLog open(const std::filesystem::path& path, const RunInfo& info, OpenMode mode);
+  /// What `train --resume` opens: the log at `path` is copied to `<path>.new.<pid>` (mode and,
+  /// where allowed, owner kept; fsynced) and the copy is opened as kResume opens a log. Every
+  /// change goes to the copy until publish() renames it over `path`; a RunLog destroyed (or
+  /// closed) before that removes the copy, and `path` stays byte-identical. Refused before
+  /// anything is written when the file system has less free space than the log's size. The
+  /// original's HDF5 lock is held until publish(). A symbolic link at `path` is followed: its
+  /// target is replaced, the link stays.
+  static RunLog open_resume_copy(const std::filesystem::path& path, const RunInfo& info);
 
   RunLog(RunLog&&) noexcept;
   RunLog& operator=(RunLog&&) noexcept;
@@ -214,6 +222,10 @@ class RunLog {
   /// Appends a session (a resume) to /runs/<name>/sessions; the run attributes keep the
   /// creating session's provenance.
   void add_session(const SessionInfo& session);
+  /// open_resume_copy's log: flushes and fsyncs the copy, renames it over the original (atomic)
+  /// and fsyncs the directory; from then on the log is the original's path, as in any other mode
+  /// (path() says so). Does nothing for a log opened otherwise.
+  void publish();
   /// Flushes and closes the file, throwing on failure; afterwards only path() may be called.
   void close();
   [[nodiscard]] const std::filesystem::path& path() const;

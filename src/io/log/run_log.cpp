@@ -7,11 +7,14 @@
 #include <variant>
 
 #include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <vector>
 
 #include "file_lock.hpp"
 #include "hdf5_util.hpp"
@@ -152,8 +155,9 @@ Handle file_access(const std::filesystem::path& path, bool writer) {
   return fapl;
 }
 
-/// Opens an existing file, mapping "not HDF5 / damaged" to RunLogFormatError.
-Handle open_file(const std::filesystem::path& path, bool writer) {
+/// Refuses a missing file, and one that cannot be opened as asked because of a read-only mount or
+/// its permissions, naming the real cause (H5Fopen would call either one damage).
+void require_access(const std::filesystem::path& path, bool writer) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw RunLogError(path, "file does not exist");
   // A read-only mount or a file without write permission makes H5Fopen fail as if the file were
@@ -168,6 +172,11 @@ Handle open_file(const std::filesystem::path& path, bool writer) {
                                   ": permission denied (EACCES; see its mode and owner, e.g. chmod u+w); nothing "
                                   "was changed");
   }
+}
+
+/// Opens an existing file, mapping "not HDF5 / damaged" to RunLogFormatError.
+Handle open_file(const std::filesystem::path& path, bool writer) {
+  require_access(path, writer);
   Handle fapl = file_access(path, writer);
   htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
   if (is_hdf5 == 0) {
@@ -259,6 +268,9 @@ struct detail::RunLogImpl {
   Handle iterations;  // /runs/<name>/iterations
   std::array<Handle, kFields.size()> datasets;
   std::int64_t rows = 0;
+  // open_resume_copy: the original's name until publish(); `path` is the copy's until then.
+  std::filesystem::path replaces;
+  std::unique_ptr<detail::ExclusiveFileLock> original_lock;  // the original's flock, until publish()
 
   /// Closes everything, children before the file; returns false if closing the file failed
   /// (that is where a full disk shows up for data written since the last flush).
@@ -268,9 +280,14 @@ struct detail::RunLogImpl {
     run.reset();
     return file.reset();
   }
-  ~RunLogImpl() { close(); }
+  // An unpublished copy is removed: the original stays as it was.
+  ~RunLogImpl() {
+    close();
+    if (!replaces.empty()) (void)::unlink(path.c_str());
+  }
 
   void create_layout(const RunInfo& info);
+  void open_run(const std::string& expected_name);  // opens `path` for writing: kResume
   void open_datasets();
   void set_extent(std::int64_t n);
 };
@@ -382,6 +399,16 @@ void detail::RunLogImpl::create_layout(const RunInfo& info) {
   rows = 0;
 }
 
+void detail::RunLogImpl::open_run(const std::string& expected_name) {
+  file = open_file(path, /*writer=*/true);
+  const std::string name = single_run_name(file.get(), path);
+  if (name != expected_name)
+    throw RunLogMismatchError(path, "holds run '" + name + "', not '" + expected_name +
+                                        "'; resume needs the log of the same run");
+  run = checked(H5Gopen2(file.get(), ("runs/" + name).c_str(), H5P_DEFAULT), path, "cannot open group /runs/" + name);
+  open_datasets();
+}
+
 void detail::RunLogImpl::open_datasets() {
   iterations =
       checked(H5Gopen2(run.get(), "iterations", H5P_DEFAULT), path, "cannot open group iterations");
@@ -437,15 +464,7 @@ RunLog RunLog::open(const std::filesystem::path& path, const RunInfo& info, Open
   std::error_code ec;
   if (mode == OpenMode::kResume) {
     detail::require_not_open_elsewhere(path);
-    impl->file = open_file(path, /*writer=*/true);
-    std::string name = single_run_name(impl->file.get(), path);
-    if (name != info.name) {
-      throw RunLogMismatchError(path, "holds run '" + name + "', not '" + info.name +
-                                          "'; resume needs the log of the same run");
-    }
-    impl->run = checked(H5Gopen2(impl->file.get(), ("runs/" + name).c_str(), H5P_DEFAULT), path,
-                        "cannot open group /runs/" + name);
-    impl->open_datasets();
+    impl->open_run(info.name);
     return RunLog(std::move(impl));
   }
 
@@ -573,6 +592,117 @@ RunLog RunLog::create_replacing(const std::filesystem::path& path, const RunInfo
 }
 
 namespace {
+
+// A descriptor closed on scope exit (the resume's copy).
+struct ResumeCopyFd {
+  int fd = -1;
+  ResumeCopyFd() = default;
+  explicit ResumeCopyFd(int f) : fd(f) {}
+  ResumeCopyFd(const ResumeCopyFd&) = delete;
+  ResumeCopyFd& operator=(const ResumeCopyFd&) = delete;
+  ~ResumeCopyFd() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+// "92 KiB", "512.0 MiB": the free-space figures of the resume's refusal (`up`: round up).
+std::string resume_copy_size_text(std::uintmax_t bytes, bool up) {
+  if (bytes < (std::uintmax_t{1} << 20))
+    return std::to_string(up ? (bytes + 1023) / 1024 : bytes / 1024) + " KiB";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f MiB", static_cast<double>(bytes) / (1 << 20));
+  return text;
+}
+
+// Copies the `size` bytes of `in` to the empty file `out`: in the kernel where it can
+// (copy_file_range; a reflink on file systems with them), else through a buffer. 0 or an errno.
+int copy_log_bytes(int in, int out, std::uintmax_t size) {
+  std::uintmax_t done = 0;
+  bool kernel = true;
+  std::vector<char> buffer;
+  while (done < size) {
+    ssize_t n = 0;
+    if (kernel) {
+      n = ::copy_file_range(in, nullptr, out, nullptr, static_cast<std::size_t>(std::min<std::uintmax_t>(size - done, 1u << 30)), 0);
+      if (n < 0 && (errno == EXDEV || errno == ENOSYS || errno == EINVAL || errno == EOPNOTSUPP || errno == EPERM)) {
+        kernel = false;  // the offsets are where copy_file_range left them
+        continue;
+      }
+    } else {
+      if (buffer.empty()) buffer.resize(std::size_t{1} << 20);
+      n = ::read(in, buffer.data(), buffer.size());
+      for (ssize_t written = 0; n > 0 && written < n;) {
+        const ssize_t w = ::write(out, buffer.data() + written, static_cast<std::size_t>(n - written));
+        if (w < 0 && errno == EINTR) continue;
+        if (w < 0) return errno;
+        written += w;
+      }
+    }
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) return errno;
+    if (n == 0) return EIO;  // the log got shorter while it was copied
+    done += static_cast<std::uintmax_t>(n);
+  }
+  return 0;
+}
+
+}  // namespace
+
+RunLog RunLog::open_resume_copy(const std::filesystem::path& path, const RunInfo& info) {
+  detail::silence_hdf5_errors();
+  std::error_code ec;
+  // Through a symbolic link the log is the link's target: the copy goes beside it and replaces
+  // it, and the link stays as it is.
+  std::filesystem::path target = path;
+  if (std::filesystem::is_symlink(path, ec)) {
+    target = std::filesystem::canonical(path, ec);
+    if (ec) throw RunLogError(path, "cannot follow the symbolic link: " + ec.message());
+  }
+  require_access(target, /*writer=*/true);  // EROFS, EACCES: named as a resume in place would
+  const ResumeCopyFd in(::open(target.c_str(), O_RDONLY | O_CLOEXEC));
+  struct stat st {};
+  if (in.fd < 0 || ::fstat(in.fd, &st) != 0)
+    throw RunLogError(target, std::string("cannot open it for reading: ") + std::strerror(errno));
+  if (!S_ISREG(st.st_mode)) throw RunLogError(target, "is not a regular file; a resume needs the log file itself");
+  // Held until publish(): no HDF5 reader or writer gets the original while it is copied and replaced.
+  auto lock = std::make_unique<detail::ExclusiveFileLock>(target);
+  const auto size = static_cast<std::uintmax_t>(st.st_size);
+  const std::filesystem::path dir = target.parent_path().empty() ? std::filesystem::path(".") : target.parent_path();
+  struct statvfs fs {};
+  if (::statvfs(dir.c_str(), &fs) == 0) {
+    // Root may use the blocks reserved for it; anyone else only the available ones.
+    const std::uintmax_t free_bytes =
+        static_cast<std::uintmax_t>(::geteuid() == 0 ? fs.f_bfree : fs.f_bavail) * fs.f_frsize;
+    if (free_bytes < size)
+      throw RunLogError(target, "needs " + resume_copy_size_text(size, true) + " free beside it for the resume's copy, " +
+                                    resume_copy_size_text(free_bytes, false) + " free (No space left on device)");
+  }
+  (void)remove_stale_pid_temps(target, ".new.");  // copies left by resumes killed with -9
+  const std::filesystem::path tmp = pid_temp_path(target, ".new.");
+  auto impl = std::make_unique<detail::RunLogImpl>();
+  impl->path = tmp;
+  const mode_t mode = st.st_mode & 07777;
+  ResumeCopyFd out(create_temp_file(tmp, mode));
+  if (out.fd < 0)
+    throw RunLogError(target, "cannot create the resume's copy " + tmp.string() + ": " + std::strerror(-out.fd));
+  impl->replaces = target;  // from here on the copy is removed unless published
+  // The copy keeps the log's owner (where this process may set it) and mode (not the umask's).
+  if (st.st_uid != ::geteuid() || st.st_gid != ::getegid()) (void)::fchown(out.fd, st.st_uid, st.st_gid);
+  if (::fchmod(out.fd, mode) != 0)
+    throw RunLogError(target, "cannot set the mode of the resume's copy " + tmp.string() + ": " + std::strerror(errno));
+  if (const int e = copy_log_bytes(in.fd, out.fd, size); e != 0)
+    throw RunLogError(target, "cannot copy it to " + tmp.string() + " for the resume: " + std::strerror(e));
+  if (::fsync(out.fd) != 0)
+    throw RunLogError(target, "cannot sync the resume's copy " + tmp.string() + ": " + std::strerror(errno));
+  const int fd = std::exchange(out.fd, -1);
+  if (::close(fd) != 0)
+    throw RunLogError(target, "cannot close the resume's copy " + tmp.string() + ": " + std::strerror(errno));
+  impl->original_lock = std::move(lock);
+  impl->open_run(info.name);
+  return RunLog(std::move(impl));
+}
+
+namespace {
 detail::RunLogImpl& live(const std::unique_ptr<detail::RunLogImpl>& impl) {
   if (!impl || !impl->file.valid()) {
     throw RunLogError(impl ? impl->path : std::filesystem::path{}, "run log is closed");
@@ -608,6 +738,22 @@ void RunLog::append(const IterationStats& r) {
 void RunLog::flush() {
   detail::RunLogImpl& m = live(impl_);
   check(H5Fflush(m.file.get(), H5F_SCOPE_LOCAL), m.path, "cannot flush file");
+}
+
+void RunLog::publish() {
+  detail::RunLogImpl& m = live(impl_);
+  if (m.replaces.empty()) return;
+  check(H5Fflush(m.file.get(), H5F_SCOPE_LOCAL), m.path, "cannot flush file");
+  {
+    // Durable before it is renamed: a power loss must not leave the name on a half-written copy.
+    const ResumeCopyFd fd(::open(m.path.c_str(), O_RDONLY | O_CLOEXEC));
+    if (fd.fd < 0 || ::fsync(fd.fd) != 0) throw RunLogError(m.path, std::string("cannot sync file: ") + std::strerror(errno));
+  }
+  if (::rename(m.path.c_str(), m.replaces.c_str()) != 0)
+    throw RunLogError(m.path, "cannot rename it over " + m.replaces.string() + ": " + std::strerror(errno));
+  m.path = std::exchange(m.replaces, {});  // the handle stays valid: the same inode, now `path`
+  m.original_lock.reset();
+  detail::sync_parent_directory(m.path);
 }
 
 std::int64_t RunLog::rows() const { return live(impl_).rows; }
