@@ -257,6 +257,54 @@ TEST_F(RunLogTest, ResumeTruncateThenAppendContinuesWithoutDuplicates) {
   EXPECT_EQ(c.info.config_toml, make_info().config_toml);  // RunInfo is not rewritten
 }
 
+// The resume's copy (open_resume_copy): every change goes to RUN.h5.new.<pid>; publish() renames it
+// over the log, keeping the log's mode; a copy never published leaves the log byte-identical.
+TEST_F(RunLogTest, ResumeCopyChangesTheLogOnlyWhenPublished) {
+  const fs::path p = dir_ / "run.h5";
+  write_log(p, 10);
+  fs::permissions(p, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);  // 0640
+  const std::string before = read_bytes(p);
+  const auto copies = [&] {
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(dir_)) n += e.path().filename().string().starts_with("run.h5.new.");
+    return n;
+  };
+  {
+    RunLog log = RunLog::open_resume_copy(p, make_info());
+    EXPECT_NE(log.path(), p);  // the copy's name until publish()
+    EXPECT_EQ(copies(), 1);
+    log.truncate(4);
+    log.set_status("running", "resumed", 4);
+  }  // destroyed unpublished: the copy goes, the log is as it was
+  EXPECT_EQ(read_bytes(p), before);
+  EXPECT_EQ(copies(), 0);
+  {
+    RunLog log = RunLog::open_resume_copy(p, make_info());
+    log.truncate(4);
+    log.publish();
+    EXPECT_EQ(log.path(), p);
+    EXPECT_EQ(copies(), 0);
+    log.append(make_record(4, 1.0));  // after publish(): the log itself, as in a fresh run
+    log.close();
+  }
+  EXPECT_EQ(fs::status(p).permissions() & fs::perms::mask,
+            fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
+  const RunContents c = read_run(p);
+  ASSERT_EQ(c.rows.size(), 5u);
+  EXPECT_EQ(c.rows[3], make_record(3));
+  EXPECT_EQ(c.rows[4], make_record(4, 1.0));
+}
+
+TEST_F(RunLogTest, ResumeCopyRefusesAnotherRunAndLeavesNoCopy) {
+  const fs::path p = dir_ / "run.h5";
+  write_log(p, 2);
+  const std::string before = read_bytes(p);
+  EXPECT_THROW(RunLog::open_resume_copy(p, make_info("other")), RunLogMismatchError);
+  EXPECT_THROW(RunLog::open_resume_copy(dir_ / "missing.h5", make_info()), RunLogError);
+  EXPECT_EQ(read_bytes(p), before);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}), 1);
+}
+
 TEST_F(RunLogTest, ResumeTruncateToZero) {
   const fs::path p = dir_ / "run.h5";
   write_log(p, 300);
