@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <vector>
@@ -609,8 +610,9 @@ struct ResumeCopyFd {
 std::string resume_copy_size_text(std::uintmax_t bytes, bool up) {
   if (bytes < (std::uintmax_t{1} << 20))
     return std::to_string(up ? (bytes + 1023) / 1024 : bytes / 1024) + " KiB";
+  const double tenths = static_cast<double>(bytes) / (1 << 20) * 10;
   char text[32];
-  std::snprintf(text, sizeof text, "%.1f MiB", static_cast<double>(bytes) / (1 << 20));
+  std::snprintf(text, sizeof text, "%.1f MiB", (up ? std::ceil(tenths) : std::floor(tenths)) / 10);
   return text;
 }
 
