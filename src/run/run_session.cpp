@@ -117,12 +117,12 @@ void open_log(RunSession::State& s, const std::optional<detail::ResumeSource>& r
   try {
     io::RunLog log = detail::reopen_run_log(o.out, info, *resume, s.start.forced_changes);
     log.add_session(info.session);  // the run attributes keep the creating session's provenance
-    s.best->write(log);  // the checkpoint's θ_best: the log may hold a later one (and flushes)
+    s.best->write(log);             // the checkpoint's θ_best: the log may hold a later one (and flushes)
     log.publish();
     s.log.emplace(std::move(log));
   } catch (const std::exception& e) {
-    throw std::runtime_error(fmt::format("{}; the resume stopped before it replaced {}, which is unchanged", e.what(),
-                                         o.out.string()));
+    throw std::runtime_error(
+        fmt::format("{}; the resume stopped before it replaced {}, which is unchanged", e.what(), o.out.string()));
   }
 }
 

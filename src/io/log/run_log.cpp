@@ -1,20 +1,19 @@
 // RunLog (the writer) and read_run (the reader) of the schema documented in run_log.hpp.
 #include "spsarl/io/run_log.hpp"
 
-#include <algorithm>
-#include <array>
-#include <system_error>
-#include <variant>
-
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <sys/statvfs.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <system_error>
+#include <variant>
 #include <vector>
 
 #include "file_lock.hpp"
@@ -404,8 +403,8 @@ void detail::RunLogImpl::open_run(const std::string& expected_name) {
   file = open_file(path, /*writer=*/true);
   const std::string name = single_run_name(file.get(), path);
   if (name != expected_name)
-    throw RunLogMismatchError(path, "holds run '" + name + "', not '" + expected_name +
-                                        "'; resume needs the log of the same run");
+    throw RunLogMismatchError(
+        path, "holds run '" + name + "', not '" + expected_name + "'; resume needs the log of the same run");
   run = checked(H5Gopen2(file.get(), ("runs/" + name).c_str(), H5P_DEFAULT), path, "cannot open group /runs/" + name);
   open_datasets();
 }
@@ -608,8 +607,7 @@ struct ResumeCopyFd {
 
 // "92 KiB", "512.0 MiB": the free-space figures of the resume's refusal (`up`: round up).
 std::string resume_copy_size_text(std::uintmax_t bytes, bool up) {
-  if (bytes < (std::uintmax_t{1} << 20))
-    return std::to_string(up ? (bytes + 1023) / 1024 : bytes / 1024) + " KiB";
+  if (bytes < (std::uintmax_t{1} << 20)) return std::to_string(up ? (bytes + 1023) / 1024 : bytes / 1024) + " KiB";
   const double tenths = static_cast<double>(bytes) / (1 << 20) * 10;
   char text[32];
   std::snprintf(text, sizeof text, "%.1f MiB", (up ? std::ceil(tenths) : std::floor(tenths)) / 10);
@@ -625,7 +623,8 @@ int copy_log_bytes(int in, int out, std::uintmax_t size) {
   while (done < size) {
     ssize_t n = 0;
     if (kernel) {
-      n = ::copy_file_range(in, nullptr, out, nullptr, static_cast<std::size_t>(std::min<std::uintmax_t>(size - done, 1u << 30)), 0);
+      n = ::copy_file_range(in, nullptr, out, nullptr,
+                            static_cast<std::size_t>(std::min<std::uintmax_t>(size - done, 1u << 30)), 0);
       if (n < 0 && (errno == EXDEV || errno == ENOSYS || errno == EINVAL || errno == EOPNOTSUPP || errno == EPERM)) {
         kernel = false;  // the offsets are where copy_file_range left them
         continue;
@@ -676,7 +675,8 @@ RunLog RunLog::open_resume_copy(const std::filesystem::path& path, const RunInfo
     const std::uintmax_t free_bytes =
         static_cast<std::uintmax_t>(::geteuid() == 0 ? fs.f_bfree : fs.f_bavail) * fs.f_frsize;
     if (free_bytes < size)
-      throw RunLogError(target, "needs " + resume_copy_size_text(size, true) + " free beside it for the resume's copy, " +
+      throw RunLogError(target, "needs " + resume_copy_size_text(size, true) +
+                                    " free beside it for the resume's copy, " +
                                     resume_copy_size_text(free_bytes, false) + " free (No space left on device)");
   }
   (void)remove_stale_pid_temps(target, ".new.");  // copies left by resumes killed with -9
@@ -749,7 +749,8 @@ void RunLog::publish() {
   {
     // Durable before it is renamed: a power loss must not leave the name on a half-written copy.
     const ResumeCopyFd fd(::open(m.path.c_str(), O_RDONLY | O_CLOEXEC));
-    if (fd.fd < 0 || ::fsync(fd.fd) != 0) throw RunLogError(m.path, std::string("cannot sync file: ") + std::strerror(errno));
+    if (fd.fd < 0 || ::fsync(fd.fd) != 0)
+      throw RunLogError(m.path, std::string("cannot sync file: ") + std::strerror(errno));
   }
   if (::rename(m.path.c_str(), m.replaces.c_str()) != 0)
     throw RunLogError(m.path, "cannot rename it over " + m.replaces.string() + ": " + std::strerror(errno));
