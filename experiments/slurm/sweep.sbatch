@@ -9,8 +9,9 @@
 #   e.g. sbatch --nodes 4 experiments/slurm/sweep.sbatch --config experiments/configs/acrobot_stochastic.toml \
 #          --variants all,output --seeds 0-31 --group-size 2 --out-dir /shared/runs/acrobot
 # environment: SPSARL (default build/release/spsarl in the submit directory), SPSARL_GROUP_SIZE
-#   (used when the options have no --group-size), SPSARL_MAX_RESTARTS (default 20), SRUN (default
-#   srun; the local test puts an mpirun shim here).
+#   (used when the options have no --group-size), SPSARL_MAX_RESTARTS (default 20), SRUN (the
+#   launcher and its options, split on spaces; default srun, e.g. "srun --mpi=pmix" where the
+#   site's MpiDefault is none; the local test puts an mpirun shim here).
 #SBATCH --job-name=spsarl-sweep
 #SBATCH --nodes=2
 #SBATCH --ntasks-per-node=16
@@ -22,7 +23,7 @@
 set -uo pipefail
 cd "${SLURM_SUBMIT_DIR:-.}" || exit 1
 spsarl=${SPSARL:-build/release/spsarl}
-srun_cmd=${SRUN:-srun}
+read -r -a srun_cmd <<<"${SRUN:-srun}"
 max_restarts=${SPSARL_MAX_RESTARTS:-20}
 [ -x "$spsarl" ] || { echo "sweep.sbatch: $spsarl is not an executable (set SPSARL)" >&2; exit 1; }
 
@@ -50,7 +51,7 @@ trap 'stopping=0; [ -n "$step" ] && kill -TERM "$step" 2>/dev/null' TERM  # scan
 echo "sweep.sbatch: job ${SLURM_JOB_ID:-?} launch $((${SLURM_RESTART_COUNT:-0} + 1)), ${SLURM_NTASKS:-?} ranks, logs and manifest in $out_dir"
 # --resume from the first launch on: a fresh directory has nothing to resume, and a requeued
 # launch must not start completed or checkpointed runs again.
-"$srun_cmd" --kill-on-bad-exit=1 "$spsarl" sweep --resume "${group[@]}" "$@" &
+"${srun_cmd[@]}" --kill-on-bad-exit=1 "$spsarl" sweep --resume "${group[@]}" "$@" &
 step=$!
 rc=0
 while true; do
