@@ -74,6 +74,14 @@ add_test(NAME mpi.slurm_sbatch_resume
                  ${PROJECT_SOURCE_DIR}/experiments/slurm/sweep.sbatch ${dist_dir}/configs/acrobot_long.toml)
 set_tests_properties(mpi.sweep_grid mpi.sweep_manifest mpi.slurm_sbatch_resume
                      PROPERTIES LABELS "mpi;sweep" ENVIRONMENT "${SPSARL_MPI_ENV}" TIMEOUT 600)
+# The same script on a real one-node SLURM started by the case (root, slurm-wlm and munge; else
+# skipped with exit 77): scontrol requeue and the --signal time-limit warning, both resumed
+# bit-identically. docs/cluster.md#a-real-slurm-cluster-in-a-test.
+add_test(NAME mpi.slurm_real_cluster
+         COMMAND ${dist_dir}/slurm_real.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE} ${dist_work}/slurm-real
+                 ${PROJECT_SOURCE_DIR}/experiments/slurm/sweep.sbatch ${dist_dir}/configs/acrobot_long.toml)
+set_tests_properties(mpi.slurm_real_cluster PROPERTIES LABELS "mpi;sweep;long" ENVIRONMENT "${SPSARL_MPI_ENV}"
+                     TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 add_test(NAME sweep.naming_rule_and_old_logs
          COMMAND ${dist_dir}/sweep_naming.sh $<TARGET_FILE:spsarl> ${dist_work}/sweep-naming
                  ${dist_dir}/configs/cartpole_softmax.toml ${dist_dir}/configs/cartpole_q.toml)
