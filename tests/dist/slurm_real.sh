@@ -184,6 +184,10 @@ check() {
   ! grep -q "launch 3," "$out" || fail "$name: a third launch"
   [ "$(job_field "$job" Restarts "$rec")" = 1 ] || fail "$name: Restarts $(job_field "$job" Restarts "$rec"), not 1"
   sed -n '/launch 1,/,/launch 2,/p' "$out" | grep -q -- '-> interrupted' || fail "$name: no run was interrupted mid-run"
+  # Resumed, not restarted (a rerun from scratch would also give identical logs): launch 2's
+  # first progress line shows a run past iteration 0.
+  sed -n '/launch 2,/,$p' "$out" | grep -m 1 'running:' | grep -Eq 'iteration [1-9][0-9]*/' ||
+    fail "$name: launch 2 did not continue a run from its checkpoint"
   for ref in "$work"/reference/*.h5; do
     /usr/bin/python3 "$here/compare_logs.py" "$ref" "$work/$name/runs/$(basename "$ref")" || fail "$name: $(basename "$ref") differs"
   done
