@@ -146,7 +146,7 @@ echo "cluster up: $node, $cpus CPUs, ports $ctld_port/$slurmd_port, in $((SECOND
 sbatch --parsable --time=1 --signal=B:USR1@59 -o "$work/log/probe.txt" -J probe \
   --wrap 'trap "date +%s.%N; exit 0" USR1; sleep 120 & wait' >"$work/log/probe_id.txt" || fail "probe submit"
 
-opts=(--config "$cfg" --seeds 0-3 --group-size 1 --set run.iterations=1500)
+opts=(--config "$cfg" --seeds 0-3 --group-size 1 --set run.iterations=2000)
 "$mpiexec" --oversubscribe -np 2 "$spsarl" sweep "${opts[@]}" --out-dir "$work/reference" --quiet || fail "reference"
 echo "reference sweep done at $((SECONDS - start_s)) s"
 
@@ -184,10 +184,21 @@ check() {
   ! grep -q "launch 3," "$out" || fail "$name: a third launch"
   [ "$(job_field "$job" Restarts "$rec")" = 1 ] || fail "$name: Restarts $(job_field "$job" Restarts "$rec"), not 1"
   sed -n '/launch 1,/,/launch 2,/p' "$out" | grep -q -- '-> interrupted' || fail "$name: no run was interrupted mid-run"
-  # Resumed, not restarted (a rerun from scratch would also give identical logs): launch 2's
-  # first progress line shows a run past iteration 0.
-  sed -n '/launch 2,/,$p' "$out" | grep -m 1 'running:' | grep -Eq 'iteration [1-9][0-9]*/' ||
-    fail "$name: launch 2 did not continue a run from its checkpoint"
+  # Resumed, not restarted (a rerun from scratch would also give identical logs): a log whose
+  # second session (sessions/first_iteration) began past iteration 0, and none with three.
+  /usr/bin/python3 - "$work/$name"/runs/*.h5 <<'PY' || fail "$name: launch 2 did not continue a run from its checkpoint"
+import sys, h5py
+resumed = 0
+for path in sys.argv[1:]:
+    with h5py.File(path, "r") as h:
+        for run in h["runs"].values():
+            first = [int(i) for i in run["sessions"]["first_iteration"][()]]
+            print(f"  {run.name[6:]}: sessions start at iterations {first}")
+            if len(first) > 2:
+                sys.exit(1)
+            resumed += len(first) == 2 and first[1] > 0
+sys.exit(0 if resumed else 1)
+PY
   for ref in "$work"/reference/*.h5; do
     /usr/bin/python3 "$here/compare_logs.py" "$ref" "$work/$name/runs/$(basename "$ref")" || fail "$name: $(basename "$ref") differs"
   done
