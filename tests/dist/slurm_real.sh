@@ -142,13 +142,12 @@ echo "cluster up: $node, $cpus CPUs, ports $ctld_port/$slurmd_port, in $((SECOND
 # SLURM checks time limits every 30 s (PERIODIC_TIMEOUT) and signals a job at the first check
 # within warn + 30 s of its limit: with --time=1 --signal=B:USR1@59, at the first check after
 # the start. This probe's signal shows when the checks happen; the time-limit scenario is
-# submitted so that a check falls a few seconds into its sweep. It sleeps meanwhile.
+# submitted so that a check falls a few seconds into its sweep. It sleeps meanwhile (and the
+# requeue scenario and the reference sweep run).
 sbatch --parsable --time=1 --signal=B:USR1@59 -o "$work/log/probe.txt" -J probe \
   --wrap 'trap "date +%s.%N; exit 0" USR1; sleep 120 & wait' >"$work/log/probe_id.txt" || fail "probe submit"
 
 opts=(--config "$cfg" --seeds 0-3 --group-size 1 --set run.iterations=2000)
-"$mpiexec" --oversubscribe -np 2 "$spsarl" sweep "${opts[@]}" --out-dir "$work/reference" --quiet || fail "reference"
-echo "reference sweep done at $((SECONDS - start_s)) s"
 
 export SPSARL=$spsarl SRUN="srun --mpi=pmix"
 # submit NAME SBATCH_OPTIONS...: sbatch --wait in the background in $work/NAME; sets job, sb_pid.
@@ -216,6 +215,10 @@ compgen -G "$work/requeue/runs/*.ckpt" >/dev/null || fail "requeue: no checkpoin
 scontrol requeue "$job" || fail "scontrol requeue $job"
 finish requeue
 grep -q "by SIGTERM" "$work/requeue/spsarl-sweep-$job.out" || fail "requeue: the ranks did not stop on SIGTERM"
+
+# The uninterrupted sweep, run while the time-limit scenario waits for SLURM's next check.
+"$mpiexec" --oversubscribe -np 2 "$spsarl" sweep "${opts[@]}" --out-dir "$work/reference" --quiet || fail "reference"
+echo "reference sweep (mpirun) done at $((SECONDS - start_s)) s"
 check requeue
 
 # 2. The time limit: SLURM's own --signal. Wait for the probe, then submit ~5 s before a check.
