@@ -34,6 +34,7 @@ dump() {
 fail() { echo "FAIL: $*"; dump; exit 1; }
 
 pids=() sbatch_pids=()
+declare -A daemon_of  # pid -> name, for the messages
 cleanup() {
   local p
   for p in "${sbatch_pids[@]}"; do kill "$p" 2>/dev/null; done
@@ -55,6 +56,7 @@ cleanup() {
   done
 }
 trap cleanup EXIT
+trap 'exit 143' TERM INT  # through the EXIT trap
 
 # Two free TCP ports (slurmctld, slurmd), away from SLURM's defaults 6817/6818.
 ports=$(/usr/bin/python3 - <<'PY'
@@ -83,6 +85,7 @@ mungekey -c -k "$work/munge/munge.key" >"$work/log/mungekey.txt" 2>&1 || skip "m
 munged -F --socket="$sock" --key-file="$work/munge/munge.key" --pid-file="$work/run/munged.pid" \
        --log-file="$work/log/munged.log" --seed-file="$work/munge/munged.seed" >"$work/log/munged.txt" 2>&1 &
 pids+=($!)
+daemon_of[$!]=munged
 for _ in $(seq 1 50); do munge -n -S "$sock" 2>/dev/null | unmunge -S "$sock" >/dev/null 2>&1 && break; sleep 0.1; done
 munge -n -S "$sock" 2>/dev/null | unmunge -S "$sock" >/dev/null 2>&1 || { dump; skip "munged did not start"; }
 
@@ -128,11 +131,13 @@ EOF
 slurmctld -D -f "$SLURM_CONF" >"$work/log/slurmctld.txt" 2>&1 &
 ctld_pid=$!
 pids+=("$ctld_pid")
+daemon_of[$ctld_pid]=slurmctld
 slurmd -D -N "$node" -f "$SLURM_CONF" >"$work/log/slurmd.txt" 2>&1 &
 pids+=($!)
+daemon_of[$!]=slurmd
 for _ in $(seq 1 60); do
   [ "$(sinfo -h -n "$node" -o %T 2>/dev/null)" = idle ] && break
-  for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null || { dump; skip "a daemon exited at start (pid $p)"; }; done
+  for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null || { dump; skip "${daemon_of[$p]} exited at start (its log is above)"; }; done
   sleep 0.5
 done
 [ "$(sinfo -h -n "$node" -o %T 2>/dev/null)" = idle ] || { dump; skip "node $node not idle after 30 s: $(sinfo -h -N 2>&1)"; }
