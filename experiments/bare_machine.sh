@@ -13,8 +13,11 @@ command -v debootstrap >/dev/null || { echo "bare_machine: apt-get install deboo
 work=${1:-/var/tmp/spsarl-bare}
 out=experiments/results/bare-machine/timings.md
 repo=$PWD
-mounted=()
-cleanup() { for m in "${mounted[@]}"; do umount "$m" 2>/dev/null || true; done; }
+# Every bind mount under $work, innermost first (the trees are made in a subshell, so the list
+# is read from the mount table, not kept in a variable).
+cleanup() {
+  awk -v w="$work/" 'index($2, w) == 1 {print $2}' /proc/mounts | sort -r | while read -r m; do umount "$m" 2>/dev/null || true; done
+}
 trap cleanup EXIT
 
 # fresh_tree NAME: a minbase tree with /proc, /sys, /dev bound in and the clone at /root/spsarl.
@@ -22,8 +25,10 @@ fresh_tree() {
   local root=$work/$1
   rm -rf "$root" && mkdir -p "$root"
   debootstrap --variant=minbase bookworm "$root" http://deb.debian.org/debian >"$work/$1.debootstrap.log" 2>&1
-  cp /etc/resolv.conf "$root/etc/resolv.conf"
-  for d in proc sys dev dev/pts dev/shm; do mount --bind "/$d" "$root/$d"; mounted=("$root/$d" "${mounted[@]}"); done
+  # An installed machine has these; a debootstrap tree has neither, and without its host name in
+  # /etc/hosts every mpirun waits about 5 s for a DNS lookup of it.
+  cp /etc/resolv.conf /etc/hosts "$root/etc/"
+  for d in proc sys dev dev/pts dev/shm; do mount --bind "/$d" "$root/$d"; done
   git clone -q "$repo" "$root/root/spsarl"
 }
 
