@@ -16,6 +16,10 @@ main_packages=(
   libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev librandom123-dev libspectra-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-h5py python3-numpy python3-matplotlib
+  # Not used by spsarl: matplotlib's python3-fonttools depends on "python3-scipy | python3-munkres",
+  # and apt takes the first. Present, munkres satisfies it, which keeps out 25 packages (SciPy,
+  # Pythran, OpenBLAS, the Python headers): about a quarter of the main command's install.
+  python3-munkres
 )
 # The rest of the test command: clang and libFuzzer (the fuzz stage), the Python module's build,
 # pandas (to_pandas and the summary tables), h5dump, and `ip` for the two-host MPI case.
