@@ -410,6 +410,8 @@ print(r.attrs["status"], r.attrs["status_message"]); sys.exit(0 if r.attrs["stat
     "$spsarl" train --config "$long" --resume --out disk/s.h5 --quiet || fail "the resume with the space back failed"
     /usr/bin/python3 "$compare" disk/s.h5 full.h5 || fail "the resumed log differs from an uninterrupted run's" ;;
   resume_out_of_memory)  # a resume that runs out of memory (ulimit -v) changes nothing; then it resumes exactly
+    # AddressSanitizer reserves terabytes of shadow memory at start-up, so no ulimit -v fits it.
+    if [ "$(ldd "$spsarl" 2>/dev/null | grep -c libasan)" != 0 ]; then echo "SKIP: ulimit -v and ASan exclude each other"; exit 77; fi
     interrupted s.h5
     mkdir saved && cp -a s.h5* saved/
     "$spsarl" train --config "$long" --out full.h5 --quiet || fail "reference run failed"
