@@ -1,5 +1,6 @@
 // spsarl's own lock on a file it writes (spsarl/core/owner_lock.hpp).
 #include "spsarl/core/owner_lock.hpp"
+#include "spsarl/core/utc_time.hpp"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -48,15 +49,6 @@ std::string stat_field(const std::string& pid, int n) {
 // The start time in clock ticks since boot (field 22): with the pid, it names one process.
 std::string start_ticks_of(const std::string& pid) { return stat_field(pid, 22); }
 
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  ::gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
 std::string format_owner(const LockOwner& o) {
   std::string s(kHeader);
   s += "host=" + o.host + "\npid=" + std::to_string(o.pid) + "\nstart_ticks=" + o.start_ticks +
@@ -67,7 +59,7 @@ std::string format_owner(const LockOwner& o) {
 LockOwner this_process() {
   return {.host = host_name(), .pid = static_cast<long>(::getpid()), .start_ticks = start_ticks_of("self"),
           .slurm_job = env_or_empty("SLURM_JOB_ID"), .slurm_restart = env_or_empty("SLURM_RESTART_COUNT"),
-          .since = utc_now()};
+          .since = utc_timestamp()};
 }
 
 // The lock file's text, or nullopt if it is gone. Never follows a symbolic link.

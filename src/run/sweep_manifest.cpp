@@ -21,6 +21,7 @@
 #include "json.hpp"
 #include "spsarl/core/hash.hpp"
 #include "spsarl/core/temp_file.hpp"
+#include "spsarl/core/utc_time.hpp"
 #include "spsarl/version.hpp"  // generated: kVersion
 
 namespace spsarl::run::detail {
@@ -31,15 +32,6 @@ constexpr int kFormatVersion = 1;
 
 std::filesystem::path manifest_path(const std::filesystem::path& dir) {
   return dir / kManifestName;
-}
-
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  ::gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
 }
 
 [[noreturn]] void fail(const std::filesystem::path& p, const std::string& what) {
@@ -130,7 +122,7 @@ json::Value run_entry(std::size_t index, const SweepRun& r) {
                       {"status", "planned"},
                       {"message", ""},
                       {"exit_code", nullptr},
-                      {"updated", utc_now()}};
+                      {"updated", utc_timestamp()}};
 }
 
 json::Value fresh_manifest(const SweepOptions& o, const std::vector<SweepRun>& runs, int ranks) {
@@ -145,8 +137,8 @@ json::Value fresh_manifest(const SweepOptions& o, const std::vector<SweepRun>& r
                       {"seeds", o.seeds},
                       {"ranks", ranks},
                       {"group_size", o.group_size},
-                      {"created", utc_now()},
-                      {"updated", utc_now()},
+                      {"created", utc_timestamp()},
+                      {"updated", utc_timestamp()},
                       {"runs", std::move(list)}};
 }
 
@@ -238,7 +230,7 @@ json::Value extended_manifest(const SweepOptions& o, const std::vector<SweepRun>
   // Built in place: a temporary Value moved into the list trips GCC 12's -Wmaybe-uninitialized
   // (a false alarm about std::variant's move).
   json::Object& record = *extensions.emplace_back(json::Object{}).object();
-  record["time"] = utc_now();
+  record["time"] = utc_timestamp();
   record["plan_hash_before"] = text_of(old, "plan_hash");
   record["run_count_before"] = static_cast<std::uint64_t>(by_name.size());
   record["seeds_before"] = text_of(old, "seeds");
@@ -318,11 +310,11 @@ std::size_t open_manifest(const SweepOptions& o, const std::vector<SweepRun>& ru
     ++orphans;
     (*r)["status"] = "interrupted";
     (*r)["message"] = "the sweep that ran it ended before the run did (killed, or out of time)";
-    (*r)["updated"] = utc_now();
+    (*r)["updated"] = utc_timestamp();
   }
   m["ranks"] = ranks;
   m["group_size"] = o.group_size;
-  m["updated"] = utc_now();
+  m["updated"] = utc_timestamp();
   replace_manifest(p, v);
   return orphans;
 }
@@ -341,7 +333,7 @@ void update_manifest(const std::filesystem::path& out_dir, std::size_t index,
   r["status"] = status;
   r["message"] = message;
   r["exit_code"] = exit_code ? json::Value(*exit_code) : json::Value(nullptr);
-  r["updated"] = utc_now();
+  r["updated"] = utc_timestamp();
   m["updated"] = r["updated"];
   replace_manifest(p, v);
 }
