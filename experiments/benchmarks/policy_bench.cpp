@@ -144,8 +144,8 @@ BENCHMARK_TEMPLATE(BM_EsnStep, policy::Esn)->Name("EsnStep/D_chosen_float_blocke
 void BM_Rollout(benchmark::State& state, const char* id, policy::HeadKind head, EsnConfig base) {
   const std::unique_ptr<env::Env> e = env::make(id);
   const env::ObservationFilter filter(*e, env::ObservationMode::kPositions);
-  policy::EsnPolicy pol(policy::esn_config_for(*e, filter, head, base), head);
-  const Eigen::VectorXd theta = policy::initial_theta(pol.config(), 7);
+  policy::Policy pol(policy::esn_config_for(*e, filter, head, base), head);
+  const Eigen::VectorXd theta = policy::policy_initial_theta(pol.config(), 7);
   std::int64_t steps = 0;
   std::uint64_t episode = 0;
   double total = 0.0;

@@ -20,7 +20,7 @@
 #include "spsarl/io/checkpoint.hpp"
 #include "spsarl/io/run_log.hpp"
 #include "spsarl/train/episode_runner.hpp"
-#include "spsarl/train/esn_setup.hpp"
+#include "spsarl/train/task_setup.hpp"
 #include "spsarl/train/memory_estimate.hpp"
 #include "spsarl/train/trainer.hpp"
 
@@ -41,7 +41,7 @@ double peak_rss_bytes() {
 }
 
 // Median seconds of one ESN step (θ_0 loaded, random inputs), over enough steps for ~0.3 s.
-double esn_step_seconds(spsarl::policy::EsnPolicy& policy, const Eigen::VectorXd& theta) {
+double esn_step_seconds(spsarl::policy::Policy& policy, const Eigen::VectorXd& theta) {
   spsarl::policy::Esn& esn = policy.esn();
   esn.set_theta({theta.data(), static_cast<std::size_t>(theta.size())});
   esn.reset();
@@ -65,12 +65,12 @@ struct IterationTimes {
 
 // What every rank builds: the ESN task (θ_0, with the spectral radius), its policy and SPSA.
 struct Probe {
-  spsarl::train::EsnSetup task;
-  spsarl::policy::EsnPolicy policy;
+  spsarl::train::TaskSetup task;
+  spsarl::policy::Policy policy;
   spsarl::optim::Spsa spsa;
   explicit Probe(const spsarl::config::Config& cfg)
-      : task(spsarl::train::make_esn_setup(cfg)),
-        policy(task.esn, task.head),
+      : task(spsarl::train::make_task_setup(cfg)),
+        policy(task.policy, task.head),
         spsa(spsarl::train::spsa_options(cfg), task.layout, task.theta_initial) {}
 };
 

@@ -17,12 +17,12 @@ EsnTask::EsnTask(const config::Config& c)
       crn_(c.spsa.common_random_numbers),
       bias_(c.baseline.readout_bias),
       evaluation_episodes_(c.spsa.evaluation_episodes),
-      task_(train::make_esn_setup(c)),
+      task_(train::make_task_setup(c)),
       reservoir_params_(task_.layout[0].size() + task_.layout[1].size()),
       check_(*task_.env),
-      policy_(task_.esn, task_.head),
+      policy_(task_.policy, task_.head),
       x_(Eigen::VectorXd::Ones(n_features())),
-      eval_readout_(Eigen::MatrixXd::Zero(task_.esn.n_outputs, n_features()), bias_) {
+      eval_readout_(Eigen::MatrixXd::Zero(task_.policy.esn.n_outputs, n_features()), bias_) {
   const policy::HeadKind head = task_.head;
   if (head != policy::HeadKind::kGreedy && head != policy::HeadKind::kSoftmax &&
       head != policy::HeadKind::kGaussian)
@@ -86,7 +86,7 @@ Eigen::Map<const Eigen::VectorXd> EsnTask::advance() {
 }
 
 EsnTask::Evaluation EsnTask::evaluate(std::int64_t k, const Eigen::MatrixXd& readout) {
-  if (readout.rows() != task_.esn.n_outputs || readout.cols() != x_.size())
+  if (readout.rows() != task_.policy.esn.n_outputs || readout.cols() != x_.size())
     throw std::logic_error("EsnTask::evaluate: readout shape does not match the head and features");
   eval_readout_.set_weights(readout);
   Evaluation out;

@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -61,6 +63,19 @@ Readouts readout_blocks(const optim::BlockLayout& l) {
 
 ActingPolicy acting_policy(const optim::BlockLayout& layout, const Eigen::VectorXd& theta,
                            const optim::BlockLayout& esn) {
+  // An SPSA θ of the config's policy, of any type: it acts as it was trained.
+  const auto same = [](const optim::Block& a, const optim::Block& b) {
+    return a.name == b.name && a.rows == b.rows && a.cols == b.cols;
+  };
+  if (layout.size() == esn.size() && std::equal(layout.begin(), layout.end(), esn.begin(), same)) {
+    if (theta.size() != optim::layout_size(layout))
+      throw std::invalid_argument(fmt::format("θ has {} entries, its layout ({}) {}", theta.size(),
+                                              names_of(layout), optim::layout_size(layout)));
+    return ActingPolicy{.esn_theta = theta, .readout = std::nullopt};
+  }
+  if (esn.size() != 3 || esn[0].name != "W_s")
+    throw std::invalid_argument(fmt::format("θ's blocks ({}) are not the blocks of the config's policy ({})",
+                                            names_of(layout), names_of(esn)));
   const Readouts readout = readout_blocks(layout);
   if (theta.size() != optim::layout_size(layout))
     throw std::invalid_argument(fmt::format("θ has {} entries, its layout ({}) {}", theta.size(),

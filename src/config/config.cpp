@@ -248,8 +248,13 @@ Config parse_config(const std::string& text, const std::string& source_name,
   for (const Key& k : keys())
     if (const toml::node* n = find(root, k)) k.read(*n, c, origins.of(k.full_name()));
   read_env_params(root, c, origins);
-  for (const Key& k : keys())
+  for (const Key& k : keys()) {
+    if (k.applies && !k.applies(c) && find(root, k) != nullptr)
+      fail(origins.of(k.full_name()), k.full_name(),
+           fmt::format("does not apply to policy.type '{}' (docs/configuration.md lists each type's keys)",
+                       detail::enum_name(c.policy.type)));
     if (k.check) k.check(c, origins.of(k.full_name()));
+  }
   detail::check_rules(c, [&](const std::string& key) -> const std::string& { return origins.of(key); });
   return c;
 }
@@ -350,7 +355,10 @@ std::optional<std::string> closest_name(std::string_view word, const std::vector
 
 Resolved Config::resolved() const {
   Resolved out;
-  for (const Key& k : keys()) out.emplace_back(k.full_name(), k.format(*this));
+  for (const Key& k : keys()) {
+    const auto& listed = k.listed ? k.listed : k.applies;
+    if (!listed || listed(*this)) out.emplace_back(k.full_name(), k.format(*this));
+  }
   for (const auto& [name, value] : env.params) out.emplace_back(std::string(kParamsKey) + name, fmt::format("{}", value));
   std::sort(out.begin(), out.end());
   return out;

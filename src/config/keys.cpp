@@ -184,25 +184,100 @@ void add_run_and_env_keys(std::vector<Key>& k) {
   });
 }
 
-void add_policy_and_spsa_keys(std::vector<Key>& k) {
+bool esn_type(const Config& c) { return c.policy.type == policy::PolicyType::kEsn; }
+bool layered_type(const Config& c) {  // gru, lstm, mlp: hidden_size and layers
+  return c.policy.type != policy::PolicyType::kEsn && c.policy.type != policy::PolicyType::kLinear;
+}
+
+Key when(Key k, std::function<bool(const Config&)> applies, std::function<bool(const Config&)> listed = {}) {
+  k.applies = std::move(applies);
+  k.listed = std::move(listed);
+  return k;
+}
+
+// policy.leaking_rate / policy.spectral_radius: one number for every reservoir, or an array
+// with one per reservoir of a deep ESN (policy.layers of them). resolved() writes the number
+// when there is no array, so a single-reservoir config resolves as before arrays existed.
+Key per_layer_key(const char* name, double PolicySection::*scalar, std::vector<double> PolicySection::*per_layer,
+                  Check<double> check, const char* meaning) {
+  Key k{"policy", name, meaning, {}, {}, {}, {}};
+  const std::string full = k.full_name();
+  k.read = [=](const toml::node& n, Config& c, const std::string& source) {
+    std::vector<double>& values = c.policy.*per_layer;
+    values.clear();
+    if (const toml::array* a = n.as_array()) {
+      if (a->empty()) Where{source, full}.fail("an array needs one value per reservoir (policy.layers), got none");
+      for (std::size_t i = 0; i < a->size(); ++i)
+        values.push_back(Value<double>::read(*a->get(i), Where{source, fmt::format("{}[{}]", full, i)}));
+      c.policy.*scalar = values.front();
+      return;
+    }
+    c.policy.*scalar = Value<double>::read(n, Where{source, full});
+  };
+  k.format = [=](const Config& c) {
+    const std::vector<double>& values = c.policy.*per_layer;
+    if (values.empty()) return Value<double>::format(c.policy.*scalar);
+    std::string out = "[";
+    for (std::size_t i = 0; i < values.size(); ++i) out += (i ? ", " : "") + Value<double>::format(values[i]);
+    return out + "]";
+  };
+  k.toml = [](const std::string& text) -> std::optional<std::string> { return text; };
+  k.check = [=](const Config& c, const std::string& source) {
+    const std::vector<double>& values = c.policy.*per_layer;
+    if (values.empty()) {
+      if (const auto why = check(c.policy.*scalar)) Where{source, full}.fail(*why);
+      return;
+    }
+    for (std::size_t i = 0; i < values.size(); ++i)
+      if (const auto why = check(values[i])) Where{source, fmt::format("{}[{}]", full, i)}.fail(*why);
+    if (static_cast<int>(values.size()) != c.policy.layers)
+      Where{source, full}.fail(fmt::format("gives {} values for policy.layers = {} reservoirs", values.size(),
+                                           c.policy.layers));
+  };
+  k.applies = esn_type;
+  return k;
+}
+
+void add_policy_keys(std::vector<Key>& k) {
   k.insert(k.end(), {
+      when(field<PolicySection, policy::PolicyType>(
+               "policy", "type", &C::policy, &PolicySection::type, {},
+               "the policy's core: `esn` (the paper's), `gru`, `lstm`, `mlp` or `linear` "
+               "([Policy types](policies.md))"),
+           {}, [](const Config& c) { return !esn_type(c); }),
       field<PolicySection, policy::HeadKind>("policy", "head", &C::policy, &PolicySection::head, {},
                                              "`greedy` or `softmax` (discrete), `gaussian` or `deterministic` (continuous, "
                                              "[METHOD.md#deterministic-head]"
                                              "(../experiments/METHOD.md#deterministic-head))"),
-      field("policy", "reservoir_size", &C::policy, &PolicySection::reservoir_size, at_least<int>(1),
-            "reservoir units"),
-      field("policy", "input_connectivity", &C::policy, &PolicySection::input_connectivity, unit_interval(false),
-            "fraction of non-zeros per row of W_s, in (0, 1]"),
-      field("policy", "reservoir_connectivity", &C::policy, &PolicySection::reservoir_connectivity,
-            unit_interval(false), "fraction of non-zeros per row of W_h, in (0, 1]"),
-      field("policy", "spectral_radius", &C::policy, &PolicySection::spectral_radius, positive(),
-            "W_h is rescaled to this largest \\|eigenvalue\\| (full decomposition up to 200 units, Arnoldi above: "
-            "[Scale](performance.md#scale))"),
-      field("policy", "leaking_rate", &C::policy, &PolicySection::leaking_rate, unit_interval(false),
-            "β of eq. (3), in (0, 1]"),
-      field("policy", "output_scaling", &C::policy, &PolicySection::output_scaling, positive(),
-            "W_a's U[-0.5, 0.5] entries are multiplied by this"),
+      when(field("policy", "reservoir_size", &C::policy, &PolicySection::reservoir_size, at_least<int>(1),
+                 "esn: reservoir units (of each reservoir)"),
+           esn_type),
+      when(field("policy", "input_connectivity", &C::policy, &PolicySection::input_connectivity, unit_interval(false),
+                 "esn: fraction of non-zeros per row of W_s, in (0, 1]"),
+           esn_type),
+      when(field("policy", "reservoir_connectivity", &C::policy, &PolicySection::reservoir_connectivity,
+                 unit_interval(false), "esn: fraction of non-zeros per row of W_h, in (0, 1]"),
+           esn_type),
+      per_layer_key("spectral_radius", &PolicySection::spectral_radius, &PolicySection::spectral_radii, positive(),
+                    "esn: W_h is rescaled to this largest \\|eigenvalue\\| (full decomposition up to 200 units, "
+                    "Arnoldi above: [Scale](performance.md#scale)); an array gives one per reservoir"),
+      per_layer_key("leaking_rate", &PolicySection::leaking_rate, &PolicySection::leaking_rates, unit_interval(false),
+                    "esn: β of eq. (3), in (0, 1]; an array gives one per reservoir"),
+      when(field("policy", "output_scaling", &C::policy, &PolicySection::output_scaling, positive(),
+                 "W_a's U[-0.5, 0.5] entries are multiplied by this (every type but `linear`)"),
+           [](const Config& c) { return c.policy.type != policy::PolicyType::kLinear; }),
+      when(field("policy", "hidden_size", &C::policy, &PolicySection::hidden_size, at_least<int>(1),
+                 "gru, lstm, mlp: units per layer"),
+           layered_type),
+      when(field("policy", "layers", &C::policy, &PolicySection::layers, at_least<int>(1),
+                 "esn: stacked reservoirs (a deep ESN from 2); gru, lstm, mlp: stacked layers"),
+           [](const Config& c) { return c.policy.type != policy::PolicyType::kLinear; },
+           [](const Config& c) { return layered_type(c) || c.policy.layers != 1; }),
+  });
+}
+
+void add_spsa_keys(std::vector<Key>& k) {
+  k.insert(k.end(), {
       field<SpsaSection, optim::Variant>("spsa", "variant", &C::spsa, &SpsaSection::variant, {},
                                          "`output`, `all` or `alternating`"),
       learning_rate_key(),
@@ -276,7 +351,8 @@ void add_baseline_keys(std::vector<Key>& k) {
 std::vector<Key> make_keys() {
   std::vector<Key> k;
   add_run_and_env_keys(k);
-  add_policy_and_spsa_keys(k);
+  add_policy_keys(k);
+  add_spsa_keys(k);
   add_baseline_keys(k);
   return k;
 }
@@ -348,6 +424,20 @@ void check_env_params(const Config& c, const SourceOf& source_of) {
   }
 }
 
+// What a policy type rules out elsewhere in the config.
+void check_policy_type(const Config& c, const SourceOf& source_of) {
+  const std::string type(enum_name(c.policy.type));
+  if (c.run.method != Method::kSpsa && (c.policy.type != policy::PolicyType::kEsn || c.policy.layers != 1))
+    Where{source_of("run.method"), "run.method"}.fail(fmt::format(
+        "the baselines learn readouts on one fixed ESN reservoir: use policy.type 'esn' with policy.layers = 1 "
+        "(got '{}' with {} layer(s))", type, c.policy.layers));
+  // keep_sparsity keeps θ_0's zeros at zero: only the ESN's zeros are a pattern; the other types'
+  // readout biases start at zero and would never learn.
+  if (c.spsa.keep_sparsity && c.policy.type != policy::PolicyType::kEsn)
+    Where{source_of("spsa.keep_sparsity"), "spsa.keep_sparsity"}.fail(
+        fmt::format("keeps the ESN's sparsity pattern and means nothing for policy.type '{}': set it to false", type));
+}
+
 }  // namespace
 
 void check_rules(const Config& c, const SourceOf& source_of) {
@@ -375,6 +465,7 @@ void check_rules(const Config& c, const SourceOf& source_of) {
     Where{src, "policy.head"}.fail(fmt::format(
         "run.method 'actor_critic' needs a stochastic head: 'softmax' or 'gaussian', got '{}'", head));
   check_gains(c, source_of);
+  check_policy_type(c, source_of);
 }
 
 }  // namespace spsarl::config::detail

@@ -25,6 +25,11 @@ struct Key {
   /// The TOML literal of a value as `format` wrote it (strings quoted), or nothing when that
   /// text stands for "key absent" (`env.max_episode_steps = default`). Drives resolved_toml().
   std::function<std::optional<std::string>(const std::string& formatted)> toml;
+  /// Whether the key means anything for this config (a policy type's own keys); a file that sets
+  /// a key that does not apply is refused. Unset: always.
+  std::function<bool(const Config&)> applies;
+  /// Whether resolved() lists the key. Unset: when it applies.
+  std::function<bool(const Config&)> listed;
   [[nodiscard]] std::string full_name() const { return section + "." + name; }
 };
 

@@ -59,6 +59,7 @@ constexpr const auto& enum_names(optim::Variant) { return kVariantNames; }
 constexpr const auto& enum_names(optim::BlockSchedule) { return kScheduleNames; }
 constexpr const auto& enum_names(policy::HeadKind) { return kHeadNames; }
 constexpr const auto& enum_names(env::ObservationMode) { return kObservationNames; }
+constexpr const auto& enum_names(policy::PolicyType) { return policy::kPolicyTypeNames; }
 
 template <class E>
 std::string enum_list() {

@@ -343,14 +343,15 @@ void rescale(Eigen::Ref<Eigen::MatrixXd> m, double target, double rho) {
 
 // Every episode runner of a process (the trainer's and the evaluator's) builds the same θ_0.
 // Filling W_h is O(n^2) but the eigensolver dominates at large n, so its result is remembered
-// per (reservoir size, connectivity, seed). The solver is deterministic, so a remembered value
+// per (reservoir size, connectivity, seed, block). The solver is deterministic, so a remembered value
 // is bit for bit the value a recomputation would give.
-double remembered_radius(Eigen::Ref<const Eigen::MatrixXd> w_h, const EsnConfig& c, std::uint64_t seed) {
+double remembered_radius(Eigen::Ref<const Eigen::MatrixXd> w_h, const EsnConfig& c, std::uint64_t seed,
+                         std::uint64_t block) {
   if (w_h.rows() <= kDenseEigenMaxSize) return spectral_radius(w_h);
-  using MemoKey = std::tuple<int, double, std::uint64_t>;
+  using MemoKey = std::tuple<int, double, std::uint64_t, std::uint64_t>;
   static std::mutex mutex;
   static std::map<MemoKey, double> memo;
-  const MemoKey key{c.reservoir_size, c.reservoir_connectivity, seed};
+  const MemoKey key{c.reservoir_size, c.reservoir_connectivity, seed, block};
   {
     const std::lock_guard<std::mutex> lock(mutex);
     if (const auto it = memo.find(key); it != memo.end()) return it->second;
@@ -370,6 +371,20 @@ void scale_to_spectral_radius(Eigen::Ref<Eigen::MatrixXd> m, double target) {
   rescale(m, target, spectral_radius(m));
 }
 
+void initial_reservoir(Eigen::Ref<Eigen::MatrixXd> w_s, Eigen::Ref<Eigen::MatrixXd> w_h, const EsnConfig& c,
+                       std::uint64_t run_seed, std::uint64_t block_s, std::uint64_t block_h) {
+  check_esn_config(c);
+  rng::Stream s_stream = init_stream(run_seed, block_s);
+  fill_sparse(w_s, nonzeros_per_row(c.input_connectivity, static_cast<int>(w_s.cols())), s_stream);
+  rng::Stream h_stream = init_stream(run_seed, block_h);
+  fill_sparse(w_h, nonzeros_per_row(c.reservoir_connectivity, c.reservoir_size), h_stream);
+  if (c.spectral_radius == 0.0) {
+    w_h.setZero();
+  } else {
+    rescale(w_h, c.spectral_radius, remembered_radius(w_h, c, run_seed, block_h));
+  }
+}
+
 Eigen::VectorXd initial_theta(const EsnConfig& c, std::uint64_t run_seed) {
   const optim::BlockLayout layout = esn_layout(c);  // validates c
   const Eigen::Index n_in = c.n_inputs, n_h = c.reservoir_size, n_out = c.n_outputs;
@@ -378,18 +393,8 @@ Eigen::VectorXd initial_theta(const EsnConfig& c, std::uint64_t run_seed) {
   // W_h (200 MB at n = 5000).
   using Block = Eigen::Map<Eigen::MatrixXd>;
   Block w_s(theta.data() + layout[0].offset, n_h, n_in);
-  rng::Stream s_stream = init_stream(run_seed, kBlockWs);
-  fill_sparse(w_s, nonzeros_per_row(c.input_connectivity, c.n_inputs), s_stream);
-
   Block w_h(theta.data() + layout[1].offset, n_h, n_h);
-  rng::Stream h_stream = init_stream(run_seed, kBlockWh);
-  fill_sparse(w_h, nonzeros_per_row(c.reservoir_connectivity, c.reservoir_size), h_stream);
-  if (c.spectral_radius == 0.0) {
-    w_h.setZero();
-  } else {
-    rescale(w_h, c.spectral_radius, remembered_radius(w_h, c, run_seed));
-  }
-
+  initial_reservoir(w_s, w_h, c, run_seed, kBlockWs, kBlockWh);
   Block w_a(theta.data() + layout[2].offset, n_out, n_h);
   rng::Stream a_stream = init_stream(run_seed, kBlockWa);
   for (Eigen::Index j = 0; j < n_h; ++j)

@@ -1,4 +1,4 @@
-// The episode rollout: filter → ESN → head → env, on the policy's buffers, with no allocation.
+// The episode rollout: filter → core → head → env, on the policy's buffers, with no allocation.
 #include "spsarl/policy/rollout.hpp"
 
 #include <cmath>
@@ -17,8 +17,24 @@ EsnConfig esn_config_for(const env::Env& env, const env::ObservationFilter& filt
   return base;
 }
 
-EsnPolicy::EsnPolicy(const EsnConfig& config, HeadKind head)
-    : esn_(config),
+PolicyConfig policy_config_for(const env::Env& env, const env::ObservationFilter& filter, HeadKind head,
+                               PolicyConfig base) {
+  base.n_inputs = filter.output_dim();
+  base.n_outputs = head_outputs(head, env);
+  base.esn.n_inputs = base.n_inputs;
+  base.esn.n_outputs = base.n_outputs;
+  return base;
+}
+
+namespace {
+PolicyConfig single_esn(const EsnConfig& c) {
+  return PolicyConfig{.type = PolicyType::kEsn, .n_inputs = c.n_inputs, .n_outputs = c.n_outputs, .esn = c};
+}
+}  // namespace
+
+Policy::Policy(const PolicyConfig& config, HeadKind head)
+    : config_(config),
+      core_(make_core(config)),
       head_(head),
       input_(Eigen::VectorXd::Zero(config.n_inputs)),
       // A continuous action: half the Gaussian's outputs (means, then sds), all the
@@ -27,15 +43,26 @@ EsnPolicy::EsnPolicy(const EsnConfig& config, HeadKind head)
                                     : head == HeadKind::kDeterministic ? config.n_outputs
                                                                        : 0)) {}
 
-void EsnPolicy::check_compatible(const env::Env& env, const env::ObservationFilter& filter) const {
+Policy::Policy(const EsnConfig& config, HeadKind head) : Policy(single_esn(config), head) {}
+
+Esn& Policy::esn() {
+  auto* esn = dynamic_cast<Esn*>(core_.get());
+  if (esn == nullptr)
+    throw std::logic_error("Policy::esn: the policy is a " + std::string(to_string(config_.type)) +
+                           (config_.deep.empty() ? "" : " with stacked reservoirs") + ", not one ESN");
+  return *esn;
+}
+
+void Policy::check_compatible(const env::Env& env, const env::ObservationFilter& filter) const {
   const int outputs = head_outputs(head_, env);  // checks the head against the env
-  if (config().n_inputs != filter.output_dim()) {
-    throw std::invalid_argument("EsnPolicy: the ESN has " + std::to_string(config().n_inputs) +
+  const std::string type(to_string(config_.type));
+  if (core_->n_inputs() != filter.output_dim()) {
+    throw std::invalid_argument("Policy: the " + type + " has " + std::to_string(core_->n_inputs()) +
                                 " inputs but the observation filter gives " +
                                 std::to_string(filter.output_dim()));
   }
-  if (config().n_outputs != outputs) {
-    throw std::invalid_argument("EsnPolicy: the ESN has " + std::to_string(config().n_outputs) +
+  if (core_->n_outputs() != outputs) {
+    throw std::invalid_argument("Policy: the " + type + " has " + std::to_string(core_->n_outputs()) +
                                 " outputs but the " + std::string(to_string(head_)) + " head on " +
                                 std::string(env.id()) + " needs " + std::to_string(outputs));
   }
@@ -67,12 +94,12 @@ constexpr Act act_of(HeadKind head, ActionMode mode) {
 
 // kLinear: the head's input is the double readout of h_t (the baselines), not the ESN's y_t.
 template <Act kAct, bool kRecord, bool kLinear>
-EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, EsnPolicy& policy,
+EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, Policy& policy,
                            std::uint64_t env_seed, rng::Stream& action_stream,
                            StepRecorder* recorder, LinearReadout* readout) {
   // Sizes were checked by check_compatible and run_checked: s_t has filter.output_dim() values,
   // a continuous action env.action_dim(), the readout's input n_h.
-  Esn& esn = policy.esn();
+  Core& core = policy.core();
   const std::span<double> s_buf = policy.input_buffer();
   const std::span<const double> s = s_buf;
   const std::span<double> action = policy.action_buffer();
@@ -91,8 +118,8 @@ EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, 
   check(obs, 0, env_seed);
   for (;;) {
     filter.apply(obs, s_buf);
-    std::span<const double> y = esn.step(s);
-    if constexpr (kLinear) y = readout->apply(esn.state());
+    std::span<const double> y = core.step(s);
+    if constexpr (kLinear) y = readout->apply(core.features());
     if (!all_finite(y)) {
       result.total_reward = std::numeric_limits<double>::quiet_NaN();
       return result;
@@ -143,7 +170,7 @@ EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, 
 
 template <bool kRecord, bool kLinear>
 EpisodeResult dispatch(Act act, env::Env& env, const env::ObservationFilter& filter,
-                       EsnPolicy& policy, std::uint64_t env_seed, rng::Stream& actions,
+                       Policy& policy, std::uint64_t env_seed, rng::Stream& actions,
                        StepRecorder* recorder, LinearReadout* readout) {
   switch (act) {
     case Act::kArgmax:
@@ -166,17 +193,17 @@ EpisodeResult dispatch(Act act, env::Env& env, const env::ObservationFilter& fil
 }
 
 // The episode on the θ `policy` holds, once env and filter are checked against it.
-EpisodeResult run_checked(env::Env& env, const env::ObservationFilter& filter, EsnPolicy& policy,
+EpisodeResult run_checked(env::Env& env, const env::ObservationFilter& filter, Policy& policy,
                           std::uint64_t env_seed, rng::Stream& action_stream,
                           const RolloutOptions& options) {
   LinearReadout* readout = options.readout;
-  const EsnConfig& c = policy.config();
-  if (readout != nullptr &&
-      (readout->n_state() != c.reservoir_size || readout->n_outputs() != c.n_outputs))
+  const Core& core = policy.core();
+  if (readout != nullptr && (readout->n_state() != static_cast<int>(core.features().size()) ||
+                             readout->n_outputs() != core.n_outputs()))
     throw std::invalid_argument(
         "run_episode: the readout takes " + std::to_string(readout->n_state()) + " states to " +
-        std::to_string(readout->n_outputs()) + " outputs, the ESN has " +
-        std::to_string(c.reservoir_size) + " and " + std::to_string(c.n_outputs));
+        std::to_string(readout->n_outputs()) + " outputs, the policy has " +
+        std::to_string(core.features().size()) + " and " + std::to_string(core.n_outputs()));
   policy.reset();
   const Act act = act_of(policy.head(), options.mode);
   StepRecorder* recorder = options.recorder;
@@ -196,13 +223,13 @@ EpisodeResult run_checked(env::Env& env, const env::ObservationFilter& filter, E
 
 }  // namespace
 
-EpisodeResult run_episode(env::Env& env, const env::ObservationFilter& filter, EsnPolicy& policy,
+EpisodeResult run_episode(env::Env& env, const env::ObservationFilter& filter, Policy& policy,
                           std::span<const double> theta, std::uint64_t env_seed,
                           rng::Stream& action_stream) {
   return run_episode(env, filter, policy, theta, env_seed, action_stream, RolloutOptions{});
 }
 
-EpisodeResult run_episode(env::Env& env, const env::ObservationFilter& filter, EsnPolicy& policy,
+EpisodeResult run_episode(env::Env& env, const env::ObservationFilter& filter, Policy& policy,
                           std::span<const double> theta, std::uint64_t env_seed, rng::Stream& action_stream,
                           const RolloutOptions& options) {
   policy.check_compatible(env, filter);
@@ -211,7 +238,7 @@ EpisodeResult run_episode(env::Env& env, const env::ObservationFilter& filter, E
 }
 
 EpisodeResult run_loaded_episode(env::Env& env, const env::ObservationFilter& filter,
-                                 EsnPolicy& policy, std::uint64_t env_seed,
+                                 Policy& policy, std::uint64_t env_seed,
                                  rng::Stream& action_stream, const RolloutOptions& options) {
   policy.check_compatible(env, filter);
   return run_checked(env, filter, policy, env_seed, action_stream, options);

@@ -19,7 +19,7 @@
 #include "spsarl/policy/rollout.hpp"
 #include "spsarl/rng/keyed.hpp"
 #include "spsarl/run/config_from_log.hpp"
-#include "spsarl/train/esn_setup.hpp"
+#include "spsarl/train/task_setup.hpp"
 #include "spsarl/train/policy_evaluator.hpp"
 
 namespace py = pybind11;
@@ -31,13 +31,13 @@ class Policy {
  public:
   Policy(const std::string& path, const std::string& theta, const std::string& mode)
       : config_(load_config(path)),
-        setup_(train::make_esn_setup(config_)),
-        policy_(setup_.esn, setup_.head),
+        setup_(train::make_task_setup(config_)),
+        policy_(setup_.policy, setup_.head),
         mode_(parse_mode(mode)) {
     if (theta != "final" && theta != "initial" && theta != "best")
       throw std::invalid_argument(fmt::format("theta={}: expected \"final\", \"initial\" or \"best\"", theta));
     io::RunContents log = io::read_run(path);
-    const optim::BlockLayout esn_layout = policy::esn_layout(setup_.esn);
+    const optim::BlockLayout esn_layout = setup_.layout;
     io::EvaluatedRun r;
     baselines::ActingPolicy acting = [&] {
       try {
@@ -48,7 +48,7 @@ class Policy {
     }();
     // As `spsarl evaluate`: the reservoir is rebuilt from the config, and must be the log's.
     const Eigen::VectorXd& logged = log.info.theta_initial;
-    const Eigen::Index n = std::min<Eigen::Index>(logged.size(), esn_layout[0].size() + esn_layout[1].size());
+    const Eigen::Index n = std::min<Eigen::Index>(logged.size(), policy::fixed_part_size(setup_.policy));
     if (n > setup_.theta_initial.size() || logged.head(n) != setup_.theta_initial.head(n))
       throw std::runtime_error(path +
                                ": the reservoir rebuilt from its config differs from its theta_initial (a log of an "
@@ -80,8 +80,8 @@ class Policy {
           fmt::format("act: the observation has {} values; {} has {}", obs.size(), e.id(), e.observation_dim()));
     const std::span<double> s = policy_.input_buffer();
     setup_.filter->apply({obs.data(), static_cast<std::size_t>(obs.size())}, s);
-    std::span<const double> y = policy_.esn().step(std::span<const double>(s));
-    if (readout_) y = readout_->apply(policy_.esn().state());
+    std::span<const double> y = policy_.core().step(std::span<const double>(s));
+    if (readout_) y = readout_->apply(policy_.core().features());
     for (const double v : y)
       if (!std::isfinite(v))
         throw PolicyDiverged("the ESN output is not finite: the policy diverged (evaluate scores the episode NaN)");
@@ -130,8 +130,8 @@ class Policy {
   }
 
   config::Config config_;
-  train::EsnSetup setup_;
-  policy::EsnPolicy policy_;
+  train::TaskSetup setup_;
+  policy::Policy policy_;
   policy::ActionMode mode_;
   Eigen::VectorXd theta_;
   std::optional<policy::LinearReadout> readout_;

@@ -18,7 +18,7 @@
 #include "spsarl/env/registry.hpp"
 #include "spsarl/policy/esn.hpp"
 #include "spsarl/run/config_from_log.hpp"
-#include "spsarl/train/esn_setup.hpp"
+#include "spsarl/train/task_setup.hpp"
 
 namespace spsarl::run {
 namespace {
@@ -94,8 +94,8 @@ EvaluationPlan plan_for(const std::filesystem::path& path, io::RunContents log,
       env::make(p.config.env.id, p.config.env.options());
   p.step_values = static_cast<std::uint64_t>(2 * env->observation_dim()) + env->state().size() +
                   static_cast<std::uint64_t>(std::max(1, env->action_dim())) + 1;
-  const policy::EsnConfig esn = train::esn_config(p.config, *env);
-  const optim::BlockLayout esn_layout = policy::esn_layout(esn);
+  const policy::PolicyConfig policy = train::policy_config(p.config, *env);
+  const optim::BlockLayout esn_layout = policy::policy_layout(policy);
   io::EvaluatedRun& r = p.run;
   try {
     p.policy = baselines::acting_policy(
@@ -104,7 +104,7 @@ EvaluationPlan plan_for(const std::filesystem::path& path, io::RunContents log,
     bad(fmt::format("{}: cannot act with its θ: {}", path.string(), e.what()));
   }
   p.logged_reservoir = log.info.theta_initial.head(std::min<Eigen::Index>(
-      log.info.theta_initial.size(), esn_layout[0].size() + esn_layout[1].size()));
+      log.info.theta_initial.size(), policy::fixed_part_size(policy)));
   r.run = log.info.name, r.log = path.string(), r.method = log.info.method;
   r.head = std::string(policy::to_string(p.config.policy.head)), r.env_id = p.config.env.id;
   r.config_hash = log.info.config_hash, r.training_status = log.status;

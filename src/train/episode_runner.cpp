@@ -21,8 +21,8 @@ rng::Key episode_key(std::uint64_t run_seed, const WorkItem& item, bool crn,
 EpisodeRunner::EpisodeRunner(const config::Config& c)
     : seed_(c.run.seed),
       crn_(c.spsa.common_random_numbers),
-      task_(make_esn_setup(c)),
-      policy_(task_.esn, task_.head),
+      task_(make_task_setup(c)),
+      policy_(task_.policy, task_.head),
       scratch_(task_.theta_initial.size()) {}
 
 EpisodeOutcome EpisodeRunner::run(const optim::Spsa& spsa, const optim::Ask& ask, const WorkItem& item,

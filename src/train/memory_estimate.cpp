@@ -38,7 +38,7 @@ double gib(std::size_t b) { return static_cast<double>(b) / (1024.0 * 1024.0 * 1
 
 std::string MemoryEstimate::describe() const {
   return fmt::format(
-      "{:.2f} GiB (θ vectors {:.2f}, θ_best {:.2f}, ESN {:.2f}, SPSA pattern {:.2f}, "
+      "{:.2f} GiB (θ vectors {:.2f}, θ_best {:.2f}, policy {:.2f}, SPSA pattern {:.2f}, "
       "initialisation {:.2f}, checkpoint {:.2f}, work items {:.2f}, process {:.2f})",
       gib(total()), gib(theta_vectors), gib(theta_best), gib(esn), gib(spsa), gib(init_transient),
       gib(checkpoint), gib(per_item), gib(baseline));
@@ -46,18 +46,21 @@ std::string MemoryEstimate::describe() const {
 
 MemoryEstimate estimate_memory(const config::Config& c) {
   const auto environment = env::make(c.env.id, c.env.options());
-  const policy::EsnConfig esn = esn_config(c, *environment);
-  const auto d = static_cast<std::size_t>(optim::layout_size(policy::esn_layout(esn)));
-  const auto n = static_cast<std::size_t>(esn.reservoir_size);
+  const policy::PolicyConfig policy = policy_config(c, *environment);
+  const policy::EsnConfig& esn = policy.esn;
+  const auto d = static_cast<std::size_t>(optim::layout_size(policy::policy_layout(policy)));
+  // The eigensolver's transient belongs to ESN reservoirs only.
+  const auto n = static_cast<std::size_t>(policy.type == policy::PolicyType::kEsn ? esn.reservoir_size : 0);
   MemoryEstimate m;
   m.theta_vectors = sizeof(double) * d * (1 + 2 * kRunners);
   // One more θ on the root (run/observers.hpp, BestThetaTracker); a checkpoint borrows it, no copy.
   m.theta_best = sizeof(double) * d;
-  m.esn = kRunners * policy::esn_memory_bytes(esn);
+  m.esn = kRunners * policy::policy_memory_bytes(policy);
   m.spsa = kRunners * d;
   // initial_theta fills W_h inside θ (plus a 64-row block); the iterative eigensolver adds its Krylov basis
   // and, for a sparse W_h, a compressed copy (12 bytes a non-zero).
-  const std::size_t nnz = n * static_cast<std::size_t>(policy::nonzeros_per_row(esn.reservoir_connectivity, esn.reservoir_size));
+  const std::size_t nnz =
+      n == 0 ? 0 : n * static_cast<std::size_t>(policy::nonzeros_per_row(esn.reservoir_connectivity, esn.reservoir_size));
   m.init_transient = sizeof(double) * (d + (64 + kKrylovVectors) * n) + (3 * nnz < 2 * n * n ? 12 * nnz : 0);
   m.checkpoint = kCheckpointBytesPerEntry * d;
   // An iteration's batch: the evaluation episodes of θ_k, then a (+, −) pair per direction and

@@ -17,8 +17,8 @@ rng::Key evaluation_key(std::uint64_t eval_seed, std::int64_t episode,
 PolicyEvaluator::PolicyEvaluator(const config::Config& config, Eigen::VectorXd policy_theta,
                                  policy::ActionMode mode, std::uint64_t eval_seed,
                                  std::optional<policy::LinearReadout> readout)
-    : task_(make_esn_setup(config)),
-      policy_(task_.esn, task_.head),
+    : task_(make_task_setup(config)),
+      policy_(task_.policy, task_.head),
       theta_(std::move(policy_theta)),
       readout_(std::move(readout)),
       mode_(mode),
@@ -27,11 +27,11 @@ PolicyEvaluator::PolicyEvaluator(const config::Config& config, Eigen::VectorXd p
     throw std::invalid_argument(
         fmt::format("the policy θ has {} parameters, the config's ESN needs {}", theta_.size(),
                     task_.theta_initial.size()));
-  if (readout_ && (readout_->n_state() != task_.esn.reservoir_size ||
-                   readout_->n_outputs() != task_.esn.n_outputs))
+  if (readout_ && (readout_->n_state() != task_.policy.esn.reservoir_size ||
+                   readout_->n_outputs() != task_.policy.esn.n_outputs))
     throw std::invalid_argument(fmt::format(
         "the readout maps {} states to {} outputs, the config's ESN has {} units and {} outputs",
-        readout_->n_state(), readout_->n_outputs(), task_.esn.reservoir_size, task_.esn.n_outputs));
+        readout_->n_state(), readout_->n_outputs(), task_.policy.esn.reservoir_size, task_.policy.esn.n_outputs));
   policy_.check_compatible(*task_.env, *task_.filter);
 }
 

@@ -26,9 +26,9 @@ std::uint64_t theta_hash(const Eigen::VectorXd& theta) noexcept {
   return Fnv1a64{}.add(std::as_bytes(std::span<const double>(theta.data(), static_cast<std::size_t>(theta.size())))).value();
 }
 
-Trainer::Trainer(const config::Config& config) : Trainer(config, make_esn_setup(config)) {}
+Trainer::Trainer(const config::Config& config) : Trainer(config, make_task_setup(config)) {}
 
-Trainer::Trainer(const config::Config& config, EsnSetup task)
+Trainer::Trainer(const config::Config& config, TaskSetup task)
     : config_(config),
       layout_(std::move(task.layout)),
       theta0_(std::move(task.theta_initial)),

@@ -266,13 +266,13 @@ TEST(ReadoutBias, EvaluationUsesTheBias) {
   config::Config plain = make_config("q", "Acrobot-v1", "greedy", 200);
   plain.baseline.readout_bias = false;
   EsnTask no_bias(plain);
-  train::EsnSetup setup = train::make_esn_setup(plain);
+  train::TaskSetup setup = train::make_task_setup(plain);
   Eigen::VectorXd theta = setup.theta_initial;
   const optim::Block w_a = setup.layout[2];
   theta.segment(w_a.offset, w_a.size()) *= 50.0;  // a readout far from greedy ties
   const Eigen::MatrixXd w =
       Eigen::Map<const Eigen::MatrixXd>(theta.data() + w_a.offset, w_a.rows, w_a.cols);
-  policy::EsnPolicy policy(setup.esn, setup.head);
+  policy::Policy policy(setup.policy, setup.head);
   for (std::int64_t k = 0; k < 3; ++k) {
     const train::WorkItem item_k{
         .iteration = k, .direction = 0, .sign = train::Sign::kEvaluation, .episode = 0};

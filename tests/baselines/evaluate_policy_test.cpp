@@ -11,7 +11,7 @@
 #include "spsarl/baselines/policy_theta.hpp"
 #include "spsarl/policy/rollout.hpp"
 #include "spsarl/run/make_algorithm.hpp"
-#include "spsarl/train/esn_setup.hpp"
+#include "spsarl/train/task_setup.hpp"
 #include "spsarl/train/work_item.hpp"
 
 namespace spsarl::baselines {
@@ -52,8 +52,8 @@ TEST_P(EvaluateBaselinePolicy, ReproducesTheLoggedEvaluation) {
   ASSERT_EQ(logged.stats.size(), 5u);
   EXPECT_EQ(algorithm->layout().back().name.substr(0, 2), p.bias ? "b_" : "W_");
 
-  train::EsnSetup setup = train::make_esn_setup(c);
-  policy::EsnPolicy policy(setup.esn, setup.head);
+  train::TaskSetup setup = train::make_task_setup(c);
+  policy::Policy policy(setup.policy, setup.head);
   for (std::size_t i = 0; i < logged.stats.size(); ++i) {
     ActingPolicy acting = acting_policy(algorithm->layout(), logged.thetas[i], setup.layout);
     ASSERT_TRUE(acting.readout.has_value());

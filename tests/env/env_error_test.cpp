@@ -61,8 +61,8 @@ Options with_fault(int fault, int step = 3) {
 // One greedy ESN episode on `e` (the rollout every command runs).
 policy::EpisodeResult episode(Env& e, std::uint64_t seed) {
   const ObservationFilter filter(e, ObservationMode::kFull);
-  policy::EsnPolicy policy(policy::esn_config_for(e, filter, policy::HeadKind::kGreedy), policy::HeadKind::kGreedy);
-  const Eigen::VectorXd theta = policy::initial_theta(policy.config(), 1);
+  policy::Policy policy(policy::esn_config_for(e, filter, policy::HeadKind::kGreedy), policy::HeadKind::kGreedy);
+  const Eigen::VectorXd theta = policy::policy_initial_theta(policy.config(), 1);
   rng::Stream actions(1, rng::Purpose::kAction);
   return policy::run_episode(e, filter, policy, {theta.data(), static_cast<std::size_t>(theta.size())}, seed, actions);
 }

@@ -32,13 +32,13 @@ rng::Stream action_stream(std::uint64_t episode) {
 struct Rig {
   std::unique_ptr<env::Env> env;
   env::ObservationFilter filter;
-  EsnPolicy policy;
+  Policy policy;
   Eigen::VectorXd theta;
   Rig(std::unique_ptr<env::Env> e, HeadKind head, std::uint64_t seed, double output_scaling = 1.0)
       : env(std::move(e)),
         filter(*env, env::ObservationMode::kPositions),
         policy(esn_config_for(*env, filter, head, EsnConfig{.output_scaling = output_scaling}), head),
-        theta(initial_theta(policy.config(), seed)) {}
+        theta(policy_initial_theta(policy.config(), seed)) {}
 };
 
 TEST(Rollout, SameSeedsSameResult) {
@@ -130,10 +130,10 @@ TEST(Rollout, LinearReadoutActsOnTheStateAndAllocatesNothing) {
     const auto type =
         is_continuous(head) ? env::ActionType::kContinuous : env::ActionType::kDiscrete;
     Rig s(std::make_unique<FakeEnv>(type, 500), head, 5, 1e-3);
-    const int n_h = s.policy.config().reservoir_size, n_out = s.policy.config().n_outputs;
+    const int n_h = s.policy.config().esn.reservoir_size, n_out = s.policy.config().n_outputs;
     // The readout's state part is θ's W_a rounded to float, as the ESN stores it, and its bias 0:
     // the same y up to the float accumulation of the ESN's readout (~1e-7 relative).
-    const optim::Block w_a = esn_layout(s.policy.config())[2];
+    const optim::Block w_a = policy_layout(s.policy.config())[2];
     Eigen::MatrixXd w(n_out, n_h + 1);
     w.leftCols(n_h) = Eigen::Map<const Eigen::MatrixXd>(s.theta.data() + w_a.offset, n_out, n_h)
                           .cast<float>()
@@ -176,7 +176,7 @@ TEST(Rollout, LinearReadoutActsOnTheStateAndAllocatesNothing) {
   }
   Rig s(std::make_unique<FakeEnv>(env::ActionType::kDiscrete), HeadKind::kGreedy, 5);
   LinearReadout wrong(
-      Eigen::MatrixXd::Zero(s.policy.config().n_outputs, s.policy.config().reservoir_size), true);
+      Eigen::MatrixXd::Zero(s.policy.config().n_outputs, s.policy.config().esn.reservoir_size), true);
   rng::Stream st = action_stream(0);
   EXPECT_THROW(
       (void)run_episode(*s.env, s.filter, s.policy, as_span(s.theta), 1, st, {.readout = &wrong}),
@@ -190,7 +190,7 @@ TEST(Rollout, LoadedEpisodeIsTheEpisodeOfTheHeldThetaAndAllocatesNothing) {
        {HeadKind::kGreedy, HeadKind::kSoftmax, HeadKind::kGaussian, HeadKind::kDeterministic}) {
     const env::EnvSpec spec = env::testing::WideEnv::spec(is_continuous(head));
     Rig s(std::make_unique<env::testing::WideEnv>(spec, env::Options{}), head, 5, 0.5);
-    const int n_out = s.policy.config().n_outputs, n_x = s.policy.config().reservoir_size + 1;
+    const int n_out = s.policy.config().n_outputs, n_x = s.policy.config().esn.reservoir_size + 1;
     Eigen::MatrixXd w(n_out, n_x);
     for (int i = 0; i < n_out; ++i)
       for (int j = 0; j < n_x; ++j) w(i, j) = 0.3 * std::sin(7.0 * i + j);
@@ -215,7 +215,7 @@ TEST(Rollout, LoadedEpisodeIsTheEpisodeOfTheHeldThetaAndAllocatesNothing) {
   EXPECT_THROW((void)run_loaded_episode(continuous, s.filter, s.policy, 1, st, {}),
                std::invalid_argument);
   LinearReadout wrong(
-      Eigen::MatrixXd::Zero(s.policy.config().n_outputs + 1, s.policy.config().reservoir_size),
+      Eigen::MatrixXd::Zero(s.policy.config().n_outputs + 1, s.policy.config().esn.reservoir_size),
       false);
   EXPECT_THROW((void)run_loaded_episode(*s.env, s.filter, s.policy, 1, st, {.readout = &wrong}),
                std::invalid_argument);
@@ -234,8 +234,8 @@ TEST(Rollout, RejectsMismatch) {
   auto discrete = std::make_unique<FakeEnv>(env::ActionType::kDiscrete);
   const env::ObservationFilter full(*discrete, env::ObservationMode::kFull);
   const env::ObservationFilter positions(*discrete, env::ObservationMode::kPositions);
-  EsnPolicy policy(esn_config_for(*discrete, positions, HeadKind::kGreedy), HeadKind::kGreedy);
-  const Eigen::VectorXd theta = initial_theta(policy.config(), 1);
+  Policy policy(esn_config_for(*discrete, positions, HeadKind::kGreedy), HeadKind::kGreedy);
+  const Eigen::VectorXd theta = policy_initial_theta(policy.config(), 1);
   rng::Stream st = action_stream(0);
   EXPECT_THROW((void)run_episode(*discrete, full, policy, as_span(theta), 1, st), std::invalid_argument);
   FakeEnv continuous(env::ActionType::kContinuous);

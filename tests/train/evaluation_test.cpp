@@ -100,7 +100,7 @@ output_scaling = 3.0
 
 TEST(PolicyEvaluator, EpisodeIDependsOnlyOnSAndI) {
   const config::Config c = cartpole("softmax");
-  const Eigen::VectorXd theta = make_esn_setup(c).theta_initial;
+  const Eigen::VectorXd theta = make_task_setup(c).theta_initial;
   PolicyEvaluator a(c, theta, policy::ActionMode::kSample, 11),
       b(c, theta, policy::ActionMode::kSample, 11);
   std::vector<EpisodeOutcome> forward;
@@ -119,7 +119,7 @@ TEST(PolicyEvaluator, EpisodeIDependsOnlyOnSAndI) {
 
 TEST(PolicyEvaluator, MeanModeOfSoftmaxIsTheGreedyPolicy) {
   const config::Config soft = cartpole("softmax"), greedy = cartpole("greedy");
-  const Eigen::VectorXd theta = make_esn_setup(soft).theta_initial;
+  const Eigen::VectorXd theta = make_task_setup(soft).theta_initial;
   PolicyEvaluator mean(soft, theta, policy::ActionMode::kMean, 1),
       argmax(greedy, theta, policy::ActionMode::kSample, 1);
   PolicyEvaluator sample(soft, theta, policy::ActionMode::kSample, 1);
@@ -135,7 +135,7 @@ TEST(PolicyEvaluator, MeanModeOfSoftmaxIsTheGreedyPolicy) {
 
 TEST(PolicyEvaluator, RecordsOneRowPerStep) {
   const config::Config c = cartpole("greedy");
-  PolicyEvaluator ev(c, make_esn_setup(c).theta_initial, policy::ActionMode::kSample, 4);
+  PolicyEvaluator ev(c, make_task_setup(c).theta_initial, policy::ActionMode::kSample, 4);
   policy::Trajectory t;
   const EpisodeOutcome o = ev.run(2, &t);
   ASSERT_EQ(static_cast<std::int64_t>(t.rows()), o.steps);

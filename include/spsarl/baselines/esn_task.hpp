@@ -23,7 +23,7 @@
 #include "spsarl/policy/linear_readout.hpp"
 #include "spsarl/policy/rollout.hpp"
 #include "spsarl/rng/keyed.hpp"
-#include "spsarl/train/esn_setup.hpp"
+#include "spsarl/train/task_setup.hpp"
 
 namespace spsarl::baselines {
 
@@ -44,16 +44,16 @@ class EsnTask {
 
   [[nodiscard]] env::Env& environment() noexcept { return *task_.env; }
   [[nodiscard]] const env::ObservationFilter& filter() const noexcept { return *task_.filter; }
-  [[nodiscard]] const policy::EsnConfig& esn_config() const noexcept { return task_.esn; }
+  [[nodiscard]] const policy::EsnConfig& esn_config() const noexcept { return task_.policy.esn; }
   /// θ_0 of the SPSA run of this config: [W_s, W_h, W_a] (policy::esn_layout).
   [[nodiscard]] const Eigen::VectorXd& esn_theta_initial() const noexcept { return task_.theta_initial; }
   /// n_h, the reservoir units.
-  [[nodiscard]] int reservoir_units() const noexcept { return task_.esn.reservoir_size; }
+  [[nodiscard]] int reservoir_units() const noexcept { return task_.policy.esn.reservoir_size; }
   /// Whether the readouts have a bias (baseline.readout_bias): the features end with a constant 1.
   [[nodiscard]] bool bias() const noexcept { return bias_; }
   /// Size of the readouts' input x: n_h, plus 1 with a bias (x = [h; 1], so W x = W_h-part h + b).
   [[nodiscard]] int n_features() const noexcept {
-    return task_.esn.reservoir_size + (bias_ ? 1 : 0);
+    return task_.policy.esn.reservoir_size + (bias_ ? 1 : 0);
   }
   /// W_s and W_h of θ_0 (the fixed reservoir), as the first blocks of a flat vector.
   [[nodiscard]] Eigen::Index reservoir_size_in_theta() const noexcept { return reservoir_params_; }
@@ -85,14 +85,14 @@ class EsnTask {
   bool crn_;
   bool bias_;
   int evaluation_episodes_;
-  train::EsnSetup task_;  // built exactly as SPSA's episode runners build theirs
+  train::TaskSetup task_;  // built exactly as SPSA's episode runners build theirs
   Eigen::Index reservoir_params_;
   env::ObservationCheck check_;  // of task_.env
   std::uint64_t episode_seed_ = 0;
   int episode_steps_ = 0;
   // The reservoir with the config's head and the step buffers, sized once (the evaluation rollout
   // and advance() share them); its float readout (θ_0's W_a) is computed but never used.
-  policy::EsnPolicy policy_;
+  policy::Policy policy_;
   Eigen::VectorXd x_;  // features [h; 1] (the 1 only with a bias)
   policy::LinearReadout eval_readout_;  // the evaluated readout, copied in by evaluate
 };

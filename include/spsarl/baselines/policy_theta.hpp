@@ -24,8 +24,9 @@ struct ActingPolicy {
   std::optional<policy::LinearReadout> readout;  ///< a baseline's readout; none for SPSA
 };
 
-/// The policy of `theta` (laid out by `layout`, one of the layouts above) on the ESN that `esn`
-/// (policy::esn_layout of the run's ESN) lays out. Throws std::invalid_argument naming the
+/// The policy of `theta` (laid out by `layout`, one of the layouts above) on the policy that `esn`
+/// (policy::policy_layout of the run's policy) lays out; a θ laid out as `esn` itself (an SPSA
+/// run of any policy type) acts as it is. Throws std::invalid_argument naming the
 /// blocks when the layout is none of those or its shapes do not match `esn`.
 [[nodiscard]] ActingPolicy acting_policy(const optim::BlockLayout& layout,
                                          const Eigen::VectorXd& theta,

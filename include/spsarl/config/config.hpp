@@ -26,6 +26,7 @@
 #include "spsarl/env/observation_filter.hpp"
 #include "spsarl/optim/spsa.hpp"
 #include "spsarl/policy/head.hpp"
+#include "spsarl/policy/policy_type.hpp"
 
 namespace spsarl::config {
 
@@ -75,13 +76,21 @@ struct EnvSection {
 };
 
 struct PolicySection {
+  /// The core (policy/policy_type.hpp). Only a non-default type is listed by resolved(), and each
+  /// type lists only its own keys, so an ESN config resolves (and hashes) as before types existed.
+  policy::PolicyType type = policy::PolicyType::kEsn;
   policy::HeadKind head = policy::HeadKind::kGreedy;
   int reservoir_size = 40;
   double input_connectivity = 0.7;
   double reservoir_connectivity = 0.7;
   double spectral_radius = 1.0;
   double leaking_rate = 0.3;
+  /// esn with layers > 1: one leak and one radius per reservoir, when the config gives arrays
+  /// (empty: every reservoir has leaking_rate and spectral_radius).
+  std::vector<double> leaking_rates, spectral_radii;
   double output_scaling = 0.1;
+  int hidden_size = 32;  ///< gru, lstm, mlp: units per layer
+  int layers = 1;        ///< esn (stacked reservoirs), gru, lstm, mlp
 };
 
 struct SpsaSection {

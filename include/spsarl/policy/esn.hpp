@@ -3,6 +3,7 @@
 #pragma once
 
 #include "spsarl/optim/blocks.hpp"
+#include "spsarl/policy/core.hpp"
 
 #include <Eigen/Core>
 
@@ -104,6 +105,13 @@ void scale_to_spectral_radius(Eigen::Ref<Eigen::MatrixXd> m, double target);
 /// are chosen by a partial Fisher-Yates on Stream::below.
 [[nodiscard]] Eigen::VectorXd initial_theta(const EsnConfig& config, std::uint64_t run_seed);
 
+/// The reservoir part of initial_theta, for one reservoir of `config` whose input weights
+/// `w_s` (n_h × inputs) and recurrent weights `w_h` (n_h × n_h) are filled in place from the
+/// kInit streams of directions `block_s` and `block_h` (a deep ESN's stacked reservoirs use
+/// their own block indices; W_s's connectivity applies over w_s.cols() inputs).
+void initial_reservoir(Eigen::Ref<Eigen::MatrixXd> w_s, Eigen::Ref<Eigen::MatrixXd> w_h, const EsnConfig& config,
+                       std::uint64_t run_seed, std::uint64_t block_s, std::uint64_t block_h);
+
 /// One ESN (eqs. (3)-(4)): h_t = (1-β) h_{t-1} + β tanh(W_h h_{t-1} + W_s s_t), y_t = W_a h_t.
 ///
 /// Implementation choice (measured in experiments/benchmarks/policy_bench.cpp, 40 units, portable
@@ -125,7 +133,7 @@ void scale_to_spectral_radius(Eigen::Ref<Eigen::MatrixXd> m, double target);
 /// exactly as the dense kernel adds all terms, and adding a zero term x·0 to a non-zero sum
 /// leaves it unchanged; the two kernels therefore give equal values (only the sign of an exact
 /// zero could differ). Checked by tests/policy (SparseKernelMatchesDense).
-class Esn {
+class Esn final : public Core {
  public:
   /// Allocates all storage; θ is zero until set_theta.
   explicit Esn(const EsnConfig& config);
@@ -137,22 +145,26 @@ class Esn {
 
   [[nodiscard]] const EsnConfig& config() const noexcept { return config_; }
   /// Size of θ (= optim::layout_size(esn_layout(config()))).
-  [[nodiscard]] Eigen::Index theta_size() const noexcept { return theta_size_; }
+  [[nodiscard]] Eigen::Index theta_size() const noexcept override { return theta_size_; }
+  [[nodiscard]] int n_inputs() const noexcept override { return config_.n_inputs; }
+  [[nodiscard]] int n_outputs() const noexcept override { return config_.n_outputs; }
 
   /// Loads θ (layout of esn_layout), rounding it to float. Throws std::invalid_argument on a
   /// wrong size. Called once per episode; does not allocate.
-  void set_theta(std::span<const double> theta);
+  void set_theta(std::span<const double> theta) override;
   /// h = 0, as at the start of every episode.
-  void reset() noexcept;
+  void reset() noexcept override;
   /// Sets h (size n_h, rounded to float). Throws std::invalid_argument on a wrong size.
   void set_state(std::span<const double> h);
 
   /// One step of eqs. (3)-(4) with input s_t (size n_inputs, else std::invalid_argument).
   /// Returns y_t, valid until the next step; allocates nothing.
-  std::span<const double> step(std::span<const double> input);
+  std::span<const double> step(std::span<const double> input) override;
 
   /// The state h_t after the last step (size n_h).
   [[nodiscard]] std::span<const double> state() const noexcept { return {h_out_.data(), n_h_}; }
+  /// The readout's input: h_t.
+  [[nodiscard]] std::span<const double> features() const noexcept override { return state(); }
   /// y_t of the last step (size n_outputs).
   [[nodiscard]] std::span<const double> output() const noexcept { return {y_out_.data(), n_out_}; }
 

@@ -1,4 +1,4 @@
-// The ESN policy (ESN + head) and the episode rollout that scores one θ: the F(θ) of SPSA
+// A policy (core + head) and the episode rollout that scores one θ: the F(θ) of SPSA
 // (the undiscounted episode return: experiments/METHOD.md#objective-and-evaluation).
 #pragma once
 
@@ -7,9 +7,11 @@
 #include "spsarl/policy/esn.hpp"
 #include "spsarl/policy/head.hpp"
 #include "spsarl/policy/linear_readout.hpp"
+#include "spsarl/policy/policy_type.hpp"
 #include "spsarl/rng/keyed.hpp"
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -28,26 +30,34 @@ struct EpisodeResult {
 /// std::invalid_argument if the head does not fit the environment.
 [[nodiscard]] EsnConfig esn_config_for(const env::Env& env, const env::ObservationFilter& filter,
                                        HeadKind head, EsnConfig base = {});
+/// The same for a policy of any type.
+[[nodiscard]] PolicyConfig policy_config_for(const env::Env& env, const env::ObservationFilter& filter,
+                                             HeadKind head, PolicyConfig base);
 
-/// An ESN with its action head. Owns all per-step storage, sized once from the config (the
-/// filtered observation s_t and, for the Gaussian head, the action), so an episode allocates
-/// nothing whatever the environment's sizes; one per thread.
-class EsnPolicy {
+/// A policy's core (policy_type.hpp) with its action head. Owns all per-step storage, sized
+/// once from the config (the filtered observation s_t and, for the continuous heads, the
+/// action), so an episode allocates nothing whatever the environment's sizes; one per thread.
+class Policy {
  public:
-  EsnPolicy(const EsnConfig& config, HeadKind head);
+  Policy(const PolicyConfig& config, HeadKind head);
+  /// The paper's policy: one ESN of `config`.
+  Policy(const EsnConfig& config, HeadKind head);
 
-  [[nodiscard]] const EsnConfig& config() const noexcept { return esn_.config(); }
+  [[nodiscard]] const PolicyConfig& config() const noexcept { return config_; }
   [[nodiscard]] HeadKind head() const noexcept { return head_; }
-  [[nodiscard]] Eigen::Index theta_size() const noexcept { return esn_.theta_size(); }
-  [[nodiscard]] Esn& esn() noexcept { return esn_; }
-  [[nodiscard]] const Esn& esn() const noexcept { return esn_; }
+  [[nodiscard]] Eigen::Index theta_size() const noexcept { return core_->theta_size(); }
+  [[nodiscard]] Core& core() noexcept { return *core_; }
+  [[nodiscard]] const Core& core() const noexcept { return *core_; }
+  /// The ESN of a single-reservoir esn policy (the baselines' fixed reservoir); throws
+  /// std::logic_error for any other type.
+  [[nodiscard]] Esn& esn();
 
-  /// Loads θ into the ESN (see Esn::set_theta).
-  void set_theta(std::span<const double> theta) { esn_.set_theta(theta); }
-  /// Zero reservoir state (every episode start).
-  void reset() noexcept { esn_.reset(); }
+  /// Loads θ into the core (see Core::set_theta).
+  void set_theta(std::span<const double> theta) { core_->set_theta(theta); }
+  /// The core's episode-start state.
+  void reset() noexcept { core_->reset(); }
 
-  /// Throws std::invalid_argument unless the head fits `env` and the ESN's sizes match the
+  /// Throws std::invalid_argument unless the head fits `env` and the core's sizes match the
   /// filter's output and the head's outputs.
   void check_compatible(const env::Env& env, const env::ObservationFilter& filter) const;
 
@@ -61,19 +71,20 @@ class EsnPolicy {
   }
 
  private:
-  Esn esn_;
+  PolicyConfig config_;
+  std::unique_ptr<Core> core_;
   HeadKind head_;
   Eigen::VectorXd input_;
   Eigen::VectorXd action_;
 };
 
-/// Runs one episode of `policy` with parameters `theta`: set θ once, zero the reservoir, reset
-/// `env` with `env_seed`, then filter → ESN step (eqs. (3)-(4)) → head → env.step until the
-/// environment terminates or truncates. Actions of stochastic heads are drawn from
-/// `action_stream`. Allocates nothing per step. A non-finite ESN output ends the episode with
+/// Runs one episode of `policy` with parameters `theta`: set θ once, reset the core's state,
+/// reset `env` with `env_seed`, then filter → core step (for the ESN eqs. (3)-(4)) → head →
+/// env.step until the environment terminates or truncates. Actions of stochastic heads are drawn
+/// from `action_stream`. Allocates nothing per step. A non-finite core output ends the episode with
 /// total_reward = NaN (a diverged θ is reported by the caller, not thrown); a non-finite reward
 /// is summed as is. Throws std::invalid_argument on a mismatched env, filter, policy or θ size.
-EpisodeResult run_episode(env::Env& env, const env::ObservationFilter& filter, EsnPolicy& policy,
+EpisodeResult run_episode(env::Env& env, const env::ObservationFilter& filter, Policy& policy,
                           std::span<const double> theta, std::uint64_t env_seed,
                           rng::Stream& action_stream);
 
@@ -109,24 +120,24 @@ struct Trajectory final : StepRecorder {
 struct RolloutOptions {
   ActionMode mode = ActionMode::kSample;
   StepRecorder* recorder = nullptr;  ///< null: nothing recorded (the training path)
-  /// Null: the head acts on the ESN's own float readout y_t = W_a h_t (SPSA). Otherwise on
-  /// readout->apply(h_t), the double readout of the baselines (W_a is then computed but unused).
-  /// Its n_state() and n_outputs() must be the ESN's n_h and n_outputs.
+  /// Null: the head acts on the core's own readout y_t (SPSA). Otherwise on
+  /// readout->apply(features_t), the double readout of the baselines (the core's W_a is then
+  /// computed but unused). Its n_state() and n_outputs() must be the features' and the core's sizes.
   LinearReadout* readout = nullptr;
 };
 
 /// run_episode with an action mode and an optional recorder. The recording loop is a separate
 /// instantiation: the training path's loop is unchanged.
-EpisodeResult run_episode(env::Env& env, const env::ObservationFilter& filter, EsnPolicy& policy,
+EpisodeResult run_episode(env::Env& env, const env::ObservationFilter& filter, Policy& policy,
                           std::span<const double> theta, std::uint64_t env_seed,
                           rng::Stream& action_stream, const RolloutOptions& options);
 
 /// The episode of run_episode on the θ `policy` already holds (no set_theta: the baselines'
-/// fixed reservoir, loaded once), on the policy's own buffers. Zeroes the reservoir first.
+/// fixed reservoir, loaded once), on the policy's own buffers. Resets the core's state first.
 /// Throws std::invalid_argument if `policy` does not fit `env` and `filter`
-/// (EsnPolicy::check_compatible) or options.readout does not fit the ESN.
+/// (Policy::check_compatible) or options.readout does not fit the ESN.
 EpisodeResult run_loaded_episode(env::Env& env, const env::ObservationFilter& filter,
-                                 EsnPolicy& policy, std::uint64_t env_seed,
+                                 Policy& policy, std::uint64_t env_seed,
                                  rng::Stream& action_stream, const RolloutOptions& options);
 
 }  // namespace spsarl::policy

@@ -12,7 +12,7 @@
 #include "spsarl/optim/spsa.hpp"
 #include "spsarl/policy/rollout.hpp"
 #include "spsarl/rng/keyed.hpp"
-#include "spsarl/train/esn_setup.hpp"
+#include "spsarl/train/task_setup.hpp"
 #include "spsarl/train/work_item.hpp"
 
 namespace spsarl::train {
@@ -33,8 +33,8 @@ class EpisodeRunner {
  private:
   std::uint64_t seed_;
   bool crn_;
-  EsnSetup task_;
-  policy::EsnPolicy policy_;
+  TaskSetup task_;
+  policy::Policy policy_;
   Eigen::VectorXd scratch_;
 };
 

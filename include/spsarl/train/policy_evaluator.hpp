@@ -1,5 +1,5 @@
 // Episodes of one fixed policy, for `spsarl evaluate`: the run's environment, filter and ESN
-// (make_esn_setup, as training built them) rolled out by policy::run_episode on seeds keyed by
+// (make_task_setup, as training built them) rolled out by policy::run_episode on seeds keyed by
 // an evaluation seed S and the episode index alone
 // (experiments/METHOD.md#evaluating-a-trained-policy). Episode i gives the same result whoever runs
 // it, so the episodes can be split over MPI ranks.
@@ -13,7 +13,7 @@
 #include "spsarl/policy/linear_readout.hpp"
 #include "spsarl/policy/rollout.hpp"
 #include "spsarl/rng/keyed.hpp"
-#include "spsarl/train/esn_setup.hpp"
+#include "spsarl/train/task_setup.hpp"
 #include "spsarl/train/work_item.hpp"
 
 namespace spsarl::train {
@@ -39,11 +39,11 @@ class PolicyEvaluator {
   EpisodeOutcome run(std::int64_t episode, policy::StepRecorder* recorder = nullptr);
 
   /// The task as training built it (θ_0 included, for consistency checks).
-  [[nodiscard]] const EsnSetup& setup() const noexcept { return task_; }
+  [[nodiscard]] const TaskSetup& setup() const noexcept { return task_; }
 
  private:
-  EsnSetup task_;
-  policy::EsnPolicy policy_;
+  TaskSetup task_;
+  policy::Policy policy_;
   Eigen::VectorXd theta_;
   std::optional<policy::LinearReadout> readout_;
   policy::ActionMode mode_;

@@ -15,7 +15,7 @@
 #include "spsarl/core/iteration_stats.hpp"
 #include "spsarl/optim/blocks.hpp"
 #include "spsarl/optim/spsa.hpp"
-#include "spsarl/train/esn_setup.hpp"
+#include "spsarl/train/task_setup.hpp"
 #include "spsarl/train/evaluator.hpp"
 
 namespace spsarl::train {
@@ -66,7 +66,7 @@ class Trainer {
   const config::Config& config() const noexcept { return config_; }
 
  private:
-  Trainer(const config::Config& config, EsnSetup task);
+  Trainer(const config::Config& config, TaskSetup task);
   config::Config config_;
   optim::BlockLayout layout_;
   Eigen::VectorXd theta0_;

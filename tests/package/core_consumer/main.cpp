@@ -46,8 +46,8 @@ double episode(const char* id, std::uint64_t seed) {
   using namespace spsarl;
   const std::unique_ptr<env::Env> e = env::make(id);
   const env::ObservationFilter filter(*e, env::ObservationMode::kPositions);
-  policy::EsnPolicy p(policy::esn_config_for(*e, filter, policy::HeadKind::kGreedy), policy::HeadKind::kGreedy);
-  const Eigen::VectorXd theta = policy::initial_theta(p.config(), seed);
+  policy::Policy p(policy::esn_config_for(*e, filter, policy::HeadKind::kGreedy), policy::HeadKind::kGreedy);
+  const Eigen::VectorXd theta = policy::policy_initial_theta(p.config(), seed);
   rng::Stream actions(rng::Key{.run_seed = seed, .purpose = rng::Purpose::kAction});
   const policy::EpisodeResult r = policy::run_episode(
       *e, filter, p, {theta.data(), static_cast<std::size_t>(theta.size())}, seed, actions);

@@ -1,5 +1,5 @@
-// A run config's ESN task: environment, filter, ESN sizes, θ_0, and the SPSA options.
-#include "spsarl/train/esn_setup.hpp"
+// A run config's task: environment, filter, policy sizes, θ_0, and the SPSA options.
+#include "spsarl/train/task_setup.hpp"
 
 #include "spsarl/env/registry.hpp"
 #include "spsarl/train/memory_estimate.hpp"
@@ -25,6 +25,25 @@ policy::EsnConfig esn_config(const config::Config& c, const env::Env& env) {
   };
 }
 
+policy::PolicyConfig policy_config(const config::Config& c, const env::Env& env) {
+  const config::PolicySection& p = c.policy;
+  policy::PolicyConfig out{.type = p.type, .esn = esn_config(c, env), .hidden_size = p.hidden_size,
+                           .layers = p.layers, .output_scaling = p.output_scaling};
+  out.n_inputs = out.esn.n_inputs;
+  out.n_outputs = out.esn.n_outputs;
+  if (p.type == policy::PolicyType::kEsn) {
+    auto nth = [](const std::vector<double>& v, double all, int l) {
+      return v.empty() ? all : v[static_cast<std::size_t>(l)];
+    };
+    out.esn.leaking_rate = nth(p.leaking_rates, p.leaking_rate, 0);
+    out.esn.spectral_radius = nth(p.spectral_radii, p.spectral_radius, 0);
+    for (int l = 1; l < p.layers; ++l)
+      out.deep.push_back({.leaking_rate = nth(p.leaking_rates, p.leaking_rate, l),
+                          .spectral_radius = nth(p.spectral_radii, p.spectral_radius, l)});
+  }
+  return out;
+}
+
 optim::SpsaOptions spsa_options(const config::Config& c) {
   optim::SpsaOptions o;
   o.gains = optim::SpsaGains{.l = c.spsa.learning_rate(), .c = c.spsa.c, .L = c.spsa.L,
@@ -40,15 +59,15 @@ optim::SpsaOptions spsa_options(const config::Config& c) {
   return o;
 }
 
-EsnSetup make_esn_setup(const config::Config& c) {
+TaskSetup make_task_setup(const config::Config& c) {
   check_memory_fits(c, available_memory_bytes(), ranks_on_this_host());  // refuse before θ_0 is built
-  EsnSetup s;
+  TaskSetup s;
   s.env = env::make(c.env.id, c.env.options());
   s.filter = std::make_unique<env::ObservationFilter>(*s.env, c.env.observation);
-  s.esn = esn_config(c, *s.env);
+  s.policy = policy_config(c, *s.env);
   s.head = c.policy.head;
-  s.layout = policy::esn_layout(s.esn);
-  s.theta_initial = policy::initial_theta(s.esn, c.run.seed);
+  s.layout = policy::policy_layout(s.policy);
+  s.theta_initial = policy::policy_initial_theta(s.policy, c.run.seed);
   return s;
 }
 

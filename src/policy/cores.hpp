@@ -1,0 +1,147 @@
+// The cores of the policy types other than the single-reservoir ESN (policy/esn.hpp), private to
+// the policy library: policy_type.cpp builds them, tests reach them through make_core.
+//
+// Storage and arithmetic: float weights and state with Eigen's matrix-vector products and its
+// vectorised float tanh (the logistic σ(v) = (1 + tanh(v/2)) / 2 on the same kernel), as the ESN
+// keeps its reservoir in float; the linear policy alone computes in double, since its products
+// are a few dozen multiply-adds and users replay externally trained W in float64. Eigen's float
+// products on the portable build (SSE2, no FMA, -ffp-contract=off) have one summation order per
+// shape, so every rank and every x86-64 machine computes the same bits.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "spsarl/policy/core.hpp"
+#include "spsarl/policy/policy_type.hpp"
+
+namespace spsarl::policy::detail {
+
+/// W_a [f; 1] in float from features f: the readout the gru, lstm and mlp cores end with.
+class FloatReadout {
+ public:
+  FloatReadout(int n_outputs, int n_features);
+  /// Loads W_a (n_outputs × (n_features + 1), column-major, the last column the bias).
+  void set(const double* w_a) noexcept;
+  /// y = W f + b, returned in double.
+  std::span<const double> apply(const Eigen::VectorXf& f) noexcept;
+  [[nodiscard]] std::span<const double> output() const noexcept {
+    return {y_.data(), static_cast<std::size_t>(y_.size())};
+  }
+
+ private:
+  Eigen::MatrixXf w_;
+  Eigen::VectorXf b_, y_f_;
+  Eigen::VectorXd y_;
+};
+
+/// Stacked gated recurrent layers: `Gates` = 3 (GRU) or 4 (LSTM) blocks of `hidden` rows.
+class GatedCore final : public Core {
+ public:
+  GatedCore(const PolicyConfig& config, int gates);
+  [[nodiscard]] int n_inputs() const noexcept override { return n_in_; }
+  [[nodiscard]] int n_outputs() const noexcept override { return n_out_; }
+  [[nodiscard]] Eigen::Index theta_size() const noexcept override { return theta_size_; }
+  void set_theta(std::span<const double> theta) override;
+  void reset() noexcept override;
+  std::span<const double> step(std::span<const double> input) override;
+  [[nodiscard]] std::span<const double> features() const noexcept override {
+    return {features_.data(), static_cast<std::size_t>(features_.size())};
+  }
+
+ private:
+  struct Layer {
+    Eigen::MatrixXf w_x;    // gates·n × inputs
+    Eigen::VectorXf b;      // gates·n
+    Eigen::MatrixXf w_h;    // gates·n × n
+    Eigen::VectorXf g, gh;  // pre-activations of x and of h
+    Eigen::VectorXf h, c;   // state (c: LSTM only)
+    Eigen::VectorXf z, r;   // gate scratch
+  };
+  void step_gru(Layer& l, const Eigen::VectorXf& x) noexcept;
+  void step_lstm(Layer& l, const Eigen::VectorXf& x) noexcept;
+  int gates_, n_in_, n_out_, n_;
+  Eigen::Index theta_size_;
+  std::vector<Layer> layers_;
+  Eigen::VectorXf s_;
+  FloatReadout readout_;
+  Eigen::VectorXd features_;
+};
+
+/// tanh layers without state (mlp): h_l = tanh(W_x [h_{l-1}; 1]).
+class MlpCore final : public Core {
+ public:
+  explicit MlpCore(const PolicyConfig& config);
+  [[nodiscard]] int n_inputs() const noexcept override { return n_in_; }
+  [[nodiscard]] int n_outputs() const noexcept override { return n_out_; }
+  [[nodiscard]] Eigen::Index theta_size() const noexcept override { return theta_size_; }
+  void set_theta(std::span<const double> theta) override;
+  void reset() noexcept override {}
+  std::span<const double> step(std::span<const double> input) override;
+  [[nodiscard]] std::span<const double> features() const noexcept override {
+    return {features_.data(), static_cast<std::size_t>(features_.size())};
+  }
+
+ private:
+  struct Layer {
+    Eigen::MatrixXf w;
+    Eigen::VectorXf b, h;
+  };
+  int n_in_, n_out_;
+  Eigen::Index theta_size_;
+  std::vector<Layer> layers_;
+  Eigen::VectorXf s_;
+  FloatReadout readout_;
+  Eigen::VectorXd features_;
+};
+
+/// a = W s + b in double (the policy of ARS).
+class LinearCore final : public Core {
+ public:
+  explicit LinearCore(const PolicyConfig& config);
+  [[nodiscard]] int n_inputs() const noexcept override { return static_cast<int>(s_.size()); }
+  [[nodiscard]] int n_outputs() const noexcept override { return static_cast<int>(y_.size()); }
+  [[nodiscard]] Eigen::Index theta_size() const noexcept override { return w_.size() + b_.size(); }
+  void set_theta(std::span<const double> theta) override;
+  void reset() noexcept override {}
+  std::span<const double> step(std::span<const double> input) override;
+  [[nodiscard]] std::span<const double> features() const noexcept override {
+    return {s_.data(), static_cast<std::size_t>(s_.size())};
+  }
+
+ private:
+  Eigen::MatrixXd w_;
+  Eigen::VectorXd b_, s_, y_;
+};
+
+/// Stacked leaky reservoirs (a deep ESN): reservoir l takes reservoir l-1's state (the first takes
+/// s_t); W_a reads all states, concatenated. Dense float products.
+class DeepEsnCore final : public Core {
+ public:
+  explicit DeepEsnCore(const PolicyConfig& config);
+  [[nodiscard]] int n_inputs() const noexcept override { return n_in_; }
+  [[nodiscard]] int n_outputs() const noexcept override { return n_out_; }
+  [[nodiscard]] Eigen::Index theta_size() const noexcept override { return theta_size_; }
+  void set_theta(std::span<const double> theta) override;
+  void reset() noexcept override;
+  std::span<const double> step(std::span<const double> input) override;
+  [[nodiscard]] std::span<const double> features() const noexcept override {
+    return {features_.data(), static_cast<std::size_t>(features_.size())};
+  }
+
+ private:
+  struct Layer {
+    Eigen::MatrixXf w_s, w_h;
+    Eigen::VectorXf pre;
+    float leak = 0, keep = 0;
+  };
+  int n_in_, n_out_, n_;
+  Eigen::Index theta_size_;
+  std::vector<Layer> layers_;
+  Eigen::VectorXf s_, states_;  // states_: every layer's h, concatenated (W_a's input)
+  Eigen::MatrixXf w_a_;
+  Eigen::VectorXf y_f_;
+  Eigen::VectorXd y_, features_;
+};
+
+}  // namespace spsarl::policy::detail
