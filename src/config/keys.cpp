@@ -74,7 +74,7 @@ Check<std::string> run_name_chars() {
 // A key stored in member `mem` of section `sec`.
 template <class S, class T>
 Key field(const char* section, const char* name, S Config::*sec, T S::*mem, Check<T> check, const char* meaning) {
-  Key k{section, name, meaning, {}, {}, {}, {}};
+  Key k{section, name, meaning, {}, {}, {}, {}, {}, {}};
   const std::string full = k.full_name();
   k.toml = [](const std::string& text) -> std::optional<std::string> {
     if constexpr (kQuotedInToml<T>) return toml_quote(text);
@@ -94,7 +94,7 @@ Key field(const char* section, const char* name, S Config::*sec, T S::*mem, Chec
 // spsa.l: one number, or a table of per-variant numbers; resolved as the rate in force.
 Key learning_rate_key() {
   Key k{"spsa", "l", "learning rate l; a number, or per variant: `{ output = 5e-5, all = 1e-5, alternating = 2e-5 }`",
-        {}, {}, {}, {}};
+        {}, {}, {}, {}, {}, {}};
   k.read = [](const toml::node& n, Config& c, const std::string& source) {
     const toml::table* t = n.as_table();
     if (t == nullptr) {
@@ -130,7 +130,7 @@ Key learning_rate_key() {
 // env.max_episode_steps: absent means Gymnasium's own limit.
 Key max_steps_key() {
   Key k{"env", "max_episode_steps", "time limit of an episode (default: Gymnasium's; the paper's Acrobot runs use 2000)",
-        {}, {}, {}, {}};
+        {}, {}, {}, {}, {}, {}};
   k.read = [](const toml::node& n, Config& c, const std::string& source) {
     const Where w{source, "env.max_episode_steps"};
     const int steps = Value<int>::read(n, w);
@@ -200,7 +200,7 @@ Key when(Key k, std::function<bool(const Config&)> applies, std::function<bool(c
 // when there is no array, so a single-reservoir config resolves as before arrays existed.
 Key per_layer_key(const char* name, double PolicySection::*scalar, std::vector<double> PolicySection::*per_layer,
                   Check<double> check, const char* meaning) {
-  Key k{"policy", name, meaning, {}, {}, {}, {}};
+  Key k{"policy", name, meaning, {}, {}, {}, {}, {}, {}};
   const std::string full = k.full_name();
   k.read = [=](const toml::node& n, Config& c, const std::string& source) {
     std::vector<double>& values = c.policy.*per_layer;

@@ -25,7 +25,9 @@ int gates_of(PolicyType t) { return t == PolicyType::kGru ? 3 : t == PolicyType:
 
 // Layer l's block name: W_x, W_x_1, W_x_2, ...
 std::string layer_name(const char* base, int l) {
-  return l == 0 ? std::string(base) : base + ("_" + std::to_string(l));
+  std::string name(base);
+  if (l > 0) name.append("_").append(std::to_string(l));
+  return name;
 }
 
 void push(optim::BlockLayout& layout, std::string name, Eigen::Index rows, Eigen::Index cols) {

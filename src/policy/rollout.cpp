@@ -28,7 +28,7 @@ PolicyConfig policy_config_for(const env::Env& env, const env::ObservationFilter
 
 namespace {
 PolicyConfig single_esn(const EsnConfig& c) {
-  return PolicyConfig{.type = PolicyType::kEsn, .n_inputs = c.n_inputs, .n_outputs = c.n_outputs, .esn = c};
+  return PolicyConfig{.type = PolicyType::kEsn, .n_inputs = c.n_inputs, .n_outputs = c.n_outputs, .esn = c, .deep = {}};
 }
 }  // namespace
 
