@@ -10,8 +10,7 @@
 
 namespace spsarl::policy {
 
-EsnConfig esn_config_for(const env::Env& env, const env::ObservationFilter& filter, HeadKind head,
-                         EsnConfig base) {
+EsnConfig esn_config_for(const env::Env& env, const env::ObservationFilter& filter, HeadKind head, EsnConfig base) {
   base.n_inputs = filter.output_dim();
   base.n_outputs = head_outputs(head, env);
   return base;
@@ -58,8 +57,7 @@ void Policy::check_compatible(const env::Env& env, const env::ObservationFilter&
   const std::string type(to_string(config_.type));
   if (core_->n_inputs() != filter.output_dim()) {
     throw std::invalid_argument("Policy: the " + type + " has " + std::to_string(core_->n_inputs()) +
-                                " inputs but the observation filter gives " +
-                                std::to_string(filter.output_dim()));
+                                " inputs but the observation filter gives " + std::to_string(filter.output_dim()));
   }
   if (core_->n_outputs() != outputs) {
     throw std::invalid_argument("Policy: the " + type + " has " + std::to_string(core_->n_outputs()) +
@@ -83,23 +81,27 @@ enum class Act { kArgmax, kSoftmaxSample, kGaussianSample, kGaussianMean, kClipp
 
 constexpr Act act_of(HeadKind head, ActionMode mode) {
   switch (head) {
-    case HeadKind::kGreedy: return Act::kArgmax;
-    case HeadKind::kSoftmax: return mode == ActionMode::kMean ? Act::kArgmax : Act::kSoftmaxSample;
+    case HeadKind::kGreedy:
+      return Act::kArgmax;
+    case HeadKind::kSoftmax:
+      return mode == ActionMode::kMean ? Act::kArgmax : Act::kSoftmaxSample;
     case HeadKind::kGaussian:
       return mode == ActionMode::kMean ? Act::kGaussianMean : Act::kGaussianSample;
-    case HeadKind::kDeterministic: return Act::kClipped;  // it has no sample to replace
+    case HeadKind::kDeterministic:
+      return Act::kClipped;  // it has no sample to replace
   }
   throw std::invalid_argument("run_episode: unknown head kind");
 }
 
 // kLinear: the head's input is the double readout of h_t (the baselines), not the ESN's y_t.
-template <Act kAct, bool kRecord, bool kLinear>
-EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, Policy& policy,
-                           std::uint64_t env_seed, rng::Stream& action_stream,
-                           StepRecorder* recorder, LinearReadout* readout) {
+// CoreT: Core (one virtual call per step), or the final Esn on the training path, where the
+// paper's policy keeps a direct call.
+template <Act kAct, bool kRecord, bool kLinear, class CoreT>
+EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, Policy& policy, std::uint64_t env_seed,
+                           rng::Stream& action_stream, StepRecorder* recorder, LinearReadout* readout) {
   // Sizes were checked by check_compatible and run_checked: s_t has filter.output_dim() values,
   // a continuous action env.action_dim(), the readout's input n_h.
-  Core& core = policy.core();
+  CoreT& core = static_cast<CoreT&>(policy.core());
   const std::span<double> s_buf = policy.input_buffer();
   const std::span<const double> s = s_buf;
   const std::span<double> action = policy.action_buffer();
@@ -168,64 +170,58 @@ EpisodeResult episode_loop(env::Env& env, const env::ObservationFilter& filter, 
   }
 }
 
-template <bool kRecord, bool kLinear>
-EpisodeResult dispatch(Act act, env::Env& env, const env::ObservationFilter& filter,
-                       Policy& policy, std::uint64_t env_seed, rng::Stream& actions,
-                       StepRecorder* recorder, LinearReadout* readout) {
+template <bool kRecord, bool kLinear, class CoreT = Core>
+EpisodeResult dispatch(Act act, env::Env& env, const env::ObservationFilter& filter, Policy& policy,
+                       std::uint64_t env_seed, rng::Stream& actions, StepRecorder* recorder, LinearReadout* readout) {
   switch (act) {
     case Act::kArgmax:
-      return episode_loop<Act::kArgmax, kRecord, kLinear>(env, filter, policy, env_seed, actions,
-                                                          recorder, readout);
+      return episode_loop<Act::kArgmax, kRecord, kLinear, CoreT>(env, filter, policy, env_seed, actions, recorder,
+                                                                 readout);
     case Act::kSoftmaxSample:
-      return episode_loop<Act::kSoftmaxSample, kRecord, kLinear>(env, filter, policy, env_seed,
-                                                                 actions, recorder, readout);
+      return episode_loop<Act::kSoftmaxSample, kRecord, kLinear, CoreT>(env, filter, policy, env_seed, actions,
+                                                                        recorder, readout);
     case Act::kGaussianSample:
-      return episode_loop<Act::kGaussianSample, kRecord, kLinear>(env, filter, policy, env_seed,
-                                                                  actions, recorder, readout);
+      return episode_loop<Act::kGaussianSample, kRecord, kLinear, CoreT>(env, filter, policy, env_seed, actions,
+                                                                         recorder, readout);
     case Act::kGaussianMean:
-      return episode_loop<Act::kGaussianMean, kRecord, kLinear>(env, filter, policy, env_seed,
-                                                                actions, recorder, readout);
+      return episode_loop<Act::kGaussianMean, kRecord, kLinear, CoreT>(env, filter, policy, env_seed, actions, recorder,
+                                                                       readout);
     case Act::kClipped:
-      return episode_loop<Act::kClipped, kRecord, kLinear>(env, filter, policy, env_seed, actions,
-                                                           recorder, readout);
+      return episode_loop<Act::kClipped, kRecord, kLinear, CoreT>(env, filter, policy, env_seed, actions, recorder,
+                                                                  readout);
   }
   throw std::invalid_argument("run_episode: unknown action rule");
 }
 
 // The episode on the θ `policy` holds, once env and filter are checked against it.
-EpisodeResult run_checked(env::Env& env, const env::ObservationFilter& filter, Policy& policy,
-                          std::uint64_t env_seed, rng::Stream& action_stream,
-                          const RolloutOptions& options) {
+EpisodeResult run_checked(env::Env& env, const env::ObservationFilter& filter, Policy& policy, std::uint64_t env_seed,
+                          rng::Stream& action_stream, const RolloutOptions& options) {
   LinearReadout* readout = options.readout;
   const Core& core = policy.core();
-  if (readout != nullptr && (readout->n_state() != static_cast<int>(core.features().size()) ||
-                             readout->n_outputs() != core.n_outputs()))
-    throw std::invalid_argument(
-        "run_episode: the readout takes " + std::to_string(readout->n_state()) + " states to " +
-        std::to_string(readout->n_outputs()) + " outputs, the policy has " +
-        std::to_string(core.features().size()) + " and " + std::to_string(core.n_outputs()));
+  if (readout != nullptr &&
+      (readout->n_state() != static_cast<int>(core.features().size()) || readout->n_outputs() != core.n_outputs()))
+    throw std::invalid_argument("run_episode: the readout takes " + std::to_string(readout->n_state()) + " states to " +
+                                std::to_string(readout->n_outputs()) + " outputs, the policy has " +
+                                std::to_string(core.features().size()) + " and " + std::to_string(core.n_outputs()));
   policy.reset();
   const Act act = act_of(policy.head(), options.mode);
   StepRecorder* recorder = options.recorder;
   if (readout != nullptr) {
     if (recorder != nullptr)
-      return dispatch<true, true>(act, env, filter, policy, env_seed, action_stream, recorder,
-                                  readout);
-    return dispatch<false, true>(act, env, filter, policy, env_seed, action_stream, nullptr,
-                                 readout);
+      return dispatch<true, true>(act, env, filter, policy, env_seed, action_stream, recorder, readout);
+    return dispatch<false, true>(act, env, filter, policy, env_seed, action_stream, nullptr, readout);
   }
   if (recorder != nullptr)
-    return dispatch<true, false>(act, env, filter, policy, env_seed, action_stream, recorder,
-                                 nullptr);
-  return dispatch<false, false>(act, env, filter, policy, env_seed, action_stream, nullptr,
-                                nullptr);
+    return dispatch<true, false>(act, env, filter, policy, env_seed, action_stream, recorder, nullptr);
+  if (dynamic_cast<Esn*>(&policy.core()) != nullptr)
+    return dispatch<false, false, Esn>(act, env, filter, policy, env_seed, action_stream, nullptr, nullptr);
+  return dispatch<false, false>(act, env, filter, policy, env_seed, action_stream, nullptr, nullptr);
 }
 
 }  // namespace
 
 EpisodeResult run_episode(env::Env& env, const env::ObservationFilter& filter, Policy& policy,
-                          std::span<const double> theta, std::uint64_t env_seed,
-                          rng::Stream& action_stream) {
+                          std::span<const double> theta, std::uint64_t env_seed, rng::Stream& action_stream) {
   return run_episode(env, filter, policy, theta, env_seed, action_stream, RolloutOptions{});
 }
 
@@ -237,9 +233,8 @@ EpisodeResult run_episode(env::Env& env, const env::ObservationFilter& filter, P
   return run_checked(env, filter, policy, env_seed, action_stream, options);
 }
 
-EpisodeResult run_loaded_episode(env::Env& env, const env::ObservationFilter& filter,
-                                 Policy& policy, std::uint64_t env_seed,
-                                 rng::Stream& action_stream, const RolloutOptions& options) {
+EpisodeResult run_loaded_episode(env::Env& env, const env::ObservationFilter& filter, Policy& policy,
+                                 std::uint64_t env_seed, rng::Stream& action_stream, const RolloutOptions& options) {
   policy.check_compatible(env, filter);
   return run_checked(env, filter, policy, env_seed, action_stream, options);
 }
