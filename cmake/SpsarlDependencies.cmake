@@ -3,7 +3,8 @@
 #   check      fmt                     runlog      HDF5, fmt
 #   config     toml++, fmt             checkpoint  Boost.Serialization, fmt
 #   train, baselines  (config)         dist        MPI (train)
-#   run        all of the above        app, cli, the `spsarl` executable  CLI11, nlohmann-json (run, check)
+#   run        all of the above, nlohmann-json (the sweep manifest)
+#   app, cli, the `spsarl` executable  CLI11, nlohmann-json (run, check)
 #
 # As the top-level project (SPSARL_REQUIRE_ALL, default ON there) a missing dependency stops
 # configuration with the Debian package that provides it, because that is the only thing a
@@ -69,7 +70,7 @@ if(SPSARL_HAVE_MPI AND SPSARL_HAVE_config)
   set(SPSARL_HAVE_dist ON)
 endif()
 set(SPSARL_HAVE_run OFF)
-if(SPSARL_HAVE_dist AND SPSARL_HAVE_runlog AND SPSARL_HAVE_checkpoint)
+if(SPSARL_HAVE_dist AND SPSARL_HAVE_runlog AND SPSARL_HAVE_checkpoint AND SPSARL_HAVE_nlohmann_json)
   set(SPSARL_HAVE_run ON)
 endif()
 set(SPSARL_HAVE_app OFF)

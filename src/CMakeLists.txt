@@ -94,7 +94,7 @@ endif()
 if(SPSARL_HAVE_run)
   spsarl_add_library(run DIRS run
     PUBLIC spsarl::train spsarl::baselines spsarl::runlog spsarl::checkpoint spsarl::dist spsarl::config
-    PRIVATE fmt::fmt)
+    PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
 endif()
 if(SPSARL_HAVE_app)
   # app/console.hpp includes <fmt/format.h>: fmt is part of app's interface.

@@ -39,17 +39,15 @@ std::map<std::string, Point> manifest_points(const std::filesystem::path& dir) {
   std::map<std::string, Point> out;
   try {
     const json::Value v = json::parse(text.str());
-    const json::Object* o = v.object();
-    const auto runs = o ? o->find("runs") : json::Object::const_iterator{};
-    if (o == nullptr || runs == o->end() || runs->second.array() == nullptr) return {};
-    for (const json::Value& r : *runs->second.array()) {
-      const json::Object* e = r.object();
-      if (e == nullptr || !e->count("log") || !e->count("grid") || !e->at("log").string() || !e->at("grid").object())
+    if (!v.is_object() || !v.contains("runs") || !v.at("runs").is_array()) return {};
+    for (const json::Value& e : v.at("runs")) {
+      if (!e.is_object() || !e.contains("log") || !e.contains("grid") || !e.at("log").is_string() ||
+          !e.at("grid").is_object())
         continue;
       Point p;
-      for (const auto& [key, value] : *e->at("grid").object())
-        p.emplace_back(key, value.string() ? *value.string() : value.number() ? value.number()->text : "");
-      out[*e->at("log").string()] = std::move(p);
+      for (const auto& [key, value] : e.at("grid").items())
+        p.emplace_back(key, value.is_string() ? value.get<std::string>() : value.is_number() ? value.dump() : "");
+      out[e.at("log").get<std::string>()] = std::move(p);
     }
   } catch (const std::exception&) {
     return {};

@@ -49,10 +49,7 @@ json::Value read_manifest(const std::filesystem::path& p) {
   } catch (const std::exception& e) {
     fail(p, e.what());
   }
-  const json::Object* o = v.object();
-  const auto runs = o ? o->find("runs") : json::Object::const_iterator{};
-  if (o == nullptr || !o->count("format") || !o->at("format").string() ||
-      *o->at("format").string() != kFormat || runs == o->end() || runs->second.array() == nullptr)
+  if (!v.is_object() || v.value("format", json::Value()) != kFormat || !v.contains("runs") || !v.at("runs").is_array())
     fail(p,
          "not an spsarl sweep manifest (no \"format\": \"spsarl-sweep-manifest\" with a \"runs\" "
          "list)");
@@ -108,89 +105,90 @@ class ManifestLock {
   int fd_ = -1;
 };
 
+json::Value grid_object(const GridPoint& point) {
+  json::Value grid = json::Value::object();
+  for (const auto& [key, value] : point) grid[key] = value;
+  return grid;
+}
+
 json::Value run_entry(std::size_t index, const SweepRun& r) {
-  json::Object grid;
-  for (const auto& [key, value] : r.grid) grid[key] = value;
-  return json::Object{{"index", static_cast<std::uint64_t>(index)},
-                      {"name", r.name},
-                      {"log", r.out.filename().string()},
-                      {"config", r.config.string()},
-                      {"config_hash", r.config_hash},
-                      {"seed", r.seed},
-                      {"variant", r.variant},
-                      {"grid", std::move(grid)},
-                      {"status", "planned"},
-                      {"message", ""},
-                      {"exit_code", nullptr},
-                      {"updated", utc_timestamp()}};
+  return json::Value{{"index", static_cast<std::uint64_t>(index)},
+                     {"name", r.name},
+                     {"log", r.out.filename().string()},
+                     {"config", r.config.string()},
+                     {"config_hash", r.config_hash},
+                     {"seed", r.seed},
+                     {"variant", r.variant},
+                     {"grid", grid_object(r.grid)},
+                     {"status", "planned"},
+                     {"message", ""},
+                     {"exit_code", nullptr},
+                     {"updated", utc_timestamp()}};
 }
 
 json::Value fresh_manifest(const SweepOptions& o, const std::vector<SweepRun>& runs, int ranks) {
-  json::Array list;
-  list.reserve(runs.size());
+  json::Value list = json::Value::array();
   for (std::size_t i = 0; i < runs.size(); ++i) list.push_back(run_entry(i, runs[i]));
-  return json::Object{{"format", kFormat},
-                      {"format_version", kFormatVersion},
-                      {"spsarl_version", kVersion},
-                      {"plan_hash", plan_hash(runs)},
-                      {"run_count", static_cast<std::uint64_t>(runs.size())},
-                      {"seeds", o.seeds},
-                      {"ranks", ranks},
-                      {"group_size", o.group_size},
-                      {"created", utc_timestamp()},
-                      {"updated", utc_timestamp()},
-                      {"runs", std::move(list)}};
+  return json::Value{{"format", kFormat},
+                     {"format_version", kFormatVersion},
+                     {"spsarl_version", kVersion},
+                     {"plan_hash", plan_hash(runs)},
+                     {"run_count", static_cast<std::uint64_t>(runs.size())},
+                     {"seeds", o.seeds},
+                     {"ranks", ranks},
+                     {"group_size", o.group_size},
+                     {"created", utc_timestamp()},
+                     {"updated", utc_timestamp()},
+                     {"runs", std::move(list)}};
 }
 
-std::string text_of(const json::Object& o, const char* key) {
+std::string text_of(const json::Value& o, const char* key) {
   const auto it = o.find(key);
-  return it != o.end() && it->second.string() ? *it->second.string() : std::string();
+  return it != o.end() && it->is_string() ? it->get<std::string>() : std::string();
 }
 
 // The part of a run that says which sweep it belongs to, apart from its seed: an extension may
 // add seeds, never another config, variant or grid point.
-std::string family_of(const std::string& config, const std::string& variant, const json::Object* grid) {
+std::string family_of(const std::string& config, const std::string& variant, const json::Value& grid) {
   std::string f = config + "\n" + variant;
-  if (grid != nullptr)
-    for (const auto& [key, value] : *grid) f += "\n" + key + "=" + (value.string() ? *value.string() : "?");
+  if (grid.is_object())
+    for (const auto& [key, value] : grid.items())
+      f += "\n" + key + "=" + (value.is_string() ? value.get<std::string>() : "?");
   return f;
 }
 
+// As the manifest holds it (a config path that is not UTF-8 reads back changed).
 std::string family_of(const SweepRun& r) {
-  json::Object grid;
-  for (const auto& [key, value] : r.grid) grid[key] = value;
-  return family_of(r.config.string(), r.variant, &grid);
+  json::Value grid = json::Value::object();
+  for (const auto& [key, value] : r.grid) grid[json::as_written(key)] = json::as_written(value);
+  return family_of(json::as_written(r.config.string()), json::as_written(r.variant), grid);
 }
 
-const json::Object* grid_of(const json::Object& entry) {
-  const auto it = entry.find("grid");
-  return it == entry.end() ? nullptr : it->second.object();
-}
+json::Value grid_of(const json::Value& entry) { return entry.value("grid", json::Value()); }
 
 // Why `runs` is not the manifest's sweep with more seeds (empty: it is). Every old run must be
 // planned again exactly (name, log, config hash, seed), and every new run must be another seed
 // of one of the old runs' configs.
-std::string extension_problem(const json::Array& old_runs, const std::vector<SweepRun>& runs) {
+std::string extension_problem(const json::Value& old_runs, const std::vector<SweepRun>& runs) {
   std::map<std::string, const SweepRun*> by_name;
   std::set<std::string> families;
   for (const SweepRun& r : runs) by_name.emplace(r.name, &r);
   std::size_t missing = 0;
   std::string first_missing, changed;
-  for (const json::Value& e : old_runs) {
-    const json::Object* r = e.object();
-    if (r == nullptr) return "its run list is damaged";
-    const std::string name = text_of(*r, "name");
-    families.insert(family_of(text_of(*r, "config"), text_of(*r, "variant"), grid_of(*r)));
+  for (const json::Value& r : old_runs) {
+    if (!r.is_object()) return "its run list is damaged";
+    const std::string name = text_of(r, "name");
+    families.insert(family_of(text_of(r, "config"), text_of(r, "variant"), grid_of(r)));
     const auto it = by_name.find(name);
     if (it == by_name.end()) {
       if (missing++ == 0) first_missing = name;
       continue;
     }
-    const auto seed = r->find("seed");
-    const bool same_seed = seed != r->end() && seed->second.number() != nullptr &&
-                           seed->second.number()->text == std::to_string(it->second->seed);
-    if (changed.empty() && (text_of(*r, "config_hash") != it->second->config_hash ||
-                            text_of(*r, "log") != it->second->out.filename().string() || !same_seed))
+    const auto seed = r.find("seed");
+    const bool same_seed =
+        seed != r.end() && seed->is_number_unsigned() && seed->get<std::uint64_t>() == it->second->seed;
+    if (changed.empty() && (text_of(r, "config_hash") != it->second->config_hash ||
+                            text_of(r, "log") != it->second->out.filename().string() || !same_seed))
       changed = name;
   }
   if (missing > 0)
@@ -211,25 +209,21 @@ std::string extension_problem(const json::Array& old_runs, const std::vector<Swe
 // entry (status, message, exit code, time) under its new index, and the extension is appended
 // to "extensions" (a manifest without that list is one that was never extended).
 json::Value extended_manifest(const SweepOptions& o, const std::vector<SweepRun>& runs, int ranks,
-                              const json::Object& old) {
-  std::map<std::string, const json::Object*> by_name;
-  for (const json::Value& e : *old.at("runs").array())
-    if (const json::Object* r = e.object()) by_name.emplace(text_of(*r, "name"), r);
-  json::Value v = fresh_manifest(o, runs, ranks);
-  json::Object& m = *v.object();
-  for (json::Value& e : *m.at("runs").array()) {
-    json::Object& r = *e.object();
+                              const json::Value& old) {
+  std::map<std::string, const json::Value*> by_name;
+  for (const json::Value& r : old.at("runs"))
+    if (r.is_object()) by_name.emplace(text_of(r, "name"), &r);
+  json::Value m = fresh_manifest(o, runs, ranks);
+  for (json::Value& r : m.at("runs")) {
     const auto it = by_name.find(text_of(r, "name"));
     if (it == by_name.end()) continue;
     for (const char* key : {"status", "message", "exit_code", "updated"})
-      if (const auto f = it->second->find(key); f != it->second->end()) r[key] = f->second;
+      if (const auto f = it->second->find(key); f != it->second->end()) r[key] = *f;
   }
-  if (const auto created = old.find("created"); created != old.end()) m["created"] = created->second;
-  json::Array extensions;
-  if (const auto e = old.find("extensions"); e != old.end() && e->second.array()) extensions = *e->second.array();
-  // Built in place: a temporary Value moved into the list trips GCC 12's -Wmaybe-uninitialized
-  // (a false alarm about std::variant's move).
-  json::Object& record = *extensions.emplace_back(json::Object{}).object();
+  if (const auto created = old.find("created"); created != old.end()) m["created"] = *created;
+  json::Value extensions = json::Value::array();
+  if (const auto e = old.find("extensions"); e != old.end() && e->is_array()) extensions = *e;
+  json::Value& record = extensions.emplace_back(json::Value::object());
   record["time"] = utc_timestamp();
   record["plan_hash_before"] = text_of(old, "plan_hash");
   record["run_count_before"] = static_cast<std::uint64_t>(by_name.size());
@@ -238,7 +232,7 @@ json::Value extended_manifest(const SweepOptions& o, const std::vector<SweepRun>
   record["runs_added"] = static_cast<std::uint64_t>(runs.size() - by_name.size());
   record["command_line"] = o.command_line;
   m["extensions"] = std::move(extensions);
-  return v;
+  return m;
 }
 }  // namespace
 
@@ -256,24 +250,22 @@ std::string plan_hash(const std::vector<SweepRun>& runs) {
   return fmt::format("{:016x}", h.value());
 }
 
-std::optional<std::string> manifest_problem(const SweepOptions& o,
-                                            const std::vector<SweepRun>& runs) {
+std::optional<std::string> manifest_problem(const SweepOptions& o, const std::vector<SweepRun>& runs) {
   const std::filesystem::path p = manifest_path(o.out_dir);
   std::error_code ec;
   if (!std::filesystem::exists(p, ec)) return std::nullopt;
   try {
-    const json::Value v = read_manifest(p);
-    const json::Object& m = *v.object();
+    const json::Value m = read_manifest(p);
     const std::string theirs = text_of(m, "plan_hash"), ours = plan_hash(runs);
     if (theirs == ours) return std::nullopt;
-    const std::string why = extension_problem(*m.at("runs").array(), runs);
+    const std::string why = extension_problem(m.at("runs"), runs);
     if (o.extend && why.empty()) return std::nullopt;
     const std::string base =
         fmt::format("{} plans another sweep ({} runs, plan hash {}; this one: {} runs, plan hash {})", p.string(),
-                    m.at("runs").array()->size(), theirs, runs.size(), ours);
+                    m.at("runs").size(), theirs, runs.size(), ours);
     if (o.extend)
       return fmt::format("{}, and --extend cannot add this one to it: {}; its logs and manifest are kept", base, why);
-    if (why.empty() && runs.size() == m.at("runs").array()->size())
+    if (why.empty() && runs.size() == m.at("runs").size())
       return fmt::format(
           "{}: the same runs in another order (--seeds); give them in that sweep's order, or pass "
           "--extend to accept this one",
@@ -282,7 +274,7 @@ std::optional<std::string> manifest_problem(const SweepOptions& o,
       return fmt::format(
           "{}: this one has all of its runs and {} more (more seeds); pass --extend to add them, its "
           "runs are kept as they are",
-          base, runs.size() - m.at("runs").array()->size());
+          base, runs.size() - m.at("runs").size());
     return fmt::format(
         "{}: its logs and manifest are kept; use another --out-dir, or repeat that sweep's options to "
         "resume it",
@@ -300,42 +292,37 @@ std::size_t open_manifest(const SweepOptions& o, const std::vector<SweepRun>& ru
     replace_manifest(p, fresh_manifest(o, runs, ranks));
     return 0;
   }
-  json::Value v = read_manifest(p);  // manifest_problem checked it is this plan, or one it extends
-  if (text_of(*v.object(), "plan_hash") != plan_hash(runs)) v = extended_manifest(o, runs, ranks, *v.object());
-  json::Object& m = *v.object();
+  json::Value m = read_manifest(p);  // manifest_problem checked it is this plan, or one it extends
+  if (text_of(m, "plan_hash") != plan_hash(runs)) m = extended_manifest(o, runs, ranks, m);
   std::size_t orphans = 0;
-  for (json::Value& run : *m.at("runs").array()) {
-    json::Object* r = run.object();
-    if (r == nullptr || text_of(*r, "status") != "running") continue;
+  for (json::Value& r : m.at("runs")) {
+    if (!r.is_object() || text_of(r, "status") != "running") continue;
     ++orphans;
-    (*r)["status"] = "interrupted";
-    (*r)["message"] = "the sweep that ran it ended before the run did (killed, or out of time)";
-    (*r)["updated"] = utc_timestamp();
+    r["status"] = "interrupted";
+    r["message"] = "the sweep that ran it ended before the run did (killed, or out of time)";
+    r["updated"] = utc_timestamp();
   }
   m["ranks"] = ranks;
   m["group_size"] = o.group_size;
   m["updated"] = utc_timestamp();
-  replace_manifest(p, v);
+  replace_manifest(p, m);
   return orphans;
 }
 
-void update_manifest(const std::filesystem::path& out_dir, std::size_t index,
-                     const std::string& status, const std::string& message,
-                     std::optional<int> exit_code) {
+void update_manifest(const std::filesystem::path& out_dir, std::size_t index, const std::string& status,
+                     const std::string& message, std::optional<int> exit_code) {
   const std::filesystem::path p = manifest_path(out_dir);
   const ManifestLock lock(p);
-  json::Value v = read_manifest(p);
-  json::Object& m = *v.object();
-  json::Array& list = *m.at("runs").array();
-  if (index >= list.size() || list[index].object() == nullptr)
-    fail(p, fmt::format("has no run {}", index));
-  json::Object& r = *list[index].object();
+  json::Value m = read_manifest(p);
+  json::Value& list = m.at("runs");
+  if (index >= list.size() || !list[index].is_object()) fail(p, fmt::format("has no run {}", index));
+  json::Value& r = list[index];
   r["status"] = status;
   r["message"] = message;
   r["exit_code"] = exit_code ? json::Value(*exit_code) : json::Value(nullptr);
   r["updated"] = utc_timestamp();
   m["updated"] = r["updated"];
-  replace_manifest(p, v);
+  replace_manifest(p, m);
 }
 
 }  // namespace spsarl::run::detail

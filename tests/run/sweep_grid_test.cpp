@@ -95,26 +95,70 @@ TEST(Grid, EncodingIsPortableAndInjective) {
 }
 
 TEST(ManifestJson, RoundTripsWhatItWrites) {
-  json::Object run{{"name", "a\"b\\c\n\x01θ"},
-                   {"seed", std::uint64_t{9223372036854775807ULL}},
-                   {"exit_code", nullptr},
-                   {"ok", true},
-                   {"grid", json::Object{{"spsa.l", "1e-3"}}}};
-  const json::Value doc = json::Object{{"runs", json::Array{run, run}}, {"format_version", 1}};
+  const json::Value run{{"name", "a\"b\\c\n\x01\x7f\r\u03b8"},
+                        {"seed", std::uint64_t{18446744073709551615ULL}},
+                        {"exit_code", nullptr},
+                        {"ok", true},
+                        {"grid", json::Value{{"spsa.l", "1e-3"}}}};
+  const json::Value doc{{"runs", json::Value::array({run, run})}, {"format_version", 1}};
   const std::string text = json::write(doc);
   EXPECT_EQ(json::write(json::parse(text)), text);
   const json::Value back = json::parse(text);
-  const json::Object& r = *back.object()->at("runs").array()->at(1).object();
-  EXPECT_EQ(*r.at("name").string(), "a\"b\\c\n\x01θ");
-  EXPECT_EQ(r.at("seed").number()->text, "9223372036854775807");
-  EXPECT_EQ(*json::parse("\"\\u00e9\\ud83d\\ude00\"").string(), "é😀");
+  const json::Value& r = back.at("runs").at(1);
+  EXPECT_EQ(r.at("name").get<std::string>(), "a\"b\\c\n\x01\x7f\r\u03b8");
+  EXPECT_EQ(r.at("seed").get<std::uint64_t>(), 18446744073709551615ULL);
+  EXPECT_EQ(json::parse("\"\\u00e9\\ud83d\\ude00\"").get<std::string>(), "\u00e9\U0001F600");
+}
+
+// The bytes every manifest has had: sorted keys, two-space indent, one array element per line with
+// its objects inline, only " \\ \\n \\t escaped short and other control bytes as \\u00xx.
+TEST(ManifestJson, WritesTheManifestLayout) {
+  const json::Value doc{{"b", json::Value::array({json::Value{{"y", "\t\r\b"}, {"x", json::Value::array({1, 2})}},
+                                                  json::Value::object()})},
+                        {"a", -3},
+                        {"c", json::Value::object()},
+                        {"d", json::Value::array()}};
+  EXPECT_EQ(json::write(doc),
+            "{\n"
+            "  \"a\": -3,\n"
+            "  \"b\": [\n"
+            "    {\"x\": [1, 2], \"y\": \"\\t\\u000d\\u0008\"},\n"
+            "    {}\n"
+            "  ],\n"
+            "  \"c\": {\n"
+            "  },\n"
+            "  \"d\": [\n"
+            "  ]\n"
+            "}\n");
+}
+
+// A file path may be any bytes, JSON text only UTF-8: what is not UTF-8 is written as U+FFFD,
+// so the manifest stays readable (its other strings are unchanged).
+TEST(ManifestJson, WritesBytesThatAreNotUtf8AsReplacementCharacters) {
+  const std::string path = "cfg\xff/a\xc3(\xe2\x82/\xed\xa0\x80\u00e9.toml";
+  const std::string read_back = "cfg\uFFFD/a\uFFFD(\uFFFD\uFFFD/\uFFFD\uFFFD\uFFFD\u00e9.toml";
+  EXPECT_EQ(json::as_written(path), read_back);
+  EXPECT_EQ(json::as_written("plain \u03b8 \U0001F600"), "plain \u03b8 \U0001F600");
+  const json::Value back = json::parse(json::write(json::Value{{"config", path}}));
+  EXPECT_EQ(back.at("config").get<std::string>(), read_back);
+  // Earlier versions wrote such bytes as they were.
+  EXPECT_EQ(json::parse("{\"config\": \"" + path + "\"}").at("config").get<std::string>(), read_back);
 }
 
 TEST(ManifestJson, RefusesMalformedText) {
-  for (const char* bad : {"", "{", "{\"a\" 1}", "[1,]", "\"open", "{\"a\":1} x", "nul", "[-]"})
-    EXPECT_THROW((void)json::parse(bad), std::runtime_error) << bad;
+  for (const char* bad : {"", "{", "{\"a\" 1}", "[1,]", "\"open", "{\"a\":1} x", "nul", "[-]", "\xff"}) {
+    try {
+      (void)json::parse(bad);
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const std::runtime_error& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("malformed JSON at line 1, column ", 0), 0u) << e.what();
+      EXPECT_EQ(std::string(e.what()).find("json.exception"), std::string::npos) << e.what();
+    }
+  }
   std::string deep(100, '[');
   EXPECT_THROW((void)json::parse(deep + std::string(100, ']')), std::runtime_error);
+  std::string ok(60, '[');
+  EXPECT_NO_THROW((void)json::parse(ok + std::string(60, ']')));
 }
 
 }  // namespace
