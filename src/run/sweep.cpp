@@ -62,8 +62,8 @@ void warn_about_groups(const SweepOptions& o, dist::Communicator* world, SweepRe
                                        o.group_size, ranks, ranks % o.group_size));
 }
 
-// The root's checks before anything is written, then its writes: the output directory, the
-// renames of old-rule logs and the manifest. Returns false if the sweep must not start.
+// The root's checks before anything is written, then its writes: the output directory and the
+// manifest. Returns false if the sweep must not start.
 // `lock` is held until the sweep ends: a second sweep into the directory is refused instead of
 // marking this one's live runs "interrupted".
 bool prepare_on_root(const SweepOptions& o, std::vector<SweepRun>& runs, int ranks, SweepReporter& reporter,
@@ -80,8 +80,6 @@ bool prepare_on_root(const SweepOptions& o, std::vector<SweepRun>& runs, int ran
     if (!note.empty()) reporter.sweep_warning(note);
     if (o.extend && !std::filesystem::exists(o.out_dir / detail::kManifestName))
       reporter.sweep_warning(fmt::format("--extend: {} holds no sweep yet; starting one", o.out_dir.string()));
-    for (const auto& r : detail::migrate_legacy_logs(o, runs))
-      reporter.sweep_warning(fmt::format("renamed {} (a log's file name is now its run name)", r));
     if (const std::size_t n = detail::open_manifest(o, runs, ranks); n > 0)
       reporter.sweep_warning(fmt::format("{} run(s) of an earlier sweep into {} were still 'running' in its manifest "
                                          "(that job was killed or ran out of time): marked 'interrupted'",

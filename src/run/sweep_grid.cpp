@@ -121,9 +121,4 @@ std::string grid_tag(const GridPoint& point) {
   return tag;
 }
 
-std::filesystem::path legacy_log_path(const SweepOptions& o, const SweepRun& r) {
-  return o.out_dir / fmt::format("{}{}-seed{}.h5", r.config.stem().string(),
-                                 r.variant.empty() ? "" : "-" + r.variant, r.seed);
-}
-
 }  // namespace spsarl::run

@@ -82,10 +82,10 @@ add_test(NAME mpi.slurm_real_cluster
                  ${PROJECT_SOURCE_DIR}/experiments/slurm/sweep.sbatch ${dist_dir}/configs/acrobot_long.toml)
 set_tests_properties(mpi.slurm_real_cluster PROPERTIES LABELS "mpi;sweep;long" ENVIRONMENT "${SPSARL_MPI_ENV}"
                      TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
-add_test(NAME sweep.naming_rule_and_old_logs
+add_test(NAME sweep.naming_rule
          COMMAND ${dist_dir}/sweep_naming.sh $<TARGET_FILE:spsarl> ${dist_work}/sweep-naming
                  ${dist_dir}/configs/cartpole_softmax.toml ${dist_dir}/configs/cartpole_q.toml)
-set_tests_properties(sweep.naming_rule_and_old_logs PROPERTIES LABELS "sweep" TIMEOUT 300)
+set_tests_properties(sweep.naming_rule PROPERTIES LABELS "sweep" TIMEOUT 300)
 
 # Cases over about 5 s: label `long` (tests/app/tests.cmake says why). Rank-count independence
 # keeps a fast case in the README's test command: mpi.rank_count_independence_quick.

@@ -57,9 +57,6 @@ std::string grid_tag(const GridPoint& point);
 /// "key=value" with '_' -> "__", '=' -> "_e", '-' -> "_m", '+' -> "_p", and any other byte
 /// outside [A-Za-z0-9.] -> "_xHH" (lower-case hex).
 std::string encode_grid_item(const std::string& key, const std::string& value);
-/// The run name a sweep before this naming rule gave the log's file:
-/// `<config stem>[-<variant>]-seed<k>.h5` (only for runs without a grid).
-std::filesystem::path legacy_log_path(const SweepOptions& options, const SweepRun& run);
 
 /// Parses "0-9" or "0,3,5": seeds 0 .. kMaxSeed, at most kMaxSweepRuns of them, none twice
 /// (throws std::invalid_argument naming --seeds and the value).
