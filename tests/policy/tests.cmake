@@ -14,3 +14,11 @@ endif()
 add_test(NAME policy.kernel_clones_agree
          COMMAND sh -c "a=$($<TARGET_FILE:esn_digest>) && b=$($<TARGET_FILE:esn_digest_baseline_isa>) && echo \"clones $a baseline $b\" && [ \"$a\" = \"$b\" ]")
 set_tests_properties(policy.kernel_clones_agree PROPERTIES LABELS policy)
+# Every policy type under the trainer: its logged blocks, rank-count independence (serial and
+# np 1-3) and kill -9 + resume, bit for bit (about 35 s: label long).
+file(GLOB policy_type_configs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/policy/configs/*.toml)
+add_test(NAME policy.types_ranks_and_resume
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/policy/policy_types.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE}
+                 ${CMAKE_CURRENT_BINARY_DIR}/policy-types-work ${policy_type_configs})
+set_tests_properties(policy.types_ranks_and_resume PROPERTIES LABELS "policy;mpi;long" ENVIRONMENT "${SPSARL_MPI_ENV}"
+                     TIMEOUT 600)
