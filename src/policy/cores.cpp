@@ -99,7 +99,6 @@ void GatedCore::reset() noexcept {
     l.h.setZero();
     l.c.setZero();
   }
-  features_.setZero();
 }
 
 // PyTorch's GRU, with one bias per gate (on the input side):
@@ -140,8 +139,12 @@ std::span<const double> GatedCore::step(std::span<const double> input) {
     }
     x = &l.h;
   }
-  features_ = x->cast<double>();
   return readout_.apply(*x);
+}
+
+std::span<const double> GatedCore::features() const noexcept {
+  features_ = layers_.back().h.cast<double>();
+  return {features_.data(), static_cast<std::size_t>(features_.size())};
 }
 
 MlpCore::MlpCore(const PolicyConfig& c)
@@ -173,8 +176,12 @@ std::span<const double> MlpCore::step(std::span<const double> input) {
     l.h.array() = (l.h + l.b).array().tanh();
     x = &l.h;
   }
-  features_ = x->cast<double>();
   return readout_.apply(*x);
+}
+
+std::span<const double> MlpCore::features() const noexcept {
+  features_ = layers_.back().h.cast<double>();
+  return {features_.data(), static_cast<std::size_t>(features_.size())};
 }
 
 LinearCore::LinearCore(const PolicyConfig& c)
@@ -232,10 +239,7 @@ void DeepEsnCore::set_theta(std::span<const double> theta) {
   take(theta, at, w_a_);
 }
 
-void DeepEsnCore::reset() noexcept {
-  states_.setZero();
-  features_.setZero();
-}
+void DeepEsnCore::reset() noexcept { states_.setZero(); }
 
 // Eq. (3) per reservoir, h_l = (1 − β_l) h_l + β_l tanh(W_h_l h_l + W_s_l x_l) with x_0 = s_t and
 // x_l = h_{l−1} (already updated this step); eq. (4) on all states: y = W_a [h_0; h_1; ...].
@@ -255,8 +259,12 @@ std::span<const double> DeepEsnCore::step(std::span<const double> input) {
   }
   y_f_.noalias() = w_a_ * states_;
   y_ = y_f_.cast<double>();
-  features_ = states_.cast<double>();
   return {y_.data(), static_cast<std::size_t>(y_.size())};
+}
+
+std::span<const double> DeepEsnCore::features() const noexcept {
+  features_ = states_.cast<double>();
+  return {features_.data(), static_cast<std::size_t>(features_.size())};
 }
 
 }  // namespace spsarl::policy::detail

@@ -45,9 +45,7 @@ class GatedCore final : public Core {
   void set_theta(std::span<const double> theta) override;
   void reset() noexcept override;
   std::span<const double> step(std::span<const double> input) override;
-  [[nodiscard]] std::span<const double> features() const noexcept override {
-    return {features_.data(), static_cast<std::size_t>(features_.size())};
-  }
+  [[nodiscard]] std::span<const double> features() const noexcept override;
 
  private:
   struct Layer {
@@ -65,7 +63,9 @@ class GatedCore final : public Core {
   std::vector<Layer> layers_;
   Eigen::VectorXf s_;
   FloatReadout readout_;
-  Eigen::VectorXd features_;
+  // The last layer's h in double, converted when features() is asked for (the baselines and
+  // recorders), not on every step of training.
+  mutable Eigen::VectorXd features_;
 };
 
 /// tanh layers without state (mlp): h_l = tanh(W_x [h_{l-1}; 1]).
@@ -78,9 +78,7 @@ class MlpCore final : public Core {
   void set_theta(std::span<const double> theta) override;
   void reset() noexcept override {}
   std::span<const double> step(std::span<const double> input) override;
-  [[nodiscard]] std::span<const double> features() const noexcept override {
-    return {features_.data(), static_cast<std::size_t>(features_.size())};
-  }
+  [[nodiscard]] std::span<const double> features() const noexcept override;
 
  private:
   struct Layer {
@@ -92,7 +90,7 @@ class MlpCore final : public Core {
   std::vector<Layer> layers_;
   Eigen::VectorXf s_;
   FloatReadout readout_;
-  Eigen::VectorXd features_;
+  mutable Eigen::VectorXd features_;  // as GatedCore's
 };
 
 /// a = W s + b in double (the policy of ARS).
@@ -125,9 +123,7 @@ class DeepEsnCore final : public Core {
   void set_theta(std::span<const double> theta) override;
   void reset() noexcept override;
   std::span<const double> step(std::span<const double> input) override;
-  [[nodiscard]] std::span<const double> features() const noexcept override {
-    return {features_.data(), static_cast<std::size_t>(features_.size())};
-  }
+  [[nodiscard]] std::span<const double> features() const noexcept override;
 
  private:
   struct Layer {
@@ -141,7 +137,8 @@ class DeepEsnCore final : public Core {
   Eigen::VectorXf s_, states_;  // states_: every layer's h, concatenated (W_a's input)
   Eigen::MatrixXf w_a_;
   Eigen::VectorXf y_f_;
-  Eigen::VectorXd y_, features_;
+  Eigen::VectorXd y_;
+  mutable Eigen::VectorXd features_;  // as GatedCore's
 };
 
 }  // namespace spsarl::policy::detail
