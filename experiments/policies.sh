@@ -3,7 +3,9 @@
 # well as the ESN, and what do memoryless ones (MLP, linear) reach on the same partially observed
 # tasks? Every policy type gets each task's config from experiments/configs/memory/ (and the
 # point-mass task of experiments/custom_env) with only its [policy] replaced
-# (experiments/configs/policies/), so all share the head, the SPSA settings and the env-step budget.
+# (experiments/configs/policies/), so all share the head and the env-step budget (iterations,
+# directions, episodes); experiments/configs/policies/<task>/<policy>.toml holds the SPSA gains
+# tuned for a type on seeds 100 and up, where the task's own (the ESN's) did not suit it.
 #  1. trains seeds 0..N-1 of every (task, policy, variant) with `spsarl sweep --resume`;
 #  2. scores every final θ on K fresh episodes with `spsarl evaluate --mode mean`;
 #  3. writes OUT/policies_table.{md,csv,json} and OUT/curves_<task>.png.
@@ -66,8 +68,10 @@ for t in "${task_list[@]}"; do
   for p in "${policy_list[@]}"; do
     cell=$t-$p
     cfg=$out/configs/$cell.toml
+    tuned=experiments/configs/policies/$t/$p.toml
+    [ -f "$tuned" ] || tuned=
     "$py" experiments/analysis/compose_policy_config.py "$(task_config "$t")" "experiments/configs/policies/$p.toml" \
-      "$cell" "$cfg"
+      "$cell" "$cfg" $tuned
     vs=$variants
     [ "$p" = linear ] && vs=all
     t0=$(date +%s)

@@ -43,8 +43,9 @@ def cells(logs: str, evals: str) -> dict:
         if not m or m["task"] not in TASKS or m["policy"] not in POLICIES:
             continue
         ev_path = os.path.join(evals, os.path.basename(path)[:-3] + ".json")
-        if not os.path.exists(ev_path):
-            sys.exit(f"policies_table: {path} has no evaluation {ev_path}")
+        if not os.path.exists(ev_path):  # a part still training (policies.sh evaluates after each sweep)
+            print(f"policies_table: {path} has no evaluation yet ({ev_path}): left out", file=sys.stderr)
+            continue
         with open(ev_path, encoding="utf-8") as f:
             ev = json.load(f)
         run = spsarl_logs.load_run(path)
