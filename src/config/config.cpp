@@ -25,8 +25,9 @@
 
 namespace spsarl::config {
 
-std::string_view to_string(Method m) noexcept { return detail::enum_name(m); }
-std::string_view to_string(QInit q) noexcept { return detail::enum_name(q); }
+std::string_view to_string(Method m) noexcept { return core::enum_name(m); }
+std::string_view to_string(QInit q) noexcept { return core::enum_name(q); }
+std::string_view to_string(MpiSchedule s) noexcept { return core::enum_name(s); }
 
 namespace detail {
 

@@ -105,12 +105,9 @@ Key learning_rate_key() {
     for (const auto& [kk, v] : *t) {
       const std::string key = "spsa.l." + std::string(kk.str());
       const Where w{source, key};
-      optim::Variant variant{};
-      bool known = false;
-      for (const auto& [name, value] : kVariantNames)
-        if (kk.str() == name) variant = value, known = true;
-      if (!known) w.fail("unknown variant (known: " + enum_list<optim::Variant>() + ")");
-      c.spsa.l_per_variant[variant] = Value<double>::read(v, w);
+      const std::optional<optim::Variant> variant = core::find_enum<optim::Variant>(kk.str());
+      if (!variant) w.fail("unknown variant (known: " + enum_list<optim::Variant>() + ")");
+      c.spsa.l_per_variant[*variant] = Value<double>::read(v, w);
     }
   };
   k.format = [](const Config& c) { return Value<double>::format(c.spsa.learning_rate()); };

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <toml++/toml.h>
@@ -31,53 +32,13 @@ std::string type_name(const toml::node& n);
   w.fail(fmt::format("expected {}, got {}", want, type_name(n)));
 }
 
-template <class E, std::size_t N>
-using EnumNames = std::array<std::pair<std::string_view, E>, N>;
+using core::enum_list;
+using core::enum_name;
 
-// The accepted names of each enum member, in the order messages list them.
-inline constexpr EnumNames<Method, 4> kMethodNames{
-    {{"spsa", Method::kSpsa}, {"q", Method::kQ}, {"sarsa", Method::kSarsa}, {"actor_critic", Method::kActorCritic}}};
-inline constexpr EnumNames<MpiSchedule, 2> kMpiScheduleNames{
-    {{"static", MpiSchedule::kStatic}, {"dynamic", MpiSchedule::kDynamic}}};
-inline constexpr EnumNames<QInit, 2> kQInitNames{{{"output", QInit::kOutput}, {"zero", QInit::kZero}}};
-inline constexpr EnumNames<optim::Variant, 3> kVariantNames{{{"output", optim::Variant::kOutput},
-                                                             {"all", optim::Variant::kAll},
-                                                             {"alternating", optim::Variant::kAlternating}}};
-inline constexpr EnumNames<optim::BlockSchedule, 2> kScheduleNames{
-    {{"cyclic", optim::BlockSchedule::kCyclic}, {"random", optim::BlockSchedule::kRandom}}};
-inline constexpr EnumNames<policy::HeadKind, 4> kHeadNames{{{"greedy", policy::HeadKind::kGreedy},
-                                                            {"softmax", policy::HeadKind::kSoftmax},
-                                                            {"gaussian", policy::HeadKind::kGaussian},
-                                                            {"deterministic", policy::HeadKind::kDeterministic}}};
-inline constexpr EnumNames<env::ObservationMode, 2> kObservationNames{
-    {{"positions", env::ObservationMode::kPositions}, {"full", env::ObservationMode::kFull}}};
-
-constexpr const auto& enum_names(Method) { return kMethodNames; }
-constexpr const auto& enum_names(QInit) { return kQInitNames; }
-constexpr const auto& enum_names(MpiSchedule) { return kMpiScheduleNames; }
-constexpr const auto& enum_names(optim::Variant) { return kVariantNames; }
-constexpr const auto& enum_names(optim::BlockSchedule) { return kScheduleNames; }
-constexpr const auto& enum_names(policy::HeadKind) { return kHeadNames; }
-constexpr const auto& enum_names(env::ObservationMode) { return kObservationNames; }
-
-template <class E>
-std::string enum_list() {
-  std::string list;
-  for (const auto& [name, value] : enum_names(E{})) list += (list.empty() ? "" : ", ") + std::string(name);
-  return list;
-}
-
-template <class E>
-std::string_view enum_name(E e) noexcept {
-  for (const auto& [name, value] : enum_names(E{}))
-    if (value == e) return name;
-  return "?";
-}
-
+// An enum key's value: a name of the enum's table (core::EnumNames, declared next to the enum).
 template <class E>
 E parse_enum(const Where& w, const std::string& text) {
-  for (const auto& [name, value] : enum_names(E{}))
-    if (text == name) return value;
+  if (const std::optional<E> e = core::find_enum<E>(text)) return *e;
   w.fail(fmt::format("'{}' is not one of: {}", text, enum_list<E>()));
 }
 

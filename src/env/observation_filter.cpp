@@ -8,11 +8,10 @@
 namespace spsarl::env {
 
 ObservationMode parse_observation_mode(std::string_view text) {
-  if (text == "full") return ObservationMode::kFull;
-  if (text == "positions") return ObservationMode::kPositions;
-  throw std::invalid_argument("unknown observation mode '" + std::string(text) +
-                              "'; expected 'full' or 'positions'");
+  return core::parse_enum<ObservationMode>(text, "observation mode");
 }
+
+std::string_view to_string(ObservationMode mode) noexcept { return core::enum_name(mode); }
 
 ObservationFilter::ObservationFilter(const Env& env, ObservationMode mode) : mode_(mode) {
   const int n = env.observation_dim();

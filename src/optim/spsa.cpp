@@ -4,7 +4,6 @@
 #include "spsarl/rng/keyed.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -13,12 +12,6 @@
 
 namespace spsarl::optim {
 namespace {
-
-std::string lower(std::string_view s) {
-  std::string out(s);
-  for (char& ch : out) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  return out;
-}
 
 bool finite(double x) noexcept { return std::isfinite(x); }
 
@@ -29,42 +22,13 @@ std::string describe(double x) {
 
 }  // namespace
 
-Variant parse_variant(std::string_view name) {
-  std::string s = lower(name);
-  constexpr std::string_view kSuffix = "_spsa";
-  if (s.size() > kSuffix.size() && s.ends_with(kSuffix)) s.resize(s.size() - kSuffix.size());
-  if (s == "output") return Variant::kOutput;
-  if (s == "all") return Variant::kAll;
-  if (s == "alternating") return Variant::kAlternating;
-  throw std::invalid_argument("unknown SPSA variant '" + std::string(name) +
-                              "' (valid: output, all, alternating; also output_spsa, all_spsa, "
-                              "alternating_spsa)");
-}
-
-std::string_view to_string(Variant v) noexcept {
-  switch (v) {
-    case Variant::kOutput: return "output";
-    case Variant::kAll: return "all";
-    case Variant::kAlternating: return "alternating";
-  }
-  return "unknown";
-}
+Variant parse_variant(std::string_view name) { return core::parse_enum<Variant>(name, "SPSA variant"); }
+std::string_view to_string(Variant v) noexcept { return core::enum_name(v); }
 
 BlockSchedule parse_schedule(std::string_view name) {
-  const std::string s = lower(name);
-  if (s == "cyclic") return BlockSchedule::kCyclic;
-  if (s == "random") return BlockSchedule::kRandom;
-  throw std::invalid_argument("unknown SPSA block schedule '" + std::string(name) +
-                              "' (valid: cyclic, random)");
+  return core::parse_enum<BlockSchedule>(name, "SPSA block schedule");
 }
-
-std::string_view to_string(BlockSchedule s) noexcept {
-  switch (s) {
-    case BlockSchedule::kCyclic: return "cyclic";
-    case BlockSchedule::kRandom: return "random";
-  }
-  return "unknown";
-}
+std::string_view to_string(BlockSchedule s) noexcept { return core::enum_name(s); }
 
 Spsa::Spsa(SpsaOptions options, BlockLayout layout, const Eigen::VectorXd& theta0)
     : options_(std::move(options)), escape_(options_.plateau), layout_(std::move(layout)) {

@@ -10,7 +10,6 @@
 #include <Spectra/MatOp/SparseGenMatProd.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <map>
 #include <mutex>
@@ -209,23 +208,9 @@ double largest_magnitude(Op& op, Eigen::Index n, int ncv_wanted = kNcv) {
 
 }  // namespace
 
-EsnKernel parse_esn_kernel(std::string_view name) {
-  std::string s(name);
-  for (char& ch : s) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  if (s == "auto") return EsnKernel::kAuto;
-  if (s == "dense") return EsnKernel::kDense;
-  if (s == "sparse") return EsnKernel::kSparse;
-  throw std::invalid_argument("unknown ESN kernel '" + std::string(name) + "' (valid: auto, dense, sparse)");
-}
+EsnKernel parse_esn_kernel(std::string_view name) { return core::parse_enum<EsnKernel>(name, "ESN kernel"); }
 
-std::string_view to_string(EsnKernel k) noexcept {
-  switch (k) {
-    case EsnKernel::kAuto: return "auto";
-    case EsnKernel::kDense: return "dense";
-    case EsnKernel::kSparse: return "sparse";
-  }
-  return "unknown";
-}
+std::string_view to_string(EsnKernel k) noexcept { return core::enum_name(k); }
 
 bool sparse_kernel_pays(int reservoir_size, double reservoir_connectivity) noexcept {
   if (reservoir_size < kSparseKernelMinSize || reservoir_size <= 0) return false;

@@ -11,24 +11,9 @@
 
 namespace spsarl::policy {
 
-HeadKind parse_head_kind(std::string_view name) {
-  if (name == "greedy") return HeadKind::kGreedy;
-  if (name == "softmax") return HeadKind::kSoftmax;
-  if (name == "gaussian") return HeadKind::kGaussian;
-  if (name == "deterministic") return HeadKind::kDeterministic;
-  throw std::invalid_argument("unknown head '" + std::string(name) +
-                              "' (expected greedy, softmax, gaussian or deterministic)");
-}
+HeadKind parse_head_kind(std::string_view name) { return core::parse_enum<HeadKind>(name, "head"); }
 
-std::string_view to_string(HeadKind kind) noexcept {
-  switch (kind) {
-    case HeadKind::kGreedy: return "greedy";
-    case HeadKind::kSoftmax: return "softmax";
-    case HeadKind::kGaussian: return "gaussian";
-    case HeadKind::kDeterministic: return "deterministic";
-  }
-  return "?";
-}
+std::string_view to_string(HeadKind kind) noexcept { return core::enum_name(kind); }
 
 void check_head_env(HeadKind kind, const env::Env& env) {
   const bool discrete = env.action_type() == env::ActionType::kDiscrete;

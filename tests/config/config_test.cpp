@@ -153,6 +153,25 @@ TEST(Config, MpiScheduleIsRecordedButNotHashed) {
               AllOf(HasSubstr("run.mpi_schedule"), HasSubstr("'greedy' is not one of: static, dynamic")));
 }
 
+// Each enum key reads and writes the names of the table next to its enum, so the config and the
+// enum's own parser (optim::parse_variant, ...) accept exactly the same spellings.
+TEST(Config, EnumKeysUseTheEnumsNameTables) {
+  for (const auto& [name, value] : optim::kVariantNames) {
+    const Config c = parse_config(kBase, "cfg.toml", {"spsa.variant=" + std::string(name)});
+    EXPECT_EQ(c.spsa.variant, value);
+    EXPECT_EQ(optim::parse_variant(name), value);
+    EXPECT_EQ(optim::to_string(value), name);
+  }
+  for (const auto& [name, value] : kMpiScheduleNames)
+    EXPECT_EQ(parse_config(kBase, "cfg.toml", {"run.mpi_schedule=" + std::string(name)}).run.mpi_schedule, value);
+  for (const auto& [name, value] : policy::kHeadNames) EXPECT_EQ(policy::parse_head_kind(name), value);
+  for (const auto& [name, value] : env::kObservationNames) EXPECT_EQ(env::parse_observation_mode(name), value);
+  // The paper's names are prose: refused by the config and by parse_variant alike.
+  EXPECT_THAT(error_of(kBase, {"spsa.variant=all_spsa"}),
+              HasSubstr("'all_spsa' is not one of: output, all, alternating"));
+  EXPECT_THROW((void)optim::parse_variant("all_spsa"), std::invalid_argument);
+}
+
 TEST(Config, BaselineMethodsAndKeys) {
   const Config d = parse_config(kBase, "cfg.toml");
   EXPECT_EQ(d.run.method, Method::kSpsa);

@@ -606,12 +606,12 @@ TEST(SpsaOptionsValidation, CallArgumentsAreChecked) {
 
 TEST(SpsaNames, ParseAndPrintVariantsAndSchedules) {
   EXPECT_EQ(parse_variant("output"), Variant::kOutput);
-  EXPECT_EQ(parse_variant("output_spsa"), Variant::kOutput);
   EXPECT_EQ(parse_variant("all"), Variant::kAll);
-  EXPECT_EQ(parse_variant("ALL_SPSA"), Variant::kAll);
   EXPECT_EQ(parse_variant("alternating"), Variant::kAlternating);
-  EXPECT_EQ(parse_variant("alternating_spsa"), Variant::kAlternating);
   for (Variant v : {Variant::kOutput, Variant::kAll, Variant::kAlternating}) EXPECT_EQ(parse_variant(to_string(v)), v);
+  // One spelling, the config's: the paper's names and other cases are refused, as spsa.variant does.
+  for (const char* alias : {"output_spsa", "all_spsa", "ALL_SPSA", "alternating_spsa", "All"})
+    EXPECT_THROW((void)parse_variant(alias), std::invalid_argument) << alias;
   try {
     (void)parse_variant("both");
     ADD_FAILURE() << "no exception";
@@ -623,7 +623,8 @@ TEST(SpsaNames, ParseAndPrintVariantsAndSchedules) {
   EXPECT_THROW((void)parse_variant(""), std::invalid_argument);
 
   EXPECT_EQ(parse_schedule("cyclic"), BlockSchedule::kCyclic);
-  EXPECT_EQ(parse_schedule("Random"), BlockSchedule::kRandom);
+  EXPECT_EQ(parse_schedule("random"), BlockSchedule::kRandom);
+  EXPECT_THROW((void)parse_schedule("Random"), std::invalid_argument);
   EXPECT_EQ(to_string(BlockSchedule::kCyclic), "cyclic");
   EXPECT_EQ(to_string(BlockSchedule::kRandom), "random");
   try {

@@ -372,8 +372,9 @@ TEST(EsnKernels, SparseKernelMatchesDense) {
 }
 
 TEST(EsnKernels, ParseAndRule) {
-  EXPECT_EQ(parse_esn_kernel("Sparse"), EsnKernel::kSparse);
+  EXPECT_EQ(parse_esn_kernel("sparse"), EsnKernel::kSparse);
   EXPECT_EQ(to_string(parse_esn_kernel("auto")), "auto");
+  EXPECT_THROW((void)parse_esn_kernel("Sparse"), std::invalid_argument);  // one spelling
   EXPECT_THROW((void)parse_esn_kernel("csr"), std::invalid_argument);
   EXPECT_FALSE(sparse_kernel_pays(40, 0.05));
   EXPECT_FALSE(sparse_kernel_pays(1000, 0.7));

@@ -9,7 +9,8 @@
 // reference (`spsarl config-keys`, pasted into docs/configuration.md and checked by CTest).
 // Loading rejects unknown keys, wrong types and out-of-range values with the file, the key and
 // the reason, so a typo can never silently fall back to a default. Names with a fixed set of
-// values (variant, head, method, ...) are parsed into enums at load.
+// values (variant, head, method, ...) are parsed into enums at load, by the name table declared
+// next to each enum (core::EnumNames).
 #pragma once
 
 #include <cstdint>
@@ -23,6 +24,7 @@
 #include <utility>
 #include <vector>
 
+#include "spsarl/core/enum_names.hpp"
 #include "spsarl/env/observation_filter.hpp"
 #include "spsarl/optim/spsa.hpp"
 #include "spsarl/policy/head.hpp"
@@ -31,15 +33,24 @@ namespace spsarl::config {
 
 /// run.method: SPSA or one of the paper's baselines.
 enum class Method { kSpsa, kQ, kSarsa, kActorCritic };
+inline constexpr core::EnumNames<Method, 4> kMethodNames{
+    {{"spsa", Method::kSpsa}, {"q", Method::kQ}, {"sarsa", Method::kSarsa}, {"actor_critic", Method::kActorCritic}}};
+[[nodiscard]] constexpr const auto& enum_names(Method) noexcept { return kMethodNames; }
 [[nodiscard]] std::string_view to_string(Method m) noexcept;
 [[nodiscard]] constexpr bool is_baseline(Method m) noexcept { return m != Method::kSpsa; }
 
 /// baseline.q_init: where the Q readout starts.
 enum class QInit { kOutput, kZero };
+inline constexpr core::EnumNames<QInit, 2> kQInitNames{{{"output", QInit::kOutput}, {"zero", QInit::kZero}}};
+[[nodiscard]] constexpr const auto& enum_names(QInit) noexcept { return kQInitNames; }
 [[nodiscard]] std::string_view to_string(QInit q) noexcept;
 
 /// run.mpi_schedule: how the ranks of an MPI run share an iteration's episodes (dist::MpiEvaluator).
 enum class MpiSchedule { kStatic, kDynamic };
+inline constexpr core::EnumNames<MpiSchedule, 2> kMpiScheduleNames{
+    {{"static", MpiSchedule::kStatic}, {"dynamic", MpiSchedule::kDynamic}}};
+[[nodiscard]] constexpr const auto& enum_names(MpiSchedule) noexcept { return kMpiScheduleNames; }
+[[nodiscard]] std::string_view to_string(MpiSchedule s) noexcept;
 
 /// Any problem with a config: the message names the file, the key and the reason.
 class ConfigError : public std::runtime_error {

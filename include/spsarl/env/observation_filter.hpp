@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "spsarl/core/enum_names.hpp"
 #include "spsarl/env/env.hpp"
 
 namespace spsarl::env {
@@ -16,8 +17,14 @@ enum class ObservationMode {
   kPositions,  ///< only Env::position_indices() (the partially observable view)
 };
 
-/// "full" or "positions"; throws std::invalid_argument naming the bad value otherwise.
+/// The config's names (`env.observation`).
+inline constexpr core::EnumNames<ObservationMode, 2> kObservationNames{
+    {{"positions", ObservationMode::kPositions}, {"full", ObservationMode::kFull}}};
+[[nodiscard]] constexpr const auto& enum_names(ObservationMode) noexcept { return kObservationNames; }
+
+/// A name of kObservationNames, exactly; std::invalid_argument listing them otherwise.
 [[nodiscard]] ObservationMode parse_observation_mode(std::string_view text);
+[[nodiscard]] std::string_view to_string(ObservationMode mode) noexcept;
 
 /// Standardises and selects observation components: out[i] = (obs[kept[i]] - mean_i) / sd_i,
 /// with mean = (lo + hi) / 2 and sd = (hi - lo) / sqrt(12) of the space's bounds. A component

@@ -12,6 +12,7 @@
 // Spsa holds no mutable state: all member functions are const and safe to call concurrently.
 #pragma once
 
+#include "spsarl/core/enum_names.hpp"
 #include "spsarl/optim/blocks.hpp"
 #include "spsarl/optim/gains.hpp"
 #include "spsarl/optim/plateau_escape.hpp"
@@ -34,11 +35,15 @@ enum class Variant {
   kAlternating,  ///< alternating_spsa: one block per iteration
 };
 
-/// "output" | "all" | "alternating", optionally with the paper's "_spsa" suffix, any case.
-/// Throws std::invalid_argument listing the valid names otherwise.
-Variant parse_variant(std::string_view name);
-/// "output" | "all" | "alternating".
-std::string_view to_string(Variant v) noexcept;
+/// The config's names (`spsa.variant`); the paper's output_spsa, all_spsa and alternating_spsa
+/// are prose, not accepted spellings.
+inline constexpr core::EnumNames<Variant, 3> kVariantNames{
+    {{"output", Variant::kOutput}, {"all", Variant::kAll}, {"alternating", Variant::kAlternating}}};
+[[nodiscard]] constexpr const auto& enum_names(Variant) noexcept { return kVariantNames; }
+
+/// A name of kVariantNames, exactly; std::invalid_argument listing them otherwise.
+[[nodiscard]] Variant parse_variant(std::string_view name);
+[[nodiscard]] std::string_view to_string(Variant v) noexcept;
 
 /// How alternating_spsa picks its block.
 enum class BlockSchedule {
@@ -46,10 +51,14 @@ enum class BlockSchedule {
   kRandom,  ///< a keyed uniform draw per iteration (seed, Purpose::kSchedule, k)
 };
 
-/// "cyclic" | "random", any case. Throws std::invalid_argument otherwise.
-BlockSchedule parse_schedule(std::string_view name);
-/// "cyclic" | "random".
-std::string_view to_string(BlockSchedule s) noexcept;
+/// The config's names (`spsa.schedule`).
+inline constexpr core::EnumNames<BlockSchedule, 2> kScheduleNames{
+    {{"cyclic", BlockSchedule::kCyclic}, {"random", BlockSchedule::kRandom}}};
+[[nodiscard]] constexpr const auto& enum_names(BlockSchedule) noexcept { return kScheduleNames; }
+
+/// A name of kScheduleNames, exactly; std::invalid_argument listing them otherwise.
+[[nodiscard]] BlockSchedule parse_schedule(std::string_view name);
+[[nodiscard]] std::string_view to_string(BlockSchedule s) noexcept;
 
 struct SpsaOptions {
   SpsaGains gains;

@@ -2,6 +2,7 @@
 // over its three weight matrices, the keyed initialisation, and the fast single-step kernel.
 #pragma once
 
+#include "spsarl/core/enum_names.hpp"
 #include "spsarl/optim/blocks.hpp"
 
 #include <Eigen/Core>
@@ -21,7 +22,11 @@ enum class EsnKernel {
   kSparse,  ///< compressed columns of W_h's non-zeros, dense fallback for a θ that outgrows them
 };
 
-/// "auto" | "dense" | "sparse" (any case); std::invalid_argument otherwise.
+inline constexpr core::EnumNames<EsnKernel, 3> kEsnKernelNames{
+    {{"auto", EsnKernel::kAuto}, {"dense", EsnKernel::kDense}, {"sparse", EsnKernel::kSparse}}};
+[[nodiscard]] constexpr const auto& enum_names(EsnKernel) noexcept { return kEsnKernelNames; }
+
+/// A name of kEsnKernelNames, exactly; std::invalid_argument listing them otherwise.
 [[nodiscard]] EsnKernel parse_esn_kernel(std::string_view name);
 [[nodiscard]] std::string_view to_string(EsnKernel k) noexcept;
 

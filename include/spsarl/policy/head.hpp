@@ -3,6 +3,7 @@
 // deterministic continuous head, the clipped mean with no sampling.
 #pragma once
 
+#include "spsarl/core/enum_names.hpp"
 #include "spsarl/env/env.hpp"
 #include "spsarl/rng/keyed.hpp"
 
@@ -13,7 +14,14 @@ namespace spsarl::policy {
 
 enum class HeadKind { kGreedy, kSoftmax, kGaussian, kDeterministic };
 
-/// "greedy" | "softmax" | "gaussian" | "deterministic"; anything else throws std::invalid_argument.
+/// The config's names (`policy.head`).
+inline constexpr core::EnumNames<HeadKind, 4> kHeadNames{{{"greedy", HeadKind::kGreedy},
+                                                          {"softmax", HeadKind::kSoftmax},
+                                                          {"gaussian", HeadKind::kGaussian},
+                                                          {"deterministic", HeadKind::kDeterministic}}};
+[[nodiscard]] constexpr const auto& enum_names(HeadKind) noexcept { return kHeadNames; }
+
+/// A name of kHeadNames, exactly; std::invalid_argument listing them otherwise.
 [[nodiscard]] HeadKind parse_head_kind(std::string_view name);
 /// True for the heads of continuous action spaces: gaussian and deterministic.
 [[nodiscard]] constexpr bool is_continuous(HeadKind kind) noexcept {
