@@ -1,13 +1,10 @@
-// The iteration protocol: the key, the replica check, fault injection, and the two schedules
+// The iteration protocol: the key, the replica check, and the two schedules
 // (static round-robin, dynamic shared counter) with their exchange of outcomes.
 #include "spsarl/dist/mpi_evaluator.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cmath>
-#include <csignal>
-#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 
@@ -33,10 +30,8 @@ static_assert(sizeof(WireOutcome) == 16);
 
 }  // namespace
 
-MpiEvaluator::MpiEvaluator(const config::Config& config, Communicator comm, std::function<bool()> stop_source,
-                           const train::FaultPlan& faults)
+MpiEvaluator::MpiEvaluator(const config::Config& config, Communicator comm, std::function<bool()> stop_source)
     : runner_(config),
-      faults_(faults),
       comm_(std::move(comm)),
       stop_source_(std::move(stop_source)),
       run_seed_(config.run.seed),
@@ -65,8 +60,7 @@ void MpiEvaluator::evaluate(const optim::Spsa& spsa, const optim::Ask& ask, std:
   stop_ = (key.flags & 1) != 0;
   stop_rank_ = stop_ ? 0 : -1;
 
-  if (batches_ % hash_every_ == 0) replica_check(ask.k, theta);
-  maybe_inject_fault(ask.k);
+  if (replica_check_due()) replica_check(ask.k, theta);
 
   // 2. The items, by the schedule in force; outcomes land by item index either way.
   if (schedule_ == config::MpiSchedule::kDynamic)
@@ -155,13 +149,7 @@ void MpiEvaluator::run_dynamic(const optim::Spsa& spsa, const optim::Ask& ask, s
 }
 
 void MpiEvaluator::replica_check(std::int64_t k, const Eigen::VectorXd& theta) {
-  std::uint64_t mine = train::theta_hash(theta);
-  // Test-only: a replica that drifted (train::FaultPlan).
-  if (faults_.diverge_rank == comm_.rank() && k >= faults_.diverge_at) {
-    Eigen::VectorXd drifted = theta;
-    drifted[0] = std::nextafter(drifted[0], INFINITY);
-    mine = train::theta_hash(drifted);
-  }
+  const std::uint64_t mine = train::theta_hash(theta);
   const std::vector<std::uint64_t> hashes = comm_.allgather(mine);
   std::string bad;
   for (std::size_t r = 1; r < hashes.size(); ++r)
@@ -187,13 +175,6 @@ void BalanceStats::add(std::span<const train::EpisodeOutcome> out, std::span<con
   measured_makespan += *std::max_element(steps_per_rank.begin(), steps_per_rank.end());
   ideal_makespan += total / static_cast<double>(p);
   ++batches;
-}
-
-// Test-only: a rank that throws or dies at iteration k (train::FaultPlan).
-void MpiEvaluator::maybe_inject_fault(std::int64_t k) const {
-  if (faults_.fail_rank != comm_.rank() || faults_.fail_at != k) return;
-  if (faults_.fail_by_kill) std::raise(SIGKILL);
-  throw std::runtime_error(fmt::format("injected test failure at iteration {}", k));
 }
 
 }  // namespace spsarl::dist

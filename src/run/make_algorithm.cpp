@@ -1,7 +1,7 @@
-// run.method → algorithm (+ evaluator), and the test-only NaN injector.
+// run.method → algorithm (+ evaluator, and whatever decorates it).
 #include "spsarl/run/make_algorithm.hpp"
 
-#include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -11,29 +11,6 @@
 #include "spsarl/train/evaluator.hpp"
 
 namespace spsarl::run {
-namespace {
-
-// The first θ⁺ return of iteration `at` becomes NaN, so the divergence path can be tested end to
-// end without a numerically broken config (train::FaultPlan::nan_at).
-class NanInjector final : public train::Evaluator {
- public:
-  NanInjector(train::Evaluator& inner, std::int64_t at) : inner_(inner), at_(at) {}
-  void evaluate(const optim::Spsa& spsa, const optim::Ask& ask, std::span<const train::WorkItem> items,
-                const Eigen::VectorXd& theta, std::span<train::EpisodeOutcome> out) override {
-    inner_.evaluate(spsa, ask, items, theta, out);
-    for (std::size_t i = 0; i < items.size(); ++i)
-      if (items[i].iteration == at_ && items[i].sign == train::Sign::kPlus) {
-        out[i].total_reward = std::nan("");
-        break;
-      }
-  }
-
- private:
-  train::Evaluator& inner_;
-  std::int64_t at_;
-};
-
-}  // namespace
 
 AlgorithmBundle::AlgorithmBundle() = default;
 AlgorithmBundle::~AlgorithmBundle() = default;
@@ -41,7 +18,8 @@ AlgorithmBundle::AlgorithmBundle(AlgorithmBundle&&) noexcept = default;
 AlgorithmBundle& AlgorithmBundle::operator=(AlgorithmBundle&&) noexcept = default;
 
 bool is_baseline(std::string_view method) noexcept {
-  return method == "q" || method == "sarsa" || method == "actor_critic";
+  const std::optional<config::Method> m = core::find_enum<config::Method>(method);
+  return m && config::is_baseline(*m);
 }
 
 std::unique_ptr<train::Algorithm> make_baseline(const config::Config& config) {
@@ -55,24 +33,22 @@ std::unique_ptr<train::Algorithm> make_baseline(const config::Config& config) {
 }
 
 AlgorithmBundle make_algorithm(const config::Config& config, dist::Communicator* comm,
-                               std::function<bool()> stop_source, const train::FaultPlan& faults) {
+                               std::function<bool()> stop_source, const WrapEvaluator& wrap) {
   AlgorithmBundle b;
   if (config::is_baseline(config.run.method)) {
     b.algorithm = make_baseline(config);
     return b;
   }
   if (comm != nullptr) {
-    auto m = std::make_unique<dist::MpiEvaluator>(config, *comm, std::move(stop_source), faults);
+    auto m = std::make_unique<dist::MpiEvaluator>(config, *comm, std::move(stop_source));
     b.mpi = m.get();
     b.evaluator = std::move(m);
   } else {
     b.evaluator = std::make_unique<train::SerialEvaluator>(config);
   }
   train::Evaluator* evaluator = b.evaluator.get();
-  if (faults.nan_at) {
-    b.injector = std::make_unique<NanInjector>(*b.evaluator, *faults.nan_at);
-    evaluator = b.injector.get();
-  }
+  if (wrap) b.wrapper = wrap(*b.evaluator, b.mpi);
+  if (b.wrapper) evaluator = b.wrapper.get();
   b.algorithm = std::make_unique<train::SpsaAlgorithm>(config, *evaluator);
   return b;
 }

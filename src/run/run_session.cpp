@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstring>
 
+#include "fault_injection.hpp"
 #include "run_setup.hpp"
 #include "same_file.hpp"
 #include "spsarl/core/owner_lock.hpp"
@@ -140,7 +141,9 @@ void prepare(RunSession::State& s) {
   if (o.resume) resume = detail::load_resume_source(o.resume_from.empty() ? s.checkpoint_path : o.resume_from);
   s.config = detail::resolve_config(o, overrides, config_override_names(o), resume);
   detail::check_output_paths(o.out, s.checkpoint_path);
-  s.algo = make_algorithm(s.config, s.comm, [] { return stop_requested(); });
+  // The SPSARL_TEST_* fault plan (test-only; empty in production) decorates the evaluator here.
+  const WrapEvaluator faults = detail::fault_injection(train::FaultPlan::from_environment());
+  s.algo = make_algorithm(s.config, s.comm, [] { return stop_requested(); }, faults);
   s.identity = detail::make_identity(s.config, o.tag);
   s.start.run_name = s.identity.name;
   if (resume) s.start.forced_changes = detail::apply_resume(*resume, o.force, s.identity, *s.algo.algorithm);

@@ -12,6 +12,7 @@
 #include <functional>
 #include <memory>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include "spsarl/config/config.hpp"
@@ -19,7 +20,6 @@
 #include "spsarl/dist/counters.hpp"
 #include "spsarl/dist/mpi_session.hpp"
 #include "spsarl/train/evaluator.hpp"
-#include "spsarl/train/fault_plan.hpp"
 
 namespace spsarl::dist {
 
@@ -45,8 +45,7 @@ class MpiEvaluator final : public train::Evaluator {
   /// `stop_source` is asked on every rank: the root's answer reaches every rank with the key, a
   /// worker's with its outcomes (a flag word per rank, static schedule; bit 63 of its step count,
   /// dynamic). Either way every rank stops after the same batch.
-  MpiEvaluator(const config::Config& config, Communicator comm, std::function<bool()> stop_source,
-               const train::FaultPlan& faults = train::FaultPlan::from_environment());
+  MpiEvaluator(const config::Config& config, Communicator comm, std::function<bool()> stop_source);
   ~MpiEvaluator() override;
 
   void evaluate(const optim::Spsa& spsa, const optim::Ask& ask, std::span<const train::WorkItem> items,
@@ -58,23 +57,21 @@ class MpiEvaluator final : public train::Evaluator {
   [[nodiscard]] int stop_requested_by() const noexcept { return stop_rank_; }
   [[nodiscard]] Communicator& comm() noexcept { return comm_; }
   [[nodiscard]] const BalanceStats& balance() const noexcept { return balance_; }
-  /// run.mpi_schedule as the config writes it: "static" or "dynamic".
-  [[nodiscard]] const char* schedule_name() const noexcept {
-    return schedule_ == config::MpiSchedule::kDynamic ? "dynamic" : "static";
-  }
+  /// Whether the next evaluate starts with the replica check (every run.hash_check_every batches).
+  [[nodiscard]] bool replica_check_due() const noexcept { return batches_ % hash_every_ == 0; }
+  /// run.mpi_schedule as the config writes it (config::kMpiScheduleNames).
+  [[nodiscard]] std::string_view schedule_name() const noexcept { return config::to_string(schedule_); }
 
  private:
   void replica_check(std::int64_t k, const Eigen::VectorXd& theta);
   [[nodiscard]] bool own_stop_request() const;
   void note_stop_request(int rank) noexcept;
-  void maybe_inject_fault(std::int64_t k) const;
   void run_static(const optim::Spsa& spsa, const optim::Ask& ask, std::span<const train::WorkItem> items,
                   const Eigen::VectorXd& theta, std::span<train::EpisodeOutcome> out);
   void run_dynamic(const optim::Spsa& spsa, const optim::Ask& ask, std::span<const train::WorkItem> items,
                    const Eigen::VectorXd& theta, std::span<train::EpisodeOutcome> out);
 
   train::EpisodeRunner runner_;
-  train::FaultPlan faults_;
   Communicator comm_;
   std::function<bool()> stop_source_;
   std::uint64_t run_seed_;

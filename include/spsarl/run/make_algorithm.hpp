@@ -9,7 +9,6 @@
 
 #include "spsarl/config/config.hpp"
 #include "spsarl/train/algorithm.hpp"
-#include "spsarl/train/fault_plan.hpp"
 
 namespace spsarl::dist {
 class Communicator;
@@ -25,10 +24,17 @@ namespace spsarl::run {
 /// Throws std::invalid_argument for any other method (including "spsa").
 [[nodiscard]] std::unique_ptr<train::Algorithm> make_baseline(const config::Config& config);
 
+/// Puts a decorator around the evaluator SPSA runs its episodes on (`mpi`: the same evaluator when
+/// it spreads over ranks, else null), or returns null to leave it alone. The decorator holds
+/// `inner` by reference; the bundle keeps both alive. RunSession passes the test-only fault
+/// injection this way (src/run/fault_injection.hpp), so no production type knows about faults.
+using WrapEvaluator =
+    std::function<std::unique_ptr<train::Evaluator>(train::Evaluator& inner, dist::MpiEvaluator* mpi)>;
+
 /// An algorithm with the evaluator it runs its episodes on (SPSA), kept alive together.
 struct AlgorithmBundle {
   std::unique_ptr<train::Evaluator> evaluator;  ///< null for a baseline
-  std::unique_ptr<train::Evaluator> injector;   ///< test-only NaN injection around `evaluator`
+  std::unique_ptr<train::Evaluator> wrapper;    ///< what WrapEvaluator put around `evaluator`, if anything
   dist::MpiEvaluator* mpi = nullptr;            ///< `evaluator` when it spreads over ranks
   std::unique_ptr<train::Algorithm> algorithm;
   ~AlgorithmBundle();
@@ -39,9 +45,8 @@ struct AlgorithmBundle {
 
 /// Builds the run's algorithm. SPSA under `comm` spreads its episodes over the ranks (the root
 /// asks `stop_source` and forwards its answer with every iteration key); baselines learn from
-/// one episode at a time and always run in this process.
+/// one episode at a time and always run in this process. `wrap`, if given, decorates SPSA's evaluator.
 [[nodiscard]] AlgorithmBundle make_algorithm(const config::Config& config, dist::Communicator* comm,
-                                             std::function<bool()> stop_source,
-                                             const train::FaultPlan& faults = train::FaultPlan::from_environment());
+                                             std::function<bool()> stop_source, const WrapEvaluator& wrap = {});
 
 }  // namespace spsarl::run
