@@ -22,6 +22,7 @@
 
 #include "spsarl/env/env.hpp"
 #include "spsarl/env/registry.hpp"
+#include "spsarl/env/spec.hpp"
 
 namespace spsarl::check {
 using env::ActionType;
@@ -378,17 +379,28 @@ std::optional<std::string> env_from_file_name(const std::string& stem) {
   return std::nullopt;
 }
 
+// The built-in whose state and observation sizes the columns have (Gymnasium's references are of
+// the built-ins, as the registry describes them). Two with the same sizes (MountainCar-v0 and
+// MountainCarContinuous-v0) are told apart by the actions: the discrete one if every action after
+// the first row of an episode is one of its actions, else the continuous one.
 std::optional<std::string> env_from_columns(const Trajectory& traj) {
-  if (traj.state_dim == 4 && traj.obs_dim == 6) return "Acrobot-v1";
-  if (traj.state_dim == 4 && traj.obs_dim == 4) return "CartPole-v1";
-  if (traj.state_dim == 2 && traj.obs_dim == 3) return "Pendulum-v1";
-  if (traj.state_dim == 2 && traj.obs_dim == 2) {
-    const bool discrete = std::all_of(traj.rows.begin(), traj.rows.end(), [](const Row& r) {
-      return r.t == 0 || r.action == 0.0 || r.action == 1.0 || r.action == 2.0;
-    });
-    return discrete ? "MountainCar-v0" : "MountainCarContinuous-v0";
+  std::vector<env::EnvSpec> fits;
+  for (std::string_view id : builtin_ids()) {
+    env::EnvSpec spec = env::spec_of(*make(id));
+    if (spec.state_dim == traj.state_dim && spec.observation_dim() == traj.obs_dim) fits.push_back(std::move(spec));
   }
-  return std::nullopt;
+  if (fits.size() <= 1) return fits.empty() ? std::nullopt : std::optional<std::string>(fits.front().id);
+  const auto actions_fit = [&](const env::EnvSpec& spec) {
+    return std::all_of(traj.rows.begin(), traj.rows.end(), [&](const Row& r) {
+      return r.t == 0 ||
+             (r.action >= 0.0 && r.action < static_cast<double>(spec.num_actions) && r.action == std::floor(r.action));
+    });
+  };
+  for (const env::EnvSpec& spec : fits)
+    if (spec.action_type() == ActionType::kDiscrete && actions_fit(spec)) return spec.id;
+  for (const env::EnvSpec& spec : fits)
+    if (spec.action_type() == ActionType::kContinuous) return spec.id;
+  return fits.front().id;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cmath>
 #include <optional>
+#include <utility>
 
 #include "spsarl/env/registry.hpp"
 #include "spsarl/optim/gains.hpp"
@@ -73,8 +74,8 @@ Check<std::string> run_name_chars() {
 
 // A key stored in member `mem` of section `sec`.
 template <class S, class T>
-Key field(const char* section, const char* name, S Config::*sec, T S::*mem, Check<T> check, const char* meaning) {
-  Key k{section, name, meaning, {}, {}, {}, {}};
+Key field(const char* section, const char* name, S Config::*sec, T S::*mem, Check<T> check, std::string meaning) {
+  Key k{section, name, std::move(meaning), {}, {}, {}, {}};
   const std::string full = k.full_name();
   k.toml = [](const std::string& text) -> std::optional<std::string> {
     if constexpr (kQuotedInToml<T>) return toml_quote(text);
@@ -144,6 +145,13 @@ Key max_steps_key() {
   return k;
 }
 
+// The built-in ids as the reference lists them: "`Acrobot-v1`, `MountainCar-v0`, ...".
+std::string builtin_id_list() {
+  std::string list;
+  for (const std::string_view id : env::builtin_ids()) list += (list.empty() ? "`" : ", `") + std::string(id) + "`";
+  return list;
+}
+
 using C = Config;
 
 void add_run_and_env_keys(std::vector<Key>& k) {
@@ -169,9 +177,9 @@ void add_run_and_env_keys(std::vector<Key>& k) {
             "MPI: seconds a rank may stay silent in a collective before the root names it and stops the run as "
             "`interrupted` (resumable); `0` waits forever ([Stuck ranks](reliability.md#stuck-ranks))"),
       field<EnvSection, std::string>("env", "id", &C::env, &EnvSection::id, {},
-                                     "Gymnasium id: `Acrobot-v1`, `MountainCar-v0`, `MountainCarContinuous-v0`, "
-                                     "`CartPole-v1`, `Pendulum-v1`, or an id your program registered "
-                                     "([Your own environment](guide.md#your-own-environment))"),
+                                     "Gymnasium id: " + builtin_id_list() +
+                                         ", or an id your program registered "
+                                         "([Your own environment](guide.md#your-own-environment))"),
       max_steps_key(),
       field<EnvSection, env::ObservationMode>(
           "env", "observation", &C::env, &EnvSection::observation, {},

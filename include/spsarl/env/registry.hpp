@@ -1,6 +1,7 @@
 // The environment registry: ids to environments (`gymnasium.make` and `gymnasium.register`).
 //
-// The five built-in environments are always registered. A program adds its own with
+// The five built-in environments are always registered, first, each from the EnvSpec its instance
+// describes and through the same table and checks as register_env. A program adds its own with
 // register_env before it parses a config (for the full command line: before
 // spsarl::app::run_cli, include/spsarl/app/cli.hpp); from then on `env.id` may name it in
 // configs, `train`, `sweep`, under MPI and on resume, exactly like a built-in one:
