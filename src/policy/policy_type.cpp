@@ -53,17 +53,9 @@ void fill_readout(Eigen::Map<Eigen::MatrixXd> w_a, Eigen::Index weight_cols, dou
 
 }  // namespace
 
-std::string_view to_string(PolicyType t) noexcept {
-  for (const auto& [name, value] : kPolicyTypeNames)
-    if (value == t) return name;
-  return "unknown";
-}
+std::string_view to_string(PolicyType t) noexcept { return core::enum_name(t); }
 
-PolicyType parse_policy_type(std::string_view name) {
-  for (const auto& [n, value] : kPolicyTypeNames)
-    if (n == name) return value;
-  throw std::invalid_argument("unknown policy type '" + std::string(name) + "' (valid: esn, gru, lstm, mlp, linear)");
-}
+PolicyType parse_policy_type(std::string_view name) { return core::parse_enum<PolicyType>(name, "policy type"); }
 
 void check_policy_config(const PolicyConfig& c) {
   auto fail = [](const std::string& what) { throw std::invalid_argument("PolicyConfig: " + what); };

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "spsarl/core/enum_names.hpp"
 #include "spsarl/optim/blocks.hpp"
 #include "spsarl/policy/core.hpp"
 #include "spsarl/policy/esn.hpp"
@@ -20,13 +21,14 @@ namespace spsarl::policy {
 enum class PolicyType { kEsn, kGru, kLstm, kMlp, kLinear };
 
 /// The names `policy.type` takes, one per type.
-inline constexpr std::array<std::pair<std::string_view, PolicyType>, 5> kPolicyTypeNames{{
+inline constexpr core::EnumNames<PolicyType, 5> kPolicyTypeNames{{
     {"esn", PolicyType::kEsn},
     {"gru", PolicyType::kGru},
     {"lstm", PolicyType::kLstm},
     {"mlp", PolicyType::kMlp},
     {"linear", PolicyType::kLinear},
 }};
+[[nodiscard]] constexpr const auto& enum_names(PolicyType) noexcept { return kPolicyTypeNames; }
 [[nodiscard]] std::string_view to_string(PolicyType t) noexcept;
 /// One of kPolicyTypeNames (exact spelling); std::invalid_argument otherwise.
 [[nodiscard]] PolicyType parse_policy_type(std::string_view name);
