@@ -27,7 +27,7 @@ policy::EsnConfig esn_config(const config::Config& c, const env::Env& env) {
 
 policy::PolicyConfig policy_config(const config::Config& c, const env::Env& env) {
   const config::PolicySection& p = c.policy;
-  policy::PolicyConfig out{.type = p.type, .esn = esn_config(c, env), .hidden_size = p.hidden_size,
+  policy::PolicyConfig out{.type = p.type, .esn = esn_config(c, env), .deep = {}, .hidden_size = p.hidden_size,
                            .layers = p.layers, .output_scaling = p.output_scaling};
   out.n_inputs = out.esn.n_inputs;
   out.n_outputs = out.esn.n_outputs;
