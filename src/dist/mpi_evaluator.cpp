@@ -30,15 +30,23 @@ static_assert(sizeof(WireOutcome) == 16);
 
 }  // namespace
 
-MpiEvaluator::MpiEvaluator(const config::Config& config, Communicator comm, std::function<bool()> stop_source)
-    : runner_(config),
+MpiOptions mpi_options(const config::Config& c) {
+  return MpiOptions{.run_seed = c.run.seed,
+                    .hash_check_every = c.run.hash_check_every,
+                    .schedule = c.run.mpi_schedule,
+                    .rank_timeout_s = c.run.rank_timeout_s};
+}
+
+MpiEvaluator::MpiEvaluator(const train::RunnerSpec& spec, const MpiOptions& options, Communicator comm,
+                           std::function<bool()> stop_source)
+    : runner_(spec),
       comm_(std::move(comm)),
       stop_source_(std::move(stop_source)),
-      run_seed_(config.run.seed),
-      hash_every_(config.run.hash_check_every),
-      schedule_(config.run.mpi_schedule),
+      run_seed_(options.run_seed),
+      hash_every_(options.hash_check_every),
+      schedule_(options.schedule),
       tickets_(comm_.size(), comm_.rank()) {
-  comm_.set_deadline(config.run.rank_timeout_s);  // the run's collectives from here on (shared with the session)
+  comm_.set_deadline(options.rank_timeout_s);  // the run's collectives from here on (shared with the session)
 }
 
 // Frees the counter's window (collective): every rank destroys its evaluator at the same point

@@ -11,10 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
-#include <mutex>
 #include <numeric>
-#include <tuple>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -326,28 +323,6 @@ void rescale(Eigen::Ref<Eigen::MatrixXd> m, double target, double rho) {
   m *= target / rho;
 }
 
-// Every episode runner of a process (the trainer's and the evaluator's) builds the same θ_0.
-// Filling W_h is O(n^2) but the eigensolver dominates at large n, so its result is remembered
-// per (reservoir size, connectivity, seed, block). The solver is deterministic, so a remembered value
-// is bit for bit the value a recomputation would give.
-double remembered_radius(Eigen::Ref<const Eigen::MatrixXd> w_h, const EsnConfig& c, std::uint64_t seed,
-                         std::uint64_t block) {
-  if (w_h.rows() <= kDenseEigenMaxSize) return spectral_radius(w_h);
-  using MemoKey = std::tuple<int, double, std::uint64_t, std::uint64_t>;
-  static std::mutex mutex;
-  static std::map<MemoKey, double> memo;
-  const MemoKey key{c.reservoir_size, c.reservoir_connectivity, seed, block};
-  {
-    const std::lock_guard<std::mutex> lock(mutex);
-    if (const auto it = memo.find(key); it != memo.end()) return it->second;
-  }
-  const double rho = spectral_radius(w_h);
-  const std::lock_guard<std::mutex> lock(mutex);
-  if (memo.size() >= 16) memo.clear();  // sweeps over many seeds: keep it small
-  memo.emplace(key, rho);
-  return rho;
-}
-
 }  // namespace
 
 void scale_to_spectral_radius(Eigen::Ref<Eigen::MatrixXd> m, double target) {
@@ -366,7 +341,7 @@ void initial_reservoir(Eigen::Ref<Eigen::MatrixXd> w_s, Eigen::Ref<Eigen::Matrix
   if (c.spectral_radius == 0.0) {
     w_h.setZero();
   } else {
-    rescale(w_h, c.spectral_radius, remembered_radius(w_h, c, run_seed, block_h));
+    rescale(w_h, c.spectral_radius, spectral_radius(w_h));
   }
 }
 

@@ -9,6 +9,7 @@
 #include "spsarl/baselines/td_algorithm.hpp"
 #include "spsarl/dist/mpi_evaluator.hpp"
 #include "spsarl/train/evaluator.hpp"
+#include "spsarl/train/task_setup.hpp"
 
 namespace spsarl::run {
 
@@ -39,17 +40,21 @@ AlgorithmBundle make_algorithm(const config::Config& config, dist::Communicator*
     b.algorithm = make_baseline(config);
     return b;
   }
+  // The task is built once per process: θ_0 (its eigenvalue solve included) for the trainer,
+  // the sized policy for the runner, which builds only its own environment and buffers.
+  train::TaskSetup task = train::make_task_setup(config);
+  const train::RunnerSpec runner = train::runner_spec(config, task);
   if (comm != nullptr) {
-    auto m = std::make_unique<dist::MpiEvaluator>(config, *comm, std::move(stop_source));
+    auto m = std::make_unique<dist::MpiEvaluator>(runner, dist::mpi_options(config), *comm, std::move(stop_source));
     b.mpi = m.get();
     b.evaluator = std::move(m);
   } else {
-    b.evaluator = std::make_unique<train::SerialEvaluator>(config);
+    b.evaluator = std::make_unique<train::SerialEvaluator>(runner);
   }
   train::Evaluator* evaluator = b.evaluator.get();
   if (wrap) b.wrapper = wrap(*b.evaluator, b.mpi);
   if (b.wrapper) evaluator = b.wrapper.get();
-  b.algorithm = std::make_unique<train::SpsaAlgorithm>(config, *evaluator);
+  b.algorithm = std::make_unique<train::SpsaAlgorithm>(train::make_trainer(config, std::move(task)), *evaluator);
   return b;
 }
 

@@ -3,12 +3,12 @@
 
 #include <stdexcept>
 
+#include "spsarl/env/registry.hpp"
 #include "spsarl/train/evaluator.hpp"
 
 namespace spsarl::train {
 
-rng::Key episode_key(std::uint64_t run_seed, const WorkItem& item, bool crn,
-                     rng::Purpose purpose) noexcept {
+rng::Key episode_key(std::uint64_t run_seed, const WorkItem& item, bool crn, rng::Purpose purpose) noexcept {
   const bool shared = crn && item.sign != Sign::kEvaluation;
   return rng::Key{.run_seed = run_seed,
                   .purpose = purpose,
@@ -18,12 +18,15 @@ rng::Key episode_key(std::uint64_t run_seed, const WorkItem& item, bool crn,
                   .episode = static_cast<std::uint64_t>(item.episode)};
 }
 
-EpisodeRunner::EpisodeRunner(const config::Config& c)
-    : seed_(c.run.seed),
-      crn_(c.spsa.common_random_numbers),
-      task_(make_task_setup(c)),
-      policy_(task_.policy, task_.head),
-      scratch_(task_.theta_initial.size()) {}
+EpisodeRunner::EpisodeRunner(const RunnerSpec& spec)
+    : seed_(spec.run_seed),
+      crn_(spec.common_random_numbers),
+      env_(env::make(spec.env_id, spec.env_options)),
+      filter_(*env_, spec.observation),
+      policy_(spec.policy, spec.head),
+      scratch_(policy_.theta_size()) {
+  policy_.check_compatible(*env_, filter_);
+}
 
 EpisodeOutcome EpisodeRunner::run(const optim::Spsa& spsa, const optim::Ask& ask, const WorkItem& item,
                                   const Eigen::VectorXd& theta) {
@@ -36,8 +39,8 @@ EpisodeOutcome EpisodeRunner::run(const optim::Spsa& spsa, const optim::Ask& ask
   const std::uint64_t env_seed = rng::derive_seed(episode_key(seed_, item, crn_, rng::Purpose::kEnvReset));
   rng::Stream actions(episode_key(seed_, item, crn_, rng::Purpose::kAction));
   const policy::EpisodeResult r = policy::run_episode(
-      *task_.env, *task_.filter, policy_,
-      std::span<const double>(params->data(), static_cast<std::size_t>(params->size())), env_seed, actions);
+      *env_, filter_, policy_, std::span<const double>(params->data(), static_cast<std::size_t>(params->size())),
+      env_seed, actions);
   return EpisodeOutcome{.total_reward = r.total_reward, .steps = r.steps};
 }
 

@@ -11,7 +11,7 @@
 
 #include "spsarl/env/registry.hpp"
 #include "spsarl/policy/esn.hpp"
-#include "spsarl/train/episode_runner.hpp"
+#include "spsarl/train/task_setup.hpp"
 #include "spsarl/train/work_item.hpp"
 
 namespace spsarl::train {

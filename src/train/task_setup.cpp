@@ -21,14 +21,18 @@ policy::EsnConfig esn_config(const config::Config& c, const env::Env& env) {
       // θ± keep W_h's sparsity pattern only with keep_sparsity or when W_h is never perturbed;
       // otherwise the sparse kernel could not serve a single perturbed episode.
       .kernel = c.spsa.keep_sparsity || c.spsa.variant == optim::Variant::kOutput ? policy::EsnKernel::kAuto
-                                                                                : policy::EsnKernel::kDense,
+                                                                                  : policy::EsnKernel::kDense,
   };
 }
 
 policy::PolicyConfig policy_config(const config::Config& c, const env::Env& env) {
   const config::PolicySection& p = c.policy;
-  policy::PolicyConfig out{.type = p.type, .esn = esn_config(c, env), .deep = {}, .hidden_size = p.hidden_size,
-                           .layers = p.layers, .output_scaling = p.output_scaling};
+  policy::PolicyConfig out{.type = p.type,
+                           .esn = esn_config(c, env),
+                           .deep = {},
+                           .hidden_size = p.hidden_size,
+                           .layers = p.layers,
+                           .output_scaling = p.output_scaling};
   out.n_inputs = out.esn.n_inputs;
   out.n_outputs = out.esn.n_outputs;
   if (p.type == policy::PolicyType::kEsn) {
@@ -46,18 +50,49 @@ policy::PolicyConfig policy_config(const config::Config& c, const env::Env& env)
 
 optim::SpsaOptions spsa_options(const config::Config& c) {
   optim::SpsaOptions o;
-  o.gains = optim::SpsaGains{.l = c.spsa.learning_rate(), .c = c.spsa.c, .L = c.spsa.L,
-                             .alpha = c.spsa.alpha, .gamma = c.spsa.gamma};
+  o.gains = optim::SpsaGains{
+      .l = c.spsa.learning_rate(), .c = c.spsa.c, .L = c.spsa.L, .alpha = c.spsa.alpha, .gamma = c.spsa.gamma};
   o.variant = c.spsa.variant;
   o.directions = c.spsa.directions;
   o.keep_sparsity = c.spsa.keep_sparsity;
   o.schedule = c.spsa.schedule;
   o.seed = c.run.seed;
-  o.plateau = optim::PlateauEscapeOptions{.patience = c.spsa.plateau_patience,
-                                          .growth = c.spsa.plateau_growth,
-                                          .max_scale = c.spsa.plateau_max_scale};
+  o.plateau = optim::PlateauEscapeOptions{
+      .patience = c.spsa.plateau_patience, .growth = c.spsa.plateau_growth, .max_scale = c.spsa.plateau_max_scale};
   return o;
 }
+
+LoopOptions loop_options(const config::Config& c) {
+  return LoopOptions{.iterations = c.run.iterations,
+                     .directions = c.spsa.directions,
+                     .episodes_per_evaluation = c.spsa.episodes_per_evaluation,
+                     .evaluation_episodes = c.spsa.evaluation_episodes};
+}
+
+namespace {
+RunnerSpec spec_with(const config::Config& c, policy::PolicyConfig policy) {
+  return RunnerSpec{.env_id = c.env.id,
+                    .env_options = c.env.options(),
+                    .observation = c.env.observation,
+                    .policy = std::move(policy),
+                    .head = c.policy.head,
+                    .run_seed = c.run.seed,
+                    .common_random_numbers = c.spsa.common_random_numbers};
+}
+}  // namespace
+
+RunnerSpec runner_spec(const config::Config& c, const TaskSetup& task) { return spec_with(c, task.policy); }
+
+RunnerSpec runner_spec(const config::Config& c) {
+  const auto environment = env::make(c.env.id, c.env.options());
+  return spec_with(c, policy_config(c, *environment));
+}
+
+Trainer make_trainer(const config::Config& c, TaskSetup task) {
+  return Trainer(spsa_options(c), loop_options(c), std::move(task.layout), std::move(task.theta_initial));
+}
+
+Trainer make_trainer(const config::Config& c) { return make_trainer(c, make_task_setup(c)); }
 
 TaskSetup make_task_setup(const config::Config& c) {
   check_memory_fits(c, available_memory_bytes(), ranks_on_this_host());  // refuse before θ_0 is built

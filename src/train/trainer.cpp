@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <span>
+#include <stdexcept>
 #include <vector>
 
 #include "spsarl/core/hash.hpp"
@@ -26,22 +27,26 @@ std::uint64_t theta_hash(const Eigen::VectorXd& theta) noexcept {
   return Fnv1a64{}.add(std::as_bytes(std::span<const double>(theta.data(), static_cast<std::size_t>(theta.size())))).value();
 }
 
-Trainer::Trainer(const config::Config& config) : Trainer(config, make_task_setup(config)) {}
-
-Trainer::Trainer(const config::Config& config, TaskSetup task)
-    : config_(config),
-      layout_(std::move(task.layout)),
-      theta0_(std::move(task.theta_initial)),
-      spsa_(spsa_options(config), layout_, theta0_),
-      theta_(theta0_) {}
+Trainer::Trainer(optim::SpsaOptions spsa, LoopOptions loop, optim::BlockLayout layout, Eigen::VectorXd theta0)
+    : loop_(loop),
+      layout_(std::move(layout)),
+      theta0_(std::move(theta0)),
+      spsa_(std::move(spsa), layout_, theta0_),
+      theta_(theta0_) {
+  if (loop_.iterations < 1 || loop_.directions < 1 || loop_.episodes_per_evaluation < 1 || loop_.evaluation_episodes < 1)
+    throw std::invalid_argument(fmt::format("Trainer: {} iterations of {} directions × {} episodes and {} evaluation "
+                                            "episodes: every count must be at least 1",
+                                            loop_.iterations, loop_.directions, loop_.episodes_per_evaluation,
+                                            loop_.evaluation_episodes));
+}
 
 void Trainer::restore(std::int64_t next_iteration, const Eigen::VectorXd& theta, const optim::PlateauState& plateau) {
   if (theta.size() != theta_.size())
     throw std::invalid_argument(fmt::format("restore: θ has {} parameters, the config needs {}",
                                             theta.size(), theta_.size()));
-  if (next_iteration < 0 || next_iteration > config_.run.iterations)
+  if (next_iteration < 0 || next_iteration > loop_.iterations)
     throw std::invalid_argument(fmt::format("restore: iteration {} outside [0, {}]", next_iteration,
-                                            config_.run.iterations));
+                                            loop_.iterations));
   spsa_.plateau_escape().check(plateau);
   theta_ = theta;
   next_k_ = next_iteration;
@@ -50,10 +55,10 @@ void Trainer::restore(std::int64_t next_iteration, const Eigen::VectorXd& theta,
 
 TrainResult Trainer::run(Evaluator& evaluator, TrainerObserver& observer) {
   const optim::Spsa& spsa = spsa_;
-  const int n_dirs = config_.spsa.directions;
-  const int n_eps = config_.spsa.episodes_per_evaluation;
-  const int n_eval = config_.spsa.evaluation_episodes;
-  const std::int64_t k_end = config_.run.iterations;
+  const int n_dirs = loop_.directions;
+  const int n_eps = loop_.episodes_per_evaluation;
+  const int n_eval = loop_.evaluation_episodes;
+  const std::int64_t k_end = loop_.iterations;
   const auto t0 = std::chrono::steady_clock::now();
   auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
 

@@ -142,7 +142,7 @@ INSTANTIATE_TEST_SUITE_P(Methods, BaselineAlgorithm,
 TEST(BaselineFactory, SharesTheSpsaInitialisationAndNamesBlocks) {
   const config::Config c = make_config("q", "Acrobot-v1", "greedy", 100);
   auto q = run::make_baseline(c);
-  train::Trainer spsa(c);  // the SPSA run of the same config
+  const train::Trainer spsa = train::make_trainer(c);  // the SPSA run of the same config
   EXPECT_EQ(q->theta_initial(), spsa.theta_initial());
   // The readout bias is on by default: θ = [W_s, W_h, W_q, b_q], the first three SPSA's θ_0.
   ASSERT_EQ(q->layout().size(), 4u);

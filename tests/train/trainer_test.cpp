@@ -10,6 +10,7 @@
 
 #include "spsarl/config/config.hpp"
 #include "spsarl/train/algorithm.hpp"
+#include "spsarl/train/task_setup.hpp"
 #include "../support/counting_new.hpp"
 
 namespace spsarl::train {
@@ -97,8 +98,8 @@ TEST(EpisodeKeys, CommonRandomNumbersShareThePlusMinusKeys) {
 
 TEST(Trainer, SameConfigSameBits) {
   const auto cfg = small_config();
-  Trainer a(cfg), b(cfg);
-  SerialEvaluator ea(cfg), eb(cfg);
+  Trainer a = make_trainer(cfg), b = make_trainer(cfg);
+  SerialEvaluator ea(runner_spec(cfg)), eb(runner_spec(cfg));
   Recorder ra, rb;
   EXPECT_EQ(a.run(ea, ra).status, RunStatus::kCompleted);
   EXPECT_EQ(b.run(eb, rb).status, RunStatus::kCompleted);
@@ -122,8 +123,8 @@ TEST(Trainer, SteadyStateIterationAllocatesNothing) {
   for (const char* variant : {"spsa.variant=\"all\"", "spsa.variant=\"alternating\"", "spsa.variant=\"output\""}) {
     SCOPED_TRACE(variant);
     const auto cfg = small_config({variant, "run.iterations=40", "spsa.plateau_patience=3"});
-    Trainer trainer(cfg);
-    SerialEvaluator evaluator(cfg);
+    Trainer trainer = make_trainer(cfg);
+    SerialEvaluator evaluator(runner_spec(cfg));
     AllocationRecorder recorder;
     recorder.counts.reserve(64);  // the recorder itself must not allocate while counting
     ASSERT_EQ(trainer.run(evaluator, recorder).status, RunStatus::kCompleted);
@@ -145,8 +146,9 @@ TEST(Trainer, AllocationCounterSeesEigenTemporaries) {
 }
 
 TEST(Trainer, DifferentSeedsDiffer) {
-  Trainer a(small_config()), b(small_config({"run.seed=6"}));
-  SerialEvaluator ea(a.config()), eb(b.config());
+  const config::Config ca = small_config(), cb = small_config({"run.seed=6"});
+  Trainer a = make_trainer(ca), b = make_trainer(cb);
+  SerialEvaluator ea(runner_spec(ca)), eb(runner_spec(cb));
   Recorder ra, rb;
   a.run(ea, ra);
   b.run(eb, rb);
@@ -155,23 +157,23 @@ TEST(Trainer, DifferentSeedsDiffer) {
 
 TEST(Trainer, ResumeFromAnyIterationIsBitIdentical) {
   const auto cfg = small_config();
-  Trainer full(cfg);
-  SerialEvaluator ef(cfg);
+  Trainer full = make_trainer(cfg);
+  SerialEvaluator ef(runner_spec(cfg));
   Recorder rf;
   full.run(ef, rf);
   for (std::int64_t stop : {1, 5, 11}) {
     SCOPED_TRACE(stop);
-    Trainer first(cfg);
-    SerialEvaluator e1(cfg);
+    Trainer first = make_trainer(cfg);
+    SerialEvaluator e1(runner_spec(cfg));
     Recorder r1;
     r1.stop_after = stop;
     const TrainResult part = first.run(e1, r1);
     ASSERT_EQ(part.status, RunStatus::kStopped);
     ASSERT_EQ(part.next_iteration, stop);
 
-    Trainer second(cfg);  // a fresh process: only (k, θ) carried over
+    Trainer second = make_trainer(cfg);  // a fresh process: only (k, θ) carried over
     second.restore(part.next_iteration, first.theta());
-    SerialEvaluator e2(cfg);
+    SerialEvaluator e2(runner_spec(cfg));
     Recorder r2;
     EXPECT_EQ(second.run(e2, r2).status, RunStatus::kCompleted);
     std::vector<IterationStats> joined = r1.rows;
@@ -198,8 +200,8 @@ struct Poison final : Evaluator {
 TEST(Trainer, NonFiniteReturnIsAReportedStatusAndThetaStaysFinite) {
   for (double bad : {std::nan(""), std::numeric_limits<double>::infinity()}) {
     const auto cfg = small_config();
-    Trainer t(cfg);
-    SerialEvaluator e(cfg);
+    Trainer t = make_trainer(cfg);
+    SerialEvaluator e(runner_spec(cfg));
     Poison p(e, 4, bad);
     Recorder r;
     const TrainResult res = t.run(p, r);
@@ -214,8 +216,8 @@ TEST(Trainer, NonFiniteReturnIsAReportedStatusAndThetaStaysFinite) {
 
 TEST(Trainer, OutputVariantChangesOnlyTheReadout) {
   const auto cfg = small_config({"spsa.variant=output"});
-  Trainer t(cfg);
-  SerialEvaluator e(cfg);
+  Trainer t = make_trainer(cfg);
+  SerialEvaluator e(runner_spec(cfg));
   Recorder r;
   t.run(e, r);
   const auto& wa = t.layout().back();
@@ -261,8 +263,8 @@ double plain_c_k(const config::Config& c, std::int64_t k) {
 
 TEST(TrainerPlateauEscape, GrowsCkOnlyAfterPatienceFlatIterations) {
   const auto cfg = plateau_config();
-  Trainer t(cfg);
-  SerialEvaluator e(cfg);
+  Trainer t = make_trainer(cfg);
+  SerialEvaluator e(runner_spec(cfg));
   Recorder r;
   ASSERT_EQ(t.run(e, r).status, RunStatus::kCompleted);
   ASSERT_EQ(r.rows.size(), 40u);
@@ -278,8 +280,8 @@ TEST(TrainerPlateauEscape, GrowsCkOnlyAfterPatienceFlatIterations) {
 
   // The paper's SPSA (patience 0) on the same run never moves θ.
   const auto off = plateau_config({"spsa.plateau_patience=0"});
-  Trainer t0(off);
-  SerialEvaluator e0(off);
+  Trainer t0 = make_trainer(off);
+  SerialEvaluator e0(runner_spec(off));
   Recorder r0;
   t0.run(e0, r0);
   EXPECT_EQ(theta_hash(t0.theta()), theta_hash(t0.theta_initial()));
@@ -288,23 +290,23 @@ TEST(TrainerPlateauEscape, GrowsCkOnlyAfterPatienceFlatIterations) {
 
 TEST(TrainerPlateauEscape, ResumeCarriesTheStateAndIsBitIdentical) {
   const auto cfg = plateau_config();
-  Trainer full(cfg);
-  SerialEvaluator ef(cfg);
+  Trainer full = make_trainer(cfg);
+  SerialEvaluator ef(runner_spec(cfg));
   Recorder rf;
   full.run(ef, rf);
   bool state_mattered = false;
   for (std::int64_t stop : {2, 5, 17, 33}) {
     SCOPED_TRACE(stop);
-    SerialEvaluator e1(cfg);
-    SpsaAlgorithm first(cfg, e1);
+    SerialEvaluator e1(runner_spec(cfg));
+    SpsaAlgorithm first(make_trainer(cfg), e1);
     Recorder r1;
     r1.stop_after = stop;
     ASSERT_EQ(first.run(r1).status, RunStatus::kStopped);
     const StateVectors saved = first.state();  // what the checkpoint holds
     ASSERT_TRUE(saved.contains(SpsaAlgorithm::kPlateauState));
 
-    SerialEvaluator e2(cfg);
-    SpsaAlgorithm second(cfg, e2);  // a fresh process
+    SerialEvaluator e2(runner_spec(cfg));
+    SpsaAlgorithm second(make_trainer(cfg), e2);  // a fresh process
     second.restore(first.next_iteration(), saved);
     Recorder r2;
     EXPECT_EQ(second.run(r2).status, RunStatus::kCompleted);
@@ -315,8 +317,8 @@ TEST(TrainerPlateauEscape, ResumeCarriesTheStateAndIsBitIdentical) {
 
     // Without the state the resumed run would differ wherever the rule was active.
     StateVectors theta_only{{"theta", saved.at("theta")}};
-    SerialEvaluator e3(cfg);
-    SpsaAlgorithm third(cfg, e3);
+    SerialEvaluator e3(runner_spec(cfg));
+    SpsaAlgorithm third(make_trainer(cfg), e3);
     third.restore(first.next_iteration(), theta_only);
     Recorder r3;
     third.run(r3);
@@ -329,16 +331,16 @@ TEST(TrainerPlateauEscape, ResumeCarriesTheStateAndIsBitIdentical) {
 TEST(TrainerPlateauEscape, ARunThatNeverPlateausIsBitIdenticalWithTheRuleOn) {
   const auto off = small_config({"spsa.plateau_patience=0"});
   const auto on = small_config({"spsa.plateau_patience=3"});
-  Trainer a(off), b(on);
-  SerialEvaluator ea(off), eb(on);
+  Trainer a = make_trainer(off), b = make_trainer(on);
+  SerialEvaluator ea(runner_spec(off)), eb(runner_spec(on));
   Recorder ra, rb;
   a.run(ea, ra);
   b.run(eb, rb);
   expect_same_rows(ra.rows, rb.rows);
   EXPECT_EQ(theta_hash(a.theta()), theta_hash(b.theta()));
   // And its checkpoint is the one it always was when the rule is off.
-  SerialEvaluator ec(off);
-  EXPECT_EQ(SpsaAlgorithm(off, ec).state().size(), 1u);
+  SerialEvaluator ec(runner_spec(off));
+  EXPECT_EQ(SpsaAlgorithm(make_trainer(off), ec).state().size(), 1u);
 }
 
 }  // namespace

@@ -40,12 +40,23 @@ struct BalanceStats {
   void add(std::span<const train::EpisodeOutcome> out, std::span<const double> steps_per_rank);
 };
 
+/// The run's MPI settings (run.seed, run.hash_check_every, run.mpi_schedule, run.rank_timeout_s).
+struct MpiOptions {
+  std::uint64_t run_seed = 0;
+  std::int64_t hash_check_every = 10;
+  config::MpiSchedule schedule = config::MpiSchedule::kStatic;
+  double rank_timeout_s = 600.0;
+};
+/// The MPI options of a run config.
+[[nodiscard]] MpiOptions mpi_options(const config::Config& config);
+
 class MpiEvaluator final : public train::Evaluator {
  public:
   /// `stop_source` is asked on every rank: the root's answer reaches every rank with the key, a
   /// worker's with its outcomes (a flag word per rank, static schedule; bit 63 of its step count,
   /// dynamic). Either way every rank stops after the same batch.
-  MpiEvaluator(const config::Config& config, Communicator comm, std::function<bool()> stop_source);
+  MpiEvaluator(const train::RunnerSpec& spec, const MpiOptions& options, Communicator comm,
+               std::function<bool()> stop_source);
   ~MpiEvaluator() override;
 
   void evaluate(const optim::Spsa& spsa, const optim::Ask& ask, std::span<const train::WorkItem> items,

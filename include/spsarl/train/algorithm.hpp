@@ -8,6 +8,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "spsarl/optim/blocks.hpp"
 #include "spsarl/train/trainer.hpp"
@@ -36,7 +37,7 @@ class Algorithm {
 /// SPSA as an Algorithm: the trainer plus the evaluator it runs its episodes on.
 class SpsaAlgorithm final : public Algorithm {
  public:
-  SpsaAlgorithm(const config::Config& config, Evaluator& evaluator) : trainer_(config), evaluator_(evaluator) {}
+  SpsaAlgorithm(Trainer trainer, Evaluator& evaluator) : trainer_(std::move(trainer)), evaluator_(evaluator) {}
   TrainResult run(TrainerObserver& observer) override { return trainer_.run(evaluator_, observer); }
   std::int64_t next_iteration() const override { return trainer_.next_iteration(); }
   const optim::BlockLayout& layout() const override { return trainer_.layout(); }

@@ -7,12 +7,13 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
+#include <string>
 
-#include "spsarl/config/config.hpp"
+#include "spsarl/env/env.hpp"
+#include "spsarl/env/observation_filter.hpp"
 #include "spsarl/optim/spsa.hpp"
 #include "spsarl/policy/rollout.hpp"
 #include "spsarl/rng/keyed.hpp"
-#include "spsarl/train/task_setup.hpp"
 #include "spsarl/train/work_item.hpp"
 
 namespace spsarl::train {
@@ -22,9 +23,21 @@ namespace spsarl::train {
 rng::Key episode_key(std::uint64_t run_seed, const WorkItem& item, bool common_random_numbers,
                      rng::Purpose purpose) noexcept;
 
+/// What one runner needs to build its own environment and policy (no θ_0: the trainer holds it).
+struct RunnerSpec {
+  std::string env_id;
+  env::Options env_options;
+  env::ObservationMode observation = env::ObservationMode::kPositions;
+  policy::PolicyConfig policy;  ///< sized for the environment, filter and head
+  policy::HeadKind head = policy::HeadKind::kGreedy;
+  std::uint64_t run_seed = 0;
+  bool common_random_numbers = true;
+};
+
 class EpisodeRunner {
  public:
-  explicit EpisodeRunner(const config::Config& config);
+  /// Builds the environment (env::make: cheap), its filter and the policy; θ is lent per call.
+  explicit EpisodeRunner(const RunnerSpec& spec);
 
   /// Runs `item` against θ (perturbed by `spsa` for kPlus/kMinus).
   EpisodeOutcome run(const optim::Spsa& spsa, const optim::Ask& ask, const WorkItem& item,
@@ -33,7 +46,8 @@ class EpisodeRunner {
  private:
   std::uint64_t seed_;
   bool crn_;
-  TaskSetup task_;
+  std::unique_ptr<env::Env> env_;
+  env::ObservationFilter filter_;
   policy::Policy policy_;
   Eigen::VectorXd scratch_;
 };

@@ -9,7 +9,6 @@
 #include <memory>
 #include <span>
 
-#include "spsarl/config/config.hpp"
 #include "spsarl/optim/spsa.hpp"
 #include "spsarl/train/episode_runner.hpp"
 #include "spsarl/train/work_item.hpp"
@@ -27,7 +26,7 @@ class Evaluator {
 /// Runs every item in this process, in order.
 class SerialEvaluator final : public Evaluator {
  public:
-  explicit SerialEvaluator(const config::Config& config) : runner_(config) {}
+  explicit SerialEvaluator(const RunnerSpec& spec) : runner_(spec) {}
   void evaluate(const optim::Spsa& spsa, const optim::Ask& ask, std::span<const WorkItem> items,
                 const Eigen::VectorXd& theta, std::span<EpisodeOutcome> out) override;
 

@@ -14,6 +14,8 @@
 #include "spsarl/policy/esn.hpp"
 #include "spsarl/policy/head.hpp"
 #include "spsarl/policy/policy_type.hpp"
+#include "spsarl/train/episode_runner.hpp"
+#include "spsarl/train/trainer.hpp"
 
 namespace spsarl::train {
 
@@ -35,5 +37,15 @@ struct TaskSetup {
 [[nodiscard]] policy::EsnConfig esn_config(const config::Config& config, const env::Env& env);
 /// The SPSA options a run config describes.
 [[nodiscard]] optim::SpsaOptions spsa_options(const config::Config& config);
+/// Its loop: iterations, directions and episodes.
+[[nodiscard]] LoopOptions loop_options(const config::Config& config);
+/// What each episode runner of the task needs (the policy sized as `task` sized it).
+[[nodiscard]] RunnerSpec runner_spec(const config::Config& config, const TaskSetup& task);
+/// The same without a TaskSetup (no θ_0 is built): for evaluators made apart from a trainer.
+[[nodiscard]] RunnerSpec runner_spec(const config::Config& config);
+/// The SPSA trainer of `task` (its layout and θ_0; the config's SPSA and loop options).
+[[nodiscard]] Trainer make_trainer(const config::Config& config, TaskSetup task);
+/// make_trainer(config, make_task_setup(config)).
+[[nodiscard]] Trainer make_trainer(const config::Config& config);
 
 }  // namespace spsarl::train

@@ -11,11 +11,9 @@
 #include <memory>
 #include <string>
 
-#include "spsarl/config/config.hpp"
 #include "spsarl/core/iteration_stats.hpp"
 #include "spsarl/optim/blocks.hpp"
 #include "spsarl/optim/spsa.hpp"
-#include "spsarl/train/task_setup.hpp"
 #include "spsarl/train/evaluator.hpp"
 
 namespace spsarl::train {
@@ -45,10 +43,21 @@ class TrainerObserver {
   virtual bool should_stop() { return false; }
 };
 
+/// The shape of the loop: how many iterations, and the items of each (spsa.directions,
+/// spsa.episodes_per_evaluation, spsa.evaluation_episodes of the config).
+struct LoopOptions {
+  std::int64_t iterations = 1000;
+  int directions = 1;               ///< N
+  int episodes_per_evaluation = 1;  ///< M
+  int evaluation_episodes = 1;      ///< episodes of θ_{k+1} logged per iteration
+};
+
 /// Owns θ and the optimiser; evaluators are lent the optimiser (const) per batch.
 class Trainer {
  public:
-  explicit Trainer(const config::Config& config);
+  /// SPSA with `spsa` over θ laid out by `layout`, from θ_0 = `theta0`. Throws
+  /// std::invalid_argument on options Spsa refuses or a non-positive loop size.
+  Trainer(optim::SpsaOptions spsa, LoopOptions loop, optim::BlockLayout layout, Eigen::VectorXd theta0);
 
   /// Continue from a saved state instead of θ_0 (resume). `plateau` is the plateau-escape state
   /// after iteration next_iteration − 1 (the zero state when the rule is off or k = 0).
@@ -63,11 +72,10 @@ class Trainer {
   std::int64_t next_iteration() const noexcept { return next_k_; }
   /// The plateau-escape state that iteration next_iteration() starts from.
   const optim::PlateauState& plateau_state() const noexcept { return plateau_; }
-  const config::Config& config() const noexcept { return config_; }
+  const LoopOptions& loop() const noexcept { return loop_; }
 
  private:
-  Trainer(const config::Config& config, TaskSetup task);
-  config::Config config_;
+  LoopOptions loop_;
   optim::BlockLayout layout_;
   Eigen::VectorXd theta0_;
   optim::Spsa spsa_;  // built from θ_0 (its non-zeros are keep_sparsity's pattern)
