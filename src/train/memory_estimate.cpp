@@ -107,6 +107,17 @@ int ranks_on_this_host() noexcept {
   return 1;
 }
 
+namespace {
+// The key that sizes the config's policy, with its value.
+std::string size_key(const config::Config& c) {
+  switch (c.policy.type) {
+    case policy::PolicyType::kEsn: return fmt::format("policy.reservoir_size ({})", c.policy.reservoir_size);
+    case policy::PolicyType::kLinear: return "the observation (a linear policy has no hidden units)";
+    default: return fmt::format("policy.hidden_size ({}) or policy.layers ({})", c.policy.hidden_size, c.policy.layers);
+  }
+}
+}  // namespace
+
 void check_memory_fits(const config::Config& c, std::size_t available, int ranks_on_host) {
   if (available == 0 || c.run.method != config::Method::kSpsa) return;
   const MemoryEstimate m = estimate_memory(c);
@@ -116,8 +127,8 @@ void check_memory_fits(const config::Config& c, std::size_t available, int ranks
       ranks_on_host > 1 ? fmt::format(", {:.2f} GiB for the {} ranks on this host,", gib(need), ranks_on_host) : "";
   throw std::runtime_error(fmt::format(
       "the run needs about {} per process{} but only {:.2f} GiB is available; lower "
-      "policy.reservoir_size ({}){} or run fewer ranks per host",
-      m.describe(), together, gib(available), c.policy.reservoir_size,
+      "{}{} or run fewer ranks per host",
+      m.describe(), together, gib(available), size_key(c),
       m.per_item > m.total() / 2 ? fmt::format(", spsa.directions ({}) or spsa.episodes_per_evaluation ({})",
                                                c.spsa.directions, c.spsa.episodes_per_evaluation)
                                  : ""));

@@ -111,3 +111,27 @@ TEST(MemoryEstimate, ReadsTheRanksOnThisHostFromTheLauncher) {
 
 }  // namespace
 }  // namespace spsarl::train
+
+namespace spsarl::train {
+namespace {
+
+// Every policy type is estimated from its own layout, and the refusal names its own size key.
+TEST(MemoryEstimate, CoversEveryPolicyType) {
+  auto gru = [](int h) {
+    return config::parse_config("[env]\nid = \"MountainCar-v0\"\n[policy]\ntype = \"gru\"\nhidden_size = " +
+                                    std::to_string(h) + "\n",
+                                "test");
+  };
+  const MemoryEstimate small = estimate_memory(gru(32)), big = estimate_memory(gru(20000));
+  EXPECT_GT(big.esn, 300 * small.esn);  // θ grows with h²: 3h² floats
+  EXPECT_GE(big.theta_vectors, 8u * 3u * 20000u * 20000u);
+  try {
+    check_memory_fits(gru(20000), std::size_t{1} << 30);
+    ADD_FAILURE() << "a 20000-unit GRU fits in 1 GiB?";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("lower policy.hidden_size (20000)"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace spsarl::train
