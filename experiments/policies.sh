@@ -33,6 +33,7 @@ else
   : "${seeds:=10}" "${episodes:=100}" "${out:=experiments/results/policies}"
 fi
 positive --seeds "$seeds"; positive --episodes "$episodes"; positive --ranks "$ranks"
+need_binary "$build/spsarl"
 IFS=, read -r -a task_list <<< "$tasks"
 IFS=, read -r -a policy_list <<< "$policies"
 IFS=, read -r -a variant_list <<< "$variants"
@@ -54,7 +55,6 @@ done
 for v in "${variant_list[@]}"; do
   case $v in all | alternating | output) ;; *) echo "policies: unknown variant '$v'" >&2; exit 2 ;; esac
 done
-need_binary "$build/spsarl"
 allow_mpi_as_root
 launch=()
 [ "$ranks" -gt 1 ] && launch=(mpirun --oversubscribe -np "$ranks")
