@@ -1,8 +1,8 @@
 """spsarl.Policy against `spsarl evaluate --out --trajectories`: each episode driven from Python
 (the built-in env reset with the episode's evaluation seed, the policy reset with (S, i)) gives
 the evaluation's actions, observations, return and length bit for bit, for a greedy, a sampled
-softmax and a sampled Gaussian head, with theta final, best and initial, --mode mean, and a
-Q-learning baseline (its own readout)."""
+softmax and a sampled Gaussian head, with theta final, best and initial, --mode mean, a
+Q-learning baseline (its own readout) and an LSTM policy."""
 import os
 import unittest
 
@@ -21,7 +21,7 @@ class PolicyMatchesEvaluateTest(TempDirTest):
     def setUpClass(cls):
         super().setUpClass()
         cls.logs = {}
-        for name in ("mc_greedy", "acrobot_softmax", "mcc_gaussian", "cartpole_q"):
+        for name in ("mc_greedy", "acrobot_softmax", "mcc_gaussian", "cartpole_q", "acrobot_lstm"):
             log = os.path.join(cls.tmp, f"{name}.h5")
             spsarl_cli("train", "--config", config(f"{name}.toml"), "--out", log, "--quiet")
             cls.logs[name] = log
@@ -79,6 +79,9 @@ class PolicyMatchesEvaluateTest(TempDirTest):
 
     def test_q_baseline_readout(self):
         self.check("cartpole_q")
+
+    def test_lstm_policy_type(self):
+        self.check("acrobot_lstm")
 
     def test_theta_initial(self):
         self.check("mc_greedy", theta="initial")
