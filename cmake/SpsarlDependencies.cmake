@@ -1,4 +1,4 @@
-# Finds the dependencies. The numeric core (spsarl::core) needs only Eigen, Random123 and
+# Finds the dependencies. The numeric core (spsarl::core ... spsarl::policy) needs only Eigen, Random123 and
 # Spectra; every other layer needs more (docs/internals.md, "Layers"):
 #   check      fmt                     runlog      HDF5, fmt
 #   config     toml++, fmt             checkpoint  Boost.Serialization, fmt

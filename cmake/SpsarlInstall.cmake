@@ -2,7 +2,7 @@
 # static library per layer built, and the CMake package: P/lib/cmake/spsarl/ with
 # spsarlConfig.cmake, spsarlConfigVersion.cmake, FindRandom123.cmake and one exported-targets
 # file per layer (spsarl-<layer>-targets.cmake, namespace spsarl::). A consumer asks for the
-# layers it needs, `find_package(spsarl REQUIRED COMPONENTS core)`, and the config file looks
+# layers it needs, `find_package(spsarl REQUIRED COMPONENTS policy)`, and the config file looks
 # for the third-party packages of those layers only (cmake/spsarlConfig.cmake.in).
 include(CMakePackageConfigHelpers)
 

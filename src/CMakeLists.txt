@@ -1,18 +1,27 @@
-# One library per layer. Sources are globbed per folder so that a new file needs no CMake edit;
-# the layering (who may link what) is what this file pins down:
-#   core        env, policy, optim, rng, rollout: Eigen + the standard library only
-#   check       Gymnasium reference trajectories: CSV reading and parity checks (core)
+# One library per layer, named as its folder: `spsarl::X` is built from `src/X/*.cpp` and its
+# public headers are `include/spsarl/X/*.hpp` (with the umbrella `include/spsarl/X.hpp`). A
+# layer's private headers sit beside its sources in `src/X/` and are never installed; code of the
+# build reaches them as "X/name.hpp" (the PRIVATE include directory `src/`). Sources are globbed
+# per folder so that a new file needs no CMake edit; the layering (who may link what) is what
+# this file pins down:
+#   core        shared value types and small utilities (hashes, return statistics, files)
+#   rng         the keyed counter-based generator (header-only: Random123)
+#   env         Gymnasium-exact environments, observation filters, the registry
+#   optim       SPSA (ask/tell), gains, block layouts, Adam/RMSprop steps
+#   policy      the policy types (ESN, deep ESN, GRU, LSTM, MLP, linear), heads and rollouts
+#               core ... policy are the numeric core: Eigen + the standard library only
+#   check       Gymnasium reference trajectories: CSV reading and parity checks (env)
 #   config      TOML loading and validation (toml++)
-#   train       the SPSA trainer loop, work items, the serial evaluator (core + config)
+#   train       the SPSA trainer loop, work items, the serial evaluator (policy + config)
 #   baselines   ESN Q-learning, SARSA and actor-critic (train)
 #   runlog      the HDF5 run logger (the only code that sees HDF5)
 #   checkpoint  Boost.Serialization checkpoints (the only code that sees Boost)
 #   dist        the MPI evaluator and sweeps (the only code that includes <mpi.h>)
 #   run         the run layer: sessions (start, resume, log, checkpoints, stop), observers,
-#               sweeps and the algorithm factory (above train, baselines, dist and io)
-#   app         the `spsarl` commands: parsing and printing only
-#   cli         spsarl::app::run_cli, the whole command line as one call (the `spsarl`
-#               executable, and a user's own executable with extra environments)
+#               sweeps and the algorithm factory (above train, baselines, dist and the logs)
+#   app         the `spsarl` commands: parsing and printing only (no public headers)
+#   cli         spsarl::cli::run_cli, the whole command line as one call (the `spsarl`
+#               executable, src/bin/spsarl.cpp, and a user's own executable with extra environments)
 # A layer whose dependencies were not found is left out (cmake/SpsarlDependencies.cmake), and
 # every layer built is installed with its exported target spsarl::<layer> (cmake/SpsarlInstall.cmake).
 function(spsarl_add_library name)
@@ -24,7 +33,8 @@ function(spsarl_add_library name)
   endforeach()
   add_library(spsarl_${name} STATIC ${sources})
   target_include_directories(spsarl_${name} PUBLIC
-    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   # The flags and the header-only Spectra are build details: an installed static library's
   # link interface names only real dependencies.
   target_link_libraries(spsarl_${name} PUBLIC ${ARG_PUBLIC} PRIVATE $<BUILD_INTERFACE:spsarl_flags> ${ARG_PRIVATE})
@@ -37,9 +47,19 @@ endfunction()
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in
                ${PROJECT_BINARY_DIR}/generated/spsarl/version.hpp @ONLY)
 
-spsarl_add_library(core DIRS core rng env policy optim
-  PUBLIC Eigen3::Eigen Random123::Random123 PRIVATE $<BUILD_INTERFACE:spsarl_spectra>)
+spsarl_add_library(core DIRS core PUBLIC Eigen3::Eigen)
 target_include_directories(spsarl_core PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
+# rng is header-only: an INTERFACE library, so that it is a layer a consumer can name.
+add_library(spsarl_rng INTERFACE)
+target_include_directories(spsarl_rng INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(spsarl_rng INTERFACE spsarl::core Random123::Random123)
+set_target_properties(spsarl_rng PROPERTIES EXPORT_NAME rng)
+add_library(spsarl::rng ALIAS spsarl_rng)
+set_property(GLOBAL APPEND PROPERTY SPSARL_LAYERS rng)
+spsarl_add_library(env DIRS env PUBLIC spsarl::rng)
+spsarl_add_library(optim DIRS optim PUBLIC spsarl::rng)
+spsarl_add_library(policy DIRS policy PUBLIC spsarl::env spsarl::optim PRIVATE $<BUILD_INTERFACE:spsarl_spectra>)
 
 # The build's identity (spsarl/build_info.hpp): the git commit is looked up at configure time
 # and again at every build (the target always runs; the file changes only with the commit).
@@ -75,18 +95,18 @@ endif()
 
 # Gymnasium parity checking (`spsarl gym-check`): CSV tooling, kept out of the numeric core.
 if(SPSARL_HAVE_check)
-  spsarl_add_library(check DIRS check PUBLIC spsarl::core PRIVATE fmt::fmt)
+  spsarl_add_library(check DIRS check PUBLIC spsarl::env PRIVATE fmt::fmt)
 endif()
 if(SPSARL_HAVE_config)
-  spsarl_add_library(config DIRS config PUBLIC spsarl::core PRIVATE tomlplusplus::tomlplusplus fmt::fmt)
-  spsarl_add_library(train DIRS train PUBLIC spsarl::core spsarl::config PRIVATE fmt::fmt)
+  spsarl_add_library(config DIRS config PUBLIC spsarl::policy PRIVATE tomlplusplus::tomlplusplus fmt::fmt)
+  spsarl_add_library(train DIRS train PUBLIC spsarl::policy spsarl::config PRIVATE fmt::fmt)
   spsarl_add_library(baselines DIRS baselines PUBLIC spsarl::train PRIVATE fmt::fmt)
 endif()
 if(SPSARL_HAVE_runlog)
-  spsarl_add_library(runlog DIRS io/log PUBLIC spsarl::core PRIVATE HDF5::HDF5 fmt::fmt)
+  spsarl_add_library(runlog DIRS runlog PUBLIC spsarl::optim PRIVATE HDF5::HDF5 fmt::fmt)
 endif()
 if(SPSARL_HAVE_checkpoint)
-  spsarl_add_library(checkpoint DIRS io/checkpoint PUBLIC spsarl::core PRIVATE Boost::serialization fmt::fmt)
+  spsarl_add_library(checkpoint DIRS checkpoint PUBLIC spsarl::core PRIVATE Boost::serialization fmt::fmt)
 endif()
 if(SPSARL_HAVE_dist)
   spsarl_add_library(dist DIRS dist PUBLIC spsarl::train PRIVATE MPI::MPI_CXX fmt::fmt)
@@ -98,10 +118,10 @@ if(SPSARL_HAVE_run)
 endif()
 if(SPSARL_HAVE_app)
   # app/console.hpp includes <fmt/format.h>: fmt is part of app's interface.
-  spsarl_add_library(app DIRS app/commands PUBLIC spsarl::run spsarl::check fmt::fmt PRIVATE CLI11::CLI11
+  spsarl_add_library(app DIRS app PUBLIC spsarl::run spsarl::check fmt::fmt PRIVATE CLI11::CLI11
                     nlohmann_json::nlohmann_json)
-  spsarl_add_library(cli SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cpp PUBLIC spsarl::app PRIVATE CLI11::CLI11 fmt::fmt)
-  add_executable(spsarl app/spsarl.cpp)
+  spsarl_add_library(cli DIRS cli PUBLIC spsarl::app PRIVATE CLI11::CLI11 fmt::fmt)
+  add_executable(spsarl bin/spsarl.cpp)
   target_link_libraries(spsarl PRIVATE spsarl::cli spsarl_flags)
   set_target_properties(spsarl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()

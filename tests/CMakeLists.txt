@@ -31,6 +31,8 @@ function(spsarl_add_test_dir dir)
   if(sources)
     add_executable(test_${dir} ${sources})
     target_link_libraries(test_${dir} PRIVATE ${ARGN} GTest::gtest GTest::gmock GTest::gtest_main spsarl_flags)
+    # Tests may reach a layer's private headers ("dist/item_schedule.hpp"), as its sources do.
+    target_include_directories(test_${dir} PRIVATE ${PROJECT_SOURCE_DIR}/src)
     target_compile_definitions(test_${dir} PRIVATE
       SPSARL_TEST_DATA_DIR="${SPSARL_TEST_DATA_DIR}"
       SPSARL_BINARY="$<TARGET_FILE:spsarl>")
@@ -41,14 +43,14 @@ function(spsarl_add_test_dir dir)
   endif()
 endfunction()
 
-spsarl_add_test_dir(rng spsarl::core)
-spsarl_add_test_dir(env spsarl::core)
+spsarl_add_test_dir(rng spsarl::rng)
+spsarl_add_test_dir(env spsarl::policy)  # some env tests run episodes with a policy
 spsarl_add_test_dir(check spsarl::check)
-spsarl_add_test_dir(policy spsarl::core)
+spsarl_add_test_dir(policy spsarl::policy)
 # The allocation tests' counting operator new (its own translation unit; counting_new.hpp says why).
 target_sources(test_env PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support/counting_new.cpp)
 target_sources(test_policy PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support/counting_new.cpp)
-spsarl_add_test_dir(optim spsarl::core)
+spsarl_add_test_dir(optim spsarl::optim)
 spsarl_add_test_dir(config spsarl::config)
 spsarl_add_test_dir(train spsarl::train)
 target_sources(test_train PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support/counting_new.cpp)

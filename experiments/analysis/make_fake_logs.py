@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Write synthetic spsarl run logs in exactly the v1 schema of include/spsarl/io/run_log.hpp (v2 readers still read it).
+"""Write synthetic spsarl run logs in exactly the v1 schema of include/spsarl/runlog/run_log.hpp (v2 readers still read it).
 
 For developing and testing the analysis scripts before (or without) real trainer output. The
 curves are made up: a saturating learning curve per method plus noise, with a few failed seeds.

@@ -10,18 +10,18 @@
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "spsarl/checkpoint/checkpoint.hpp"
 #include "spsarl/config/config.hpp"
-#include "spsarl/io/checkpoint.hpp"
-#include "spsarl/io/run_log.hpp"
+#include "spsarl/runlog/run_log.hpp"
 #include "spsarl/train/episode_runner.hpp"
-#include "spsarl/train/task_setup.hpp"
 #include "spsarl/train/memory_estimate.hpp"
+#include "spsarl/train/task_setup.hpp"
 #include "spsarl/train/trainer.hpp"
 
 namespace {
@@ -74,8 +74,8 @@ struct Probe {
         spsa(spsarl::train::spsa_options(cfg), task.layout, task.theta_initial) {}
 };
 
-IterationTimes time_iterations(const spsarl::config::Config& cfg, Probe& runner,
-                               Eigen::VectorXd& theta, spsarl::io::RunLog& log, int iterations) {
+IterationTimes time_iterations(const spsarl::config::Config& cfg, Probe& runner, Eigen::VectorXd& theta,
+                               spsarl::io::RunLog& log, int iterations) {
   using namespace spsarl;
   const optim::Spsa& spsa = runner.spsa;
   const int n_dirs = cfg.spsa.directions;
@@ -92,13 +92,14 @@ IterationTimes time_iterations(const spsarl::config::Config& cfg, Probe& runner,
         spsa.perturbed(ask, j, sign, theta, scratch);
         d += since(t);
         t = Clock::now();
-        const train::WorkItem item{.iteration = k, .direction = j,
-                                   .sign = sign > 0 ? train::Sign::kPlus : train::Sign::kMinus};
-        const std::uint64_t env_seed = rng::derive_seed(train::episode_key(cfg.run.seed, item, true, rng::Purpose::kEnvReset));
+        const train::WorkItem item{
+            .iteration = k, .direction = j, .sign = sign > 0 ? train::Sign::kPlus : train::Sign::kMinus};
+        const std::uint64_t env_seed =
+            rng::derive_seed(train::episode_key(cfg.run.seed, item, true, rng::Purpose::kEnvReset));
         rng::Stream actions(train::episode_key(cfg.run.seed, item, true, rng::Purpose::kAction));
-        const policy::EpisodeResult r = policy::run_episode(
-            *runner.task.env, *runner.task.filter, runner.policy,
-            {scratch.data(), static_cast<std::size_t>(scratch.size())}, env_seed, actions);
+        const policy::EpisodeResult r =
+            policy::run_episode(*runner.task.env, *runner.task.filter, runner.policy,
+                                {scratch.data(), static_cast<std::size_t>(scratch.size())}, env_seed, actions);
         roll += since(t);
         steps += r.steps;
         (sign > 0 ? fp : fm)[static_cast<std::size_t>(j)] = r.total_reward;
@@ -118,8 +119,8 @@ IterationTimes time_iterations(const spsarl::config::Config& cfg, Probe& runner,
     (void)h;
     t_hash.push_back(since(t));
   }
-  return {median(t_delta), median(t_roll), median(t_update), median(t_log), median(t_hash),
-          static_cast<double>(steps) / iterations};
+  return {median(t_delta), median(t_roll), median(t_update),
+          median(t_log),   median(t_hash), static_cast<double>(steps) / iterations};
 }
 
 double cpu_seconds() {
@@ -183,14 +184,15 @@ int main(int argc, char** argv) try {
   const double ckpt_load_s = since(t0);
 
   std::printf(
-      "{\"n\": %d, \"connectivity\": %.6g, \"dim\": %lld, \"sparse_kernel\": %s, \"init_s\": %.6g, \"init_cpu_s\": %.6g, "
+      "{\"n\": %d, \"connectivity\": %.6g, \"dim\": %lld, \"sparse_kernel\": %s, \"init_s\": %.6g, \"init_cpu_s\": "
+      "%.6g, "
       "\"esn_step_s\": %.6g, \"rollout_s\": %.6g, \"delta_s\": %.6g, \"update_s\": %.6g, \"log_s\": %.6g, "
       "\"hash_s\": %.6g, \"steps_per_iteration\": %.6g, \"checkpoint_bytes\": %.0f, \"checkpoint_s\": %.6g, "
       "\"checkpoint_load_s\": %.6g, \"peak_rss_bytes\": %.0f, \"estimate_bytes\": %.0f}\n",
       cfg.policy.reservoir_size, cfg.policy.reservoir_connectivity, static_cast<long long>(theta.size()),
-      sparse_kernel ? "true" : "false", init_s, init_cpu_s, step_s, it.rollout, it.delta, it.update, it.log, it.hash, it.steps,
-      ckpt_bytes, ckpt_s, ckpt_load_s,
-      peak_rss_bytes(), static_cast<double>(train::estimate_memory(cfg).total()));
+      sparse_kernel ? "true" : "false", init_s, init_cpu_s, step_s, it.rollout, it.delta, it.update, it.log, it.hash,
+      it.steps, ckpt_bytes, ckpt_s, ckpt_load_s, peak_rss_bytes(),
+      static_cast<double>(train::estimate_memory(cfg).total()));
   std::filesystem::remove_all(out_dir);
   return 0;
 } catch (const std::exception& e) {

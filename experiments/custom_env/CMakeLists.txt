@@ -11,7 +11,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-# `cli` is spsarl::app::run_cli and everything under it (MPI, HDF5, Boost, toml++, fmt, CLI11).
+# `cli` is spsarl::cli::run_cli and everything under it (MPI, HDF5, Boost, toml++, fmt, CLI11).
 find_package(spsarl 0.1 REQUIRED COMPONENTS cli)
 
 add_executable(point_mass main.cpp)

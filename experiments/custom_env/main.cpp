@@ -3,11 +3,10 @@
 // main. Registering inside run_cli makes a mistake in the spec an error message and exit code 1
 // rather than an uncaught exception.
 #include "point_mass.hpp"
-#include "spsarl/app/cli.hpp"
+#include "spsarl/cli/cli.hpp"
 #include "spsarl/env/registry.hpp"
 
 int main(int argc, char** argv) {
-  return spsarl::app::run_cli(argc, argv, [] {
-    spsarl::env::register_env<point_mass::PointMassNoVel>(point_mass::PointMassNoVel::spec());
-  });
+  return spsarl::cli::run_cli(
+      argc, argv, [] { spsarl::env::register_env<point_mass::PointMassNoVel>(point_mass::PointMassNoVel::spec()); });
 }

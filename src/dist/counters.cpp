@@ -1,5 +1,5 @@
 // Shared counters on MPI windows (see counters.hpp for why a sweep keeps them on the world).
-#include "spsarl/dist/counters.hpp"
+#include "dist/counters.hpp"
 
 #include <mpi.h>
 

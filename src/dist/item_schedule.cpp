@@ -1,5 +1,5 @@
 // Tickets to items, and outcomes to OR-able words (the pure part of the dynamic schedule).
-#include "spsarl/dist/item_schedule.hpp"
+#include "dist/item_schedule.hpp"
 
 #include <fmt/format.h>
 
@@ -28,37 +28,33 @@ std::optional<std::size_t> TicketBook::first_item() const {
 
 std::optional<std::size_t> TicketBook::item_of(std::int64_t ticket) const {
   if (ticket < base_)
-    throw std::logic_error(fmt::format(
-        "item schedule: ticket {} precedes this batch's first ticket {}", ticket, base_));
+    throw std::logic_error(
+        fmt::format("item schedule: ticket {} precedes this batch's first ticket {}", ticket, base_));
   const auto i = ranks_ + static_cast<std::size_t>(ticket - base_);
   if (i < n_) return i;
   return std::nullopt;
 }
 
 std::int64_t TicketBook::end() {
-  const std::int64_t used =
-      draws() ? static_cast<std::int64_t>(n_) : 0;  // (n − P) items + P overshoots
+  const std::int64_t used = draws() ? static_cast<std::int64_t>(n_) : 0;  // (n − P) items + P overshoots
   base_ += used;
   n_ = 0;
   return used;
 }
 
 void put_outcome(std::span<std::uint64_t> words, std::size_t i, const train::EpisodeOutcome& o) {
-  if (o.steps < 0)
-    throw std::logic_error(fmt::format("item {}: negative step count {}", i, o.steps));
+  if (o.steps < 0) throw std::logic_error(fmt::format("item {}: negative step count {}", i, o.steps));
   words[2 * i] = std::bit_cast<std::uint64_t>(o.total_reward);
   words[2 * i + 1] = static_cast<std::uint64_t>(o.steps) | kRanMark;
 }
 
 void take_outcomes(std::span<const std::uint64_t> words, std::span<train::EpisodeOutcome> out) {
   if (words.size() < 2 * out.size())
-    throw std::logic_error(fmt::format("dynamic schedule: {} words cannot hold {} outcomes",
-                                       words.size(), out.size()));
+    throw std::logic_error(fmt::format("dynamic schedule: {} words cannot hold {} outcomes", words.size(), out.size()));
   for (std::size_t i = 0; i < out.size(); ++i) {
     const std::uint64_t steps = words[2 * i + 1];
     if ((steps & kRanMark) == 0)
-      throw std::runtime_error(
-          fmt::format("dynamic schedule: no rank ran item {} of {}", i, out.size()));
+      throw std::runtime_error(fmt::format("dynamic schedule: no rank ran item {} of {}", i, out.size()));
     out[i] = {std::bit_cast<double>(words[2 * i]), static_cast<std::int64_t>(steps & ~kRanMark)};
   }
 }

@@ -8,6 +8,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "dist/counters.hpp"
+#include "dist/item_schedule.hpp"
 #include "spsarl/rng/keyed.hpp"
 #include "spsarl/train/trainer.hpp"
 
@@ -45,7 +47,7 @@ MpiEvaluator::MpiEvaluator(const train::RunnerSpec& spec, const MpiOptions& opti
       run_seed_(options.run_seed),
       hash_every_(options.hash_check_every),
       schedule_(options.schedule),
-      tickets_(comm_.size(), comm_.rank()) {
+      tickets_(std::make_unique<TicketBook>(comm_.size(), comm_.rank())) {
   comm_.set_deadline(options.rank_timeout_s);  // the run's collectives from here on (shared with the session)
 }
 
@@ -59,12 +61,18 @@ void MpiEvaluator::evaluate(const optim::Spsa& spsa, const optim::Ask& ask, std:
 
   // 1. The key. Every rank could compute it; broadcasting it keeps the ranks in lockstep and
   //    carries the root's stop decision, so all ranks stop at the same iteration.
-  IterationKey key{ask.k, rng::derive_seed({.run_seed = run_seed_, .purpose = rng::Purpose::kDelta, .iteration = static_cast<std::uint64_t>(ask.k)}), 0};
+  IterationKey key{
+      ask.k,
+      rng::derive_seed(
+          {.run_seed = run_seed_, .purpose = rng::Purpose::kDelta, .iteration = static_cast<std::uint64_t>(ask.k)}),
+      0};
   if (me == 0 && stop_source_ && stop_source_()) key.flags |= 1;
   comm_.broadcast(&key, sizeof key, 0);
-  if (key.k != ask.k || key.iteration_seed != rng::derive_seed({.run_seed = run_seed_, .purpose = rng::Purpose::kDelta, .iteration = static_cast<std::uint64_t>(ask.k)}))
-    throw std::runtime_error(fmt::format("rank {} is at iteration {} but the root sent the key of iteration {}",
-                                         me, ask.k, key.k));
+  if (key.k != ask.k || key.iteration_seed != rng::derive_seed({.run_seed = run_seed_,
+                                                                .purpose = rng::Purpose::kDelta,
+                                                                .iteration = static_cast<std::uint64_t>(ask.k)}))
+    throw std::runtime_error(
+        fmt::format("rank {} is at iteration {} but the root sent the key of iteration {}", me, ask.k, key.k));
   stop_ = (key.flags & 1) != 0;
   stop_rank_ = stop_ ? 0 : -1;
 
@@ -139,11 +147,11 @@ void MpiEvaluator::run_dynamic(const optim::Spsa& spsa, const optim::Ask& ask, s
     put_outcome(words_, i, o);
     my_steps += static_cast<std::uint64_t>(o.steps);
   };
-  tickets_.begin(n);
-  if (const auto first = tickets_.first_item()) run_item(*first);
-  if (tickets_.draws())
-    while (const auto i = tickets_.item_of(dispenser_->next())) run_item(*i);
-  dispenser_->account(tickets_.end());
+  tickets_->begin(n);
+  if (const auto first = tickets_->first_item()) run_item(*first);
+  if (tickets_->draws())
+    while (const auto i = tickets_->item_of(dispenser_->next())) run_item(*i);
+  dispenser_->account(tickets_->end());
   words_[2 * n + static_cast<std::size_t>(comm_.rank())] = my_steps | (own_stop_request() ? kStopMark : 0);
   comm_.allreduce_bor(words_);
   take_outcomes(words_, out);

@@ -14,13 +14,13 @@
 #include "bindings.hpp"
 #include "run/evaluate_internal.hpp"
 #include "spsarl/baselines/policy_theta.hpp"
-#include "spsarl/io/run_log.hpp"
 #include "spsarl/policy/head.hpp"
 #include "spsarl/policy/rollout.hpp"
 #include "spsarl/rng/keyed.hpp"
 #include "spsarl/run/config_from_log.hpp"
-#include "spsarl/train/task_setup.hpp"
+#include "spsarl/runlog/run_log.hpp"
 #include "spsarl/train/policy_evaluator.hpp"
+#include "spsarl/train/task_setup.hpp"
 
 namespace py = pybind11;
 

@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "app/train_command.hpp"
 #include "bindings.hpp"
 #include "python_env.hpp"
-#include "spsarl/app/train_command.hpp"
 #include "spsarl/dist/mpi_session.hpp"
 #include "spsarl/run/options.hpp"
 #include "spsarl/run/signals.hpp"
@@ -105,7 +105,7 @@ void bind_train(py::module_& m) {
                           .state_dim = 0,
                           .max_episode_steps = max_episode_steps,
                           .return_range = std::nullopt};  // a Python env declares none (yet)
-        spec.state_dim = spec.observation_dim();  // PythonEnv::state() is the observation
+        spec.state_dim = spec.observation_dim();          // PythonEnv::state() is the observation
         register_python_env(std::move(spec), std::move(env));
       },
       py::arg("id"), py::arg("observation_low"), py::arg("observation_high"), py::arg("position_indices"),

@@ -11,7 +11,7 @@
 #include <string_view>
 #include <utility>
 
-#include "spsarl/io/run_log.hpp"
+#include "spsarl/runlog/run_log.hpp"
 
 namespace spsarl::run {
 namespace {
@@ -42,22 +42,21 @@ bool is_run_log(const std::filesystem::path& path) {
   return std::filesystem::is_regular_file(path, ec) && io::has_hdf5_signature(path);
 }
 
-config::Config config_from_log(const std::filesystem::path& path,
-                               const std::optional<std::string>& run_name,
+config::Config config_from_log(const std::filesystem::path& path, const std::optional<std::string>& run_name,
                                const std::vector<std::string>& overrides,
                                const std::vector<std::string>& override_names) {
   const io::RunInfo info = io::read_run_info(path);
   if (run_name && *run_name != info.name)
-    throw std::runtime_error(fmt::format("run log {} holds run '{}', not '{}' (--run)",
-                                         path.string(), info.name, *run_name));
+    throw std::runtime_error(
+        fmt::format("run log {} holds run '{}', not '{}' (--run)", path.string(), info.name, *run_name));
   // Logs before config_resolved_toml hold the same values as key=value text in config/.
   const bool legacy = info.config_resolved_toml.empty();
   const std::optional<config::Resolved> older = with_older_behaviour(info.resolved);
   const std::string text = older    ? config::resolved_toml(*older)
                            : legacy ? config::resolved_toml(info.resolved)
                                     : info.config_resolved_toml;
-  const std::string source = fmt::format("config of run '{}' in {}{}", info.name, path.string(),
-                                         legacy ? " (its config/ group)" : "");
+  const std::string source =
+      fmt::format("config of run '{}' in {}{}", info.name, path.string(), legacy ? " (its config/ group)" : "");
   config::Config c = config::parse_config(text, source);
   // Every key the log records must come back with its logged value (a key added after the log
   // was written takes its default; one this build does not know was refused by resolved_toml).
@@ -68,8 +67,8 @@ config::Config config_from_log(const std::filesystem::path& path,
     if (const auto it = now.find(key); it != now.end() && it->second != logged)
       changed.push_back(fmt::format("{}: {} -> {}", key, logged, it->second));
   if (!changed.empty())
-    throw std::runtime_error(fmt::format("{}: this build reads it back differently: {}", source,
-                                         fmt::join(changed, "; ")));
+    throw std::runtime_error(
+        fmt::format("{}: this build reads it back differently: {}", source, fmt::join(changed, "; ")));
   if (!overrides.empty()) c = config::parse_config(text, source, overrides, override_names);
   c.original_text = info.config_toml;
   return c;

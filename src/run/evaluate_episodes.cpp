@@ -4,9 +4,9 @@
 #include <optional>
 #include <stdexcept>
 
+#include "dist/spread.hpp"
 #include "evaluate_internal.hpp"
 #include "spsarl/core/return_stats.hpp"
-#include "spsarl/dist/spread.hpp"
 #include "spsarl/train/policy_evaluator.hpp"
 
 namespace spsarl::run::detail {
@@ -49,18 +49,16 @@ void add_record(const std::vector<double>& r, io::EvaluatedRun& run) {
 
 }  // namespace
 
-void run_episodes(EvaluationPlan& plan, const EvaluateOptions& o, policy::ActionMode mode,
-                  dist::Communicator* comm) {
+void run_episodes(EvaluationPlan& plan, const EvaluateOptions& o, policy::ActionMode mode, dist::Communicator* comm) {
   train::PolicyEvaluator ev(plan.config, plan.policy.esn_theta, mode, o.seed, plan.policy.readout);
   // The reservoir is rebuilt from the config and the run seed; a log whose θ_0 it does not
   // reproduce was written by an spsarl that initialised differently.
   const Eigen::VectorXd& theta0 = ev.setup().theta_initial;
   if (plan.logged_reservoir.size() > theta0.size() ||
       plan.logged_reservoir != theta0.head(plan.logged_reservoir.size()))
-    throw std::runtime_error(
-        plan.path.string() +
-        ": the reservoir rebuilt from its config differs from its "
-        "theta_initial (a log of an spsarl version that initialised differently?)");
+    throw std::runtime_error(plan.path.string() +
+                             ": the reservoir rebuilt from its config differs from its "
+                             "theta_initial (a log of an spsarl version that initialised differently?)");
   io::EvaluatedRun& run = plan.run;
   if (o.trajectories) run.trajectories.emplace();
   const auto k = static_cast<std::size_t>(o.episodes);
@@ -68,9 +66,8 @@ void run_episodes(EvaluationPlan& plan, const EvaluateOptions& o, policy::Action
     for (std::size_t i = 0; i < k; ++i)
       add_record(episode_record(ev, static_cast<std::int64_t>(i), o.trajectories), run);
   } else {
-    const auto all = dist::spread_items(*comm, k, [&](std::size_t i) {
-      return episode_record(ev, static_cast<std::int64_t>(i), o.trajectories);
-    });
+    const auto all = dist::spread_items(
+        *comm, k, [&](std::size_t i) { return episode_record(ev, static_cast<std::int64_t>(i), o.trajectories); });
     for (const auto& r : all) add_record(r, run);
   }
   run.stats = summarize_returns(run.returns, run.lengths);

@@ -9,9 +9,9 @@
 
 #include "spsarl/baselines/policy_theta.hpp"
 #include "spsarl/config/config.hpp"
-#include "spsarl/io/run_log.hpp"
 #include "spsarl/policy/rollout.hpp"
 #include "spsarl/run/evaluate.hpp"
+#include "spsarl/runlog/run_log.hpp"
 
 namespace spsarl::run::detail {
 
@@ -19,10 +19,9 @@ namespace spsarl::run::detail {
 struct EvaluationPlan {
   std::filesystem::path path;
   config::Config config;
-  baselines::ActingPolicy policy;  ///< the ESN θ, and a baseline's readout
-  Eigen::VectorXd
-      logged_reservoir;  ///< W_s, W_h of the log's theta_initial: the rebuilt θ_0 must match
-  io::EvaluatedRun run;  ///< identity filled; results empty
+  baselines::ActingPolicy policy;    ///< the ESN θ, and a baseline's readout
+  Eigen::VectorXd logged_reservoir;  ///< W_s, W_h of the log's theta_initial: the rebuilt θ_0 must match
+  io::EvaluatedRun run;              ///< identity filled; results empty
   /// Values one recorded step can hold (agent input, observation, state, action, reward): the
   /// bound behind the --trajectories size check.
   std::uint64_t step_values = 0;
@@ -42,7 +41,6 @@ std::vector<EvaluationGroup> group_plans(const std::filesystem::path& dir, const
 void summarise_groups(std::vector<EvaluationGroup>& groups, const std::vector<io::EvaluatedRun>& runs);
 
 /// Runs the plan's K episodes (split over `comm`'s ranks if given) and fills its results.
-void run_episodes(EvaluationPlan& plan, const EvaluateOptions& o, policy::ActionMode mode,
-                  dist::Communicator* comm);
+void run_episodes(EvaluationPlan& plan, const EvaluateOptions& o, policy::ActionMode mode, dist::Communicator* comm);
 
 }  // namespace spsarl::run::detail

@@ -5,7 +5,7 @@
 #pragma once
 
 #include "spsarl/run/make_algorithm.hpp"
-#include "spsarl/train/fault_plan.hpp"
+#include "train/fault_plan.hpp"
 
 namespace spsarl::run::detail {
 

@@ -8,7 +8,7 @@
 
 #include "run_setup.hpp"
 #include "same_file.hpp"
-#include "spsarl/io/checkpoint.hpp"
+#include "spsarl/checkpoint/checkpoint.hpp"
 
 namespace spsarl::run {
 
@@ -22,9 +22,9 @@ std::uint64_t parse_seed(std::string_view option, std::string_view text) {
     throw std::invalid_argument(fmt::format("{}'{}' is not a seed (a whole number 0 .. {})", who, text, kMaxSeed));
   // run.seed is a TOML integer, which is signed 64-bit: a larger seed could not be recorded.
   if (ec == std::errc::result_out_of_range || v > kMaxSeed)
-    throw std::invalid_argument(fmt::format(
-        "{}{} is out of range: a seed is 0 .. {} (2^63-1, the largest TOML integer run.seed can hold)", who, text,
-        kMaxSeed));
+    throw std::invalid_argument(
+        fmt::format("{}{} is out of range: a seed is 0 .. {} (2^63-1, the largest TOML integer run.seed can hold)", who,
+                    text, kMaxSeed));
   return v;
 }
 
@@ -37,27 +37,32 @@ std::string assigned_key(const std::string& assignment) {
   return first == std::string::npos ? std::string() : key.substr(first, last - first + 1);
 }
 
-std::string shortened(const std::string& s) { return s.size() <= 48 ? s : s.substr(0, 40) + "..." + s.substr(s.size() - 8); }
+std::string shortened(const std::string& s) {
+  return s.size() <= 48 ? s : s.substr(0, 40) + "..." + s.substr(s.size() - 8);
+}
 
 }  // namespace
 
 void check_train_options(const TrainOptions& o) {
   if (o.resume && o.overwrite)
-    throw std::invalid_argument("--resume and --overwrite contradict each other: --resume continues the log at --out, "
-                                "--overwrite replaces it; pass one of them");
+    throw std::invalid_argument(
+        "--resume and --overwrite contradict each other: --resume continues the log at --out, "
+        "--overwrite replaces it; pass one of them");
   if (o.force && !o.resume)
-    throw std::invalid_argument("--force only applies with --resume (it accepts a changed config); to replace an "
-                                "existing log, pass --overwrite");
+    throw std::invalid_argument(
+        "--force only applies with --resume (it accepts a changed config); to replace an "
+        "existing log, pass --overwrite");
   for (const std::string& s : o.sets) {
     const std::string key = assigned_key(s);
     if (o.seed && key == "run.seed")
-      throw std::invalid_argument(fmt::format("--seed {} and --set {} both set run.seed: pass one of them", *o.seed, s));
+      throw std::invalid_argument(
+          fmt::format("--seed {} and --set {} both set run.seed: pass one of them", *o.seed, s));
     if (o.variant && key == "spsa.variant")
-      throw std::invalid_argument(fmt::format("--variant {} and --set {} both set spsa.variant: pass one of them",
-                                              *o.variant, s));
+      throw std::invalid_argument(
+          fmt::format("--variant {} and --set {} both set spsa.variant: pass one of them", *o.variant, s));
     if (o.method && key == "run.method")
-      throw std::invalid_argument(fmt::format("--method {} and --set {} both set run.method: pass one of them",
-                                              *o.method, s));
+      throw std::invalid_argument(
+          fmt::format("--method {} and --set {} both set run.method: pass one of them", *o.method, s));
   }
   // The tag becomes part of the run name and so of sweep log file names: portable characters only.
   if (o.tag.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-.") != std::string::npos)
@@ -89,9 +94,10 @@ void check_path_length(const std::filesystem::path& p, const std::string& what) 
   const auto abs = std::filesystem::absolute(p, ec);
   const std::size_t length = ec ? p.string().size() : abs.string().size();
   if (length >= PATH_MAX)
-    throw std::invalid_argument(fmt::format("{} {}: the path is {} bytes, longer than the {} a path may have "
-                                            "(PATH_MAX); choose a shorter path",
-                                            what, shortened(p.string()), length, PATH_MAX - 1));
+    throw std::invalid_argument(
+        fmt::format("{} {}: the path is {} bytes, longer than the {} a path may have "
+                    "(PATH_MAX); choose a shorter path",
+                    what, shortened(p.string()), length, PATH_MAX - 1));
 }
 
 void check_output_path_lengths(const std::filesystem::path& out, const std::filesystem::path& checkpoint,

@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "spsarl/checkpoint/checkpoint.hpp"
 #include "spsarl/config/config.hpp"
-#include "spsarl/io/checkpoint.hpp"
-#include "spsarl/io/run_log.hpp"
 #include "spsarl/run/options.hpp"
 #include "spsarl/run/run_session.hpp"
+#include "spsarl/runlog/run_log.hpp"
 #include "spsarl/train/algorithm.hpp"
 #include "wire_totals.hpp"
 

@@ -1,4 +1,6 @@
 // The sweep loop: rank groups, dynamic run assignment, one plan per run, one exit code.
+#include "spsarl/run/sweep.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -8,10 +10,9 @@
 #include <thread>
 #include <utility>
 
+#include "dist/counters.hpp"
 #include "spsarl/core/owner_lock.hpp"
-#include "spsarl/dist/counters.hpp"
 #include "spsarl/dist/mpi_session.hpp"
-#include "spsarl/run/sweep.hpp"
 #include "sweep_internal.hpp"
 #include "sweep_manifest.hpp"
 #include "sweep_progress.hpp"
@@ -49,9 +50,10 @@ void warn_about_groups(const SweepOptions& o, dist::Communicator* world, SweepRe
   const int ranks = world == nullptr ? 1 : world->size();
   if (o.group_size <= 1 || world == nullptr || world->rank() != 0) {
     if (world == nullptr && o.group_size > 1)
-      reporter.sweep_warning(fmt::format("--group-size {} has no effect without an MPI launch (mpirun -np N); the "
-                                         "runs train one after another on 1 process",
-                                         o.group_size));
+      reporter.sweep_warning(
+          fmt::format("--group-size {} has no effect without an MPI launch (mpirun -np N); the "
+                      "runs train one after another on 1 process",
+                      o.group_size));
     return;
   }
   if (o.group_size > ranks)
@@ -81,9 +83,10 @@ bool prepare_on_root(const SweepOptions& o, std::vector<SweepRun>& runs, int ran
     if (o.extend && !std::filesystem::exists(o.out_dir / detail::kManifestName))
       reporter.sweep_warning(fmt::format("--extend: {} holds no sweep yet; starting one", o.out_dir.string()));
     if (const std::size_t n = detail::open_manifest(o, runs, ranks); n > 0)
-      reporter.sweep_warning(fmt::format("{} run(s) of an earlier sweep into {} were still 'running' in its manifest "
-                                         "(that job was killed or ran out of time): marked 'interrupted'",
-                                         n, o.out_dir.string()));
+      reporter.sweep_warning(
+          fmt::format("{} run(s) of an earlier sweep into {} were still 'running' in its manifest "
+                      "(that job was killed or ran out of time): marked 'interrupted'",
+                      n, o.out_dir.string()));
   } catch (const std::exception& e) {
     reporter.sweep_error(e.what());
     return false;
@@ -185,23 +188,34 @@ class RecordingReporter : public SweepReporter {
 
 const char* status_of_exit(int rc) {
   switch (rc) {
-    case kExitOk: return "completed";
-    case kExitDiverged: return "diverged";
-    case kExitInterrupted: return "interrupted";
-    default: return "failed";
+    case kExitOk:
+      return "completed";
+    case kExitDiverged:
+      return "diverged";
+    case kExitInterrupted:
+      return "interrupted";
+    default:
+      return "failed";
   }
 }
 
 // The manifest entry a plan decision gives before training (nothing for kStop: still planned).
 std::optional<std::pair<const char*, std::string>> status_of_plan(RunPlan plan, const std::string& why) {
   switch (plan) {
-    case RunPlan::kSkip: return std::pair{"completed", std::string("completed earlier; not run again")};
-    case RunPlan::kDiverged: return std::pair{"diverged", std::string("diverged earlier; not run again")};
-    case RunPlan::kConflict: return std::pair{"failed", why};
-    case RunPlan::kResume: return std::pair{"running", std::string("resumed from its checkpoint")};
-    case RunPlan::kRestart: return std::pair{"running", std::string("restarted: it had no checkpoint yet")};
-    case RunPlan::kRun: return std::pair{"running", std::string()};
-    case RunPlan::kStop: return std::nullopt;
+    case RunPlan::kSkip:
+      return std::pair{"completed", std::string("completed earlier; not run again")};
+    case RunPlan::kDiverged:
+      return std::pair{"diverged", std::string("diverged earlier; not run again")};
+    case RunPlan::kConflict:
+      return std::pair{"failed", why};
+    case RunPlan::kResume:
+      return std::pair{"running", std::string("resumed from its checkpoint")};
+    case RunPlan::kRestart:
+      return std::pair{"running", std::string("restarted: it had no checkpoint yet")};
+    case RunPlan::kRun:
+      return std::pair{"running", std::string()};
+    case RunPlan::kStop:
+      return std::nullopt;
   }
   return std::nullopt;
 }

@@ -6,11 +6,11 @@
 #include <stdexcept>
 #include <utility>
 
+#include "spsarl/checkpoint/checkpoint.hpp"
 #include "spsarl/config/config.hpp"
-#include "spsarl/io/checkpoint.hpp"
-#include "spsarl/io/run_log.hpp"
 #include "spsarl/run/signals.hpp"
 #include "spsarl/run/sweep.hpp"
+#include "spsarl/runlog/run_log.hpp"
 #include "sweep_internal.hpp"
 
 namespace spsarl::run {
@@ -26,9 +26,10 @@ std::pair<std::uint64_t, std::uint64_t> seed_item(const std::string& text, const
   const std::uint64_t lo = seed(part.substr(0, dash)), hi = seed(part.substr(dash + 1));
   if (hi < lo) throw std::invalid_argument(fmt::format("--seeds {}: empty range {}", text, part));
   if (hi - lo >= kMaxSweepRuns)
-    throw std::invalid_argument(fmt::format("--seeds {}: the range {} has {} seeds, more than the {} runs a sweep may "
-                                            "have",
-                                            text, part, hi - lo + 1, kMaxSweepRuns));
+    throw std::invalid_argument(
+        fmt::format("--seeds {}: the range {} has {} seeds, more than the {} runs a sweep may "
+                    "have",
+                    text, part, hi - lo + 1, kMaxSweepRuns));
   return {lo, hi - lo + 1};
 }
 
@@ -39,7 +40,8 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
   std::uint64_t total = 0;
   for (std::size_t start = 0;;) {
     const std::size_t comma = text.find(',', start);
-    items.push_back(seed_item(text, text.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+    items.push_back(
+        seed_item(text, text.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
     total += items.back().second;
     if (total > kMaxSweepRuns)
       throw std::invalid_argument(
@@ -54,7 +56,8 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
   // A seed listed twice would be the same run, written twice to one log.
   std::set<std::uint64_t> seen;
   for (const auto s : out)
-    if (!seen.insert(s).second) throw std::invalid_argument(fmt::format("--seeds {}: seed {} is listed twice", text, s));
+    if (!seen.insert(s).second)
+      throw std::invalid_argument(fmt::format("--seeds {}: seed {} is listed twice", text, s));
   return out;
 }
 
@@ -83,14 +86,15 @@ void check_plan_size(const SweepOptions& o, const std::vector<GridAxis>& axes, s
   // Doubles: exact up to 2^53 and never wrapping, so a product of long lists cannot look small.
   double points = 1;
   for (const GridAxis& a : axes) points *= static_cast<double>(a.values.size());
-  const double n = static_cast<double>(o.configs.size()) * static_cast<double>(variants) * points *
-                   static_cast<double>(seeds);
+  const double n =
+      static_cast<double>(o.configs.size()) * static_cast<double>(variants) * points * static_cast<double>(seeds);
   if (n <= static_cast<double>(kMaxSweepRuns)) return;
   const auto count = [](double x) { return x < 1e15 ? fmt::format("{:.0f}", x) : fmt::format("{:.3g}", x); };
   const std::string grid = axes.empty() ? "" : fmt::format("{} grid points x ", count(points));
-  throw std::invalid_argument(fmt::format("sweep: {} configs x {} variants x {}{} seeds = {} runs, more than the {} a "
-                                          "sweep may have; split it into several sweeps",
-                                          o.configs.size(), variants, grid, seeds, count(n), kMaxSweepRuns));
+  throw std::invalid_argument(
+      fmt::format("sweep: {} configs x {} variants x {}{} seeds = {} runs, more than the {} a "
+                  "sweep may have; split it into several sweeps",
+                  o.configs.size(), variants, grid, seeds, count(n), kMaxSweepRuns));
 }
 
 }  // namespace
@@ -151,8 +155,9 @@ RunPlan plan_run(const SweepOptions& o, const TrainOptions& t, std::string& why)
     return RunPlan::kConflict;
   }
   if (log.info.config_hash != planned_hash) {
-    why = fmt::format("{} holds a run of another config (hash {}, this run's is {}); pass --overwrite or use another --out-dir",
-                      t.out.string(), log.info.config_hash, planned_hash);
+    why = fmt::format(
+        "{} holds a run of another config (hash {}, this run's is {}); pass --overwrite or use another --out-dir",
+        t.out.string(), log.info.config_hash, planned_hash);
     return RunPlan::kConflict;
   }
   if (log.status == "completed") return RunPlan::kSkip;

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <chrono>
 
-#include "spsarl/dist/counters.hpp"
+#include "dist/counters.hpp"
 #include "spsarl/dist/mpi_session.hpp"
 
 namespace spsarl::run::detail {

@@ -3,8 +3,8 @@
 #include <limits>
 #include <system_error>
 
-#include "spsarl/io/run_log.hpp"
 #include "spsarl/run/sweep.hpp"
+#include "spsarl/runlog/run_log.hpp"
 
 namespace spsarl::run {
 namespace {

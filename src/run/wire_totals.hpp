@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "spsarl/dist/mpi_evaluator.hpp"
-#include "spsarl/io/run_log.hpp"
+#include "spsarl/runlog/run_log.hpp"
 
 namespace spsarl::run::detail {
 
@@ -24,7 +24,9 @@ struct WireTotals {
            std::int64_t iterations_now, const dist::BalanceStats& balance);
   [[nodiscard]] double root_bytes_per_iteration() const;
   [[nodiscard]] double static_imbalance() const { return ideal_makespan > 0 ? static_makespan / ideal_makespan : 1.0; }
-  [[nodiscard]] double dynamic_imbalance() const { return ideal_makespan > 0 ? dynamic_makespan / ideal_makespan : 1.0; }
+  [[nodiscard]] double dynamic_imbalance() const {
+    return ideal_makespan > 0 ? dynamic_makespan / ideal_makespan : 1.0;
+  }
   [[nodiscard]] double measured_imbalance() const {
     return ideal_makespan > 0 ? measured_makespan / ideal_makespan : 1.0;
   }

@@ -1,5 +1,5 @@
 // Reads the SPSARL_TEST_* fault-injection variables once.
-#include "spsarl/train/fault_plan.hpp"
+#include "train/fault_plan.hpp"
 
 #include <cstdlib>
 #include <string_view>

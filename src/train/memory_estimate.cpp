@@ -18,9 +18,9 @@ namespace spsarl::train {
 namespace {
 
 // A checkpoint holds a copy of θ (Algorithm::state()); the file is streamed from it (format 2
-// of include/spsarl/io/checkpoint.hpp), with no further copy.
+// of include/spsarl/checkpoint/checkpoint.hpp), with no further copy.
 constexpr std::size_t kCheckpointBytesPerEntry = sizeof(double);
-constexpr std::size_t kRunners = 2;  // the trainer's and the evaluator's
+constexpr std::size_t kRunners = 2;          // the trainer's and the evaluator's
 constexpr std::size_t kKrylovVectors = 300;  // Spectra's largest subspace (policy/esn.cpp)
 // Code, libraries (HDF5, MPI, Boost) and small buffers: peak RSS of a 40-unit run is ~18 MB
 // serial (scale.sh), more under MPI.
@@ -40,8 +40,8 @@ std::string MemoryEstimate::describe() const {
   return fmt::format(
       "{:.2f} GiB (θ vectors {:.2f}, θ_best {:.2f}, policy {:.2f}, SPSA pattern {:.2f}, "
       "initialisation {:.2f}, checkpoint {:.2f}, work items {:.2f}, process {:.2f})",
-      gib(total()), gib(theta_vectors), gib(theta_best), gib(esn), gib(spsa), gib(init_transient),
-      gib(checkpoint), gib(per_item), gib(baseline));
+      gib(total()), gib(theta_vectors), gib(theta_best), gib(esn), gib(spsa), gib(init_transient), gib(checkpoint),
+      gib(per_item), gib(baseline));
 }
 
 MemoryEstimate estimate_memory(const config::Config& c) {
@@ -60,7 +60,8 @@ MemoryEstimate estimate_memory(const config::Config& c) {
   // initial_theta fills W_h inside θ (plus a 64-row block); the iterative eigensolver adds its Krylov basis
   // and, for a sparse W_h, a compressed copy (12 bytes a non-zero).
   const std::size_t nnz =
-      n == 0 ? 0 : n * static_cast<std::size_t>(policy::nonzeros_per_row(esn.reservoir_connectivity, esn.reservoir_size));
+      n == 0 ? 0
+             : n * static_cast<std::size_t>(policy::nonzeros_per_row(esn.reservoir_connectivity, esn.reservoir_size));
   m.init_transient = sizeof(double) * (d + (64 + kKrylovVectors) * n) + (3 * nnz < 2 * n * n ? 12 * nnz : 0);
   m.checkpoint = kCheckpointBytesPerEntry * d;
   // An iteration's batch: the evaluation episodes of θ_k, then a (+, −) pair per direction and
@@ -111,9 +112,12 @@ namespace {
 // The key that sizes the config's policy, with its value.
 std::string size_key(const config::Config& c) {
   switch (c.policy.type) {
-    case policy::PolicyType::kEsn: return fmt::format("policy.reservoir_size ({})", c.policy.reservoir_size);
-    case policy::PolicyType::kLinear: return "the observation (a linear policy has no hidden units)";
-    default: return fmt::format("policy.hidden_size ({}) or policy.layers ({})", c.policy.hidden_size, c.policy.layers);
+    case policy::PolicyType::kEsn:
+      return fmt::format("policy.reservoir_size ({})", c.policy.reservoir_size);
+    case policy::PolicyType::kLinear:
+      return "the observation (a linear policy has no hidden units)";
+    default:
+      return fmt::format("policy.hidden_size ({}) or policy.layers ({})", c.policy.hidden_size, c.policy.layers);
   }
 }
 }  // namespace

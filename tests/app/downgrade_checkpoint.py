@@ -2,7 +2,7 @@
 """Rewrite a format-3 spsarl checkpoint as the format-2 file an spsarl before θ_best tracking
 wrote for the same state: the θ_best record dropped from the end of the archive, θ_best's values
 from the end of the payload, the format number 2 in the archive and the header, the header's
-lengths and FNV-1a recomputed (include/spsarl/io/checkpoint.hpp). For the tests of a resume from
+lengths and FNV-1a recomputed (include/spsarl/checkpoint/checkpoint.hpp). For the tests of a resume from
 an old checkpoint.
 
 usage: downgrade_checkpoint.py IN.ckpt OUT.ckpt"""

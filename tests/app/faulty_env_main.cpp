@@ -7,7 +7,7 @@
 #include <string>
 
 #include "../support/faulty_env.hpp"
-#include "spsarl/app/cli.hpp"
+#include "spsarl/cli/cli.hpp"
 #include "spsarl/env/registry.hpp"
 
 namespace {
@@ -28,9 +28,9 @@ int main(int argc, char** argv) {
     spsarl::env::register_env<Corridor>(Corridor::spec());
     if (mode == "old_duplicate") spsarl::env::register_env<Corridor>(Corridor::spec());
     if (mode == "old_bad_spec") spsarl::env::register_env<Corridor>(bad_spec());
-    return spsarl::app::run_cli(argc, argv);
+    return spsarl::cli::run_cli(argc, argv);
   }
-  return spsarl::app::run_cli(argc, argv, [&] {
+  return spsarl::cli::run_cli(argc, argv, [&] {
     spsarl::env::register_env<Corridor>(Corridor::spec());
     if (mode == "duplicate") spsarl::env::register_env<Corridor>(Corridor::spec());
     if (mode == "bad_spec") spsarl::env::register_env<Corridor>(bad_spec());

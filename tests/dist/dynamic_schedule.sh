@@ -100,7 +100,7 @@ print("sessions on", ranks, "ranks")
 PY
 # A sweep: 4 groups of 2 under the dynamic schedule, then the same sweep under static skips them
 # all. Four groups on one node is the case where per-group windows collided in OpenMPI 4.1 (the
-# groups' counters shared one shared-memory file; see include/spsarl/dist/counters.hpp): before
+# groups' counters shared one shared-memory file; see src/dist/counters.hpp): before
 # the counters moved to the world window, about half of these sweeps failed.
 "$spsarl" sweep --config "$cfg" --seeds 0-7 --out-dir "$work/sweep-serial" --quiet
 "$mpiexec" --oversubscribe -np 8 "$spsarl" sweep --config "$cfg" --seeds 0-7 --group-size 2 "${dyn[@]}" \

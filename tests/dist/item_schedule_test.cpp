@@ -1,6 +1,6 @@
 // The pure logic of the dynamic schedule: tickets to items over many batches and ranks, and the
 // outcome words that a bitwise-OR reduction must carry bit for bit.
-#include "spsarl/dist/item_schedule.hpp"
+#include "dist/item_schedule.hpp"
 
 #include <gtest/gtest.h>
 
@@ -69,8 +69,7 @@ TEST(TicketBook, EveryItemRunsExactlyOnceInEveryBatchForAnyRankCount) {
     Simulation sim(p);
     for (const std::size_t n : {33u, 1u, 0u, 2u, 3u, 16u, 17u, 65u, 5u, 100u}) {
       const std::vector<int> runner = sim.batch(n);
-      for (std::size_t i = 0; i < n; ++i)
-        EXPECT_GE(runner[i], 0) << "P=" << p << " n=" << n << " item " << i;
+      for (std::size_t i = 0; i < n; ++i) EXPECT_GE(runner[i], 0) << "P=" << p << " n=" << n << " item " << i;
     }
   }
 }
@@ -103,8 +102,7 @@ TEST(TicketBook, RefusesABadRank) {
 }
 
 bool same_bits(const train::EpisodeOutcome& a, const train::EpisodeOutcome& b) {
-  return std::bit_cast<std::uint64_t>(a.total_reward) ==
-             std::bit_cast<std::uint64_t>(b.total_reward) &&
+  return std::bit_cast<std::uint64_t>(a.total_reward) == std::bit_cast<std::uint64_t>(b.total_reward) &&
          a.steps == b.steps;
 }
 
@@ -144,8 +142,7 @@ TEST(OutcomeWords, AnItemNoRankRanIsAnErrorNotAZeroOutcome) {
     EXPECT_STREQ(e.what(), "dynamic schedule: no rank ran item 1 of 3");
   }
   EXPECT_THROW(put_outcome(words, 1, {1.0, -1}), std::logic_error);
-  EXPECT_THROW(take_outcomes(std::span<const std::uint64_t>(words).first(5), out),
-               std::logic_error);
+  EXPECT_THROW(take_outcomes(std::span<const std::uint64_t>(words).first(5), out), std::logic_error);
 }
 
 TEST(BalanceStats, MakespansOfStaticGreedyMeasuredAndIdeal) {

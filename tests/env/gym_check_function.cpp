@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <sstream>
 
-#include "spsarl/app/gym_check.hpp"
+#include "app/gym_check.hpp"
 
 namespace spsarl::app {
 namespace {
@@ -20,8 +20,7 @@ TEST(RunGymCheck, ReferenceDataIsBitExact) {
   std::ostringstream err;
   EXPECT_EQ(run_gym_check(kData / "gym-reference", out, err), 0) << err.str();
   const std::string text = out.str();
-  for (const char* id :
-       {"Acrobot-v1", "MountainCar-v0", "MountainCarContinuous-v0", "CartPole-v1", "Pendulum-v1"}) {
+  for (const char* id : {"Acrobot-v1", "MountainCar-v0", "MountainCarContinuous-v0", "CartPole-v1", "Pendulum-v1"}) {
     EXPECT_THAT(text, HasSubstr(id));
   }
   EXPECT_THAT(text, ::testing::Not(HasSubstr("bit-exact no")));

@@ -37,4 +37,5 @@ target_link_libraries(test_env_gym_check PRIVATE spsarl::app GTest::gtest GTest:
                       GTest::gtest_main spsarl_flags)
 target_compile_definitions(test_env_gym_check PRIVATE
   SPSARL_TEST_DATA_DIR="${SPSARL_TEST_DATA_DIR}")
+target_include_directories(test_env_gym_check PRIVATE ${PROJECT_SOURCE_DIR}/src)  # app/gym_check.hpp
 gtest_discover_tests(test_env_gym_check PROPERTIES LABELS env DISCOVERY_TIMEOUT 60)

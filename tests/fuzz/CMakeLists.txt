@@ -22,7 +22,8 @@ add_library(spsarl_fuzz_config STATIC ${fuzz_config_sources})
 get_target_property(toml_includes tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
 target_include_directories(spsarl_fuzz_config SYSTEM PRIVATE ${toml_includes})
 target_compile_definitions(spsarl_fuzz_config PRIVATE TOML_HEADER_ONLY=1)
-target_link_libraries(spsarl_fuzz_config PUBLIC spsarl::core PRIVATE fmt::fmt spsarl_flags)
+target_link_libraries(spsarl_fuzz_config PUBLIC spsarl::policy PRIVATE fmt::fmt spsarl_flags)
+target_include_directories(spsarl_fuzz_config PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 set(fuzz_dir ${CMAKE_CURRENT_SOURCE_DIR})
 # spsarl_add_fuzzer(name [UNFIXABLE_IN lib] LIBS libraries...): UNFIXABLE_IN names a library

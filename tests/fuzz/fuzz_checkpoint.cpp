@@ -5,17 +5,17 @@
 // (its true length and FNV-1a), so the fuzzer reaches the Boost archive decoder behind the
 // checksum, as a hand-edited or maliciously crafted file would. The reader must return a
 // Checkpoint or throw CheckpointError; anything else is a bug.
+#include <fmt/format.h>
+
 #include <cstddef>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <string_view>
 
-#include <fmt/format.h>
-
+#include "spsarl/checkpoint/checkpoint.hpp"
 #include "spsarl/core/hash.hpp"
-#include "spsarl/io/checkpoint.hpp"
 
 // SPSARL_FUZZ_VERBOSE=1 prints each refused input's message (to read a regression run).
 static bool verbose() {
@@ -31,7 +31,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } else {
     const std::string payload(in);
     file = fmt::format("spsarl-checkpoint\nformat_version 1\npayload_bytes {}\npayload_fnv1a64 {:016x}\n\n",
-                       payload.size(), spsarl::fnv1a64(payload)) + payload;
+                       payload.size(), spsarl::fnv1a64(payload)) +
+           payload;
   }
   try {
     const spsarl::io::Checkpoint c = spsarl::io::parse_checkpoint(file, "fuzz.ckpt");

@@ -8,14 +8,14 @@
 #include <unistd.h>
 
 #include <cstddef>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
-#include "spsarl/io/run_log.hpp"
+#include "spsarl/runlog/run_log.hpp"
 
 namespace {
 namespace fs = std::filesystem;

@@ -1,8 +1,6 @@
 // Checkpoint files: bit-exact round trip, atomic replace with one .prev, and a clear
 // CheckpointError for every way a file can be bad.
-#include "spsarl/io/checkpoint.hpp"
-
-#include "spsarl/core/hash.hpp"
+#include "spsarl/checkpoint/checkpoint.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -16,6 +14,8 @@
 #include <limits>
 #include <random>
 #include <span>
+
+#include "spsarl/core/hash.hpp"
 
 namespace spsarl::io {
 namespace {
@@ -264,8 +264,7 @@ TEST_F(CheckpointTest, NewerFormatVersionIsRefused) {
   const std::string from = "format_version " + std::to_string(kCheckpointFormatVersion) + "\n";
   full.replace(full.find(from), from.size(), "format_version 99\n");
   write(dir_ / "c.ckpt", full);
-  expect_error(dir_ / "c.ckpt",
-               "written by a newer spsarl: format 99 > " + std::to_string(kCheckpointFormatVersion));
+  expect_error(dir_ / "c.ckpt", "written by a newer spsarl: format 99 > " + std::to_string(kCheckpointFormatVersion));
 }
 
 // The payload is the archive, then each state vector's doubles in name order, then θ_best's, raw.
@@ -287,8 +286,7 @@ TEST_F(CheckpointTest, Format3StoresTheValuesRawAfterTheArchive) {
   // "empty" sorts before "theta": no bytes, then theta's 8000, then θ_best's 8000.
   ASSERT_EQ(full.size(), payload + archive + 2 * 8 * 1000);
   EXPECT_EQ(std::memcmp(full.data() + payload + archive, c.state["theta"].data(), 8 * 1000), 0);
-  EXPECT_EQ(std::memcmp(full.data() + payload + archive + 8 * 1000, c.best->theta.data(), 8 * 1000),
-            0);
+  EXPECT_EQ(std::memcmp(full.data() + payload + archive + 8 * 1000, c.best->theta.data(), 8 * 1000), 0);
   const Checkpoint r = load_checkpoint(dir_ / "c.ckpt");
   expect_bit_equal(r.state.at("theta"), c.state["theta"]);
   ASSERT_TRUE(r.best.has_value());
@@ -321,8 +319,7 @@ TEST_F(CheckpointTest, BestThetaRoundTripsBitExact) {
     EXPECT_EQ(r.best->first_iteration, b.first_iteration);
     EXPECT_EQ(r.best->next_iteration, b.next_iteration);
     EXPECT_EQ(r.best->iteration, b.iteration);
-    EXPECT_EQ(std::bit_cast<std::uint64_t>(r.best->eval_return),
-              std::bit_cast<std::uint64_t>(b.eval_return));
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(r.best->eval_return), std::bit_cast<std::uint64_t>(b.eval_return));
     expect_bit_equal(r.best->theta, b.theta);
     expect_bit_equal(r.state.at("theta"), c.state.at("theta"));
   }
@@ -367,7 +364,8 @@ TEST_F(CheckpointTest, Format1FileStillLoads) {
   const Eigen::VectorXd& theta = c.state.at("theta");
   EXPECT_EQ(theta.size(), 3 * 2 + 3 * 3 + 2 * 3);  // 3 units: W_s 3x2, W_h 3x3, W_a 2x3
   // The hash the run stored of θ: the values decoded are the bits it had.
-  EXPECT_EQ(Fnv1a64{}.add(std::as_bytes(std::span<const double>(theta.data(), static_cast<std::size_t>(theta.size()))))
+  EXPECT_EQ(Fnv1a64{}
+                .add(std::as_bytes(std::span<const double>(theta.data(), static_cast<std::size_t>(theta.size()))))
                 .value(),
             c.theta_hash);
   EXPECT_FALSE(c.best.has_value());  // format 1 did not track θ_best
@@ -392,8 +390,7 @@ TEST_F(CheckpointTest, Format2FileStillLoadsWithoutBestTheta) {
   const Eigen::VectorXd& theta = c.state.at("theta");
   EXPECT_EQ(theta.size(), 3 * 2 + 3 * 3 + 2 * 3);
   EXPECT_EQ(Fnv1a64{}
-                .add(std::as_bytes(
-                    std::span<const double>(theta.data(), static_cast<std::size_t>(theta.size()))))
+                .add(std::as_bytes(std::span<const double>(theta.data(), static_cast<std::size_t>(theta.size()))))
                 .value(),
             c.theta_hash);
   save_checkpoint(dir_ / "v3.ckpt", c);

@@ -1,6 +1,6 @@
 // Tests of the HDF5 run log (spsarl::io::RunLog, read_run): round trip, open modes, resume,
 // damaged files, crash safety under kill -9, unwritable paths, and the schema as h5py sees it.
-#include "spsarl/io/run_log.hpp"
+#include "spsarl/runlog/run_log.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -27,8 +27,7 @@ class RunLogTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("spsarl_run_log_test_" + std::to_string(::getpid()) + "_" + info->name());
+    dir_ = fs::temp_directory_path() / ("spsarl_run_log_test_" + std::to_string(::getpid()) + "_" + info->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -45,13 +44,19 @@ RunInfo make_info(const std::string& name = "acrobot_stochastic-all-seed3") {
   info.seed = 0xFFFF'FFFF'FFFF'FFF3ULL;  // above 2^63: must survive as uint64
   info.method = "spsa";
   info.variant = "all";
-  info.resolved = {{"env.name", "acrobot"},
-                   {"spsa.a", "0.1"},
-                   {"esn.reservoir", "100"},
-                   {"a.first_alphabetically", "x"}};
+  info.resolved = {
+      {"env.name", "acrobot"}, {"spsa.a", "0.1"}, {"esn.reservoir", "100"}, {"a.first_alphabetically", "x"}};
   info.config_resolved_toml = "[env]\nname = \"acrobot\"\n";
-  info.session = SessionInfo{"0.1.0-test", "0123abc", "0123abc-dirty", "Release", "GNU 12.2.0",
-                             "spsarl train --config 'a b.toml' --out r.h5", "node-1", "2026-12-16T09:55:42Z", 4, 0};
+  info.session = SessionInfo{"0.1.0-test",
+                             "0123abc",
+                             "0123abc-dirty",
+                             "Release",
+                             "GNU 12.2.0",
+                             "spsarl train --config 'a b.toml' --out r.h5",
+                             "node-1",
+                             "2026-12-16T09:55:42Z",
+                             4,
+                             0};
   info.layout = {{"W_s", 0, 4, 6}, {"W_h", 24, 4, 4}, {"W_a", 40, 3, 4}};
   info.theta_initial = Eigen::VectorXd::LinSpaced(52, -1.0, 1.0);
   return info;
@@ -350,9 +355,7 @@ TEST_F(RunLogTest, ResumeOfMissingFileIsAnError) {
 TEST_F(RunLogTest, ResumeRefusesHdf5FileThatIsNotAnSpsarlLog) {
   if (!have_h5py()) GTEST_SKIP() << "needs /usr/bin/python3 with h5py to make a foreign HDF5 file";
   const fs::path p = dir_ / "foreign.h5";
-  ASSERT_EQ(
-      run_python(dir_, "import h5py, sys\nh5py.File(sys.argv[1], 'w')['x'] = [1, 2]\n", p.string()),
-      0);
+  ASSERT_EQ(run_python(dir_, "import h5py, sys\nh5py.File(sys.argv[1], 'w')['x'] = [1, 2]\n", p.string()), 0);
   try {
     RunLog::open(p, make_info(), OpenMode::kResume);
     FAIL() << "resumed a foreign HDF5 file";
@@ -409,8 +412,7 @@ TEST_F(RunLogTest, ThetaBestIsRewrittenInPlaceAndReadBack) {
     EXPECT_EQ(c.theta_best->theta.size(), 0);  // the preallocated zeros are not written
     EXPECT_TRUE(c.vectors.empty());            // not taken for a write_vector extra
   }
-  b.iteration = 2, b.eval_return = -7.25, b.next_iteration = 3,
-  b.theta = Eigen::VectorXd::LinSpaced(n, 0.0, 1.0);
+  b.iteration = 2, b.eval_return = -7.25, b.next_iteration = 3, b.theta = Eigen::VectorXd::LinSpaced(n, 0.0, 1.0);
   log.write_theta_best(b);
   const auto size_after_first = fs::file_size(p);
   for (int i = 0; i < 10; ++i) {
@@ -768,9 +770,12 @@ with h5py.File(sys.argv[1], "r+") as f:
   EXPECT_EQ(c.vectors.at("wire_bytes_sent_per_rank"), (std::vector<double>{10.0, 20.0}));
   EXPECT_EQ(read_run_info(p).resolved, make_info().resolved);
   // A version this build does not know is refused by name.
-  ASSERT_EQ(run_python(dir_, "import sys, h5py, numpy as np\nh5py.File(sys.argv[1], 'r+').attrs['spsarl_schema_version'] = np.int64(3)\n",
-                       p.string()),
-            0);
+  ASSERT_EQ(
+      run_python(
+          dir_,
+          "import sys, h5py, numpy as np\nh5py.File(sys.argv[1], 'r+').attrs['spsarl_schema_version'] = np.int64(3)\n",
+          p.string()),
+      0);
   EXPECT_THROW(
       {
         try {

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# `find_package(spsarl REQUIRED COMPONENTS core)` needs Eigen and Random123 only: the consumer
-# (tests/package/core_consumer) is configured with every other dependency of spsarl made
+# `find_package(spsarl REQUIRED COMPONENTS policy)` (the numeric core) needs Eigen and Random123 only: the consumer
+# (tests/package/core_consumer, COMPONENTS policy) is configured with every other dependency of spsarl made
 # unfindable, built and run. Then: the version file accepts 0.1 and refuses 1.0 and 0.2, and a
 # component whose dependency is missing (runlog without HDF5) fails with a message.
 # usage: core_consumer.sh BUILD_DIR SOURCE_DIR WORK_DIR
@@ -14,9 +14,11 @@ configure() {  # configure DIR ARGS...: configure the consumer into DIR
   "$cmake" -S "$here/core_consumer" -B "$dir" -DCMAKE_PREFIX_PATH="$work/prefix" "${consumer_flags[@]}" "$@"
 }
 configure "$work/b" "${no_optional[@]}" -DSPSARL_WANT_VERSION=0.1 >"$work/configure.txt" 2>&1 \
-  || { cat "$work/configure.txt"; fail "configure with COMPONENTS core"; }
-grep -q "consumer: spsarl::core available" "$work/configure.txt" || fail "no spsarl::core"
-if grep -q "consumer: spsarl::runlog available" "$work/configure.txt"; then fail "COMPONENTS core loaded runlog"; fi
+  || { cat "$work/configure.txt"; fail "configure with COMPONENTS policy"; }
+for t in core rng env optim policy; do
+  grep -q "consumer: spsarl::$t available" "$work/configure.txt" || fail "no spsarl::$t"
+done
+if grep -q "consumer: spsarl::runlog available" "$work/configure.txt"; then fail "COMPONENTS policy loaded runlog"; fi
 "$cmake" --build "$work/b" -j 2 >"$work/build.txt" || { cat "$work/build.txt"; fail "build"; }
 "$work/b/core_consumer" | tee "$work/out.txt"
 grep -q "Walker15-v0: inputs 14" "$work/out.txt" || fail "the registered 15-value env did not run"

@@ -10,7 +10,9 @@ for p in MPI HDF5 Boost tomlplusplus CLI11 fmt; do no_optional+=(-DCMAKE_DISABLE
 "$cmake" -S "$here/core_consumer" -B "$work/b" -DSPSARL_SOURCE_DIR="$src" -DCMAKE_BUILD_TYPE=Debug \
   "${consumer_flags[@]}" "${no_optional[@]}" >"$work/configure.txt" 2>&1 || { cat "$work/configure.txt"; fail "configure"; }
 cat "$work/configure.txt" | grep -E "spsarl|consumer" || true
-grep -q "consumer: spsarl::core available" "$work/configure.txt" || fail "no spsarl::core"
+for t in core rng env optim policy; do
+  grep -q "consumer: spsarl::$t available" "$work/configure.txt" || fail "no spsarl::$t"
+done
 for t in config runlog checkpoint dist cli; do
   if grep -q "consumer: spsarl::$t available" "$work/configure.txt"; then fail "spsarl::$t built without its dependencies"; fi
 done

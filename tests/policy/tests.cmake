@@ -1,6 +1,6 @@
 # The AVX2 kernel clones of the ESN give the same bits as the baseline-ISA build.
 add_executable(esn_digest ${CMAKE_CURRENT_SOURCE_DIR}/policy/esn_digest.cpp)
-target_link_libraries(esn_digest PRIVATE spsarl::core spsarl_flags)
+target_link_libraries(esn_digest PRIVATE spsarl::policy spsarl_flags)
 add_executable(esn_digest_baseline_isa ${CMAKE_CURRENT_SOURCE_DIR}/policy/esn_digest.cpp
                                        ${PROJECT_SOURCE_DIR}/src/policy/esn.cpp)
 target_include_directories(esn_digest_baseline_isa PRIVATE ${PROJECT_SOURCE_DIR}/include)

@@ -9,7 +9,7 @@
 
 #include <fstream>
 
-#include "spsarl/io/run_log.hpp"
+#include "spsarl/runlog/run_log.hpp"
 
 namespace spsarl::run {
 namespace {
@@ -33,8 +33,7 @@ class ConfigFromLog : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("spsarl_config_from_log_" + std::to_string(::getpid()) + "_" + info->name());
+    dir_ = fs::temp_directory_path() / ("spsarl_config_from_log_" + std::to_string(::getpid()) + "_" + info->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -42,8 +41,7 @@ class ConfigFromLog : public ::testing::Test {
 
   // A log of `c` as the run layer writes it; `legacy` leaves the resolved TOML out, as before it
   // existed.
-  fs::path write_log(const config::Config& c, bool legacy = false,
-                     const std::string& file = "run.h5") {
+  fs::path write_log(const config::Config& c, bool legacy = false, const std::string& file = "run.h5") {
     io::RunInfo info;
     info.name = "quick-all-seed" + std::to_string(c.run.seed);
     info.config_toml = c.original_text;
@@ -63,8 +61,7 @@ class ConfigFromLog : public ::testing::Test {
 };
 
 config::Config original() {
-  return config::parse_config(kFile, "quick.toml",
-                              {"run.seed=12", "spsa.directions=3", "env.max_episode_steps=150"});
+  return config::parse_config(kFile, "quick.toml", {"run.seed=12", "spsa.directions=3", "env.max_episode_steps=150"});
 }
 
 TEST_F(ConfigFromLog, RebuildsTheResolvedConfigAndKeepsTheFileText) {
@@ -89,17 +86,17 @@ TEST_F(ConfigFromLog, OverridesApplyOnTop) {
   EXPECT_EQ(c.run.seed, 13u);
   EXPECT_EQ(c.spsa.directions, 3);
   EXPECT_EQ(c.overrides, std::vector<std::string>{"run.seed=13"});
-  EXPECT_THAT([&] { (void)config_from_log(p, std::nullopt, {"spsa.c=-1"}, {"--set spsa.c=-1"}); },
-              ::testing::ThrowsMessage<config::ConfigError>(
-                  AllOf(HasSubstr("--set spsa.c=-1"), HasSubstr("positive"))));
+  EXPECT_THAT(
+      [&] { (void)config_from_log(p, std::nullopt, {"spsa.c=-1"}, {"--set spsa.c=-1"}); },
+      ::testing::ThrowsMessage<config::ConfigError>(AllOf(HasSubstr("--set spsa.c=-1"), HasSubstr("positive"))));
 }
 
 TEST_F(ConfigFromLog, RunNameMustMatch) {
   const fs::path p = write_log(original());
   EXPECT_NO_THROW((void)config_from_log(p, std::string("quick-all-seed12")));
   EXPECT_THAT([&] { (void)config_from_log(p, std::string("quick-all-seed1")); },
-              ::testing::ThrowsMessage<std::runtime_error>(AllOf(
-                  HasSubstr("holds run 'quick-all-seed12'"), HasSubstr("not 'quick-all-seed1'"))));
+              ::testing::ThrowsMessage<std::runtime_error>(
+                  AllOf(HasSubstr("holds run 'quick-all-seed12'"), HasSubstr("not 'quick-all-seed1'"))));
 }
 
 TEST_F(ConfigFromLog, RefusesAResolvedTomlThatDisagreesWithTheConfigGroup) {

@@ -10,8 +10,8 @@
 
 #include "../env/wide_env.hpp"
 #include "spsarl/env/registry.hpp"
-#include "spsarl/io/run_log.hpp"
 #include "spsarl/run/run_session.hpp"
+#include "spsarl/runlog/run_log.hpp"
 
 namespace spsarl::run {
 namespace {

@@ -1,5 +1,5 @@
 // One row of a run's learning curve: what the training loop reports after each iteration and
-// what the run log stores, field for field (src/io/log), so the two cannot drift apart.
+// what the run log stores, field for field (src/runlog), so the two cannot drift apart.
 #pragma once
 
 #include <cstdint>

@@ -16,12 +16,13 @@
 #include <vector>
 
 #include "spsarl/config/config.hpp"
-#include "spsarl/dist/item_schedule.hpp"
-#include "spsarl/dist/counters.hpp"
 #include "spsarl/dist/mpi_session.hpp"
 #include "spsarl/train/evaluator.hpp"
 
 namespace spsarl::dist {
+
+class ItemDispenser;  // src/dist/counters.hpp
+class TicketBook;     // src/dist/item_schedule.hpp
 
 /// Load balance in environment steps (every rank knows every item's step count after the
 /// exchange, so this costs no communication).
@@ -89,7 +90,7 @@ class MpiEvaluator final : public train::Evaluator {
   std::int64_t hash_every_;
   config::MpiSchedule schedule_;
   std::unique_ptr<ItemDispenser> dispenser_;  // dynamic only, made at the first batch
-  TicketBook tickets_;
+  std::unique_ptr<TicketBook> tickets_;
   std::int64_t batches_ = 0;
   bool stop_ = false;
   int stop_rank_ = -1;

@@ -3,11 +3,11 @@
 // The five built-in environments are always registered, first, each from the EnvSpec its instance
 // describes and through the same table and checks as register_env. A program adds its own with
 // register_env before it parses a config (for the full command line: before
-// spsarl::app::run_cli, include/spsarl/app/cli.hpp); from then on `env.id` may name it in
+// spsarl::cli::run_cli, include/spsarl/cli/cli.hpp); from then on `env.id` may name it in
 // configs, `train`, `sweep`, under MPI and on resume, exactly like a built-in one:
 //
 //   spsarl::env::register_env<PointMass>(PointMass::spec());   // PointMass derives CustomEnv
-//   return spsarl::app::run_cli(argc, argv);
+//   return spsarl::cli::run_cli(argc, argv);
 //
 // Every rank of an MPI job must register the same environments (they run the same main).
 // Registration is thread-safe; an id cannot be registered twice or removed.
@@ -58,9 +58,8 @@ void register_env(EnvSpec spec, EnvFactory factory);
 /// such as a class derived from env::CustomEnv.
 template <class E>
 void register_env(EnvSpec spec) {
-  register_env(std::move(spec), [](const EnvSpec& s, const Options& o) -> std::unique_ptr<Env> {
-    return std::make_unique<E>(s, o);
-  });
+  register_env(std::move(spec),
+               [](const EnvSpec& s, const Options& o) -> std::unique_ptr<Env> { return std::make_unique<E>(s, o); });
 }
 
 }  // namespace spsarl::env

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "spsarl/io/evaluation_file.hpp"
+#include "spsarl/runlog/evaluation_file.hpp"
 
 namespace spsarl::dist {
 class Communicator;
@@ -45,11 +45,11 @@ inline constexpr const char* kEvaluateSetKeys[] = {"env.max_episode_steps"};
 /// same task, method and variant (except the seed, the run's name and length, and the keys a
 /// resume may change), so that no two settings are ever summarised as one.
 struct EvaluationGroup {
-  std::string task;     ///< run.name
-  std::string method;   ///< "spsa", "q", "sarsa" or "actor_critic"
-  std::string variant;  ///< the SPSA variant; empty for a baseline
+  std::string task;                                       ///< run.name
+  std::string method;                                     ///< "spsa", "q", "sarsa" or "actor_critic"
+  std::string variant;                                    ///< the SPSA variant; empty for a baseline
   std::vector<std::pair<std::string, std::string>> grid;  ///< (key, value) of the grid point
-  std::string label;    ///< "all l=1e-3 c=0.05": variant (or method) and the point, short keys
+  std::string label;              ///< "all l=1e-3 c=0.05": variant (or method) and the point, short keys
   std::vector<std::size_t> runs;  ///< indices into EvaluationResult::runs, in file-name order
   /// Over the runs' mean returns: their mean, sample sd (0 for one run), min and max.
   double mean = 0.0, std = 0.0, min = 0.0, max = 0.0;
@@ -57,8 +57,8 @@ struct EvaluationGroup {
 
 struct EvaluationResult {
   io::EvaluationInfo info;
-  std::vector<io::EvaluatedRun> runs;  ///< one per log, in file-name order
-  bool directory = false;              ///< --log named a directory (and no --run picked one run)
+  std::vector<io::EvaluatedRun> runs;   ///< one per log, in file-name order
+  bool directory = false;               ///< --log named a directory (and no --run picked one run)
   std::vector<EvaluationGroup> groups;  ///< with `directory`: in order of each group's first run
 };
 

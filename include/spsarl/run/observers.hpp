@@ -9,9 +9,9 @@
 #include <optional>
 #include <vector>
 
-#include "spsarl/io/best_theta.hpp"
-#include "spsarl/io/checkpoint.hpp"
-#include "spsarl/io/run_log.hpp"
+#include "spsarl/checkpoint/checkpoint.hpp"
+#include "spsarl/core/best_theta.hpp"
+#include "spsarl/runlog/run_log.hpp"
 #include "spsarl/train/algorithm.hpp"
 #include "spsarl/train/trainer.hpp"
 
@@ -67,8 +67,7 @@ class BestThetaTracker final : public train::TrainerObserver {
   /// second θ in memory) for as long as the Loan lives, then moved back.
   class Loan {
    public:
-    Loan(BestThetaTracker& tracker, std::optional<io::BestTheta>& slot)
-        : tracker_(tracker), slot_(slot) {
+    Loan(BestThetaTracker& tracker, std::optional<io::BestTheta>& slot) : tracker_(tracker), slot_(slot) {
       slot_ = std::move(tracker_.best_);
     }
     ~Loan() {
@@ -96,9 +95,8 @@ class Checkpointer final : public train::TrainerObserver {
   /// `best`: the run's θ_best tracker, saved in every checkpoint (null: none is saved).
   /// `already_saved`: the iteration whose checkpoint is already at `path` (a resume from it), so
   /// stopping right away does not rewrite it and rotate the only good one into `.prev`.
-  Checkpointer(std::filesystem::path path, io::RunIdentity identity,
-               const train::Algorithm& algorithm, std::int64_t every, LogWriter& log,
-               BestThetaTracker* best, std::int64_t already_saved = -1)
+  Checkpointer(std::filesystem::path path, io::RunIdentity identity, const train::Algorithm& algorithm,
+               std::int64_t every, LogWriter& log, BestThetaTracker* best, std::int64_t already_saved = -1)
       : path_(std::move(path)),
         identity_(std::move(identity)),
         algorithm_(algorithm),

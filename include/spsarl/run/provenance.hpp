@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include "spsarl/io/run_log.hpp"
+#include "spsarl/runlog/run_log.hpp"
 
 namespace spsarl::run {
 
@@ -22,7 +22,6 @@ std::string utc_now_iso8601();
 
 /// This process's session: the build, `command` (TrainOptions::command_line), the host name,
 /// the time now, `ranks` processes, starting at `first_iteration`.
-io::SessionInfo current_session(const std::string& command, std::int64_t ranks,
-                                std::int64_t first_iteration);
+io::SessionInfo current_session(const std::string& command, std::int64_t ranks, std::int64_t first_iteration);
 
 }  // namespace spsarl::run

@@ -1,13 +1,15 @@
-// Uses spsarl::core alone: a built-in environment and a registered 15-dimensional one, each
-// rolled out by an ESN policy; prints the returns (twice, which must agree).
+// Uses the numeric core alone (spsarl::policy and the layers below it): a built-in environment
+// and a registered 15-dimensional one, each rolled out by an ESN policy; prints the returns
+// (twice, which must agree). It includes the core's umbrella headers, so an installed umbrella
+// that names a header the package does not install fails here.
 #include <cstdio>
 #include <memory>
 
-#include "spsarl/env/custom_env.hpp"
-#include "spsarl/env/observation_filter.hpp"
-#include "spsarl/env/registry.hpp"
-#include "spsarl/policy/esn.hpp"
-#include "spsarl/policy/rollout.hpp"
+#include "spsarl/core.hpp"
+#include "spsarl/env.hpp"
+#include "spsarl/optim.hpp"
+#include "spsarl/policy.hpp"
+#include "spsarl/rng.hpp"
 #include "spsarl/version.hpp"
 
 namespace {
@@ -49,8 +51,8 @@ double episode(const char* id, std::uint64_t seed) {
   policy::Policy p(policy::esn_config_for(*e, filter, policy::HeadKind::kGreedy), policy::HeadKind::kGreedy);
   const Eigen::VectorXd theta = policy::policy_initial_theta(p.config(), seed);
   rng::Stream actions(rng::Key{.run_seed = seed, .purpose = rng::Purpose::kAction});
-  const policy::EpisodeResult r = policy::run_episode(
-      *e, filter, p, {theta.data(), static_cast<std::size_t>(theta.size())}, seed, actions);
+  const policy::EpisodeResult r =
+      policy::run_episode(*e, filter, p, {theta.data(), static_cast<std::size_t>(theta.size())}, seed, actions);
   std::printf("%s: inputs %d, return %.17g in %d steps\n", id, p.config().n_inputs, r.total_reward, r.steps);
   return r.total_reward;
 }
