@@ -124,9 +124,8 @@ class Policy {
     }
   }
   static policy::ActionMode parse_mode(const std::string& mode) {
-    if (mode == "sample") return policy::ActionMode::kSample;
-    if (mode == "mean") return policy::ActionMode::kMean;
-    throw std::invalid_argument(fmt::format("mode={}: expected \"sample\" or \"mean\"", mode));
+    if (const auto m = core::find_enum<policy::ActionMode>(mode)) return *m;
+    throw std::invalid_argument(fmt::format("mode={}: expected one of {}", mode, core::enum_list<policy::ActionMode>()));
   }
 
   config::Config config_;

@@ -52,8 +52,8 @@ void check_sets(const std::vector<std::string>& sets) {
 void check_options(const EvaluateOptions& o) {
   if (o.theta != "final" && o.theta != "initial" && o.theta != "best")
     bad(fmt::format("--theta {}: expected final, initial or best", o.theta));
-  if (o.mode != "sample" && o.mode != "mean")
-    bad(fmt::format("--mode {}: expected sample or mean", o.mode));
+  if (!core::find_enum<policy::ActionMode>(o.mode))
+    bad(fmt::format("--mode {}: expected one of {}", o.mode, core::enum_list<policy::ActionMode>()));
   if (o.episodes <= 0 || o.episodes > kMaxEvaluationEpisodes)
     bad(fmt::format("--episodes {}: must be 1 .. {}", o.episodes, kMaxEvaluationEpisodes));
   if (o.trajectories && o.out.empty())
@@ -190,8 +190,7 @@ EvaluationResult evaluate(const EvaluateOptions& o, dist::Communicator* comm) {
     plans = load_plans(o, list_logs(o));
     check_output(o, plans);
   });
-  const policy::ActionMode mode =
-      o.mode == "mean" ? policy::ActionMode::kMean : policy::ActionMode::kSample;
+  const auto mode = *core::find_enum<policy::ActionMode>(o.mode);  // checked by check_options
   EvaluationResult result;
   result.directory = std::filesystem::is_directory(o.log) && !o.run;  // --run picks one run
   result.info = io::EvaluationInfo{.source = o.log.string(),

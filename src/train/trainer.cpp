@@ -14,15 +14,6 @@
 
 namespace spsarl::train {
 
-const char* to_string(RunStatus s) noexcept {
-  switch (s) {
-    case RunStatus::kCompleted: return "completed";
-    case RunStatus::kDiverged: return "diverged";
-    case RunStatus::kStopped: return "interrupted";
-  }
-  return "unknown";
-}
-
 std::uint64_t theta_hash(const Eigen::VectorXd& theta) noexcept {
   return Fnv1a64{}.add(std::as_bytes(std::span<const double>(theta.data(), static_cast<std::size_t>(theta.size())))).value();
 }

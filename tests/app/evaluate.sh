@@ -572,7 +572,7 @@ print("theta best: iteration", k)
   bad_theta_mode)
     quickstart
     expect 1 "--theta latest: expected final, initial or best" ev --log qs.h5 --theta latest --episodes 3 --seed 0 --out e.h5
-    expect 1 "--mode greedy: expected sample or mean" ev --log qs.h5 --mode greedy --episodes 3 --seed 0 ;;
+    expect 1 "--mode greedy: expected one of sample, mean" ev --log qs.h5 --mode greedy --episodes 3 --seed 0 ;;
   bad_set)
     quickstart
     expect 1 "--set policy.head=softmax: evaluate may change only env.max_episode_steps" ev --log qs.h5 --set policy.head=softmax --episodes 3 --seed 0 --out e.h5

@@ -2,6 +2,7 @@
 // (the undiscounted episode return: experiments/METHOD.md#objective-and-evaluation).
 #pragma once
 
+#include "spsarl/core/enum_names.hpp"
 #include "spsarl/env/env.hpp"
 #include "spsarl/env/observation_filter.hpp"
 #include "spsarl/policy/esn.hpp"
@@ -92,6 +93,10 @@ EpisodeResult run_episode(env::Env& env, const env::ObservationFilter& filter, P
 /// mean action (softmax: the argmax, as the greedy head; Gaussian: the clipped mean). Greedy
 /// heads act the same in both modes.
 enum class ActionMode { kSample, kMean };
+/// `spsarl evaluate --mode`, the evaluation file's `mode` and spsarl.Policy's `mode`.
+inline constexpr core::EnumNames<ActionMode, 2> kActionModeNames{
+    {{"sample", ActionMode::kSample}, {"mean", ActionMode::kMean}}};
+[[nodiscard]] constexpr const auto& enum_names(ActionMode) noexcept { return kActionModeNames; }
 
 /// Receives every step of an episode (evaluation trajectories): on_action when a_t is chosen,
 /// before the environment steps, then on_reward with r_{t+1}.

@@ -10,7 +10,9 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 
+#include "spsarl/core/enum_names.hpp"
 #include "spsarl/core/iteration_stats.hpp"
 #include "spsarl/optim/blocks.hpp"
 #include "spsarl/optim/spsa.hpp"
@@ -22,7 +24,12 @@ namespace spsarl::train {
 using IterationStats = spsarl::IterationStats;
 
 enum class RunStatus { kCompleted, kDiverged, kStopped };
-const char* to_string(RunStatus s) noexcept;
+/// The run log's `status` for each (a stopped run is "interrupted"; the log has "running" and
+/// "failed" besides, which no training result is).
+inline constexpr core::EnumNames<RunStatus, 3> kRunStatusNames{
+    {{"completed", RunStatus::kCompleted}, {"diverged", RunStatus::kDiverged}, {"interrupted", RunStatus::kStopped}}};
+[[nodiscard]] constexpr const auto& enum_names(RunStatus) noexcept { return kRunStatusNames; }
+[[nodiscard]] constexpr std::string_view to_string(RunStatus s) noexcept { return core::enum_name(s); }
 
 struct TrainResult {
   RunStatus status = RunStatus::kCompleted;
