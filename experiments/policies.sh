@@ -6,11 +6,15 @@
 # (experiments/configs/policies/), so all share the head and the env-step budget (iterations,
 # directions, episodes); experiments/configs/policies/<task>/<policy>.toml holds the SPSA gains
 # tuned for a type on seeds 100 and up, where the task's own (the ESN's) did not suit it.
-#  1. trains seeds 0..N-1 of every (task, policy, variant) with `spsarl sweep --resume`;
-#  2. scores every final θ on K fresh episodes with `spsarl evaluate --mode mean`;
-#  3. writes OUT/policies_table.{md,csv,json} and OUT/curves_<task>.png.
+#  1. trains seeds 0..N-1 of every (task, policy, variant) with `spsarl sweep --resume`, one
+#     sweep per cell in OUT/logs/<task>-<policy>-<variant>/;
+#  2. scores every final θ on K fresh episodes with `spsarl evaluate --mode mean` (OUT/evals/) and
+#     keeps a small record of the run (OUT/runs/: parameters, env steps, wall time, curve);
+#  3. writes OUT/policies_table.{md,csv,json} and OUT/curves_<task>.png from evals/ and runs/
+#     (and, for the committed study's OUT, the table in docs/results.md).
 # A second call resumes: finished runs are kept; parts can run in separate sittings (--tasks,
-# --policies, --variants). OUT/logs is not committed; OUT/configs holds the configs that ran.
+# --policies, --variants), on other machines too: OUT/logs is not committed, and the table is
+# made from the committed evals/ and runs/. OUT/configs holds the configs that ran.
 # usage: experiments/policies.sh [--tasks a,b] [--policies p,q] [--variants v,w] [--seeds N]
 #                                [--episodes K] [--ranks R] [--out DIR] [--build DIR]
 #                                [--point-mass BIN] [--quick]
@@ -60,7 +64,7 @@ launch=()
 [ "$ranks" -gt 1 ] && launch=(mpirun --oversubscribe -np "$ranks")
 eval_seed=20260  # keys the evaluation episodes, apart from every training seed
 py=/usr/bin/python3
-mkdir -p "$out/logs" "$out/evals" "$out/configs"
+mkdir -p "$out/logs" "$out/evals" "$out/runs" "$out/configs"
 start=$(date +%s)
 for t in "${task_list[@]}"; do
   bin=$build/spsarl
@@ -72,19 +76,24 @@ for t in "${task_list[@]}"; do
     [ -f "$tuned" ] || tuned=
     "$py" experiments/analysis/compose_policy_config.py "$(task_config "$t")" "experiments/configs/policies/$p.toml" \
       "$cell" "$cfg" $tuned
-    vs=$variants
-    [ "$p" = linear ] && vs=all
     t0=$(date +%s)
-    "${launch[@]}" "$bin" sweep --resume --quiet --seeds "0-$((seeds - 1))" --variants "$vs" \
-      --out-dir "$out/logs/$cell" --config "$cfg" "${sets[@]}"
-    for log in "$out/logs/$cell"/*.h5; do
-      j=$out/evals/$(basename "$log" .h5).json
-      "$bin" evaluate --log "$log" --theta final --mode mean --episodes "$episodes" --seed "$eval_seed" --json \
-        > "$j.tmp"
-      mv "$j.tmp" "$j"
+    for v in "${variant_list[@]}"; do
+      [ "$p" = linear ] && [ "$v" != all ] && continue  # one block: every variant is `all`
+      "${launch[@]}" "$bin" sweep --resume --quiet --seeds "0-$((seeds - 1))" --variants "$v" \
+        --out-dir "$out/logs/$cell-$v" --config "$cfg" "${sets[@]}"
+      for log in "$out/logs/$cell-$v"/*.h5; do
+        run=$(basename "$log" .h5)
+        j=$out/evals/$run.json
+        "$bin" evaluate --log "$log" --theta final --mode mean --episodes "$episodes" --seed "$eval_seed" --json \
+          > "$j.tmp"
+        mv "$j.tmp" "$j"
+        "$py" experiments/analysis/policy_run_record.py "$log" "$out/runs/$run.json"
+      done
     done
     echo "policies: $cell done in $(( $(date +%s) - t0 )) s"
   done
 done
-"$py" experiments/analysis/policies_table.py --logs "$out/logs" --evals "$out/evals" --out "$out"
+docs=()
+[ "$out" = experiments/results/policies ] && docs=(--docs docs/results.md)  # the committed study only
+"$py" experiments/analysis/policies_table.py --runs "$out/runs" --evals "$out/evals" --out "$out" "${docs[@]}"
 echo "policies: done in $(( $(date +%s) - start )) s; table in $out/policies_table.md"

@@ -1,14 +1,22 @@
 #!/usr/bin/python3
 """The policy-type table of experiments/policies.sh, and one learning-curve figure per task.
 
-Reads every run log LOGS/<task>-<policy>/<task>-<policy>-<variant>-seed<s>.h5 and its
-`spsarl evaluate --json` output EVALS/<same name>.json, and writes policies_table.{md,csv,json} and
-curves_<task>.png (the IQM over seeds of eval_return per iteration, one line per policy and
+Reads every run record RUNS/<task>-<policy>-<variant>-seed<s>.json (policy_run_record.py) and
+its `spsarl evaluate --json` output EVALS/<same name>.json, and writes policies_table.{md,csv,json}
+and curves_<task>.png (the IQM over seeds of eval_return per iteration, one line per policy and
 variant) to --out. Per (task, policy, variant): mean ± sd over seeds of each seed's mean evaluation
 return (every seed counted), the IQM of those seed means, θ's parameter count, env steps per seed
 (every training step), and the training wall time (median over seeds, and the sum).
 
-    /usr/bin/python3 experiments/analysis/policies_table.py --logs DIR --evals DIR --out DIR
+A cell of the table already in OUT/policies_table.json that has no run records (it was measured
+before records were kept, and its logs are gone) keeps its row, marked "carried" (a † in the
+Markdown); a task with such a cell keeps its figure, and the cells with records are drawn into
+curves_<task>_recorded.png instead.
+
+With --docs FILE the Markdown table also replaces the lines between `<!-- policies-table:begin -->`
+and `<!-- policies-table:end -->` in FILE (docs/results.md).
+
+    /usr/bin/python3 experiments/analysis/policies_table.py --runs DIR --evals DIR --out DIR [--docs FILE]
 """
 from __future__ import annotations
 
@@ -31,31 +39,44 @@ TASKS = {"cartpole_novel": "CartPoleNoVel-v1", "mountaincar_continuous_novel": "
          "point_mass": "PointMassNoVel-v0", "pendulum_novel": "PendulumNoVel-v1"}
 POLICIES = ("esn", "deep_esn", "gru", "lstm", "mlp", "linear")
 VARIANTS = ("all", "alternating", "output")
-NAME = re.compile(r"^(?P<task>[a-z_]+?)-(?P<policy>[a-z_]+)-(?P<variant>all|alternating|output)-seed(?P<seed>\d+)\.h5$")
+NAME = re.compile(r"^(?P<task>[a-z_]+?)-(?P<policy>[a-z_]+)-(?P<variant>all|alternating|output)-seed(?P<seed>\d+)\.json$")
 COLUMNS = ("task", "policy", "variant", "mean", "sd", "iqm", "seeds", "eval_episodes", "parameters",
-           "env_steps_per_seed", "wall_s_median", "wall_s_total")
+           "env_steps_per_seed", "wall_s_median", "wall_s_total", "carried")
 
 
-def cells(logs: str, evals: str) -> dict:
+def cells(runs: str, evals: str) -> dict:
     out = {}
-    for path in sorted(glob.glob(os.path.join(logs, "*", "*.h5"))):
+    for path in sorted(glob.glob(os.path.join(runs, "*.json"))):
         m = NAME.match(os.path.basename(path))
         if not m or m["task"] not in TASKS or m["policy"] not in POLICIES:
             continue
-        ev_path = os.path.join(evals, os.path.basename(path)[:-3] + ".json")
+        ev_path = os.path.join(evals, os.path.basename(path))
         if not os.path.exists(ev_path):  # a part still training (policies.sh evaluates after each sweep)
             print(f"policies_table: {path} has no evaluation yet ({ev_path}): left out", file=sys.stderr)
             continue
         with open(ev_path, encoding="utf-8") as f:
             ev = json.load(f)
-        run = spsarl_logs.load_run(path)
-        it = run.iterations
+        with open(path, encoding="utf-8") as f:
+            rec = json.load(f)
         out.setdefault((m["task"], m["policy"], m["variant"]), []).append({
             "seed": int(m["seed"]), "mean": float(ev["mean"]), "episodes": int(ev["episodes"]),
-            "parameters": int(len(run.theta_final)), "steps": int(np.sum(it["episode_steps"])),
-            "wall": float(it["wall_time"][-1]) if len(it["wall_time"]) else 0.0,
-            "curve": np.asarray(it["eval_return"], dtype=float)})
+            "parameters": int(rec["parameters"]), "steps": int(rec["env_steps"]), "wall": float(rec["wall_s"]),
+            "curve_iterations": np.asarray(rec["curve_iterations"], dtype=int),
+            "curve": np.asarray(rec["curve"], dtype=float)})
     return out
+
+
+def carried_rows(out: str, recorded: dict) -> list:
+    """The rows of OUT/policies_table.json whose cells have no run records now."""
+    path = os.path.join(out, "policies_table.json")
+    if not os.path.exists(path):
+        return []
+    with open(path, encoding="utf-8") as f:
+        rows = json.load(f)
+    kept = [r for r in rows if (r["task"], r["policy"], r["variant"]) not in recorded]
+    for r in kept:
+        r["carried"] = True
+    return kept
 
 
 def summarise(key, rows) -> dict:
@@ -65,7 +86,7 @@ def summarise(key, rows) -> dict:
             "seeds": sorted(r["seed"] for r in rows), "eval_episodes": rows[0]["episodes"],
             "parameters": rows[0]["parameters"], "env_steps_per_seed": float(np.mean([r["steps"] for r in rows])),
             "wall_s_median": float(np.median([r["wall"] for r in rows])),
-            "wall_s_total": float(np.sum([r["wall"] for r in rows]))}
+            "wall_s_total": float(np.sum([r["wall"] for r in rows])), "carried": False}
 
 
 def steps_text(n: float) -> str:
@@ -81,17 +102,22 @@ def markdown(rows: list) -> str:
              "| env steps per seed | wall time per seed (all seeds) |",
              "|---|---|---|---:|---:|---:|---:|---:|---:|"]
     for r in rows:
-        lines.append(f"| {TASKS[r['task']]} | {r['policy']} | {r['variant']} | {r['mean']:.1f} ± {r['sd']:.1f} "
+        mark = " †" if r.get("carried") else ""
+        lines.append(f"| {TASKS[r['task']]} | {r['policy']} | {r['variant']}{mark} | {r['mean']:.1f} ± {r['sd']:.1f} "
                      f"| {r['iqm']:.1f} | {len(r['seeds'])} × {r['eval_episodes']} | {r['parameters']} "
                      f"| {steps_text(r['env_steps_per_seed'])} | {r['wall_s_median']:.3g} s ({r['wall_s_total']:.3g} s) |")
     lines.append("")
     lines.append("Each seed's final θ scored by `spsarl evaluate --mode mean` on fresh episodes; mean ± sd and IQM "
                  "over the seeds' means, every seed counted. Env steps: every training step. Wall time: training "
                  "only, on a shared 2-core machine.")
+    if any(r.get("carried") for r in rows):
+        lines.append("")
+        lines.append("† Measured by the same script before it kept run records; the row is the one it wrote then, "
+                     "and the task's learning-curve figure is the one drawn then.")
     return "\n".join(lines) + "\n"
 
 
-def curves(data: dict, task: str, out: str) -> None:
+def curves(data: dict, task: str, path: str) -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -100,28 +126,51 @@ def curves(data: dict, task: str, out: str) -> None:
         runs = data[key]
         n = min(len(r["curve"]) for r in runs)
         m = np.vstack([r["curve"][:n] for r in runs])
-        ax.plot(np.arange(n), [spsarl_stats.iqm(m[:, i]) for i in range(n)], label=f"{key[1]} ({key[2]})", lw=1)
+        x = runs[0]["curve_iterations"][:n]
+        ax.plot(x, [spsarl_stats.iqm(m[:, i]) for i in range(n)], label=f"{key[1]} ({key[2]})", lw=1)
     ax.set_xlabel("iteration")
     ax.set_ylabel("evaluation return (IQM over seeds)")
     ax.set_title(f"{TASKS[task]}: policy types under SPSA")
     ax.legend(fontsize=7, ncol=2)
-    figure_output.save(fig, os.path.join(out, f"curves_{task}.png"), "png", 110)
+    figure_output.save(fig, path, "png", 110)
     plt.close(fig)
+
+
+BEGIN, END = "<!-- policies-table:begin -->", "<!-- policies-table:end -->"
+
+
+def fill_docs(path: str, table: str) -> None:
+    """Replaces the block between the markers of `path` with `table` (both markers kept)."""
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
+    if text.count(BEGIN) != 1 or text.count(END) != 1 or text.index(BEGIN) > text.index(END):
+        sys.exit(f"policies_table: {path} needs exactly one {BEGIN} ... {END} block")
+    head, rest = text.split(BEGIN)
+    _, tail = rest.split(END)
+    tmp = path + ".tmp"
+    with open(tmp, "w", encoding="utf-8") as f:
+        f.write(head + BEGIN + "\n" + table + END + tail)
+    os.replace(tmp, path)
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--logs", required=True)
+    ap.add_argument("--runs", required=True)
     ap.add_argument("--evals", required=True)
     ap.add_argument("--out", required=True)
+    ap.add_argument("--docs", help="a Markdown file whose policies-table block gets the table")
     a = ap.parse_args()
-    data = cells(a.logs, a.evals)
-    if not data:
-        sys.exit(f"policies_table: no run logs under {a.logs}")
-    rows = [summarise(k, data[k]) for k in sorted(data, key=order)]
+    data = cells(a.runs, a.evals)
+    carried = carried_rows(a.out, data)
+    if not data and not carried:
+        sys.exit(f"policies_table: no run records under {a.runs}")
+    rows = sorted([summarise(k, data[k]) for k in data] + carried,
+                  key=lambda r: order((r["task"], r["policy"], r["variant"])))
     os.makedirs(a.out, exist_ok=True)
     with open(os.path.join(a.out, "policies_table.md"), "w", encoding="utf-8") as f:
         f.write(markdown(rows))
+    if a.docs:
+        fill_docs(a.docs, markdown(rows))
     with open(os.path.join(a.out, "policies_table.csv"), "w", newline="", encoding="utf-8") as f:
         w = csv.DictWriter(f, fieldnames=COLUMNS)
         w.writeheader()
@@ -129,8 +178,10 @@ def main() -> None:
             w.writerow({k: (len(r[k]) if k == "seeds" else r[k]) for k in COLUMNS})
     with open(os.path.join(a.out, "policies_table.json"), "w", encoding="utf-8") as f:
         json.dump(rows, f, indent=1)
+    carried_tasks = {r["task"] for r in carried}
     for task in sorted({k[0] for k in data}, key=list(TASKS).index):
-        curves(data, task, a.out)
+        name = f"curves_{task}_recorded.png" if task in carried_tasks else f"curves_{task}.png"
+        curves(data, task, os.path.join(a.out, name))
 
 
 if __name__ == "__main__":
