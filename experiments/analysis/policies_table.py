@@ -54,16 +54,25 @@ def cells(runs: str, evals: str) -> dict:
         if not os.path.exists(ev_path):  # a part still training (policies.sh evaluates after each sweep)
             print(f"policies_table: {path} has no evaluation yet ({ev_path}): left out", file=sys.stderr)
             continue
-        with open(ev_path, encoding="utf-8") as f:
-            ev = json.load(f)
-        with open(path, encoding="utf-8") as f:
-            rec = json.load(f)
-        out.setdefault((m["task"], m["policy"], m["variant"]), []).append({
-            "seed": int(m["seed"]), "mean": float(ev["mean"]), "episodes": int(ev["episodes"]),
-            "parameters": int(rec["parameters"]), "steps": int(rec["env_steps"]), "wall": float(rec["wall_s"]),
-            "curve_iterations": np.asarray(rec["curve_iterations"], dtype=int),
-            "curve": np.asarray(rec["curve"], dtype=float)})
+        ev, rec = read_json(ev_path), read_json(path)
+        try:
+            out.setdefault((m["task"], m["policy"], m["variant"]), []).append({
+                "seed": int(m["seed"]), "mean": float(ev["mean"]), "episodes": int(ev["episodes"]),
+                "parameters": int(rec["parameters"]), "steps": int(rec["env_steps"]), "wall": float(rec["wall_s"]),
+                "curve_iterations": np.asarray(rec["curve_iterations"], dtype=int),
+                "curve": np.asarray(rec["curve"], dtype=float)})
+        except (KeyError, TypeError, ValueError) as e:
+            sys.exit(f"policies_table: {path} or {ev_path}: missing or bad field ({e!r})")
     return out
+
+
+def read_json(path: str):
+    """The JSON value in `path`; a missing, unreadable or damaged file ends the script, named."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            return json.load(f)
+    except (OSError, ValueError) as e:
+        sys.exit(f"policies_table: {path}: {e}")
 
 
 def carried_rows(out: str, recorded: dict) -> list:
@@ -71,8 +80,7 @@ def carried_rows(out: str, recorded: dict) -> list:
     path = os.path.join(out, "policies_table.json")
     if not os.path.exists(path):
         return []
-    with open(path, encoding="utf-8") as f:
-        rows = json.load(f)
+    rows = read_json(path)
     kept = [r for r in rows if (r["task"], r["policy"], r["variant"]) not in recorded]
     for r in kept:
         r["carried"] = True
@@ -139,14 +147,22 @@ def curves(data: dict, task: str, path: str) -> None:
 BEGIN, END = "<!-- policies-table:begin -->", "<!-- policies-table:end -->"
 
 
-def fill_docs(path: str, table: str) -> None:
-    """Replaces the block between the markers of `path` with `table` (both markers kept)."""
-    with open(path, encoding="utf-8") as f:
-        text = f.read()
+def docs_parts(path: str) -> tuple:
+    """The text of `path` before its table block and after it; checked before anything is written."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+    except (OSError, ValueError) as e:
+        sys.exit(f"policies_table: {path}: {e}")
     if text.count(BEGIN) != 1 or text.count(END) != 1 or text.index(BEGIN) > text.index(END):
         sys.exit(f"policies_table: {path} needs exactly one {BEGIN} ... {END} block")
     head, rest = text.split(BEGIN)
-    _, tail = rest.split(END)
+    return head, rest.split(END)[1]
+
+
+def fill_docs(path: str, parts: tuple, table: str) -> None:
+    """Replaces the block between the markers of `path` with `table` (both markers kept)."""
+    head, tail = parts
     tmp = path + ".tmp"
     with open(tmp, "w", encoding="utf-8") as f:
         f.write(head + BEGIN + "\n" + table + END + tail)
@@ -160,6 +176,7 @@ def main() -> None:
     ap.add_argument("--out", required=True)
     ap.add_argument("--docs", help="a Markdown file whose policies-table block gets the table")
     a = ap.parse_args()
+    docs = docs_parts(a.docs) if a.docs else None
     data = cells(a.runs, a.evals)
     carried = carried_rows(a.out, data)
     if not data and not carried:
@@ -170,7 +187,7 @@ def main() -> None:
     with open(os.path.join(a.out, "policies_table.md"), "w", encoding="utf-8") as f:
         f.write(markdown(rows))
     if a.docs:
-        fill_docs(a.docs, markdown(rows))
+        fill_docs(a.docs, docs, markdown(rows))
     with open(os.path.join(a.out, "policies_table.csv"), "w", newline="", encoding="utf-8") as f:
         w = csv.DictWriter(f, fieldnames=COLUMNS)
         w.writeheader()

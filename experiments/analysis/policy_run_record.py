@@ -42,12 +42,15 @@ def main() -> None:
     a = ap.parse_args()
     if a.points < 2:
         sys.exit("policy_run_record: --points must be at least 2")
-    rec = record(a.log, a.points)
-    tmp = a.out + ".tmp"
-    with open(tmp, "w", encoding="utf-8") as f:
-        json.dump(rec, f, separators=(",", ":"))
-        f.write("\n")
-    os.replace(tmp, a.out)
+    try:
+        rec = record(a.log, a.points)
+        tmp = a.out + ".tmp"
+        with open(tmp, "w", encoding="utf-8") as f:
+            json.dump(rec, f, separators=(",", ":"))
+            f.write("\n")
+        os.replace(tmp, a.out)
+    except (spsarl_logs.LogError, OSError, KeyError) as e:
+        sys.exit(f"policy_run_record: {e}")
 
 
 if __name__ == "__main__":

@@ -102,6 +102,18 @@ class PoliciesTableTest(unittest.TestCase):
         self.assertIn("| PointMassNoVel-v0 | linear | all | -80.0 ± 0.0 |", text)
         self.assertTrue(text.endswith("<!-- policies-table:end -->\nafter\n"))
 
+    def test_damaged_record_is_named_and_nothing_written(self):
+        self.add_run("point_mass-esn-all-seed0", 0, -5.0)
+        with open(os.path.join(self.dir, "runs", "point_mass-esn-all-seed0.json"), "w", encoding="utf-8") as f:
+            f.write("{damaged")
+        r = subprocess.run([PY, os.path.join(ANALYSIS, "policies_table.py"), "--runs", os.path.join(self.dir, "runs"),
+                            "--evals", os.path.join(self.dir, "evals"), "--out", os.path.join(self.dir, "out")],
+                           capture_output=True, text=True)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("point_mass-esn-all-seed0.json", r.stderr)
+        self.assertNotIn("Traceback", r.stderr)
+        self.assertEqual(os.listdir(os.path.join(self.dir, "out")), [])
+
     def test_a_run_without_evaluation_is_left_out(self):
         self.add_run("point_mass-mlp-all-seed0", 0, -50.0)
         self.add_run("point_mass-mlp-all-seed1", 1, -60.0)
