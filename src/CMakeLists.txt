@@ -85,6 +85,12 @@ add_dependencies(spsarl_core spsarl_build_info)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12)
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/policy/esn.cpp PROPERTIES COMPILE_OPTIONS -Wno-use-after-free)
 endif()
+# The fused gate loops select between computed values (tanh's clamp and small-argument cases).
+# GCC vectorises a select only if it may evaluate both sides' comparisons unconditionally, which
+# -fno-trapping-math allows: it changes no result (no reassociation, no contraction), only the
+# assumption that an FP exception could be trapped, and nothing in spsarl traps them.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/policy/gate_kernels.cpp PROPERTIES COMPILE_OPTIONS
+                            -fno-trapping-math)
 # The environments are header code, compiled into every translation unit that steps them (the
 # rollout, the baselines, gym-check), all with the same flags, so `spsarl gym-check` (CTest
 # env.gym_check.*) checks the float32 rounding as training compiles it; numerics::round_f32 keeps

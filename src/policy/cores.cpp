@@ -2,6 +2,9 @@
 // float storage in policy_layout's order; step runs each layer's products and gates.
 #include "cores.hpp"
 
+#include "gate_kernels.hpp"
+#include "ordered_gemv.hpp"
+
 #include <stdexcept>
 #include <string>
 
@@ -16,11 +19,10 @@ void check_size(std::size_t got, std::size_t want, const char* what) {
                                 std::to_string(want));
 }
 
-// σ(v) = (1 + tanh(v/2)) / 2: Eigen vectorises float tanh, not exp-based logistic functions
-// in every version, so both nonlinearities run on the same packet kernel.
-template <class Expr>
-auto sigmoid(const Expr& v) {
-  return 0.5f * ((0.5f * v).tanh() + 1.0f);
+// y = W x or y += W x on ordered_gemv (W column-major, its leading dimension its row count).
+void product(const Eigen::MatrixXf& w, const Eigen::VectorXf& x, Eigen::VectorXf& y, Gemv mode) noexcept {
+  ordered_gemv(static_cast<std::size_t>(w.rows()), static_cast<std::size_t>(w.cols()), w.data(), x.data(), y.data(),
+               mode);
 }
 
 // Consumes a block of `rows × cols` from θ at `offset` into a float matrix.
@@ -78,8 +80,7 @@ GatedCore::GatedCore(const PolicyConfig& c, int gates)
     layer.gh = Eigen::VectorXf::Zero(rows);
     layer.h = Eigen::VectorXf::Zero(n_);
     layer.c = Eigen::VectorXf::Zero(gates == 4 ? n_ : 0);
-    layer.z = Eigen::VectorXf::Zero(n_);
-    layer.r = Eigen::VectorXf::Zero(n_);
+    layer.act = Eigen::VectorXf::Zero(static_cast<Eigen::Index>(gates == 3 ? 2 : 4) * n_);
     layers_.push_back(std::move(layer));
   }
 }
@@ -105,26 +106,18 @@ void GatedCore::reset() noexcept {
 //   z = σ(W_xz x + W_hz h + b_z), r = σ(W_xr x + W_hr h + b_r),
 //   n = tanh(W_xn x + b_n + r ⊙ (W_hn h)), h' = (1 − z) ⊙ n + z ⊙ h.
 void GatedCore::step_gru(Layer& l, const Eigen::VectorXf& x) noexcept {
-  const Eigen::Index n = n_;
-  l.g.noalias() = l.w_x * x;
-  l.g += l.b;
-  l.gh.noalias() = l.w_h * l.h;
-  l.z.array() = sigmoid(l.g.head(n).array() + l.gh.head(n).array());
-  l.r.array() = sigmoid(l.g.segment(n, n).array() + l.gh.segment(n, n).array());
-  l.r.array() = (l.g.tail(n).array() + l.r.array() * l.gh.tail(n).array()).tanh();  // n, in r's storage
-  l.h.array() = (1.0f - l.z.array()) * l.r.array() + l.z.array() * l.h.array();
+  product(l.w_x, x, l.g, Gemv::kAssign);
+  product(l.w_h, l.h, l.gh, Gemv::kAssign);
+  gru_gates(static_cast<std::size_t>(n_), l.g.data(), l.b.data(), l.gh.data(), l.act.data(), l.h.data());
 }
 
 // The LSTM of Hochreiter and Schmidhuber with a forget gate (PyTorch's gate order i, f, g, o):
 //   [i f g o] = W_x x + b + W_h h, c' = σ(f) ⊙ c + σ(i) ⊙ tanh(g), h' = σ(o) ⊙ tanh(c').
 void GatedCore::step_lstm(Layer& l, const Eigen::VectorXf& x) noexcept {
-  const Eigen::Index n = n_;
-  l.g.noalias() = l.w_x * x;
+  product(l.w_x, x, l.g, Gemv::kAssign);
   l.g += l.b;
-  l.g.noalias() += l.w_h * l.h;
-  l.c.array() = sigmoid(l.g.segment(n, n).array()) * l.c.array() +
-                sigmoid(l.g.head(n).array()) * l.g.segment(2 * n, n).array().tanh();
-  l.h.array() = sigmoid(l.g.tail(n).array()) * l.c.array().tanh();
+  product(l.w_h, l.h, l.g, Gemv::kAccumulate);
+  lstm_gates(static_cast<std::size_t>(n_), l.g.data(), l.act.data(), l.c.data(), l.h.data());
 }
 
 std::span<const double> GatedCore::step(std::span<const double> input) {
@@ -172,8 +165,8 @@ std::span<const double> MlpCore::step(std::span<const double> input) {
   s_ = Eigen::Map<const Eigen::VectorXd>(input.data(), n_in_).cast<float>();
   const Eigen::VectorXf* x = &s_;
   for (Layer& l : layers_) {
-    l.h.noalias() = l.w * *x;
-    l.h.array() = (l.h + l.b).array().tanh();
+    product(l.w, *x, l.h, Gemv::kAssign);
+    bias_tanh(static_cast<std::size_t>(l.h.size()), l.b.data(), l.h.data());
     x = &l.h;
   }
   return readout_.apply(*x);

@@ -1,12 +1,13 @@
 // The cores of the policy types other than the single-reservoir ESN (policy/esn.hpp), private to
 // the policy library: policy_type.cpp builds them, tests reach them through make_core.
 //
-// Storage and arithmetic: float weights and state with Eigen's matrix-vector products and its
-// vectorised float tanh (the logistic σ(v) = (1 + tanh(v/2)) / 2 on the same kernel), as the ESN
-// keeps its reservoir in float; the linear policy alone computes in double, since its products
-// are a few dozen multiply-adds and users replay externally trained W in float64. Eigen's float
-// products on the portable build (SSE2, no FMA, -ffp-contract=off) have one summation order per
-// shape, so every rank and every x86-64 machine computes the same bits.
+// Storage and arithmetic: float weights and state, as the ESN keeps its reservoir in float. The
+// gru, lstm and mlp cores run their products on ordered_gemv and their gates in fused loops
+// (gate_kernels.hpp), both in the order and with the tanh of the Eigen expressions they replaced;
+// the deep ESN uses Eigen's products and tanh, which on the portable build (SSE2, no FMA,
+// -ffp-contract=off) have one summation order per shape. The linear policy alone computes in
+// double, since its products are a few dozen multiply-adds and users replay externally trained W
+// in float64. So every rank and every x86-64 machine computes the same bits.
 #pragma once
 
 #include <Eigen/Core>
@@ -54,7 +55,7 @@ class GatedCore final : public Core {
     Eigen::MatrixXf w_h;    // gates·n × n
     Eigen::VectorXf g, gh;  // pre-activations of x and of h
     Eigen::VectorXf h, c;   // state (c: LSTM only)
-    Eigen::VectorXf z, r;   // gate scratch
+    Eigen::VectorXf act;    // gate activations, scratch (GRU: z, r; LSTM: i, f, g, o)
   };
   void step_gru(Layer& l, const Eigen::VectorXf& x) noexcept;
   void step_lstm(Layer& l, const Eigen::VectorXf& x) noexcept;

@@ -1,6 +1,7 @@
 // The ESN: θ layout, initialisation (experiments/METHOD.md#esn-initialisation), kernel of (3)-(4).
 #include "spsarl/policy/esn.hpp"
 
+#include "kernel_clones.hpp"
 #include "spsarl/rng/keyed.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -68,17 +69,7 @@ void fill_sparse(Eigen::Ref<Eigen::MatrixXd> m, int nnz, rng::Stream& stream) {
 // checks. Dynamic-size Eigen expressions on these short vectors cost more in loop set-up than
 // in arithmetic (measured: policy_bench, alternative C).
 //
-// SPSARL_KERNEL_CLONES: GCC compiles the two product kernels twice, for AVX2 and for the
-// baseline ISA, and picks one at load time. This is the one place where a wider ISA is safe for
-// reproducibility: every output row is its own chain of multiplies and adds in column order, so
-// the vector width changes how many rows run at once, never the order of a row's operations;
-// FMA is not enabled and -ffp-contract=off forbids contraction. AVX2 and SSE2 ranks therefore
-// produce the same bits (checked by tests/policy: kernel clones agree).
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__) && !defined(SPSARL_NO_KERNEL_CLONES)
-#define SPSARL_KERNEL_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define SPSARL_KERNEL_CLONES
-#endif
+// The two product kernels are compiled for AVX2 and the baseline ISA (kernel_clones.hpp).
 
 SPSARL_KERNEL_CLONES
 void input_pre(const float* __restrict w_s, std::span<const double> input, std::size_t n_hp,

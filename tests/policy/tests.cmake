@@ -14,6 +14,21 @@ endif()
 add_test(NAME policy.kernel_clones_agree
          COMMAND sh -c "a=$($<TARGET_FILE:esn_digest>) && b=$($<TARGET_FILE:esn_digest_baseline_isa>) && echo \"clones $a baseline $b\" && [ \"$a\" = \"$b\" ]")
 set_tests_properties(policy.kernel_clones_agree PROPERTIES LABELS policy)
+# The same for the gru, lstm and mlp kernels; the baseline build compiles them without
+# -fno-trapping-math (a source property of src/), so GCC leaves their selects unvectorised there:
+# the digest then also compares AVX2 code with scalar code.
+add_executable(kernel_digest ${CMAKE_CURRENT_SOURCE_DIR}/policy/kernel_digest.cpp)
+target_include_directories(kernel_digest PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(kernel_digest PRIVATE spsarl::policy spsarl_flags)
+add_executable(kernel_digest_baseline_isa ${CMAKE_CURRENT_SOURCE_DIR}/policy/kernel_digest.cpp
+                                          ${PROJECT_SOURCE_DIR}/src/policy/gate_kernels.cpp
+                                          ${PROJECT_SOURCE_DIR}/src/policy/ordered_gemv.cpp)
+target_include_directories(kernel_digest_baseline_isa PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/include)
+target_compile_definitions(kernel_digest_baseline_isa PRIVATE SPSARL_NO_KERNEL_CLONES)
+target_link_libraries(kernel_digest_baseline_isa PRIVATE Random123::Random123 spsarl_flags)
+add_test(NAME policy.gate_kernel_clones_agree
+         COMMAND sh -c "a=$($<TARGET_FILE:kernel_digest>) && b=$($<TARGET_FILE:kernel_digest_baseline_isa>) && echo \"clones $a baseline $b\" && [ \"$a\" = \"$b\" ]")
+set_tests_properties(policy.gate_kernel_clones_agree PROPERTIES LABELS policy)
 # Every policy type under the trainer: its logged blocks, rank-count independence (serial and
 # np 1-3) and kill -9 + resume, bit for bit (about 35 s: label long).
 file(GLOB policy_type_configs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/policy/configs/*.toml)
