@@ -9,21 +9,18 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "spsarl/policy/head.hpp"
 
 namespace spsarl::baselines {
 namespace {
 
-ActorCriticOptions options_of(const config::Config& c, const EsnTask& task) {
-  if (c.run.method != config::Method::kActorCritic)
-    throw std::invalid_argument("ActorCriticAlgorithm: run.method must be 'actor_critic', got '" +
-                                std::string(config::to_string(c.run.method)) + "'");
-  const policy::HeadKind head = c.policy.head;
+ActorCriticOptions options_of(const config::BaselineSection& b, const EsnTask& task) {
+  const policy::HeadKind head = task.head();
   if (head == policy::HeadKind::kGreedy)
     throw std::invalid_argument("ActorCriticAlgorithm: needs a softmax or gaussian head");
   const bool gaussian = head == policy::HeadKind::kGaussian;
-  const config::BaselineSection& b = c.baseline;
   return ActorCriticOptions{
       .kind = gaussian ? ActorKind::kGaussian : ActorKind::kSoftmax,
       .n_actions = gaussian ? task.esn_config().n_outputs / 2 : task.esn_config().n_outputs,
@@ -72,12 +69,13 @@ const Eigen::VectorXd& find(const train::StateVectors& s, const char* name, Eige
 
 }  // namespace
 
-ActorCriticAlgorithm::ActorCriticAlgorithm(const config::Config& c)
-    : config_(c),
-      task_(c),
-      gaussian_(c.policy.head == policy::HeadKind::kGaussian),
+ActorCriticAlgorithm::ActorCriticAlgorithm(BaselineSpec spec)
+    : baseline_(spec.baseline),
+      iterations_(spec.iterations),
+      task_(std::move(spec.task), spec.task_options),
+      gaussian_(task_.head() == policy::HeadKind::kGaussian),
       layout_(ac_layout(task_.esn_config(), gaussian_, task_.bias())),
-      ac_(options_of(c, task_)),
+      ac_(options_of(baseline_, task_)),
       h_next_(Eigen::VectorXd::Zero(task_.n_features())),
       action_(Eigen::VectorXd::Zero(gaussian_ ? task_.environment().action_dim() : 0)) {
   const Eigen::VectorXd& esn0 = task_.esn_theta_initial();
@@ -135,9 +133,9 @@ train::StateVectors ActorCriticAlgorithm::state() const {
 }
 
 void ActorCriticAlgorithm::restore(std::int64_t next_iteration, const train::StateVectors& state) {
-  if (next_iteration < 0 || next_iteration > config_.run.iterations)
+  if (next_iteration < 0 || next_iteration > iterations_)
     throw std::invalid_argument(fmt::format("restore: iteration {} outside [0, {}]", next_iteration,
-                                            config_.run.iterations));
+                                            iterations_));
   const Eigen::VectorXd& theta = find(state, "theta", theta_.size());
   const Eigen::Index n_res = task_.reservoir_size_in_theta();
   if (theta.head(n_res) != theta0_.head(n_res))
@@ -156,7 +154,7 @@ void ActorCriticAlgorithm::restore(std::int64_t next_iteration, const train::Sta
 }
 
 TrainingEpisode ActorCriticAlgorithm::train_episode(std::int64_t k) {
-  const std::uint64_t seed = config_.run.seed;
+  const std::uint64_t seed = task_.run_seed();
   rng::Stream actions(training_key(seed, k, rng::Purpose::kAction));
   env::Env& env = task_.environment();
   const std::span<double> action(action_.data(), static_cast<std::size_t>(action_.size()));
@@ -176,7 +174,7 @@ TrainingEpisode ActorCriticAlgorithm::train_episode(std::int64_t k) {
     ++ep.steps;
     // h' of the observation after the step: used unless the step terminated (and then only with
     // bootstrap_terminal). A truncated step bootstraps on it: the time limit is not terminal.
-    if (!r.terminated || config_.baseline.bootstrap_terminal) h_next_ = task_.advance();
+    if (!r.terminated || baseline_.bootstrap_terminal) h_next_ = task_.advance();
     const double delta = ac_.update(r.reward, r.terminated, h_next_);
     sq += delta * delta;
     if (r.done()) break;
@@ -187,12 +185,12 @@ TrainingEpisode ActorCriticAlgorithm::train_episode(std::int64_t k) {
 
 train::TrainResult ActorCriticAlgorithm::run(train::TrainerObserver& observer) {
   return run_episodic(
-      next_k_, config_.run.iterations, theta_, observer,
-      EpisodicSteps{.learning_rate = config_.baseline.actor_learning_rate,
+      next_k_, iterations_, theta_, observer,
+      EpisodicSteps{.learning_rate = baseline_.actor_learning_rate,
                     .train = [this](std::int64_t k) { return train_episode(k); },
                     .check =
                         [this] {
-                          const double max = config_.baseline.max_readout_norm;
+                          const double max = baseline_.max_readout_norm;
                           std::string p = readout_problem("the actor readout", ac_.actor(), max);
                           return p.empty()
                                      ? readout_problem("the critic readout", ac_.critic(), max)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "spsarl/env/registry.hpp"
 #include "spsarl/policy/head.hpp"
@@ -12,12 +13,12 @@
 
 namespace spsarl::baselines {
 
-EsnTask::EsnTask(const config::Config& c)
-    : seed_(c.run.seed),
-      crn_(c.spsa.common_random_numbers),
-      bias_(c.baseline.readout_bias),
-      evaluation_episodes_(c.spsa.evaluation_episodes),
-      task_(train::make_task_setup(c)),
+EsnTask::EsnTask(train::TaskSetup task, const EsnTaskOptions& o)
+    : seed_(o.run_seed),
+      crn_(o.common_random_numbers),
+      bias_(o.readout_bias),
+      evaluation_episodes_(o.evaluation_episodes),
+      task_(std::move(task)),
       reservoir_params_(task_.layout[0].size() + task_.layout[1].size()),
       check_(*task_.env),
       policy_(task_.policy, task_.head),

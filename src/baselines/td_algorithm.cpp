@@ -9,16 +9,10 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 namespace spsarl::baselines {
 namespace {
-
-TdRule rule_of(config::Method method) {
-  if (method == config::Method::kQ) return TdRule::kQLearning;
-  if (method == config::Method::kSarsa) return TdRule::kSarsa;
-  throw std::invalid_argument("TdAlgorithm: run.method must be 'q' or 'sarsa', got '" +
-                              std::string(config::to_string(method)) + "'");
-}
 
 optim::BlockLayout td_layout(const policy::EsnConfig& esn, bool bias) {
   optim::BlockLayout l = policy::esn_layout(esn);
@@ -30,19 +24,20 @@ optim::BlockLayout td_layout(const policy::EsnConfig& esn, bool bias) {
 
 }  // namespace
 
-TdAlgorithm::TdAlgorithm(const config::Config& c)
-    : config_(c),
-      task_(c),
+TdAlgorithm::TdAlgorithm(TdRule rule, BaselineSpec spec)
+    : baseline_(spec.baseline),
+      iterations_(spec.iterations),
+      task_(std::move(spec.task), spec.task_options),
       layout_(td_layout(task_.esn_config(), task_.bias())),
-      td_(rule_of(c.run.method), task_.esn_config().n_outputs, task_.n_features(),
-          c.baseline.discount, c.baseline.learning_rate, c.baseline.normalized_step) {
+      td_(rule, task_.esn_config().n_outputs, task_.n_features(), baseline_.discount, baseline_.learning_rate,
+          baseline_.normalized_step) {
   const optim::Block& q = layout_[2];
   // "output": W_q starts from θ_0's W_a, so [W_s, W_h, W_q] is the SPSA runs' θ_0 (same init);
   // "zero": W_q = 0. The bias starts at 0 either way.
   theta0_ = Eigen::VectorXd::Zero(optim::layout_size(layout_));
   const Eigen::VectorXd& esn0 = task_.esn_theta_initial();
   theta0_.head(esn0.size()) = esn0;
-  if (c.baseline.q_init == config::QInit::kZero) theta0_.segment(q.offset, q.size()).setZero();
+  if (baseline_.q_init == config::QInit::kZero) theta0_.segment(q.offset, q.size()).setZero();
   theta_ = theta0_;
   load_weights();
 }
@@ -66,9 +61,9 @@ void TdAlgorithm::restore(std::int64_t next_iteration, const train::StateVectors
   if (it->second.size() != theta_.size())
     throw std::invalid_argument(fmt::format("restore: θ has {} parameters, the config needs {}", it->second.size(),
                                             theta_.size()));
-  if (next_iteration < 0 || next_iteration > config_.run.iterations)
+  if (next_iteration < 0 || next_iteration > iterations_)
     throw std::invalid_argument(fmt::format("restore: iteration {} outside [0, {}]", next_iteration,
-                                            config_.run.iterations));
+                                            iterations_));
   // W_s and W_h are fixed: a state whose reservoir differs from θ_0's belongs to another run.
   const Eigen::Index n_res = task_.reservoir_size_in_theta();
   if (it->second.head(n_res) != theta0_.head(n_res))
@@ -79,9 +74,9 @@ void TdAlgorithm::restore(std::int64_t next_iteration, const train::StateVectors
 }
 
 TrainingEpisode TdAlgorithm::train_episode(std::int64_t k) {
-  const config::BaselineSection& b = config_.baseline;
+  const config::BaselineSection& b = baseline_;
   const double eps = epsilon_at(k, b.epsilon_start, b.epsilon_end, b.epsilon_decay_iterations);
-  const std::uint64_t seed = config_.run.seed;
+  const std::uint64_t seed = task_.run_seed();
   rng::Stream explore(training_key(seed, k, rng::Purpose::kExplore));
 
   TrainingEpisode ep;
@@ -106,13 +101,13 @@ TrainingEpisode TdAlgorithm::train_episode(std::int64_t k) {
 }
 
 train::TrainResult TdAlgorithm::run(train::TrainerObserver& observer) {
-  return run_episodic(next_k_, config_.run.iterations, theta_, observer,
-                      EpisodicSteps{.learning_rate = config_.baseline.learning_rate,
+  return run_episodic(next_k_, iterations_, theta_, observer,
+                      EpisodicSteps{.learning_rate = baseline_.learning_rate,
                                     .train = [this](std::int64_t k) { return train_episode(k); },
                                     .check =
                                         [this] {
                                           return readout_problem("the Q readout", td_.weights(),
-                                                                 config_.baseline.max_readout_norm);
+                                                                 baseline_.max_readout_norm);
                                         },
                                     .evaluate =
                                         [this](std::int64_t k) {

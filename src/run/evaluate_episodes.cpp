@@ -50,7 +50,7 @@ void add_record(const std::vector<double>& r, io::EvaluatedRun& run) {
 }  // namespace
 
 void run_episodes(EvaluationPlan& plan, const EvaluateOptions& o, policy::ActionMode mode, dist::Communicator* comm) {
-  train::PolicyEvaluator ev(plan.config, plan.policy.esn_theta, mode, o.seed, plan.policy.readout);
+  train::PolicyEvaluator ev(train::make_task_setup(plan.config), plan.policy.esn_theta, mode, o.seed, plan.policy.readout);
   // The reservoir is rebuilt from the config and the run seed; a log whose θ_0 it does not
   // reproduce was written by an spsarl that initialised differently.
   const Eigen::VectorXd& theta0 = ev.setup().theta_initial;

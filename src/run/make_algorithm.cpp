@@ -23,11 +23,25 @@ bool is_baseline(std::string_view method) noexcept {
   return m && config::is_baseline(*m);
 }
 
+baselines::BaselineSpec baseline_spec(const config::Config& config) {
+  return baselines::BaselineSpec{
+      .task = train::make_task_setup(config),
+      .task_options = {.run_seed = config.run.seed,
+                       .common_random_numbers = config.spsa.common_random_numbers,
+                       .readout_bias = config.baseline.readout_bias,
+                       .evaluation_episodes = config.spsa.evaluation_episodes},
+      .baseline = config.baseline,
+      .iterations = config.run.iterations,
+  };
+}
+
 std::unique_ptr<train::Algorithm> make_baseline(const config::Config& config) {
   switch (config.run.method) {
     case config::Method::kQ:
-    case config::Method::kSarsa: return std::make_unique<baselines::TdAlgorithm>(config);
-    case config::Method::kActorCritic: return std::make_unique<baselines::ActorCriticAlgorithm>(config);
+      return std::make_unique<baselines::TdAlgorithm>(baselines::TdRule::kQLearning, baseline_spec(config));
+    case config::Method::kSarsa:
+      return std::make_unique<baselines::TdAlgorithm>(baselines::TdRule::kSarsa, baseline_spec(config));
+    case config::Method::kActorCritic: return std::make_unique<baselines::ActorCriticAlgorithm>(baseline_spec(config));
     case config::Method::kSpsa: break;
   }
   throw std::invalid_argument("make_baseline: run.method 'spsa' is not a baseline (q, sarsa, actor_critic)");

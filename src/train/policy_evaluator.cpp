@@ -14,10 +14,9 @@ rng::Key evaluation_key(std::uint64_t eval_seed, std::int64_t episode,
       .run_seed = eval_seed, .purpose = purpose, .episode = static_cast<std::uint64_t>(episode)};
 }
 
-PolicyEvaluator::PolicyEvaluator(const config::Config& config, Eigen::VectorXd policy_theta,
-                                 policy::ActionMode mode, std::uint64_t eval_seed,
-                                 std::optional<policy::LinearReadout> readout)
-    : task_(make_task_setup(config)),
+PolicyEvaluator::PolicyEvaluator(TaskSetup task, Eigen::VectorXd policy_theta, policy::ActionMode mode,
+                                 std::uint64_t eval_seed, std::optional<policy::LinearReadout> readout)
+    : task_(std::move(task)),
       policy_(task_.policy, task_.head),
       theta_(std::move(policy_theta)),
       readout_(std::move(readout)),
@@ -25,7 +24,7 @@ PolicyEvaluator::PolicyEvaluator(const config::Config& config, Eigen::VectorXd p
       seed_(eval_seed) {
   if (theta_.size() != task_.theta_initial.size())
     throw std::invalid_argument(
-        fmt::format("the policy θ has {} parameters, the config's ESN needs {}", theta_.size(),
+        fmt::format("the policy θ has {} parameters, the config's policy needs {}", theta_.size(),
                     task_.theta_initial.size()));
   if (readout_ && (readout_->n_state() != task_.policy.esn.reservoir_size ||
                    readout_->n_outputs() != task_.policy.esn.n_outputs))

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <utility>
 #include <vector>
 
 #include "spsarl/baselines/episodic_loop.hpp"
@@ -18,6 +19,12 @@
 
 namespace spsarl::baselines {
 namespace {
+
+// The baselines' EsnTask of config c, as run::make_baseline builds it.
+baselines::EsnTask esn_task(const config::Config& c) {
+  baselines::BaselineSpec spec = run::baseline_spec(c);
+  return baselines::EsnTask(std::move(spec.task), spec.task_options);
+}
 
 struct Recorder final : train::TrainerObserver {
   std::vector<train::IterationStats> stats;
@@ -199,7 +206,7 @@ TEST(BaselineFactory, SharesTheSpsaInitialisationAndNamesBlocks) {
 
 TEST(ReadoutBias, FeaturesEndWithAConstantOne) {
   config::Config c = make_config("q", "Acrobot-v1", "greedy", 100);
-  EsnTask with(c);
+  EsnTask with = esn_task(c);
   EXPECT_TRUE(with.bias());
   EXPECT_EQ(with.n_features(), with.reservoir_units() + 1);
   Eigen::VectorXd x = with.begin_episode(3);
@@ -208,7 +215,7 @@ TEST(ReadoutBias, FeaturesEndWithAConstantOne) {
   x = with.advance();
   EXPECT_EQ(x[40], 1.0);
   c.baseline.readout_bias = false;
-  EsnTask without(c);
+  EsnTask without = esn_task(c);
   EXPECT_EQ(without.n_features(), without.reservoir_units());
   const Eigen::VectorXd h = without.begin_episode(3);
   EXPECT_EQ(h.size(), 40);
@@ -221,7 +228,7 @@ TEST(ReadoutBias, FeaturesEndWithAConstantOne) {
 TEST(ReadoutBias, EvaluationUsesTheBias) {
   // Greedy (CartPole: pushing left and right always fall at different steps from this start).
   const config::Config c = make_config("q", "CartPole-v1", "greedy", 200);
-  EsnTask task(c);
+  EsnTask task = esn_task(c);
   const train::WorkItem item{.iteration = 4, .direction = 0, .sign = train::Sign::kEvaluation, .episode = 0};
   const std::uint64_t env_seed = rng::derive_seed(train::episode_key(c.run.seed, item, true, rng::Purpose::kEnvReset));
   auto constant_episode = [&](const char* id, int max_steps, auto act) {
@@ -250,7 +257,7 @@ TEST(ReadoutBias, EvaluationUsesTheBias) {
 
   // Gaussian: a bias of +1 on the mean and −50 on σ's input (σ ≈ 2e-22) is the constant action +1.
   const config::Config g = make_config("actor_critic", "MountainCarContinuous-v0", "gaussian", 300);
-  EsnTask gtask(g);
+  EsnTask gtask = esn_task(g);
   Eigen::MatrixXd readout = Eigen::MatrixXd::Zero(2, 41);
   readout(0, 40) = 1.0;
   readout(1, 40) = -50.0;
@@ -265,7 +272,7 @@ TEST(ReadoutBias, EvaluationUsesTheBias) {
   // Without the bias: the policy SPSA's rollout gives on [W_s, W_h, W] (Acrobot, greedy).
   config::Config plain = make_config("q", "Acrobot-v1", "greedy", 200);
   plain.baseline.readout_bias = false;
-  EsnTask no_bias(plain);
+  EsnTask no_bias = esn_task(plain);
   train::TaskSetup setup = train::make_task_setup(plain);
   Eigen::VectorXd theta = setup.theta_initial;
   const optim::Block w_a = setup.layout[2];

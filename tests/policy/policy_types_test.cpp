@@ -298,3 +298,56 @@ TEST(PolicyTypes, BadConfigsAreRefused) {
 
 }  // namespace
 }  // namespace spsarl::policy
+
+namespace spsarl::policy {
+namespace {
+
+// Every head on every type, through the rollout: greedy and deterministic draw nothing (any action
+// stream gives the same episode), softmax's mean mode is the greedy policy on the same θ, and the
+// sampling heads' episodes depend on their stream.
+TEST(PolicyTypes, EveryHeadActsOnEveryType) {
+  struct Case {
+    env::ActionType action;
+    HeadKind head;
+  };
+  const Case cases[] = {{env::ActionType::kDiscrete, HeadKind::kGreedy},
+                        {env::ActionType::kDiscrete, HeadKind::kSoftmax},
+                        {env::ActionType::kContinuous, HeadKind::kGaussian},
+                        {env::ActionType::kContinuous, HeadKind::kDeterministic}};
+  for (const auto type : {PolicyType::kGru, PolicyType::kLstm, PolicyType::kMlp, PolicyType::kLinear, PolicyType::kEsn})
+    for (const int layers : {1, 2})
+      for (const Case& k : cases) {
+        testing::FakeEnv env(k.action, 60);
+        const env::ObservationFilter filter(env, env::ObservationMode::kFull);
+        const PolicyConfig c = policy_config_for(env, filter, k.head, config_of(type, layers));
+        const std::string what = name_of(c) + ", head " + std::string(to_string(k.head));
+        Policy policy(c, k.head);
+        Eigen::VectorXd theta = policy_initial_theta(c, 3);
+        theta.array() += 0.3;  // linear starts at zero; move every type off its start
+        auto episode = [&](std::uint64_t stream_seed, std::uint64_t env_seed, ActionMode mode, Policy& p) {
+          rng::Stream st(rng::Key{.run_seed = stream_seed, .purpose = rng::Purpose::kAction});
+          return run_episode(env, filter, p, as_span(theta), env_seed, st, RolloutOptions{.mode = mode});
+        };
+        int differ = 0;
+        for (std::uint64_t e = 0; e < 6; ++e) {
+          const EpisodeResult a = episode(1, e, ActionMode::kSample, policy), b = episode(2, e, ActionMode::kSample, policy);
+          ASSERT_FALSE(std::isnan(a.total_reward)) << what;
+          differ += a.total_reward != b.total_reward || a.steps != b.steps;
+          if (k.head == HeadKind::kSoftmax) {
+            Policy greedy(policy_config_for(env, filter, HeadKind::kGreedy, config_of(type, layers)), HeadKind::kGreedy);
+            const EpisodeResult m = episode(1, e, ActionMode::kMean, policy), g = episode(2, e, ActionMode::kSample, greedy);
+            EXPECT_EQ(m.total_reward, g.total_reward) << what << ", episode " << e;
+            EXPECT_EQ(m.steps, g.steps) << what << ", episode " << e;
+          }
+        }
+        const bool draws = k.head == HeadKind::kSoftmax || k.head == HeadKind::kGaussian;
+        if (draws) {
+          EXPECT_GT(differ, 0) << what << ": the sampled actions never changed an episode";
+        } else {
+          EXPECT_EQ(differ, 0) << what << ": the action stream changed an episode";
+        }
+      }
+}
+
+}  // namespace
+}  // namespace spsarl::policy

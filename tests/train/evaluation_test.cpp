@@ -101,8 +101,8 @@ output_scaling = 3.0
 TEST(PolicyEvaluator, EpisodeIDependsOnlyOnSAndI) {
   const config::Config c = cartpole("softmax");
   const Eigen::VectorXd theta = make_task_setup(c).theta_initial;
-  PolicyEvaluator a(c, theta, policy::ActionMode::kSample, 11),
-      b(c, theta, policy::ActionMode::kSample, 11);
+  PolicyEvaluator a(make_task_setup(c), theta, policy::ActionMode::kSample, 11),
+      b(make_task_setup(c), theta, policy::ActionMode::kSample, 11);
   std::vector<EpisodeOutcome> forward;
   for (int i = 0; i < 6; ++i) forward.push_back(a.run(i));
   for (int i = 5; i >= 0; --i) {  // another evaluator, the other order: the same episodes
@@ -110,7 +110,7 @@ TEST(PolicyEvaluator, EpisodeIDependsOnlyOnSAndI) {
     EXPECT_EQ(o.total_reward, forward[static_cast<std::size_t>(i)].total_reward);
     EXPECT_EQ(o.steps, forward[static_cast<std::size_t>(i)].steps);
   }
-  PolicyEvaluator other_seed(c, theta, policy::ActionMode::kSample, 12);
+  PolicyEvaluator other_seed(make_task_setup(c), theta, policy::ActionMode::kSample, 12);
   int differ = 0;
   for (int i = 0; i < 6; ++i)
     differ += other_seed.run(i).steps != forward[static_cast<std::size_t>(i)].steps;
@@ -120,9 +120,9 @@ TEST(PolicyEvaluator, EpisodeIDependsOnlyOnSAndI) {
 TEST(PolicyEvaluator, MeanModeOfSoftmaxIsTheGreedyPolicy) {
   const config::Config soft = cartpole("softmax"), greedy = cartpole("greedy");
   const Eigen::VectorXd theta = make_task_setup(soft).theta_initial;
-  PolicyEvaluator mean(soft, theta, policy::ActionMode::kMean, 1),
-      argmax(greedy, theta, policy::ActionMode::kSample, 1);
-  PolicyEvaluator sample(soft, theta, policy::ActionMode::kSample, 1);
+  PolicyEvaluator mean(make_task_setup(soft), theta, policy::ActionMode::kMean, 1),
+      argmax(make_task_setup(greedy), theta, policy::ActionMode::kSample, 1);
+  PolicyEvaluator sample(make_task_setup(soft), theta, policy::ActionMode::kSample, 1);
   int differ = 0;
   for (int i = 0; i < 8; ++i) {
     const EpisodeOutcome m = mean.run(i), g = argmax.run(i);
@@ -135,7 +135,7 @@ TEST(PolicyEvaluator, MeanModeOfSoftmaxIsTheGreedyPolicy) {
 
 TEST(PolicyEvaluator, RecordsOneRowPerStep) {
   const config::Config c = cartpole("greedy");
-  PolicyEvaluator ev(c, make_task_setup(c).theta_initial, policy::ActionMode::kSample, 4);
+  PolicyEvaluator ev(make_task_setup(c), make_task_setup(c).theta_initial, policy::ActionMode::kSample, 4);
   policy::Trajectory t;
   const EpisodeOutcome o = ev.run(2, &t);
   ASSERT_EQ(static_cast<std::int64_t>(t.rows()), o.steps);
@@ -155,7 +155,7 @@ TEST(PolicyEvaluator, RecordsOneRowPerStep) {
 
 TEST(PolicyEvaluator, RefusesAThetaOfAnotherShape) {
   const config::Config c = cartpole("greedy");
-  EXPECT_THROW(PolicyEvaluator(c, Eigen::VectorXd::Zero(5), policy::ActionMode::kSample, 0),
+  EXPECT_THROW(PolicyEvaluator(make_task_setup(c), Eigen::VectorXd::Zero(5), policy::ActionMode::kSample, 0),
                std::invalid_argument);
 }
 

@@ -38,8 +38,9 @@ namespace spsarl::baselines {
 
 class ActorCriticAlgorithm final : public train::Algorithm {
  public:
-  /// run.method must be "actor_critic" with a softmax or gaussian head.
-  explicit ActorCriticAlgorithm(const config::Config& config);
+  /// Actor-critic (run.method "actor_critic") on the task of `spec`, whose head must be softmax
+  /// or gaussian. Throws std::invalid_argument otherwise.
+  explicit ActorCriticAlgorithm(BaselineSpec spec);
 
   train::TrainResult run(train::TrainerObserver& observer) override;
   [[nodiscard]] std::int64_t next_iteration() const override { return next_k_; }
@@ -58,7 +59,8 @@ class ActorCriticAlgorithm final : public train::Algorithm {
   void sync_theta();                  // θ ← the learner's readouts
   void load_theta();  // the learner's readouts ← θ
 
-  config::Config config_;
+  config::BaselineSection baseline_;
+  std::int64_t iterations_;
   EsnTask task_;
   bool gaussian_;
   optim::BlockLayout layout_;

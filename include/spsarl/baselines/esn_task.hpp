@@ -38,9 +38,32 @@ inline constexpr std::uint64_t kTrainingSign = 3;
                   .direction = 0, .sign = kTrainingSign, .episode = 0};
 }
 
+/// What EsnTask takes from a run config besides its task (run::baseline_spec translates it).
+struct EsnTaskOptions {
+  std::uint64_t run_seed = 0;          ///< run.seed: keys θ_0 (in the task) and every episode
+  bool common_random_numbers = false;  ///< spsa.common_random_numbers: the evaluation items' keys
+  bool readout_bias = false;           ///< baseline.readout_bias
+  int evaluation_episodes = 1;         ///< spsa.evaluation_episodes
+};
+
+/// Everything a baseline algorithm is built from: the task (as SPSA's runners build it), the
+/// options above, the [baseline] section and the iteration count.
+struct BaselineSpec {
+  train::TaskSetup task;
+  EsnTaskOptions task_options;
+  config::BaselineSection baseline;
+  std::int64_t iterations = 0;
+};
+
 class EsnTask {
  public:
-  explicit EsnTask(const config::Config& config);
+  /// Throws std::invalid_argument unless the head is greedy, softmax or gaussian.
+  EsnTask(train::TaskSetup task, const EsnTaskOptions& options);
+
+  /// run.seed, which keys every training and evaluation episode.
+  [[nodiscard]] std::uint64_t run_seed() const noexcept { return seed_; }
+  /// The policy head (the baselines act greedily, by softmax or by a Gaussian).
+  [[nodiscard]] policy::HeadKind head() const noexcept { return task_.head; }
 
   [[nodiscard]] env::Env& environment() noexcept { return *task_.env; }
   [[nodiscard]] const env::ObservationFilter& filter() const noexcept { return *task_.filter; }

@@ -26,8 +26,8 @@ namespace spsarl::baselines {
 
 class TdAlgorithm final : public train::Algorithm {
  public:
-  /// run.method must be "q" or "sarsa". Throws std::invalid_argument otherwise.
-  explicit TdAlgorithm(const config::Config& config);
+  /// Q-learning or SARSA (run.method "q" or "sarsa") on the task of `spec`.
+  TdAlgorithm(TdRule rule, BaselineSpec spec);
 
   train::TrainResult run(train::TrainerObserver& observer) override;
   [[nodiscard]] std::int64_t next_iteration() const override { return next_k_; }
@@ -45,7 +45,8 @@ class TdAlgorithm final : public train::Algorithm {
   void sync_theta();    // θ's W_q (and b_q) blocks ← the learner's weights
   void load_weights();  // the learner's weights ← θ's W_q (and b_q) blocks
 
-  config::Config config_;
+  config::BaselineSection baseline_;
+  std::int64_t iterations_;
   EsnTask task_;
   optim::BlockLayout layout_;
   Eigen::VectorXd theta0_, theta_;

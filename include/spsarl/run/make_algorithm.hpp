@@ -7,6 +7,7 @@
 #include <memory>
 #include <string_view>
 
+#include "spsarl/baselines/esn_task.hpp"
 #include "spsarl/config/config.hpp"
 #include "spsarl/train/algorithm.hpp"
 
@@ -19,6 +20,10 @@ namespace spsarl::run {
 
 /// True for the methods make_baseline builds: "q", "sarsa", "actor_critic".
 [[nodiscard]] bool is_baseline(std::string_view method) noexcept;
+
+/// What a baseline is built from: the task (train::make_task_setup) and the config's seed,
+/// evaluation protocol, [baseline] section and iterations.
+[[nodiscard]] baselines::BaselineSpec baseline_spec(const config::Config& config);
 
 /// The baseline algorithm of config.run.method, at iteration 0 (call restore() to resume).
 /// Throws std::invalid_argument for any other method (including "spsa").

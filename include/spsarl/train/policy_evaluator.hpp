@@ -9,7 +9,6 @@
 #include <cstdint>
 #include <optional>
 
-#include "spsarl/config/config.hpp"
 #include "spsarl/policy/linear_readout.hpp"
 #include "spsarl/policy/rollout.hpp"
 #include "spsarl/rng/keyed.hpp"
@@ -26,13 +25,12 @@ namespace spsarl::train {
 
 class PolicyEvaluator {
  public:
-  /// `policy_theta` is an ESN θ ([W_s, W_h, W_a]) of the config's shape, acted on by the config's
-  /// head in `mode`. With `readout` (a baseline's, baselines::acting_policy) the head acts on
+  /// `policy_theta` is a θ of `task`'s layout (make_task_setup of the run's config), acted on by
+  /// the task's head in `mode`. With `readout` (a baseline's, baselines::acting_policy) the head acts on
   /// that double readout of the reservoir state instead of θ's W_a, as the baseline's own
   /// evaluation does (baselines::EsnTask::evaluate). Throws std::invalid_argument on a θ or a
   /// readout of the wrong size.
-  PolicyEvaluator(const config::Config& config, Eigen::VectorXd policy_theta,
-                  policy::ActionMode mode, std::uint64_t eval_seed,
+  PolicyEvaluator(TaskSetup task, Eigen::VectorXd policy_theta, policy::ActionMode mode, std::uint64_t eval_seed,
                   std::optional<policy::LinearReadout> readout = std::nullopt);
 
   /// Episode `episode` (0-based), recording its steps into `recorder` if given.
