@@ -55,7 +55,14 @@ void FloatReadout::set(const double* w_a) noexcept {
 }
 
 std::span<const double> FloatReadout::apply(const Eigen::VectorXf& f) noexcept {
-  y_f_.noalias() = w_ * f;
+  // Eigen computes a one-row product as a dot product, in another order than its column-major
+  // kernel's, which ordered_gemv keeps: a single output (one continuous action, deterministic
+  // head) stays on Eigen.
+  if (w_.rows() == 1) {
+    y_f_.noalias() = w_ * f;
+  } else {
+    product(w_, f, y_f_, Gemv::kAssign);
+  }
   y_f_ += b_;
   y_ = y_f_.cast<double>();
   return output();

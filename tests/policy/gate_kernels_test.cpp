@@ -117,10 +117,10 @@ Eigen::ArrayXf reference_gemv(const Eigen::MatrixXf& a, const Eigen::VectorXf& x
 }
 
 TEST(OrderedGemv, IsEigensColumnMajorProductBitForBit) {
-  // Rows across every tile and tail; columns below, at and above the 128 where blocking starts,
+  // Rows across every tile and tail (2: a readout); columns below, at and above the 128 where blocking starts,
   // and rows on both sides of the 8000 (32000 bytes) that shortens the blocks.
-  for (const Eigen::Index rows : {3, 7, 8, 33, 96, 100, 200, 1537, 8000, 8003})
-    for (const Eigen::Index cols : {1, 4, 5, 31, 127, 128, 129, 300}) {
+  for (const Eigen::Index rows : {2, 3, 7, 8, 10, 33, 96, 100, 200, 1537, 8000, 8003})
+    for (const Eigen::Index cols : {1, 4, 5, 31, 127, 128, 129, 300, 513}) {
       if (rows * cols > 2'000'000) continue;
       const Eigen::MatrixXf a = uniform(rows * cols, -1, 1, 9).matrix().reshaped(rows, cols);
       const Eigen::VectorXf x = uniform(cols, -2, 2, 10).matrix();

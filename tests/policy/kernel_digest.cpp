@@ -53,6 +53,14 @@ int main() {
       mix(y);
     }
   }
+  for (const std::size_t rows : {2, 5}) {  // readouts: the scalar rows, blocked from 128 columns
+    for (const std::size_t cols : {33, 129, 513}) {
+      const auto a = uniform(rows * cols, -1, 1, s), x = uniform(cols, -2, 2, s);
+      auto y = std::vector<float>(rows);
+      policy::detail::ordered_gemv(rows, cols, a.data(), x.data(), y.data(), Gemv::kAssign);
+      mix(y);
+    }
+  }
   std::printf("%016llx\n", static_cast<unsigned long long>(digest));
   return 0;
 }
