@@ -42,23 +42,32 @@ Eigen::Index take_with_bias(std::span<const double> theta, Eigen::Index offset, 
 
 }  // namespace
 
-FloatReadout::FloatReadout(int n_outputs, int n_features)
-    : w_(Eigen::MatrixXf::Zero(n_outputs, n_features)),
+FloatReadout::FloatReadout(int n_outputs, int n_features, ReadoutOrder order)
+    : order_(order),
+      w_(order == ReadoutOrder::kEigen ? Eigen::MatrixXf::Zero(n_outputs, n_features)
+                                       : Eigen::MatrixXf::Zero(n_features, n_outputs)),
       b_(Eigen::VectorXf::Zero(n_outputs)),
       y_f_(Eigen::VectorXf::Zero(n_outputs)),
       y_(Eigen::VectorXd::Zero(n_outputs)) {}
 
 void FloatReadout::set(const double* w_a) noexcept {
-  const ConstMap block(w_a, w_.rows(), w_.cols() + 1);
-  w_ = block.leftCols(w_.cols()).cast<float>();
-  b_ = block.col(w_.cols()).cast<float>();
+  const Eigen::Index outputs = b_.size(), features = order_ == ReadoutOrder::kEigen ? w_.cols() : w_.rows();
+  const ConstMap block(w_a, outputs, features + 1);
+  if (order_ == ReadoutOrder::kEigen) {
+    w_ = block.leftCols(features).cast<float>();
+  } else {
+    w_ = block.leftCols(features).transpose().cast<float>();  // column o of w_ is output o's row
+  }
+  b_ = block.col(features).cast<float>();
 }
 
 std::span<const double> FloatReadout::apply(const Eigen::VectorXf& f) noexcept {
-  // Eigen computes a one-row product as a dot product, in another order than its column-major
-  // kernel's, which ordered_gemv keeps: a single output (one continuous action, deterministic
-  // head) stays on Eigen.
-  if (w_.rows() == 1) {
+  if (order_ == ReadoutOrder::kLanes) {
+    lane_dot_rows(static_cast<std::size_t>(w_.cols()), static_cast<std::size_t>(w_.rows()), w_.data(), f.data(),
+                  y_f_.data());
+  } else if (w_.rows() == 1) {
+    // Eigen computes a one-row product as a dot product, in another order than its column-major
+    // kernel's, which ordered_gemv keeps: a single output stays on Eigen.
     y_f_.noalias() = w_ * f;
   } else {
     product(w_, f, y_f_, Gemv::kAssign);
@@ -75,7 +84,7 @@ GatedCore::GatedCore(const PolicyConfig& c, int gates)
       n_(c.hidden_size),
       theta_size_(optim::layout_size(policy_layout(c))),  // validates c
       s_(Eigen::VectorXf::Zero(c.n_inputs)),
-      readout_(c.n_outputs, c.hidden_size),
+      readout_(c.n_outputs, c.hidden_size, ReadoutOrder::kEigen),
       features_(Eigen::VectorXd::Zero(c.hidden_size)) {
   const Eigen::Index rows = static_cast<Eigen::Index>(gates) * n_;
   for (int l = 0; l < c.layers; ++l) {
@@ -152,7 +161,7 @@ MlpCore::MlpCore(const PolicyConfig& c)
       n_out_(c.n_outputs),
       theta_size_(optim::layout_size(policy_layout(c))),
       s_(Eigen::VectorXf::Zero(c.n_inputs)),
-      readout_(c.n_outputs, c.hidden_size),
+      readout_(c.n_outputs, c.hidden_size, ReadoutOrder::kLanes),
       features_(Eigen::VectorXd::Zero(c.hidden_size)) {
   for (int l = 0; l < c.layers; ++l)
     layers_.push_back(Layer{.w = Eigen::MatrixXf::Zero(c.hidden_size, l == 0 ? n_in_ : c.hidden_size),

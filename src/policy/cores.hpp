@@ -18,10 +18,19 @@
 
 namespace spsarl::policy::detail {
 
+/// The summation order of a FloatReadout: ordered_gemv's (Eigen's), or lane_dot_rows'.
+enum class ReadoutOrder { kEigen, kLanes };
+
 /// W_a [f; 1] in float from features f: the readout the gru, lstm and mlp cores end with.
+///
+/// The gru and lstm cores sum it in Eigen's order (kEigen), the mlp in eight lanes (kLanes). The
+/// lanes are up to 6 times faster at 32 to 512 units (a 2-row readout in Eigen's order is two
+/// chains of dependent adds), and for a 4-input MLP the readout is most of a step. The gated
+/// cores keep Eigen's order so that the policy study's GRU and LSTM cells keep their bits; moving
+/// them to kLanes changes their logs and means re-running those cells.
 class FloatReadout {
  public:
-  FloatReadout(int n_outputs, int n_features);
+  FloatReadout(int n_outputs, int n_features, ReadoutOrder order);
   /// Loads W_a (n_outputs × (n_features + 1), column-major, the last column the bias).
   void set(const double* w_a) noexcept;
   /// y = W f + b, returned in double.
@@ -31,7 +40,8 @@ class FloatReadout {
   }
 
  private:
-  Eigen::MatrixXf w_;
+  ReadoutOrder order_;
+  Eigen::MatrixXf w_;  // column-major (kEigen) or row-major, one row per output (kLanes)
   Eigen::VectorXf b_, y_f_;
   Eigen::VectorXd y_;
 };

@@ -87,4 +87,22 @@ void ordered_gemv(std::size_t rows, std::size_t cols, const float* __restrict a,
   for (std::size_t i = tiled; i < rows; ++i) row(rows, cols, block, a + i, x, y + i);
 }
 
+SPSARL_KERNEL_CLONES
+void lane_dot_rows(std::size_t rows, std::size_t cols, const float* __restrict w, const float* __restrict f,
+                   float* __restrict y) noexcept {
+  for (std::size_t o = 0; o < rows; ++o) {
+    const float* __restrict row = w + o * cols;
+    V8 acc = {};
+    std::size_t j = 0;
+    for (; j + kLanes <= cols; j += kLanes) {
+      V8 wv, fv;
+      std::memcpy(&wv, row + j, sizeof wv);
+      std::memcpy(&fv, f + j, sizeof fv);
+      acc = wv * fv + acc;
+    }
+    for (std::size_t k = 0; j < cols; ++j, ++k) acc[k] = row[j] * f[j] + acc[k];
+    y[o] = ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
+  }
+}
+
 }  // namespace spsarl::policy::detail

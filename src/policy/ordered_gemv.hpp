@@ -20,6 +20,13 @@ enum class Gemv { kAssign, kAccumulate };
 /// y = A x (kAssign) or y = y + A x (kAccumulate), A column-major with leading dimension `rows`.
 void ordered_gemv(std::size_t rows, std::size_t cols, const float* a, const float* x, float* y, Gemv mode) noexcept;
 
+/// y_o = Σ_j W(o, j) f_j for every row o of a row-major W (rows × cols, leading dimension cols),
+/// in a second fixed order, made for readouts (a few rows, many columns): 8 partial sums, the
+/// entry j going to partial sum j mod 8 (a = W(o, j) f_j + a, j increasing), added at the end as
+/// ((a0 + a4) + (a1 + a5)) + ((a2 + a6) + (a3 + a7)). Eight independent chains, where the order
+/// above has one per row.
+void lane_dot_rows(std::size_t rows, std::size_t cols, const float* w, const float* f, float* y) noexcept;
+
 /// Columns per block of the summation order above.
 [[nodiscard]] constexpr std::size_t gemv_block_columns(std::size_t rows, std::size_t cols) noexcept {
   if (cols < 128) return cols;

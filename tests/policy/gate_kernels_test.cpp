@@ -1,6 +1,7 @@
 // Tests of the gru, lstm and mlp cores' kernels (src/policy/gate_kernels.hpp, ordered_gemv.hpp):
 // bit for bit against the Eigen expressions those cores ran before the kernels existed (so the
-// logs made then keep their bits), and ordered_gemv against a scalar loop of its documented order.
+// logs made then keep their bits), and ordered_gemv and lane_dot_rows against scalar loops of
+// their documented orders.
 #include "policy/gate_kernels.hpp"
 
 #include <gtest/gtest.h>
@@ -137,6 +138,23 @@ TEST(OrderedGemv, IsEigensColumnMajorProductBitForBit) {
                    Gemv::kAccumulate);
       EXPECT_EQ(first_difference(got.array(), want.array()), -1) << rows << " x " << cols << " accumulate";
       EXPECT_EQ(first_difference(got.array(), reference_gemv(a, x, y0.array(), Gemv::kAccumulate)), -1);
+    }
+}
+
+TEST(LaneDotRows, SumsInItsDocumentedOrder) {
+  for (const std::size_t rows : {1, 2, 5})
+    for (const std::size_t cols : {1, 7, 8, 9, 33, 128, 513}) {
+      const Eigen::ArrayXf w = uniform(static_cast<Eigen::Index>(rows * cols), -1, 1, 12);
+      const Eigen::ArrayXf f = uniform(static_cast<Eigen::Index>(cols), -2, 2, 13);
+      Eigen::ArrayXf got(static_cast<Eigen::Index>(rows)), want(static_cast<Eigen::Index>(rows));
+      lane_dot_rows(rows, cols, w.data(), f.data(), got.data());
+      for (std::size_t o = 0; o < rows; ++o) {
+        float a[8] = {};
+        for (std::size_t j = 0; j < cols; ++j)
+          a[j % 8] = w[static_cast<Eigen::Index>(o * cols + j)] * f[static_cast<Eigen::Index>(j)] + a[j % 8];
+        want[static_cast<Eigen::Index>(o)] = ((a[0] + a[4]) + (a[1] + a[5])) + ((a[2] + a[6]) + (a[3] + a[7]));
+      }
+      EXPECT_EQ(first_difference(got, want), -1) << rows << " x " << cols;
     }
 }
 

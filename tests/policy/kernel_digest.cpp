@@ -59,6 +59,8 @@ int main() {
       auto y = std::vector<float>(rows);
       policy::detail::ordered_gemv(rows, cols, a.data(), x.data(), y.data(), Gemv::kAssign);
       mix(y);
+      policy::detail::lane_dot_rows(rows, cols, a.data(), x.data(), y.data());
+      mix(y);
     }
   }
   std::printf("%016llx\n", static_cast<unsigned long long>(digest));
