@@ -38,6 +38,22 @@ spsarl_find(tomlplusplus libtomlplusplus-dev FALSE)
 spsarl_find(CLI11 libcli11-dev FALSE)
 spsarl_find(fmt libfmt-dev FALSE)
 spsarl_find(nlohmann_json nlohmann-json3-dev FALSE)
+spsarl_find(mujoco libmujoco-dev FALSE 2.2 CONFIG)
+# Debian 12's mujoco::mujoco names /usr/include/libqhull_r/, which only libqhull-dev creates
+# (MuJoCo's headers do not include it), and CMake refuses a target with a missing include path.
+macro(spsarl_drop_missing_include_dirs target)
+  get_target_property(_spsarl_dirs ${target} INTERFACE_INCLUDE_DIRECTORIES)
+  set(_spsarl_kept "")
+  foreach(_spsarl_dir IN LISTS _spsarl_dirs)
+    if(EXISTS "${_spsarl_dir}")
+      list(APPEND _spsarl_kept "${_spsarl_dir}")
+    endif()
+  endforeach()
+  set_target_properties(${target} PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_spsarl_kept}")
+endmacro()
+if(SPSARL_HAVE_mujoco)
+  spsarl_drop_missing_include_dirs(mujoco::mujoco)
+endif()
 
 # Spectra (the iterative eigensolver of large reservoirs) is header-only on top of Eigen, ships
 # no CMake package on Debian 12, and is used by the core's sources only (never its headers).

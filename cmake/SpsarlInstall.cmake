@@ -34,3 +34,10 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/spsarlConfigVersion.cmake
 install(FILES ${PROJECT_BINARY_DIR}/spsarlConfig.cmake ${PROJECT_BINARY_DIR}/spsarlConfigVersion.cmake
               ${PROJECT_SOURCE_DIR}/cmake/FindRandom123.cmake
         DESTINATION ${SPSARL_INSTALL_CMAKEDIR})
+
+# The MuJoCo model files the locomotion tasks embed, with their licence (MIT, OpenAI and the
+# Farama Foundation): P/share/spsarl/mujoco/.
+if(TARGET spsarl_mujoco)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/src/mujoco/assets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/spsarl/mujoco
+          COMPONENT mujoco)
+endif()

@@ -15,6 +15,7 @@ main_packages=(
   libeigen3-dev libopenmpi-dev openmpi-bin libboost-serialization-dev libhdf5-dev
   libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev librandom123-dev libspectra-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libmujoco-dev
   python3-h5py python3-numpy python3-matplotlib
   # Not used by spsarl: matplotlib's python3-fonttools depends on "python3-scipy | python3-munkres",
   # and apt takes the first. Present, munkres satisfies it, which keeps out 25 packages (SciPy,

@@ -20,6 +20,8 @@
 #   run         the run layer: sessions (start, resume, log, checkpoints, stop), observers,
 #               sweeps and the algorithm factory (above train, baselines, dist and the logs)
 #   app         the `spsarl` commands: parsing and printing only (no public headers)
+#   mujoco      Gymnasium's MuJoCo locomotion tasks (env; Debian's libmujoco-dev), registered by
+#               the spsarl executable
 #   cli         spsarl::cli::run_cli, the whole command line as one call (the `spsarl`
 #               executable, src/bin/spsarl.cpp, and a user's own executable with extra environments)
 # A layer whose dependencies were not found is left out (cmake/SpsarlDependencies.cmake), and
@@ -122,6 +124,13 @@ if(SPSARL_HAVE_run)
     PUBLIC spsarl::train spsarl::baselines spsarl::runlog spsarl::checkpoint spsarl::dist spsarl::config
     PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
 endif()
+if(SPSARL_HAVE_mujoco)
+  include(${PROJECT_SOURCE_DIR}/cmake/SpsarlEmbedAssets.cmake)
+  file(GLOB spsarl_mujoco_assets CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mujoco/assets/*.xml)
+  spsarl_embed_assets(${PROJECT_BINARY_DIR}/generated/mujoco_assets.cpp ${spsarl_mujoco_assets})
+  spsarl_add_library(mujoco DIRS mujoco SOURCES ${PROJECT_BINARY_DIR}/generated/mujoco_assets.cpp
+                     PUBLIC spsarl::env PRIVATE mujoco::mujoco)
+endif()
 if(SPSARL_HAVE_app)
   # app/console.hpp includes <fmt/format.h>: fmt is part of app's interface.
   spsarl_add_library(app DIRS app PUBLIC spsarl::run spsarl::check fmt::fmt PRIVATE CLI11::CLI11
@@ -129,6 +138,10 @@ if(SPSARL_HAVE_app)
   spsarl_add_library(cli DIRS cli PUBLIC spsarl::app PRIVATE CLI11::CLI11 fmt::fmt)
   add_executable(spsarl bin/spsarl.cpp)
   target_link_libraries(spsarl PRIVATE spsarl::cli spsarl_flags)
+  if(SPSARL_HAVE_mujoco)  # the executable registers the locomotion tasks
+    target_link_libraries(spsarl PRIVATE spsarl::mujoco)
+    target_compile_definitions(spsarl PRIVATE SPSARL_HAVE_MUJOCO)
+  endif()
   set_target_properties(spsarl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()
 

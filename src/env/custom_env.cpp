@@ -70,7 +70,7 @@ StepResult CustomEnv::step(std::span<const double> action) {
   for (std::size_t i = 0; i < action.size(); ++i) {
     if (std::isnan(action[i])) [[unlikely]]
       detail::throw_nan_action(spec_.id);
-    action_[i] = std::clamp(action[i], spec_.action_low[i], spec_.action_high[i]);
+    action_[i] = spec_.clip_actions ? std::clamp(action[i], spec_.action_low[i], spec_.action_high[i]) : action[i];
   }
   check_steppable();
   return finish(transition(state_, action_, rng_));
@@ -82,6 +82,7 @@ void CustomEnv::set_state(std::span<const double> state, std::optional<int> elap
   std::copy(state.begin(), state.end(), state_.begin());
   if (elapsed_steps) elapsed_ = *elapsed_steps;
   phase_ = Phase::kRunning;
+  load_state(state_);
   observe(state_, obs_, rng_);
 }
 

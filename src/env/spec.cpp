@@ -89,6 +89,7 @@ EnvSpec spec_of(const Env& env) {
   s.state_dim = static_cast<int>(env.state().size());
   s.max_episode_steps = env.max_episode_steps();
   s.return_range = declared_return_range(env);
+  if (const auto* custom = dynamic_cast<const CustomEnv*>(&env)) s.clip_actions = custom->spec().clip_actions;
   return s;
 }
 

@@ -68,10 +68,10 @@ class CustomEnv : public Env {
   /// Discrete: checks the action is in [0, num_actions) and the order (a step before the first
   /// reset, or after a done() step, throws std::logic_error), then transition.
   StepResult step(int action) final;
-  /// Continuous: rejects a wrong size or NaN, clips to the action bounds as Gymnasium does,
-  /// then transition with the clipped action.
+  /// Continuous: rejects a wrong size or NaN, clips to the action bounds as Gymnasium does
+  /// (unless the spec's clip_actions is false), then transition with the clipped action.
   StepResult step(std::span<const double> action) final;
-  /// Copies `state`, then observe (which may draw from the stream, like a step).
+  /// Copies `state`, then load_state and observe (which may draw from the stream, like a step).
   void set_state(std::span<const double> state, std::optional<int> elapsed_steps = {}) final;
 
  protected:
@@ -82,6 +82,9 @@ class CustomEnv : public Env {
   virtual Transition transition(std::span<double> state, int action, rng::Stream& rng);
   /// `action` has action_dim values, already clipped to the bounds.
   virtual Transition transition(std::span<double> state, std::span<const double> action, rng::Stream& rng);
+  /// Called by set_state with the state just copied in, before observe: an environment that
+  /// keeps its dynamics elsewhere too (a physics engine's own data) loads the state there.
+  virtual void load_state(std::span<const double> /*state*/) {}
   /// Writes the observation of `state` (observation_dim values): after every reset, step and
   /// set_state. Sensor noise, if any, is drawn from `rng`.
   virtual void observe(std::span<const double> state, std::span<double> observation, rng::Stream& rng) = 0;

@@ -44,6 +44,10 @@ struct EnvSpec {
   std::vector<double> action_low;
   std::vector<double> action_high;
 
+  /// Whether CustomEnv::step clips a continuous action to the bounds before the dynamics see
+  /// it, as Gymnasium's Box environments do. Gymnasium's MuJoCo environments do not: the
+  /// simulator clamps its controls, and the control cost is of the action as given.
+  bool clip_actions = true;
   /// Size of Env::state() (what set_state takes), at least 1.
   int state_dim = 0;
   /// The TimeLimit when `env.max_episode_steps` is "default"; at least 1.

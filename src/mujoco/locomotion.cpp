@@ -1,0 +1,91 @@
+// The locomotion tasks of Gymnasium v4 (their constants) and their registration.
+#include "spsarl/mujoco/locomotion.hpp"
+
+#include <array>
+#include <limits>
+#include <mutex>
+
+#include "locomotion_env.hpp"
+#include "spsarl/env/registry.hpp"
+
+namespace spsarl::mujoco {
+namespace {
+
+using detail::Health;
+using detail::Task;
+
+// Gymnasium's (0.7, inf) for Hopper's z: the parameters must be finite, and no finite z reaches
+// the largest double.
+constexpr double kNoUpperLimit = std::numeric_limits<double>::max();
+
+const std::array<Task, 4>& tasks() {
+  static const std::array<Task, 4> t = {{
+      {.id = "Swimmer-v4",
+       .model = "swimmer.xml",
+       .frame_skip = 4,
+       .excluded_positions = 2,
+       .params = {{"forward_reward_weight", 1.0}, {"ctrl_cost_weight", 1e-4}, {"reset_noise_scale", 0.1}}},
+      {.id = "Hopper-v4",
+       .model = "hopper.xml",
+       .frame_skip = 4,
+       .excluded_positions = 1,
+       .observation_velocity_clip = 10.0,
+       .health = Health::kHopper,
+       .params = {{"forward_reward_weight", 1.0},
+                  {"ctrl_cost_weight", 1e-3},
+                  {"healthy_reward", 1.0},
+                  {"terminate_when_unhealthy", 1.0},
+                  {"healthy_state_min", -100.0},
+                  {"healthy_state_max", 100.0},
+                  {"healthy_z_min", 0.7},
+                  {"healthy_z_max", kNoUpperLimit},
+                  {"healthy_angle_min", -0.2},
+                  {"healthy_angle_max", 0.2},
+                  {"reset_noise_scale", 5e-3}}},
+      {.id = "HalfCheetah-v4",
+       .model = "half_cheetah.xml",
+       .frame_skip = 5,
+       .excluded_positions = 1,
+       .normal_velocity_noise = true,
+       .params = {{"forward_reward_weight", 1.0}, {"ctrl_cost_weight", 0.1}, {"reset_noise_scale", 0.1}}},
+      {.id = "Walker2d-v4",
+       .model = "walker2d.xml",
+       .frame_skip = 4,
+       .excluded_positions = 1,
+       .observation_velocity_clip = 10.0,
+       .health = Health::kWalker,
+       .params = {{"forward_reward_weight", 1.0},
+                  {"ctrl_cost_weight", 1e-3},
+                  {"healthy_reward", 1.0},
+                  {"terminate_when_unhealthy", 1.0},
+                  {"healthy_z_min", 0.8},
+                  {"healthy_z_max", 2.0},
+                  {"healthy_angle_min", -1.0},
+                  {"healthy_angle_max", 1.0},
+                  {"reset_noise_scale", 5e-3}}},
+  }};
+  return t;
+}
+
+constexpr std::array<std::string_view, 4> kIds = {"Swimmer-v4", "Hopper-v4", "HalfCheetah-v4", "Walker2d-v4"};
+
+}  // namespace
+
+std::span<const std::string_view> locomotion_ids() noexcept { return kIds; }
+
+std::string_view mujoco_version() noexcept { return mj_versionString(); }
+
+void register_locomotion_envs() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    for (const Task& task : tasks()) {
+      auto model = detail::load_model(task.model);
+      env::register_env(detail::task_spec(task, *model),
+                        [&task, model](const env::EnvSpec& spec, const env::Options& options) {
+                          return std::make_unique<detail::LocomotionEnv>(task, model, spec, options);
+                        });
+    }
+  });
+}
+
+}  // namespace spsarl::mujoco

@@ -1,0 +1,143 @@
+// The step, reset, observation and healthy check of locomotion_env.hpp.
+#include "locomotion_env.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+namespace spsarl::mujoco::detail {
+
+env::EnvSpec task_spec(const Task& task, const mjModel& m) {
+  env::EnvSpec s;
+  s.id = std::string(task.id);
+  s.params = task.params;
+  const int n_pos = m.nq - task.excluded_positions;
+  const int n_obs = n_pos + m.nv;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  s.observation_low.assign(static_cast<std::size_t>(n_obs), -kInf);
+  s.observation_high.assign(static_cast<std::size_t>(n_obs), kInf);
+  for (int i = 0; i < n_pos; ++i) s.position_indices.push_back(i);
+  for (int a = 0; a < m.nu; ++a) {
+    s.action_low.push_back(static_cast<float>(m.actuator_ctrlrange[2 * a]));
+    s.action_high.push_back(static_cast<float>(m.actuator_ctrlrange[2 * a + 1]));
+  }
+  s.clip_actions = false;
+  s.state_dim = m.nq + m.nv;
+  s.max_episode_steps = 1000;
+  return s;
+}
+
+LocomotionEnv::LocomotionEnv(const Task& task, std::shared_ptr<const mjModel> model, const env::EnvSpec& spec,
+                             const env::Options& options)
+    : CustomEnv(spec, options),
+      task_(&task),
+      model_(std::move(model)),
+      data_(mj_makeData(model_.get())),
+      dt_(model_->opt.timestep * task.frame_skip),
+      forward_weight_(options.param("forward_reward_weight")),
+      ctrl_weight_(options.param("ctrl_cost_weight")),
+      noise_scale_(options.param("reset_noise_scale")) {
+  if (!data_) throw std::runtime_error("mujoco: cannot allocate the data of " + std::string(task.id));
+  if (task.health != Health::kAlways) {
+    healthy_reward_ = options.param("healthy_reward");
+    terminate_when_unhealthy_ = options.param("terminate_when_unhealthy") != 0.0;
+    z_min_ = options.param("healthy_z_min"), z_max_ = options.param("healthy_z_max");
+    angle_min_ = options.param("healthy_angle_min"), angle_max_ = options.param("healthy_angle_max");
+  }
+  if (task.health == Health::kHopper)
+    state_min_ = options.param("healthy_state_min"), state_max_ = options.param("healthy_state_max");
+}
+
+LocomotionEnv::LocomotionEnv(const LocomotionEnv& other)
+    : CustomEnv(other),
+      task_(other.task_),
+      model_(other.model_),
+      data_(mj_makeData(model_.get())),
+      dt_(other.dt_),
+      forward_weight_(other.forward_weight_),
+      ctrl_weight_(other.ctrl_weight_),
+      noise_scale_(other.noise_scale_),
+      healthy_reward_(other.healthy_reward_),
+      terminate_when_unhealthy_(other.terminate_when_unhealthy_),
+      z_min_(other.z_min_),
+      z_max_(other.z_max_),
+      angle_min_(other.angle_min_),
+      angle_max_(other.angle_max_),
+      state_min_(other.state_min_),
+      state_max_(other.state_max_) {
+  if (!data_) throw std::runtime_error("mujoco: cannot allocate the data of " + std::string(task_->id));
+  mj_copyData(data_.get(), model_.get(), other.data_.get());
+}
+
+bool LocomotionEnv::is_healthy() const noexcept {
+  const mjData& d = *data_;
+  const mjModel& m = *model_;
+  if (task_->health == Health::kAlways) return true;
+  const double z = d.qpos[1], angle = d.qpos[2];
+  bool healthy = z_min_ < z && z < z_max_ && angle_min_ < angle && angle < angle_max_;
+  if (task_->health == Health::kHopper) {
+    // Gymnasium's state_vector()[2:]: qpos after x and z, then all of qvel.
+    for (int i = 2; i < m.nq; ++i) healthy = healthy && state_min_ < d.qpos[i] && d.qpos[i] < state_max_;
+    for (int i = 0; i < m.nv; ++i) healthy = healthy && state_min_ < d.qvel[i] && d.qvel[i] < state_max_;
+  }
+  return healthy;
+}
+
+void LocomotionEnv::store_state(std::span<double> state) const noexcept {
+  std::copy(data_->qpos, data_->qpos + model_->nq, state.begin());
+  std::copy(data_->qvel, data_->qvel + model_->nv, state.begin() + model_->nq);
+}
+
+// Gymnasium's reset: mj_resetData, then qpos = qpos0 + U(−s, s) per entry and qvel = U(−s, s)
+// (HalfCheetah: s·N(0, 1)), all of qpos's draws before qvel's, then mj_forward.
+void LocomotionEnv::reset_state(rng::Stream& rng, std::span<double> state) {
+  const mjModel& m = *model_;
+  mjData& d = *data_;
+  mj_resetData(&m, &d);
+  const double s = noise_scale_;
+  for (int i = 0; i < m.nq; ++i) d.qpos[i] = m.qpos0[i] + rng.uniform(-s, s);
+  for (int i = 0; i < m.nv; ++i) d.qvel[i] = task_->normal_velocity_noise ? s * rng.normal() : rng.uniform(-s, s);
+  mj_forward(&m, &d);
+  store_state(state);
+}
+
+void LocomotionEnv::load_state(std::span<const double> state) {
+  const mjModel& m = *model_;
+  std::copy(state.begin(), state.begin() + m.nq, data_->qpos);
+  std::copy(state.begin() + m.nq, state.end(), data_->qvel);
+  mj_forward(&m, data_.get());
+}
+
+env::Transition LocomotionEnv::transition(std::span<double> state, std::span<const double> action,
+                                          rng::Stream& /*rng*/) {
+  const mjModel& m = *model_;
+  mjData& d = *data_;
+  const double x_before = d.qpos[0];
+  std::copy(action.begin(), action.end(), d.ctrl);  // MuJoCo clamps to ctrlrange itself
+  for (int k = 0; k < task_->frame_skip; ++k) mj_step(&m, &d);
+  mj_rnePostConstraint(&m, &d);
+  const double x_velocity = (d.qpos[0] - x_before) / dt_;
+  double squares = 0.0;  // np.sum(np.square(action)): a plain loop for fewer than 8 entries
+  for (const double a : action) squares += a * a;
+  const double ctrl_cost = ctrl_weight_ * squares;
+  const double forward_reward = forward_weight_ * x_velocity;
+  store_state(state);
+  if (task_->health == Health::kAlways) return {.reward = forward_reward - ctrl_cost, .terminated = false};
+  const bool healthy = is_healthy();
+  const double healthy_reward = (healthy || terminate_when_unhealthy_ ? 1.0 : 0.0) * healthy_reward_;
+  return {.reward = (forward_reward + healthy_reward) - ctrl_cost,
+          .terminated = terminate_when_unhealthy_ && !healthy};
+}
+
+void LocomotionEnv::observe(std::span<const double> /*state*/, std::span<double> observation, rng::Stream& /*rng*/) {
+  const mjModel& m = *model_;
+  const mjData& d = *data_;
+  const int n_pos = m.nq - task_->excluded_positions;
+  std::copy(d.qpos + task_->excluded_positions, d.qpos + m.nq, observation.begin());
+  const double clip = task_->observation_velocity_clip;
+  for (int i = 0; i < m.nv; ++i)
+    observation[static_cast<std::size_t>(n_pos + i)] = clip > 0 ? std::clamp(d.qvel[i], -clip, clip) : d.qvel[i];
+}
+
+}  // namespace spsarl::mujoco::detail

@@ -1,0 +1,72 @@
+// One locomotion task on a shared mjModel and its own mjData: Gymnasium's v4 MujocoEnv step
+// (ctrl = action, frame_skip × mj_step, then mj_rnePostConstraint) with the task's observation,
+// reward terms, healthy ranges and reset noise (locomotion.cpp describes each task).
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "model.hpp"
+#include "spsarl/env/custom_env.hpp"
+
+namespace spsarl::mujoco::detail {
+
+/// Which healthy check a task has (Gymnasium's is_healthy).
+enum class Health {
+  kAlways,  ///< no check (Swimmer, HalfCheetah)
+  kHopper,  ///< z, the torso angle, and every state entry after x and z in range
+  kWalker,  ///< z and the torso angle in range
+};
+
+/// What distinguishes one task: its model and Gymnasium's v4 constants.
+struct Task {
+  std::string_view id;     ///< "Hopper-v4"
+  std::string_view model;  ///< the embedded model file, "hopper.xml"
+  int frame_skip = 1;
+  int excluded_positions = 1;          ///< leading qpos entries the observation leaves out (x; x and y)
+  double observation_velocity_clip = 0;  ///< > 0: qvel clipped to ±this in the observation
+  bool normal_velocity_noise = false;  ///< qvel noise scale·N(0, 1) instead of U(−scale, scale)
+  Health health = Health::kAlways;
+  std::map<std::string, double> params;  ///< the v4 keyword arguments and their defaults
+};
+
+/// The spec of `task` on `model`: observation qpos[excluded:] then qvel, unbounded; the position
+/// indices are the qpos part; the action box is the actuators' ctrlrange (in float32, as
+/// Gymnasium's Box holds it), not clipped by the environment; state qpos then qvel; 1000 steps.
+[[nodiscard]] env::EnvSpec task_spec(const Task& task, const mjModel& model);
+
+class LocomotionEnv final : public env::CustomEnv {
+ public:
+  LocomotionEnv(const Task& task, std::shared_ptr<const mjModel> model, const env::EnvSpec& spec,
+                const env::Options& options);
+  LocomotionEnv(const LocomotionEnv& other);
+  LocomotionEnv& operator=(const LocomotionEnv&) = delete;
+  [[nodiscard]] std::unique_ptr<Env> clone() const override { return std::make_unique<LocomotionEnv>(*this); }
+
+  /// The simulator's data (tests read the reward terms' inputs from it).
+  [[nodiscard]] const mjData& data() const noexcept { return *data_; }
+  /// Whether the current state is healthy (always true for a task without a healthy check).
+  [[nodiscard]] bool is_healthy() const noexcept;
+
+ protected:
+  void reset_state(rng::Stream& rng, std::span<double> state) override;
+  env::Transition transition(std::span<double> state, std::span<const double> action, rng::Stream& rng) override;
+  void observe(std::span<const double> state, std::span<double> observation, rng::Stream& rng) override;
+  void load_state(std::span<const double> state) override;
+
+ private:
+  void store_state(std::span<double> state) const noexcept;
+
+  const Task* task_;
+  std::shared_ptr<const mjModel> model_;
+  DataPtr data_;
+  double dt_;
+  // The task's parameters, read once from the options.
+  double forward_weight_, ctrl_weight_, noise_scale_, healthy_reward_ = 0;
+  bool terminate_when_unhealthy_ = false;
+  double z_min_ = 0, z_max_ = 0, angle_min_ = 0, angle_max_ = 0, state_min_ = 0, state_max_ = 0;
+};
+
+}  // namespace spsarl::mujoco::detail
