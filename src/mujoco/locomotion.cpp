@@ -11,6 +11,7 @@
 namespace spsarl::mujoco {
 namespace {
 
+using detail::Forward;
 using detail::Health;
 using detail::Task;
 
@@ -18,8 +19,8 @@ using detail::Task;
 // the largest double.
 constexpr double kNoUpperLimit = std::numeric_limits<double>::max();
 
-const std::array<Task, 4>& tasks() {
-  static const std::array<Task, 4> t = {{
+const std::array<Task, 6>& tasks() {
+  static const std::array<Task, 6> t = {{
       {.id = "Swimmer-v4",
        .model = "swimmer.xml",
        .frame_skip = 4,
@@ -63,11 +64,40 @@ const std::array<Task, 4>& tasks() {
                   {"healthy_angle_min", -1.0},
                   {"healthy_angle_max", 1.0},
                   {"reset_noise_scale", 5e-3}}},
+      {.id = "Ant-v4",
+       .model = "ant.xml",
+       .frame_skip = 5,
+       .excluded_positions = 2,
+       .normal_velocity_noise = true,
+       .health = Health::kAnt,
+       .forward = Forward::kTorso,
+       .params = {{"ctrl_cost_weight", 0.5},
+                  {"use_contact_forces", 0.0},
+                  {"healthy_reward", 1.0},
+                  {"terminate_when_unhealthy", 1.0},
+                  {"healthy_z_min", 0.2},
+                  {"healthy_z_max", 1.0},
+                  {"reset_noise_scale", 0.1}}},
+      {.id = "Humanoid-v4",
+       .model = "humanoid.xml",
+       .frame_skip = 5,
+       .excluded_positions = 2,
+       .health = Health::kHumanoid,
+       .forward = Forward::kMassCenter,
+       .body_observation = true,
+       .params = {{"forward_reward_weight", 1.25},
+                  {"ctrl_cost_weight", 0.1},
+                  {"healthy_reward", 5.0},
+                  {"terminate_when_unhealthy", 1.0},
+                  {"healthy_z_min", 1.0},
+                  {"healthy_z_max", 2.0},
+                  {"reset_noise_scale", 1e-2}}},
   }};
   return t;
 }
 
-constexpr std::array<std::string_view, 4> kIds = {"Swimmer-v4", "Hopper-v4", "HalfCheetah-v4", "Walker2d-v4"};
+constexpr std::array<std::string_view, 6> kIds = {"Swimmer-v4",  "Hopper-v4", "HalfCheetah-v4",
+                                                  "Walker2d-v4", "Ant-v4",    "Humanoid-v4"};
 
 }  // namespace
 

@@ -2,6 +2,7 @@
 #include "locomotion_env.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <utility>
@@ -13,7 +14,8 @@ env::EnvSpec task_spec(const Task& task, const mjModel& m) {
   s.id = std::string(task.id);
   s.params = task.params;
   const int n_pos = m.nq - task.excluded_positions;
-  const int n_obs = n_pos + m.nv;
+  int n_obs = n_pos + m.nv;
+  if (task.body_observation) n_obs += m.nbody * 10 + m.nbody * 6 + m.nv + m.nbody * 6;
   constexpr double kInf = std::numeric_limits<double>::infinity();
   s.observation_low.assign(static_cast<std::size_t>(n_obs), -kInf);
   s.observation_high.assign(static_cast<std::size_t>(n_obs), kInf);
@@ -35,7 +37,8 @@ LocomotionEnv::LocomotionEnv(const Task& task, std::shared_ptr<const mjModel> mo
       model_(std::move(model)),
       data_(mj_makeData(model_.get())),
       dt_(model_->opt.timestep * task.frame_skip),
-      forward_weight_(options.param("forward_reward_weight")),
+      // Ant-v4 has no forward_reward_weight: its forward reward is the x velocity itself.
+      forward_weight_(task.params.contains("forward_reward_weight") ? options.param("forward_reward_weight") : 1.0),
       ctrl_weight_(options.param("ctrl_cost_weight")),
       noise_scale_(options.param("reset_noise_scale")) {
   if (!data_) throw std::runtime_error("mujoco: cannot allocate the data of " + std::string(task.id));
@@ -43,10 +46,19 @@ LocomotionEnv::LocomotionEnv(const Task& task, std::shared_ptr<const mjModel> mo
     healthy_reward_ = options.param("healthy_reward");
     terminate_when_unhealthy_ = options.param("terminate_when_unhealthy") != 0.0;
     z_min_ = options.param("healthy_z_min"), z_max_ = options.param("healthy_z_max");
-    angle_min_ = options.param("healthy_angle_min"), angle_max_ = options.param("healthy_angle_max");
   }
+  if (task.health == Health::kHopper || task.health == Health::kWalker)
+    angle_min_ = options.param("healthy_angle_min"), angle_max_ = options.param("healthy_angle_max");
   if (task.health == Health::kHopper)
     state_min_ = options.param("healthy_state_min"), state_max_ = options.param("healthy_state_max");
+  if (task.params.contains("use_contact_forces") && options.param("use_contact_forces") != 0.0)
+    throw std::invalid_argument(std::string(task.id) +
+                                ": use_contact_forces = 1 is not supported (it adds 84 observation components, and "
+                                "an environment's observation size is fixed by its spec)");
+  if (task.forward == Forward::kTorso) {
+    torso_ = mj_name2id(model_.get(), mjOBJ_BODY, "torso");
+    if (torso_ < 0) throw std::runtime_error(std::string(task.id) + ": the model has no body 'torso'");
+  }
 }
 
 LocomotionEnv::LocomotionEnv(const LocomotionEnv& other)
@@ -55,6 +67,7 @@ LocomotionEnv::LocomotionEnv(const LocomotionEnv& other)
       model_(other.model_),
       data_(mj_makeData(model_.get())),
       dt_(other.dt_),
+      torso_(other.torso_),
       forward_weight_(other.forward_weight_),
       ctrl_weight_(other.ctrl_weight_),
       noise_scale_(other.noise_scale_),
@@ -73,7 +86,19 @@ LocomotionEnv::LocomotionEnv(const LocomotionEnv& other)
 bool LocomotionEnv::is_healthy() const noexcept {
   const mjData& d = *data_;
   const mjModel& m = *model_;
-  if (task_->health == Health::kAlways) return true;
+  switch (task_->health) {
+    case Health::kAlways: return true;
+    case Health::kAnt: {
+      for (int i = 0; i < m.nq; ++i)
+        if (!std::isfinite(d.qpos[i])) return false;
+      for (int i = 0; i < m.nv; ++i)
+        if (!std::isfinite(d.qvel[i])) return false;
+      return z_min_ <= d.qpos[2] && d.qpos[2] <= z_max_;
+    }
+    case Health::kHumanoid: return z_min_ < d.qpos[2] && d.qpos[2] < z_max_;
+    case Health::kHopper:
+    case Health::kWalker: break;
+  }
   const double z = d.qpos[1], angle = d.qpos[2];
   bool healthy = z_min_ < z && z < z_max_ && angle_min_ < angle && angle < angle_max_;
   if (task_->health == Health::kHopper) {
@@ -82,6 +107,24 @@ bool LocomotionEnv::is_healthy() const noexcept {
     for (int i = 0; i < m.nv; ++i) healthy = healthy && state_min_ < d.qvel[i] && d.qvel[i] < state_max_;
   }
   return healthy;
+}
+
+double LocomotionEnv::forward_x() const noexcept {
+  const mjData& d = *data_;
+  const mjModel& m = *model_;
+  switch (task_->forward) {
+    case Forward::kRoot: return d.qpos[0];
+    case Forward::kTorso: return d.xpos[3 * torso_];
+    case Forward::kMassCenter: {
+      // Σ m_b x_b / Σ m_b, both sums in body order (NumPy's einsum and sum may round differently
+      // in the last bit).
+      double num = 0.0, mass = 0.0;
+      for (int b = 0; b < m.nbody; ++b) num += m.body_mass[b] * d.xipos[3 * b];
+      for (int b = 0; b < m.nbody; ++b) mass += m.body_mass[b];
+      return num / mass;
+    }
+  }
+  return d.qpos[0];
 }
 
 void LocomotionEnv::store_state(std::span<double> state) const noexcept {
@@ -113,12 +156,14 @@ env::Transition LocomotionEnv::transition(std::span<double> state, std::span<con
                                           rng::Stream& /*rng*/) {
   const mjModel& m = *model_;
   mjData& d = *data_;
-  const double x_before = d.qpos[0];
+  const double x_before = forward_x();
   std::copy(action.begin(), action.end(), d.ctrl);  // MuJoCo clamps to ctrlrange itself
   for (int k = 0; k < task_->frame_skip; ++k) mj_step(&m, &d);
   mj_rnePostConstraint(&m, &d);
-  const double x_velocity = (d.qpos[0] - x_before) / dt_;
-  double squares = 0.0;  // np.sum(np.square(action)): a plain loop for fewer than 8 entries
+  const double x_velocity = (forward_x() - x_before) / dt_;
+  // Σ a² in order. NumPy's np.sum is a pairwise sum from 8 entries (Ant, Humanoid), which can
+  // round differently in the last bit.
+  double squares = 0.0;
   for (const double a : action) squares += a * a;
   const double ctrl_cost = ctrl_weight_ * squares;
   const double forward_reward = forward_weight_ * x_velocity;
@@ -138,6 +183,13 @@ void LocomotionEnv::observe(std::span<const double> /*state*/, std::span<double>
   const double clip = task_->observation_velocity_clip;
   for (int i = 0; i < m.nv; ++i)
     observation[static_cast<std::size_t>(n_pos + i)] = clip > 0 ? std::clamp(d.qvel[i], -clip, clip) : d.qvel[i];
+  if (!task_->body_observation) return;
+  // Humanoid: every body's (the world's included) cinert and cvel, qfrc_actuator, every body's cfrc_ext.
+  auto out = observation.begin() + n_pos + m.nv;
+  out = std::copy(d.cinert, d.cinert + 10 * m.nbody, out);
+  out = std::copy(d.cvel, d.cvel + 6 * m.nbody, out);
+  out = std::copy(d.qfrc_actuator, d.qfrc_actuator + m.nv, out);
+  std::copy(d.cfrc_ext, d.cfrc_ext + 6 * m.nbody, out);
 }
 
 }  // namespace spsarl::mujoco::detail

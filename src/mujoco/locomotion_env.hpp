@@ -15,9 +15,18 @@ namespace spsarl::mujoco::detail {
 
 /// Which healthy check a task has (Gymnasium's is_healthy).
 enum class Health {
-  kAlways,  ///< no check (Swimmer, HalfCheetah)
-  kHopper,  ///< z, the torso angle, and every state entry after x and z in range
-  kWalker,  ///< z and the torso angle in range
+  kAlways,    ///< no check (Swimmer, HalfCheetah)
+  kHopper,    ///< z = qpos[1], the torso angle qpos[2], and every state entry after them in range
+  kWalker,    ///< z = qpos[1] and the torso angle qpos[2] in range
+  kAnt,       ///< every state entry finite and z = qpos[2] in [min, max] (bounds included)
+  kHumanoid,  ///< z = qpos[2] in (min, max)
+};
+
+/// Whose x the forward reward differentiates.
+enum class Forward {
+  kRoot,        ///< qpos[0] (Swimmer, Hopper, HalfCheetah, Walker2d)
+  kTorso,       ///< the torso body's frame, xpos (Ant)
+  kMassCenter,  ///< the centre of mass of all bodies, Σ m_b xipos_b / Σ m_b (Humanoid)
 };
 
 /// What distinguishes one task: its model and Gymnasium's v4 constants.
@@ -29,6 +38,9 @@ struct Task {
   double observation_velocity_clip = 0;  ///< > 0: qvel clipped to ±this in the observation
   bool normal_velocity_noise = false;  ///< qvel noise scale·N(0, 1) instead of U(−scale, scale)
   Health health = Health::kAlways;
+  Forward forward = Forward::kRoot;
+  /// Humanoid: the observation goes on with cinert, cvel, qfrc_actuator and cfrc_ext.
+  bool body_observation = false;
   std::map<std::string, double> params;  ///< the v4 keyword arguments and their defaults
 };
 
@@ -45,7 +57,8 @@ class LocomotionEnv final : public env::CustomEnv {
   LocomotionEnv& operator=(const LocomotionEnv&) = delete;
   [[nodiscard]] std::unique_ptr<Env> clone() const override { return std::make_unique<LocomotionEnv>(*this); }
 
-  /// The simulator's data (tests read the reward terms' inputs from it).
+  /// The simulator's model and data (tests read the reward terms' inputs from them).
+  [[nodiscard]] const mjModel* model() const noexcept { return model_.get(); }
   [[nodiscard]] const mjData& data() const noexcept { return *data_; }
   /// Whether the current state is healthy (always true for a task without a healthy check).
   [[nodiscard]] bool is_healthy() const noexcept;
@@ -58,11 +71,13 @@ class LocomotionEnv final : public env::CustomEnv {
 
  private:
   void store_state(std::span<double> state) const noexcept;
+  [[nodiscard]] double forward_x() const noexcept;
 
   const Task* task_;
   std::shared_ptr<const mjModel> model_;
   DataPtr data_;
   double dt_;
+  int torso_ = -1;  // Forward::kTorso: the torso's body id
   // The task's parameters, read once from the options.
   double forward_weight_, ctrl_weight_, noise_scale_, healthy_reward_ = 0;
   bool terminate_when_unhealthy_ = false;

@@ -11,6 +11,7 @@
 
 #include "../support/counting_new.hpp"
 #include "spsarl/env/registry.hpp"
+#include "mujoco/locomotion_env.hpp"
 #include "spsarl/mujoco/locomotion.hpp"
 
 namespace spsarl::mujoco {
@@ -26,25 +27,30 @@ std::vector<double> copy(std::span<const double> s) { return {s.begin(), s.end()
 struct Layout {
   const char* id;
   int nq, nv, excluded, actions;
+  double bound;  // the action box is [−bound, bound]
+  int extra;     // observation components after qpos and qvel
 };
-// Gymnasium v4's spaces: nq, nv, the positions left out, the action dimension.
+// Gymnasium v4's spaces: nq, nv, the positions left out, the action dimension and bound, and
+// Humanoid's 14 bodies' cinert (10 each), cvel (6), qfrc_actuator (nv) and cfrc_ext (6).
 constexpr Layout kLayouts[] = {
-    {"Swimmer-v4", 5, 5, 2, 2},
-    {"Hopper-v4", 6, 6, 1, 3},
-    {"HalfCheetah-v4", 9, 9, 1, 6},
-    {"Walker2d-v4", 9, 9, 1, 6},
+    {"Swimmer-v4", 5, 5, 2, 2, 1.0, 0},
+    {"Hopper-v4", 6, 6, 1, 3, 1.0, 0},
+    {"HalfCheetah-v4", 9, 9, 1, 6, 1.0, 0},
+    {"Walker2d-v4", 9, 9, 1, 6, 1.0, 0},
+    {"Ant-v4", 15, 14, 2, 8, 1.0, 0},
+    {"Humanoid-v4", 24, 23, 2, 17, static_cast<float>(0.4), 14 * 10 + 14 * 6 + 23 + 14 * 6},
 };
 
 TEST(Locomotion, SpacesAndObservationLayout) {
   for (const Layout& l : kLayouts) {
     const auto e = make_task(l.id);
     SCOPED_TRACE(l.id);
-    EXPECT_EQ(e->observation_dim(), l.nq - l.excluded + l.nv);
+    EXPECT_EQ(e->observation_dim(), l.nq - l.excluded + l.nv + l.extra);
     EXPECT_EQ(e->action_dim(), l.actions);
     EXPECT_EQ(e->max_episode_steps(), 1000);
     for (int a = 0; a < l.actions; ++a) {
-      EXPECT_EQ(e->action_low()[static_cast<std::size_t>(a)], -1.0);
-      EXPECT_EQ(e->action_high()[static_cast<std::size_t>(a)], 1.0);
+      EXPECT_EQ(e->action_low()[static_cast<std::size_t>(a)], -l.bound);
+      EXPECT_EQ(e->action_high()[static_cast<std::size_t>(a)], l.bound);
     }
     ASSERT_EQ(e->position_indices().size(), static_cast<std::size_t>(l.nq - l.excluded));
     EXPECT_EQ(e->state().size(), static_cast<std::size_t>(l.nq + l.nv));
@@ -113,6 +119,32 @@ TEST(Locomotion, RewardTermsOnHandSetStates) {
   }
 }
 
+// Ant's forward term is the torso frame's x velocity (no weight in v4), Humanoid's 1.25 × the
+// centre of mass's; with the control cost weighted 0 the rest is the healthy reward.
+TEST(Locomotion, AntAndHumanoidForwardTerms) {
+  const auto ant = make_task("Ant-v4", {.params = {{"ctrl_cost_weight", 0.0}}});
+  ant->reset(3);
+  const auto& ant_env = dynamic_cast<const detail::LocomotionEnv&>(*ant);
+  const int torso = 1;  // the first body after the world
+  const double x0 = ant_env.data().xpos[3 * torso];
+  const env::StepResult r = ant->step(std::vector<double>(8, 0.2));
+  EXPECT_EQ(r.reward, (ant_env.data().xpos[3 * torso] - x0) / (0.01 * 5) + 1.0);
+
+  const auto human = make_task("Humanoid-v4", {.params = {{"ctrl_cost_weight", 0.0}}});
+  human->reset(3);
+  const auto& h = dynamic_cast<const detail::LocomotionEnv&>(*human);
+  auto mass_center_x = [&] {
+    const mjModel* m = h.model();
+    double num = 0, mass = 0;
+    for (int b = 0; b < m->nbody; ++b) num += m->body_mass[b] * h.data().xipos[3 * b];
+    for (int b = 0; b < m->nbody; ++b) mass += m->body_mass[b];
+    return num / mass;
+  };
+  const double c0 = mass_center_x();
+  const env::StepResult rh = human->step(std::vector<double>(17, 0.1));
+  EXPECT_EQ(rh.reward, 1.25 * ((mass_center_x() - c0) / (0.003 * 5)) + 5.0);
+}
+
 TEST(Locomotion, UnhealthyStatesTerminate) {
   const std::vector<double> zero(3, 0.0);
   const auto hopper = make_task("Hopper-v4");
@@ -146,6 +178,21 @@ TEST(Locomotion, UnhealthyStatesTerminate) {
   // A healthy start does not terminate; Swimmer and HalfCheetah never do.
   walker->reset(0);
   EXPECT_FALSE(walker->step(std::vector<double>(6, 0.0)).terminated);
+  // Ant: z = qpos[2] above 1; Humanoid: below 1.
+  const auto ant = make_task("Ant-v4");
+  ant->reset(0);
+  s = copy(ant->state());
+  s[2] = 1.5;
+  ant->set_state(s);
+  EXPECT_TRUE(ant->step(std::vector<double>(8, 0.0)).terminated);
+  const auto human = make_task("Humanoid-v4");
+  human->reset(0);
+  s = copy(human->state());
+  s[2] = 0.6;
+  human->set_state(s);
+  EXPECT_TRUE(human->step(std::vector<double>(17, 0.0)).terminated);
+  // Ant's use_contact_forces = 1 would change the observation size: refused, with the reason.
+  EXPECT_THROW((void)make_task("Ant-v4", {.params = {{"use_contact_forces", 1.0}}}), std::invalid_argument);
 }
 
 TEST(Locomotion, ResetIsKeyedByTheSeedWithinTheNoiseScale) {
@@ -215,6 +262,8 @@ TEST(Locomotion, FixedTrajectoriesKeepTheirBits) {
       {"Hopper-v4", 0xbbdd20dfe7683f52ull},
       {"HalfCheetah-v4", 0xf966296305f91b57ull},
       {"Walker2d-v4", 0xfe424933d580f097ull},
+      {"Ant-v4", 0x995df777d2e57df6ull},
+      {"Humanoid-v4", 0xfab830c9e4ec5c79ull},
   };
   for (const Expected& x : expected) {
     const auto e = make_task(x.id);
@@ -229,7 +278,7 @@ TEST(Locomotion, FixedTrajectoriesKeepTheirBits) {
 TEST(Locomotion, RegistersOnceAndNamesItsIds) {
   register_locomotion_envs();
   register_locomotion_envs();  // a second call does nothing
-  ASSERT_EQ(locomotion_ids().size(), 4u);
+  ASSERT_EQ(locomotion_ids().size(), 6u);
   for (const std::string_view id : locomotion_ids()) EXPECT_NO_THROW((void)env::make(std::string(id), {})) << id;
   EXPECT_THROW((void)make_task("Hopper-v4", {.params = {{"no_such_param", 1.0}}}), std::invalid_argument);
 }

@@ -1,5 +1,5 @@
 // Gymnasium's MuJoCo locomotion tasks, with v4 semantics on MuJoCo 2.2.2 (Debian's libmujoco-dev):
-// Swimmer-v4, Hopper-v4, HalfCheetah-v4 and Walker2d-v4 (docs/locomotion.md).
+// Swimmer-v4, Hopper-v4, HalfCheetah-v4, Walker2d-v4, Ant-v4 and Humanoid-v4 (docs/locomotion.md).
 //
 // Each is an env::CustomEnv on Gymnasium's model file (embedded in the library, shipped with its
 // licence in src/mujoco/assets/), with Gymnasium's frame skip, observation, reward terms, healthy
