@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace spsarl::env {
 
@@ -26,21 +27,28 @@ ObservationFilter::ObservationFilter(const Env& env, ObservationMode mode) : mod
                                 std::to_string(low.size()) + " and " + std::to_string(high.size()) +
                                 " values for observation_dim " + std::to_string(n));
   }
+  std::vector<bool> is_position(static_cast<std::size_t>(n), false);
+  for (const int index : env.position_indices()) {
+    if (index < 0 || index >= n) {
+      throw std::invalid_argument(std::string(env.id()) + ": position index " + std::to_string(index) +
+                                  " out of range");
+    }
+    is_position[static_cast<std::size_t>(index)] = true;
+  }
   if (mode == ObservationMode::kFull) {
     for (int i = 0; i < n; ++i) kept_.push_back(i);
+  } else if (mode == ObservationMode::kPositions) {
+    kept_.assign(env.position_indices().begin(), env.position_indices().end());
   } else {
-    for (const int index : env.position_indices()) {
-      if (index < 0 || index >= n) {
-        throw std::invalid_argument(std::string(env.id()) + ": position index " +
-                                    std::to_string(index) + " out of range");
-      }
-      kept_.push_back(index);
-    }
+    for (int i = 0; i < n; ++i)
+      if (!is_position[static_cast<std::size_t>(i)]) kept_.push_back(i);
   }
   if (kept_.empty()) {
     throw std::invalid_argument(std::string(env.id()) +
-                                " has no position indices: its partially observable view is empty "
-                                "(use env.observation = \"full\")");
+                                (mode == ObservationMode::kPositions
+                                     ? " has no position indices: its partially observable view is empty"
+                                     : " has only position indices: its velocities view is empty") +
+                                " (use env.observation = \"full\")");
   }
   dim_ = static_cast<int>(kept_.size());
   mean_.assign(kept_.size(), 0.0);

@@ -19,6 +19,7 @@ namespace {
 TEST(ObservationFilter, ParsesModes) {
   EXPECT_EQ(parse_observation_mode("full"), ObservationMode::kFull);
   EXPECT_EQ(parse_observation_mode("positions"), ObservationMode::kPositions);
+  EXPECT_EQ(parse_observation_mode("velocities"), ObservationMode::kVelocities);
   EXPECT_THAT([] { (void)parse_observation_mode("velocity"); },
               ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("'velocity'")));
 }
@@ -40,6 +41,13 @@ TEST(ObservationFilter, AcrobotPositionsKeepCosSinOfBothAngles) {
   EXPECT_THAT(out,
               ::testing::ElementsAre(::testing::DoubleEq(1.0 / sd), ::testing::DoubleEq(-1.0 / sd),
                                      ::testing::DoubleEq(0.5 / sd), 0.0));
+}
+
+TEST(ObservationFilter, VelocitiesKeepTheRest) {
+  const Acrobot acrobot;
+  EXPECT_THAT(ObservationFilter(acrobot, ObservationMode::kVelocities).kept_indices(), ::testing::ElementsAre(4, 5));
+  const CartPole cartpole;  // positions x and θ (0, 2): the velocities are 1 and 3
+  EXPECT_THAT(ObservationFilter(cartpole, ObservationMode::kVelocities).kept_indices(), ::testing::ElementsAre(1, 3));
 }
 
 TEST(ObservationFilter, FullKeepsEverythingAndScalesVelocities) {

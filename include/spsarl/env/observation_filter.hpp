@@ -13,13 +13,15 @@
 namespace spsarl::env {
 
 enum class ObservationMode {
-  kFull,       ///< every observation component
-  kPositions,  ///< only Env::position_indices() (the partially observable view)
+  kFull,        ///< every observation component
+  kPositions,   ///< only Env::position_indices() (the partially observable view)
+  kVelocities,  ///< every component but the position indices (the other partial view)
 };
 
 /// The config's names (`env.observation`).
-inline constexpr core::EnumNames<ObservationMode, 2> kObservationNames{
-    {{"positions", ObservationMode::kPositions}, {"full", ObservationMode::kFull}}};
+inline constexpr core::EnumNames<ObservationMode, 3> kObservationNames{{{"positions", ObservationMode::kPositions},
+                                                                       {"full", ObservationMode::kFull},
+                                                                       {"velocities", ObservationMode::kVelocities}}};
 [[nodiscard]] constexpr const auto& enum_names(ObservationMode) noexcept { return kObservationNames; }
 
 /// A name of kObservationNames, exactly; std::invalid_argument listing them otherwise.

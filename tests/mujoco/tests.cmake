@@ -1,0 +1,7 @@
+# A locomotion task under the trainer: rank-count independence (serial, np 1-3) and kill -9 +
+# resume, bit for bit (label long).
+add_test(NAME mujoco.ranks_and_resume
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mujoco/ranks_and_resume.sh $<TARGET_FILE:spsarl> ${MPIEXEC_EXECUTABLE}
+                 ${CMAKE_CURRENT_BINARY_DIR}/mujoco-ranks-work ${CMAKE_CURRENT_SOURCE_DIR}/mujoco/configs/hopper_gru.toml)
+set_tests_properties(mujoco.ranks_and_resume PROPERTIES LABELS "mujoco;mpi;long" ENVIRONMENT "${SPSARL_MPI_ENV}"
+                     TIMEOUT 600)
