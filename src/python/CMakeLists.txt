@@ -36,6 +36,10 @@ pybind11_add_module(spsarl_python MODULE NO_EXTRAS module.cpp env_bindings.cpp p
 # spsarl::cli for the train command and the MPI session; the run layer for evaluate's θ checks.
 target_link_libraries(spsarl_python PRIVATE spsarl::app spsarl::run fmt::fmt spsarl_flags)
 target_include_directories(spsarl_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
+if(TARGET spsarl_mujoco)  # the module registers the locomotion tasks, as the spsarl executable does
+  target_link_libraries(spsarl_python PRIVATE spsarl::mujoco)
+  target_compile_definitions(spsarl_python PRIVATE SPSARL_HAVE_MUJOCO)
+endif()
 set_target_properties(spsarl_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 
 # The pure-Python files, copied at build time so that an edit reaches the build tree's package.
