@@ -184,7 +184,8 @@ void add_run_and_env_keys(std::vector<Key>& k) {
       field<EnvSection, env::ObservationMode>(
           "env", "observation", &C::env, &EnvSection::observation, {},
           "`positions` (velocities hidden, [METHOD.md#partially-observable-views]"
-          "(../experiments/METHOD.md#partially-observable-views)) or `full`; each kept value is standardised by "
+          "(../experiments/METHOD.md#partially-observable-views)), `velocities` (the other components only: the "
+          "positions hidden) or `full`; each kept value is standardised by "
           "the uniform distribution over its bounds"),
   });
 }
