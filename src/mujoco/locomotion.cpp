@@ -4,6 +4,7 @@
 #include <array>
 #include <limits>
 #include <mutex>
+#include <utility>
 
 #include "locomotion_env.hpp"
 #include "spsarl/env/registry.hpp"
@@ -23,11 +24,19 @@ const std::array<Task, 6>& tasks() {
   static const std::array<Task, 6> t = {{
       {.id = "Swimmer-v4",
        .model = "swimmer.xml",
+       .nq = 5,
+       .nv = 5,
+       .nu = 2,
+       .nbody = 4,
        .frame_skip = 4,
        .excluded_positions = 2,
        .params = {{"forward_reward_weight", 1.0}, {"ctrl_cost_weight", 1e-4}, {"reset_noise_scale", 0.1}}},
       {.id = "Hopper-v4",
        .model = "hopper.xml",
+       .nq = 6,
+       .nv = 6,
+       .nu = 3,
+       .nbody = 5,
        .frame_skip = 4,
        .excluded_positions = 1,
        .observation_velocity_clip = 10.0,
@@ -45,12 +54,20 @@ const std::array<Task, 6>& tasks() {
                   {"reset_noise_scale", 5e-3}}},
       {.id = "HalfCheetah-v4",
        .model = "half_cheetah.xml",
+       .nq = 9,
+       .nv = 9,
+       .nu = 6,
+       .nbody = 8,
        .frame_skip = 5,
        .excluded_positions = 1,
        .normal_velocity_noise = true,
        .params = {{"forward_reward_weight", 1.0}, {"ctrl_cost_weight", 0.1}, {"reset_noise_scale", 0.1}}},
       {.id = "Walker2d-v4",
        .model = "walker2d.xml",
+       .nq = 9,
+       .nv = 9,
+       .nu = 6,
+       .nbody = 8,
        .frame_skip = 4,
        .excluded_positions = 1,
        .observation_velocity_clip = 10.0,
@@ -66,6 +83,10 @@ const std::array<Task, 6>& tasks() {
                   {"reset_noise_scale", 5e-3}}},
       {.id = "Ant-v4",
        .model = "ant.xml",
+       .nq = 15,
+       .nv = 14,
+       .nu = 8,
+       .nbody = 14,
        .frame_skip = 5,
        .excluded_positions = 2,
        .normal_velocity_noise = true,
@@ -80,6 +101,11 @@ const std::array<Task, 6>& tasks() {
                   {"reset_noise_scale", 0.1}}},
       {.id = "Humanoid-v4",
        .model = "humanoid.xml",
+       .nq = 24,
+       .nv = 23,
+       .nu = 17,
+       .nbody = 14,
+       .ctrl_bound = 0.4,
        .frame_skip = 5,
        .excluded_positions = 2,
        .health = Health::kHumanoid,
@@ -108,13 +134,14 @@ std::string_view mujoco_version() noexcept { return mj_versionString(); }
 void register_locomotion_envs() {
   static std::once_flag once;
   std::call_once(once, [] {
-    for (const Task& task : tasks()) {
-      auto model = detail::load_model(task.model);
-      env::register_env(detail::task_spec(task, *model),
-                        [&task, model](const env::EnvSpec& spec, const env::Options& options) {
-                          return std::make_unique<detail::LocomotionEnv>(task, model, spec, options);
-                        });
-    }
+    for (const Task& task : tasks())
+      env::register_env(detail::task_spec(task), [&task](const env::EnvSpec& spec, const env::Options& options) {
+        // Compiled on first use (cached for the process), so registering costs no memory and a
+        // process that runs a classic-control task compiles no model.
+        auto model = detail::load_model(task.model);
+        detail::check_model(task, *model);
+        return std::make_unique<detail::LocomotionEnv>(task, std::move(model), spec, options);
+      });
   });
 }
 

@@ -5,29 +5,40 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 namespace spsarl::mujoco::detail {
 
-env::EnvSpec task_spec(const Task& task, const mjModel& m) {
+env::EnvSpec task_spec(const Task& task) {
   env::EnvSpec s;
   s.id = std::string(task.id);
   s.params = task.params;
-  const int n_pos = m.nq - task.excluded_positions;
-  int n_obs = n_pos + m.nv;
-  if (task.body_observation) n_obs += m.nbody * 10 + m.nbody * 6 + m.nv + m.nbody * 6;
+  const int n_pos = task.nq - task.excluded_positions;
+  int n_obs = n_pos + task.nv;
+  if (task.body_observation) n_obs += task.nbody * 10 + task.nbody * 6 + task.nv + task.nbody * 6;
   constexpr double kInf = std::numeric_limits<double>::infinity();
   s.observation_low.assign(static_cast<std::size_t>(n_obs), -kInf);
   s.observation_high.assign(static_cast<std::size_t>(n_obs), kInf);
   for (int i = 0; i < n_pos; ++i) s.position_indices.push_back(i);
-  for (int a = 0; a < m.nu; ++a) {
-    s.action_low.push_back(static_cast<float>(m.actuator_ctrlrange[2 * a]));
-    s.action_high.push_back(static_cast<float>(m.actuator_ctrlrange[2 * a + 1]));
-  }
+  s.action_low.assign(static_cast<std::size_t>(task.nu), static_cast<float>(-task.ctrl_bound));
+  s.action_high.assign(static_cast<std::size_t>(task.nu), static_cast<float>(task.ctrl_bound));
   s.clip_actions = false;
-  s.state_dim = m.nq + m.nv;
+  s.state_dim = task.nq + task.nv;
   s.max_episode_steps = 1000;
   return s;
+}
+
+void check_model(const Task& task, const mjModel& m) {
+  bool ok = m.nq == task.nq && m.nv == task.nv && m.nu == task.nu && m.nbody == task.nbody;
+  for (int a = 0; ok && a < m.nu; ++a)
+    ok = m.actuator_ctrllimited[a] && m.actuator_ctrlrange[2 * a] == -task.ctrl_bound &&
+         m.actuator_ctrlrange[2 * a + 1] == task.ctrl_bound;
+  if (!ok)
+    throw std::runtime_error("mujoco: " + std::string(task.model) + " has nq " + std::to_string(m.nq) + ", nv " +
+                             std::to_string(m.nv) + ", nu " + std::to_string(m.nu) + ", nbody " +
+                             std::to_string(m.nbody) + " or a control range other than " + std::string(task.id) +
+                             " declares");
 }
 
 LocomotionEnv::LocomotionEnv(const Task& task, std::shared_ptr<const mjModel> model, const env::EnvSpec& spec,

@@ -33,6 +33,11 @@ enum class Forward {
 struct Task {
   std::string_view id;     ///< "Hopper-v4"
   std::string_view model;  ///< the embedded model file, "hopper.xml"
+  /// The model's sizes and its actuators' control range [−ctrl_bound, ctrl_bound], declared so
+  /// that registering a task compiles no model (the factory compiles it on first use and checks
+  /// them against it).
+  int nq = 0, nv = 0, nu = 0, nbody = 0;
+  double ctrl_bound = 1.0;
   int frame_skip = 1;
   int excluded_positions = 1;          ///< leading qpos entries the observation leaves out (x; x and y)
   double observation_velocity_clip = 0;  ///< > 0: qvel clipped to ±this in the observation
@@ -44,10 +49,14 @@ struct Task {
   std::map<std::string, double> params;  ///< the v4 keyword arguments and their defaults
 };
 
-/// The spec of `task` on `model`: observation qpos[excluded:] then qvel, unbounded; the position
-/// indices are the qpos part; the action box is the actuators' ctrlrange (in float32, as
-/// Gymnasium's Box holds it), not clipped by the environment; state qpos then qvel; 1000 steps.
-[[nodiscard]] env::EnvSpec task_spec(const Task& task, const mjModel& model);
+/// The spec of `task`: observation qpos[excluded:] then qvel (and Humanoid's body quantities),
+/// unbounded; the position indices are the qpos part; the action box is ±ctrl_bound (in float32,
+/// as Gymnasium's Box holds the ctrlrange), not clipped by the environment; state qpos then qvel;
+/// 1000 steps.
+[[nodiscard]] env::EnvSpec task_spec(const Task& task);
+
+/// Throws std::runtime_error if `model` does not have the sizes and control range `task` declares.
+void check_model(const Task& task, const mjModel& model);
 
 class LocomotionEnv final : public env::CustomEnv {
  public:

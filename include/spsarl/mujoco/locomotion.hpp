@@ -17,7 +17,8 @@ namespace spsarl::mujoco {
 [[nodiscard]] std::span<const std::string_view> locomotion_ids() noexcept;
 
 /// Registers every locomotion task with env::register_env (once per process; later calls do
-/// nothing). Throws std::runtime_error if MuJoCo refuses a model.
+/// nothing). A task's model is compiled when the first instance is made, and that throws
+/// std::runtime_error if MuJoCo refuses the model.
 void register_locomotion_envs();
 
 /// MuJoCo's version, as mj_versionString() gives it ("2.2.2").
