@@ -3,8 +3,14 @@ file(GLOB bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench.c
 foreach(src IN LISTS bench_sources)
   get_filename_component(name ${src} NAME_WE)
   string(REGEX REPLACE "_bench$" "" name ${name})
+  if(name STREQUAL "locomotion" AND NOT TARGET spsarl_mujoco)
+    continue()  # the MuJoCo tasks' benchmark needs the mujoco layer
+  endif()
   add_executable(bench_${name} ${src})
   target_link_libraries(bench_${name} PRIVATE spsarl::train benchmark::benchmark benchmark::benchmark_main spsarl_flags)
+  if(name STREQUAL "locomotion")
+    target_link_libraries(bench_${name} PRIVATE spsarl::mujoco)
+  endif()
   set_target_properties(bench_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endforeach()
 
