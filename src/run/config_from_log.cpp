@@ -25,9 +25,11 @@ constexpr std::pair<std::string_view, std::string_view> kBehaviourBeforeKey[] = 
 // The log's resolved keys with the keys it predates added, or nothing when it has them all.
 std::optional<config::Resolved> with_older_behaviour(const config::Resolved& logged) {
   config::Resolved out = logged;
-  for (const auto& [key, value] : kBehaviourBeforeKey) {
+  for (const auto& entry : kBehaviourBeforeKey) {
+    // Not a structured binding: clang before 16 cannot capture one in a lambda.
+    const std::string_view key = entry.first;
     const bool has = std::any_of(logged.begin(), logged.end(), [&](const auto& kv) { return kv.first == key; });
-    if (!has) out.emplace_back(std::string(key), std::string(value));
+    if (!has) out.emplace_back(std::string(key), std::string(entry.second));
   }
   if (out.size() == logged.size()) return std::nullopt;
   std::sort(out.begin(), out.end());
