@@ -101,12 +101,16 @@ class FileWriter {
   Fnv1a64 hash_;
 };
 
-// The vectors whose values follow the archive, in file order: the state in name order, then θ_best.
+// The vectors whose values follow the archive, in file order: the state in name order, then θ_best
+// and its observation statistics (empty in a format 3 file).
 template <class C>  // Checkpoint or const Checkpoint
 auto value_order(C& c) {
   std::vector<std::conditional_t<std::is_const_v<C>, const Eigen::VectorXd, Eigen::VectorXd>*> out;
   for (auto& [name, v] : c.state) out.push_back(&v);
-  if (c.best) out.push_back(&c.best->theta);
+  if (c.best) {
+    out.push_back(&c.best->theta);
+    out.push_back(&c.best->observation_stats);
+  }
   return out;
 }
 

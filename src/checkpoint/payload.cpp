@@ -1,7 +1,7 @@
 // The checkpoint payload codecs: Boost text archives of the Checkpoint fields in declaration
 // order. Format 1 holds the state vectors' bit patterns as decimal integers inside the archive;
-// formats 2 and 3 hold only their lengths, the values following the archive as raw bytes, and
-// format 3 appends the θ_best record.
+// formats 2 to 4 hold only their lengths, the values following the archive as raw bytes;
+// format 3 appends the θ_best record, and format 4 its observation statistics' length.
 #include "payload.hpp"
 
 #include <fmt/format.h>
@@ -63,9 +63,10 @@ struct Reader {
 // What a Boost text archive starts with: its signature, as a length-prefixed string.
 constexpr std::string_view kArchiveSignature = "22 serialization::archive ";
 
-// Format 3's θ_best record: a 0/1 flag, then (with 1) its numbers and θ_best as `vector` reads it.
+// The θ_best record: a 0/1 flag, then (with 1) its numbers and θ_best as `vector` reads it, and
+// from format 4 on its observation statistics the same way.
 template <class ReadVector>
-std::optional<BestTheta> best_record(Reader& r, ReadVector&& vector) {
+std::optional<BestTheta> best_record(Reader& r, std::uint32_t format, ReadVector&& vector) {
   std::uint32_t present = 0;
   r.ar >> present;
   if (present > 1) throw std::runtime_error(fmt::format("θ_best flag {} is not 0 or 1", present));
@@ -75,6 +76,7 @@ std::optional<BestTheta> best_record(Reader& r, ReadVector&& vector) {
   r.ar >> b.first_iteration >> b.next_iteration >> b.iteration >> bits;
   b.eval_return = std::bit_cast<double>(bits);
   b.theta = vector(r);
+  if (format >= 4) b.observation_stats = vector(r);
   return b;
 }
 
@@ -108,7 +110,7 @@ Checkpoint decode_fields(const std::string& archive, ReadVector&& vector) {
     c.state[name] = vector(r);
   }
   ar >> c.log_rows >> c.theta_hash >> c.saved_unix_time;
-  if (c.format_version >= 3) c.best = best_record(r, vector);
+  if (c.format_version >= 3) c.best = best_record(r, c.format_version, vector);
   return c;
 }
 
@@ -153,7 +155,8 @@ std::string encode_archive(const Checkpoint& c, std::int64_t saved_unix_time) {
       const BestTheta& b = *c.best;
       const auto bits = std::bit_cast<std::uint64_t>(b.eval_return);  // NaN and -0.0 exactly
       const auto n = static_cast<std::uint64_t>(b.theta.size());
-      ar << b.first_iteration << b.next_iteration << b.iteration << bits << n;  // values follow
+      const auto n_stats = static_cast<std::uint64_t>(b.observation_stats.size());
+      ar << b.first_iteration << b.next_iteration << b.iteration << bits << n << n_stats;  // values follow
     }
   }  // the archive writes its trailer on destruction
   return os.str();

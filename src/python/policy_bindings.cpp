@@ -1,6 +1,7 @@
 // spsarl._core.Policy: a trained policy from its run log, stepped one action at a time from Python,
 // acting exactly as `spsarl evaluate` does (policy::run_episode's step loop: filter, ESN step, the
-// baseline's readout if any, the head), on the same θ checks (run/evaluate_internal.hpp).
+// baseline's readout if any, the head), on the same θ checks and with the same observation
+// standardisation (run/evaluate_internal.hpp).
 #include <fmt/format.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -56,6 +57,9 @@ class Policy {
     if (acting.esn_theta.size() != setup_.theta_initial.size())
       throw std::runtime_error(fmt::format("{}: the policy θ has {} parameters, the config's ESN needs {}", path,
                                            acting.esn_theta.size(), setup_.theta_initial.size()));
+    // As `spsarl evaluate`: a normalised run's θ acts on the inputs standardised as in training.
+    if (const auto z = run::detail::chosen_standardisation(log, config_, theta, path))
+      setup_.filter->set_standardisation(z->mean, z->sd);
     theta_ = std::move(acting.esn_theta);
     readout_ = std::move(acting.readout);
     theta_iteration_ = r.theta_iteration;

@@ -8,8 +8,8 @@
 #include <exception>
 #include <functional>
 #include <span>
-#include <string_view>
 #include <stdexcept>
+#include <string_view>
 
 #include "evaluate_internal.hpp"
 #include "run_setup.hpp"
@@ -18,7 +18,6 @@
 #include "spsarl/env/registry.hpp"
 #include "spsarl/policy/esn.hpp"
 #include "spsarl/run/config_from_log.hpp"
-#include "spsarl/env/observation_stats.hpp"
 #include "spsarl/train/algorithm.hpp"
 #include "spsarl/train/task_setup.hpp"
 
@@ -116,29 +115,7 @@ EvaluationPlan detail::plan_for(const std::filesystem::path& path, io::RunConten
   } catch (const std::invalid_argument& e) {
     bad(fmt::format("{}: cannot act with its θ: {}", path.string(), e.what()));
   }
-  if (p.config.spsa.normalize_observations && o.theta != "initial") {
-    // The filter is part of the policy: θ without its statistics would see other inputs.
-    const auto it = log.vectors.find(train::SpsaAlgorithm::kObservationStats);
-    if (o.theta == "best")
-      bad(fmt::format("{}: run '{}' normalised its observations, and the statistics in force at θ_best's iteration are "
-                      "not recorded; evaluate --theta final or --theta initial",
-                      path.string(), log.info.name));
-    if (it == log.vectors.end())
-      bad(fmt::format("{}: run '{}' normalised its observations but the log has no {} beside theta_final (a damaged "
-                      "log?)",
-                      path.string(), log.info.name, train::SpsaAlgorithm::kObservationStats));
-    try {
-      const env::ObservationStats st = env::ObservationStats::from_vector(it->second);
-      if (st.count() >= 2) {  // fewer: training never replaced the filter's own
-        EvaluationPlan::Standardisation z{std::vector<double>(static_cast<std::size_t>(st.dim())),
-                                          std::vector<double>(static_cast<std::size_t>(st.dim()))};
-        st.standardisation(p.config.spsa.observation_sd_floor, z.mean, z.sd);
-        p.standardisation = std::move(z);
-      }
-    } catch (const std::exception& e) {
-      bad(fmt::format("{}: run '{}': {}", path.string(), log.info.name, e.what()));
-    }
-  }
+  p.standardisation = detail::chosen_standardisation(log, p.config, o.theta, path);
   p.logged_reservoir = log.info.theta_initial.head(std::min<Eigen::Index>(
       log.info.theta_initial.size(), policy::fixed_part_size(policy)));
   r.run = log.info.name, r.log = path.string(), r.method = log.info.method;

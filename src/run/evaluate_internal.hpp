@@ -49,6 +49,15 @@ EvaluationPlan linear_policy_plan(const EvaluateOptions& o);
 const Eigen::VectorXd& chosen_theta(const io::RunContents& log, const std::string& theta,
                                     const std::filesystem::path& path, io::EvaluatedRun& r);
 
+/// With observation normalisation (and `theta` final or best), the standardisation the chosen θ
+/// was evaluated with in training: the statistics of theta_final (the log's observation_stats
+/// vector) or of θ_best (theta_best_observation_stats), with the config's sd floor. None for
+/// theta_initial, a run without normalisation, or statistics of fewer than two observations.
+/// Call after chosen_theta. Throws std::runtime_error if the statistics are missing or invalid.
+std::optional<EvaluationPlan::Standardisation> chosen_standardisation(const io::RunContents& log,
+                                                                      const config::Config& c, const std::string& theta,
+                                                                      const std::filesystem::path& path);
+
 /// The groups (task, method, variant, grid point) of a directory's plans, statistics not yet
 /// filled; `dir` is the directory, whose manifest.json (if any) gives the grid points.
 std::vector<EvaluationGroup> group_plans(const std::filesystem::path& dir, const std::vector<EvaluationPlan>& plans);

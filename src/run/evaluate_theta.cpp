@@ -1,5 +1,6 @@
 // Which θ of a run log `spsarl evaluate --theta` acts with: theta_initial, theta_final, or
-// theta_best once it is shown to be the θ of the log's best eval_return (METHOD.md).
+// theta_best once it is shown to be the θ of the log's best eval_return (METHOD.md); and, with
+// observation normalisation, the standardisation that θ was evaluated with in training.
 #include <fmt/format.h>
 
 #include <bit>
@@ -8,6 +9,8 @@
 #include <stdexcept>
 
 #include "evaluate_internal.hpp"
+#include "spsarl/env/observation_stats.hpp"
+#include "spsarl/train/algorithm.hpp"
 
 namespace spsarl::run::detail {
 namespace {
@@ -78,6 +81,43 @@ const Eigen::VectorXd& chosen_theta(const io::RunContents& log, const std::strin
         run, log.status, path.string()));
   r.theta_iteration = static_cast<std::int64_t>(log.rows.size());
   return *log.theta_final;
+}
+
+std::optional<EvaluationPlan::Standardisation> chosen_standardisation(const io::RunContents& log,
+                                                                      const config::Config& c, const std::string& theta,
+                                                                      const std::filesystem::path& path) {
+  // theta_initial ran iteration 0 with the filter's own standardisation, as any run without
+  // normalisation does throughout.
+  if (!c.spsa.normalize_observations || theta == "initial") return std::nullopt;
+  const std::string run = fmt::format("{}: run '{}'", path.string(), log.info.name);
+  // The filter is part of the policy: θ without its statistics would see other inputs.
+  std::span<const double> record;
+  if (theta == "best") {
+    const Eigen::VectorXd& v = log.theta_best->observation_stats;  // chosen_theta checked theta_best
+    if (v.size() == 0)
+      bad(
+          fmt::format("{} normalised its observations, and the statistics in force at θ_best's iteration are not "
+                      "recorded (θ_best was found by an spsarl that did not keep them); evaluate --theta final or "
+                      "--theta initial",
+                      run));
+    record = {v.data(), static_cast<std::size_t>(v.size())};
+  } else {
+    const auto it = log.vectors.find(train::SpsaAlgorithm::kObservationStats);
+    if (it == log.vectors.end())
+      bad(fmt::format("{} normalised its observations but the log has no {} beside theta_final (a damaged log?)", run,
+                      train::SpsaAlgorithm::kObservationStats));
+    record = it->second;
+  }
+  try {
+    const env::ObservationStats st = env::ObservationStats::from_vector(record);
+    if (st.count() < 2) return std::nullopt;  // fewer: training never replaced the filter's own
+    EvaluationPlan::Standardisation z{std::vector<double>(static_cast<std::size_t>(st.dim())),
+                                      std::vector<double>(static_cast<std::size_t>(st.dim()))};
+    st.standardisation(c.spsa.observation_sd_floor, z.mean, z.sd);
+    return z;
+  } catch (const std::exception& e) {
+    bad(fmt::format("{}: {}", run, e.what()));
+  }
 }
 
 }  // namespace spsarl::run::detail

@@ -32,8 +32,8 @@ void LogWriter::flush() {
   since_flush_ = 0;
 }
 
-BestThetaTracker::BestThetaTracker(io::BestTheta start, Eigen::Index dim)
-    : best_(std::move(start)) {
+BestThetaTracker::BestThetaTracker(io::BestTheta start, Eigen::Index dim, const env::ObservationStats* stats)
+    : best_(std::move(start)), stats_(stats) {
   if (best_.found() && best_.theta.size() != dim)
     throw std::invalid_argument(
         fmt::format("θ_best has {} parameters, the run's θ {}", best_.theta.size(), dim));
@@ -52,6 +52,13 @@ void BestThetaTracker::on_iteration(const train::IterationStats& s, std::int64_t
     throw std::logic_error(
         fmt::format("θ has {} parameters, θ_best {}", theta_next.size(), best_.theta.size()));
   best_.theta = theta_next;  // the same size: copied into the storage allocated up front
+  if (stats_ != nullptr) {
+    // Sized once: the statistics' dimension is fixed from the run's first batch on.
+    best_.observation_stats.resize(static_cast<Eigen::Index>(env::ObservationStats::record_size(stats_->dim())));
+    stats_->write({best_.observation_stats.data(), static_cast<std::size_t>(best_.observation_stats.size())});
+  } else {
+    best_.observation_stats.resize(0);
+  }
   best_.iteration = s.iteration;
   best_.eval_return = s.eval_return;
   theta_dirty_ = true;

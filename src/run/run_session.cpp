@@ -150,7 +150,8 @@ void prepare(RunSession::State& s) {
   if (resume && detail::same_file(resume->path, s.checkpoint_path)) s.checkpoint_saved = resume->checkpoint.next_iteration;
   if (s.root) {
     const Eigen::Index dim = s.algo.algorithm->theta().size();
-    s.best.emplace(resume ? detail::resume_best(*resume, dim) : io::BestTheta{}, dim);
+    s.best.emplace(resume ? detail::resume_best(*resume, dim) : io::BestTheta{}, dim,
+                   s.algo.algorithm->observation_stats());
     open_log(s, resume);
   }
 }

@@ -97,8 +97,14 @@ const std::array<const char*, 19> kRunAttributes = {
     "spsarl_git_commit", "spsarl_git_describe", "build_type", "compiler", "command_line", "host", "start_time_utc",
     "ranks"};
 // Link names of /runs/<name> that the schema owns; write_vector may not replace them.
-const std::array<const char*, 7> kRunLinks = {"iterations",  "config",     "theta_layout", "theta_initial",
-                                              "theta_final", "theta_best", "sessions"};
+const std::array<const char*, 8> kRunLinks = {"iterations",
+                                              "config",
+                                              "theta_layout",
+                                              "theta_initial",
+                                              "theta_final",
+                                              "theta_best",
+                                              "theta_best_observation_stats",
+                                              "sessions"};
 
 // sessions/: one entry per session of the run (creation, then each resume), parallel datasets.
 struct SessionText {
@@ -884,7 +890,8 @@ void RunLog::write_theta_final(const Eigen::VectorXd& theta) {
 void RunLog::write_theta_best(const BestTheta& best, bool theta_changed) {
   detail::RunLogImpl& m = live(impl_);
   // Claimed after each of its flushes: a flush may place chunks, and the values come after it.
-  const std::uint64_t raw = sizeof(double) * static_cast<std::uint64_t>(best.theta.size());
+  const std::uint64_t raw =
+      sizeof(double) * static_cast<std::uint64_t>(best.theta.size() + best.observation_stats.size());
   detail::write_theta_best(
       m.run.get(), best, theta_changed,
       [&m, raw] {

@@ -18,6 +18,28 @@ snapshot() { find . -type f -print0 | LC_ALL=C sort -z | xargs -0 -r sha256sum; 
 quickstart() { "$spsarl" train --quiet --config "$repo/experiments/configs/quickstart.toml" --set run.iterations=20 --out "${1:-qs.h5}" "${@:2}" || fail "training the fixture"; }
 softmax() { "$spsarl" train --quiet --config "$repo/tests/dist/configs/cartpole_softmax.toml" --set spsa.directions=2 --out "${1:-soft.h5}" || fail "training the fixture"; }
 ev() { "$spsarl" evaluate "$@"; }
+# linear_toml: lin.toml, a linear Pendulum policy on the full observation with observation
+# normalisation (continuous actions: any change of its inputs changes the returns' bits).
+linear_toml() {
+  cat > lin.toml <<'TOML'
+[run]
+name = "lin"
+iterations = 15
+seed = 4
+[env]
+id = "Pendulum-v1"
+observation = "full"
+[policy]
+type = "linear"
+head = "deterministic"
+[spsa]
+l = 1e-3
+c = 0.05
+directions = 3
+perturbation = "gaussian"
+normalize_observations = true
+TOML
+}
 
 # blocks LOG NAMES: the log's θ layout is exactly NAMES (comma-separated).
 blocks() {
@@ -483,6 +505,50 @@ print("theta best: iteration", k)
     py 'import h5py; f=h5py.File("old.h5","r+"); g=f["runs"][list(f["runs"])[0]]; g["iterations/eval_return"][2]=1e9' || fail "fixture"
     expect 1 "θ_best was tracked from iteration 6 on only" ev --log old.h5 --theta best --episodes 2 --seed 0 --out e.h5
     grep -qF "iteration 2 before that" "$out_txt" || fail "the earlier iteration is not named" ;;
+  theta_best_normalised)
+    # With observation normalisation θ_best keeps the statistics of its own evaluation: --theta best
+    # acts exactly as --theta final on a copy of the log whose theta_final and observation_stats are
+    # θ_best's, not as θ_best with θ_final's statistics; export-policy --theta best carries them.
+    linear_toml
+    "$spsarl" train --quiet --config lin.toml --out norm.h5 || fail "training"
+    read -r k next <<<"$(check_best norm.h5)"
+    [ "$k" -lt 14 ] || fail "θ_best is the last θ ($k): the fixture cannot tell the statistics apart"
+    cp norm.h5 as_final.h5 && cp norm.h5 wrong.h5
+    py 'import h5py
+for name, own in (("as_final.h5", True), ("wrong.h5", False)):
+    with h5py.File(name, "r+") as f:
+        (g,) = f["runs"].values()
+        s, t = g["theta_best_observation_stats"][()], g["observation_stats"][()]
+        assert len(s) == len(t) and 2 <= s[0] < t[0], (s, t)
+        g["theta_final"][...] = g["theta_best"][()]
+        if own: g["observation_stats"][...] = s' || fail "fixture"
+    for log in norm as_final wrong; do
+      th=final && [ $log = norm ] && th=best
+      ev --log $log.h5 --theta $th --mode mean --episodes 4 --seed 2 --json >$log.json || fail "evaluate $log.h5"
+    done
+    "$spsarl" export-policy --log norm.h5 --theta best --out best_policy.h5 || fail "export-policy --theta best"
+    ev --linear-policy best_policy.h5 --mode mean --episodes 4 --seed 2 --json >exported.json || fail "evaluate the export"
+    py 'import json, sys
+b, f, w, x = (json.load(open(n + ".json")) for n in ("norm", "as_final", "wrong", "exported"))
+assert b["theta"] == "best" and b["best"]["iteration"] == int(sys.argv[1]), b
+assert b["returns"] == f["returns"] == x["returns"], (b["returns"], f["returns"], x["returns"])
+assert w["returns"] != b["returns"], w["returns"]' "$k" || fail "--theta best does not act with θ_best's statistics"
+    # A θ_best found by an spsarl that did not keep its statistics is refused by name.
+    cp norm.h5 old.h5
+    py 'import h5py; f = h5py.File("old.h5", "r+"); (g,) = f["runs"].values(); del g["theta_best_observation_stats"]' || fail "fixture"
+    expect 1 "the statistics in force at θ_best's iteration are not recorded" ev --log old.h5 --theta best --episodes 2 --seed 0
+    ev --log old.h5 --episodes 2 --seed 0 >/dev/null || fail "--theta final of the same log"
+    # A checkpoint of format 3 (before the statistics) resumes; a θ_best found after the resume
+    # has the uninterrupted run's statistics.
+    "$spsarl" train --quiet --config lin.toml --set run.iterations=3 --out v3.h5 || fail "first session"
+    /usr/bin/python3 "$here/downgrade_checkpoint.py" --to 3 v3.h5.ckpt c3.ckpt && mv c3.ckpt v3.h5.ckpt || fail "downgrade"
+    grep -aq "^format_version 3$" v3.h5.ckpt || fail "not format 3"
+    "$spsarl" train --quiet --resume --out v3.h5 --force --set run.iterations=15 || fail "resume from format 3"
+    read -r k3 _ <<<"$(check_best v3.h5)"
+    [ "$k3" = "$k" ] && [ "$k" -ge 3 ] || fail "θ_best after the resume is row $k3, the uninterrupted run's $k (after row 3?)"
+    py 'import h5py
+x, y = (list(h5py.File(n)["runs"].values())[0]["theta_best_observation_stats"][()] for n in ("norm.h5", "v3.h5"))
+assert x.tobytes() == y.tobytes()' || fail "θ_best's statistics differ from the uninterrupted run's" ;;
   # --- bad input: clear message, exit 1 (2 for command-line syntax), no file written ----------
   bad_missing_log)
     expect 1 "no such file or directory" ev --log nope.h5 --episodes 3 --seed 0 --out e.h5 ;;
@@ -599,24 +665,7 @@ print("theta best: iteration", k)
     # A linear run exported and replayed through --linear-policy gives the log's returns, bit for
     # bit on the full observation (with observation normalisation), to rounding on positions
     # (the hidden components become zero columns); an ARS-convention file (W only) plays too.
-    cat > lin.toml <<'TOML'
-[run]
-name = "lin"
-iterations = 15
-seed = 4
-[env]
-id = "Pendulum-v1"
-observation = "full"
-[policy]
-type = "linear"
-head = "deterministic"
-[spsa]
-l = 1e-3
-c = 0.05
-directions = 3
-perturbation = "gaussian"
-normalize_observations = true
-TOML
+    linear_toml
     "$spsarl" train --quiet --config lin.toml --out lin.h5 || fail "training"
     "$spsarl" train --quiet --config lin.toml --set env.observation=positions --set spsa.normalize_observations=false --out pos.h5 || fail "training"
     "$spsarl" export-policy --log lin.h5 --out lin_policy.h5 || fail "export"

@@ -267,30 +267,34 @@ TEST_F(CheckpointTest, NewerFormatVersionIsRefused) {
   expect_error(dir_ / "c.ckpt", "written by a newer spsarl: format 99 > " + std::to_string(kCheckpointFormatVersion));
 }
 
-// The payload is the archive, then each state vector's doubles in name order, then θ_best's, raw.
-TEST_F(CheckpointTest, Format3StoresTheValuesRawAfterTheArchive) {
+// The payload is the archive, then each state vector's doubles in name order, then θ_best's and its
+// observation statistics', raw.
+TEST_F(CheckpointTest, Format4StoresTheValuesRawAfterTheArchive) {
   Checkpoint c = sample();
   c.state["theta"] = Eigen::VectorXd::Random(1000);
   c.best = BestTheta{.first_iteration = 0,
                      .next_iteration = 17,
                      .iteration = 5,
                      .eval_return = -12.5,
-                     .theta = Eigen::VectorXd::Random(1000)};
+                     .theta = Eigen::VectorXd::Random(1000),
+                     .observation_stats = Eigen::VectorXd::Random(23)};
   save_checkpoint(dir_ / "c.ckpt", c);
   const std::string full = read(dir_ / "c.ckpt");
-  EXPECT_THAT(full, HasSubstr("\nformat_version 3\n"));
+  EXPECT_THAT(full, HasSubstr("\nformat_version 4\n"));
   const std::size_t payload = full.find("\n\n") + 2;
   const std::size_t at = full.find("archive_bytes ");
   ASSERT_NE(at, std::string::npos);
   const std::size_t archive = std::stoull(full.substr(at + 14, 20));
-  // "empty" sorts before "theta": no bytes, then theta's 8000, then θ_best's 8000.
-  ASSERT_EQ(full.size(), payload + archive + 2 * 8 * 1000);
+  // "empty" sorts before "theta": no bytes, then theta's 8000, θ_best's 8000 and the statistics' 184.
+  ASSERT_EQ(full.size(), payload + archive + 2 * 8 * 1000 + 8 * 23);
   EXPECT_EQ(std::memcmp(full.data() + payload + archive, c.state["theta"].data(), 8 * 1000), 0);
   EXPECT_EQ(std::memcmp(full.data() + payload + archive + 8 * 1000, c.best->theta.data(), 8 * 1000), 0);
+  EXPECT_EQ(std::memcmp(full.data() + payload + archive + 16 * 1000, c.best->observation_stats.data(), 8 * 23), 0);
   const Checkpoint r = load_checkpoint(dir_ / "c.ckpt");
   expect_bit_equal(r.state.at("theta"), c.state["theta"]);
   ASSERT_TRUE(r.best.has_value());
   expect_bit_equal(r.best->theta, c.best->theta);
+  expect_bit_equal(r.best->observation_stats, c.best->observation_stats);
 }
 
 // θ_best's record round-trips bit for bit (a NaN return of "none yet" and -0.0 included); a
@@ -300,17 +304,20 @@ TEST_F(CheckpointTest, BestThetaRoundTripsBitExact) {
                             .next_iteration = 17,
                             .iteration = 16,
                             .eval_return = -0.0,
-                            .theta = Eigen::VectorXd::LinSpaced(9, -1.0, 1.0)},
+                            .theta = Eigen::VectorXd::LinSpaced(9, -1.0, 1.0),
+                            .observation_stats = Eigen::VectorXd::LinSpaced(7, -0.0, 3.0)},
                              BestTheta{.first_iteration = 17,
                              .next_iteration = 17,
                              .iteration = -1,
                              .eval_return = std::bit_cast<double>(0x7ff8dead0000beefULL),
-                             .theta = Eigen::VectorXd::Zero(9)},
+                             .theta = Eigen::VectorXd::Zero(9),
+                             .observation_stats = {}},
                              BestTheta{.first_iteration = 0,
                              .next_iteration = 17,
                              .iteration = 0,
                              .eval_return = -std::numeric_limits<double>::infinity(),
-                             .theta = Eigen::VectorXd(0)}}) {
+                             .theta = Eigen::VectorXd(0),
+                             .observation_stats = Eigen::VectorXd::Constant(3, 2.5)}}) {
     Checkpoint c = sample();
     c.best = b;
     save_checkpoint(dir_ / "c.ckpt", c);
@@ -321,6 +328,7 @@ TEST_F(CheckpointTest, BestThetaRoundTripsBitExact) {
     EXPECT_EQ(r.best->iteration, b.iteration);
     EXPECT_EQ(std::bit_cast<std::uint64_t>(r.best->eval_return), std::bit_cast<std::uint64_t>(b.eval_return));
     expect_bit_equal(r.best->theta, b.theta);
+    expect_bit_equal(r.best->observation_stats, b.observation_stats);
     expect_bit_equal(r.state.at("theta"), c.state.at("theta"));
   }
   save_checkpoint(dir_ / "none.ckpt", sample());

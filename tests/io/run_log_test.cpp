@@ -403,14 +403,16 @@ TEST_F(RunLogTest, ThetaBestIsRewrittenInPlaceAndReadBack) {
               .next_iteration = 0,
               .iteration = -1,
               .eval_return = std::numeric_limits<double>::quiet_NaN(),
-              .theta = Eigen::VectorXd::Zero(n)};
+              .theta = Eigen::VectorXd::Zero(n),
+              .observation_stats = Eigen::VectorXd::Zero(7)};
   log.write_theta_best(b);
   {
     const RunContents c = read_run(p);
     ASSERT_TRUE(c.theta_best.has_value());
     EXPECT_FALSE(c.theta_best->found());
     EXPECT_EQ(c.theta_best->theta.size(), 0);  // the preallocated zeros are not written
-    EXPECT_TRUE(c.vectors.empty());            // not taken for a write_vector extra
+    EXPECT_EQ(c.theta_best->observation_stats.size(), 0);
+    EXPECT_TRUE(c.vectors.empty());  // not taken for a write_vector extra
   }
   b.iteration = 2, b.eval_return = -7.25, b.next_iteration = 3, b.theta = Eigen::VectorXd::LinSpaced(n, 0.0, 1.0);
   log.write_theta_best(b);
@@ -418,7 +420,10 @@ TEST_F(RunLogTest, ThetaBestIsRewrittenInPlaceAndReadBack) {
   for (int i = 0; i < 10; ++i) {
     b.iteration = 5 + i, b.next_iteration = 6 + i, b.eval_return = -3.0 + i;
     b.theta = Eigen::VectorXd::Constant(n, 0.5 + i);
+    b.observation_stats = Eigen::VectorXd::Constant(7, 100.0 + i);
     log.write_theta_best(b);
+    // The statistics are θ_best's: rewritten with it, in place.
+    EXPECT_EQ(read_run(p).theta_best->observation_stats, Eigen::VectorXd::Constant(7, 100.0 + i));
   }
   EXPECT_LT(fs::file_size(p), size_after_first + static_cast<std::uintmax_t>(n) * sizeof(double));
   b.next_iteration = 40;
@@ -432,15 +437,24 @@ TEST_F(RunLogTest, ThetaBestIsRewrittenInPlaceAndReadBack) {
   EXPECT_EQ(c.theta_best->first_iteration, 0);
   EXPECT_EQ(c.theta_best->next_iteration, 40);
   EXPECT_EQ(c.theta_best->theta, Eigen::VectorXd::Constant(n, 9.5));
+  EXPECT_EQ(c.theta_best->observation_stats, Eigen::VectorXd::Constant(7, 109.0));
+  EXPECT_TRUE(c.vectors.empty());  // nor are the statistics
   // Back to none (a resume from a checkpoint that did not track θ_best) empties it.
   RunLog again = RunLog::open(p, info, OpenMode::kResume);
+  // A new θ_best without statistics (normalisation turned off by a forced resume) drops the old ones.
+  b.iteration = 30, b.next_iteration = 31, b.eval_return = 50.0, b.observation_stats = Eigen::VectorXd();
+  again.write_theta_best(b);
+  EXPECT_EQ(read_run(p).theta_best->iteration, 30);
+  EXPECT_EQ(read_run(p).theta_best->observation_stats.size(), 0);
   again.write_theta_best(BestTheta{.first_iteration = 20,
                                    .next_iteration = 20,
                                    .iteration = -1,
                                    .eval_return = std::numeric_limits<double>::quiet_NaN(),
-                                   .theta = {}});
+                                   .theta = {},
+                                   .observation_stats = {}});
   again.close();
   EXPECT_FALSE(read_run(p).theta_best->found());
+  EXPECT_EQ(read_run(p).theta_best->observation_stats.size(), 0);
   EXPECT_EQ(read_run(p).theta_best->first_iteration, 20);
 }
 

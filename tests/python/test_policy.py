@@ -2,7 +2,8 @@
 (the built-in env reset with the episode's evaluation seed, the policy reset with (S, i)) gives
 the evaluation's actions, observations, return and length bit for bit, for a greedy, a sampled
 softmax and a sampled Gaussian head, with theta final, best and initial, --mode mean, a
-Q-learning baseline (its own readout) and an LSTM policy."""
+Q-learning baseline (its own readout), an LSTM policy, and a linear policy trained with
+observation normalisation (θ_final's statistics, and θ_best's own)."""
 import os
 import unittest
 
@@ -21,7 +22,8 @@ class PolicyMatchesEvaluateTest(TempDirTest):
     def setUpClass(cls):
         super().setUpClass()
         cls.logs = {}
-        for name in ("mc_greedy", "acrobot_softmax", "mcc_gaussian", "cartpole_q", "acrobot_lstm"):
+        for name in ("mc_greedy", "acrobot_softmax", "mcc_gaussian", "cartpole_q", "acrobot_lstm",
+                     "pendulum_linear_norm"):
             log = os.path.join(cls.tmp, f"{name}.h5")
             spsarl_cli("train", "--config", config(f"{name}.toml"), "--out", log, "--quiet")
             cls.logs[name] = log
@@ -82,6 +84,12 @@ class PolicyMatchesEvaluateTest(TempDirTest):
 
     def test_lstm_policy_type(self):
         self.check("acrobot_lstm")
+
+    def test_normalised_observations(self):
+        # Continuous actions on standardised inputs: the wrong statistics would change every bit.
+        for theta in ("final", "best", "initial"):
+            self.check("pendulum_linear_norm", theta=theta, mode="mean")
+        self.assertLess(spsarl.load_run(self.logs["pendulum_linear_norm"]).best.iteration, 14)
 
     def test_theta_initial(self):
         self.check("mc_greedy", theta="initial")

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <vector>
 
 #include "spsarl/run/observers.hpp"
 
@@ -80,6 +81,31 @@ TEST(BestThetaTracker, CopiesIntoTheVectorAllocatedUpFront) {
   feed(t, {5.0}, 4);
   EXPECT_EQ(t.best().theta.data(), storage);
   EXPECT_EQ(t.best().theta, Eigen::VectorXd::Constant(5, 5.0));
+}
+
+// With observation normalisation, each new θ_best takes a copy of the statistics in force when
+// its row is reported, and keeps it while later rows (and statistics) come and go.
+TEST(BestThetaTracker, KeepsTheStatisticsOfItsOwnIteration) {
+  env::ObservationStats live(2);
+  const std::vector<int> kept{0, 1};
+  BestThetaTracker t(io::BestTheta{}, 5, &live);
+  auto observe = [&](double x) { live.push(std::vector<double>{x, -x}, kept); };
+  observe(1.0);
+  observe(3.0);
+  feed(t, {1.0});
+  const std::vector<double> at_best = live.to_vector();
+  ASSERT_EQ(t.best().observation_stats.size(), static_cast<Eigen::Index>(at_best.size()));
+  observe(10.0);
+  feed(t, {0.5, kNaN}, 1);  // not better: the statistics stay the first row's
+  EXPECT_EQ(std::vector<double>(t.best().observation_stats.begin(), t.best().observation_stats.end()), at_best);
+  feed(t, {2.0}, 3);
+  EXPECT_EQ(t.best().iteration, 3);
+  EXPECT_EQ(std::vector<double>(t.best().observation_stats.begin(), t.best().observation_stats.end()),
+            live.to_vector());
+  // Without normalisation there are none.
+  BestThetaTracker plain(io::BestTheta{}, 5);
+  feed(plain, {1.0});
+  EXPECT_EQ(plain.best().observation_stats.size(), 0);
 }
 
 TEST(BestThetaTracker, ContinuesFromACheckpointsState) {

@@ -4,15 +4,16 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <vector>
 
+#include "../support/counting_new.hpp"
 #include "spsarl/config/config.hpp"
 #include "spsarl/train/algorithm.hpp"
 #include "spsarl/train/task_setup.hpp"
-#include "../support/counting_new.hpp"
 
 namespace spsarl::train {
 namespace {
@@ -432,6 +433,53 @@ TEST(Trainer, ObservationNormalisationResumesFromItsState) {
   Recorder r_plain;
   plain.run(r_plain);
   EXPECT_NE(theta_hash(plain.theta()), theta_hash(full.theta()));
+}
+
+// During on_iteration, the algorithm's observation_stats() are those that standardised the
+// evaluation episodes of the θ_{k+1} it reports (what θ_best keeps beside it): a fresh evaluator
+// given them replays row k's eval_return bit for bit, where the last row's statistics do not.
+TEST(Trainer, ObservationStatisticsOfAnIterationReplayItsEvaluation) {
+  const auto cfg =
+      small_config({"spsa.normalize_observations=true", "env.observation=full", "spsa.evaluation_episodes=3"});
+  SerialEvaluator e(runner_spec(cfg));
+  SpsaAlgorithm algo(make_trainer(cfg), e);
+  struct Snapshots final : TrainerObserver {
+    const Algorithm* algo = nullptr;
+    std::vector<IterationStats> rows;
+    std::vector<Eigen::VectorXd> thetas;
+    std::vector<std::vector<double>> stats;
+    void on_iteration(const IterationStats& s, std::int64_t, const Eigen::VectorXd& theta_next) override {
+      rows.push_back(s);
+      thetas.push_back(theta_next);
+      stats.push_back(algo->observation_stats()->to_vector());
+    }
+  } snap;
+  snap.algo = &algo;
+  ASSERT_NE(algo.observation_stats(), nullptr);
+  algo.run(snap);
+  ASSERT_EQ(snap.rows.size(), 12u);
+  const Trainer ref = make_trainer(cfg);  // its optimiser, for the evaluator's signature
+  // Row k's evaluation episodes of θ_{k+1}, run afresh with the statistics of row `with`.
+  auto replay = [&](std::size_t k, std::size_t with) {
+    SerialEvaluator fresh(runner_spec(cfg));
+    const env::ObservationStats st = env::ObservationStats::from_vector(snap.stats[with]);
+    EXPECT_GE(st.count(), 2.0);
+    std::vector<double> mean(static_cast<std::size_t>(st.dim())), sd(mean.size());
+    st.standardisation(cfg.spsa.observation_sd_floor, mean, sd);
+    fresh.set_standardisation(mean, sd);
+    const auto k_it = static_cast<std::int64_t>(k);
+    const std::vector<WorkItem> items = make_batch(k_it, 3, -1, 0, 0);
+    std::vector<EpisodeOutcome> out(items.size());
+    fresh.evaluate(ref.spsa(), ref.spsa().ask(k_it), items, snap.thetas[k], out);
+    return (out[0].total_reward + out[1].total_reward + out[2].total_reward) / 3;
+  };
+  int differ = 0;
+  for (std::size_t k = 0; k < snap.rows.size(); ++k) {
+    SCOPED_TRACE(k);
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(replay(k, k)), std::bit_cast<std::uint64_t>(snap.rows[k].eval_return));
+    if (k + 1 < snap.rows.size() && replay(k, snap.rows.size() - 1) != snap.rows[k].eval_return) ++differ;
+  }
+  EXPECT_GT(differ, 0);  // the statistics matter: another iteration's give other returns
 }
 
 // run.max_env_steps ends the run after the iteration whose perturbed episodes reach the budget;

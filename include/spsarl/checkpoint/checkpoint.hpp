@@ -3,24 +3,26 @@
 // Boost.Serialization stays behind src/checkpoint/: nothing in this header needs Boost.
 //
 // clang-format off
-// ## Checkpoint file format, version 3
+// ## Checkpoint file format, version 4
 //
 // A header of `key value` lines, one empty line, then the payload.
 //
 //     spsarl-checkpoint                                <- magic line, exactly this
-//     format_version 3
+//     format_version 4
 //     payload_bytes 00000000000000012345               <- byte length of the payload (20 digits)
 //     payload_fnv1a64 0123456789abcdef                 <- FNV-1a 64 of the payload bytes (hex)
 //     archive_bytes 00000000000000002345               <- how many of them are the archive (20 digits)
 //                                                      <- empty line
 //     22 serialization::archive 19 ...                 <- the archive: a boost::archive::text_oarchive
-//     <raw doubles>                                    <- the state vectors' values, then θ_best's
+//     <raw doubles>                                    <- the state vectors' values, then θ_best's,
+//                                                         then its statistics
 //
 // The archive (portable; it records the Boost archive version) holds the Checkpoint fields in
 // declaration order, each state vector as its name and length only, then the θ_best record (a
 // 0/1 flag; with 1: first_iteration, next_iteration, iteration, eval_return's bit pattern as a
-// uint64, θ_best's length). The values follow it: each state vector in name order, then θ_best
-// (empty until an iteration had a non-NaN return), as IEEE-754 little-endian doubles, so every value (-0.0,
+// uint64, θ_best's length, the length of its observation statistics). The values follow it:
+// each state vector in name order, then θ_best (empty until an iteration had a non-NaN return),
+// then BestTheta::observation_stats (empty without observation normalisation), as IEEE-754 little-endian doubles, so every value (-0.0,
 // denormals, inf, NaN payloads) round-trips bit for bit. They are streamed from and into the
 // vectors in chunks: a checkpoint of d parameters is 8d bytes plus the archive and needs no
 // second copy of θ in memory (format 1 wrote up to 21 digits per value into an in-memory text,
@@ -30,7 +32,9 @@
 // format version is checked before the payload is touched, so a file of a newer spsarl is
 // refused by name.
 //
-// Format 2 (read, no longer written) is format 3 without the θ_best record and values; format 1
+// Format 3 (read, no longer written) is format 4 without the statistics' length and values: it
+// loads with empty observation_stats. Format 2 (read too) is format 3 without the θ_best record
+// and values; format 1
 // (read too) had no archive_bytes line and variable-width numbers, and its payload was one text
 // archive with each value's bit pattern as a decimal integer inside it. A checkpoint of format 1
 // or 2 loads with `best` empty: the run resumes tracking θ_best from its next iteration
@@ -63,7 +67,7 @@
 namespace spsarl::io {
 
 /// The format version this spsarl writes; load_checkpoint refuses newer ones.
-inline constexpr std::uint32_t kCheckpointFormatVersion = 3;
+inline constexpr std::uint32_t kCheckpointFormatVersion = 4;
 
 /// Everything needed to resume a run bit-identically, plus what identifies the run (the
 /// RunIdentity its log holds too; here spsarl_version is the version that wrote the file).

@@ -22,6 +22,11 @@ struct BestTheta {
   double eval_return = std::numeric_limits<double>::quiet_NaN();
   /// θ_{iteration + 1} (only meaningful when found()).
   Eigen::VectorXd theta;
+  /// With observation normalisation: the statistics (env::ObservationStats's record: count,
+  /// means, M2) that standardised the inputs of θ_best's evaluation episodes, part of the policy
+  /// as much as θ is. Empty without normalisation, or when a run's θ_best was found by an spsarl
+  /// that did not keep them.
+  Eigen::VectorXd observation_stats;
 
   [[nodiscard]] bool found() const noexcept { return iteration >= 0; }
 };

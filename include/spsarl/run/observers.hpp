@@ -55,8 +55,9 @@ class LogWriter final : public train::TrainerObserver {
 class BestThetaTracker final : public train::TrainerObserver {
  public:
   /// Continues from `start` (a new run's empty BestTheta, or a checkpoint's), with its θ sized to
-  /// `dim` parameters now.
-  BestThetaTracker(io::BestTheta start, Eigen::Index dim);
+  /// `dim` parameters now. `stats`: the algorithm's live observation statistics
+  /// (train::Algorithm::observation_stats), copied beside each new θ_best; null without.
+  BestThetaTracker(io::BestTheta start, Eigen::Index dim, const env::ObservationStats* stats = nullptr);
   void on_iteration(const train::IterationStats& s, std::int64_t next_iteration,
                     const Eigen::VectorXd& theta_next) override;
   /// Writes θ_best to `log` (which then flushes), unless it has not changed since the last write.
@@ -84,6 +85,7 @@ class BestThetaTracker final : public train::TrainerObserver {
 
  private:
   io::BestTheta best_;
+  const env::ObservationStats* stats_;
   bool dirty_ = true;        // not yet written to the log since it changed
   bool theta_dirty_ = true;  // the values too (not only next_iteration)
 };

@@ -33,6 +33,9 @@ class Algorithm {
   [[nodiscard]] virtual const Eigen::VectorXd& theta() const = 0;
   [[nodiscard]] virtual StateVectors state() const = 0;
   virtual void restore(std::int64_t next_iteration, const StateVectors& state) = 0;
+  /// With observation normalisation, the live statistics: during `on_iteration`, those that
+  /// standardised the evaluation episodes of the θ_{k+1} it reports. Null for a method without.
+  [[nodiscard]] virtual const env::ObservationStats* observation_stats() const { return nullptr; }
 };
 
 /// SPSA as an Algorithm: the trainer plus the evaluator it runs its episodes on.
@@ -76,6 +79,9 @@ class SpsaAlgorithm final : public Algorithm {
         throw std::invalid_argument("SPSA state: 'training_steps' is not one whole number >= 0");
       trainer_.restore_training_steps(static_cast<std::int64_t>(t->second[0]));
     }
+  }
+  const env::ObservationStats* observation_stats() const override {
+    return trainer_.loop().normalize_observations ? &trainer_.observation_stats() : nullptr;
   }
   static constexpr const char* kPlateauState = "spsa_plateau";
   /// The steps of the training episodes so far (with run.max_env_steps).
