@@ -154,7 +154,7 @@ case "$case" in
     expect 1 "not an spsarl checkpoint" run --config "$small" --out run.h5 --resume ;;
   resume_newer_format)
     fixture && sed -i '2s/^format_version [0-9]*$/format_version 7/' run.h5.ckpt
-    expect 1 "written by a newer spsarl: format 7 > 3" run --config "$small" --out run.h5 --resume ;;
+    expect 1 "written by a newer spsarl: format 7 > 4" run --config "$small" --out run.h5 --resume ;;
   resume_checkpoint_of_other_run)
     fixture && fixture other.h5 --seed 6
     expect 1 "belongs to another run" run --config "$small" --out run.h5 --resume other.h5.ckpt ;;
