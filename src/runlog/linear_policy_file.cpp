@@ -29,7 +29,8 @@ std::vector<hsize_t> policy_dims(hid_t file, const char* name, int rank, const s
   Handle space = checked(H5Dget_space(ds.get()), path, std::string("cannot read the shape of ") + name);
   const int n = H5Sget_simple_extent_ndims(space.get());
   if (n != rank)
-    refuse_policy(path, std::string(name) + " has " + std::to_string(n) + " dimensions, expected " + std::to_string(rank));
+    refuse_policy(path,
+                  std::string(name) + " has " + std::to_string(n) + " dimensions, expected " + std::to_string(rank));
   std::vector<hsize_t> d(static_cast<std::size_t>(rank));
   H5Sget_simple_extent_dims(space.get(), d.data(), nullptr);
   return d;
@@ -48,13 +49,13 @@ std::vector<double> policy_values(hid_t file, const char* name, std::size_t coun
   return v;
 }
 
-std::optional<Eigen::VectorXd> policy_vector(hid_t file, const char* name, Eigen::Index want,
-                                               const char* of, const std::filesystem::path& path) {
+std::optional<Eigen::VectorXd> policy_vector(hid_t file, const char* name, Eigen::Index want, const char* of,
+                                             const std::filesystem::path& path) {
   if (!detail::has_link(file, name, path)) return std::nullopt;
   const std::vector<hsize_t> d = policy_dims(file, name, 1, path);
   if (static_cast<Eigen::Index>(d[0]) != want)
-    refuse_policy(path, std::string(name) + " has " + std::to_string(d[0]) + " values, W has " + std::to_string(want) + " " +
-                     of);
+    refuse_policy(
+        path, std::string(name) + " has " + std::to_string(d[0]) + " values, W has " + std::to_string(want) + " " + of);
   const std::vector<double> v = policy_values(file, name, static_cast<std::size_t>(d[0]), path);
   return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
 }
@@ -95,10 +96,11 @@ LinearPolicyFile read_linear_policy(const std::filesystem::path& path) {
     const auto rows = static_cast<Eigen::Index>(d[0]), cols = static_cast<Eigen::Index>(d[1]);
     if (rows < 1 || cols < 1 || rows > 100000 || cols > 100000)
       refuse_policy(path, "W is " + std::to_string(d[0]) + " × " + std::to_string(d[1]) +
-                       ": it must have 1 to 100000 rows (actions) and columns (observations)");
+                              ": it must have 1 to 100000 rows (actions) and columns (observations)");
     const std::vector<double> w = policy_values(f.get(), "W", static_cast<std::size_t>(rows * cols), path);
     // HDF5 stores rows one after another (C order).
-    p.W = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(w.data(), rows, cols);
+    p.W =
+        Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(w.data(), rows, cols);
     p.b = policy_vector(f.get(), "b", rows, "rows (actions)", path);
     p.obs_mean = policy_vector(f.get(), "obs_mean", cols, "columns (observations)", path);
     p.obs_std = policy_vector(f.get(), "obs_std", cols, "columns (observations)", path);
@@ -107,8 +109,10 @@ LinearPolicyFile read_linear_policy(const std::filesystem::path& path) {
       if (clip != 0 && clip != 1) refuse_policy(path, "@clip_actions must be 0 or 1, got " + std::to_string(clip));
       p.clip_actions = clip == 1;
     }
-    if (detail::has_attribute(f.get(), "env_id", path)) p.env_id = detail::read_string_attribute(f.get(), "env_id", path);
-    if (detail::has_attribute(f.get(), "source", path)) p.source = detail::read_string_attribute(f.get(), "source", path);
+    if (detail::has_attribute(f.get(), "env_id", path))
+      p.env_id = detail::read_string_attribute(f.get(), "env_id", path);
+    if (detail::has_attribute(f.get(), "source", path))
+      p.source = detail::read_string_attribute(f.get(), "source", path);
   } catch (const RunLogError& e) {
     refuse_policy(path, e.what());
   }
@@ -123,7 +127,8 @@ void write_linear_policy(const std::filesystem::path& path, const LinearPolicyFi
   if (std::filesystem::symlink_status(path, ec).type() != std::filesystem::file_type::not_found)
     refuse_policy(path, "file exists; it is never replaced (choose another --out)");
   const std::filesystem::path parent = path.has_parent_path() ? path.parent_path() : ".";
-  if (!std::filesystem::is_directory(parent, ec)) refuse_policy(path, "its directory " + parent.string() + " does not exist");
+  if (!std::filesystem::is_directory(parent, ec))
+    refuse_policy(path, "its directory " + parent.string() + " does not exist");
   std::vector<unsigned char> image;
   try {
     image = detail::file_image(path, [&](hid_t f) {
