@@ -23,15 +23,24 @@ namespace {
 
 [[noreturn]] void refuse(const std::string& why) { throw std::runtime_error(why); }
 
-// The config a file's policy runs under: `linear` on the full observation of `env_id`.
-config::Config linear_config(const EvaluateOptions& o, const std::string& env_id, bool continuous) {
+// The config a file's policy runs under: `linear` on the full observation of `env_id`, in the
+// file's env settings (an exported run's), then --set's.
+config::Config linear_config(const EvaluateOptions& o, const io::LinearPolicyFile& f, const std::string& env_id,
+                             bool continuous) {
   const std::string text = fmt::format(
       "[run]\nname = \"{}\"\n[env]\nid = \"{}\"\nobservation = \"full\"\n[policy]\ntype = \"linear\"\nhead = \"{}\"\n",
       o.linear_policy.stem().string(), env_id, continuous ? "deterministic" : "greedy");
-  std::vector<std::string> names;
-  for (const std::string& s : o.sets) names.push_back("--set " + s);
+  std::vector<std::string> sets, names;
+  for (const std::string& s : f.env_settings) {
+    sets.push_back(s);
+    names.push_back(fmt::format("{} @env_settings {}", o.linear_policy.string(), s));
+  }
+  for (const std::string& s : o.sets) {
+    sets.push_back(s);
+    names.push_back("--set " + s);
+  }
   try {
-    return config::parse_config(text, "--linear-policy " + o.linear_policy.string(), o.sets, names);
+    return config::parse_config(text, "--linear-policy " + o.linear_policy.string(), sets, names);
   } catch (const config::ConfigError& e) {
     refuse(e.what());
   }
@@ -54,7 +63,7 @@ EvaluationPlan linear_policy_plan(const EvaluateOptions& o) {
   }
   const bool continuous = probe->action_type() == env::ActionType::kContinuous;
   EvaluationPlan p{.path = o.linear_policy,
-                   .config = linear_config(o, env_id, continuous),
+                   .config = linear_config(o, f, env_id, continuous),
                    .policy = {},
                    .logged_reservoir = {},
                    .run = {},
@@ -139,8 +148,10 @@ void export_linear_policy(const ExportPolicyOptions& o) {
   f.clip_actions = c.policy.head == policy::HeadKind::kDeterministic;
   f.env_id = c.env.id;
   f.source = fmt::format("{} (run '{}', theta {})", o.log.string(), name, o.theta);
-  // The env's own settings (env.params, a TimeLimit) are not the policy's: a replay repeats them
-  // with --set, as for a policy trained elsewhere.
+  // The env the policy was trained in, for a replay to start from (its --set still wins).
+  for (const auto& [key, value] : c.resolved())
+    if (key.starts_with("env.params.") || (key == "env.max_episode_steps" && value != "default"))
+      f.env_settings.push_back(key + "=" + value);
   io::write_linear_policy(o.out, f);
 }
 

@@ -2,6 +2,7 @@
 #include "spsarl/runlog/linear_policy_file.hpp"
 
 #include <cstring>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -71,6 +72,10 @@ void check_policy(const LinearPolicyFile& p, const std::filesystem::path& path) 
   same(p.obs_mean, p.W.cols(), "obs_mean");
   same(p.obs_std, p.W.cols(), "obs_std");
   if (p.obs_std && !(p.obs_std->array() > 0.0).all()) refuse_policy(path, "obs_std must be > 0 everywhere");
+  for (const std::string& s : p.env_settings)
+    if (!(s.starts_with("env.params.") || s.starts_with("env.max_episode_steps=")) ||
+        s.find('=') == std::string::npos || s.find('\n') != std::string::npos)
+      refuse_policy(path, "@env_settings: '" + s + "' is not env.max_episode_steps=N or env.params.NAME=VALUE");
 }
 
 void write_policy_vector(hid_t f, const char* name, const Eigen::VectorXd& v, const std::filesystem::path& path) {
@@ -113,6 +118,11 @@ LinearPolicyFile read_linear_policy(const std::filesystem::path& path) {
       p.env_id = detail::read_string_attribute(f.get(), "env_id", path);
     if (detail::has_attribute(f.get(), "source", path))
       p.source = detail::read_string_attribute(f.get(), "source", path);
+    if (detail::has_attribute(f.get(), "env_settings", path)) {
+      std::istringstream lines(detail::read_string_attribute(f.get(), "env_settings", path));
+      for (std::string line; std::getline(lines, line);)
+        if (!line.empty()) p.env_settings.push_back(line);
+    }
   } catch (const RunLogError& e) {
     refuse_policy(path, e.what());
   }
@@ -144,6 +154,11 @@ void write_linear_policy(const std::filesystem::path& path, const LinearPolicyFi
       detail::write_int64_attribute(f, "clip_actions", p.clip_actions ? 1 : 0, path);
       detail::write_string_attribute(f, "env_id", p.env_id, path);
       detail::write_string_attribute(f, "source", p.source, path);
+      if (!p.env_settings.empty()) {
+        std::string lines;
+        for (const std::string& s : p.env_settings) lines += s + "\n";
+        detail::write_string_attribute(f, "env_settings", lines, path);
+      }
       detail::write_string_attribute(f, "spsarl_version", kVersion, path);
     });
   } catch (const RunLogError& e) {

@@ -667,7 +667,8 @@ assert x.tobytes() == y.tobytes()' || fail "θ_best's statistics differ from the
     # (the hidden components become zero columns); an ARS-convention file (W only) plays too.
     linear_toml
     "$spsarl" train --quiet --config lin.toml --out lin.h5 || fail "training"
-    "$spsarl" train --quiet --config lin.toml --set env.observation=positions --set spsa.normalize_observations=false --out pos.h5 || fail "training"
+    "$spsarl" train --quiet --config lin.toml --set env.observation=positions --set spsa.normalize_observations=false \
+      --set env.max_episode_steps=120 --out pos.h5 || fail "training"
     "$spsarl" export-policy --log lin.h5 --out lin_policy.h5 || fail "export"
     "$spsarl" export-policy --log pos.h5 --out pos_policy.h5 || fail "export"
     ev --log lin.h5 --mode mean --episodes 4 --seed 9 --json >a.json || fail "evaluate --log"
@@ -678,6 +679,12 @@ assert x.tobytes() == y.tobytes()' || fail "θ_best's statistics differ from the
     ev --linear-policy pos_policy.h5 --mode mean --episodes 4 --seed 9 --json >d.json || fail "evaluate --linear-policy"
     py 'import json, math; a, b = (json.load(open(f))["returns"] for f in ("c.json", "d.json")); assert all(math.isclose(x, y, rel_tol=1e-9) for x, y in zip(a, b)), (a, b)' \
       || fail "the exported positions policy does not replay"
+    # The run's time limit travels with the file (its env_settings) and --set still overrides it.
+    py 'import h5py; assert h5py.File("pos_policy.h5")["/"].attrs["env_settings"] == "env.max_episode_steps=120\n"' \
+      || fail "pos_policy.h5 does not carry the run's env settings"
+    py 'import json; d = json.load(open("d.json")); assert set(d["lengths"]) == {120}, d["lengths"]' || fail "the replay's time limit"
+    ev --linear-policy pos_policy.h5 --set env.max_episode_steps=50 --mode mean --episodes 2 --seed 9 --json >d50.json || fail "--set over the file's"
+    py 'import json; d = json.load(open("d50.json")); assert set(d["lengths"]) == {50}, d["lengths"]' || fail "--set does not override the file's env settings"
     py 'import h5py, numpy as np
 with h5py.File("ars.h5", "w") as f:
     f["W"] = np.array([[-0.5, 0.1, -0.8]])
@@ -695,7 +702,11 @@ write("no_w.h5", b=[1.0])
 write("shape.h5", W=[[0.1, 0.2]])
 write("nan.h5", W=[[0.1, np.nan, 0.3]])
 write("std0.h5", W=[[0.1, 0.2, 0.3]], obs_std=[1.0, 0.0, 1.0])
-write("short_mean.h5", W=[[0.1, 0.2, 0.3]], obs_mean=[1.0])' || fail "fixtures"
+write("short_mean.h5", W=[[0.1, 0.2, 0.3]], obs_mean=[1.0])
+write("settings.h5", W=[[0.1, 0.2, 0.3]])
+with h5py.File("settings.h5", "r+") as f: f.attrs["env_settings"] = "env.max_episode_steps=9\nrun.seed=3\n"
+write("bad_param.h5", W=[[0.1, 0.2, 0.3]])
+with h5py.File("bad_param.h5", "r+") as f: f.attrs["env_settings"] = "env.params.nope=1\n"' || fail "fixtures"
     echo junk >junk.h5
     printf '[run]\nname = "lin"\niterations = 2\n[env]\nid = "Pendulum-v1"\n[policy]\ntype = "linear"\nhead = "deterministic"\n' >lin.toml
     "$spsarl" train --quiet --config lin.toml --out lin.h5 || fail "fixture"
@@ -706,6 +717,8 @@ write("short_mean.h5", W=[[0.1, 0.2, 0.3]], obs_mean=[1.0])' || fail "fixtures"
     expect 1 "W holds a value that is not finite" ev --linear-policy nan.h5 --env Pendulum-v1 --episodes 2
     expect 1 "obs_std must be > 0" ev --linear-policy std0.h5 --env Pendulum-v1 --episodes 2
     expect 1 "obs_mean has 1 values" ev --linear-policy short_mean.h5 --env Pendulum-v1 --episodes 2
+    expect 1 "@env_settings: 'run.seed=3' is not env.max_episode_steps=N or env.params.NAME=VALUE" ev --linear-policy settings.h5 --env Pendulum-v1 --episodes 2
+    expect 1 "bad_param.h5 @env_settings env.params.nope=1" ev --linear-policy bad_param.h5 --env Pendulum-v1 --episodes 2
     expect 1 "not an HDF5 file" ev --linear-policy junk.h5 --env Pendulum-v1 --episodes 2
     expect 1 "no such file" ev --linear-policy missing.h5 --env Pendulum-v1 --episodes 2
     expect 1 "--env NoSuch-v0" ev --linear-policy ok.h5 --env NoSuch-v0 --episodes 2

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace spsarl::io {
 
@@ -24,6 +25,11 @@ struct LinearPolicyFile {
   bool clip_actions = false;
   std::string env_id;  ///< empty when the file does not say
   std::string source;  ///< e.g. the run log it was exported from
+  /// The environment's settings in `--set` form (`env.params.NAME=VALUE`, `env.max_episode_steps=N`):
+  /// those of the run it was exported from, which a replay applies before its own --set. Stored
+  /// as the attribute `env_settings`, one per line, each env.max_episode_steps=N or
+  /// env.params.NAME=VALUE (what --set may change in a replay).
+  std::vector<std::string> env_settings;
 };
 
 /// Reads and checks FILE: W present, 2-D and finite; b, obs_mean and obs_std of matching sizes and
