@@ -34,7 +34,7 @@ constexpr std::string_view kMagic = "spsarl-checkpoint";
 
 // Formats 2 and 3 write the values as the host's doubles; every platform spsarl builds on is
 // little-endian, and the format says so.
-static_assert(std::endian::native == std::endian::little, "checkpoint formats 2 and 3 store little-endian doubles");
+static_assert(std::endian::native == std::endian::little, "checkpoint formats 2 to 4 store little-endian doubles");
 
 // Bytes hashed, written or read per system call: large enough to amortise the calls, small
 // enough that the hash reads them while they are still in the cache.
@@ -42,7 +42,7 @@ constexpr std::size_t kChunkBytes = std::size_t{4} << 20;
 
 std::string errno_text(int e) { return std::strerror(e); }
 
-// The header (formats 2 and 3). Its numbers have fixed widths so that the header written before the
+// The header (formats 2 to 4). Its numbers have fixed widths so that the header written before the
 // payload (with zeros) and the one written over it afterwards have the same length.
 std::string header_v2(std::uint64_t payload_bytes, std::uint64_t checksum, std::uint64_t archive_bytes) {
   return fmt::format("{}\nformat_version {}\npayload_bytes {:020}\npayload_fnv1a64 {:016x}\narchive_bytes {:020}\n\n",
@@ -236,7 +236,7 @@ struct Header {
   std::uint32_t version = 0;
   std::uint64_t payload_bytes = 0;
   std::uint64_t checksum = 0;
-  std::uint64_t archive_bytes = 0;  // formats 2 and 3
+  std::uint64_t archive_bytes = 0;  // formats 2 to 4
   std::uint64_t payload_offset = 0;
 };
 
@@ -298,7 +298,7 @@ void verify_payload(const ByteSource& src, const Header& h, const std::filesyste
                                             hash.value(), h.checksum));
 }
 
-// Decodes a verified payload; formats 2 and 3 read each vector's values straight into it.
+// Decodes a verified payload; formats 2 to 4 read each vector's values straight into it.
 Checkpoint decode(const ByteSource& src, const Header& h) {
   if (h.version == 1) return detail::decode_payload_v1(read_string(src, h.payload_offset, h.payload_bytes));
   const std::uint64_t value_bytes = h.payload_bytes - h.archive_bytes;

@@ -81,7 +81,7 @@ std::optional<BestTheta> best_record(Reader& r, std::uint32_t format, ReadVector
 }
 
 // The fields of every format; `vector` reads one state vector (format 1: its values; formats 2
-// and 3: its length).
+// to 4: its length).
 template <class ReadVector>
 Checkpoint decode_fields(const std::string& archive, ReadVector&& vector) {
   // Boost's archive constructor reads that string with its unchecked loader (see Reader), so

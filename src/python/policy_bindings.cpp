@@ -58,7 +58,7 @@ class Policy {
       throw std::runtime_error(fmt::format("{}: the policy θ has {} parameters, the config's ESN needs {}", path,
                                            acting.esn_theta.size(), setup_.theta_initial.size()));
     // As `spsarl evaluate`: a normalised run's θ acts on the inputs standardised as in training.
-    if (const auto z = run::detail::chosen_standardisation(log, config_, theta, path))
+    if (const auto z = run::detail::chosen_standardisation(log, config_, theta, path, setup_.filter->output_dim()))
       setup_.filter->set_standardisation(z->mean, z->sd);
     theta_ = std::move(acting.esn_theta);
     readout_ = std::move(acting.readout);

@@ -115,7 +115,8 @@ EvaluationPlan detail::plan_for(const std::filesystem::path& path, io::RunConten
   } catch (const std::invalid_argument& e) {
     bad(fmt::format("{}: cannot act with its θ: {}", path.string(), e.what()));
   }
-  p.standardisation = detail::chosen_standardisation(log, p.config, o.theta, path);
+  p.standardisation = detail::chosen_standardisation(
+      log, p.config, o.theta, path, env::ObservationFilter(*env, p.config.env.observation).output_dim());
   p.logged_reservoir = log.info.theta_initial.head(std::min<Eigen::Index>(
       log.info.theta_initial.size(), policy::fixed_part_size(policy)));
   r.run = log.info.name, r.log = path.string(), r.method = log.info.method;

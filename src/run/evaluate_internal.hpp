@@ -53,10 +53,11 @@ const Eigen::VectorXd& chosen_theta(const io::RunContents& log, const std::strin
 /// was evaluated with in training: the statistics of theta_final (the log's observation_stats
 /// vector) or of θ_best (theta_best_observation_stats), with the config's sd floor. None for
 /// theta_initial, a run without normalisation, or statistics of fewer than two observations.
+/// `kept`: the components the run's observation filter keeps, which the statistics must have.
 /// Call after chosen_theta. Throws std::runtime_error if the statistics are missing or invalid.
 std::optional<EvaluationPlan::Standardisation> chosen_standardisation(const io::RunContents& log,
                                                                       const config::Config& c, const std::string& theta,
-                                                                      const std::filesystem::path& path);
+                                                                      const std::filesystem::path& path, int kept);
 
 /// The groups (task, method, variant, grid point) of a directory's plans, statistics not yet
 /// filled; `dir` is the directory, whose manifest.json (if any) gives the grid points.

@@ -85,7 +85,7 @@ const Eigen::VectorXd& chosen_theta(const io::RunContents& log, const std::strin
 
 std::optional<EvaluationPlan::Standardisation> chosen_standardisation(const io::RunContents& log,
                                                                       const config::Config& c, const std::string& theta,
-                                                                      const std::filesystem::path& path) {
+                                                                      const std::filesystem::path& path, int kept) {
   // theta_initial ran iteration 0 with the filter's own standardisation, as any run without
   // normalisation does throughout.
   if (!c.spsa.normalize_observations || theta == "initial") return std::nullopt;
@@ -93,7 +93,9 @@ std::optional<EvaluationPlan::Standardisation> chosen_standardisation(const io::
   // The filter is part of the policy: θ without its statistics would see other inputs.
   std::span<const double> record;
   if (theta == "best") {
-    const Eigen::VectorXd& v = log.theta_best->observation_stats;  // chosen_theta checked theta_best
+    if (!log.theta_best || !log.theta_best->found())
+      throw std::logic_error("chosen_standardisation before chosen_theta accepted θ_best");
+    const Eigen::VectorXd& v = log.theta_best->observation_stats;
     if (v.size() == 0)
       bad(
           fmt::format("{} normalised its observations, and the statistics in force at θ_best's iteration are not "
@@ -108,16 +110,22 @@ std::optional<EvaluationPlan::Standardisation> chosen_standardisation(const io::
                       train::SpsaAlgorithm::kObservationStats));
     record = it->second;
   }
+  env::ObservationStats st;
   try {
-    const env::ObservationStats st = env::ObservationStats::from_vector(record);
-    if (st.count() < 2) return std::nullopt;  // fewer: training never replaced the filter's own
-    EvaluationPlan::Standardisation z{std::vector<double>(static_cast<std::size_t>(st.dim())),
-                                      std::vector<double>(static_cast<std::size_t>(st.dim()))};
-    st.standardisation(c.spsa.observation_sd_floor, z.mean, z.sd);
-    return z;
-  } catch (const std::exception& e) {
+    st = env::ObservationStats::from_vector(record);
+  } catch (const std::invalid_argument& e) {
     bad(fmt::format("{}: {}", run, e.what()));
   }
+  if (st.dim() != kept)
+    bad(
+        fmt::format("{}: the observation statistics of theta_{} have {} components, its observation filter keeps {} "
+                    "(a damaged log?)",
+                    run, theta, st.dim(), kept));
+  if (st.count() < 2) return std::nullopt;  // fewer: training never replaced the filter's own
+  EvaluationPlan::Standardisation z{std::vector<double>(static_cast<std::size_t>(st.dim())),
+                                    std::vector<double>(static_cast<std::size_t>(st.dim()))};
+  st.standardisation(c.spsa.observation_sd_floor, z.mean, z.sd);
+  return z;
 }
 
 }  // namespace spsarl::run::detail

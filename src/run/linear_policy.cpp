@@ -149,9 +149,13 @@ void export_linear_policy(const ExportPolicyOptions& o) {
   f.env_id = c.env.id;
   f.source = fmt::format("{} (run '{}', theta {})", o.log.string(), name, o.theta);
   // The env the policy was trained in, for a replay to start from (its --set still wins).
-  for (const auto& [key, value] : c.resolved())
-    if (key.starts_with("env.params.") || (key == "env.max_episode_steps" && value != "default"))
-      f.env_settings.push_back(key + "=" + value);
+  for (const auto& [key, value] : c.resolved()) {
+    if (key == "env.max_episode_steps" && value != "default") f.env_settings.push_back(key + "=" + value);
+    if (!key.starts_with("env.params.")) continue;
+    // A parameter is a float: its shortest text may read as an integer ("-0", "1e16" as digits).
+    const bool integral = value.find_first_of(".eEn") == std::string::npos;
+    f.env_settings.push_back(key + "=" + value + (integral ? ".0" : ""));
+  }
   io::write_linear_policy(o.out, f);
 }
 

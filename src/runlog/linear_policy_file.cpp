@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <system_error>
 #include <vector>
 
@@ -73,7 +74,8 @@ void check_policy(const LinearPolicyFile& p, const std::filesystem::path& path) 
   same(p.obs_std, p.W.cols(), "obs_std");
   if (p.obs_std && !(p.obs_std->array() > 0.0).all()) refuse_policy(path, "obs_std must be > 0 everywhere");
   for (const std::string& s : p.env_settings)
-    if (!(s.starts_with("env.params.") || s.starts_with("env.max_episode_steps=")) ||
+    if (!((s.starts_with("env.params.") && s.find('=') > std::string_view("env.params.").size()) ||
+          s.starts_with("env.max_episode_steps=")) ||
         s.find('=') == std::string::npos || s.find('\n') != std::string::npos)
       refuse_policy(path, "@env_settings: '" + s + "' is not env.max_episode_steps=N or env.params.NAME=VALUE");
 }

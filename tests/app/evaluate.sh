@@ -538,6 +538,11 @@ assert w["returns"] != b["returns"], w["returns"]' "$k" || fail "--theta best do
     py 'import h5py; f = h5py.File("old.h5", "r+"); (g,) = f["runs"].values(); del g["theta_best_observation_stats"]' || fail "fixture"
     expect 1 "the statistics in force at θ_best's iteration are not recorded" ev --log old.h5 --theta best --episodes 2 --seed 0
     ev --log old.h5 --episodes 2 --seed 0 >/dev/null || fail "--theta final of the same log"
+    # Statistics of another size than the filter's (a damaged log) are refused, naming the log.
+    cp norm.h5 short.h5
+    py 'import h5py; f = h5py.File("short.h5", "r+"); (g,) = f["runs"].values(); del g["theta_best_observation_stats"]; g["theta_best_observation_stats"] = [5.0, 0.1, 2.0]' || fail "fixture"
+    expect 1 "short.h5: run 'lin-all-seed4': the observation statistics of theta_best have 1 components, its observation filter keeps 3" \
+      ev --log short.h5 --theta best --episodes 2 --seed 0
     # A checkpoint of format 3 (before the statistics) resumes; a θ_best found after the resume
     # has the uninterrupted run's statistics.
     "$spsarl" train --quiet --config lin.toml --set run.iterations=3 --out v3.h5 || fail "first session"
@@ -706,7 +711,9 @@ write("short_mean.h5", W=[[0.1, 0.2, 0.3]], obs_mean=[1.0])
 write("settings.h5", W=[[0.1, 0.2, 0.3]])
 with h5py.File("settings.h5", "r+") as f: f.attrs["env_settings"] = "env.max_episode_steps=9\nrun.seed=3\n"
 write("bad_param.h5", W=[[0.1, 0.2, 0.3]])
-with h5py.File("bad_param.h5", "r+") as f: f.attrs["env_settings"] = "env.params.nope=1\n"' || fail "fixtures"
+with h5py.File("bad_param.h5", "r+") as f: f.attrs["env_settings"] = "env.params.nope=1\n"
+write("no_name.h5", W=[[0.1, 0.2, 0.3]])
+with h5py.File("no_name.h5", "r+") as f: f.attrs["env_settings"] = "env.params.=1\n"' || fail "fixtures"
     echo junk >junk.h5
     printf '[run]\nname = "lin"\niterations = 2\n[env]\nid = "Pendulum-v1"\n[policy]\ntype = "linear"\nhead = "deterministic"\n' >lin.toml
     "$spsarl" train --quiet --config lin.toml --out lin.h5 || fail "fixture"
@@ -719,6 +726,7 @@ with h5py.File("bad_param.h5", "r+") as f: f.attrs["env_settings"] = "env.params
     expect 1 "obs_mean has 1 values" ev --linear-policy short_mean.h5 --env Pendulum-v1 --episodes 2
     expect 1 "@env_settings: 'run.seed=3' is not env.max_episode_steps=N or env.params.NAME=VALUE" ev --linear-policy settings.h5 --env Pendulum-v1 --episodes 2
     expect 1 "bad_param.h5 @env_settings env.params.nope=1" ev --linear-policy bad_param.h5 --env Pendulum-v1 --episodes 2
+    expect 1 "@env_settings: 'env.params.=1' is not" ev --linear-policy no_name.h5 --env Pendulum-v1 --episodes 2
     expect 1 "not an HDF5 file" ev --linear-policy junk.h5 --env Pendulum-v1 --episodes 2
     expect 1 "no such file" ev --linear-policy missing.h5 --env Pendulum-v1 --episodes 2
     expect 1 "--env NoSuch-v0" ev --linear-policy ok.h5 --env NoSuch-v0 --episodes 2

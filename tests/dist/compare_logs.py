@@ -48,11 +48,13 @@ def main(a_path, b_path):
             problems.append(f"{ds}: missing in one log")
         elif a[ds][:].tobytes() != b[ds][:].tobytes():
             problems.append(f"{ds}: differs (max |diff| {np.max(np.abs(a[ds][:] - b[ds][:]))})")
-    if "observation_stats" in a or "observation_stats" in b:  # observation normalisation's filter
-        if "observation_stats" not in a or "observation_stats" not in b:
-            problems.append("observation_stats: missing in one log")
-        elif a["observation_stats"][:].tobytes() != b["observation_stats"][:].tobytes():
-            problems.append("observation_stats: values differ")
+    # Observation normalisation's filters: θ_final's, and θ_best's own.
+    for ds in ("observation_stats", "theta_best_observation_stats"):
+        if ds in a or ds in b:
+            if ds not in a or ds not in b:
+                problems.append(f"{ds}: missing in one log")
+            elif a[ds][:].tobytes() != b[ds][:].tobytes():
+                problems.append(f"{ds}: values differ")
     if "theta_best" in a or "theta_best" in b:
         if "theta_best" not in a or "theta_best" not in b:
             problems.append("theta_best: missing in one log")

@@ -26,14 +26,13 @@ rc=0; wait "$pid" 2>/dev/null || rc=$?
 [ "$rc" = 137 ] || { echo "FAIL: the run ended with $rc before it could be killed"; exit 1; }
 "$spsarl" train --config "$cfg" "${long[@]}" --out "$work/killed.h5" --resume --quiet
 compare "$work/ref.h5" "$work/killed.h5"
-# A linear policy (ARS's tools) exported from the log replays to the log's returns, bit for bit.
+# A linear policy (ARS's tools) exported from the log replays to the log's returns, bit for bit,
+# in the run's env settings (the file's env_settings: no --set needed).
 if grep -q '^type = "linear"' "$cfg"; then
   rm -f "$work/policy.h5"
   "$spsarl" export-policy --log "$work/ref.h5" --out "$work/policy.h5"
-  steps=$(sed -n 's/^max_episode_steps = //p' "$cfg")
   "$spsarl" evaluate --log "$work/ref.h5" --mode mean --episodes 3 --seed 11 --json >"$work/a.json"
-  "$spsarl" evaluate --linear-policy "$work/policy.h5" --set env.max_episode_steps="$steps" --mode mean --episodes 3 \
-    --seed 11 --json >"$work/b.json"
+  "$spsarl" evaluate --linear-policy "$work/policy.h5" --mode mean --episodes 3 --seed 11 --json >"$work/b.json"
   /usr/bin/python3 -c 'import json, sys; a, b = (json.load(open(p))["returns"] for p in sys.argv[1:]); assert a == b, (a, b)' \
     "$work/a.json" "$work/b.json" || { echo "FAIL: the exported policy does not replay to the log's returns"; exit 1; }
   echo "replayed: $work/policy.h5 gives the log's returns"

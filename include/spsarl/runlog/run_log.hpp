@@ -34,6 +34,7 @@
 // | `/runs/<name>/theta_best` | dataset [n] or [0] | float64 | θ_best (io::BestTheta), [0] while none; absent in logs of an spsarl before it |
 // | `/runs/<name>/theta_best` @`best_iteration`, @`first_iteration`, @`next_iteration` | attributes | int64 | BestTheta's iteration (-1 = none), first_iteration, next_iteration |
 // | `/runs/<name>/theta_best` @`best_eval_return` | attribute | float64 | BestTheta::eval_return |
+// | `/runs/<name>/theta_best_observation_stats` | dataset [1 + 2d] | float64 | BestTheta::observation_stats, with observation normalisation only |
 // | `/runs/<name>/iterations/<field>` | dataset [rows], max unlimited, chunks of 256 | see below | one row per iteration |
 // | `/runs/<name>/<vector>` | dataset [m] | float64 or int64 | extras from `write_vector` (e.g. per-rank byte counts) |
 //
