@@ -306,6 +306,7 @@ Checkpoint decode(const ByteSource& src, const Header& h) {
   std::uint64_t at = h.payload_offset + h.archive_bytes, used = 0;
   for (Eigen::VectorXd* v : value_order(c)) {
     const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(v->size());
+    if (bytes == 0) continue;  // an empty vector's data() may be null, which memcpy must not get
     src.read(at, reinterpret_cast<char*>(v->data()), bytes);
     at += bytes;
     used += bytes;
